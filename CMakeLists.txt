@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(myoknee VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MYOKNEE_BUILD_TESTS "Build the unit and reference tests" ON)
+option(MYOKNEE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Simbody REQUIRED CONFIG)
+find_package(Eigen3 REQUIRED CONFIG)
+find_package(pugixml REQUIRED CONFIG)
+find_package(fmt REQUIRED CONFIG)
+find_package(spdlog REQUIRED CONFIG)
+find_package(CLI11 QUIET CONFIG)
+
+# The library: one concept per file under src/myoknee/<area>/.
+file(GLOB_RECURSE MYOKNEE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee/*.cpp)
+add_library(myoknee ${MYOKNEE_SOURCES})
+target_include_directories(myoknee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(myoknee PUBLIC SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen
+                      PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog)
+target_compile_options(myoknee PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# The command-line tool.
+file(GLOB MYOKNEE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/myoknee/*.cpp)
+add_executable(myoknee_cli ${MYOKNEE_APP_SOURCES})
+set_target_properties(myoknee_cli PROPERTIES OUTPUT_NAME myoknee)
+target_link_libraries(myoknee_cli PRIVATE myoknee fmt::fmt spdlog::spdlog)
+target_compile_definitions(myoknee_cli PRIVATE MYOKNEE_VERSION="${PROJECT_VERSION}")
+
+if(MYOKNEE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE MYOKNEE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(myoknee_tests ${MYOKNEE_TEST_SOURCES})
+  target_link_libraries(myoknee_tests PRIVATE myoknee GTest::gtest GTest::gtest_main pugixml::pugixml fmt::fmt)
+  target_compile_definitions(myoknee_tests PRIVATE
+    MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    MYOKNEE_CLI="$<TARGET_FILE:myoknee_cli>")
+  add_dependencies(myoknee_tests myoknee_cli)
+  include(GoogleTest)
+  gtest_discover_tests(myoknee_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endif()
+
+if(MYOKNEE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB MYOKNEE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  foreach(src ${MYOKNEE_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE myoknee benchmark::benchmark)
+    target_compile_definitions(${name} PRIVATE MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -1,0 +1,45 @@
+// OpenSim ExternalLoads (.xml, OpenSim 3 and 4 formats) and their data files.
+#pragma once
+
+#include "myoknee/io/table.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace myoknee::io {
+
+/// One ExternalForce: columns <forceIdentifier>{x,y,z}, <pointIdentifier>{x,y,z} and
+/// <torqueIdentifier>{x,y,z} of the data table, applied to a body, expressed in named frames.
+struct ExternalForceSpec {
+  std::string name;
+  std::string appliedToBody;
+  std::string forceExpressedIn = "ground";
+  std::string pointExpressedIn = "ground";
+  std::string forceIdentifier, pointIdentifier, torqueIdentifier;
+  std::string dataSourceName;
+  bool hasPoint() const { return !pointIdentifier.empty(); }
+  bool hasTorque() const { return !torqueIdentifier.empty(); }
+};
+
+/// An ExternalLoads file with its data table read and checked: every identifier's x/y/z
+/// columns exist in the data table.
+struct ExternalLoads {
+  std::string file;                       ///< the .xml
+  std::string dataFile;                   ///< resolved data file path
+  std::string kinematicsFile;             ///< external_loads_model_kinematics_file as written (may be empty)
+  double lowpassCutoffForLoadKinematics = -1;
+  std::vector<ExternalForceSpec> forces;
+  Table data;
+  std::vector<std::string> warnings;      ///< e.g. data file found beside the .xml, not at its written path
+};
+
+/// Reads an ExternalLoads .xml. The datafile path is resolved relative to the .xml; where it
+/// does not exist (e.g. an absolute Windows path) the same file name beside the .xml is used
+/// with a warning. `dataFileOverride` (the CLI's --grf) replaces the datafile entirely.
+/// Throws InputError naming the file and element when the data file cannot be found or a
+/// column an ExternalForce needs is missing.
+ExternalLoads readExternalLoads(const std::string& path,
+                                const std::optional<std::string>& dataFileOverride = std::nullopt);
+
+}  // namespace myoknee::io

@@ -1,0 +1,29 @@
+// TRC marker files (tab-separated; positions in the units the header names, mm or m).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace myoknee::io {
+
+/// Marker trajectories. Positions are converted to metres on reading; missing samples are NaN.
+struct MarkerTable {
+  std::vector<std::string> markers;
+  std::vector<double> time;
+  Eigen::MatrixXd xyz;    ///< frames × (3 · markers), metres, NaN where missing
+  double dataRate = 0;    ///< Hz, from the header
+  std::string units;      ///< units as written in the file (mm, m, cm)
+  std::string source;
+
+  int marker(const std::string& name) const;  ///< index or -1
+  Eigen::Vector3d position(Eigen::Index frame, int marker) const {
+    return xyz.block<1, 3>(frame, 3 * marker).transpose();
+  }
+};
+
+/// Reads a .trc. Throws InputError for unknown units, truncated rows, missing header lines.
+MarkerTable readTrc(const std::string& path);
+
+}  // namespace myoknee::io
