@@ -1,9 +1,15 @@
 cmake_minimum_required(VERSION 3.25)
 project(myoknee VERSION 0.1.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 20)
+# C++17: Simbody 3.7's headers do not compile as C++20 with GCC 12 (ambiguous rewritten
+# operator== of its index types), and every part of the core includes them.
+set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# Debian builds Simbody 3.7 with assertions on, and some of its inline code depends on NDEBUG:
+# compiling our code with -DNDEBUG breaks the ABI (crashes in realizeTopology). Release keeps
+# asserts on.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3")
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()

@@ -1,0 +1,31 @@
+// Kinematics stages: coordinates into the state, body poses, marker positions and Jacobians.
+#pragma once
+
+#include "myoknee/model/data.h"
+
+namespace myoknee::mechanics {
+
+using model::Data;
+using model::Model;
+
+/// Sets every coupler-dependent coordinate of q from its independent coordinate
+/// (q_dep = scale · f(q_indep)). Writes q only.
+void applyCouplers(const Model& model, Eigen::Ref<Eigen::VectorXd> q);
+
+/// Copies data.q into the state and realizes Position. Writes data.state.
+void calcPositionKinematics(const Model& model, Data& data);
+
+/// Copies data.q and data.qdot into the state and realizes Velocity. Writes data.state.
+void calcVelocityKinematics(const Model& model, Data& data);
+
+/// Marker positions in ground at the realized state. Writes data.markers_G.
+void calcMarkerPositions(const Model& model, Data& data);
+
+/// ∂(marker position in ground)/∂q at the realized state, rows 3·marker, columns in coordinate
+/// order. Writes data.markerJacobian.
+void calcMarkerJacobian(const Model& model, Data& data);
+
+/// Pose of a body in ground (X_GB) at the realized state.
+SimTK::Transform getBodyTransform(const Model& model, const Data& data, model::BodyId body);
+
+}  // namespace myoknee::mechanics

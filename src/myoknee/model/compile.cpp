@@ -1,0 +1,344 @@
+// compile(): ModelSpec → Model on Simbody. All validation of a spec's references happens here,
+// once, so that the per-frame code can index arrays without checks.
+#include "myoknee/error.h"
+#include "myoknee/model/model.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+
+namespace myoknee::model {
+namespace {
+
+using SimTK::Rotation;
+using SimTK::Transform;
+using SVec3 = SimTK::Vec3;
+
+SVec3 toSimTK(const model::Vec3& v) { return SVec3(v[0], v[1], v[2]); }
+
+/// OpenSim's orientation convention: body-fixed x-y-z rotation sequence.
+Rotation bodyFixedXYZ(const model::Vec3& a) {
+  return Rotation(SimTK::BodyRotationSequence, a[0], SimTK::XAxis, a[1], SimTK::YAxis, a[2], SimTK::ZAxis);
+}
+
+/// A Function1D seen by Simbody's FunctionBased mobilizer: f(x[0]) of one coordinate, or a
+/// constant of none.
+class AxisFunction final : public SimTK::Function {
+ public:
+  AxisFunction(std::shared_ptr<const Function1D> f, int nargs) : f_(std::move(f)), nargs_(nargs) {}
+  SimTK::Real calcValue(const SimTK::Vector& x) const override { return f_->calc(nargs_ ? x[0] : 0.0, 0); }
+  SimTK::Real calcDerivative(const SimTK::Array_<int>& d, const SimTK::Vector& x) const override {
+    if (nargs_ == 0) return 0.0;
+    return f_->calc(x[0], static_cast<int>(d.size()));
+  }
+  int getArgumentSize() const override { return nargs_; }
+  int getMaxDerivativeOrder() const override { return 3; }
+  SimTK::Function* clone() const override { return new AxisFunction(*this); }
+
+ private:
+  std::shared_ptr<const Function1D> f_;
+  int nargs_;
+};
+
+/// Where a named frame sits: on which body, and its pose in that body (X_BF).
+struct ResolvedFrame {
+  std::string body;
+  Transform X_BF;
+};
+
+class FrameResolver {
+ public:
+  FrameResolver(const ModelSpec& spec) : spec_(spec) {
+    bodies_.insert("ground");
+    for (const auto& b : spec.bodies) bodies_.insert(b.name);
+    for (const auto& f : spec.frames) frames_[f.name] = &f;
+  }
+
+  ResolvedFrame resolve(const std::string& name, const std::string& context, int depth = 0) const {
+    if (bodies_.count(name)) return {name, Transform()};
+    auto it = frames_.find(name);
+    if (it == frames_.end())
+      throw InputError(inputMessage(spec_.file, context, fmt::format("unknown frame or body '{}'", name)));
+    if (depth > 64)
+      throw InputError(inputMessage(spec_.file, context, fmt::format("frame '{}' is part of a cycle of frames", name)));
+    const FrameSpec& f = *it->second;
+    ResolvedFrame parent = resolve(f.parent, context, depth + 1);
+    Transform X_PF(bodyFixedXYZ(f.orientation), toSimTK(f.translation));
+    return {parent.body, parent.X_BF * X_PF};
+  }
+
+ private:
+  const ModelSpec& spec_;
+  std::set<std::string> bodies_;
+  std::map<std::string, const FrameSpec*> frames_;
+};
+
+/// OpenSim makes the three rotation (and the three translation) axes independent: axes that no
+/// coordinate drives are replaced by directions orthogonal to the driven ones. Only the driven
+/// axes change the motion; Simbody needs non-degenerate axes for all three.
+std::array<SVec3, 3> independentAxes(const std::array<SVec3, 3>& axes, const std::array<bool, 3>& driven) {
+  std::array<SVec3, 3> out = axes;
+  std::vector<SVec3> kept;
+  for (int i = 0; i < 3; ++i) {
+    if (out[i].norm() < 1e-12) { out[i] = SVec3(0); continue; }
+    out[i] = out[i] / out[i].norm();
+    if (driven[i]) kept.push_back(out[i]);
+  }
+  auto independentOfKept = [&](const SVec3& a) {
+    if (a.norm() < 1e-12) return false;
+    if (kept.size() == 1) return std::abs(SimTK::dot(a, kept[0])) < 1 - 1e-9;
+    if (kept.size() == 2) return std::abs(SimTK::dot(a, SimTK::cross(kept[0], kept[1]).normalize())) > 1e-9;
+    return kept.empty();
+  };
+  for (int i = 0; i < 3; ++i) {
+    if (driven[i]) continue;
+    if (!independentOfKept(out[i])) {
+      if (kept.empty()) out[i] = SVec3(i == 0, i == 1, i == 2);
+      else if (kept.size() == 1) {
+        SVec3 t = std::abs(kept[0][0]) < 0.9 ? SVec3(1, 0, 0) : SVec3(0, 1, 0);
+        out[i] = SimTK::cross(kept[0], t).normalize();
+      } else {
+        out[i] = SimTK::cross(kept[0], kept[1]).normalize();
+      }
+    }
+    kept.push_back(out[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+double Model::totalMass() const {
+  double m = 0;
+  for (const auto& b : bodies_) m += b.mass;
+  return m;
+}
+
+std::optional<CoordinateId> Model::findCoordinate(const std::string& name) const {
+  auto it = coordinateIndex_.find(name);
+  if (it == coordinateIndex_.end()) return std::nullopt;
+  return CoordinateId{it->second};
+}
+std::optional<BodyId> Model::findBody(const std::string& name) const {
+  auto it = bodyIndex_.find(name);
+  if (it == bodyIndex_.end()) return std::nullopt;
+  return BodyId{it->second};
+}
+std::optional<MarkerId> Model::findMarker(const std::string& name) const {
+  auto it = markerIndex_.find(name);
+  if (it == markerIndex_.end()) return std::nullopt;
+  return MarkerId{it->second};
+}
+CoordinateId Model::requireCoordinate(const std::string& name, const std::string& context) const {
+  if (auto id = findCoordinate(name)) return *id;
+  throw InputError(inputMessage(context, "", fmt::format("coordinate '{}' does not exist in model '{}'", name, name_)));
+}
+BodyId Model::requireBody(const std::string& name, const std::string& context) const {
+  if (auto id = findBody(name)) return *id;
+  throw InputError(inputMessage(context, "", fmt::format("body '{}' does not exist in model '{}'", name, name_)));
+}
+
+std::unique_ptr<const Model> compile(const ModelSpec& spec) {
+  auto model = std::unique_ptr<Model>(new Model());
+  Model& m = *model;
+  m.name_ = spec.name;
+  m.spec_ = spec;
+  m.gravity_ = toSimTK(spec.gravity);
+  m.system_ = std::make_unique<SimTK::MultibodySystem>();
+  m.matter_ = std::make_unique<SimTK::SimbodyMatterSubsystem>(*m.system_);
+  m.forces_ = std::make_unique<SimTK::GeneralForceSubsystem>(*m.system_);
+  SimTK::SimbodyMatterSubsystem& matter = *m.matter_;
+
+  // Bodies: ground first, then the spec's bodies in order.
+  std::map<std::string, const BodySpec*> bodySpecs;
+  m.bodies_.push_back(Body{"ground", SimTK::GroundIndex, 0.0, SVec3(0)});
+  m.bodyIndex_["ground"] = 0;
+  for (const auto& b : spec.bodies) {
+    if (m.bodyIndex_.count(b.name))
+      throw InputError(inputMessage(spec.file, b.source.xmlPath, fmt::format("duplicate body name '{}'", b.name)));
+    m.bodyIndex_[b.name] = static_cast<int>(m.bodies_.size());
+    m.bodies_.push_back(Body{b.name, SimTK::MobilizedBodyIndex(), b.mass, toSimTK(b.massCenter)});
+    bodySpecs[b.name] = &b;
+  }
+
+  // Coordinates by name, each owned by one joint.
+  std::map<std::string, const CoordinateSpec*> coordSpecs;
+  for (const auto& c : spec.coordinates) {
+    if (coordSpecs.count(c.name))
+      throw InputError(inputMessage(spec.file, "", fmt::format("duplicate coordinate name '{}'", c.name)));
+    coordSpecs[c.name] = &c;
+  }
+
+  FrameResolver frames(spec);
+  std::map<std::string, SimTK::MobilizedBody> built;  // body name → its mobilized body
+  built["ground"] = matter.Ground();
+  std::map<std::string, std::string> parentJointOf;
+
+  // Joints in tree order: a joint is built once its parent body exists.
+  struct Pending { const JointSpec* joint; ResolvedFrame parent, child; };
+  std::vector<Pending> pending;
+  for (const auto& j : spec.joints) {
+    const std::string where = j.source.xmlPath.empty() ? fmt::format("joint '{}'", j.name) : j.source.xmlPath;
+    Pending p{&j, frames.resolve(j.parentFrame, where), frames.resolve(j.childFrame, where)};
+    if (p.child.body == "ground")
+      throw InputError(inputMessage(spec.file, where, "ground cannot be the child of a joint"));
+    if (parentJointOf.count(p.child.body))
+      throw InputError(inputMessage(spec.file, where,
+          fmt::format("body '{}' already has parent joint '{}'; closed loops are not supported", p.child.body, parentJointOf[p.child.body])));
+    parentJointOf[p.child.body] = j.name;
+    pending.push_back(p);
+  }
+  std::vector<std::pair<const JointSpec*, SimTK::MobilizedBody>> jointMobods;
+  while (!pending.empty()) {
+    bool progress = false;
+    for (auto it = pending.begin(); it != pending.end();) {
+      if (!built.count(it->parent.body)) { ++it; continue; }
+      const JointSpec& j = *it->joint;
+      const std::string where = j.source.xmlPath.empty() ? fmt::format("joint '{}'", j.name) : j.source.xmlPath;
+      const BodySpec& bs = *bodySpecs.at(it->child.body);
+      SimTK::Inertia I_Bc(SVec3(bs.inertia[0], bs.inertia[1], bs.inertia[2]), SVec3(bs.inertia[3], bs.inertia[4], bs.inertia[5]));
+      const SVec3 com = toSimTK(bs.massCenter);
+      SimTK::Body::Rigid body(SimTK::MassProperties(bs.mass, com, I_Bc.shiftFromMassCenter(com, bs.mass)));
+      SimTK::MobilizedBody& parent = built.at(it->parent.body);
+      const Transform& X_PF = it->parent.X_BF;
+      const Transform& X_BM = it->child.X_BF;
+
+      // Each coordinate of the joint must exist and belong to it.
+      for (const auto& cn : j.coordinates) {
+        auto cs = coordSpecs.find(cn);
+        if (cs == coordSpecs.end())
+          throw InputError(inputMessage(spec.file, where, fmt::format("joint coordinate '{}' has no Coordinate definition", cn)));
+      }
+
+      SimTK::MobilizedBody mobod;
+      switch (j.type) {
+        case JointType::Weld:
+          if (!j.coordinates.empty()) throw InputError(inputMessage(spec.file, where, "a WeldJoint has no coordinates"));
+          mobod = SimTK::MobilizedBody::Weld(parent, X_PF, body, X_BM);
+          break;
+        case JointType::Pin:
+          if (j.coordinates.size() != 1) throw InputError(inputMessage(spec.file, where, "a PinJoint needs exactly one coordinate"));
+          mobod = SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM);
+          break;
+        case JointType::Custom: {
+          std::vector<const SimTK::Function*> functions;
+          std::vector<std::vector<int>> coordIndices;
+          std::array<SVec3, 3> rot, trans;
+          std::array<bool, 3> rotDriven{}, transDriven{};
+          for (int a = 0; a < 6; ++a) {
+            const TransformAxisSpec& ax = j.axes[a];
+            if (ax.coordinates.size() > 1)
+              throw InputError(inputMessage(spec.file, where,
+                  fmt::format("TransformAxis {} depends on {} coordinates; only functions of one coordinate are supported", a + 1, ax.coordinates.size())));
+            std::vector<int> idx;
+            for (const auto& cn : ax.coordinates) {
+              auto pos = std::find(j.coordinates.begin(), j.coordinates.end(), cn);
+              if (pos == j.coordinates.end())
+                throw InputError(inputMessage(spec.file, where, fmt::format("TransformAxis {} uses coordinate '{}', which is not one of the joint's coordinates", a + 1, cn)));
+              idx.push_back(static_cast<int>(pos - j.coordinates.begin()));
+            }
+            std::shared_ptr<const Function1D> f;
+            try {
+              f = std::make_shared<Function1D>(ax.function);
+            } catch (const InputError& e) {
+              throw InputError(inputMessage(spec.file, where, fmt::format("TransformAxis {}: {}", a + 1, e.what())));
+            }
+            const bool driven = !idx.empty() || ax.function.kind != FunctionSpec::Kind::Constant || ax.function.value != 0.0;
+            (a < 3 ? rot[a] : trans[a - 3]) = toSimTK(ax.axis);
+            (a < 3 ? rotDriven[a] : transDriven[a - 3]) = driven;
+            functions.push_back(new AxisFunction(f, static_cast<int>(idx.size())));
+            coordIndices.push_back(idx);
+          }
+          rot = independentAxes(rot, rotDriven);
+          trans = independentAxes(trans, transDriven);
+          std::vector<SVec3> axes{rot[0], rot[1], rot[2], trans[0], trans[1], trans[2]};
+          mobod = SimTK::MobilizedBody::FunctionBased(parent, X_PF, body, X_BM,
+                                                      static_cast<int>(j.coordinates.size()), functions, coordIndices, axes);
+          break;
+        }
+      }
+      built[it->child.body] = mobod;
+      m.bodies_[m.bodyIndex_.at(it->child.body)].mobod = mobod.getMobilizedBodyIndex();
+      jointMobods.emplace_back(&j, mobod);
+      it = pending.erase(it);
+      progress = true;
+    }
+    if (!progress) {
+      std::string names;
+      for (const auto& p : pending) names += (names.empty() ? "" : ", ") + p.joint->name;
+      throw InputError(inputMessage(spec.file, "JointSet",
+          fmt::format("joints not connected to ground (their parent bodies have no path to ground): {}", names)));
+    }
+  }
+  for (const auto& b : m.bodies_)
+    if (!b.mobod.isValid())
+      throw InputError(inputMessage(spec.file, fmt::format("body '{}'", b.name), "has no joint connecting it to the model"));
+
+  m.defaultState_ = m.system_->realizeTopology();
+  m.system_->realizeModel(m.defaultState_);
+  // Every mobilizer used here has q̇ = u, so a coordinate's q index is also its u index.
+  if (m.defaultState_.getNQ() != m.defaultState_.getNU())
+    throw std::logic_error("compile: a mobilizer with nq != nu was created");
+
+  // Coordinates in joint order, each with its index into the State's q.
+  for (const auto& [j, mobod] : jointMobods) {
+    const SimTK::QIndex q0 = mobod.getFirstQIndex(m.defaultState_);
+    for (size_t k = 0; k < j->coordinates.size(); ++k) {
+      const CoordinateSpec& cs = *coordSpecs.at(j->coordinates[k]);
+      Coordinate c;
+      c.name = cs.name;
+      c.joint = j->name;
+      c.motionType = cs.motionType;
+      c.q = SimTK::QIndex(q0 + static_cast<int>(k));
+      c.defaultValue = cs.defaultValue;
+      c.rangeMin = cs.rangeMin;
+      c.rangeMax = cs.rangeMax;
+      c.clamped = cs.clamped;
+      c.locked = cs.locked;
+      c.prescribed = cs.prescribed;
+      m.coordinateIndex_[c.name] = static_cast<int>(m.coordinates_.size());
+      m.coordinates_.push_back(c);
+    }
+  }
+  for (const auto& cs : spec.coordinates)
+    if (!m.coordinateIndex_.count(cs.name))
+      throw InputError(inputMessage(spec.file, fmt::format("coordinate '{}'", cs.name), "is not used by any joint"));
+
+  for (const auto& q0 : m.coordinates_) m.defaultState_.updQ()[q0.q] = q0.defaultValue;
+
+  // Coupler constraints: dependent = scale · f(independent).
+  for (const auto& cc : spec.couplers) {
+    if (!cc.enabled) continue;
+    const std::string where = fmt::format("CoordinateCouplerConstraint '{}'", cc.name);
+    if (cc.independentCoordinates.size() != 1)
+      throw InputError(inputMessage(spec.file, where, "only one independent coordinate is supported"));
+    Coupler c;
+    c.name = cc.name;
+    c.independent = m.requireCoordinate(cc.independentCoordinates[0], spec.file + ": " + where);
+    c.dependent = m.requireCoordinate(cc.dependentCoordinate, spec.file + ": " + where);
+    c.function = std::make_shared<Function1D>(cc.function);
+    c.scale = cc.scaleFactor;
+    m.coordinates_[c.dependent.value].dependent = true;
+    m.couplers_.push_back(c);
+  }
+
+  // Markers on their bodies.
+  for (const auto& ms : spec.markers) {
+    const ResolvedFrame f = frames.resolve(ms.frame, fmt::format("marker '{}'", ms.name));
+    Marker mk{ms.name, BodyId{m.bodyIndex_.at(f.body)}, f.X_BF * toSimTK(ms.location), ms.fixed};
+    m.markerIndex_[mk.name] = static_cast<int>(m.markers_.size());
+    m.markers_.push_back(mk);
+  }
+
+  for (const auto& s : spec.springs) {
+    if (!s.appliesForce) continue;
+    m.springs_.push_back(Spring{s.name, m.requireCoordinate(s.coordinate, spec.file + ": SpringGeneralizedForce '" + s.name + "'"),
+                                s.stiffness, s.restLength, s.viscosity});
+  }
+  return model;
+}
+
+}  // namespace myoknee::model

@@ -1,0 +1,37 @@
+// Per-thread mutable workspace (DESIGN habit 1): Data(model) preallocates every buffer the
+// per-frame stages need; the stages write the fields their comments name.
+#pragma once
+
+#include "myoknee/model/model.h"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace myoknee::model {
+
+class Data {
+ public:
+  explicit Data(const Model& model);
+
+  SimTK::State state;  ///< Simbody state (q, u in Simbody order)
+
+  // Generalized coordinates in the Model's coordinate order (SI: rad, m).
+  Eigen::VectorXd q, qdot, qddot;
+
+  // Kinematics outputs.
+  std::vector<SimTK::Vec3> markers_G;  ///< marker positions in ground (calcMarkerPositions)
+  Eigen::MatrixXd markerJacobian;      ///< 3·markers × coordinates (calcMarkerJacobian)
+
+  // Inverse dynamics workspace and output.
+  SimTK::Vector_<SimTK::SpatialVec> bodyForces;
+  SimTK::Vector mobilityForces, knownUdot, residual;
+  Eigen::VectorXd tau;                 ///< generalized forces, coordinate order (calcInverseDynamics)
+
+  // Workspace of calcMarkerJacobian (Simbody order).
+  SimTK::Array_<SimTK::MobilizedBodyIndex> markerBodies_;
+  SimTK::Array_<SimTK::Vec3> markerStations_;
+  SimTK::Matrix stationJacobian_;
+};
+
+}  // namespace myoknee::model

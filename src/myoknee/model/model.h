@@ -1,0 +1,135 @@
+// The compiled, immutable model (DESIGN habit 1): built once by compile() from a ModelSpec,
+// shared read-only by every thread. Per-thread mutable state lives in Data (model/data.h).
+#pragma once
+
+#include "myoknee/model/function.h"
+#include "myoknee/model/spec.h"
+
+#include <Simbody.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace myoknee::model {
+
+/// Typed indices into the Model's arrays (habit 8: no bare ints or strings in the core).
+template <class Tag>
+struct Id {
+  int value = -1;
+  constexpr bool valid() const { return value >= 0; }
+  constexpr bool operator==(const Id& o) const { return value == o.value; }
+  constexpr explicit operator int() const { return value; }
+};
+using BodyId = Id<struct BodyTag>;          ///< 0 is ground
+using CoordinateId = Id<struct CoordinateTag>;
+using MarkerId = Id<struct MarkerTag>;
+
+/// A generalized coordinate as the model uses it.
+struct Coordinate {
+  std::string name;
+  std::string joint;
+  MotionType motionType = MotionType::Rotational;
+  SimTK::QIndex q;        ///< index into the Simbody State's q (and u: u = qdot for our mobilizers)
+  double defaultValue = 0;
+  double rangeMin = -1e9, rangeMax = 1e9;
+  bool clamped = false, locked = false, prescribed = false;
+  /// Set when another coordinate's value follows from this one through a coupler constraint.
+  bool dependent = false;
+};
+
+/// dependent = scale · f(independent), OpenSim's CoordinateCouplerConstraint.
+struct Coupler {
+  std::string name;
+  CoordinateId independent, dependent;
+  std::shared_ptr<const Function1D> function;
+  double scale = 1.0;
+};
+
+struct Body {
+  std::string name;
+  SimTK::MobilizedBodyIndex mobod;
+  double mass = 0;
+  SimTK::Vec3 massCenter{0};  ///< in the body frame
+};
+
+struct Marker {
+  std::string name;
+  BodyId body;
+  SimTK::Vec3 p_BM{0};  ///< marker location in its body frame
+  bool fixed = false;
+};
+
+/// SpringGeneralizedForce compiled: τ = −k (q − q₀) − c q̇ on one coordinate.
+struct Spring {
+  std::string name;
+  CoordinateId coordinate;
+  double stiffness = 0, restLength = 0, viscosity = 0;
+};
+
+/// The immutable model. Not copyable (it owns the Simbody System).
+class Model {
+ public:
+  Model() = default;
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  const std::string& name() const { return name_; }
+  const ModelSpec& spec() const { return spec_; }
+  int numCoordinates() const { return static_cast<int>(coordinates_.size()); }
+  int numBodies() const { return static_cast<int>(bodies_.size()); }
+  int numMarkers() const { return static_cast<int>(markers_.size()); }
+
+  const std::vector<Coordinate>& coordinates() const { return coordinates_; }
+  const Coordinate& coordinate(CoordinateId id) const { return coordinates_[id.value]; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  const Body& body(BodyId id) const { return bodies_[id.value]; }
+  const std::vector<Marker>& markers() const { return markers_; }
+  const Marker& marker(MarkerId id) const { return markers_[id.value]; }
+  const std::vector<Coupler>& couplers() const { return couplers_; }
+  const std::vector<Spring>& springs() const { return springs_; }
+  const SimTK::Vec3& gravity() const { return gravity_; }
+  double totalMass() const;
+
+  /// Look-ups by name, built once at compile time (never in the per-frame loop).
+  std::optional<CoordinateId> findCoordinate(const std::string& name) const;
+  std::optional<BodyId> findBody(const std::string& name) const;
+  std::optional<MarkerId> findMarker(const std::string& name) const;
+  /// As find*, but throw InputError naming `context` (e.g. the file that asked) when absent.
+  CoordinateId requireCoordinate(const std::string& name, const std::string& context) const;
+  BodyId requireBody(const std::string& name, const std::string& context) const;
+
+  const SimTK::MultibodySystem& system() const { return *system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return *matter_; }
+  /// The default state after realizing Topology (Data copies it).
+  const SimTK::State& defaultState() const { return defaultState_; }
+
+ private:
+  friend std::unique_ptr<const Model> compile(const ModelSpec& spec);
+
+  std::string name_;
+  ModelSpec spec_;
+  std::unique_ptr<SimTK::MultibodySystem> system_;
+  std::unique_ptr<SimTK::SimbodyMatterSubsystem> matter_;
+  std::unique_ptr<SimTK::GeneralForceSubsystem> forces_;
+  SimTK::State defaultState_;
+  SimTK::Vec3 gravity_{0, -9.80665, 0};
+
+  std::vector<Coordinate> coordinates_;
+  std::vector<Body> bodies_;
+  std::vector<Marker> markers_;
+  std::vector<Coupler> couplers_;
+  std::vector<Spring> springs_;
+  std::unordered_map<std::string, int> coordinateIndex_, bodyIndex_, markerIndex_;
+};
+
+/// Validates a spec and builds the Model on Simbody: OpenSim CustomJoint as
+/// MobilizedBody::FunctionBased (rotation axes first, then translations), WeldJoint as Weld,
+/// PinJoint as Pin; body inertia shifted from the centre of mass to the body origin; markers and
+/// springs resolved to ids. Throws InputError naming the element when the spec is inconsistent
+/// (unknown frame or coordinate, a body with two parent joints, a loop, an unsupported function).
+std::unique_ptr<const Model> compile(const ModelSpec& spec);
+
+}  // namespace myoknee::model

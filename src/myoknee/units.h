@@ -1,0 +1,10 @@
+// Units and constants. SI inside (m, N, s, rad); degrees only at the file edges.
+#pragma once
+
+namespace myoknee {
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegToRad = kPi / 180.0;
+inline constexpr double kRadToDeg = 180.0 / kPi;
+
+}  // namespace myoknee
