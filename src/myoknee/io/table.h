@@ -13,6 +13,7 @@ namespace myoknee::io {
 /// (inDegrees tells whether rotational columns are in degrees); the caller converts units.
 struct Table {
   std::string name;                         ///< version=1 name line (or the file stem)
+  std::string timeLabel = "time";           ///< label of the first (time) column, as written
   std::vector<std::string> labels;          ///< column labels, "time" excluded
   std::vector<double> time;                 ///< strictly increasing
   Eigen::MatrixXd data;                     ///< time.size() × labels.size()

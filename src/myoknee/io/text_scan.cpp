@@ -1,0 +1,77 @@
+#include "myoknee/io/text_scan.h"
+
+#include "myoknee/error.h"
+
+#include <charconv>
+#include <cstdio>
+#include <memory>
+
+namespace myoknee::io::text {
+
+std::string readFile(const std::string& path) {
+  // One read of the whole file: the parsers then work on string_views into it.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) throw InputError(inputMessage(path, "", "cannot open file"));
+  // Size the buffer once from the file size, then read until the end (the size may be stale).
+  std::string content;
+  if (std::fseek(file.get(), 0, SEEK_END) == 0) {
+    const long size = std::ftell(file.get());
+    if (size > 0) content.reserve(static_cast<std::size_t>(size));
+    std::rewind(file.get());
+  }
+  char buffer[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) content.append(buffer, n);
+  if (std::ferror(file.get())) throw InputError(inputMessage(path, "", "cannot read file"));
+  return content;
+}
+
+bool LineReader::next(std::string_view& line) {
+  if (pos_ >= text_.size()) return false;
+  std::size_t end = text_.find('\n', pos_);
+  if (end == std::string_view::npos) end = text_.size();
+  line = text_.substr(pos_, end - pos_);
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  pos_ = end + 1;
+  ++number_;
+  return true;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
+  while (!s.empty() && isSpace(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+NumberStatus parseDouble(std::string_view s, double& value) {
+  // from_chars rejects a leading '+', which other writers sometimes emit.
+  if (s.size() > 1 && s.front() == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ec == std::errc::result_out_of_range && ptr == last) return NumberStatus::outOfRange;
+  if (ec != std::errc() || ptr != last || s.empty()) return NumberStatus::notANumber;
+  return NumberStatus::ok;
+}
+
+bool parseCount(std::string_view s, long& value) {
+  s = trim(s);
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  return ec == std::errc() && ptr == s.data() + s.size() && !s.empty() && value >= 0;
+}
+
+std::string lineRef(int number) { return "line " + std::to_string(number); }
+
+std::string inQuotes(std::string_view s) {
+  constexpr std::size_t maxLength = 40;
+  const bool shorten = s.size() > maxLength;
+  std::string out;
+  out.reserve(maxLength + 5);
+  out.push_back('\'');
+  out.append(shorten ? s.substr(0, maxLength) : s);
+  if (shorten) out.append("...");
+  out.push_back('\'');
+  return out;
+}
+
+}  // namespace myoknee::io::text

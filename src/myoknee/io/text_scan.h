@@ -1,0 +1,54 @@
+// Scanning text files for the readers: whole-file loading, numbered lines, fields and numbers.
+// Internal to io/: numbers are parsed with std::from_chars (no streams, no locale).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace myoknee::io::text {
+
+/// The whole content of the file at `path`. Throws InputError naming the file when it cannot
+/// be opened or read.
+std::string readFile(const std::string& path);
+
+/// Walks the lines of a text (LF or CRLF line ends), numbering them from 1.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+  /// Sets `line` to the next line without its line end; returns false at the end of the text.
+  bool next(std::string_view& line);
+  /// Number (1-based) of the line last returned by next(), 0 before the first.
+  int lineNumber() const { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int number_ = 0;
+};
+
+/// `s` without leading and trailing spaces, tabs and carriage returns.
+std::string_view trim(std::string_view s);
+
+/// Whether `s` holds only spaces, tabs and carriage returns.
+inline bool isBlank(std::string_view s) { return trim(s).empty(); }
+
+/// Whether `c` separates whitespace-delimited fields (space, tab, carriage return).
+inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+/// Outcome of parsing a number.
+enum class NumberStatus { ok, notANumber, outOfRange };
+
+/// Parses all of `s` as one double (decimal or scientific, optional sign, "nan", "inf").
+/// Anything left over after the number makes it notANumber.
+NumberStatus parseDouble(std::string_view s, double& value);
+
+/// Parses all of `s` (trimmed) as a non-negative integer; false if it is not one.
+bool parseCount(std::string_view s, long& value);
+
+/// "line N", the conventional `where` of an InputError for line N.
+std::string lineRef(int number);
+
+/// `s` in single quotes for a message, shortened to 40 characters.
+std::string inQuotes(std::string_view s);
+
+}  // namespace myoknee::io::text
