@@ -1,0 +1,51 @@
+#include "myoknee/io/text_scan.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace myoknee::io::text;
+
+TEST(TextScan, LinesAreNumberedAndLoseTheirEnds) {
+  LineReader lines("a\r\n\nlast");
+  std::string_view line;
+  ASSERT_TRUE(lines.next(line));
+  EXPECT_EQ(line, "a");
+  EXPECT_EQ(lines.lineNumber(), 1);
+  ASSERT_TRUE(lines.next(line));
+  EXPECT_EQ(line, "");
+  ASSERT_TRUE(lines.next(line));
+  EXPECT_EQ(line, "last");
+  EXPECT_EQ(lines.lineNumber(), 3);
+  EXPECT_FALSE(lines.next(line));
+}
+
+TEST(TextScan, ParseDoubleTakesWholeTokensOnly) {
+  double v = 0;
+  EXPECT_EQ(parseDouble("+2.5e-3", v), NumberStatus::ok);
+  EXPECT_EQ(v, 2.5e-3);
+  EXPECT_EQ(parseDouble("-0", v), NumberStatus::ok);
+  EXPECT_TRUE(std::signbit(v));
+  EXPECT_EQ(parseDouble("NaN", v), NumberStatus::ok);
+  EXPECT_TRUE(std::isnan(v));
+  EXPECT_EQ(parseDouble("5e-324", v), NumberStatus::ok);
+  EXPECT_GT(v, 0.0);
+  EXPECT_EQ(parseDouble("1e999", v), NumberStatus::outOfRange);
+  EXPECT_EQ(parseDouble("1.5x", v), NumberStatus::notANumber);
+  EXPECT_EQ(parseDouble("", v), NumberStatus::notANumber);
+  EXPECT_EQ(parseDouble("+", v), NumberStatus::notANumber);
+  EXPECT_EQ(parseDouble("+-1", v), NumberStatus::notANumber);
+}
+
+TEST(TextScan, CountsTrimAndQuotes) {
+  long n = 0;
+  EXPECT_TRUE(parseCount("  515 ", n));
+  EXPECT_EQ(n, 515);
+  EXPECT_FALSE(parseCount("-1", n));
+  EXPECT_FALSE(parseCount("5.0", n));
+  EXPECT_EQ(trim(" \t x y \r"), "x y");
+  EXPECT_TRUE(isBlank(" \t\r"));
+  EXPECT_EQ(lineRef(7), "line 7");
+  EXPECT_EQ(inQuotes("ab"), "'ab'");
+  EXPECT_EQ(inQuotes(std::string(50, 'x')), "'" + std::string(40, 'x') + "...'");
+}
