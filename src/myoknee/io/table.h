@@ -34,10 +34,17 @@ struct Table {
 /// whitespace-separated numbers. Throws InputError (file, line, what was expected) for a missing
 /// endheader, a row with the wrong number of values, a non-numeric value, NaN, or time that is
 /// not increasing. `allowNaN` admits NaN values (e.g. marker gaps), never in the time column.
+/// Also rejected: infinite values, duplicate or empty labels, nRows/nColumns that disagree with
+/// the file, inDegrees other than yes/no. The first column is time whatever its label
+/// (kept in timeLabel); nRows, nColumns, inDegrees and version are interpreted, not kept in
+/// `header`; a first line without '=' is the name, else the name is the file stem.
 Table readSto(const std::string& path, bool allowNaN = false);
 
 /// Writes a version=1 .sto with full precision (shortest round-trip), atomically (a temporary
-/// file renamed into place), so a failed write leaves no partial file.
+/// file renamed into place), so a failed write leaves no partial file. Writes header entries
+/// and comments after inDegrees; NaN as "NaN". Throws InputError (nothing written) if the data
+/// size disagrees with time/labels, a label is empty or holds a tab, time is not finite and
+/// increasing, or a value is infinite.
 void writeSto(const Table& table, const std::string& path);
 
 }  // namespace myoknee::io

@@ -24,6 +24,10 @@ struct MarkerTable {
 };
 
 /// Reads a .trc. Throws InputError for unknown units, truncated rows, missing header lines.
+/// Empty fields and rows shorter than the marker count are gaps: a marker with any coordinate
+/// missing is NaN in all three. Also rejected (with the line): NumMarkers or NumFrames that
+/// disagree with the file, duplicate marker names, non-numeric values, extra non-empty fields,
+/// time that does not increase.
 MarkerTable readTrc(const std::string& path);
 
 }  // namespace myoknee::io
