@@ -3,6 +3,7 @@
 
 #include "myoknee/io/table.h"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,13 @@ struct ExternalForceSpec {
   std::string pointExpressedIn = "ground";
   std::string forceIdentifier, pointIdentifier, torqueIdentifier;
   std::string dataSourceName;
+  /// False when the file disables the force (OpenSim 4 <appliesForce>false, OpenSim 3
+  /// <isDisabled>true). Disabled forces are kept but their columns are not looked up.
+  bool enabled = true;
+  /// Column indices in ExternalLoads::data of the x, y, z components (-1 when the identifier is
+  /// empty or the force is disabled). Resolved as identifier+"x|y|z", else identifier+"_x|_y|_z",
+  /// else OpenSim's rule: exactly three columns whose labels start with the identifier.
+  std::array<int, 3> forceColumns{-1, -1, -1}, pointColumns{-1, -1, -1}, torqueColumns{-1, -1, -1};
   bool hasPoint() const { return !pointIdentifier.empty(); }
   bool hasTorque() const { return !torqueIdentifier.empty(); }
 };
@@ -26,6 +34,8 @@ struct ExternalForceSpec {
 /// columns exist in the data table.
 struct ExternalLoads {
   std::string file;                       ///< the .xml
+  std::string name;                       ///< name attribute of <ExternalLoads> (may be empty)
+  int version = 0;                        ///< OpenSimDocument Version (e.g. 20302, 40000), 0 if absent
   std::string dataFile;                   ///< resolved data file path
   std::string kinematicsFile;             ///< external_loads_model_kinematics_file as written (may be empty)
   double lowpassCutoffForLoadKinematics = -1;
