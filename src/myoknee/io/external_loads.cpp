@@ -73,8 +73,8 @@ std::array<int, 3> requireColumns(const ExternalLoads& loads, const ExternalForc
     if (loads.data.column(identifier + axis) < 0) { missing = identifier + axis; break; }
   throw InputError(inputMessage(
       loads.file, "ExternalForce \"" + force.name + "\" <" + element + ">",
-      "data file " + loads.dataFile + " has no column \"" + missing + "\" (expected three columns " +
-          identifier + "x/y/z, or " + identifier + "_x/_y/_z)"));
+      "data file " + loads.dataFile + " has no column \"" + missing + "\" (expected columns " +
+          identifier + "x, " + identifier + "y, " + identifier + "z, or " + identifier + "_x, _y, _z)"));
 }
 
 // Finds the data file that <datafile> names: as written (relative to the .xml), else the same

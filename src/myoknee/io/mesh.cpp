@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <string_view>
-#include <unordered_map>
 
 namespace myoknee::io {
 namespace {
@@ -44,37 +43,58 @@ std::string readAll(const std::string& path) {
 }
 
 // Merges bitwise-identical vertices: each distinct (x, y, z) gets one index. -0.0 is folded into
-// +0.0 first, so the two zeros (geometrically the same point) share a vertex.
+// +0.0 first, so the two zeros (geometrically the same point) share a vertex. An open-addressing
+// hash table of vertex indices (linear probing, load factor at most 1/2) keeps this to a few
+// nanoseconds per vertex with no per-entry allocation.
 class VertexMerger {
  public:
-  explicit VertexMerger(TriangleMesh& mesh, std::size_t expected) : mesh_(mesh) { index_.reserve(expected); }
+  VertexMerger(TriangleMesh& mesh, std::size_t expected) : mesh_(mesh) {
+    std::size_t capacity = 64;
+    while (capacity < 2 * expected) capacity *= 2;
+    slots_.assign(capacity, -1);
+  }
 
   int add(double x, double y, double z) {
-    const Key key{std::bit_cast<std::uint64_t>(x + 0.0), std::bit_cast<std::uint64_t>(y + 0.0),
-                  std::bit_cast<std::uint64_t>(z + 0.0)};
-    const auto [it, inserted] = index_.try_emplace(key, static_cast<int>(mesh_.vertices.size()));
-    if (inserted) mesh_.vertices.emplace_back(x + 0.0, y + 0.0, z + 0.0);
-    return it->second;
+    const Eigen::Vector3d v(x + 0.0, y + 0.0, z + 0.0);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = hash(v) & mask;; i = (i + 1) & mask) {
+      const int k = slots_[i];
+      if (k < 0) {
+        slots_[i] = static_cast<int>(mesh_.vertices.size());
+        mesh_.vertices.push_back(v);
+        if (2 * mesh_.vertices.size() > slots_.size()) grow();
+        return static_cast<int>(mesh_.vertices.size()) - 1;
+      }
+      if (sameBits(mesh_.vertices[k], v)) return k;
+    }
   }
 
  private:
-  struct Key {
-    std::uint64_t x, y, z;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      // Mix the three words (splitmix64-style finaliser on a combination).
-      std::uint64_t h = k.x * 0x9E3779B97F4A7C15ull ^ (k.y + 0x632BE59BD9B4E019ull) * 0xC2B2AE3D27D4EB4Full ^
-                        (k.z + 0x165667B19E3779F9ull) * 0xD6E8FEB86659FD93ull;
-      h ^= h >> 32;
-      h *= 0xD6E8FEB86659FD93ull;
-      h ^= h >> 32;
-      return static_cast<std::size_t>(h);
+  static bool sameBits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
+  }
+  static std::size_t hash(const Eigen::Vector3d& v) {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (int i = 0; i < 3; ++i) {
+      h ^= std::bit_cast<std::uint64_t>(v[i]);
+      h *= 0xBF58476D1CE4E5B9ull;
+      h ^= h >> 31;
     }
-  };
+    return static_cast<std::size_t>(h);
+  }
+  // Doubles the table and re-inserts every vertex index.
+  void grow() {
+    slots_.assign(2 * slots_.size(), -1);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t k = 0; k < mesh_.vertices.size(); ++k) {
+      std::size_t i = hash(mesh_.vertices[k]) & mask;
+      while (slots_[i] >= 0) i = (i + 1) & mask;
+      slots_[i] = static_cast<int>(k);
+    }
+  }
+
   TriangleMesh& mesh_;
-  std::unordered_map<Key, int, KeyHash> index_;
+  std::vector<int> slots_;
 };
 
 // Appends a polygon of vertex indices as a triangle fan (v0, vi, vi+1).
