@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <ctime>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -338,13 +338,21 @@ TEST(IoMeshData, WriteReadRoundTripOfRealMesh) {
 TEST(IoMeshData, BinaryStlReadsInMilliseconds) {
   MYOKNEE_REQUIRE_DATA("dm/Geometry/Tibial Insert decimated.stl");
   const std::string path = myoknee::test::dataPath("dm/Geometry/Tibial Insert decimated.stl");
-  readMesh(path);  // warm the file cache
-  const auto start = std::chrono::steady_clock::now();
-  const TriangleMesh m = readMesh(path);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(m.triangles.size(), 52918u);
-  // Generous for a loaded CI machine; about 5 ms on one core here.
-  EXPECT_LT(ms, 100.0);
+  // CPU time of this thread, best of five (wall time is unreliable on a shared CI machine).
+  auto cpuMs = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+  };
+  double best = 1e9;
+  for (int i = 0; i < 5; ++i) {
+    const double start = cpuMs();
+    const TriangleMesh m = readMesh(path);
+    best = std::min(best, cpuMs() - start);
+    ASSERT_EQ(m.triangles.size(), 52918u);
+  }
+  // About 4 ms on one core here; the bound leaves room for slow machines.
+  EXPECT_LT(best, 40.0);
 }
 
 TEST(IoMeshData, DmBouncyVtpDisplayMeshes) {
