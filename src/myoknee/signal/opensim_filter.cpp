@@ -1,0 +1,154 @@
+#include "myoknee/signal/opensim_filter.h"
+
+#include "myoknee/error.h"
+#include "myoknee/signal/gcv_spline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+namespace myoknee::signal {
+
+std::vector<double> padLikeOpenSim(std::span<const double> s, int pad) {
+  const int n = static_cast<int>(s.size());
+  if (pad == 0) return {s.begin(), s.end()};
+  if (pad < 0 || pad > n - 1)
+    throw InputError("padLikeOpenSim: pad " + std::to_string(pad) + " must be in 0.." + std::to_string(n - 1));
+  std::vector<double> out(static_cast<size_t>(n + 2 * pad));
+  // Point reflection about the end samples: s[-k] = 2 s[0] - s[k], s[n-1+k] = 2 s[n-1] - s[n-1-k].
+  for (int k = 1; k <= pad; ++k) {
+    out[pad - k] = 2.0 * s[0] - s[k];
+    out[pad + n - 1 + k] = 2.0 * s[n - 1] - s[n - 1 - k];
+  }
+  std::copy(s.begin(), s.end(), out.begin() + pad);
+  return out;
+}
+
+Butterworth3 butterworth3LikeOpenSim(double T, double fc) {
+  if (!(T > 0.0)) throw InputError("butterworth3LikeOpenSim: sample interval must be positive");
+  const double fs = 1.0 / T;
+  // OpenSim Signal::LowpassIIR: a cutoff at or above Nyquist becomes 0.49 fs.
+  if (fc >= 0.5 * fs) fc = 0.49 * fs;
+  // Bilinear transform with prewarping: wa = tan(wc T / 2), wc = 2 pi fc.
+  const double wa = std::tan(2.0 * std::numbers::pi * fc * T / 2.0);
+  const double wa2 = wa * wa, wa3 = wa2 * wa;
+  const double den = (wa + 1.0) * (wa2 + wa + 1.0);
+  Butterworth3 f;
+  f.cutoff = fc;
+  f.a = {wa3 / den, 3.0 * wa3 / den, 3.0 * wa3 / den, wa3 / den};
+  f.b = {1.0, (3.0 * wa3 + 2.0 * wa2 - 2.0 * wa - 3.0) / den, (3.0 * wa3 - 2.0 * wa2 - 2.0 * wa + 3.0) / den,
+         (wa - 1.0) * (wa2 - wa + 1.0) / den};
+  return f;
+}
+
+namespace {
+
+// One causal pass y[i] = sum_k a_k x[i-k] - sum_{k>=1} b_k y[i-k] for i >= 3, y[0..2] = x[0..2].
+void filterPass(const Butterworth3& f, const std::vector<double>& x, std::vector<double>& y) {
+  const size_t n = x.size();
+  y.assign(n, 0.0);
+  for (size_t i = 0; i < 3 && i < n; ++i) y[i] = x[i];
+  for (size_t i = 3; i < n; ++i)
+    y[i] = f.a[0] * x[i] + f.a[1] * x[i - 1] + f.a[2] * x[i - 2] + f.a[3] * x[i - 3] - f.b[1] * y[i - 1] -
+           f.b[2] * y[i - 2] - f.b[3] * y[i - 3];
+}
+
+void checkTime(std::span<const double> time, Eigen::Index rows) {
+  if (static_cast<Eigen::Index>(time.size()) != rows)
+    throw InputError("OpenSim filter: " + std::to_string(time.size()) + " times but " + std::to_string(rows) + " rows");
+  for (size_t i = 0; i < time.size(); ++i) {
+    if (!std::isfinite(time[i])) throw InputError("OpenSim filter: time " + std::to_string(i) + " is not finite");
+    if (i > 0 && !(time[i] > time[i - 1]))
+      throw InputError("OpenSim filter: time must be strictly increasing (row " + std::to_string(i) + ")");
+  }
+}
+
+}  // namespace
+
+std::vector<double> lowpassIIRLikeOpenSim(std::span<const double> s, double T, double fc) {
+  if (s.size() < 4) throw InputError("lowpassIIRLikeOpenSim: needs at least 4 samples");
+  const Butterworth3 f = butterworth3LikeOpenSim(T, fc);
+  // Forward pass, reverse, forward pass, reverse back: zero phase.
+  std::vector<double> x(s.begin(), s.end()), y;
+  filterPass(f, x, y);
+  std::reverse(y.begin(), y.end());
+  filterPass(f, y, x);
+  std::reverse(x.begin(), x.end());
+  return x;
+}
+
+FilteredTable padAndLowpassLikeOpenSim(std::span<const double> time, const Eigen::MatrixXd& columns, double cutoff) {
+  checkTime(time, columns.rows());
+  FilteredTable out;
+  if (cutoff < 0.0) {
+    out.time.assign(time.begin(), time.end());
+    out.columns = columns;
+    return out;
+  }
+  const int n = static_cast<int>(time.size());
+  if (n < 2) throw InputError("OpenSim filter: needs at least 2 rows to pad");
+  // Storage::pad(getSize()/2) on the time column and every data column.
+  const int pad = n / 2;
+  out.time = padLikeOpenSim(time, pad);
+  const Eigen::Index np = static_cast<Eigen::Index>(out.time.size());
+  out.columns.resize(np, columns.cols());
+  std::vector<double> col(n);
+  for (Eigen::Index c = 0; c < columns.cols(); ++c) {
+    for (int i = 0; i < n; ++i) col[i] = columns(i, c);
+    const std::vector<double> p = padLikeOpenSim(col, pad);
+    for (Eigen::Index i = 0; i < np; ++i) out.columns(i, c) = p[i];
+  }
+  // Storage::lowpassIIR: T = smallest step; resample at T when the mean step is larger by > Eps.
+  double dtMin = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 1; i < np; ++i) dtMin = std::min(dtMin, out.time[i] - out.time[i - 1]);
+  const double dtMean = (out.time.back() - out.time.front()) / static_cast<double>(np - 1);
+  if (dtMean - dtMin > std::numeric_limits<double>::epsilon()) {
+    // Storage::resample(T, 5) -> GCVSplineSet::constructStorage(0, T): t = t0, t += T while t <= t_last.
+    std::vector<double> t;
+    for (double x = out.time.front(); x <= out.time.back(); x += dtMin) t.push_back(x);
+    Eigen::MatrixXd resampled(static_cast<Eigen::Index>(t.size()), columns.cols());
+    for (Eigen::Index c = 0; c < columns.cols(); ++c) {
+      std::vector<double> y(out.columns.col(c).data(), out.columns.col(c).data() + np);
+      const GCVSpline spline(5, out.time, y);
+      for (size_t i = 0; i < t.size(); ++i) resampled(static_cast<Eigen::Index>(i), c) = spline.calc(t[i]);
+    }
+    out.time = std::move(t);
+    out.columns = std::move(resampled);
+  }
+  const Eigen::Index rows = out.columns.rows();
+  std::vector<double> y(static_cast<size_t>(rows));
+  for (Eigen::Index c = 0; c < out.columns.cols(); ++c) {
+    for (Eigen::Index i = 0; i < rows; ++i) y[i] = out.columns(i, c);
+    const std::vector<double> f = lowpassIIRLikeOpenSim(y, dtMin, cutoff);
+    for (Eigen::Index i = 0; i < rows; ++i) out.columns(i, c) = f[i];
+  }
+  return out;
+}
+
+SplinedKinematics splineKinematicsLikeOpenSim(std::span<const double> time, const Eigen::MatrixXd& columns,
+                                              double cutoff, std::span<const double> at) {
+  const FilteredTable table = padAndLowpassLikeOpenSim(time, columns, cutoff);
+  const Eigen::Index nt = static_cast<Eigen::Index>(at.size());
+  const Eigen::Index nc = table.columns.cols();
+  SplinedKinematics out;
+  out.q.resize(nt, nc);
+  out.qdot.resize(nt, nc);
+  out.qddot.resize(nt, nc);
+  const Eigen::Index rows = table.columns.rows();
+  std::vector<double> y(static_cast<size_t>(rows));
+  for (Eigen::Index c = 0; c < nc; ++c) {
+    for (Eigen::Index i = 0; i < rows; ++i) y[i] = table.columns(i, c);
+    // GCVSplineSet(5, storage): quintic, error variance 0.
+    const GCVSpline spline(5, table.time, y);
+    for (Eigen::Index i = 0; i < nt; ++i) {
+      out.q(i, c) = spline.calc(at[i], 0);
+      out.qdot(i, c) = spline.calc(at[i], 1);
+      out.qddot(i, c) = spline.calc(at[i], 2);
+    }
+  }
+  return out;
+}
+
+}  // namespace myoknee::signal
