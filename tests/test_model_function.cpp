@@ -181,19 +181,25 @@ TEST(Function1D, SimmSplineOfDMKneeIsC2AndInterpolates) {
   EXPECT_GT(checked, 0);
 }
 
-TEST(Function1D, SimmSplineKnownValueFromDMKnee) {
-  // First knee SimmSpline of DM.osim (knee_flex_l rotation): the spline value at 0.5 rad,
-  // computed by hand from the FMM equations is checked indirectly: s(0.523599) = y and
-  // the value at 0.5 lies between the neighbouring knots' values (monotone data).
+TEST(Function1D, SimmSplineKnownValuesFromDMKnee) {
+  // First knee SimmSpline of DM.osim (knee_flex_l rotation2). Reference values from an independent
+  // dense solve of the FMM equations: tests/fixtures/simm_spline_reference.py.
   const std::vector<double> x = {-0.174533, 0, 0.174533, 0.349066, 0.523599, 0.698132, 0.872665,
                                  1.0472, 1.22173, 1.39626, 1.5708, 1.74533, 1.91986, 2.0944};
   const std::vector<double> y = {0.00498946, 0, -0.00605682, -0.0127056, -0.0193932, -0.025694, -0.0313393,
                                  -0.0362354, -0.0404783, -0.044365, -0.0484046, -0.0533308, -0.0601155, -0.0699935};
   const Function1D f(knots(Kind::SimmSpline, x, y));
   EXPECT_EQ(f.calc(0.523599), -0.0193932);
-  const double v = f.calc(0.5);
-  EXPECT_LT(v, -0.0127056);
-  EXPECT_GT(v, -0.0193932);
+  struct Ref {
+    double t, v, d1, d2;
+  };
+  for (const Ref& r : {Ref{0.5, -0.018503740525172549, -0.037834935866607945, 0.011620909048647139},
+                       Ref{1.3, -0.042239559002341248, -0.022193803126466072, 0.0054068631001482539},
+                       Ref{2.0, -0.064190907407757944, -0.055434567025670213, -0.12052534032176858}}) {
+    EXPECT_NEAR(f.calc(r.t), r.v, 1e-15);
+    EXPECT_NEAR(f.calc(r.t, 1), r.d1, 1e-13);
+    EXPECT_NEAR(f.calc(r.t, 2), r.d2, 1e-11);
+  }
 }
 
 TEST(Function1D, GCVSplineInterpolatesAndHasContinuousDerivatives) {
