@@ -60,6 +60,7 @@ struct FrameSpec {
   std::string parent;   ///< parent frame or body name, resolved by compile
   Vec3 translation = Vec3::Zero();
   Vec3 orientation = Vec3::Zero();  ///< body-fixed x-y-z rotation sequence, rad
+  std::vector<std::string> meshFiles;  ///< display geometry attached to the frame
 };
 
 /// One of the six axes of an OpenSim SpatialTransform.
@@ -190,7 +191,10 @@ struct ContactMeshSpec {
   std::string meshFile;       ///< resolved path when the file exists, else as written
   std::string meshBackFile;   ///< optional bone back mesh (variable thickness)
   double elasticModulus = 0, poissonsRatio = 0, thickness = 0;
+  bool useVariableThickness = false;          ///< thickness from the back mesh (use_variable_thickness)
+  double minThickness = 0, maxThickness = 0;  ///< bounds of the variable thickness
   bool meshFound = false;
+  bool meshBackFound = false;  ///< meshBackFile given and found
   SourceRef source;
 };
 

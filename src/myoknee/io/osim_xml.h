@@ -1,0 +1,93 @@
+// Internal to the .osim reader: loading XML with line-aware errors, reading OpenSim property
+// values (numbers, vectors, booleans, word lists) and OpenSim Function elements. Not installed;
+// only src/myoknee/io/osim*.cpp include it (DESIGN habit 4: XML stays at the edges).
+#pragma once
+
+#include "myoknee/model/spec.h"
+
+#include <pugixml.hpp>
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace myoknee::io::detail {
+
+/// A parsed XML file together with what is needed to name lines in error messages.
+struct XmlFile {
+  std::string path;
+  std::string text;
+  std::vector<std::size_t> lineStarts;  ///< byte offset of the start of each line
+  pugi::xml_document doc;
+
+  /// 1-based line of a byte offset into `text` (0 when unknown).
+  int lineOf(std::ptrdiff_t offset) const;
+};
+
+/// Reads and parses `path` into `out`. Throws InputError when the file is missing or
+/// unreadable, or is not well-formed XML (with the line of the parse error).
+void loadXml(const std::string& path, XmlFile& out);
+
+/// XPath-like location of an element, with [@name='...'] on named elements, e.g.
+/// /OpenSimDocument/Model/JointSet/objects/CustomJoint[@name='knee_r'].
+std::string xmlPath(pugi::xml_node node);
+
+/// "xml path (line N)" for error messages.
+std::string where(const XmlFile& f, pugi::xml_node node);
+
+/// Throws InputError naming the file, the element (path and line) and `what`.
+[[noreturn]] void fail(const XmlFile& f, pugi::xml_node node, const std::string& what);
+
+/// The element's text with surrounding white space removed.
+std::string text(pugi::xml_node node);
+
+/// The trimmed text of the child element `name`, or "" when absent.
+std::string childText(pugi::xml_node node, const char* name);
+
+/// The `name` attribute of an element.
+std::string nameOf(pugi::xml_node node);
+
+/// The numbers of an element's text (white-space separated; Inf, -Inf and NaN accepted).
+std::vector<double> numbers(const XmlFile& f, pugi::xml_node node);
+
+/// Child `name` as one number, or `fallback` when the child is absent or empty.
+double childNumber(const XmlFile& f, pugi::xml_node node, const char* name, double fallback);
+
+/// Child `name` as three numbers, or `fallback` when absent or empty.
+model::Vec3 childVec3(const XmlFile& f, pugi::xml_node node, const char* name, const model::Vec3& fallback);
+
+/// Child `name` as a boolean ("true"/"false", case-insensitive; 1/0), or `fallback` when absent.
+bool childBool(const XmlFile& f, pugi::xml_node node, const char* name, bool fallback);
+
+/// Child `name` as white-space separated words.
+std::vector<std::string> childWords(pugi::xml_node node, const char* name);
+
+/// Parses a scalar property text (a number or a boolean); false when it is neither.
+bool parseScalar(const std::string& s, double& value);
+
+/// True for the Function element types the reader supports.
+bool isFunctionType(const std::string& type);
+
+/// The Function element of `owner`'s function property `property`, in either layout:
+/// OpenSim 4 (<LinearFunction name="function">) or OpenSim 3 (<function><LinearFunction>).
+/// Returns an empty node when the property is absent or empty.
+pugi::xml_node findFunction(pugi::xml_node owner, const char* property);
+
+/// Parses a Function element (Constant, LinearFunction, SimmSpline, PiecewiseLinearFunction,
+/// PolynomialFunction, GCVSpline, MultiplierFunction). Throws InputError for any other type or
+/// for malformed knots.
+model::FunctionSpec parseFunction(const XmlFile& f, pugi::xml_node element);
+
+/// The last component of an OpenSim component path ("/jointset/knee_r/knee_flex_r" -> "knee_flex_r").
+std::string lastPathComponent(const std::string& path);
+
+/// Joins a relative OpenSim socket path to the path of the component that owns the socket and
+/// removes "." and ".." components; absolute paths are only normalised.
+std::string absoluteComponentPath(const std::string& ownerPath, const std::string& ref);
+
+/// Looks a mesh file up as OpenSim does: as written when absolute, else beside the model, then
+/// in <model dir>/Geometry. Returns the path found, or "" when none exists.
+std::string findMesh(const std::filesystem::path& modelDir, const std::string& file);
+
+}  // namespace myoknee::io::detail

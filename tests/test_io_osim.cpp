@@ -1,0 +1,232 @@
+// Tests of io::readOsim on the real models of ../shared/data and on bad inputs written to a
+// temporary folder.
+#include "myoknee/io/osim.h"
+
+#include "myoknee/error.h"
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
+
+using namespace myoknee;
+using myoknee::test::dataPath;
+
+namespace {
+
+template <class T>
+const T* byName(const std::vector<T>& items, const std::string& name) {
+  for (const auto& i : items)
+    if (i.name == name) return &i;
+  return nullptr;
+}
+
+int countPrefix(const std::vector<model::CoordinateSpec>& coords, const std::string& prefix, char side) {
+  int n = 0;
+  for (const auto& c : coords)
+    if (c.name.rfind(prefix, 0) == 0 && c.name.back() == side) ++n;
+  return n;
+}
+
+// Every frame and joint reference names a body, a frame or ground.
+void expectReferencesResolve(const model::ModelSpec& spec) {
+  auto known = [&](const std::string& n) {
+    return n == "ground" || byName(spec.bodies, n) || byName(spec.frames, n);
+  };
+  for (const auto& f : spec.frames) EXPECT_TRUE(known(f.parent)) << f.name << " -> " << f.parent;
+  for (const auto& j : spec.joints) {
+    EXPECT_TRUE(known(j.parentFrame)) << j.name;
+    EXPECT_TRUE(known(j.childFrame)) << j.name;
+  }
+  for (const auto& m : spec.markers) EXPECT_TRUE(known(m.frame)) << m.name;
+}
+
+std::string writeFile(const std::string& dir, const std::string& name, const std::string& content) {
+  const std::string path = (test::tempDir(dir) / name).string();
+  std::ofstream(path) << content;
+  return path;
+}
+
+// Expects readOsim to throw an InputError whose message contains every one of `parts`.
+void expectInputError(const std::string& path, const std::vector<std::string>& parts) {
+  try {
+    io::readOsim(path);
+    FAIL() << "no InputError for " << path;
+  } catch (const InputError& e) {
+    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+// A small valid OpenSim 4 model; `joint` and `force` are spliced in.
+std::string smallModel(const std::string& joint, const std::string& force) {
+  return R"(<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000">
+  <Model name="small">
+    <defaults><Millard2012EquilibriumMuscle name="default"/></defaults>
+    <Ground name="ground"/>
+    <gravity>0 -9.81 0</gravity>
+    <BodySet name="bodyset"><objects>
+      <Body name="link">
+        <mass>2</mass><mass_center>0 -0.5 0</mass_center><inertia>0.1 0.2 0.3 0 0 0</inertia>
+      </Body>
+    </objects></BodySet>
+    <JointSet name="jointset"><objects>)" +
+         joint + R"(</objects></JointSet>
+    <ForceSet name="forceset"><objects>)" +
+         force + R"(</objects></ForceSet>
+  </Model>
+</OpenSimDocument>
+)";
+}
+
+const std::string kPin = R"(
+      <PinJoint name="pin">
+        <socket_parent_frame>/ground</socket_parent_frame>
+        <socket_child_frame>link_offset</socket_child_frame>
+        <coordinates><Coordinate name="q"><default_value>0.1</default_value><range>-1 2</range></Coordinate></coordinates>
+        <frames><PhysicalOffsetFrame name="link_offset"><socket_parent>/bodyset/link</socket_parent>
+          <translation>0 0.5 0</translation><orientation>0 0 0</orientation></PhysicalOffsetFrame></frames>
+      </PinJoint>)";
+
+}  // namespace
+
+TEST(ReadOsim, DmSkeleton) {
+  MYOKNEE_REQUIRE_DATA("dm/DM.osim");
+  const auto spec = io::readOsim(dataPath("dm/DM.osim"));
+  EXPECT_EQ(spec.name, "DM");
+  EXPECT_EQ(spec.bodies.size(), 23u);
+  EXPECT_EQ(spec.coordinates.size(), 52u);
+  EXPECT_EQ(spec.joints.size(), 23u);
+  EXPECT_EQ(spec.markers.size(), 64u);
+  EXPECT_NEAR(spec.gravity.y(), -9.80665, 1e-12);
+  // Right knee: 6 tibiofemoral + 6 patellofemoral coordinates.
+  EXPECT_EQ(countPrefix(spec.coordinates, "knee_", 'r') + countPrefix(spec.coordinates, "pf_", 'r'), 12);
+
+  // femur_r, against the XML.
+  const auto* femur = byName(spec.bodies, "femur_r");
+  ASSERT_TRUE(femur);
+  EXPECT_DOUBLE_EQ(femur->mass, 9.3423997700000001);
+  EXPECT_DOUBLE_EQ(femur->massCenter.y(), -0.17108091);
+  EXPECT_DOUBLE_EQ(femur->inertia[0], 0.17649999999999999);
+  EXPECT_DOUBLE_EQ(femur->inertia[1], 0.036201499999999998);
+  EXPECT_EQ(femur->source.xmlPath, "/OpenSimDocument/Model/BodySet/objects/Body[@name='femur_r']");
+
+  // A frame owned by a body, with a relative socket_parent ("..").
+  const auto* implant = byName(spec.frames, "/bodyset/femur_r/femur_implant");
+  ASSERT_TRUE(implant);
+  EXPECT_EQ(implant->parent, "femur_r");
+  EXPECT_DOUBLE_EQ(implant->translation.y(), -0.41800500000000002);
+  EXPECT_DOUBLE_EQ(implant->orientation.x(), -3.1241397700000002);
+
+  // Joint frames are unique per joint, parents resolved to bodies.
+  const auto* ground = byName(spec.joints, "gnd_pelvis");
+  ASSERT_TRUE(ground);
+  EXPECT_EQ(ground->parentFrame, "/jointset/gnd_pelvis/ground_offset");
+  EXPECT_EQ(byName(spec.frames, ground->parentFrame)->parent, "ground");
+  EXPECT_EQ(ground->coordinates.size(), 6u);
+  EXPECT_EQ(ground->axes[0].coordinates, std::vector<std::string>{"pelvis_tilt"});
+  EXPECT_EQ(ground->axes[0].axis, model::Vec3(0, 0, 1));
+  EXPECT_EQ(ground->axes[0].function.kind, model::FunctionSpec::Kind::Linear);
+
+  const auto* tx = byName(spec.coordinates, "pelvis_tx");
+  ASSERT_TRUE(tx);
+  EXPECT_EQ(tx->motionType, model::MotionType::Translational);
+  EXPECT_EQ(tx->rangeMin, -10);
+  EXPECT_EQ(tx->rangeMax, 10);
+  EXPECT_DOUBLE_EQ(byName(spec.coordinates, "pelvis_ty")->defaultValue, 0.96899999999999997);
+  EXPECT_EQ(byName(spec.coordinates, "pelvis_tilt")->motionType, model::MotionType::Rotational);
+  EXPECT_NEAR(byName(spec.coordinates, "pelvis_tilt")->rangeMax, 4.7123889803849996, 1e-15);
+  expectReferencesResolve(spec);
+
+  // Patella.stl is referenced but the file is patella.stl: a warning naming body and file.
+  const bool warned = std::any_of(spec.warnings.begin(), spec.warnings.end(), [](const std::string& w) {
+    return w.find("patella_r") != std::string::npos && w.find("Patella.stl") != std::string::npos;
+  });
+  EXPECT_TRUE(warned);
+}
+
+TEST(ReadOsim, Gc5OpenSim3) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const auto spec = io::readOsim(dataPath("ps/models/GC5.osim"));
+  // 15 bodies in the file including ground, which stays implicit.
+  EXPECT_EQ(spec.bodies.size(), 14u);
+  EXPECT_FALSE(byName(spec.bodies, "ground"));
+  EXPECT_EQ(spec.coordinates.size(), 25u);
+  EXPECT_EQ(spec.joints.size(), 14u);
+  ASSERT_EQ(spec.couplers.size(), 2u);
+  EXPECT_EQ(spec.couplers[0].dependentCoordinate, "knee_angle_r_beta");
+  EXPECT_EQ(spec.couplers[0].independentCoordinates, std::vector<std::string>{"knee_angle_r"});
+  EXPECT_TRUE(spec.couplers[0].enabled);
+  EXPECT_EQ(spec.couplers[1].dependentCoordinate, "knee_angle_l_beta");
+
+  const auto* femur = byName(spec.bodies, "femur_r");
+  ASSERT_TRUE(femur);
+  EXPECT_DOUBLE_EQ(femur->mass, 9.25979266495878);
+  EXPECT_DOUBLE_EQ(femur->inertia[0], 0.13622474888474);
+  EXPECT_DOUBLE_EQ(femur->inertia[2], 0.143651490235439);
+
+  const auto* hip = byName(spec.joints, "hip_r");
+  ASSERT_TRUE(hip);
+  const auto* parent = byName(spec.frames, hip->parentFrame);
+  ASSERT_TRUE(parent);
+  EXPECT_EQ(parent->parent, "pelvis");
+  EXPECT_DOUBLE_EQ(parent->translation.x(), -0.0618402706149967);
+  EXPECT_EQ(byName(spec.frames, hip->childFrame)->parent, "femur_r");
+  EXPECT_EQ(hip->axes[3].function.kind, model::FunctionSpec::Kind::Multiplier);
+  EXPECT_DOUBLE_EQ(hip->axes[3].function.scale, 1.09887466442172);
+
+  const auto* pf = byName(spec.joints, "patellofemoral_r");
+  ASSERT_TRUE(pf);
+  EXPECT_EQ(pf->axes[0].function.kind, model::FunctionSpec::Kind::SimmSpline);
+  EXPECT_EQ(pf->axes[0].function.x.size(), 13u);
+  const auto* hipFlex = byName(spec.coordinates, "hip_flexion_r");
+  EXPECT_DOUBLE_EQ(hipFlex->rangeMin, -0.52359878);
+  EXPECT_TRUE(hipFlex->clamped);
+  expectReferencesResolve(spec);
+}
+
+TEST(ReadOsim, BadInputs) {
+  expectInputError("/nonexistent/model.osim", {"/nonexistent/model.osim", "not found"});
+
+  const std::string full = smallModel(kPin, "");
+  const std::string truncated = writeFile("osim-trunc", "t.osim", full.substr(0, full.size() / 2));
+  expectInputError(truncated, {truncated, "line ", "not well-formed"});
+
+  const std::string notXml = writeFile("osim-notxml", "n.osim", "this is not XML\n<<<");
+  expectInputError(notXml, {notXml, "line "});
+
+  std::string v = full;
+  v.replace(v.find("40000"), 5, "50000");
+  expectInputError(writeFile("osim-ver", "v.osim", v), {"Version 50000"});
+
+  std::string noModel = "<?xml version=\"1.0\"?>\n<OpenSimDocument Version=\"40000\"><Other/></OpenSimDocument>\n";
+  expectInputError(writeFile("osim-nomodel", "m.osim", noModel), {"no <Model>"});
+
+  std::string ball = kPin;
+  ball.replace(ball.find("<PinJoint"), 9, "<BallJoint");
+  ball.replace(ball.find("</PinJoint>"), 11, "</BallJoint>");
+  expectInputError(writeFile("osim-joint", "j.osim", smallModel(ball, "")),
+                   {"unknown joint type 'BallJoint'", "BallJoint[@name='pin']", "CustomJoint"});
+
+  // A frame reference to nothing.
+  std::string badRef = kPin;
+  badRef.replace(badRef.find("/bodyset/link"), 13, "/bodyset/nolink");
+  expectInputError(writeFile("osim-ref", "r.osim", smallModel(badRef, "")), {"nolink"});
+}
+
+TEST(ReadOsim, SmallModelPin) {
+  const std::string path = writeFile("osim-small", "s.osim", smallModel(kPin, ""));
+  const auto spec = io::readOsim(path);
+  ASSERT_EQ(spec.joints.size(), 1u);
+  EXPECT_EQ(spec.joints[0].type, model::JointType::Pin);
+  EXPECT_EQ(spec.joints[0].parentFrame, "ground");
+  EXPECT_EQ(spec.joints[0].childFrame, "/jointset/pin/link_offset");
+  EXPECT_EQ(spec.joints[0].axes[0].axis, model::Vec3::UnitZ());
+  ASSERT_EQ(spec.coordinates.size(), 1u);
+  EXPECT_EQ(spec.coordinates[0].joint, "pin");
+  EXPECT_DOUBLE_EQ(spec.coordinates[0].defaultValue, 0.1);
+  EXPECT_DOUBLE_EQ(spec.gravity.y(), -9.81);
+  EXPECT_DOUBLE_EQ(spec.bodies[0].inertia[2], 0.3);
+}
