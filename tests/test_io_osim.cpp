@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -229,4 +230,208 @@ TEST(ReadOsim, SmallModelPin) {
   EXPECT_DOUBLE_EQ(spec.coordinates[0].defaultValue, 0.1);
   EXPECT_DOUBLE_EQ(spec.gravity.y(), -9.81);
   EXPECT_DOUBLE_EQ(spec.bodies[0].inertia[2], 0.3);
+}
+
+TEST(ReadOsim, DmForces) {
+  MYOKNEE_REQUIRE_DATA("dm/DM.osim");
+  const auto spec = io::readOsim(dataPath("dm/DM.osim"));
+  // 45 Millard2012EquilibriumMuscle elements in the file; one is the <defaults> template.
+  EXPECT_EQ(spec.muscles.size(), 44u);
+  EXPECT_EQ(spec.ligaments.size(), 149u);
+  EXPECT_EQ(spec.springs.size(), 11u);
+  EXPECT_EQ(spec.contacts.size(), 2u);
+  EXPECT_EQ(spec.contactMeshes.size(), 3u);
+
+  const auto* addbrev = byName(spec.muscles, "addbrev_r");
+  ASSERT_TRUE(addbrev);
+  EXPECT_EQ(addbrev->type, "Millard2012EquilibriumMuscle");
+  EXPECT_DOUBLE_EQ(addbrev->maxIsometricForce, 303.69999999999999);
+  EXPECT_DOUBLE_EQ(addbrev->optimalFiberLength, 0.10972);
+  EXPECT_DOUBLE_EQ(addbrev->tendonSlackLength, 0.038309999999999997);
+  EXPECT_DOUBLE_EQ(addbrev->pennationAngleAtOptimal, 0.106465084372);
+  EXPECT_TRUE(addbrev->appliesForce);
+  EXPECT_DOUBLE_EQ(addbrev->properties.at("ForceVelocityCurve/isometric_slope"), 5.0);
+  EXPECT_DOUBLE_EQ(addbrev->properties.at("min_control"), 0.01);
+  ASSERT_EQ(addbrev->path.points.size(), 2u);
+  EXPECT_EQ(addbrev->path.points[0].frame, "pelvis");
+  EXPECT_EQ(addbrev->path.points[1].frame, "femur_r");
+  EXPECT_DOUBLE_EQ(addbrev->path.points[1].location.y(), -0.13134000000000001);
+
+  const auto* pcap = byName(spec.ligaments, "pCAP1");
+  ASSERT_TRUE(pcap);
+  EXPECT_DOUBLE_EQ(pcap->linearStiffness, 500);
+  EXPECT_DOUBLE_EQ(pcap->slackLength, 0.066653950161332548);
+  EXPECT_DOUBLE_EQ(pcap->transitionStrain, 0.06);  // OpenSim default, not in the file
+  ASSERT_EQ(pcap->path.wraps.size(), 1u);
+  EXPECT_EQ(pcap->path.wraps[0].wrapObject, "Capsule_r");
+
+  const auto* spring = byName(spec.springs, "knee_add_r");
+  ASSERT_TRUE(spring);
+  EXPECT_EQ(spring->coordinate, "knee_add_r");
+  EXPECT_DOUBLE_EQ(spring->viscosity, 5);
+
+  const auto* knee = byName(spec.contacts, "knee_contact");
+  ASSERT_TRUE(knee);
+  EXPECT_EQ(knee->targetMesh, "femur_implant");
+  EXPECT_EQ(knee->castingMesh, "tibia_implant");
+  EXPECT_DOUBLE_EQ(knee->maxProximity, 0.02);
+  EXPECT_EQ(knee->formulation, "linear");
+  EXPECT_TRUE(knee->useLumpedModel);
+
+  for (const auto& m : spec.contactMeshes) {
+    EXPECT_TRUE(m.meshFound) << m.name;
+    EXPECT_DOUBLE_EQ(m.elasticModulus, 46.3e6);
+    EXPECT_DOUBLE_EQ(m.thickness, 0.005);
+  }
+  EXPECT_EQ(byName(spec.contactMeshes, "femur_implant")->frame, "/bodyset/femur_r/femur_implant");
+
+  const auto* brim = byName(spec.wrapObjects, "PS_at_brim_r");
+  ASSERT_TRUE(brim);
+  EXPECT_EQ(brim->frame, "pelvis");
+  EXPECT_EQ(brim->kind, model::WrapObjectSpec::Kind::Ellipsoid);
+  EXPECT_DOUBLE_EQ(brim->dimensions.x(), 0.050099999999999999);
+
+  // Separate marker and reserve actuator files.
+  auto withMarkers = spec;
+  io::readMarkerSet(dataPath("dm/DM_markers.xml"), withMarkers);
+  EXPECT_EQ(withMarkers.markers.size(), 72u);
+  EXPECT_EQ(withMarkers.markers[0].frame, "ground");
+  io::readActuatorForceSet(dataPath("dm/DM_reserve_actuators.xml"), withMarkers);
+  EXPECT_EQ(withMarkers.actuators.size(), 49u);
+  EXPECT_EQ(withMarkers.actuators[0].coordinate, "pelvis_tilt");
+  EXPECT_TRUE(std::isinf(withMarkers.actuators[0].maxControl));
+}
+
+TEST(ReadOsim, DmBouncyLenhart) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  auto spec = io::readOsim(dataPath("dm-bouncy/model/P1_lenhart2015.osim"));
+  EXPECT_EQ(spec.bodies.size(), 25u);
+  EXPECT_EQ(spec.coordinates.size(), 52u);
+  EXPECT_EQ(spec.muscles.size(), 44u);
+  EXPECT_EQ(spec.ligaments.size(), 76u);
+  EXPECT_EQ(spec.springs.size(), 12u);
+  EXPECT_EQ(spec.contacts.size(), 3u);
+  EXPECT_EQ(spec.contactMeshes.size(), 4u);
+  EXPECT_EQ(spec.markers.size(), 43u);
+  for (const auto& m : spec.contactMeshes) EXPECT_TRUE(m.meshFound) << m.name;
+  EXPECT_TRUE(spec.warnings.empty()) << spec.warnings.front();
+  const auto* patella = byName(spec.contactMeshes, "patella_cartilage");
+  ASSERT_TRUE(patella);
+  EXPECT_TRUE(patella->meshBackFound);
+  EXPECT_DOUBLE_EQ(patella->elasticModulus, 5e6);
+  EXPECT_EQ(byName(spec.contactMeshes, "femur_cartilage")->frame, "femur_distal_r");
+  EXPECT_DOUBLE_EQ(byName(spec.contactMeshes, "femur_cartilage")->thickness, 0.003);
+  // A WeldJoint with an absolute child frame.
+  const auto* weld = byName(spec.joints, "femur_femur_distal_r");
+  ASSERT_TRUE(weld);
+  EXPECT_EQ(weld->type, model::JointType::Weld);
+  EXPECT_EQ(weld->childFrame, "femur_distal_r");
+  EXPECT_DOUBLE_EQ(byName(spec.frames, weld->parentFrame)->translation.y(), -0.36181896522902385);
+  io::readActuatorForceSet(dataPath("dm-bouncy/model/lenhart2015_reserve_actuators.xml"), spec);
+  EXPECT_EQ(spec.actuators.size(), 52u);  // the <defaults> template is not an actuator
+  expectReferencesResolve(spec);
+}
+
+TEST(ReadOsim, JamWalkingMissingFemurCartilage) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  const auto spec = io::readOsim(dataPath("jam-walking/model/lenhart2015.osim"));
+  EXPECT_EQ(spec.bodies.size(), 25u);
+  EXPECT_EQ(spec.coordinates.size(), 52u);
+  EXPECT_EQ(spec.markers.size(), 39u);
+  EXPECT_EQ(spec.contacts.size(), 2u);
+  const auto* femur = byName(spec.contactMeshes, "femur_cartilage");
+  ASSERT_TRUE(femur);
+  EXPECT_FALSE(femur->meshFound);
+  EXPECT_EQ(femur->meshFile, "lenhart2015-R-femur-cartilage.stl");
+  EXPECT_TRUE(byName(spec.contactMeshes, "tibia_cartilage")->meshFound);
+}
+
+TEST(ReadOsim, Gc5ForcesAndRajagopal) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const auto gc5 = io::readOsim(dataPath("ps/models/GC5.osim"));
+  EXPECT_EQ(gc5.muscles.size(), 80u);
+  EXPECT_EQ(gc5.actuators.size(), 19u);
+  EXPECT_EQ(gc5.markers.size(), 47u);
+  const auto* addbrev = byName(gc5.muscles, "addbrev_r");
+  ASSERT_TRUE(addbrev);
+  EXPECT_DOUBLE_EQ(addbrev->maxIsometricForce, 625.819672131148);
+  EXPECT_EQ(addbrev->path.points[0].frame, "pelvis");
+  ASSERT_EQ(addbrev->path.wraps.size(), 1u);
+  EXPECT_EQ(addbrev->path.wraps[0].wrapObject, "AB_at_femshaft_r");
+  EXPECT_EQ(addbrev->path.wraps[0].rangeBegin, -1);
+  EXPECT_DOUBLE_EQ(addbrev->properties.at("ActiveForceLengthCurve/max_norm_active_fiber_length"), 1.9);
+  EXPECT_DOUBLE_EQ(addbrev->properties.at("ignore_tendon_compliance"), 1.0);
+  const auto* lumbar = byName(gc5.actuators, "lumbar_ext");
+  ASSERT_TRUE(lumbar);
+  EXPECT_DOUBLE_EQ(lumbar->optimalForce, 10);
+  EXPECT_TRUE(std::isinf(lumbar->minControl) && lumbar->minControl < 0);
+  // No Geometry folder is shipped: display meshes are warnings, not errors.
+  EXPECT_FALSE(gc5.warnings.empty());
+
+  MYOKNEE_REQUIRE_DATA("ps/models/Rajagopal2015-scaled.osim");
+  const auto raj = io::readOsim(dataPath("ps/models/Rajagopal2015-scaled.osim"));
+  EXPECT_EQ(raj.bodies.size(), 14u);
+  EXPECT_EQ(raj.coordinates.size(), 25u);
+  EXPECT_EQ(raj.muscles.size(), 80u);
+  EXPECT_EQ(raj.actuators.size(), 3u);
+  EXPECT_EQ(raj.couplers.size(), 2u);
+  // GC5 weakened the left-knee muscles to 0.6 of the scaled model.
+  EXPECT_NEAR(byName(gc5.muscles, "vasmed_l")->maxIsometricForce,
+              0.6 * byName(raj.muscles, "vasmed_l")->maxIsometricForce, 1e-6);
+  EXPECT_DOUBLE_EQ(byName(gc5.muscles, "vasmed_r")->maxIsometricForce, byName(raj.muscles, "vasmed_r")->maxIsometricForce);
+}
+
+TEST(ReadOsim, BadForces) {
+  const std::string foo = R"(<FooForce name="x"><coordinate>q</coordinate></FooForce>)";
+  expectInputError(writeFile("osim-force", "f.osim", smallModel(kPin, foo)),
+                   {"unknown force type 'FooForce'", "/OpenSimDocument/Model/ForceSet/objects/FooForce[@name='x']",
+                    "Millard2012EquilibriumMuscle"});
+
+  // An unknown function type inside a transform axis.
+  std::string custom = R"(
+      <CustomJoint name="cj">
+        <socket_parent_frame>/ground</socket_parent_frame>
+        <socket_child_frame>/bodyset/link</socket_child_frame>
+        <coordinates><Coordinate name="q"/></coordinates>
+        <SpatialTransform>
+          <TransformAxis name="rotation1"><coordinates>q</coordinates><axis>0 0 1</axis>
+            <StepFunction name="function"/></TransformAxis>
+        </SpatialTransform>
+      </CustomJoint>)";
+  expectInputError(writeFile("osim-fn", "fn.osim", smallModel(custom, "")), {"unknown function type 'StepFunction'"});
+
+  // A contact mesh whose file does not exist: recorded, not thrown.
+  const std::string contact = R"(
+      <Smith2018ArticularContactForce name="c">
+        <socket_target_mesh>/contactgeometryset/a</socket_target_mesh>
+        <socket_casting_mesh>/contactgeometryset/a</socket_casting_mesh>
+      </Smith2018ArticularContactForce>)";
+  std::string model = smallModel(kPin, contact);
+  model.replace(model.find("  </Model>"), 0, R"(
+    <ContactGeometrySet name="contactgeometryset"><objects>
+      <Smith2018ContactMesh name="a"><socket_frame>/bodyset/link</socket_frame><mesh_file>missing.stl</mesh_file>
+        <elastic_modulus>5e6</elastic_modulus><poissons_ratio>0.45</poissons_ratio><thickness>0.003</thickness>
+      </Smith2018ContactMesh>
+    </objects></ContactGeometrySet>
+)");
+  const auto spec = io::readOsim(writeFile("osim-mesh", "c.osim", model));
+  ASSERT_EQ(spec.contactMeshes.size(), 1u);
+  EXPECT_FALSE(spec.contactMeshes[0].meshFound);
+  EXPECT_EQ(spec.contactMeshes[0].meshFile, "missing.stl");
+  ASSERT_EQ(spec.contacts.size(), 1u);
+
+  // A contact force naming a mesh that is not in the model.
+  std::string noMesh = model;
+  noMesh.replace(noMesh.find("/contactgeometryset/a</socket_casting"), 21, "/contactgeometryset/b");
+  expectInputError(writeFile("osim-nomesh", "c.osim", noMesh), {"no contact mesh 'b'"});
+
+  // A reversed OpenSim 3 joint.
+  const std::string v3 = R"(<?xml version="1.0"?>
+<OpenSimDocument Version="30000"><Model name="m"><BodySet><objects>
+  <Body name="ground"><mass>0</mass><Joint/></Body>
+  <Body name="b"><mass>1</mass><Joint><PinJoint name="p"><parent_body>ground</parent_body>
+    <CoordinateSet><objects><Coordinate name="q"/></objects></CoordinateSet><reverse>true</reverse></PinJoint></Joint></Body>
+</objects></BodySet></Model></OpenSimDocument>
+)";
+  expectInputError(writeFile("osim-rev", "r.osim", v3), {"not supported", "reverse"});
 }

@@ -50,6 +50,10 @@ void checkReferences(OsimContext& ctx) {
   for (const auto& f : ctx.spec.frames) frames.insert(f.name);
   for (const auto& r : ctx.frameRefs)
     if (!frames.count(r.name)) fail(ctx.xml, r.node, "no body or frame '" + r.name + "' in the model");
+  std::set<std::string> wraps;
+  for (const auto& w : ctx.spec.wrapObjects) wraps.insert(w.name);
+  for (const auto& r : ctx.wrapRefs)
+    if (!wraps.count(r.name)) fail(ctx.xml, r.node, "no wrap object '" + r.name + "' in the model");
   std::set<std::string> meshes;
   for (const auto& m : ctx.spec.contactMeshes) meshes.insert(m.name);
   for (const auto& r : ctx.meshRefs)
@@ -393,7 +397,7 @@ model::ModelSpec readOsim(const std::string& path) {
   XmlFile xml;
   loadXml(path, xml);
   model::ModelSpec spec;
-  OsimContext ctx{xml, spec, fs::path(path).parent_path(), 40000, {}, {}};
+  OsimContext ctx(xml, spec, fs::path(path).parent_path());
   const pugi::xml_node m = documentChild(xml, "Model", &ctx.version);
   if (xml.doc.document_element() == m) fail(xml, m, "a model file needs the <OpenSimDocument Version=...> root");
   spec.name = nameOf(m);
@@ -433,7 +437,7 @@ model::ModelSpec readOsim(const std::string& path) {
 void readMarkerSet(const std::string& path, model::ModelSpec& spec) {
   XmlFile xml;
   loadXml(path, xml);
-  OsimContext ctx{xml, spec, fs::path(path).parent_path(), 40000, {}, {}};
+  OsimContext ctx(xml, spec, fs::path(path).parent_path());
   const pugi::xml_node set = documentChild(xml, "MarkerSet", nullptr);
   auto markers = readMarkers(ctx, set);
   checkReferences(ctx);
@@ -443,7 +447,7 @@ void readMarkerSet(const std::string& path, model::ModelSpec& spec) {
 void readActuatorForceSet(const std::string& path, model::ModelSpec& spec) {
   XmlFile xml;
   loadXml(path, xml);
-  OsimContext ctx{xml, spec, fs::path(path).parent_path(), 40000, {}, {}};
+  OsimContext ctx(xml, spec, fs::path(path).parent_path());
   const pugi::xml_node set = documentChild(xml, "ForceSet", nullptr);
   for (pugi::xml_node f : set.child("objects").children())
     if (f.type() == pugi::node_element) readForce(ctx, f);

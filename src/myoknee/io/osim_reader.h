@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace myoknee::io::detail {
@@ -20,12 +21,16 @@ struct PendingRef {
 
 /// What the readers of one file share.
 struct OsimContext {
+  OsimContext(const XmlFile& file, model::ModelSpec& out, std::filesystem::path dir)
+      : xml(file), spec(out), modelDir(std::move(dir)) {}
+
   const XmlFile& xml;
   model::ModelSpec& spec;
   std::filesystem::path modelDir;
   int version = 40000;
   std::vector<PendingRef> frameRefs;  ///< frame/body references to check
   std::vector<PendingRef> meshRefs;   ///< contact mesh references to check
+  std::vector<PendingRef> wrapRefs;   ///< wrap object references (PathWrap) to check
 
   bool isV3() const { return version < 40000; }
 };
@@ -51,7 +56,7 @@ void readForce(OsimContext& ctx, pugi::xml_node force);
 /// Reads a Smith2018ContactMesh (from a ContactGeometrySet or a <components> list).
 void readContactMesh(OsimContext& ctx, pugi::xml_node mesh, const std::string& ownerPath);
 
-/// Checks that every recorded frame and contact mesh reference names something in the spec.
+/// Checks that every recorded frame, wrap object and contact mesh reference names something in the spec.
 void checkReferences(OsimContext& ctx);
 
 }  // namespace myoknee::io::detail
