@@ -435,3 +435,100 @@ TEST(ReadOsim, BadForces) {
 )";
   expectInputError(writeFile("osim-rev", "r.osim", v3), {"not supported", "reverse"});
 }
+
+TEST(ReadOsim, FunctionsPointsAndWrapKinds) {
+  // A CustomJoint whose coordinate drives a rotation and a translation (coupled), functions of
+  // every supported kind, and the point and wrap object kinds no shared model uses.
+  const std::string joint = R"(
+      <CustomJoint name="cj">
+        <socket_parent_frame>/ground</socket_parent_frame>
+        <socket_child_frame>/bodyset/link</socket_child_frame>
+        <coordinates><Coordinate name="q"/><Coordinate name="s"/></coordinates>
+        <SpatialTransform>
+          <TransformAxis name="rotation1"><coordinates>q</coordinates><axis>0 0 1</axis>
+            <PolynomialFunction name="function"><coefficients>1 2 3</coefficients></PolynomialFunction></TransformAxis>
+          <TransformAxis name="translation1"><coordinates>q</coordinates><axis>1 0 0</axis>
+            <PiecewiseLinearFunction name="function"><x>0 1 2</x><y>0 1 4</y></PiecewiseLinearFunction></TransformAxis>
+          <TransformAxis name="translation2"><coordinates>s</coordinates><axis>0 1 0</axis>
+            <GCVSpline name="function"><half_order>3</half_order><x>0 1 2 3</x><y>0 1 0 1</y></GCVSpline></TransformAxis>
+        </SpatialTransform>
+      </CustomJoint>)";
+  const std::string muscle = R"(
+      <Thelen2003Muscle name="m">
+        <isDisabled>true</isDisabled>
+        <max_isometric_force>100</max_isometric_force><optimal_fiber_length>0.1</optimal_fiber_length>
+        <tendon_slack_length>0.2</tendon_slack_length><FmaxTendonStrain>0.04</FmaxTendonStrain>
+        <GeometryPath name="geometrypath"><PathPointSet><objects>
+          <PathPoint name="p0"><socket_parent_frame>/ground</socket_parent_frame><location>0 0 0</location></PathPoint>
+          <ConditionalPathPoint name="p1"><socket_parent_frame>/bodyset/link</socket_parent_frame>
+            <location>0 0.1 0</location><socket_coordinate>/jointset/cj/q</socket_coordinate><range>-0.5 0.5</range></ConditionalPathPoint>
+          <MovingPathPoint name="p2"><socket_parent_frame>/bodyset/link</socket_parent_frame>
+            <socket_x_coordinate>/jointset/cj/q</socket_x_coordinate>
+            <MultiplierFunction name="x_location"><function><Constant name="function"><value>0.25</value></Constant></function><scale>2</scale></MultiplierFunction>
+          </MovingPathPoint>
+        </objects></PathPointSet>
+        <PathWrapSet><objects><PathWrap name="w"><wrap_object>ball</wrap_object><range>1 2</range></PathWrap></objects></PathWrapSet>
+        </GeometryPath>
+      </Thelen2003Muscle>)";
+  std::string model = smallModel(joint, muscle);
+  model.replace(model.find("</Body>"), 0, R"(<WrapObjectSet><objects>
+        <WrapSphere name="ball"><radius>0.05</radius><quadrant>+x</quadrant></WrapSphere>
+        <WrapTorus name="ring"><inner_radius>0.01</inner_radius><outer_radius>0.03</outer_radius><active>false</active></WrapTorus>
+      </objects></WrapObjectSet>)");
+  model.replace(model.find("  </Model>"), 0, R"(
+    <ConstraintSet name="constraintset"><objects>
+      <CoordinateCouplerConstraint name="c"><isEnforced>false</isEnforced>
+        <LinearFunction name="coupled_coordinates_function"><coefficients>0.5 0</coefficients></LinearFunction>
+        <independent_coordinate_names>q</independent_coordinate_names><dependent_coordinate_name>s</dependent_coordinate_name>
+        <scale_factor>2</scale_factor></CoordinateCouplerConstraint>
+    </objects></ConstraintSet>
+)");
+  const auto spec = io::readOsim(writeFile("osim-kinds", "k.osim", model));
+  ASSERT_EQ(spec.coordinates.size(), 2u);
+  EXPECT_EQ(spec.coordinates[0].motionType, model::MotionType::Coupled);
+  EXPECT_EQ(spec.coordinates[1].motionType, model::MotionType::Translational);
+  const auto& axes = spec.joints[0].axes;
+  EXPECT_EQ(axes[0].function.kind, model::FunctionSpec::Kind::Polynomial);
+  EXPECT_EQ(axes[0].function.coefficients, (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(axes[3].function.kind, model::FunctionSpec::Kind::PiecewiseLinear);
+  EXPECT_EQ(axes[3].function.y, (std::vector<double>{0, 1, 4}));
+  EXPECT_EQ(axes[4].function.kind, model::FunctionSpec::Kind::GCVSpline);
+  EXPECT_EQ(axes[4].function.degree, 5);
+  EXPECT_EQ(axes[5].function.kind, model::FunctionSpec::Kind::Constant);  // absent axis
+  EXPECT_TRUE(axes[5].coordinates.empty());
+
+  ASSERT_EQ(spec.couplers.size(), 1u);
+  EXPECT_FALSE(spec.couplers[0].enabled);
+  EXPECT_DOUBLE_EQ(spec.couplers[0].scaleFactor, 2);
+  EXPECT_EQ(spec.couplers[0].function.coefficients[0], 0.5);
+
+  ASSERT_EQ(spec.muscles.size(), 1u);
+  const auto& m = spec.muscles[0];
+  EXPECT_EQ(m.type, "Thelen2003Muscle");
+  EXPECT_FALSE(m.appliesForce);
+  EXPECT_DOUBLE_EQ(m.properties.at("FmaxTendonStrain"), 0.04);
+  ASSERT_EQ(m.path.points.size(), 3u);
+  EXPECT_EQ(m.path.points[1].kind, model::PathPointSpec::Kind::Conditional);
+  EXPECT_EQ(m.path.points[1].coordinate, "q");
+  EXPECT_DOUBLE_EQ(m.path.points[1].rangeMax, 0.5);
+  EXPECT_EQ(m.path.points[2].kind, model::PathPointSpec::Kind::Moving);
+  EXPECT_EQ(m.path.points[2].xCoordinate, "q");
+  ASSERT_TRUE(m.path.points[2].xLocation);
+  EXPECT_EQ(m.path.points[2].xLocation->kind, model::FunctionSpec::Kind::Multiplier);
+  EXPECT_DOUBLE_EQ(m.path.points[2].xLocation->inner->value, 0.25);
+  EXPECT_FALSE(m.path.points[2].yLocation);
+  EXPECT_EQ(m.path.wraps[0].rangeEnd, 2);
+
+  ASSERT_EQ(spec.wrapObjects.size(), 2u);
+  EXPECT_EQ(spec.wrapObjects[0].kind, model::WrapObjectSpec::Kind::Sphere);
+  EXPECT_EQ(spec.wrapObjects[0].quadrant, "+x");
+  EXPECT_EQ(spec.wrapObjects[0].frame, "link");
+  EXPECT_EQ(spec.wrapObjects[1].kind, model::WrapObjectSpec::Kind::Torus);
+  EXPECT_DOUBLE_EQ(spec.wrapObjects[1].outerRadius, 0.03);
+  EXPECT_FALSE(spec.wrapObjects[1].active);
+
+  // A path wrap naming no wrap object is an input error.
+  std::string badWrap = model;
+  badWrap.replace(badWrap.find("<wrap_object>ball"), 17, "<wrap_object>cube");
+  expectInputError(writeFile("osim-wrap", "w.osim", badWrap), {"no wrap object 'cube'"});
+}

@@ -81,7 +81,13 @@ FunctionSpec parseFunction(const XmlFile& f, pugi::xml_node el) {
     readKnots(f, el, fn, 2);
   } else if (type == "GCVSpline") {
     fn.kind = FunctionSpec::Kind::GCVSpline;
-    readKnots(f, el, fn, 2);
+    // OpenSim writes x, the fitted B-spline coefficients, and (in newer versions) y.
+    if (el.child("y")) readKnots(f, el, fn, 2);
+    else if (el.child("x")) fn.x = numbers(f, el.child("x"));
+    if (el.child("coefficients")) fn.coefficients = numbers(f, el.child("coefficients"));
+    if (fn.y.empty() && fn.coefficients.size() != fn.x.size())
+      fail(f, el, "GCVSpline needs y values or one coefficient per x value");
+    if (fn.x.size() < 2) fail(f, el, "GCVSpline needs at least 2 knots");
     // OpenSim writes half_order (degree = 2*half_order - 1); accept an explicit degree too.
     if (el.child("degree"))
       fn.degree = static_cast<int>(childNumber(f, el, "degree", 5));

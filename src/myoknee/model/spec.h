@@ -24,7 +24,7 @@ struct FunctionSpec {
   enum class Kind { Constant, Linear, SimmSpline, PiecewiseLinear, Polynomial, GCVSpline, Multiplier };
   Kind kind = Kind::Constant;
   double value = 0.0;                 ///< Constant: the value
-  std::vector<double> coefficients;   ///< Linear: {slope, intercept}; Polynomial: highest power first (OpenSim order)
+  std::vector<double> coefficients;   ///< Linear: {slope, intercept}; Polynomial: highest power first (OpenSim order); GCVSpline: fitted B-spline coefficients when the file has them
   std::vector<double> x, y;           ///< spline and piecewise-linear knots
   int degree = 5;                     ///< GCVSpline degree (1, 3, 5 or 7)
   double scale = 1.0;                 ///< Multiplier: scale applied to `inner`
@@ -56,7 +56,10 @@ struct BodySpec {
 /// A frame fixed on a body (PhysicalOffsetFrame, or the implicit frames of OpenSim 3 joints).
 /// `parent` is the name of another frame or body ("ground" for the ground frame).
 struct FrameSpec {
-  std::string name;     ///< unique name (OpenSim path for 4.x offset frames, e.g. /jointset/knee_r/femur_r_offset)
+  /// Unique name: the OpenSim component path of 4.x offset frames (e.g. /jointset/knee_r/femur_r_offset,
+  /// /bodyset/femur_r/femur_implant); for the implicit joint frames of 3.x models the path OpenSim 4
+  /// would give them (/jointset/<joint>/<parent body>_offset and .../<child body>_offset).
+  std::string name;
   std::string parent;   ///< parent frame or body name, resolved by compile
   Vec3 translation = Vec3::Zero();
   Vec3 orientation = Vec3::Zero();  ///< body-fixed x-y-z rotation sequence, rad
@@ -124,7 +127,7 @@ struct WrapObjectSpec {
   enum class Kind { Ellipsoid, Cylinder, Sphere, Torus };
   Kind kind = Kind::Ellipsoid;
   std::string name;
-  std::string frame;  ///< body the object is fixed on
+  std::string frame;  ///< body or frame the object is fixed on
   Vec3 translation = Vec3::Zero();
   Vec3 xyzBodyRotation = Vec3::Zero();
   Vec3 dimensions = Vec3::Zero();  ///< ellipsoid radii
