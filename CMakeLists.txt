@@ -32,6 +32,8 @@ target_include_directories(myoknee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(myoknee PUBLIC SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen
                       PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog)
 target_compile_options(myoknee PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# Simbody's headers use std::iterator, deprecated in C++17.
+target_compile_options(myoknee PUBLIC -Wno-deprecated-declarations)
 
 # The command-line tool.
 file(GLOB MYOKNEE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/myoknee/*.cpp)
@@ -45,10 +47,6 @@ if(MYOKNEE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE MYOKNEE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(myoknee_tests ${MYOKNEE_TEST_SOURCES})
-  # Simbody 3.7's headers do not compile as C++20 with GCC 12; the one test source that includes
-  # them (the spline oracle) is compiled as C++17.
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/tests/simbody_spline_oracle.cpp
-                              PROPERTIES COMPILE_OPTIONS "-std=c++17;-Wno-deprecated-declarations")
   target_link_libraries(myoknee_tests PRIVATE myoknee GTest::gtest GTest::gtest_main pugixml::pugixml fmt::fmt)
   target_compile_definitions(myoknee_tests PRIVATE
     MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

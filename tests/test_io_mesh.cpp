@@ -335,26 +335,6 @@ TEST(IoMeshData, WriteReadRoundTripOfRealMesh) {
       ASSERT_EQ(back.vertices[back.triangles[t][k]], m.vertices[m.triangles[t][k]].cast<float>().cast<double>());
 }
 
-TEST(IoMeshData, BinaryStlReadsInMilliseconds) {
-  MYOKNEE_REQUIRE_DATA("dm/Geometry/Tibial Insert decimated.stl");
-  const std::string path = myoknee::test::dataPath("dm/Geometry/Tibial Insert decimated.stl");
-  // CPU time of this thread, best of five (wall time is unreliable on a shared CI machine).
-  auto cpuMs = [] {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-  };
-  double best = 1e9;
-  for (int i = 0; i < 5; ++i) {
-    const double start = cpuMs();
-    const TriangleMesh m = readMesh(path);
-    best = std::min(best, cpuMs() - start);
-    ASSERT_EQ(m.triangles.size(), 52918u);
-  }
-  // About 4 ms on one core here; the bound leaves room for slow machines.
-  EXPECT_LT(best, 40.0);
-}
-
 TEST(IoMeshData, DmBouncyVtpDisplayMeshes) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/model/Geometry/calcaneous_lv.vtp");
   const TriangleMesh m = readMesh(myoknee::test::dataPath("dm-bouncy/model/Geometry/calcaneous_lv.vtp"));

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -321,8 +320,8 @@ TEST(ReadSto, ToleratesCrlfBlankLinesAndSpaces) {
   EXPECT_EQ(t.data(1, 1), 0.25);
 }
 
-TEST(ReadSto, LargeFileIsFast) {
-  // 16000 rows × 100 columns, the largest files expected; generous bound for slow machines.
+TEST(ReadSto, LargeFileRoundTripsExactly) {
+  // 16000 rows × 100 columns, the largest files expected (speed: bench/bench_io).
   const int nRows = 16000, nCols = 100;
   Table t;
   for (int c = 0; c < nCols; ++c) t.labels.push_back("c" + std::to_string(c));
@@ -330,11 +329,6 @@ TEST(ReadSto, LargeFileIsFast) {
   for (int r = 0; r < nRows; ++r) t.time.push_back(r / 1200.0);
   const auto path = (tempDir("sto-large") / "large.sto").string();
   writeSto(t, path);
-  const auto start = std::chrono::steady_clock::now();
   const Table back = readSto(path);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(back.data.cwiseEqual(t.data).all());
-  EXPECT_LT(seconds, 3.0);
-  RecordProperty("read_seconds", std::to_string(seconds));
-  std::printf("read %d x %d in %.3f s\n", nRows, nCols, seconds);
 }

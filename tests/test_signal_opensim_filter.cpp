@@ -5,14 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
+#include "myoknee/units.h"
 #include <vector>
 
 using namespace myoknee::signal;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using myoknee::kPi;
 
 // |H|^2 of the forward-backward digital Butterworth of order 3 at frequency f.
 double zeroPhaseGain(double f, double fc, double T) {

@@ -8,7 +8,7 @@
 #include <pugixml.hpp>
 
 #include <algorithm>
-#include <bit>
+
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Binary STL is little-endian; the float and integer copies below assume a little-endian host.
-static_assert(std::endian::native == std::endian::little, "binary STL I/O assumes a little-endian host");
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "binary STL I/O assumes a little-endian host");
 
 // ---------------------------------------------------------------------------------------------
 // Shared helpers
@@ -76,7 +76,9 @@ class VertexMerger {
   static std::size_t hash(const Eigen::Vector3d& v) {
     std::uint64_t h = 0x9E3779B97F4A7C15ull;
     for (int i = 0; i < 3; ++i) {
-      h ^= std::bit_cast<std::uint64_t>(v[i]);
+      std::uint64_t bits;
+      std::memcpy(&bits, &v[i], sizeof bits);
+      h ^= bits;
       h *= 0xBF58476D1CE4E5B9ull;
       h ^= h >> 31;
     }

@@ -32,7 +32,7 @@ Eigen::RowVectorXd derivativeRow(int order2m, int r, double u0) {
 
 }  // namespace
 
-GCVSpline::GCVSpline(int degree, std::span<const double> x, std::span<const double> y) {
+GCVSpline::GCVSpline(int degree, const std::vector<double>& x, const std::vector<double>& y) {
   if (degree != 1 && degree != 3 && degree != 5 && degree != 7)
     throw InputError("GCVSpline: degree must be 1, 3, 5 or 7, got " + std::to_string(degree));
   const int m = (degree + 1) / 2;

@@ -28,7 +28,7 @@
 // and never allocates.
 #pragma once
 
-#include <span>
+#include <vector>
 #include <vector>
 
 namespace myoknee::signal {
@@ -41,7 +41,7 @@ class GCVSpline {
   /// Fits the spline. Throws InputError when the degree is not 1, 3, 5 or 7, when x and y differ
   /// in size, when there are fewer than degree+1 points, or when x is not strictly increasing or
   /// not finite.
-  GCVSpline(int degree, std::span<const double> x, std::span<const double> y);
+  GCVSpline(int degree, const std::vector<double>& x, const std::vector<double>& y);
 
   /// Value (order 0) or order-th derivative of the spline at t; 0 for order > degree.
   double calc(double t, int order = 0) const;

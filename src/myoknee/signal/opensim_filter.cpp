@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
+#include "myoknee/units.h"
 #include <string>
 
 namespace myoknee::signal {
 
-std::vector<double> padLikeOpenSim(std::span<const double> s, int pad) {
+std::vector<double> padLikeOpenSim(const std::vector<double>& s, int pad) {
   const int n = static_cast<int>(s.size());
   if (pad == 0) return {s.begin(), s.end()};
   if (pad < 0 || pad > n - 1)
@@ -32,7 +32,7 @@ Butterworth3 butterworth3LikeOpenSim(double T, double fc) {
   // OpenSim Signal::LowpassIIR: a cutoff at or above Nyquist becomes 0.49 fs.
   if (fc >= 0.5 * fs) fc = 0.49 * fs;
   // Bilinear transform with prewarping: wa = tan(wc T / 2), wc = 2 pi fc.
-  const double wa = std::tan(2.0 * std::numbers::pi * fc * T / 2.0);
+  const double wa = std::tan(2.0 * myoknee::kPi * fc * T / 2.0);
   const double wa2 = wa * wa, wa3 = wa2 * wa;
   const double den = (wa + 1.0) * (wa2 + wa + 1.0);
   Butterworth3 f;
@@ -55,7 +55,7 @@ void filterPass(const Butterworth3& f, const std::vector<double>& x, std::vector
            f.b[2] * y[i - 2] - f.b[3] * y[i - 3];
 }
 
-void checkTime(std::span<const double> time, Eigen::Index rows) {
+void checkTime(const std::vector<double>& time, Eigen::Index rows) {
   if (static_cast<Eigen::Index>(time.size()) != rows)
     throw InputError("OpenSim filter: " + std::to_string(time.size()) + " times but " + std::to_string(rows) + " rows");
   for (size_t i = 0; i < time.size(); ++i) {
@@ -67,7 +67,7 @@ void checkTime(std::span<const double> time, Eigen::Index rows) {
 
 }  // namespace
 
-std::vector<double> lowpassIIRLikeOpenSim(std::span<const double> s, double T, double fc) {
+std::vector<double> lowpassIIRLikeOpenSim(const std::vector<double>& s, double T, double fc) {
   if (s.size() < 4) throw InputError("lowpassIIRLikeOpenSim: needs at least 4 samples");
   const Butterworth3 f = butterworth3LikeOpenSim(T, fc);
   // Forward pass, reverse, forward pass, reverse back: zero phase.
@@ -79,7 +79,7 @@ std::vector<double> lowpassIIRLikeOpenSim(std::span<const double> s, double T, d
   return x;
 }
 
-FilteredTable padAndLowpassLikeOpenSim(std::span<const double> time, const Eigen::MatrixXd& columns, double cutoff) {
+FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns, double cutoff) {
   checkTime(time, columns.rows());
   FilteredTable out;
   if (cutoff < 0.0) {
@@ -127,8 +127,8 @@ FilteredTable padAndLowpassLikeOpenSim(std::span<const double> time, const Eigen
   return out;
 }
 
-SplinedKinematics splineKinematicsLikeOpenSim(std::span<const double> time, const Eigen::MatrixXd& columns,
-                                              double cutoff, std::span<const double> at) {
+SplinedKinematics splineKinematicsLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns,
+                                              double cutoff, const std::vector<double>& at) {
   const FilteredTable table = padAndLowpassLikeOpenSim(time, columns, cutoff);
   const Eigen::Index nt = static_cast<Eigen::Index>(at.size());
   const Eigen::Index nc = table.columns.cols();

@@ -35,14 +35,14 @@
 #include <Eigen/Core>
 
 #include <array>
-#include <span>
+#include <vector>
 #include <vector>
 
 namespace myoknee::signal {
 
 /// Signal::Pad: `pad` reflected-and-negated points before and after `s` (size n + 2 pad).
 /// Throws InputError when pad < 0 or pad > n - 1 (OpenSim would read out of range).
-std::vector<double> padLikeOpenSim(std::span<const double> s, int pad);
+std::vector<double> padLikeOpenSim(const std::vector<double>& s, int pad);
 
 /// The coefficients of OpenSim's 3rd-order Butterworth low-pass (see above) for sample interval
 /// T and cutoff fc (Hz), with fc clamped to 0.49/T when fc >= 0.5/T. a: numerator, b: denominator
@@ -55,7 +55,7 @@ Butterworth3 butterworth3LikeOpenSim(double T, double fc);
 
 /// Signal::LowpassIIR: the forward-backward 3rd-order Butterworth of OpenSim, with its start-up
 /// (first three samples copied). Throws InputError when T <= 0 or fewer than 4 samples.
-std::vector<double> lowpassIIRLikeOpenSim(std::span<const double> s, double T, double fc);
+std::vector<double> lowpassIIRLikeOpenSim(const std::vector<double>& s, double T, double fc);
 
 /// Coordinates, speeds and accelerations as OpenSim's InverseDynamicsTool derives them.
 struct SplinedKinematics {
@@ -66,8 +66,8 @@ struct SplinedKinematics {
 /// already in the unit the caller wants, e.g. radians): pad + low-pass when cutoff >= 0 (pass -1
 /// for none), a quintic GCV spline per column, evaluated at `at`. Throws InputError on bad input
 /// (sizes, non-increasing time, fewer than 6 samples for the quintic spline).
-SplinedKinematics splineKinematicsLikeOpenSim(std::span<const double> time, const Eigen::MatrixXd& columns,
-                                              double cutoff, std::span<const double> at);
+SplinedKinematics splineKinematicsLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns,
+                                              double cutoff, const std::vector<double>& at);
 
 /// The padded (and, for non-uniform input, resampled) times and filtered columns that OpenSim
 /// fits its splines to, for callers that need OpenSim's own output rows (step 4).
@@ -75,6 +75,6 @@ struct FilteredTable {
   std::vector<double> time;
   Eigen::MatrixXd columns;
 };
-FilteredTable padAndLowpassLikeOpenSim(std::span<const double> time, const Eigen::MatrixXd& columns, double cutoff);
+FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns, double cutoff);
 
 }  // namespace myoknee::signal
