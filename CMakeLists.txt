@@ -40,6 +40,7 @@ file(GLOB MYOKNEE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps
 add_executable(myoknee_cli ${MYOKNEE_APP_SOURCES})
 set_target_properties(myoknee_cli PROPERTIES OUTPUT_NAME myoknee)
 target_link_libraries(myoknee_cli PRIVATE myoknee fmt::fmt spdlog::spdlog)
+target_include_directories(myoknee_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/myoknee)
 target_compile_definitions(myoknee_cli PRIVATE MYOKNEE_VERSION="${PROJECT_VERSION}")
 
 if(MYOKNEE_BUILD_TESTS)

@@ -1,12 +1,50 @@
 // myoknee: the command-line tool. One subcommand per job; each has --help.
-#include <CLI/CLI.hpp>
+#include "commands.h"
 
+#include "myoknee/error.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
 #include <iostream>
+#include <vector>
+
+namespace myoknee::cli {
+
+void checkOutputPath(const std::string& path, bool overwrite) {
+  if (!overwrite && std::filesystem::exists(path))
+    throw InputError(inputMessage(path, "", "output exists; pass --overwrite to replace it"));
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::exists(parent))
+    throw InputError(inputMessage(path, "", "output folder " + parent.string() + " does not exist"));
+}
+
+}  // namespace myoknee::cli
 
 int main(int argc, char** argv) {
-  CLI::App app{"myoknee: EMG-assisted 12-DoF knee musculoskeletal simulation"};
+  using namespace myoknee::cli;
+  CLI::App app{"myoknee: EMG-assisted 12-DoF knee musculoskeletal simulation (OpenSim files in and out)"};
   app.set_version_flag("--version", std::string(MYOKNEE_VERSION));
   app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Log details of each stage");
+
+  std::vector<Command> commands{addInspect(app), addInverseKinematics(app), addInverseDynamics(app), addDemo(app)};
   CLI11_PARSE(app, argc, argv);
-  return 0;
+  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::set_pattern("[%l] %v");
+
+  for (auto& c : commands) {
+    if (!c.app->parsed()) continue;
+    try {
+      return c.run();
+    } catch (const myoknee::InputError& e) {
+      std::cerr << "myoknee " << c.app->get_name() << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "myoknee " << c.app->get_name() << ": internal error: " << e.what() << "\n";
+      return 3;
+    }
+  }
+  return 1;
 }

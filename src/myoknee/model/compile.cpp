@@ -109,6 +109,26 @@ std::array<SVec3, 3> independentAxes(const std::array<SVec3, 3>& axes, const std
   return out;
 }
 
+/// Body inertia about the body origin from OpenSim's inertia about the centre of mass.
+/// A non-physical inertia is replaced as OpenSim 4's Body does when Simbody rejects it: a sphere
+/// whose moments are |(Ixx, Iyy, Izz)| / √3, no products.
+SimTK::MassProperties massPropertiesAboutOrigin(const BodySpec& b, bool physical) {
+  const SVec3 com = toSimTK(b.massCenter);
+  const auto& I = b.inertia;
+  SimTK::Inertia I_Bc = physical ? SimTK::Inertia(SVec3(I[0], I[1], I[2]), SVec3(I[3], I[4], I[5]))
+                                 : SimTK::Inertia(SVec3(SVec3(I[0], I[1], I[2]).norm() / std::sqrt(3.0)), SVec3(0));
+  return SimTK::MassProperties(b.mass, com, I_Bc.shiftFromMassCenter(com, b.mass));
+}
+
+/// True when the inertia about the centre of mass is physically possible.
+bool physicalInertia(const BodySpec& b) {
+  const auto& I = b.inertia;
+  const double slop = 1e-9 * std::max(1.0, I[0] + I[1] + I[2]);
+  return I[0] >= -slop && I[1] >= -slop && I[2] >= -slop && I[0] + I[1] + slop >= I[2] && I[0] + I[2] + slop >= I[1] &&
+         I[1] + I[2] + slop >= I[0] && I[0] + slop >= std::abs(2 * I[5]) && I[1] + slop >= std::abs(2 * I[4]) &&
+         I[2] + slop >= std::abs(2 * I[3]);
+}
+
 }  // namespace
 
 double Model::totalMass() const {
@@ -199,9 +219,11 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
       const JointSpec& j = *it->joint;
       const std::string where = j.source.xmlPath.empty() ? fmt::format("joint '{}'", j.name) : j.source.xmlPath;
       const BodySpec& bs = *bodySpecs.at(it->child.body);
-      SimTK::Inertia I_Bc(SVec3(bs.inertia[0], bs.inertia[1], bs.inertia[2]), SVec3(bs.inertia[3], bs.inertia[4], bs.inertia[5]));
-      const SVec3 com = toSimTK(bs.massCenter);
-      SimTK::Body::Rigid body(SimTK::MassProperties(bs.mass, com, I_Bc.shiftFromMassCenter(com, bs.mass)));
+      const bool physical = physicalInertia(bs);
+      if (!physical)
+        m.warnings_.push_back(fmt::format("body '{}': inertia {} {} {} {} {} {} is not physically possible; replaced, as OpenSim 4 does, by a sphere with moments |(Ixx, Iyy, Izz)|/sqrt(3)",
+                                          bs.name, bs.inertia[0], bs.inertia[1], bs.inertia[2], bs.inertia[3], bs.inertia[4], bs.inertia[5]));
+      SimTK::Body::Rigid body(massPropertiesAboutOrigin(bs, physical));
       SimTK::MobilizedBody& parent = built.at(it->parent.body);
       const Transform& X_PF = it->parent.X_BF;
       const Transform& X_BM = it->child.X_BF;

@@ -92,6 +92,8 @@ class Model {
   const std::vector<Spring>& springs() const { return springs_; }
   const SimTK::Vec3& gravity() const { return gravity_; }
   double totalMass() const;
+  /// Findings of compile() that do not stop it (e.g. non-physical inertia used as given).
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// Look-ups by name, built once at compile time (never in the per-frame loop).
   std::optional<CoordinateId> findCoordinate(const std::string& name) const;
@@ -123,6 +125,7 @@ class Model {
   std::vector<Coupler> couplers_;
   std::vector<Spring> springs_;
   std::unordered_map<std::string, int> coordinateIndex_, bodyIndex_, markerIndex_;
+  std::vector<std::string> warnings_;
 };
 
 /// Validates a spec and builds the Model on Simbody: OpenSim CustomJoint as

@@ -1,0 +1,15 @@
+// myoknee demo (placeholder until implemented).
+#include "commands.h"
+
+#include <iostream>
+
+namespace myoknee::cli {
+
+Command addDemo(CLI::App& app) {
+  Command c;
+  c.app = app.add_subcommand("demo", "(not implemented yet)");
+  c.run = [] { std::cerr << "not implemented yet\n"; return 1; };
+  return c;
+}
+
+}  // namespace myoknee::cli

@@ -1,0 +1,15 @@
+// myoknee id (placeholder until implemented).
+#include "commands.h"
+
+#include <iostream>
+
+namespace myoknee::cli {
+
+Command addInverseDynamics(CLI::App& app) {
+  Command c;
+  c.app = app.add_subcommand("id", "(not implemented yet)");
+  c.run = [] { std::cerr << "not implemented yet\n"; return 1; };
+  return c;
+}
+
+}  // namespace myoknee::cli

@@ -1,0 +1,28 @@
+// The subcommands of the myoknee tool. Each lives in its own cmd_<name>.cpp and registers
+// itself on the app; run() of a subcommand throws myoknee::InputError for bad input, which
+// main() reports as "myoknee <cmd>: error: <message>" with exit code 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace myoknee::cli {
+
+/// What a subcommand needs from main(): its CLI11 sub-app, and the action to run once parsed.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command addInspect(CLI::App& app);
+Command addInverseKinematics(CLI::App& app);
+Command addInverseDynamics(CLI::App& app);
+Command addDemo(CLI::App& app);
+
+/// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
+/// nothing the user had is replaced without being asked. Throws InputError.
+void checkOutputPath(const std::string& path, bool overwrite);
+
+}  // namespace myoknee::cli
