@@ -486,7 +486,9 @@ TEST(ReadOsim, FunctionsPointsAndWrapKinds) {
   const auto spec = io::readOsim(writeFile("osim-kinds", "k.osim", model));
   ASSERT_EQ(spec.coordinates.size(), 2u);
   EXPECT_EQ(spec.coordinates[0].motionType, model::MotionType::Coupled);
-  EXPECT_EQ(spec.coordinates[1].motionType, model::MotionType::Translational);
+  // s drives a translation through a GCVSpline, not a LinearFunction of slope ±1: OpenSim 4
+  // calls that Coupled.
+  EXPECT_EQ(spec.coordinates[1].motionType, model::MotionType::Coupled);
   const auto& axes = spec.joints[0].axes;
   EXPECT_EQ(axes[0].function.kind, model::FunctionSpec::Kind::Polynomial);
   EXPECT_EQ(axes[0].function.coefficients, (std::vector<double>{1, 2, 3}));

@@ -181,16 +181,29 @@ void readSpatialTransform(OsimContext& ctx, pugi::xml_node joint, JointSpec& j) 
   }
 }
 
-// Motion types derived as OpenSim 4 does: from the axes that use each coordinate.
+// Motion types derived as OpenSim 4 (CustomJoint) does, axis by axis in order: an axis whose
+// function is a LinearFunction of slope ±1 makes the coordinate Rotational (axes 1–3) or
+// Translational (axes 4–6), overriding what earlier axes said; any other function makes it
+// Coupled unless an earlier axis already made it pure. So a coordinate that drives a rotation
+// through a SimmSpline (lenhart2015's ankle_flex_l) is Coupled, and OpenSim neither converts it
+// from degrees nor names its generalized force "_moment".
 void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& coords,
                        const std::vector<bool>& explicitType) {
   for (std::size_t k = 0; k < coords.size(); ++k) {
     if (explicitType[k]) continue;
-    bool rot = false, trans = false;
-    for (int i = 0; i < 6; ++i)
-      for (const auto& c : j.axes[i].coordinates)
-        if (c == coords[k].name) (i < 3 ? rot : trans) = true;
-    coords[k].motionType = (rot && trans) ? MotionType::Coupled : (trans ? MotionType::Translational : MotionType::Rotational);
+    enum class Mt { Undefined, Rotational, Translational, Coupled } mt = Mt::Undefined;
+    for (int i = 0; i < 6; ++i) {
+      const auto& ax = j.axes[i];
+      if (std::find(ax.coordinates.begin(), ax.coordinates.end(), coords[k].name) == ax.coordinates.end()) continue;
+      const auto& f = ax.function;
+      const bool pure = f.kind == model::FunctionSpec::Kind::Linear && f.coefficients.size() == 2 &&
+                        (f.coefficients[0] == 1.0 || f.coefficients[0] == -1.0);
+      if (pure) mt = i < 3 ? Mt::Rotational : Mt::Translational;
+      else if (mt == Mt::Undefined) mt = Mt::Coupled;
+    }
+    coords[k].motionType = mt == Mt::Translational ? MotionType::Translational
+                           : mt == Mt::Coupled     ? MotionType::Coupled
+                                                   : MotionType::Rotational;
   }
 }
 

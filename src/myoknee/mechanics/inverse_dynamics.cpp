@@ -1,6 +1,7 @@
 #include "myoknee/mechanics/inverse_dynamics.h"
 
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/muscle/path.h"
 
 namespace myoknee::mechanics {
 
@@ -26,6 +27,14 @@ void calcInverseDynamics(const Model& model, Data& data, const std::vector<BodyL
       const int c = s.coordinate.value;
       const double f = -s.stiffness * (data.q[c] - s.restLength) - s.viscosity * data.qdot[c];
       data.mobilityForces[coords[c].q] += f;
+    }
+  }
+  // Ligament bundles: path tension from the Blankevoort curve.
+  if (options.ligaments) {
+    for (const auto& lig : model.ligaments()) {
+      muscle::calcPathState(model, data, lig.path, true, data.pathState);
+      const auto f = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
+      muscle::addInPathTension(model, data, lig.path, data.pathState, f.total, data.bodyForces);
     }
   }
   // External loads.

@@ -24,12 +24,13 @@ struct BodyLoad {
 /// Which model forces take part (OpenSim's forces_to_exclude).
 struct InverseDynamicsOptions {
   bool gravity = true;
-  bool springs = true;  ///< SpringGeneralizedForce
+  bool springs = true;    ///< SpringGeneralizedForce
+  bool ligaments = true;  ///< Blankevoort1991Ligament (straight path segments in this stage)
 };
 
-/// τ = M(q) q̈ + C(q, q̇) − τ_gravity − τ_springs − Jᵀ F_external, from data.q, data.qdot,
+/// τ = M(q) q̈ + C(q, q̇) − τ_gravity − τ_springs − τ_ligaments − Jᵀ F_external, from data.q, data.qdot,
 /// data.qddot (coordinate order) and the given loads. Writes data.state (realized to
-/// Velocity), data.bodyForces, data.mobilityForces, data.residual and data.tau.
+/// Velocity), data.bodyForces, data.mobilityForces, data.pathState, data.residual and data.tau.
 void calcInverseDynamics(const Model& model, Data& data, const std::vector<BodyLoad>& loads,
                          const InverseDynamicsOptions& options = {});
 

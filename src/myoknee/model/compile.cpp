@@ -355,6 +355,45 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
     m.markers_.push_back(mk);
   }
 
+  // Ligaments on their paths.
+  auto compilePath = [&](const PathSpec& ps, const std::string& where) {
+    muscle::GeometryPath path;
+    for (const auto& pt : ps.points) {
+      const ResolvedFrame f = frames.resolve(pt.frame, where + " path point '" + pt.name + "'");
+      muscle::PathPoint p;
+      p.body = BodyId{m.bodyIndex_.at(f.body)};
+      p.p_B = f.X_BF * toSimTK(pt.location);
+      if (pt.kind == PathPointSpec::Kind::Conditional) {
+        p.coordinate = m.requireCoordinate(pt.coordinate, spec.file + ": " + where + " ConditionalPathPoint '" + pt.name + "'");
+        p.rangeMin = pt.rangeMin;
+        p.rangeMax = pt.rangeMax;
+      }
+      if (pt.kind == PathPointSpec::Kind::Moving) path.hasMovingPoints = true;
+      path.points.push_back(p);
+    }
+    if (path.points.size() < 2)
+      throw InputError(inputMessage(spec.file, where, "a path needs at least two path points"));
+    path.wrapsIgnored = static_cast<int>(ps.wraps.size());
+    return path;
+  };
+  std::string wrapped;
+  for (const auto& ls : spec.ligaments) {
+    if (!ls.appliesForce) continue;
+    const std::string where = ls.source.xmlPath.empty() ? "Blankevoort1991Ligament '" + ls.name + "'" : ls.source.xmlPath;
+    if (!(ls.slackLength > 0) || !(ls.linearStiffness >= 0))
+      throw InputError(inputMessage(spec.file, where, "slack_length must be > 0 and linear_stiffness >= 0"));
+    Ligament l;
+    l.name = ls.name;
+    l.parameters = tissue::BlankevoortParameters{ls.linearStiffness, ls.slackLength, ls.transitionStrain, ls.dampingCoefficient};
+    l.path = compilePath(ls.path, where);
+    if (l.path.hasMovingPoints)
+      throw InputError(inputMessage(spec.file, where, "MovingPathPoints on ligament paths are not supported yet"));
+    if (l.path.wrapsIgnored) wrapped += (wrapped.empty() ? "" : ", ") + l.name;
+    m.ligaments_.push_back(std::move(l));
+  }
+  if (!wrapped.empty())
+    m.warnings_.push_back("ligament path wraps are not applied yet (straight segments between path points): " + wrapped);
+
   for (const auto& s : spec.springs) {
     if (!s.appliesForce) continue;
     m.springs_.push_back(Spring{s.name, m.requireCoordinate(s.coordinate, spec.file + ": SpringGeneralizedForce '" + s.name + "'"),

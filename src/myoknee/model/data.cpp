@@ -1,5 +1,7 @@
 #include "myoknee/model/data.h"
 
+#include <algorithm>
+
 namespace myoknee::model {
 
 Data::Data(const Model& model) : state(model.defaultState()) {
@@ -23,6 +25,11 @@ Data::Data(const Model& model) : state(model.defaultState()) {
     markerStations_.push_back(mk.p_BM);
   }
   stationJacobian_.resize(3 * nm, nu);
+  size_t maxPoints = 0;
+  for (const auto& l : model.ligaments()) maxPoints = std::max(maxPoints, l.path.points.size());
+  pathState.p_G.reserve(maxPoints);
+  pathState.v_G.reserve(maxPoints);
+  pathState.active.reserve(maxPoints);
 }
 
 }  // namespace myoknee::model

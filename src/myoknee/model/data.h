@@ -27,6 +27,7 @@ class Data {
   SimTK::Vector_<SimTK::SpatialVec> bodyForces;
   SimTK::Vector mobilityForces, knownUdot, residual;
   Eigen::VectorXd tau;                 ///< generalized forces, coordinate order (calcInverseDynamics)
+  muscle::PathState pathState;         ///< workspace for one path evaluation
 
   // Workspace of calcMarkerJacobian (Simbody order).
   SimTK::Array_<SimTK::MobilizedBodyIndex> markerBodies_;

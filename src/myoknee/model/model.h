@@ -3,6 +3,9 @@
 #pragma once
 
 #include "myoknee/model/function.h"
+#include "myoknee/model/ids.h"
+#include "myoknee/muscle/path.h"
+#include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/model/spec.h"
 
 #include <Simbody.h>
@@ -14,18 +17,6 @@
 #include <vector>
 
 namespace myoknee::model {
-
-/// Typed indices into the Model's arrays (habit 8: no bare ints or strings in the core).
-template <class Tag>
-struct Id {
-  int value = -1;
-  constexpr bool valid() const { return value >= 0; }
-  constexpr bool operator==(const Id& o) const { return value == o.value; }
-  constexpr explicit operator int() const { return value; }
-};
-using BodyId = Id<struct BodyTag>;          ///< 0 is ground
-using CoordinateId = Id<struct CoordinateTag>;
-using MarkerId = Id<struct MarkerTag>;
 
 /// A generalized coordinate as the model uses it.
 struct Coordinate {
@@ -69,6 +60,13 @@ struct Spring {
   double stiffness = 0, restLength = 0, viscosity = 0;
 };
 
+/// Blankevoort1991Ligament compiled: parameters and path.
+struct Ligament {
+  std::string name;
+  tissue::BlankevoortParameters parameters;
+  muscle::GeometryPath path;
+};
+
 /// The immutable model. Not copyable (it owns the Simbody System).
 class Model {
  public:
@@ -90,6 +88,7 @@ class Model {
   const Marker& marker(MarkerId id) const { return markers_[id.value]; }
   const std::vector<Coupler>& couplers() const { return couplers_; }
   const std::vector<Spring>& springs() const { return springs_; }
+  const std::vector<Ligament>& ligaments() const { return ligaments_; }
   const SimTK::Vec3& gravity() const { return gravity_; }
   double totalMass() const;
   /// Findings of compile() that do not stop it (e.g. non-physical inertia used as given).
@@ -124,6 +123,7 @@ class Model {
   std::vector<Marker> markers_;
   std::vector<Coupler> couplers_;
   std::vector<Spring> springs_;
+  std::vector<Ligament> ligaments_;
   std::unordered_map<std::string, int> coordinateIndex_, bodyIndex_, markerIndex_;
   std::vector<std::string> warnings_;
 };

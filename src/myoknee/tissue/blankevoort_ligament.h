@@ -1,0 +1,32 @@
+// Blankevoort & Huiskes (1991) ligament bundle, with OpenSim JAM's Blankevoort1991Ligament
+// conventions (../shared/specs/comak-jam.md §4). Pure functions of a few numbers.
+#pragma once
+
+namespace myoknee::tissue {
+
+/// k: linear stiffness in N per unit strain; l0: slack length (m); transitionStrain ε_t;
+/// damping c in N·s per unit strain.
+struct BlankevoortParameters {
+  double linearStiffness = 1.0;
+  double slackLength = 1.0;
+  double transitionStrain = 0.06;
+  double dampingCoefficient = 0.003;
+};
+
+struct LigamentForce {
+  double spring = 0, damping = 0, total = 0;  ///< N, tension positive
+  double strain = 0, strainRate = 0;
+};
+
+/// Strain ε = l/l0 − 1, ε̇ = l̇/l0.
+///  spring  F_s = 0 (ε ≤ 0); k ε²/(2 ε_t) (0 < ε < ε_t); k (ε − ε_t/2) (ε ≥ ε_t) — C¹ at ε_t;
+///  damping F_d = c ε̇ · s(ε/0.01) when ε > 0 and ε̇ > 0, else 0, with the quintic smooth step
+///          s(x) = x³(10 − 15x + 6x²) on [0, 1] (0 below, 1 above);
+///  total   F = max(0, F_s + F_d).
+LigamentForce calcBlankevoortForce(const BlankevoortParameters& p, double length, double lengtheningSpeed);
+
+/// Elastic energy (J) stored at `length`: ∫ F_s dl =
+///  k l0 ε³/(6 ε_t) in the toe region, k l0 ε_t²/6 + ½ k l0 ε(ε − ε_t) in the linear region.
+double calcBlankevoortEnergy(const BlankevoortParameters& p, double length);
+
+}  // namespace myoknee::tissue
