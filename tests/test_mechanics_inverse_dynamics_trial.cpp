@@ -86,3 +86,45 @@ TEST(InverseDynamicsTrial, TimeRangeOutsideTheDataIsAnInputError) {
     EXPECT_NE(std::string(e.what()).find("walking_values.sto"), std::string::npos) << e.what();
   }
 }
+
+TEST(InverseDynamicsTrial, PsGaitMomentsArePlausible) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const auto model = model::compile(io::readOsim(test::dataPath("ps/models/GC5.osim")));
+  const double mass = model->totalMass();
+  for (const std::string trial : {"ss1", "ss3"}) {
+    const io::Table q = io::readSto(test::dataPath("ps/ik/PS_ngait_og_" + trial + "_kinematics.mot"));
+    const io::ExternalLoads ext = io::readExternalLoads(test::dataPath("ps/grf/PS_ngait_og_" + trial + "_External_Forces.xml"));
+    const mechanics::ExternalLoadSet loads(*model, ext);
+    mechanics::InverseDynamicsTrialSettings s;
+    s.lowpassCutoff = 6;
+    const io::Table id = mechanics::runInverseDynamicsTrial(*model, q, &loads, s);
+    auto range = [&](const std::string& label) {
+      const auto col = id.data.col(id.requireColumn(label));
+      return std::make_pair(col.minCoeff() / mass, col.maxCoeff() / mass);
+    };
+    const auto knee = range("knee_angle_l_moment"), ankle = range("ankle_angle_l_moment"), hip = range("hip_flexion_l_moment");
+    std::printf("PS %s (left, instrumented knee): knee moment %.3f..%.3f, ankle %.3f..%.3f, hip flexion %.3f..%.3f N·m/kg\n",
+                trial.c_str(), knee.first, knee.second, ankle.first, ankle.second, hip.first, hip.second);
+    // Healthy-range gait: peak knee moments of a few tenths of a N·m/kg, ankle plantarflexion
+    // moment of about 1.0–2.0 N·m/kg (sign: OpenSim's, dorsiflexion positive).
+    EXPECT_GT(std::max(-knee.first, knee.second), 0.2);
+    EXPECT_LT(std::max(-knee.first, knee.second), 1.5);
+    EXPECT_GT(-ankle.first, 1.0);
+    EXPECT_LT(-ankle.first, 2.0);
+  }
+}
+
+TEST(InverseDynamicsTrial, ExternalLoadOnAMissingBodyIsAnInputError) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const auto model = model::compile(io::readOsim(test::dataPath("ps/models/GC5.osim")));
+  io::ExternalLoads ext = io::readExternalLoads(test::dataPath("ps/grf/PS_ngait_og_ss1_External_Forces.xml"));
+  ext.forces[0].appliedToBody = "calcn_x";
+  try {
+    mechanics::ExternalLoadSet loads(*model, ext);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("External_Forces.xml"), std::string::npos) << m;
+    EXPECT_NE(m.find("calcn_x"), std::string::npos) << m;
+  }
+}

@@ -1,14 +1,106 @@
-// myoknee id (placeholder until implemented).
+// myoknee id: inverse dynamics of a trial, as OpenSim's InverseDynamicsTool.
 #include "commands.h"
 
-#include <iostream>
+#include "myoknee/error.h"
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/inverse_dynamics_trial.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
 
 namespace myoknee::cli {
 
+namespace {
+
+struct IdArgs {
+  std::string model, coordinates, externalLoads, grf, out;
+  double lowpass = -1;
+  std::optional<double> start, end;
+  std::vector<std::string> exclude;
+  bool overwrite = false;
+};
+
+int runId(const IdArgs& a) {
+  checkOutputPath(a.out, a.overwrite);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto spec = io::readOsim(a.model);
+  for (const auto& w : spec.warnings) spdlog::debug("{}", w);
+  const auto model = model::compile(spec);
+  for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  const io::Table q = io::readSto(a.coordinates);
+
+  mechanics::InverseDynamicsTrialSettings s;
+  s.lowpassCutoff = a.lowpass;
+  s.startTime = a.start.value_or(q.time.front());
+  s.endTime = a.end.value_or(q.time.back());
+  if (s.startTime > s.endTime)
+    throw InputError(fmt::format("--start {} is after --end {}", s.startTime, s.endTime));
+  bool excludeMuscles = false, excludeLoads = false;
+  for (const auto& e : a.exclude) {
+    if (e == "Muscles" || e == "muscles") excludeMuscles = true;
+    else if (e == "Ligaments" || e == "Blankevoort1991Ligament") s.forces.ligaments = false;
+    else if (e == "Springs" || e == "SpringGeneralizedForce") s.forces.springs = false;
+    else if (e == "Actuators" || e == "actuators" || e == "Contacts" || e == "Smith2018ArticularContactForce") {
+      // Actuators carry no control in inverse dynamics; articular contact is not in this stage.
+    } else if (e == "All") {
+      excludeMuscles = excludeLoads = true;
+      s.forces.ligaments = s.forces.springs = false;
+    } else {
+      throw InputError(fmt::format("--exclude '{}': expected Muscles, Ligaments, Springs, Actuators, Contacts or All", e));
+    }
+  }
+  if (!excludeMuscles && !spec.muscles.empty())
+    spdlog::warn("muscle forces are not part of inverse dynamics yet: the result equals OpenSim's with forces_to_exclude = Muscles");
+  if (!spec.contacts.empty()) spdlog::warn("articular contact forces are not part of inverse dynamics yet: knee columns lack them");
+
+  std::unique_ptr<mechanics::ExternalLoadSet> loads;
+  if (!a.externalLoads.empty() && !excludeLoads) {
+    const io::ExternalLoads ext = io::readExternalLoads(a.externalLoads, a.grf.empty() ? std::nullopt : std::optional<std::string>(a.grf));
+    for (const auto& w : ext.warnings) spdlog::warn("{}", w);
+    loads = std::make_unique<mechanics::ExternalLoadSet>(*model, ext);
+  }
+
+  spdlog::info("inverse dynamics of {} ({} coordinates) from {} over {}–{} s, low-pass {}", model->name(),
+               model->numCoordinates(), a.coordinates, s.startTime, s.endTime,
+               a.lowpass >= 0 ? fmt::format("{} Hz", a.lowpass) : std::string("none"));
+  io::Table out = mechanics::runInverseDynamicsTrial(*model, q, loads.get(), s);
+  out.comments.push_back(fmt::format("myoknee id: model {}, coordinates {}, external loads {}, low-pass {} Hz",
+                                     a.model, a.coordinates, a.externalLoads.empty() ? "none" : a.externalLoads, a.lowpass));
+  out.comments.push_back(fmt::format("forces: gravity, external loads{}{}; not included: muscles, articular contact{}",
+                                     s.forces.springs ? ", SpringGeneralizedForce" : "",
+                                     s.forces.ligaments ? ", Blankevoort1991Ligament (straight paths)" : "",
+                                     model->ligaments().empty() ? "" : ", ligament path wrapping"));
+  io::writeSto(out, a.out);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("wrote {} ({} frames × {} generalized forces) in {:.2f} s", a.out, out.rows(), out.labels.size(), secs);
+  return 0;
+}
+
+}  // namespace
+
 Command addInverseDynamics(CLI::App& app) {
+  auto args = std::make_shared<IdArgs>();
   Command c;
-  c.app = app.add_subcommand("id", "(not implemented yet)");
-  c.run = [] { std::cerr << "not implemented yet\n"; return 1; };
+  c.app = app.add_subcommand("id", "Inverse dynamics of a trial (OpenSim InverseDynamicsTool): generalized forces .sto");
+  auto* cmd = c.app;
+  cmd->add_option("--model", args->model, "OpenSim model (.osim)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--coordinates", args->coordinates, "Coordinates (.mot/.sto; degrees if the header says inDegrees=yes)")
+      ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--external-loads", args->externalLoads, "ExternalLoads .xml (OpenSim 3 or 4 format)")->check(CLI::ExistingFile);
+  cmd->add_option("--grf", args->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
+  cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (OpenSim's filter); negative: none");
+  cmd->add_option("--start", args->start, "First time (s); default: start of the coordinates");
+  cmd->add_option("--end", args->end, "Last time (s); default: end of the coordinates");
+  cmd->add_option("--exclude", args->exclude, "Forces to exclude: Muscles, Ligaments, Springs, Actuators, Contacts, All");
+  cmd->add_option("--out", args->out, "Output generalized forces (.sto)")->required();
+  cmd->add_flag("--overwrite", args->overwrite, "Replace an existing output file");
+  c.run = [args] { return runId(*args); };
   return c;
 }
 
