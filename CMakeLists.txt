@@ -24,6 +24,7 @@ find_package(pugixml REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(spdlog REQUIRED CONFIG)
 find_package(CLI11 QUIET CONFIG)
+find_package(nlohmann_json REQUIRED CONFIG)
 
 # The library: one concept per file under src/myoknee/<area>/.
 file(GLOB_RECURSE MYOKNEE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee/*.cpp)
@@ -39,7 +40,7 @@ target_compile_options(myoknee PUBLIC -Wno-deprecated-declarations)
 file(GLOB MYOKNEE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/myoknee/*.cpp)
 add_executable(myoknee_cli ${MYOKNEE_APP_SOURCES})
 set_target_properties(myoknee_cli PROPERTIES OUTPUT_NAME myoknee)
-target_link_libraries(myoknee_cli PRIVATE myoknee fmt::fmt spdlog::spdlog)
+target_link_libraries(myoknee_cli PRIVATE myoknee fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
 target_include_directories(myoknee_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/myoknee)
 target_compile_definitions(myoknee_cli PRIVATE MYOKNEE_VERSION="${PROJECT_VERSION}")
 

@@ -402,6 +402,7 @@ model::ModelSpec readOsim(const std::string& path) {
   if (xml.doc.document_element() == m) fail(xml, m, "a model file needs the <OpenSimDocument Version=...> root");
   spec.name = nameOf(m);
   spec.file = path;
+  spec.openSimVersion = ctx.version;
   spec.geometryDir = fs::is_directory(ctx.modelDir / "Geometry") ? (ctx.modelDir / "Geometry").string() : ctx.modelDir.string();
   spec.gravity = childVec3(xml, m, "gravity", spec.gravity);
 

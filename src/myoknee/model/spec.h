@@ -232,6 +232,7 @@ struct CoordinateActuatorSpec {
 struct ModelSpec {
   std::string name;
   std::string file;        ///< the .osim it was read from
+  int openSimVersion = 0;  ///< Version attribute of <OpenSimDocument> (e.g. 30000, 40000), 0 when unknown
   std::string geometryDir; ///< where meshes were looked up
   Vec3 gravity{0, -9.80665, 0};
   std::vector<BodySpec> bodies;  ///< ground is implicit and not listed

@@ -1,0 +1,301 @@
+// Tests of the myoknee command-line tool, run as users run it: the built binary (MYOKNEE_CLI)
+// with its output captured to a file. Real models come from ../shared/data (skipped when
+// absent); bad inputs are written to a temporary folder.
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <initializer_list>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using myoknee::test::dataPath;
+using myoknee::test::tempDir;
+
+namespace {
+
+struct RunResult {
+  int exitCode = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs `myoknee <args>` with stdout and stderr captured in `<dir>/cli-output.txt`.
+RunResult runCli(const fs::path& dir, std::initializer_list<std::string> args) {
+  const fs::path out = dir / "cli-output.txt";
+  std::string command = quoted(MYOKNEE_CLI);
+  for (const auto& a : args) command += " " + quoted(a);
+  command += " > " + quoted(out.string()) + " 2>&1";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = readText(out);
+  fs::remove(out);
+  return r;
+}
+
+/// The first integer after `label` at the start of a line of the report, or -1.
+int countAfter(const std::string& output, const std::string& label) {
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(label, 0) != 0) continue;
+    std::istringstream rest(line.substr(label.size()));
+    int n = -1;
+    rest >> n;
+    return n;
+  }
+  return -1;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+/// No file in `dir` other than those the test wrote (no output, no temporary left behind).
+int fileCount(const fs::path& dir) {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+  return n;
+}
+
+void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// A small valid OpenSim 4 model: one body on a pin.
+const char* kTinyModel = R"(<?xml version="1.0" encoding="UTF-8" ?>
+<OpenSimDocument Version="40000">
+  <Model name="tiny">
+    <BodySet>
+      <objects>
+        <Body name="link">
+          <mass>2.5</mass>
+          <mass_center>0 -0.2 0</mass_center>
+          <inertia>0.1 0.1 0.01 0 0 0</inertia>
+        </Body>
+      </objects>
+    </BodySet>
+    <JointSet>
+      <objects>
+        <PinJoint name="pin">
+          <socket_parent_frame>/ground</socket_parent_frame>
+          <socket_child_frame>/bodyset/link</socket_child_frame>
+          <coordinates>
+            <Coordinate name="knee_flex_r">
+              <range>-0.5 2</range>
+              <clamped>true</clamped>
+            </Coordinate>
+          </coordinates>
+        </PinJoint>
+      </objects>
+    </JointSet>
+  </Model>
+</OpenSimDocument>
+)";
+
+/// Runs inspect on a model of ../shared/data and prints its report, for the record.
+RunResult inspectData(const std::string& relative, const std::string& testName) {
+  const fs::path dir = tempDir(testName);
+  RunResult r = runCli(dir, {"inspect", dataPath(relative)});
+  std::cout << "---- myoknee inspect " << relative << " (exit " << r.exitCode << ")\n" << r.output;
+  return r;
+}
+
+}  // namespace
+
+TEST(Cli, InspectTinyModelAndJson) {
+  const fs::path dir = tempDir("cli-tiny");
+  writeText(dir / "tiny.osim", kTinyModel);
+  const fs::path json = dir / "tiny.json";
+  const RunResult r = runCli(dir, {"inspect", (dir / "tiny.osim").string(), "--json", json.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "tiny")) << r.output;
+  EXPECT_TRUE(contains(r.output, "2.500 kg")) << r.output;
+  EXPECT_EQ(countAfter(r.output, "joints:"), 1);
+  EXPECT_TRUE(contains(r.output, "1 PinJoint")) << r.output;
+  EXPECT_EQ(countAfter(r.output, "knee coords:"), 1);
+  // The range of a rotational coordinate in degrees: 2 rad = 114.6 deg; the clamped flag.
+  EXPECT_TRUE(contains(r.output, "114.6")) << r.output;
+  EXPECT_TRUE(contains(r.output, "clamped")) << r.output;
+
+  const auto j = nlohmann::json::parse(readText(json));
+  EXPECT_EQ(j["model"]["name"], "tiny");
+  EXPECT_EQ(j["model"]["openSimVersion"], 40000);
+  EXPECT_DOUBLE_EQ(j["model"]["mass_kg"].get<double>(), 2.5);
+  EXPECT_EQ(j["coordinates"]["list"][0]["rangeUnit"], "deg");
+  EXPECT_NEAR(j["coordinates"]["list"][0]["range"][1].get<double>(), 2 * 180 / 3.14159265358979323846, 1e-9);
+  EXPECT_EQ(j["coordinates"]["list"][0]["clamped"], true);
+  EXPECT_EQ(j["muscles"]["count"], 0);
+
+  // The same output again: refused without --overwrite, replaced with it.
+  writeText(json, "keep");
+  const RunResult again = runCli(dir, {"inspect", (dir / "tiny.osim").string(), "--json", json.string()});
+  EXPECT_NE(again.exitCode, 0);
+  EXPECT_TRUE(contains(again.output, json.string())) << again.output;
+  EXPECT_TRUE(contains(again.output, "--overwrite")) << again.output;
+  EXPECT_EQ(readText(json), "keep");
+  const RunResult replaced =
+      runCli(dir, {"inspect", (dir / "tiny.osim").string(), "--json", json.string(), "--overwrite"});
+  EXPECT_EQ(replaced.exitCode, 0) << replaced.output;
+  EXPECT_EQ(nlohmann::json::parse(readText(json))["model"]["name"], "tiny");
+  EXPECT_EQ(fileCount(dir), 2);  // the model and its JSON, no temporary left
+}
+
+TEST(Cli, InspectTruncatedModelFails) {
+  const fs::path dir = tempDir("cli-truncated");
+  const std::string text = kTinyModel;
+  const fs::path model = dir / "truncated.osim";
+  writeText(model, text.substr(0, text.find("</PinJoint>")));
+  const fs::path json = dir / "out.json";
+  const RunResult r = runCli(dir, {"inspect", model.string(), "--json", json.string()});
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_TRUE(contains(r.output, model.string())) << r.output;
+  EXPECT_TRUE(contains(r.output, "line")) << r.output;
+  EXPECT_FALSE(fs::exists(json));
+  EXPECT_EQ(fileCount(dir), 1);
+}
+
+TEST(Cli, InspectUnknownJointTypeFails) {
+  const fs::path dir = tempDir("cli-unknown-joint");
+  std::string text = kTinyModel;
+  for (std::size_t p; (p = text.find("PinJoint")) != std::string::npos;) text.replace(p, 8, "BallJoint");
+  const fs::path model = dir / "ball.osim";
+  writeText(model, text);
+  const fs::path json = dir / "out.json";
+  const RunResult r = runCli(dir, {"inspect", model.string(), "--json", json.string()});
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_TRUE(contains(r.output, model.string())) << r.output;
+  EXPECT_TRUE(contains(r.output, "BallJoint")) << r.output;
+  EXPECT_TRUE(contains(r.output, "JointSet")) << r.output;  // the element's path
+  EXPECT_TRUE(contains(r.output, "line 15")) << r.output;   // and its line
+  EXPECT_FALSE(fs::exists(json));
+  EXPECT_EQ(fileCount(dir), 1);
+}
+
+TEST(Cli, InspectMissingFileFails) {
+  const fs::path dir = tempDir("cli-missing");
+  const fs::path model = dir / "no-such-model.osim";
+  const fs::path json = dir / "out.json";
+  const RunResult r = runCli(dir, {"inspect", model.string(), "--json", json.string()});
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_TRUE(contains(r.output, model.string())) << r.output;
+  EXPECT_FALSE(fs::exists(json));
+  EXPECT_EQ(fileCount(dir), 0);
+}
+
+TEST(Cli, InspectJsonOntoExistingFileFailsBeforeReading) {
+  // Refused even for a model that would fail: the output check comes first, nothing is touched.
+  const fs::path dir = tempDir("cli-existing-json");
+  writeText(dir / "tiny.osim", kTinyModel);
+  const fs::path json = dir / "exists.json";
+  writeText(json, "{}");
+  const RunResult r = runCli(dir, {"inspect", (dir / "tiny.osim").string(), "--json", json.string()});
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_TRUE(contains(r.output, json.string())) << r.output;
+  EXPECT_EQ(readText(json), "{}");
+  EXPECT_EQ(fileCount(dir), 2);
+}
+
+TEST(Cli, InspectDm) {
+  MYOKNEE_REQUIRE_DATA("dm/DM.osim");
+  const RunResult r = inspectData("dm/DM.osim", "cli-dm");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  // 44 muscles as readOsim gives them: the ForceSet's <defaults> template is not a muscle.
+  EXPECT_EQ(countAfter(r.output, "muscles:"), 44);
+  EXPECT_TRUE(contains(r.output, "44 Millard2012EquilibriumMuscle")) << r.output;
+  EXPECT_EQ(countAfter(r.output, "ligaments:"), 149);
+  EXPECT_EQ(countAfter(r.output, "contacts:"), 2);
+  EXPECT_EQ(countAfter(r.output, "contact meshes:"), 3);
+  EXPECT_EQ(countAfter(r.output, "springs:"), 11);
+  EXPECT_EQ(countAfter(r.output, "markers:"), 64);
+  EXPECT_EQ(countAfter(r.output, "coordinates:"), 52);
+  EXPECT_TRUE(contains(r.output, "12 right")) << r.output;
+  for (const char* c : {"knee_flex_r", "knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r", "knee_tz_r", "pf_flex_r",
+                        "pf_rot_r", "pf_tilt_r", "pf_tx_r", "pf_ty_r", "pf_tz_r"})
+    EXPECT_TRUE(contains(r.output, std::string("    ") + c + " ")) << c;
+  EXPECT_TRUE(contains(r.output, "Patella.stl")) << "the missing display mesh is a warning";
+  EXPECT_TRUE(contains(r.output, "40000"));
+}
+
+TEST(Cli, InspectDmWithMarkersReservesAndJson) {
+  MYOKNEE_REQUIRE_DATA("dm/DM.osim");
+  const fs::path dir = tempDir("cli-dm-json");
+  const fs::path json = dir / "dm.json";
+  const RunResult r = runCli(dir, {"inspect", dataPath("dm/DM.osim"), "--markers", dataPath("dm/DM_markers.xml"),
+                                   "--reserves", dataPath("dm/DM_reserve_actuators.xml"), "--json", json.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(countAfter(r.output, "markers:"), 72);
+  const auto j = nlohmann::json::parse(readText(json));
+  EXPECT_EQ(j["markers"]["count"], 72);
+  EXPECT_EQ(j["actuators"]["count"].get<int>(), countAfter(r.output, "actuators:"));
+  EXPECT_GT(j["actuators"]["count"].get<int>(), 0);
+  EXPECT_EQ(j["muscles"]["count"], 44);
+  EXPECT_EQ(j["ligaments"]["count"], 149);
+  EXPECT_EQ(j["contacts"]["count"], 2);
+  EXPECT_EQ(j["coordinates"]["knee"]["right"], 12);
+  EXPECT_NEAR(j["model"]["mass_kg"].get<double>(), 69.98, 0.01);
+}
+
+TEST(Cli, InspectDmBouncyLenhart) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  const RunResult r = inspectData("dm-bouncy/model/P1_lenhart2015.osim", "cli-bouncy");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(countAfter(r.output, "muscles:"), 44);
+  EXPECT_EQ(countAfter(r.output, "ligaments:"), 76);
+  EXPECT_EQ(countAfter(r.output, "contacts:"), 3);
+  EXPECT_EQ(countAfter(r.output, "contact meshes:"), 4);
+  EXPECT_TRUE(contains(r.output, "(0 missing)")) << r.output;
+  EXPECT_EQ(countAfter(r.output, "springs:"), 12);
+  EXPECT_EQ(countAfter(r.output, "markers:"), 43);
+  EXPECT_TRUE(contains(r.output, "12 right")) << r.output;
+  for (const char* c : {"tf_contact_Med", "tf_contact_Lat", "pf_contact"}) EXPECT_TRUE(contains(r.output, c)) << c;
+}
+
+TEST(Cli, InspectJamWalkingReportsMissingFemurCartilage) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  const RunResult r = inspectData("jam-walking/model/lenhart2015.osim", "cli-jam");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(countAfter(r.output, "muscles:"), 44);
+  EXPECT_EQ(countAfter(r.output, "ligaments:"), 76);
+  EXPECT_EQ(countAfter(r.output, "contacts:"), 2);
+  EXPECT_EQ(countAfter(r.output, "markers:"), 39);
+  EXPECT_TRUE(contains(r.output, "12 right")) << r.output;
+  // The missing mesh is listed as missing and warned about, naming the contacts that need it.
+  EXPECT_TRUE(contains(r.output, "lenhart2015-R-femur-cartilage.stl [MISSING]")) << r.output;
+  EXPECT_TRUE(contains(r.output, "[model] contact mesh 'femur_cartilage'")) << r.output;
+  EXPECT_GE(countAfter(r.output, "warnings:"), 1);
+}
+
+TEST(Cli, InspectGc5Couplers) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const RunResult r = inspectData("ps/models/GC5.osim", "cli-gc5");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(countAfter(r.output, "muscles:"), 80);
+  EXPECT_EQ(countAfter(r.output, "actuators:"), 19);
+  EXPECT_EQ(countAfter(r.output, "coordinates:"), 25);
+  EXPECT_EQ(countAfter(r.output, "constraints:"), 2);
+  EXPECT_TRUE(contains(r.output, "knee_angle_r_beta = f(knee_angle_r)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "knee_angle_l_beta = f(knee_angle_l)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "30000"));
+  // The dependent coordinates carry the coupled flag in the knee list.
+  std::istringstream lines(r.output);
+  int coupledBeta = 0;
+  for (std::string line; std::getline(lines, line);)
+    if (contains(line, "_beta ") && contains(line, "coupled") && !contains(line, "= f(")) ++coupledBeta;
+  EXPECT_EQ(coupledBeta, 2) << r.output;
+}
