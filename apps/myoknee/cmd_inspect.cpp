@@ -32,8 +32,9 @@ struct InspectOptions {
   bool overwrite = false;
 };
 
-/// Ranges wider than this are the reader's "no range given" default, not a user's range.
-constexpr double kNoRange = 1e9;
+/// Range ends this far out mean "no range": OpenSim writes ±99999.9 as its default, and the
+/// reader's own default is ±1e9.
+constexpr double kNoRange = 99999.0;
 
 /// A coordinate range in the units people read: degrees for rotations, metres for translations,
 /// as stored for coupled coordinates (whose unit depends on the joint's functions).
@@ -99,20 +100,21 @@ void printReport(const Report& r, std::ostream& out) {
   int joints = 0;
   for (const auto& [type, n] : s.jointsByType) joints += n;
   line("joints:", fmt::format("{} ({})", joints, byType(s.jointsByType)));
-  line("coordinates:", fmt::format("{} ({}); {} locked, {} clamped, {} prescribed, {} coupled",
+  line("coordinates:", fmt::format("{} ({}); {} locked, {} clamped, {} prescribed, {} coupled by a constraint",
                                    s.coordinates.size(), byType(s.coordinatesByMotionType), s.locked, s.clamped,
                                    s.prescribed, s.coupled));
   line("knee coords:", fmt::format("{} ({} right, {} left)", s.kneeCoordinates.size(), s.kneeCoordinatesRight,
                                    s.kneeCoordinatesLeft));
   if (!s.kneeCoordinates.empty()) {
-    out << fmt::format("    {:<20} {:<14} {:<13} {:>10} {:>10} {:<4} {}\n", "name", "joint", "motion", "min", "max",
+    out << fmt::format("    {:<20} {:<18} {:<13} {:>10} {:>10} {:<4} {}\n", "name", "joint", "motion", "min", "max",
                        "unit", "flags");
     for (const auto& c : s.coordinates) {
       if (!model::isKneeCoordinate(c.name)) continue;
       const DisplayRange range = displayRange(c);
       auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:.4g}", *v) : std::string("none"); };
-      out << fmt::format("    {:<20} {:<14} {:<13} {:>10} {:>10} {:<4} {}\n", c.name, c.joint,
-                         model::motionTypeName(c.motionType), num(range.min), num(range.max), range.unit, flagsOf(c));
+      out << fmt::format("    {:<20} {:<18} {:<13} {:>10} {:>10} {:<4} {}\n", c.name, c.joint,
+                         model::motionTypeName(c.motionType), num(range.min), num(range.max),
+                         *range.unit ? range.unit : "-", flagsOf(c));
     }
   }
   line("constraints:", fmt::format("{} CoordinateCouplerConstraint ({} disabled)", s.couplers, s.couplersDisabled));
@@ -130,7 +132,7 @@ void printReport(const Report& r, std::ostream& out) {
   }
   line("contacts:", fmt::format("{} Smith2018ArticularContactForce", s.contacts.size()));
   for (const auto& c : s.contacts)
-    out << fmt::format("    {:<20} target {} , casting {} ({}){}\n", c.name, c.targetMesh, c.castingMesh,
+    out << fmt::format("    {:<20} target {}, casting {} ({}){}\n", c.name, c.targetMesh, c.castingMesh,
                        c.formulation, c.appliesForce ? "" : ", not applying force");
   line("springs:", fmt::format("{} SpringGeneralizedForce", s.springs));
   line("actuators:", fmt::format("{} CoordinateActuator{}", s.actuators,
