@@ -1,0 +1,74 @@
+// Inverse dynamics per frame on the real models (skipped when ../shared/data is absent).
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/external_loads.h"
+#include "myoknee/mechanics/inverse_dynamics.h"
+#include "myoknee/mechanics/inverse_dynamics_trial.h"
+#include "myoknee/mechanics/kinematics.h"
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+namespace {
+
+std::string data(const std::string& rel) {
+  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+}
+
+/// One frame of lenhart2015 walking: kinematics, GRF, ligaments, inverse dynamics.
+void BM_InverseDynamicsFrameLenhart2015(benchmark::State& state) {
+  using namespace myoknee;
+  const std::string osim = data("jam-walking/model/lenhart2015.osim");
+  if (!std::filesystem::exists(osim)) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  const auto model = model::compile(io::readOsim(osim));
+  const io::Table q = io::readSto(data("jam-walking/reference/results/comak/walking_values.sto"));
+  const io::ExternalLoads ext = io::readExternalLoads(data("jam-walking/motion/overground_17_ext_loads.xml"));
+  const mechanics::ExternalLoadSet loads(*model, ext);
+  const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, q);
+  model::Data d(*model);
+  mechanics::InverseDynamicsOptions options;
+  options.ligaments = state.range(0) != 0;
+  std::vector<mechanics::BodyLoad> bodyLoads;
+  const Eigen::Index row = 30;
+  const double t = q.time[row];
+  for (auto _ : state) {
+    d.q = Q.row(row).transpose();
+    d.qdot.setConstant(0.1);
+    d.qddot.setConstant(0.2);
+    mechanics::calcPositionKinematics(*model, d);
+    loads.calcLoads(*model, d, t, bodyLoads);
+    mechanics::calcInverseDynamics(*model, d, bodyLoads, options);
+    benchmark::DoNotOptimize(d.tau.data());
+  }
+  state.SetLabel(options.ligaments ? "with 76 ligaments" : "without ligaments");
+}
+
+/// The whole jam-walking trial through runInverseDynamicsTrial (filter, splines, 107 frames).
+void BM_InverseDynamicsTrialJamWalking(benchmark::State& state) {
+  using namespace myoknee;
+  const std::string osim = data("jam-walking/model/lenhart2015.osim");
+  if (!std::filesystem::exists(osim)) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  const auto model = model::compile(io::readOsim(osim));
+  const io::Table q = io::readSto(data("jam-walking/reference/results/comak/walking_values.sto"));
+  const io::ExternalLoads ext = io::readExternalLoads(data("jam-walking/motion/overground_17_ext_loads.xml"));
+  const mechanics::ExternalLoadSet loads(*model, ext);
+  mechanics::InverseDynamicsTrialSettings s;
+  s.lowpassCutoff = 6;
+  s.startTime = 1.26;
+  s.endTime = 2.32;
+  for (auto _ : state) benchmark::DoNotOptimize(mechanics::runInverseDynamicsTrial(*model, q, &loads, s));
+}
+
+}  // namespace
+
+BENCHMARK(BM_InverseDynamicsFrameLenhart2015)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_InverseDynamicsTrialJamWalking)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
