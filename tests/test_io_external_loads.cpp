@@ -266,3 +266,28 @@ TEST(IoExternalLoadsData, PsKineticsRowCount) {
 }
 
 }  // namespace
+
+TEST(WriteExternalLoads, RoundTripThroughTheReader) {
+  using namespace myoknee::io;
+  const auto dir = myoknee::test::tempDir("extloads-write");
+  ExternalLoads loads;
+  ExternalForceSpec f;
+  f.name = "right";
+  f.appliedToBody = "calcn_r";
+  f.forceIdentifier = "ground_force_v";
+  f.pointIdentifier = "ground_force_p";
+  f.torqueIdentifier = "ground_torque_";
+  loads.forces = {f};
+  loads.data.name = "grf";
+  loads.data.labels = {"ground_force_vx", "ground_force_vy", "ground_force_vz", "ground_force_px", "ground_force_py",
+                       "ground_force_pz", "ground_torque_x", "ground_torque_y", "ground_torque_z"};
+  loads.data.time = {0.0, 0.01};
+  loads.data.data = Eigen::MatrixXd::Constant(2, 9, 1.5);
+  writeSto(loads.data, (dir / "grf.mot").string());
+  writeExternalLoads(loads, (dir / "loads.xml").string(), "grf.mot");
+  const ExternalLoads back = readExternalLoads((dir / "loads.xml").string());
+  ASSERT_EQ(back.forces.size(), 1u);
+  EXPECT_EQ(back.forces[0].appliedToBody, "calcn_r");
+  EXPECT_EQ(back.forces[0].torqueColumns[2], 8);
+  EXPECT_EQ(back.data.rows(), 2);
+}

@@ -176,3 +176,25 @@ TEST(ReadTrcBadInput, BrokenHeader) {
   writeText(dir / "count.trc", wrongCount + "1\t0\t1\t2\t3\t4\t5\t6\n");
   expectInputError([&] { readTrc((dir / "count.trc").string()); }, {"count.trc", "line 4", "NumMarkers=3", "names 2"});
 }
+
+TEST(WriteTrc, RoundTripKeepsPositionsAndGaps) {
+  myoknee::io::MarkerTable m;
+  m.markers = {"A", "B"};
+  m.time = {0.0, 0.01, 0.02};
+  m.dataRate = 100;
+  m.xyz.resize(3, 6);
+  m.xyz << 0.1, 0.2, 0.3, -1.25, 0.5, 0.75,  //
+      0.11, 0.21, 0.31, NAN, NAN, NAN,         //
+      0.12, 0.22, 0.32, -1.2, 0.55, 0.7;
+  const auto path = (myoknee::test::tempDir("trc-write") / "m.trc").string();
+  myoknee::io::writeTrc(m, path);
+  const auto back = myoknee::io::readTrc(path);
+  ASSERT_EQ(back.markers, m.markers);
+  ASSERT_EQ(back.time.size(), 3u);
+  EXPECT_EQ(back.dataRate, 100);
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 6; ++k) {
+      if (std::isnan(m.xyz(r, k))) EXPECT_TRUE(std::isnan(back.xyz(r, k)));
+      else EXPECT_NEAR(back.xyz(r, k), m.xyz(r, k), 1e-15);
+    }
+}

@@ -2,6 +2,7 @@
 #include "myoknee/io/external_loads.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/atomic_file.h"
 
 #include <pugixml.hpp>
 
@@ -173,6 +174,45 @@ ExternalLoads readExternalLoads(const std::string& path, const std::optional<std
     if (s.hasTorque()) s.torqueColumns = requireColumns(loads, s, "torque_identifier", s.torqueIdentifier);
   }
   return loads;
+}
+
+}  // namespace myoknee::io
+
+namespace myoknee::io {
+
+void writeExternalLoads(const ExternalLoads& loads, const std::string& path, const std::string& dataFileName) {
+  pugi::xml_document doc;
+  auto decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "UTF-8";
+  auto root = doc.append_child("OpenSimDocument");
+  root.append_attribute("Version") = "40000";
+  auto el = root.append_child("ExternalLoads");
+  el.append_attribute("name") = loads.name.empty() ? "externalloads" : loads.name.c_str();
+  auto objects = el.append_child("objects");
+  auto text = [](pugi::xml_node parent, const char* name, const std::string& value) {
+    parent.append_child(name).text().set(value.c_str());
+  };
+  for (const auto& f : loads.forces) {
+    auto x = objects.append_child("ExternalForce");
+    x.append_attribute("name") = f.name.c_str();
+    text(x, "appliesForce", f.enabled ? "true" : "false");
+    text(x, "applied_to_body", f.appliedToBody);
+    text(x, "force_expressed_in_body", f.forceExpressedIn);
+    text(x, "point_expressed_in_body", f.pointExpressedIn);
+    text(x, "force_identifier", f.forceIdentifier);
+    text(x, "point_identifier", f.pointIdentifier);
+    text(x, "torque_identifier", f.torqueIdentifier);
+    if (!f.dataSourceName.empty()) text(x, "data_source_name", f.dataSourceName);
+  }
+  el.append_child("groups");
+  text(el, "datafile", dataFileName);
+  if (!loads.kinematicsFile.empty()) text(el, "external_loads_model_kinematics_file", loads.kinematicsFile);
+  if (loads.lowpassCutoffForLoadKinematics >= 0)
+    text(el, "lowpass_cutoff_frequency_for_load_kinematics", std::to_string(loads.lowpassCutoffForLoadKinematics));
+  AtomicFile out(path);
+  doc.save(out.stream(), "\t");
+  out.commit();
 }
 
 }  // namespace myoknee::io

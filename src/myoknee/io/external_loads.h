@@ -52,4 +52,8 @@ struct ExternalLoads {
 ExternalLoads readExternalLoads(const std::string& path,
                                 const std::optional<std::string>& dataFileOverride = std::nullopt);
 
+/// Writes an OpenSim 4 ExternalLoads .xml naming `dataFileName` as its <datafile> (relative to
+/// the .xml), atomically. The data table itself is written separately (writeSto).
+void writeExternalLoads(const ExternalLoads& loads, const std::string& path, const std::string& dataFileName);
+
 }  // namespace myoknee::io

@@ -99,17 +99,6 @@ std::vector<std::string> splitLabels(std::string_view row, const std::string& pa
   return labels;
 }
 
-// Appends the shortest decimal that reads back to exactly `v` (NaN written as OpenSim does).
-void appendNumber(std::string& out, double v) {
-  if (std::isnan(v)) {
-    out += "NaN";
-    return;
-  }
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  out.append(buffer, result.ptr);
-}
-
 }  // namespace
 
 int Table::column(const std::string& label) const {
@@ -258,14 +247,14 @@ void writeSto(const Table& table, const std::string& path) {
   stream.write(out.data(), static_cast<std::streamsize>(out.size()));
   for (Eigen::Index r = 0; r < table.rows(); ++r) {
     out.clear();
-    appendNumber(out, table.time[static_cast<std::size_t>(r)]);
+    text::appendNumber(out, table.time[static_cast<std::size_t>(r)]);
     for (Eigen::Index c = 0; c < table.data.cols(); ++c) {
       const double v = table.data(r, c);
       if (std::isinf(v))
         throw InputError(inputMessage(path, "", "infinite value in row " + std::to_string(r + 1) + ", column " +
                                                     inQuotes(table.labels[static_cast<std::size_t>(c)])));
       out += '\t';
-      appendNumber(out, v);
+      text::appendNumber(out, v);
     }
     out += '\n';
     stream.write(out.data(), static_cast<std::streamsize>(out.size()));

@@ -3,6 +3,7 @@
 #include "myoknee/error.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -72,6 +73,16 @@ std::string inQuotes(std::string_view s) {
   if (shorten) out.append("...");
   out.push_back('\'');
   return out;
+}
+
+void appendNumber(std::string& out, double v) {
+  if (std::isnan(v)) {
+    out += "NaN";
+    return;
+  }
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, result.ptr);
 }
 
 }  // namespace myoknee::io::text

@@ -51,4 +51,7 @@ std::string lineRef(int number);
 /// `s` in single quotes for a message, shortened to 40 characters.
 std::string inQuotes(std::string_view s);
 
+/// Appends the shortest decimal that reads back to exactly `v` (NaN written as OpenSim does).
+void appendNumber(std::string& out, double v);
+
 }  // namespace myoknee::io::text

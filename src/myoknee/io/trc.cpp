@@ -1,9 +1,13 @@
 #include "myoknee/io/trc.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/atomic_file.h"
 #include "myoknee/io/text_scan.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <unordered_set>
 
@@ -175,6 +179,42 @@ MarkerTable readTrc(const std::string& path) {
   table.xyz = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       xyz.data(), static_cast<Eigen::Index>(table.time.size()), static_cast<Eigen::Index>(nCoordinates));
   return table;
+}
+
+}  // namespace myoknee::io
+
+namespace myoknee::io {
+
+void writeTrc(const MarkerTable& m, const std::string& path, const std::string& units) {
+  const double scale = units == "mm" ? 1000.0 : units == "m" ? 1.0 : 0.0;
+  if (scale == 0.0) throw InputError(inputMessage(path, "", "TRC units must be mm or m, not '" + units + "'"));
+  const Eigen::Index n = static_cast<Eigen::Index>(m.time.size());
+  const int nm = static_cast<int>(m.markers.size());
+  if (m.xyz.rows() != n || m.xyz.cols() != 3 * nm)
+    throw InputError(inputMessage(path, "", "marker table sizes disagree (time, markers, xyz)"));
+  const double rate = m.dataRate > 0 ? m.dataRate : (n > 1 ? (n - 1) / (m.time.back() - m.time.front()) : 0.0);
+
+  std::string out;
+  out += "PathFileType\t4\t(X/Y/Z)\t" + std::filesystem::path(path).filename().string() + "\n";
+  out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
+  out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t1\t{}\n", rate, rate, n, nm, units, rate, n);
+  out += "Frame#\tTime";
+  for (const auto& name : m.markers) out += "\t" + name + "\t\t";
+  out += "\n\t";
+  for (int k = 0; k < nm; ++k) out += fmt::format("\tX{0}\tY{0}\tZ{0}", k + 1);
+  out += "\n\n";
+  for (Eigen::Index r = 0; r < n; ++r) {
+    out += std::to_string(r + 1) + "\t";
+    text::appendNumber(out, m.time[r]);
+    for (int k = 0; k < 3 * nm; ++k) {
+      out += "\t";
+      if (!std::isnan(m.xyz(r, k))) text::appendNumber(out, m.xyz(r, k) * scale);
+    }
+    out += "\n";
+  }
+  AtomicFile f(path);
+  f.stream() << out;
+  f.commit();
 }
 
 }  // namespace myoknee::io

@@ -31,3 +31,11 @@ struct MarkerTable {
 MarkerTable readTrc(const std::string& path);
 
 }  // namespace myoknee::io
+
+namespace myoknee::io {
+
+/// Writes a .trc (PathFileType 4, tab-separated) in the given units ("mm" or "m"), NaN markers as
+/// empty fields, atomically. Throws InputError for other units or inconsistent sizes.
+void writeTrc(const MarkerTable& markers, const std::string& path, const std::string& units = "mm");
+
+}  // namespace myoknee::io
