@@ -1,14 +1,83 @@
-// myoknee demo (placeholder until implemented).
+// myoknee demo: the whole pipeline on the embedded demo leg and its synthetic trial, with
+// nothing from outside the project. Writes the inputs it made and every output into --out.
 #include "commands.h"
 
-#include <iostream>
+#include "myoknee/demo/demo_model.h"
+#include "myoknee/error.h"
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/table.h"
+#include "myoknee/io/trc.h"
+#include "myoknee/mechanics/external_loads.h"
+#include "myoknee/mechanics/inverse_dynamics_trial.h"
+#include "myoknee/units.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
 
 namespace myoknee::cli {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  std::string out = "demo-out";
+  bool overwrite = false;
+};
+
+/// Largest |a − b| over a column present in both tables (matched by label), per label.
+double maxColumnDifference(const io::Table& a, const io::Table& b, const std::string& label) {
+  const int ca = a.requireColumn(label), cb = b.requireColumn(label);
+  return (a.data.col(ca) - b.data.col(cb)).cwiseAbs().maxCoeff();
+}
+
+int runDemo(const DemoArgs& a) {
+  const fs::path dir(a.out);
+  if (fs::exists(dir) && !fs::is_empty(dir) && !a.overwrite)
+    throw InputError(inputMessage(a.out, "", "output folder exists and is not empty; pass --overwrite to replace its files"));
+  fs::create_directories(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // The model and a synthetic trial: true coordinates, noisy markers, a ground reaction force.
+  const auto model = model::compile(demo::makeDemoLegSpec());
+  const demo::DemoTrial trial = demo::makeDemoTrial(*model, 1.0, 100.0);
+  spdlog::info("demo model '{}': {} bodies, {} coordinates, {} markers, {:.2f} kg", model->name(), model->numBodies() - 1,
+               model->numCoordinates(), model->numMarkers(), model->totalMass());
+  io::writeTrc(trial.markers, (dir / "demo_markers.trc").string());
+  io::writeSto(trial.coordinates, (dir / "demo_coordinates_true.mot").string());
+  io::writeSto(trial.loads.data, (dir / "demo_grf.mot").string());
+  io::writeExternalLoads(trial.loads, (dir / "demo_external_loads.xml").string(), "demo_grf.mot");
+
+  // Inverse dynamics with OpenSim's filtering of the coordinates.
+  const mechanics::ExternalLoadSet loads(*model, trial.loads);
+  mechanics::InverseDynamicsTrialSettings s;
+  s.lowpassCutoff = 6;
+  const io::Table id = mechanics::runInverseDynamicsTrial(*model, trial.coordinates, &loads, s);
+  io::writeSto(id, (dir / "demo_id.sto").string());
+
+  auto peak = [&](const std::string& label) {
+    const auto col = id.data.col(id.requireColumn(label));
+    return std::max(-col.minCoeff(), col.maxCoeff());
+  };
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fmt::print("\nmyoknee demo — {} frames in {:.2f} s, outputs in {}\n", id.rows(), secs, dir.string());
+  fmt::print("  inverse dynamics (6 Hz): peak |moment| hip flexion {:.1f}, knee {:.1f}, ankle {:.1f} N·m\n",
+             peak("hip_flexion_r_moment"), peak("knee_angle_r_moment"), peak("ankle_angle_r_moment"));
+  return 0;
+}
+
+}  // namespace
+
 Command addDemo(CLI::App& app) {
+  auto args = std::make_shared<DemoArgs>();
   Command c;
-  c.app = app.add_subcommand("demo", "(not implemented yet)");
-  c.run = [] { std::cerr << "not implemented yet\n"; return 1; };
+  c.app = app.add_subcommand("demo", "Run the pipeline on the embedded demo leg and its synthetic trial");
+  c.app->add_option("--out", args->out, "Output folder (created)")->capture_default_str();
+  c.app->add_flag("--overwrite", args->overwrite, "Replace files in an existing output folder");
+  c.run = [args] { return runDemo(*args); };
   return c;
 }
 

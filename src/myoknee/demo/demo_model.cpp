@@ -194,6 +194,8 @@ DemoTrial makeDemoTrial(const model::Model& model, double duration, double rate)
   g.data = Eigen::MatrixXd::Zero(n, 9);
   const auto foot = *model.findBody("foot_r");
   const double stance = 0.6 * duration;
+  // The leg is the whole "subject" here: the reaction peaks at about its own weight.
+  const double weight = model.totalMass() * 9.80665;
 
   for (int i = 0; i < n; ++i) {
     data.q = qSI.row(i).transpose();
@@ -204,17 +206,18 @@ DemoTrial makeDemoTrial(const model::Model& model, double duration, double rate)
     const double t = q.time[i];
     if (t <= stance) {
       const double s = t / stance;
-      const double fy = 750 * (std::sin(kPi * s) + 0.25 * std::sin(3 * kPi * s));
+      const double fy = weight * (std::sin(kPi * s) + 0.25 * std::sin(3 * kPi * s));
       const SimTK::Vec3 heel = mechanics::getBodyTransform(model, data, foot) * SimTK::Vec3(-0.03 + 0.18 * s, -0.05, 0.0);
-      g.data(i, 0) = -120 * std::sin(2 * kPi * s);
+      g.data(i, 0) = -0.15 * weight * std::sin(2 * kPi * s);
       g.data(i, 1) = fy;
-      g.data(i, 2) = 20 * std::sin(kPi * s);
+      g.data(i, 2) = 0.03 * weight * std::sin(kPi * s);
       g.data(i, 3) = heel[0];
       g.data(i, 4) = 0.0;
       g.data(i, 5) = heel[2];
-      g.data(i, 7) = 3 * std::sin(2 * kPi * s);
+      g.data(i, 7) = 0.004 * weight * std::sin(2 * kPi * s);
     }
   }
+  io::resolveExternalForceColumns(loads);
   return trial;
 }
 

@@ -165,7 +165,11 @@ ExternalLoads readExternalLoads(const std::string& path, const std::optional<std
     loads.dataFile = resolveDataFile(path, written, loads.warnings);
   }
   loads.data = readSto(loads.dataFile);
+  resolveExternalForceColumns(loads);
+  return loads;
+}
 
+void resolveExternalForceColumns(ExternalLoads& loads) {
   // Every enabled force's identifiers must name three columns.
   for (ExternalForceSpec& s : loads.forces) {
     if (!s.enabled) continue;
@@ -173,7 +177,6 @@ ExternalLoads readExternalLoads(const std::string& path, const std::optional<std
     if (s.hasPoint()) s.pointColumns = requireColumns(loads, s, "point_identifier", s.pointIdentifier);
     if (s.hasTorque()) s.torqueColumns = requireColumns(loads, s, "torque_identifier", s.torqueIdentifier);
   }
-  return loads;
 }
 
 }  // namespace myoknee::io

@@ -52,6 +52,11 @@ struct ExternalLoads {
 ExternalLoads readExternalLoads(const std::string& path,
                                 const std::optional<std::string>& dataFileOverride = std::nullopt);
 
+/// Sets the x/y/z column indices of every enabled force from its identifiers (readExternalLoads
+/// does this; call it after building an ExternalLoads in code). Throws InputError naming the
+/// force and the missing column.
+void resolveExternalForceColumns(ExternalLoads& loads);
+
 /// Writes an OpenSim 4 ExternalLoads .xml naming `dataFileName` as its <datafile> (relative to
 /// the .xml), atomically. The data table itself is written separately (writeSto).
 void writeExternalLoads(const ExternalLoads& loads, const std::string& path, const std::string& dataFileName);

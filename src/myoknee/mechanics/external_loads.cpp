@@ -39,6 +39,10 @@ ExternalLoadSet::ExternalLoadSet(const Model& model, const io::ExternalLoads& lo
   };
   for (const auto& f : loads.forces) {
     if (!f.enabled) continue;
+    const bool resolved = f.forceColumns[0] >= 0 && (!f.hasPoint() || f.pointColumns[0] >= 0) && (!f.hasTorque() || f.torqueColumns[0] >= 0);
+    if (!resolved)
+      throw InputError(inputMessage(loads.file, fmt::format("ExternalForce '{}'", f.name),
+                                    "data columns not resolved (io::resolveExternalForceColumns)"));
     Force F;
     F.appliedTo = body(f.appliedToBody, f, "applied_to_body");
     F.forceFrame = body(f.forceExpressedIn.empty() ? "ground" : f.forceExpressedIn, f, "force_expressed_in_body");
