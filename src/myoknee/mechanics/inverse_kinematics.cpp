@@ -1,0 +1,380 @@
+// Per-frame weighted least-squares inverse kinematics (projected Levenberg–Marquardt).
+#include "myoknee/mechanics/inverse_kinematics.h"
+
+#include "myoknee/error.h"
+#include "myoknee/mechanics/kinematics.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace myoknee::mechanics {
+namespace {
+
+constexpr double kRadPerDeg = M_PI / 180.0;
+
+bool isRotational(const model::Coordinate& c) { return c.motionType == model::MotionType::Rotational; }
+
+/// Linear interpolation of column `col` of `t` at `time` (clamped at the ends; no allocation).
+double interpolate(const io::Table& t, int col, double time) {
+  const auto& ts = t.time;
+  if (time <= ts.front()) return t.data(0, col);
+  if (time >= ts.back()) return t.data(t.rows() - 1, col);
+  const auto it = std::upper_bound(ts.begin(), ts.end(), time);
+  const Eigen::Index i1 = it - ts.begin(), i0 = i1 - 1;
+  const double a = (time - ts[i0]) / (ts[i1] - ts[i0]);
+  return (1 - a) * t.data(i0, col) + a * t.data(i1, col);
+}
+
+bool markerPresent(const io::MarkerTable& markers, Eigen::Index frame, int column) {
+  const auto p = markers.xyz.block<1, 3>(frame, 3 * column);
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
+
+/// q from the free variables z: locked coordinates keep their value, dependents follow.
+void setCoordinates(const Model& model, Data& data, const IKWorkspace& ws, const Eigen::VectorXd& z) {
+  for (size_t k = 0; k < ws.free.size(); ++k) data.q[ws.free[k]] = z[static_cast<Eigen::Index>(k)];
+  applyCouplers(model, data.q);
+  calcPositionKinematics(model, data);
+  calcMarkerPositions(model, data);
+}
+
+/// Weighted residual at the realized state: markers (zero rows where absent), then coordinate tasks.
+void calcResidual(const Model& model, const Data& data, const IKProblem& problem, const IKWorkspace& ws,
+                  const io::MarkerTable& markers, Eigen::Index frame, Eigen::VectorXd& r) {
+  for (size_t i = 0; i < problem.markers.size(); ++i) {
+    const auto& t = problem.markers[i];
+    const Eigen::Index row = 3 * static_cast<Eigen::Index>(i);
+    if (!ws.present[i]) { r.segment<3>(row).setZero(); continue; }
+    const SimTK::Vec3& x = data.markers_G[t.marker.value];
+    const double s = std::sqrt(t.weight);
+    for (int a = 0; a < 3; ++a) r[row + a] = s * (x[a] - markers.xyz(frame, 3 * t.column + a));
+  }
+  const Eigen::Index base = 3 * static_cast<Eigen::Index>(problem.markers.size());
+  for (size_t j = 0; j < problem.coordinates.size(); ++j) {
+    const auto& c = problem.coordinates[j];
+    r[base + static_cast<Eigen::Index>(j)] = std::sqrt(c.weight) * (data.q[c.coordinate.value] - ws.coordinateGoal[static_cast<Eigen::Index>(j)]);
+  }
+}
+
+/// ∂q/∂z at data.q: identity on the free coordinates, the coupler chain rule on dependents.
+void calcCoordinateJacobian(const Model& model, const Data& data, IKWorkspace& ws) {
+  for (const auto& c : model.couplers()) ws.dq_dz.row(c.dependent.value).setZero();
+  for (const auto& c : model.couplers()) {
+    const double slope = c.scale * c.function->calc(data.q[c.independent.value], 1);
+    ws.dq_dz.row(c.dependent.value) = slope * ws.dq_dz.row(c.independent.value);
+  }
+}
+
+/// Weighted residual Jacobian ∂r/∂z at the realized state.
+void calcResidualJacobian(const Model& model, Data& data, const IKProblem& problem, IKWorkspace& ws) {
+  calcMarkerJacobian(model, data);
+  calcCoordinateJacobian(model, data, ws);
+  for (size_t i = 0; i < problem.markers.size(); ++i) {
+    const Eigen::Index row = 3 * static_cast<Eigen::Index>(i);
+    if (!ws.present[i]) { ws.jacobian.middleRows<3>(row).setZero(); continue; }
+    const double s = std::sqrt(problem.markers[i].weight);
+    ws.jacobian.middleRows<3>(row).noalias() = s * data.markerJacobian.middleRows<3>(3 * problem.markers[i].marker.value) * ws.dq_dz;
+  }
+  const Eigen::Index base = 3 * static_cast<Eigen::Index>(problem.markers.size());
+  for (size_t j = 0; j < problem.coordinates.size(); ++j) {
+    const auto& c = problem.coordinates[j];
+    ws.jacobian.row(base + static_cast<Eigen::Index>(j)) = std::sqrt(c.weight) * ws.dq_dz.row(c.coordinate.value);
+  }
+}
+
+}  // namespace
+
+IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, const io::IKTaskSet* tasks,
+                        const io::Table* coordinateFile) {
+  IKProblem p;
+  if (tasks) {
+    for (const auto& t : tasks->markers) {
+      if (!t.apply) continue;
+      const auto id = model.findMarker(t.name);
+      const int col = markers.marker(t.name);
+      if (!id || col < 0) continue;
+      p.reportedMarkers.push_back({*id, col, t.weight});
+      if (t.weight > 0) p.markers.push_back({*id, col, t.weight});
+    }
+  } else {
+    for (int m = 0; m < model.numMarkers(); ++m) {
+      const int col = markers.marker(model.markers()[m].name);
+      if (col >= 0) p.markers.push_back({model::MarkerId{m}, col, 1.0});
+    }
+    p.reportedMarkers = p.markers;
+  }
+  if (p.markers.empty())
+    throw InputError(inputMessage(markers.source, "",
+        fmt::format("no marker with a positive weight is both in model '{}' and in the marker file{}", model.name(),
+                    tasks ? " among the applied IK marker tasks" : "")));
+
+  if (tasks) {
+    bool fromFile = false;
+    for (const auto& t : tasks->coordinates) fromFile |= t.apply && t.weight > 0 && t.valueType == io::IKCoordinateTask::ValueType::FromFile;
+    if (fromFile) {
+      if (!coordinateFile) throw InputError(inputMessage(markers.source, "", "a from_file coordinate task needs a coordinate file"));
+      p.coordinateReference = *coordinateFile;
+      for (Eigen::Index c = 0; c < static_cast<Eigen::Index>(p.coordinateReference.labels.size()); ++c) {
+        const auto id = model.findCoordinate(p.coordinateReference.labels[c]);
+        if (id && coordinateFile->inDegrees && isRotational(model.coordinate(*id))) p.coordinateReference.data.col(c) *= kRadPerDeg;
+      }
+      p.coordinateReference.inDegrees = false;
+    }
+    for (const auto& t : tasks->coordinates) {
+      if (!t.apply || t.weight <= 0) continue;
+      const model::CoordinateId id = model.requireCoordinate(t.name, "IK coordinate task");
+      IKCoordinateTarget c{id, t.weight, model.coordinate(id).defaultValue, -1};
+      if (t.valueType == io::IKCoordinateTask::ValueType::ManualValue)
+        c.value = isRotational(model.coordinate(id)) ? t.value * kRadPerDeg : t.value;
+      else if (t.valueType == io::IKCoordinateTask::ValueType::FromFile)
+        c.column = p.coordinateReference.requireColumn(t.name);
+      p.coordinates.push_back(c);
+    }
+  }
+  return p;
+}
+
+IKWorkspace::IKWorkspace(const Model& model, const IKProblem& problem) {
+  const int nc = model.numCoordinates();
+  for (int i = 0; i < nc; ++i) {
+    const auto& c = model.coordinates()[i];
+    if (!c.locked && !c.prescribed && !c.dependent) free.push_back(i);
+  }
+  const Eigen::Index nf = static_cast<Eigen::Index>(free.size());
+  const Eigen::Index nr = 3 * static_cast<Eigen::Index>(problem.markers.size()) + static_cast<Eigen::Index>(problem.coordinates.size());
+  dq_dz = Eigen::MatrixXd::Zero(nc, nf);
+  zLower.resize(nf);
+  zUpper.resize(nf);
+  for (Eigen::Index k = 0; k < nf; ++k) {
+    const auto& c = model.coordinates()[free[k]];
+    dq_dz(free[k], k) = 1.0;
+    zLower[k] = c.clamped ? c.rangeMin : -std::numeric_limits<double>::infinity();
+    zUpper[k] = c.clamped ? c.rangeMax : std::numeric_limits<double>::infinity();
+  }
+  z.resize(nf);
+  zTrial.resize(nf);
+  step.resize(nf);
+  gradient.resize(nf);
+  residual.resize(nr);
+  residualTrial.resize(nr);
+  coordinateGoal.resize(static_cast<Eigen::Index>(problem.coordinates.size()));
+  jacobian.resize(nr, nf);
+  hessian.resize(nf, nf);
+  system.resize(nf, nf);
+  ldlt = Eigen::LDLT<Eigen::MatrixXd>(nf);
+  qTrial.resize(nc);
+  present.assign(problem.markers.size(), 0);
+  atBound.assign(free.size(), 0);
+}
+
+FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& problem, IKWorkspace& ws,
+                         const io::MarkerTable& markers, Eigen::Index frame) {
+  FrameStatus st;
+  const Eigen::Index nf = static_cast<Eigen::Index>(ws.free.size());
+  for (int i = 0; i < model.numCoordinates(); ++i) {
+    const auto& c = model.coordinates()[i];
+    if (c.locked || c.prescribed) data.q[i] = c.defaultValue;
+  }
+  for (size_t i = 0; i < problem.markers.size(); ++i) ws.present[i] = markerPresent(markers, frame, problem.markers[i].column);
+  for (size_t j = 0; j < problem.coordinates.size(); ++j) {
+    const auto& c = problem.coordinates[j];
+    ws.coordinateGoal[static_cast<Eigen::Index>(j)] =
+        c.column >= 0 ? interpolate(problem.coordinateReference, c.column, markers.time[frame]) : c.value;
+  }
+  for (Eigen::Index k = 0; k < nf; ++k) ws.z[k] = std::clamp(data.q[ws.free[k]], ws.zLower[k], ws.zUpper[k]);
+
+  setCoordinates(model, data, ws, ws.z);
+  calcResidual(model, data, problem, ws, markers, frame, ws.residual);
+  double cost = ws.residual.squaredNorm();
+  double lambda = 1e-3;
+  const int maxIterations = problem.maxIterations;
+  while (st.iterations < maxIterations) {
+    ++st.iterations;
+    calcResidualJacobian(model, data, problem, ws);
+    ws.gradient.noalias() = ws.jacobian.transpose() * ws.residual;
+    ws.hessian.noalias() = ws.jacobian.transpose() * ws.jacobian;
+    // Variables on a bound that the descent direction pushes outward are held there.
+    for (Eigen::Index k = 0; k < nf; ++k)
+      ws.atBound[k] = (ws.z[k] <= ws.zLower[k] && ws.gradient[k] > 0) || (ws.z[k] >= ws.zUpper[k] && ws.gradient[k] < 0);
+    double gradNorm = 0, diagMax = 0;
+    for (Eigen::Index k = 0; k < nf; ++k) {
+      if (!ws.atBound[k]) gradNorm = std::max(gradNorm, std::abs(ws.gradient[k]));
+      diagMax = std::max(diagMax, ws.hessian(k, k));
+    }
+    if (gradNorm <= 1e-30) { st.converged = true; break; }
+
+    bool accepted = false;
+    double costTrial = cost;
+    while (lambda < 1e12) {
+      ws.system = ws.hessian;
+      for (Eigen::Index k = 0; k < nf; ++k) ws.system(k, k) += lambda * std::max(ws.hessian(k, k), 1e-9 * diagMax + 1e-30);
+      for (Eigen::Index k = 0; k < nf; ++k) {
+        if (!ws.atBound[k]) continue;
+        ws.system.row(k).setZero();
+        ws.system.col(k).setZero();
+        ws.system(k, k) = 1.0;
+      }
+      ws.step = -ws.gradient;
+      for (Eigen::Index k = 0; k < nf; ++k)
+        if (ws.atBound[k]) ws.step[k] = 0;
+      ws.ldlt.compute(ws.system);
+      ws.ldlt.solveInPlace(ws.step);
+      for (Eigen::Index k = 0; k < nf; ++k) ws.zTrial[k] = std::clamp(ws.z[k] + ws.step[k], ws.zLower[k], ws.zUpper[k]);
+      setCoordinates(model, data, ws, ws.zTrial);
+      calcResidual(model, data, problem, ws, markers, frame, ws.residualTrial);
+      costTrial = ws.residualTrial.squaredNorm();
+      if (costTrial <= cost) { accepted = true; break; }
+      lambda *= 10;
+    }
+    if (!accepted) {
+      // No decrease even with tiny steps: the minimum is reached to rounding when the
+      // gradient is negligible against the cost curvature; otherwise report failure.
+      setCoordinates(model, data, ws, ws.z);
+      st.converged = gradNorm <= 1e-12 * std::max(1.0, diagMax);
+      break;
+    }
+    const double stepMax = (ws.zTrial - ws.z).lpNorm<Eigen::Infinity>();
+    const double decrease = cost - costTrial;
+    ws.z.swap(ws.zTrial);
+    ws.residual.swap(ws.residualTrial);
+    cost = costTrial;
+    lambda = std::max(lambda * 0.1, 1e-9);
+    if (stepMax <= problem.tolerance || decrease <= 1e-15 * cost) { st.converged = true; break; }
+  }
+  st.cost = cost;
+  return st;
+}
+
+MarkerErrors calcMarkerErrors(const Model& model, const Data& data, const IKProblem& problem,
+                              const io::MarkerTable& markers, Eigen::Index frame) {
+  MarkerErrors e;
+  double maxSq = 0;
+  for (const auto& t : problem.reportedMarkers) {
+    if (!markerPresent(markers, frame, t.column)) continue;
+    const SimTK::Vec3& x = data.markers_G[t.marker.value];
+    double sq = 0;
+    for (int a = 0; a < 3; ++a) sq += (x[a] - markers.xyz(frame, 3 * t.column + a)) * (x[a] - markers.xyz(frame, 3 * t.column + a));
+    e.totalSquared += sq;
+    maxSq = std::max(maxSq, sq);
+    ++e.count;
+  }
+  e.rms = e.count ? std::sqrt(e.totalSquared / e.count) : 0.0;
+  e.max = std::sqrt(maxSq);
+  return e;
+}
+
+double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const io::MarkerTable& markers, Eigen::Index frame) {
+  calcPositionKinematics(model, data);
+  calcMarkerPositions(model, data);
+  double cost = 0;
+  for (const auto& t : problem.markers) {
+    if (!markerPresent(markers, frame, t.column)) continue;
+    const SimTK::Vec3& x = data.markers_G[t.marker.value];
+    for (int a = 0; a < 3; ++a) cost += t.weight * std::pow(x[a] - markers.xyz(frame, 3 * t.column + a), 2);
+  }
+  for (const auto& c : problem.coordinates) {
+    const double goal = c.column >= 0 ? interpolate(problem.coordinateReference, c.column, markers.time[frame]) : c.value;
+    cost += c.weight * std::pow(data.q[c.coordinate.value] - goal, 2);
+  }
+  return cost;
+}
+
+Eigen::VectorXd coordinatesFromTable(const Model& model, const io::Table& table, Eigen::Index row) {
+  Eigen::VectorXd q(model.numCoordinates());
+  for (int i = 0; i < model.numCoordinates(); ++i) {
+    const auto& c = model.coordinates()[i];
+    const int col = table.column(c.name);
+    if (col < 0) { q[i] = c.defaultValue; continue; }
+    q[i] = table.data(row, col) * (table.inDegrees && isRotational(c) ? kRadPerDeg : 1.0);
+  }
+  return q;
+}
+
+std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end) {
+  const auto& t = markers.time;
+  if (t.empty()) throw InputError(inputMessage(markers.source, "", "the marker file has no frames"));
+  const double half = t.size() > 1 ? 0.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
+  if (!(start <= end) || start < t.front() - half - 1e-9 || end > t.back() + half + 1e-9)
+    throw InputError(inputMessage(markers.source, "",
+        fmt::format("time range {}–{} s is not within the marker data ({}–{} s)", start, end, t.front(), t.back())));
+  auto nearest = [&](double time) {
+    const auto it = std::lower_bound(t.begin(), t.end(), time);
+    if (it == t.begin()) return Eigen::Index(0);
+    if (it == t.end()) return static_cast<Eigen::Index>(t.size() - 1);
+    const Eigen::Index i = it - t.begin();
+    return (t[i] - time < time - t[i - 1]) ? i : i - 1;
+  };
+  return {nearest(start), nearest(end)};
+}
+
+namespace {
+
+io::Table makeErrorTable() {
+  io::Table e;
+  e.name = "Model Marker Errors from IK";
+  e.labels = {"total_squared_error", "marker_error_RMS", "marker_error_max"};
+  e.inDegrees = false;
+  return e;
+}
+
+}  // namespace
+
+IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+                              double start, double end) {
+  const auto [first, last] = frameRange(markers, start, end);
+  const Eigen::Index n = last - first + 1;
+  const int nc = model.numCoordinates();
+  IKResult res;
+  res.coordinates.name = "Coordinates";
+  res.coordinates.inDegrees = true;
+  res.coordinates.comments = {"Units are S.I. units (second, meters, Newtons, ...)", "Angles are in degrees."};
+  for (const auto& c : model.coordinates()) res.coordinates.labels.push_back(c.name);
+  res.coordinates.data.resize(n, nc);
+  res.markerErrors = makeErrorTable();
+  res.markerErrors.data.resize(n, 3);
+  res.status.resize(static_cast<size_t>(n));
+
+  Data data(model);
+  IKWorkspace ws(model, problem);
+  IKProblem firstProblem = problem;
+  firstProblem.maxIterations = std::max(problem.maxIterations, 2000);  // the first frame starts from the default pose
+  for (Eigen::Index f = first; f <= last; ++f) {
+    const Eigen::Index row = f - first;
+    res.status[row] = solveIKFrame(model, data, f == first ? firstProblem : problem, ws, markers, f);
+    const MarkerErrors e = calcMarkerErrors(model, data, problem, markers, f);
+    res.coordinates.time.push_back(markers.time[f]);
+    res.markerErrors.time.push_back(markers.time[f]);
+    for (int i = 0; i < nc; ++i)
+      res.coordinates.data(row, i) = data.q[i] / (isRotational(model.coordinates()[i]) ? kRadPerDeg : 1.0);
+    res.markerErrors.data.row(row) << e.totalSquared, e.rms, e.max;
+  }
+  return res;
+}
+
+io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+                               const io::Table& coordinates) {
+  io::Table e = makeErrorTable();
+  e.data.resize(coordinates.rows(), 3);
+  Data data(model);
+  const auto& t = markers.time;
+  const double half = t.size() > 1 ? 0.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1e-9;
+  for (Eigen::Index r = 0; r < coordinates.rows(); ++r) {
+    const double time = coordinates.time[r];
+    const auto it = std::lower_bound(t.begin(), t.end(), time - half);
+    if (it == t.end() || std::abs(*it - time) > half)
+      throw InputError(inputMessage(coordinates.source, "", fmt::format("time {} s has no frame in marker file {}", time, markers.source)));
+    const Eigen::Index f = it - t.begin();
+    data.q = coordinatesFromTable(model, coordinates, r);
+    calcPositionKinematics(model, data);
+    calcMarkerPositions(model, data);
+    const MarkerErrors m = calcMarkerErrors(model, data, problem, markers, f);
+    e.time.push_back(time);
+    e.data.row(r) << m.totalSquared, m.rms, m.max;
+  }
+  return e;
+}
+
+}  // namespace myoknee::mechanics

@@ -1,0 +1,312 @@
+// Inverse kinematics: the chain-rule Jacobian, recovery of known coordinates on the demo model,
+// and reference checks against OpenSim/COMAK IK results on the shared data.
+#include "myoknee/demo/demo_model.h"
+#include "myoknee/error.h"
+#include "myoknee/io/ik_settings.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/io/trc.h"
+#include "myoknee/mechanics/inverse_kinematics.h"
+#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/model/data.h"
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+using namespace myoknee;
+using mechanics::IKProblem;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// The demo leg with hip rotation made a coupler-dependent function of knee flexion.
+model::ModelSpec demoWithCoupler() {
+  model::ModelSpec s = demo::makeDemoLegSpec();
+  model::CouplerConstraintSpec c;
+  c.name = "hip_rotation_follows_knee";
+  c.independentCoordinates = {"knee_angle_r"};
+  c.dependentCoordinate = "hip_rotation_r";
+  c.function.kind = model::FunctionSpec::Kind::Polynomial;
+  c.function.coefficients = {0.1, -0.2, 0.05};
+  c.scaleFactor = 1.5;
+  s.couplers.push_back(c);
+  return s;
+}
+
+/// Noise-free markers of the demo trial's true coordinates (couplers applied to the truth).
+io::MarkerTable exactMarkers(const model::Model& m, const io::Table& truth, Eigen::MatrixXd& qTrue) {
+  model::Data d(m);
+  io::MarkerTable mk;
+  mk.source = "<exact>";
+  for (const auto& mm : m.markers()) mk.markers.push_back(mm.name);
+  mk.time = truth.time;
+  mk.xyz.resize(truth.rows(), 3 * m.numMarkers());
+  qTrue.resize(truth.rows(), m.numCoordinates());
+  for (Eigen::Index r = 0; r < truth.rows(); ++r) {
+    d.q = mechanics::coordinatesFromTable(m, truth, r);
+    mechanics::applyCouplers(m, d.q);
+    qTrue.row(r) = d.q.transpose();
+    mechanics::calcPositionKinematics(m, d);
+    mechanics::calcMarkerPositions(m, d);
+    for (int i = 0; i < m.numMarkers(); ++i)
+      for (int a = 0; a < 3; ++a) mk.xyz(r, 3 * i + a) = d.markers_G[i][a];
+  }
+  return mk;
+}
+
+double degreesOrMetres(const model::Coordinate& c) { return c.motionType == model::MotionType::Rotational ? 1 / kDeg : 1.0; }
+
+}  // namespace
+
+TEST(InverseKinematics, ResidualJacobianWithCouplerMatchesFiniteDifferences) {
+  auto m = model::compile(demoWithCoupler());
+  ASSERT_EQ(m->couplers().size(), 1u);
+  auto trial = demo::makeDemoTrial(*m, 0.2);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  mechanics::IKWorkspace ws(*m, p);
+  ASSERT_EQ(ws.free.size(), 10u);  // hip_rotation_r is dependent
+  model::Data d(*m);
+  d.q = mechanics::coordinatesFromTable(*m, trial.coordinates, 5);
+  // Full marker positions as functions of the free variables z, with couplers applied.
+  auto markersAt = [&](const Eigen::VectorXd& z) {
+    for (size_t k = 0; k < ws.free.size(); ++k) d.q[ws.free[k]] = z[k];
+    mechanics::applyCouplers(*m, d.q);
+    mechanics::calcPositionKinematics(*m, d);
+    mechanics::calcMarkerPositions(*m, d);
+    Eigen::VectorXd x(3 * m->numMarkers());
+    for (int i = 0; i < m->numMarkers(); ++i)
+      for (int a = 0; a < 3; ++a) x[3 * i + a] = d.markers_G[i][a];
+    return x;
+  };
+  Eigen::VectorXd z(ws.free.size());
+  for (size_t k = 0; k < ws.free.size(); ++k) z[k] = d.q[ws.free[k]];
+  markersAt(z);
+  mechanics::calcMarkerJacobian(*m, d);
+  // Chain rule: ∂x/∂z = ∂x/∂q · ∂q/∂z with the coupler slope on the dependent row.
+  Eigen::MatrixXd dq_dz = Eigen::MatrixXd::Zero(m->numCoordinates(), z.size());
+  for (Eigen::Index k = 0; k < z.size(); ++k) dq_dz(ws.free[k], k) = 1;
+  const auto& c = m->couplers()[0];
+  dq_dz.row(c.dependent.value) = c.scale * c.function->calc(d.q[c.independent.value], 1) * dq_dz.row(c.independent.value);
+  const Eigen::MatrixXd J = d.markerJacobian * dq_dz;
+  double worst = 0;
+  for (Eigen::Index k = 0; k < z.size(); ++k) {
+    const double h = 1e-6;
+    Eigen::VectorXd zp = z, zm = z;
+    zp[k] += h;
+    zm[k] -= h;
+    const Eigen::VectorXd fd = (markersAt(zp) - markersAt(zm)) / (2 * h);
+    worst = std::max(worst, (fd - J.col(k)).lpNorm<Eigen::Infinity>());
+  }
+  std::printf("marker Jacobian with coupler vs central differences: max |diff| = %.3g m/rad\n", worst);
+  EXPECT_LT(worst, 1e-7);
+}
+
+TEST(InverseKinematics, RecoversExactCoordinatesOnDemoModel) {
+  auto m = model::compile(demoWithCoupler());
+  auto trial = demo::makeDemoTrial(*m, 0.5);
+  Eigen::MatrixXd qTrue;
+  io::MarkerTable mk = exactMarkers(*m, trial.coordinates, qTrue);
+  IKProblem p = mechanics::makeIKProblem(*m, mk, nullptr);
+  auto res = mechanics::runInverseKinematics(*m, mk, p, mk.time.front(), mk.time.back());
+  ASSERT_EQ(res.coordinates.rows(), static_cast<Eigen::Index>(mk.time.size()));
+  double worst = 0;
+  int maxIter = 0;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
+    EXPECT_TRUE(res.status[r].converged) << "frame " << r << " iterations " << res.status[r].iterations;
+    maxIter = std::max(maxIter, res.status[r].iterations);
+    const Eigen::VectorXd q = mechanics::coordinatesFromTable(*m, res.coordinates, r);
+    worst = std::max(worst, (q - qTrue.row(r).transpose()).lpNorm<Eigen::Infinity>());
+  }
+  std::printf("noise-free demo IK: max |q - q_true| = %.3g (rad or m), max iterations %d (first frame %d)\n", worst, maxIter,
+              res.status[0].iterations);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(res.markerErrors.data.col(2).maxCoeff(), 1e-8);
+}
+
+TEST(InverseKinematics, NoisyMarkersGivePlausibleCoordinatesAndKeepBounds) {
+  auto m = model::compile(demo::makeDemoLegSpec());
+  auto trial = demo::makeDemoTrial(*m, 1.0);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  // Drop one marker in a few frames: NaN samples are skipped.
+  for (int r = 10; r < 20; ++r) trial.markers.xyz.block<1, 3>(r, 0).setConstant(std::nan(""));
+  auto res = mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 1.0);
+  double worstAngle = 0, worstTrans = 0;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
+    EXPECT_TRUE(res.status[r].converged) << "frame " << r;
+    const Eigen::VectorXd q = mechanics::coordinatesFromTable(*m, res.coordinates, r);
+    const Eigen::VectorXd qt = mechanics::coordinatesFromTable(*m, trial.coordinates, r);
+    for (int i = 0; i < m->numCoordinates(); ++i) {
+      const auto& c = m->coordinates()[i];
+      if (c.clamped) {
+        EXPECT_GE(q[i], c.rangeMin - 1e-12);
+        EXPECT_LE(q[i], c.rangeMax + 1e-12);
+      }
+      if (c.motionType == model::MotionType::Rotational) worstAngle = std::max(worstAngle, std::abs(q[i] - qt[i]) / kDeg);
+      else worstTrans = std::max(worstTrans, std::abs(q[i] - qt[i]));
+    }
+  }
+  std::printf("1 mm noise demo IK: max angle error %.3f deg, max translation error %.2f mm, mean RMS %.3f mm\n", worstAngle,
+              1e3 * worstTrans, 1e3 * res.markerErrors.data.col(1).mean());
+  EXPECT_LT(worstAngle, 3.0);
+  EXPECT_LT(worstTrans, 0.003);
+  // The RMS marker error of a least-squares fit to 1 mm (SD per axis) noise: below sqrt(3) mm.
+  EXPECT_LT(res.markerErrors.data.col(1).mean(), 0.0018);
+}
+
+TEST(InverseKinematics, ClampedCoordinateStaysAtBound) {
+  auto spec = demo::makeDemoLegSpec();
+  auto m0 = model::compile(spec);
+  auto trial = demo::makeDemoTrial(*m0, 0.3);
+  // Narrow the knee range below the motion: the solution must sit on the bound.
+  for (auto& c : spec.coordinates)
+    if (c.name == "knee_angle_r") { c.rangeMin = 0.0; c.rangeMax = 0.2; }
+  auto m = model::compile(spec);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  auto res = mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 0.3);
+  const int k = m->findCoordinate("knee_angle_r")->value;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
+    EXPECT_TRUE(res.status[r].converged) << "frame " << r;
+    EXPECT_LE(res.coordinates.data(r, k) * kDeg, 0.2 + 1e-12);
+    EXPECT_GE(res.coordinates.data(r, k) * kDeg, -1e-12);
+  }
+}
+
+TEST(InverseKinematics, BadInputIsAnInputError) {
+  auto m = model::compile(demo::makeDemoLegSpec());
+  auto trial = demo::makeDemoTrial(*m, 0.2);
+  io::MarkerTable none = trial.markers;
+  for (auto& n : none.markers) n += "_other";
+  EXPECT_THROW(mechanics::makeIKProblem(*m, none, nullptr), InputError);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  EXPECT_THROW(mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 5.0), InputError);
+  io::IKTaskSet tasks;
+  tasks.coordinates.push_back({"no_such_coordinate", true, 1.0, io::IKCoordinateTask::ValueType::DefaultValue, 0.0});
+  EXPECT_THROW(mechanics::makeIKProblem(*m, trial.markers, &tasks), InputError);
+}
+
+TEST(InverseKinematics, CoordinateTaskPullsTowardsManualValue) {
+  auto m = model::compile(demo::makeDemoLegSpec());
+  auto trial = demo::makeDemoTrial(*m, 0.1);
+  io::IKTaskSet tasks;
+  for (const auto& mm : m->markers()) tasks.markers.push_back({mm.name, true, 1.0});
+  tasks.coordinates.push_back({"ankle_angle_r", true, 1e6, io::IKCoordinateTask::ValueType::ManualValue, 20.0});
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, &tasks);
+  auto res = mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 0.1);
+  const int k = m->findCoordinate("ankle_angle_r")->value;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) EXPECT_NEAR(res.coordinates.data(r, k), 20.0, 0.05);
+}
+
+// ---- Reference checks on the shared data. ----
+
+namespace {
+
+struct JamWalking {
+  std::unique_ptr<const model::Model> model;
+  io::IKSettings settings;
+  io::MarkerTable markers;
+  io::Table reference, referenceErrors;
+  IKProblem problem;
+};
+
+JamWalking loadJamWalking(bool withCouplers) {
+  JamWalking j;
+  model::ModelSpec spec = io::readOsim(test::dataPath("jam-walking/model/lenhart2015.osim"));
+  io::readMarkerSet(test::dataPath("jam-walking/model/lenhart2015_markers.xml"), spec);
+  j.settings = io::readIKSettings(test::dataPath("jam-walking/reference/inputs/comak_inverse_kinematics_settings.xml"));
+  if (withCouplers)
+    io::addSecondaryCouplers(test::dataPath("jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml"),
+                             j.settings.secondaryCoupledCoordinate, spec);
+  j.model = model::compile(spec);
+  j.markers = io::readTrc(test::dataPath("jam-walking/motion/overground_17.trc"));
+  j.reference = io::readSto(test::dataPath("jam-walking/reference/results/comak-inverse-kinematics/overground_17_ik.mot"));
+  j.referenceErrors = io::readSto(test::dataPath("jam-walking/reference/results/comak-inverse-kinematics/walking_ik_marker_errors.sto"));
+  j.problem = mechanics::makeIKProblem(*j.model, j.markers, &j.settings.tasks);
+  return j;
+}
+
+}  // namespace
+
+TEST(InverseKinematicsReference, JamWalkingMarkerErrorsAtOpenSimCoordinates) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/walking_ik_marker_errors.sto");
+  JamWalking j = loadJamWalking(false);
+  std::printf("tracked markers: %zu of %d model markers, %zu in the trc\n", j.problem.markers.size(), j.model->numMarkers(),
+              j.markers.markers.size());
+  const io::Table ours = mechanics::calcMarkerErrorTable(*j.model, j.markers, j.problem, j.reference);
+  ASSERT_EQ(ours.rows(), j.referenceErrors.rows());
+  double dTotal = 0, dRms = 0, dMax = 0;
+  for (Eigen::Index r = 0; r < ours.rows(); ++r) {
+    ASSERT_NEAR(ours.time[r], j.referenceErrors.time[r], 1e-9);
+    dTotal = std::max(dTotal, std::abs(ours.data(r, 0) - j.referenceErrors.data(r, 0)));
+    dRms = std::max(dRms, std::abs(ours.data(r, 1) - j.referenceErrors.data(r, 1)));
+    dMax = std::max(dMax, std::abs(ours.data(r, 2) - j.referenceErrors.data(r, 2)));
+  }
+  std::printf("jam-walking, %ld frames: max |dRMS| = %.4f mm, max |dmax| = %.4f mm, max |dtotal| = %.3g m^2\n",
+              static_cast<long>(ours.rows()), 1e3 * dRms, 1e3 * dMax, dTotal);
+  std::printf("frame 0: ours total %.8f RMS %.8f max %.8f; OpenSim %.8f %.8f %.8f\n", ours.data(0, 0), ours.data(0, 1),
+              ours.data(0, 2), j.referenceErrors.data(0, 0), j.referenceErrors.data(0, 1), j.referenceErrors.data(0, 2));
+  EXPECT_LT(dRms, 1e-4);
+  EXPECT_LT(dMax, 1e-4);
+}
+
+TEST(InverseKinematicsReference, DISABLED_JamWalkingPerMarkerDump) {
+  JamWalking j = loadJamWalking(false);
+  model::Data d(*j.model);
+  const io::Table ours = mechanics::calcMarkerErrorTable(*j.model, j.markers, j.problem, j.reference);
+  for (int r : {0, 50, 100, 200, 300, 400, 470}) {
+    d.q = mechanics::coordinatesFromTable(*j.model, j.reference, r);
+    mechanics::calcPositionKinematics(*j.model, d);
+    mechanics::calcMarkerPositions(*j.model, d);
+    const double diff = ours.data(r, 0) - j.referenceErrors.data(r, 0);
+    std::printf("frame %d: dtotal %.6g sqrt %.3f mm; dmax %.4f mm; closest: ", r, diff, 1e3 * std::sqrt(std::abs(diff)),
+                1e3 * (ours.data(r, 2) - j.referenceErrors.data(r, 2)));
+    std::vector<std::pair<double, std::string>> c;
+    for (const auto& t : j.problem.markers) {
+      const Eigen::Vector3d x(d.markers_G[t.marker.value][0], d.markers_G[t.marker.value][1], d.markers_G[t.marker.value][2]);
+      const double e2 = (x - j.markers.position(r, t.column)).squaredNorm();
+      c.push_back({std::abs(e2 - diff), j.model->marker(t.marker).name});
+    }
+    std::sort(c.begin(), c.end());
+    for (int k = 0; k < 3; ++k) std::printf("%s %.3g  ", c[k].second.c_str(), c[k].first);
+    std::printf("\n");
+  }
+}
+
+TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml");
+  // COMAK's IK model: the knee's secondary coordinates follow knee_flex_r through the coupler
+  // functions COMAK fitted (the same model OpenSim solved).
+  JamWalking j = loadJamWalking(true);
+  model::Data d(*j.model);
+  mechanics::IKWorkspace ws(*j.model, j.problem);
+  const int nc = j.model->numCoordinates();
+  Eigen::VectorXd worst = Eigen::VectorXd::Zero(nc);
+  double worstRatio = 0;
+  for (int r : {0, 60, 120, 240, 360, 472}) {
+    const Eigen::VectorXd qRef = mechanics::coordinatesFromTable(*j.model, j.reference, r);
+    const Eigen::Index f = mechanics::frameRange(j.markers, j.reference.time[r], j.reference.time[r]).first;
+    d.q = qRef;
+    const double costRef = mechanics::calcIKCost(*j.model, d, j.problem, j.markers, f);
+    d.q = qRef;
+    const auto t0 = std::chrono::steady_clock::now();
+    const mechanics::FrameStatus st = mechanics::solveIKFrame(*j.model, d, j.problem, ws, j.markers, f);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("frame %3d: OpenSim cost %.6e, ours %.6e (ratio %.5f), converged %d in %d iterations, %.2f ms\n", r, costRef,
+                st.cost, st.cost / costRef, st.converged, st.iterations, ms);
+    EXPECT_TRUE(st.converged);
+    worstRatio = std::max(worstRatio, st.cost / costRef);
+    for (int i = 0; i < nc; ++i)
+      worst[i] = std::max(worst[i], std::abs(d.q[i] - qRef[i]) * degreesOrMetres(j.model->coordinates()[i]));
+  }
+  std::printf("largest |ours - OpenSim| per coordinate over those frames (deg or m):\n");
+  for (int i = 0; i < nc; ++i)
+    if (worst[i] > 1e-3) std::printf("  %s %.4f\n", j.model->coordinates()[i].name.c_str(), worst[i]);
+  EXPECT_LE(worstRatio, 1.0 + 1e-4);
+}
