@@ -281,9 +281,11 @@ TEST(InverseKinematicsReference, DISABLED_JamWalkingPerMarkerDump) {
 TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
   MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
   MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml");
-  // COMAK's IK model: the knee's secondary coordinates follow knee_flex_r through the coupler
-  // functions COMAK fitted (the same model OpenSim solved).
-  JamWalking j = loadJamWalking(true);
+  // The reference .mot does not follow COMAK's secondary coupler functions (knee_tx_r differs by
+  // 2 cm from the spline at frame 0; the patella stays at its defaults, which it would only do if
+  // it were free and unobserved), so the reference IK ran with free secondary coordinates:
+  // solve the same problem.
+  JamWalking j = loadJamWalking(false);
   model::Data d(*j.model);
   mechanics::IKWorkspace ws(*j.model, j.problem);
   const int nc = j.model->numCoordinates();
@@ -302,6 +304,11 @@ TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
                 st.cost, st.cost / costRef, st.converged, st.iterations, ms);
     EXPECT_TRUE(st.converged);
     worstRatio = std::max(worstRatio, st.cost / costRef);
+    for (const char* n : {"ankle_flex_l", "subt_angle_l", "pro_sup_l", "ankle_flex_r"}) {
+      const auto& c = j.model->coordinate(*j.model->findCoordinate(n));
+      const int i = j.model->findCoordinate(n)->value;
+      std::printf("    %s ours %.3f ref %.3f range [%.2f %.2f] deg\n", n, d.q[i] / kDeg, qRef[i] / kDeg, c.rangeMin / kDeg, c.rangeMax / kDeg);
+    }
     for (int i = 0; i < nc; ++i)
       worst[i] = std::max(worst[i], std::abs(d.q[i] - qRef[i]) * degreesOrMetres(j.model->coordinates()[i]));
   }
@@ -309,4 +316,21 @@ TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
   for (int i = 0; i < nc; ++i)
     if (worst[i] > 1e-3) std::printf("  %s %.4f\n", j.model->coordinates()[i].name.c_str(), worst[i]);
   EXPECT_LE(worstRatio, 1.0 + 1e-4);
+}
+
+TEST(InverseKinematicsReference, DISABLED_JamWalkingStartDump) {
+  JamWalking j = loadJamWalking(true);
+  model::Data d(*j.model);
+  const Eigen::VectorXd qRef = mechanics::coordinatesFromTable(*j.model, j.reference, 0);
+  d.q = qRef;
+  std::printf("cost at reference %.6e\n", mechanics::calcIKCost(*j.model, d, j.problem, j.markers, 0));
+  d.q = qRef;
+  mechanics::applyCouplers(*j.model, d.q);
+  for (int i = 0; i < j.model->numCoordinates(); ++i) {
+    const auto& c = j.model->coordinates()[i];
+    if (std::abs(d.q[i] - qRef[i]) > 1e-6 || (c.clamped && (qRef[i] < c.rangeMin || qRef[i] > c.rangeMax)) || c.locked)
+      std::printf("  %s ref %.6f coupled %.6f range [%.4f %.4f] clamped %d locked %d dependent %d\n", c.name.c_str(), qRef[i], d.q[i],
+                  c.rangeMin, c.rangeMax, c.clamped, c.locked, c.dependent);
+  }
+  std::printf("cost with couplers applied %.6e\n", mechanics::calcIKCost(*j.model, d, j.problem, j.markers, 0));
 }

@@ -181,16 +181,24 @@ void readSpatialTransform(OsimContext& ctx, pugi::xml_node joint, JointSpec& j) 
   }
 }
 
-// Motion types derived as OpenSim 4 does: from the axes that use each coordinate.
+// Motion types derived as OpenSim 4 does: from the axes that use each coordinate. A coordinate
+// that drives both rotations and translations, or drives an axis through a function other than
+// a LinearFunction (e.g. the SimmSpline y = -x of mirrored left-leg joints), is Coupled, and
+// OpenSim then writes it in .mot files without conversion to degrees (seen in the COMAK IK
+// output of lenhart2015: ankle_flex_l and subt_angle_l are in radians).
 void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& coords,
                        const std::vector<bool>& explicitType) {
   for (std::size_t k = 0; k < coords.size(); ++k) {
     if (explicitType[k]) continue;
-    bool rot = false, trans = false;
+    bool rot = false, trans = false, nonlinear = false;
     for (int i = 0; i < 6; ++i)
       for (const auto& c : j.axes[i].coordinates)
-        if (c == coords[k].name) (i < 3 ? rot : trans) = true;
-    coords[k].motionType = (rot && trans) ? MotionType::Coupled : (trans ? MotionType::Translational : MotionType::Rotational);
+        if (c == coords[k].name) {
+          (i < 3 ? rot : trans) = true;
+          nonlinear |= j.axes[i].function.kind != model::FunctionSpec::Kind::Linear;
+        }
+    coords[k].motionType = (rot && trans) || nonlinear ? MotionType::Coupled
+                                                       : (trans ? MotionType::Translational : MotionType::Rotational);
   }
 }
 
