@@ -255,29 +255,6 @@ TEST(InverseKinematicsReference, JamWalkingMarkerErrorsAtOpenSimCoordinates) {
   EXPECT_LT(dMax, 1e-4);
 }
 
-TEST(InverseKinematicsReference, DISABLED_JamWalkingPerMarkerDump) {
-  JamWalking j = loadJamWalking(false);
-  model::Data d(*j.model);
-  const io::Table ours = mechanics::calcMarkerErrorTable(*j.model, j.markers, j.problem, j.reference);
-  for (int r : {0, 50, 100, 200, 300, 400, 470}) {
-    d.q = mechanics::coordinatesFromTable(*j.model, j.reference, r);
-    mechanics::calcPositionKinematics(*j.model, d);
-    mechanics::calcMarkerPositions(*j.model, d);
-    const double diff = ours.data(r, 0) - j.referenceErrors.data(r, 0);
-    std::printf("frame %d: dtotal %.6g sqrt %.3f mm; dmax %.4f mm; closest: ", r, diff, 1e3 * std::sqrt(std::abs(diff)),
-                1e3 * (ours.data(r, 2) - j.referenceErrors.data(r, 2)));
-    std::vector<std::pair<double, std::string>> c;
-    for (const auto& t : j.problem.markers) {
-      const Eigen::Vector3d x(d.markers_G[t.marker.value][0], d.markers_G[t.marker.value][1], d.markers_G[t.marker.value][2]);
-      const double e2 = (x - j.markers.position(r, t.column)).squaredNorm();
-      c.push_back({std::abs(e2 - diff), j.model->marker(t.marker).name});
-    }
-    std::sort(c.begin(), c.end());
-    for (int k = 0; k < 3; ++k) std::printf("%s %.3g  ", c[k].second.c_str(), c[k].first);
-    std::printf("\n");
-  }
-}
-
 TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
   MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
   MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml");
@@ -318,19 +295,75 @@ TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
   EXPECT_LE(worstRatio, 1.0 + 1e-4);
 }
 
-TEST(InverseKinematicsReference, DISABLED_JamWalkingStartDump) {
-  JamWalking j = loadJamWalking(true);
+TEST(InverseKinematicsReference, JamWalkingMarkerJacobianMatchesFiniteDifferences) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  JamWalking j = loadJamWalking(false);
   model::Data d(*j.model);
-  const Eigen::VectorXd qRef = mechanics::coordinatesFromTable(*j.model, j.reference, 0);
-  d.q = qRef;
-  std::printf("cost at reference %.6e\n", mechanics::calcIKCost(*j.model, d, j.problem, j.markers, 0));
-  d.q = qRef;
-  mechanics::applyCouplers(*j.model, d.q);
+  const Eigen::VectorXd q0 = mechanics::coordinatesFromTable(*j.model, j.reference, 100);
+  d.q = q0;
+  mechanics::calcPositionKinematics(*j.model, d);
+  mechanics::calcMarkerJacobian(*j.model, d);
+  const Eigen::MatrixXd J = d.markerJacobian;
+  double worst = 0;
   for (int i = 0; i < j.model->numCoordinates(); ++i) {
-    const auto& c = j.model->coordinates()[i];
-    if (std::abs(d.q[i] - qRef[i]) > 1e-6 || (c.clamped && (qRef[i] < c.rangeMin || qRef[i] > c.rangeMax)) || c.locked)
-      std::printf("  %s ref %.6f coupled %.6f range [%.4f %.4f] clamped %d locked %d dependent %d\n", c.name.c_str(), qRef[i], d.q[i],
-                  c.rangeMin, c.rangeMax, c.clamped, c.locked, c.dependent);
+    Eigen::VectorXd fd(3 * j.model->numMarkers());
+    const double h = 1e-6;
+    for (int sgn : {1, -1}) {
+      d.q = q0;
+      d.q[i] += sgn * h;
+      mechanics::calcPositionKinematics(*j.model, d);
+      mechanics::calcMarkerPositions(*j.model, d);
+      for (int m = 0; m < j.model->numMarkers(); ++m)
+        for (int a = 0; a < 3; ++a) fd[3 * m + a] = (sgn == 1 ? 0.0 : fd[3 * m + a]) + sgn * d.markers_G[m][a] / (2 * h);
+    }
+    const double err = (fd - J.col(i)).lpNorm<Eigen::Infinity>();
+    if (err > 1e-6) std::printf("  %s: |J - FD| = %.3g\n", j.model->coordinates()[i].name.c_str(), err);
+    worst = std::max(worst, err);
   }
-  std::printf("cost with couplers applied %.6e\n", mechanics::calcIKCost(*j.model, d, j.problem, j.markers, 0));
+  std::printf("lenhart2015 marker Jacobian vs central differences: max |diff| = %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(InverseKinematicsReference, PsOurIKAgainstOpenSimKinematics) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  MYOKNEE_REQUIRE_DATA("ps/trc/PS_ngait_og_ss1.trc");
+  MYOKNEE_REQUIRE_DATA("ps/ik/PS_ngait_og_ss1_kinematics.mot");
+  auto m = model::compile(io::readOsim(test::dataPath("ps/models/GC5.osim")));
+  const io::MarkerTable mk = io::readTrc(test::dataPath("ps/trc/PS_ngait_og_ss1.trc"));
+  const io::Table ref = io::readSto(test::dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot"));
+  // No IK setup comes with these data: every model marker found in the trc, weight 1.
+  const IKProblem p = mechanics::makeIKProblem(*m, mk, nullptr);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto res = mechanics::runInverseKinematics(*m, mk, p, ref.time.front(), ref.time.back());
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(res.coordinates.rows(), ref.rows());
+  int notConverged = 0;
+  double worstExcess = -1e9;
+  model::Data d(*m);
+  for (Eigen::Index r = 0; r < ref.rows(); ++r) {
+    notConverged += !res.status[r].converged;
+    d.q = mechanics::coordinatesFromTable(*m, ref, r);
+    const Eigen::Index f = mechanics::frameRange(mk, ref.time[r], ref.time[r]).first;
+    const double costRef = mechanics::calcIKCost(*m, d, p, mk, f);
+    worstExcess = std::max(worstExcess, (res.status[r].cost - costRef) / costRef);
+  }
+  std::printf("ps ss1: %zu markers, %ld frames in %.1f ms (%.2f ms/frame), %d not converged; worst (ours - ref)/ref cost %.4f\n",
+              p.markers.size(), static_cast<long>(ref.rows()), ms, ms / ref.rows(), notConverged, worstExcess);
+  std::printf("RMS difference per coordinate, ours vs OpenSim (deg or m):\n");
+  for (int i = 0; i < m->numCoordinates(); ++i) {
+    const auto& c = m->coordinates()[i];
+    const int col = ref.column(c.name);
+    if (col < 0) continue;
+    double s = 0;
+    for (Eigen::Index r = 0; r < ref.rows(); ++r) {
+      const double a = mechanics::coordinatesFromTable(*m, res.coordinates, r)[i];
+      const double b = mechanics::coordinatesFromTable(*m, ref, r)[i];
+      s += std::pow((a - b) * degreesOrMetres(c), 2);
+    }
+    std::printf("  %-20s %.4f\n", c.name.c_str(), std::sqrt(s / ref.rows()));
+  }
+  EXPECT_EQ(notConverged, 0);
+  // Unknown weights and tasks behind the reference: only require that our optimum is not
+  // worse than the reference coordinates under our own (unit-weight) cost.
+  EXPECT_LE(worstExcess, 1e-6);
 }

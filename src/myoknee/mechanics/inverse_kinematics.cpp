@@ -163,6 +163,11 @@ IKWorkspace::IKWorkspace(const Model& model, const IKProblem& problem) {
   coordinateGoal.resize(static_cast<Eigen::Index>(problem.coordinates.size()));
   jacobian.resize(nr, nf);
   hessian.resize(nf, nf);
+  secondOrder = Eigen::MatrixXd::Zero(nf, nf);
+  jacobianPrev.resize(nr, nf);
+  secantS.resize(nf);
+  secantY.resize(nf);
+  secantSS.resize(nf);
   system.resize(nf, nf);
   ldlt = Eigen::LDLT<Eigen::MatrixXd>(nf);
   qTrial.resize(nc);
@@ -190,12 +195,34 @@ FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& proble
   calcResidual(model, data, problem, ws, markers, frame, ws.residual);
   double cost = ws.residual.squaredNorm();
   double lambda = 1e-3;
+  ws.secondOrder.setZero();
   const int maxIterations = problem.maxIterations;
   while (st.iterations < maxIterations) {
     ++st.iterations;
     calcResidualJacobian(model, data, problem, ws);
     ws.gradient.noalias() = ws.jacobian.transpose() * ws.residual;
+    // Second-order term Σ r_k ∇²r_k of the cost Hessian, learned by secant updates from the
+    // change of the Jacobian along accepted steps (sized as in NL2SOL, PSB update): it restores
+    // fast convergence where residuals are large and the model is weakly observed (forearm
+    // pronation from two markers), where plain Gauss–Newton converges only linearly.
+    if (st.iterations > 1) {
+      ws.secantY.noalias() = (ws.jacobian - ws.jacobianPrev).transpose() * ws.residual;
+      const double ss = ws.secantS.squaredNorm();
+      ws.secantSS.noalias() = ws.secondOrder * ws.secantS;
+      const double sSs = ws.secantS.dot(ws.secantSS);
+      const double sy = ws.secantS.dot(ws.secantY);
+      if (sSs > 0) ws.secondOrder *= std::min(1.0, std::abs(sy) / sSs);
+      ws.secantSS.noalias() = ws.secondOrder * ws.secantS;
+      ws.secantY -= ws.secantSS;  // y − S s
+      if (ss > 0) {
+        const double ys = ws.secantY.dot(ws.secantS);
+        ws.secondOrder.noalias() += (ws.secantY * ws.secantS.transpose() + ws.secantS * ws.secantY.transpose()) / ss;
+        ws.secondOrder.noalias() -= (ys / (ss * ss)) * ws.secantS * ws.secantS.transpose();
+      }
+    }
+    ws.jacobianPrev = ws.jacobian;
     ws.hessian.noalias() = ws.jacobian.transpose() * ws.jacobian;
+    ws.hessian += ws.secondOrder;
     // Variables on a bound that the descent direction pushes outward are held there.
     for (Eigen::Index k = 0; k < nf; ++k)
       ws.atBound[k] = (ws.z[k] <= ws.zLower[k] && ws.gradient[k] > 0) || (ws.z[k] >= ws.zUpper[k] && ws.gradient[k] < 0);
@@ -209,19 +236,31 @@ FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& proble
     bool accepted = false;
     double costTrial = cost;
     while (lambda < 1e12) {
-      ws.system = ws.hessian;
-      for (Eigen::Index k = 0; k < nf; ++k) ws.system(k, k) += lambda * std::max(ws.hessian(k, k), 1e-9 * diagMax + 1e-30);
-      for (Eigen::Index k = 0; k < nf; ++k) {
-        if (!ws.atBound[k]) continue;
-        ws.system.row(k).setZero();
-        ws.system.col(k).setZero();
-        ws.system(k, k) = 1.0;
+      // Active set: a variable on a bound whose step points outward is held there and the
+      // step re-solved without it, until no held-out variable remains.
+      for (Eigen::Index pass = 0; pass <= nf; ++pass) {
+        ws.system = ws.hessian;
+        for (Eigen::Index k = 0; k < nf; ++k) ws.system(k, k) += lambda * std::max(ws.hessian(k, k), 1e-9 * diagMax + 1e-30);
+        ws.step = -ws.gradient;
+        for (Eigen::Index k = 0; k < nf; ++k) {
+          if (!ws.atBound[k]) continue;
+          ws.system.row(k).setZero();
+          ws.system.col(k).setZero();
+          ws.system(k, k) = 1.0;
+          ws.step[k] = 0;
+        }
+        ws.ldlt.compute(ws.system);
+        ws.ldlt.solveInPlace(ws.step);
+        bool changed = false;
+        for (Eigen::Index k = 0; k < nf; ++k) {
+          if (ws.atBound[k]) continue;
+          if ((ws.z[k] <= ws.zLower[k] && ws.step[k] < 0) || (ws.z[k] >= ws.zUpper[k] && ws.step[k] > 0)) {
+            ws.atBound[k] = 1;
+            changed = true;
+          }
+        }
+        if (!changed) break;
       }
-      ws.step = -ws.gradient;
-      for (Eigen::Index k = 0; k < nf; ++k)
-        if (ws.atBound[k]) ws.step[k] = 0;
-      ws.ldlt.compute(ws.system);
-      ws.ldlt.solveInPlace(ws.step);
       for (Eigen::Index k = 0; k < nf; ++k) ws.zTrial[k] = std::clamp(ws.z[k] + ws.step[k], ws.zLower[k], ws.zUpper[k]);
       setCoordinates(model, data, ws, ws.zTrial);
       calcResidual(model, data, problem, ws, markers, frame, ws.residualTrial);
@@ -238,6 +277,7 @@ FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& proble
     }
     const double stepMax = (ws.zTrial - ws.z).lpNorm<Eigen::Infinity>();
     const double decrease = cost - costTrial;
+    ws.secantS = ws.zTrial - ws.z;
     ws.z.swap(ws.zTrial);
     ws.residual.swap(ws.residualTrial);
     cost = costTrial;

@@ -83,6 +83,8 @@ struct IKWorkspace {
   Eigen::VectorXd z, zTrial, zLower, zUpper, step, gradient, residual, residualTrial, coordinateGoal;
   Eigen::MatrixXd jacobian;     ///< residual rows × free
   Eigen::MatrixXd hessian, system;
+  Eigen::MatrixXd secondOrder, jacobianPrev;  ///< secant estimate of Σ r ∇²r; previous Jacobian
+  Eigen::VectorXd secantS, secantY, secantSS;
   Eigen::LDLT<Eigen::MatrixXd> ldlt;
   Eigen::VectorXd qTrial;
   std::vector<char> present, atBound;
