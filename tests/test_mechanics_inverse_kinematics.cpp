@@ -236,6 +236,10 @@ TEST(InverseKinematicsReference, JamWalkingMarkerErrorsAtOpenSimCoordinates) {
   MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
   MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/walking_ik_marker_errors.sto");
   JamWalking j = loadJamWalking(false);
+  // ankle_l turns through a SimmSpline y = -x: OpenSim makes ankle_flex_l Coupled and writes it
+  // in radians in the .mot although the header says inDegrees=yes.
+  EXPECT_EQ(j.model->coordinate(*j.model->findCoordinate("ankle_flex_l")).motionType, model::MotionType::Coupled);
+  EXPECT_EQ(j.model->coordinate(*j.model->findCoordinate("ankle_flex_r")).motionType, model::MotionType::Rotational);
   std::printf("tracked markers: %zu of %d model markers, %zu in the trc\n", j.problem.markers.size(), j.model->numMarkers(),
               j.markers.markers.size());
   const io::Table ours = mechanics::calcMarkerErrorTable(*j.model, j.markers, j.problem, j.reference);

@@ -183,7 +183,8 @@ void readSpatialTransform(OsimContext& ctx, pugi::xml_node joint, JointSpec& j) 
 
 // Motion types derived as OpenSim 4 does: from the axes that use each coordinate. A coordinate
 // that drives both rotations and translations, or drives an axis through a function other than
-// a LinearFunction (e.g. the SimmSpline y = -x of mirrored left-leg joints), is Coupled, and
+// a LinearFunction on a rotation axis (e.g. the SimmSpline y = -x of mirrored left-leg joints),
+// is Coupled, and
 // OpenSim then writes it in .mot files without conversion to degrees (seen in the COMAK IK
 // output of lenhart2015: ankle_flex_l and subt_angle_l are in radians).
 void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& coords,
@@ -195,7 +196,7 @@ void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& c
       for (const auto& c : j.axes[i].coordinates)
         if (c == coords[k].name) {
           (i < 3 ? rot : trans) = true;
-          nonlinear |= j.axes[i].function.kind != model::FunctionSpec::Kind::Linear;
+          nonlinear |= i < 3 && j.axes[i].function.kind != model::FunctionSpec::Kind::Linear;
         }
     coords[k].motionType = (rot && trans) || nonlinear ? MotionType::Coupled
                                                        : (trans ? MotionType::Translational : MotionType::Rotational);
