@@ -20,14 +20,6 @@ struct InverseDynamicsTrialSettings {
   InverseDynamicsOptions forces;  ///< which model forces take part
 };
 
-/// Coordinates of a trial in SI units from an OpenSim .mot/.sto: columns matched by coordinate
-/// name (also OpenSim 4 state paths "/jointset/<joint>/<coord>/value"); rotational coordinates
-/// converted from degrees when the file says inDegrees=yes (OpenSim converts Rotational
-/// coordinates only, not Coupled ones). A model coordinate missing from the file is an
-/// InputError unless it is locked (then its default value is used). Rows: table rows; columns:
-/// model coordinate order.
-Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table);
-
 /// Runs inverse dynamics over the coordinate samples in [startTime, endTime]. Output: a
 /// version=1 table "Inverse Dynamics Generalized Forces" with columns <coord>_moment for
 /// rotational and <coord>_force for other coordinates, N·m and N. Throws InputError when the

@@ -1,6 +1,41 @@
 #include "myoknee/mechanics/kinematics.h"
 
+#include "myoknee/error.h"
+#include "myoknee/units.h"
+
+#include <fmt/format.h>
+
 namespace myoknee::mechanics {
+
+namespace {
+
+/// The column of `table` holding coordinate `name`, or -1.
+int findCoordinateColumn(const io::Table& table, const model::Coordinate& c) {
+  int col = table.column(c.name);
+  if (col < 0) col = table.column("/jointset/" + c.joint + "/" + c.name + "/value");
+  return col;
+}
+
+}  // namespace
+
+Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table) {
+  Eigen::MatrixXd q(table.rows(), model.numCoordinates());
+  for (int i = 0; i < model.numCoordinates(); ++i) {
+    const auto& c = model.coordinates()[i];
+    const int col = findCoordinateColumn(table, c);
+    if (col < 0) {
+      if (!c.locked)
+        throw InputError(inputMessage(table.source, "column labels",
+            fmt::format("no column for coordinate '{}' of model '{}'", c.name, model.name())));
+      q.col(i).setConstant(c.defaultValue);
+      continue;
+    }
+    const double scale = (table.inDegrees && c.motionType == model::MotionType::Rotational) ? kDegToRad : 1.0;
+    q.col(i) = table.data.col(col) * scale;
+  }
+  return q;
+}
+
 
 void applyCouplers(const Model& model, Eigen::Ref<Eigen::VectorXd> q) {
   for (const auto& c : model.couplers())

@@ -1,12 +1,21 @@
 // Kinematics stages: coordinates into the state, body poses, marker positions and Jacobians.
 #pragma once
 
+#include "myoknee/io/table.h"
 #include "myoknee/model/data.h"
 
 namespace myoknee::mechanics {
 
 using model::Data;
 using model::Model;
+
+/// Coordinates of a trial in SI units from an OpenSim .mot/.sto: columns matched by coordinate
+/// name (also OpenSim 4 state paths "/jointset/<joint>/<coord>/value"); rotational coordinates
+/// converted from degrees when the file says inDegrees=yes (OpenSim converts Rotational
+/// coordinates only, not Coupled ones). A model coordinate missing from the file is an
+/// InputError unless it is locked (then its default value is used). Rows: table rows; columns:
+/// model coordinate order.
+Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table);
 
 /// Sets every coupler-dependent coordinate of q from its independent coordinate
 /// (q_dep = scale · f(q_indep)). Writes q only.

@@ -1,0 +1,373 @@
+// Inverse kinematics: the chain-rule Jacobian, recovery of known coordinates on the demo model,
+// and reference checks against OpenSim/COMAK IK results on the shared data.
+#include "myoknee/demo/demo_model.h"
+#include "myoknee/error.h"
+#include "myoknee/io/ik_settings.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/io/trc.h"
+#include "myoknee/mechanics/inverse_kinematics.h"
+#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/model/data.h"
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+using namespace myoknee;
+using mechanics::IKProblem;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// The demo leg with hip rotation made a coupler-dependent function of knee flexion.
+model::ModelSpec demoWithCoupler() {
+  model::ModelSpec s = demo::makeDemoLegSpec();
+  model::CouplerConstraintSpec c;
+  c.name = "hip_rotation_follows_knee";
+  c.independentCoordinates = {"knee_angle_r"};
+  c.dependentCoordinate = "hip_rotation_r";
+  c.function.kind = model::FunctionSpec::Kind::Polynomial;
+  c.function.coefficients = {0.1, -0.2, 0.05};
+  c.scaleFactor = 1.5;
+  s.couplers.push_back(c);
+  return s;
+}
+
+/// Noise-free markers of the demo trial's true coordinates (couplers applied to the truth).
+io::MarkerTable exactMarkers(const model::Model& m, const io::Table& truth, Eigen::MatrixXd& qTrue) {
+  model::Data d(m);
+  io::MarkerTable mk;
+  mk.source = "<exact>";
+  for (const auto& mm : m.markers()) mk.markers.push_back(mm.name);
+  mk.time = truth.time;
+  mk.xyz.resize(truth.rows(), 3 * m.numMarkers());
+  qTrue.resize(truth.rows(), m.numCoordinates());
+  for (Eigen::Index r = 0; r < truth.rows(); ++r) {
+    d.q = mechanics::coordinatesFromTable(m, truth).row(r).transpose();
+    mechanics::applyCouplers(m, d.q);
+    qTrue.row(r) = d.q.transpose();
+    mechanics::calcPositionKinematics(m, d);
+    mechanics::calcMarkerPositions(m, d);
+    for (int i = 0; i < m.numMarkers(); ++i)
+      for (int a = 0; a < 3; ++a) mk.xyz(r, 3 * i + a) = d.markers_G[i][a];
+  }
+  return mk;
+}
+
+double degreesOrMetres(const model::Coordinate& c) { return c.motionType == model::MotionType::Rotational ? 1 / kDeg : 1.0; }
+
+}  // namespace
+
+TEST(InverseKinematics, ResidualJacobianWithCouplerMatchesFiniteDifferences) {
+  auto m = model::compile(demoWithCoupler());
+  ASSERT_EQ(m->couplers().size(), 1u);
+  auto trial = demo::makeDemoTrial(*m, 0.2);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  mechanics::IKWorkspace ws(*m, p);
+  ASSERT_EQ(ws.free.size(), 10u);  // hip_rotation_r is dependent
+  model::Data d(*m);
+  d.q = mechanics::coordinatesFromTable(*m, trial.coordinates).row(5).transpose();
+  // Full marker positions as functions of the free variables z, with couplers applied.
+  auto markersAt = [&](const Eigen::VectorXd& z) {
+    for (size_t k = 0; k < ws.free.size(); ++k) d.q[ws.free[k]] = z[k];
+    mechanics::applyCouplers(*m, d.q);
+    mechanics::calcPositionKinematics(*m, d);
+    mechanics::calcMarkerPositions(*m, d);
+    Eigen::VectorXd x(3 * m->numMarkers());
+    for (int i = 0; i < m->numMarkers(); ++i)
+      for (int a = 0; a < 3; ++a) x[3 * i + a] = d.markers_G[i][a];
+    return x;
+  };
+  Eigen::VectorXd z(ws.free.size());
+  for (size_t k = 0; k < ws.free.size(); ++k) z[k] = d.q[ws.free[k]];
+  markersAt(z);
+  mechanics::calcMarkerJacobian(*m, d);
+  // Chain rule: ∂x/∂z = ∂x/∂q · ∂q/∂z with the coupler slope on the dependent row.
+  Eigen::MatrixXd dq_dz = Eigen::MatrixXd::Zero(m->numCoordinates(), z.size());
+  for (Eigen::Index k = 0; k < z.size(); ++k) dq_dz(ws.free[k], k) = 1;
+  const auto& c = m->couplers()[0];
+  dq_dz.row(c.dependent.value) = c.scale * c.function->calc(d.q[c.independent.value], 1) * dq_dz.row(c.independent.value);
+  const Eigen::MatrixXd J = d.markerJacobian * dq_dz;
+  double worst = 0;
+  for (Eigen::Index k = 0; k < z.size(); ++k) {
+    const double h = 1e-6;
+    Eigen::VectorXd zp = z, zm = z;
+    zp[k] += h;
+    zm[k] -= h;
+    const Eigen::VectorXd fd = (markersAt(zp) - markersAt(zm)) / (2 * h);
+    worst = std::max(worst, (fd - J.col(k)).lpNorm<Eigen::Infinity>());
+  }
+  std::printf("marker Jacobian with coupler vs central differences: max |diff| = %.3g m/rad\n", worst);
+  EXPECT_LT(worst, 1e-7);
+}
+
+TEST(InverseKinematics, RecoversExactCoordinatesOnDemoModel) {
+  auto m = model::compile(demoWithCoupler());
+  auto trial = demo::makeDemoTrial(*m, 0.5);
+  Eigen::MatrixXd qTrue;
+  io::MarkerTable mk = exactMarkers(*m, trial.coordinates, qTrue);
+  IKProblem p = mechanics::makeIKProblem(*m, mk, nullptr);
+  auto res = mechanics::runInverseKinematics(*m, mk, p, mk.time.front(), mk.time.back());
+  ASSERT_EQ(res.coordinates.rows(), static_cast<Eigen::Index>(mk.time.size()));
+  double worst = 0;
+  int maxIter = 0;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
+    EXPECT_TRUE(res.status[r].converged) << "frame " << r << " iterations " << res.status[r].iterations;
+    maxIter = std::max(maxIter, res.status[r].iterations);
+    const Eigen::VectorXd q = mechanics::coordinatesFromTable(*m, res.coordinates).row(r).transpose();
+    worst = std::max(worst, (q - qTrue.row(r).transpose()).lpNorm<Eigen::Infinity>());
+  }
+  std::printf("noise-free demo IK: max |q - q_true| = %.3g (rad or m), max iterations %d (first frame %d)\n", worst, maxIter,
+              res.status[0].iterations);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(res.markerErrors.data.col(2).maxCoeff(), 1e-8);
+}
+
+TEST(InverseKinematics, NoisyMarkersGivePlausibleCoordinatesAndKeepBounds) {
+  auto m = model::compile(demo::makeDemoLegSpec());
+  auto trial = demo::makeDemoTrial(*m, 1.0);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  // Drop one marker in a few frames: NaN samples are skipped.
+  for (int r = 10; r < 20; ++r) trial.markers.xyz.block<1, 3>(r, 0).setConstant(std::nan(""));
+  auto res = mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 1.0);
+  double worstAngle = 0, worstTrans = 0;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
+    EXPECT_TRUE(res.status[r].converged) << "frame " << r;
+    const Eigen::VectorXd q = mechanics::coordinatesFromTable(*m, res.coordinates).row(r).transpose();
+    const Eigen::VectorXd qt = mechanics::coordinatesFromTable(*m, trial.coordinates).row(r).transpose();
+    for (int i = 0; i < m->numCoordinates(); ++i) {
+      const auto& c = m->coordinates()[i];
+      if (c.clamped) {
+        EXPECT_GE(q[i], c.rangeMin - 1e-12);
+        EXPECT_LE(q[i], c.rangeMax + 1e-12);
+      }
+      if (c.motionType == model::MotionType::Rotational) worstAngle = std::max(worstAngle, std::abs(q[i] - qt[i]) / kDeg);
+      else worstTrans = std::max(worstTrans, std::abs(q[i] - qt[i]));
+    }
+  }
+  std::printf("1 mm noise demo IK: max angle error %.3f deg, max translation error %.2f mm, mean RMS %.3f mm\n", worstAngle,
+              1e3 * worstTrans, 1e3 * res.markerErrors.data.col(1).mean());
+  EXPECT_LT(worstAngle, 3.0);
+  EXPECT_LT(worstTrans, 0.003);
+  // The RMS marker error of a least-squares fit to 1 mm (SD per axis) noise: below sqrt(3) mm.
+  EXPECT_LT(res.markerErrors.data.col(1).mean(), 0.0018);
+}
+
+TEST(InverseKinematics, ClampedCoordinateStaysAtBound) {
+  auto spec = demo::makeDemoLegSpec();
+  auto m0 = model::compile(spec);
+  auto trial = demo::makeDemoTrial(*m0, 0.3);
+  // Narrow the knee range below the motion: the solution must sit on the bound.
+  for (auto& c : spec.coordinates)
+    if (c.name == "knee_angle_r") { c.rangeMin = 0.0; c.rangeMax = 0.2; }
+  auto m = model::compile(spec);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  auto res = mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 0.3);
+  const int k = m->findCoordinate("knee_angle_r")->value;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
+    EXPECT_TRUE(res.status[r].converged) << "frame " << r;
+    EXPECT_LE(res.coordinates.data(r, k) * kDeg, 0.2 + 1e-12);
+    EXPECT_GE(res.coordinates.data(r, k) * kDeg, -1e-12);
+  }
+}
+
+TEST(InverseKinematics, BadInputIsAnInputError) {
+  auto m = model::compile(demo::makeDemoLegSpec());
+  auto trial = demo::makeDemoTrial(*m, 0.2);
+  io::MarkerTable none = trial.markers;
+  for (auto& n : none.markers) n += "_other";
+  EXPECT_THROW(mechanics::makeIKProblem(*m, none, nullptr), InputError);
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, nullptr);
+  EXPECT_THROW(mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 5.0), InputError);
+  io::IKTaskSet tasks;
+  tasks.coordinates.push_back({"no_such_coordinate", true, 1.0, io::IKCoordinateTask::ValueType::DefaultValue, 0.0});
+  EXPECT_THROW(mechanics::makeIKProblem(*m, trial.markers, &tasks), InputError);
+}
+
+TEST(InverseKinematics, CoordinateTaskPullsTowardsManualValue) {
+  auto m = model::compile(demo::makeDemoLegSpec());
+  auto trial = demo::makeDemoTrial(*m, 0.1);
+  io::IKTaskSet tasks;
+  for (const auto& mm : m->markers()) tasks.markers.push_back({mm.name, true, 1.0});
+  tasks.coordinates.push_back({"ankle_angle_r", true, 1e6, io::IKCoordinateTask::ValueType::ManualValue, 20.0});
+  IKProblem p = mechanics::makeIKProblem(*m, trial.markers, &tasks);
+  auto res = mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 0.1);
+  const int k = m->findCoordinate("ankle_angle_r")->value;
+  for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) EXPECT_NEAR(res.coordinates.data(r, k), 20.0, 0.05);
+}
+
+// ---- Reference checks on the shared data. ----
+
+namespace {
+
+struct JamWalking {
+  std::unique_ptr<const model::Model> model;
+  io::IKSettings settings;
+  io::MarkerTable markers;
+  io::Table reference, referenceErrors;
+  IKProblem problem;
+};
+
+JamWalking loadJamWalking(bool withCouplers) {
+  JamWalking j;
+  model::ModelSpec spec = io::readOsim(test::dataPath("jam-walking/model/lenhart2015.osim"));
+  io::readMarkerSet(test::dataPath("jam-walking/model/lenhart2015_markers.xml"), spec);
+  j.settings = io::readIKSettings(test::dataPath("jam-walking/reference/inputs/comak_inverse_kinematics_settings.xml"));
+  if (withCouplers)
+    io::addSecondaryCouplers(test::dataPath("jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml"),
+                             j.settings.secondaryCoupledCoordinate, spec);
+  j.model = model::compile(spec);
+  j.markers = io::readTrc(test::dataPath("jam-walking/motion/overground_17.trc"));
+  j.reference = io::readSto(test::dataPath("jam-walking/reference/results/comak-inverse-kinematics/overground_17_ik.mot"));
+  j.referenceErrors = io::readSto(test::dataPath("jam-walking/reference/results/comak-inverse-kinematics/walking_ik_marker_errors.sto"));
+  j.problem = mechanics::makeIKProblem(*j.model, j.markers, &j.settings.tasks);
+  return j;
+}
+
+}  // namespace
+
+TEST(InverseKinematicsReference, JamWalkingMarkerErrorsAtOpenSimCoordinates) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/walking_ik_marker_errors.sto");
+  JamWalking j = loadJamWalking(false);
+  // ankle_l turns through a SimmSpline y = -x: OpenSim makes ankle_flex_l Coupled and writes it
+  // in radians in the .mot although the header says inDegrees=yes.
+  EXPECT_EQ(j.model->coordinate(*j.model->findCoordinate("ankle_flex_l")).motionType, model::MotionType::Coupled);
+  EXPECT_EQ(j.model->coordinate(*j.model->findCoordinate("ankle_flex_r")).motionType, model::MotionType::Rotational);
+  std::printf("tracked markers: %zu of %d model markers, %zu in the trc\n", j.problem.markers.size(), j.model->numMarkers(),
+              j.markers.markers.size());
+  const io::Table ours = mechanics::calcMarkerErrorTable(*j.model, j.markers, j.problem, j.reference);
+  ASSERT_EQ(ours.rows(), j.referenceErrors.rows());
+  double dTotal = 0, dRms = 0, dMax = 0;
+  for (Eigen::Index r = 0; r < ours.rows(); ++r) {
+    ASSERT_NEAR(ours.time[r], j.referenceErrors.time[r], 1e-9);
+    dTotal = std::max(dTotal, std::abs(ours.data(r, 0) - j.referenceErrors.data(r, 0)));
+    dRms = std::max(dRms, std::abs(ours.data(r, 1) - j.referenceErrors.data(r, 1)));
+    dMax = std::max(dMax, std::abs(ours.data(r, 2) - j.referenceErrors.data(r, 2)));
+  }
+  std::printf("jam-walking, %ld frames: max |dRMS| = %.4f mm, max |dmax| = %.4f mm, max |dtotal| = %.3g m^2\n",
+              static_cast<long>(ours.rows()), 1e3 * dRms, 1e3 * dMax, dTotal);
+  std::printf("frame 0: ours total %.8f RMS %.8f max %.8f; OpenSim %.8f %.8f %.8f\n", ours.data(0, 0), ours.data(0, 1),
+              ours.data(0, 2), j.referenceErrors.data(0, 0), j.referenceErrors.data(0, 1), j.referenceErrors.data(0, 2));
+  EXPECT_LT(dRms, 1e-4);
+  EXPECT_LT(dMax, 1e-4);
+}
+
+TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml");
+  // The reference .mot does not follow COMAK's secondary coupler functions (knee_tx_r differs by
+  // 2 cm from the spline at frame 0; the patella stays at its defaults, which it would only do if
+  // it were free and unobserved), so the reference IK ran with free secondary coordinates:
+  // solve the same problem.
+  JamWalking j = loadJamWalking(false);
+  model::Data d(*j.model);
+  mechanics::IKWorkspace ws(*j.model, j.problem);
+  const int nc = j.model->numCoordinates();
+  Eigen::VectorXd worst = Eigen::VectorXd::Zero(nc);
+  double worstRatio = 0;
+  for (int r : {0, 60, 120, 240, 360, 472}) {
+    const Eigen::VectorXd qRef = mechanics::coordinatesFromTable(*j.model, j.reference).row(r).transpose();
+    const Eigen::Index f = mechanics::frameRange(j.markers, j.reference.time[r], j.reference.time[r]).first;
+    d.q = qRef;
+    const double costRef = mechanics::calcIKCost(*j.model, d, j.problem, j.markers, f);
+    d.q = qRef;
+    const auto t0 = std::chrono::steady_clock::now();
+    const mechanics::FrameStatus st = mechanics::solveIKFrame(*j.model, d, j.problem, ws, j.markers, f);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("frame %3d: OpenSim cost %.6e, ours %.6e (ratio %.5f), converged %d in %d iterations, %.2f ms\n", r, costRef,
+                st.cost, st.cost / costRef, st.converged, st.iterations, ms);
+    EXPECT_TRUE(st.converged);
+    worstRatio = std::max(worstRatio, st.cost / costRef);
+    for (const char* n : {"ankle_flex_l", "subt_angle_l", "pro_sup_l", "ankle_flex_r"}) {
+      const auto& c = j.model->coordinate(*j.model->findCoordinate(n));
+      const int i = j.model->findCoordinate(n)->value;
+      std::printf("    %s ours %.3f ref %.3f range [%.2f %.2f] deg\n", n, d.q[i] / kDeg, qRef[i] / kDeg, c.rangeMin / kDeg, c.rangeMax / kDeg);
+    }
+    for (int i = 0; i < nc; ++i)
+      worst[i] = std::max(worst[i], std::abs(d.q[i] - qRef[i]) * degreesOrMetres(j.model->coordinates()[i]));
+  }
+  std::printf("largest |ours - OpenSim| per coordinate over those frames (deg or m):\n");
+  for (int i = 0; i < nc; ++i)
+    if (worst[i] > 1e-3) std::printf("  %s %.4f\n", j.model->coordinates()[i].name.c_str(), worst[i]);
+  EXPECT_LE(worstRatio, 1.0 + 1e-4);
+}
+
+TEST(InverseKinematicsReference, JamWalkingMarkerJacobianMatchesFiniteDifferences) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  JamWalking j = loadJamWalking(false);
+  model::Data d(*j.model);
+  const Eigen::VectorXd q0 = mechanics::coordinatesFromTable(*j.model, j.reference).row(100).transpose();
+  d.q = q0;
+  mechanics::calcPositionKinematics(*j.model, d);
+  mechanics::calcMarkerJacobian(*j.model, d);
+  const Eigen::MatrixXd J = d.markerJacobian;
+  double worst = 0;
+  for (int i = 0; i < j.model->numCoordinates(); ++i) {
+    Eigen::VectorXd fd(3 * j.model->numMarkers());
+    const double h = 1e-6;
+    for (int sgn : {1, -1}) {
+      d.q = q0;
+      d.q[i] += sgn * h;
+      mechanics::calcPositionKinematics(*j.model, d);
+      mechanics::calcMarkerPositions(*j.model, d);
+      for (int m = 0; m < j.model->numMarkers(); ++m)
+        for (int a = 0; a < 3; ++a) fd[3 * m + a] = (sgn == 1 ? 0.0 : fd[3 * m + a]) + sgn * d.markers_G[m][a] / (2 * h);
+    }
+    const double err = (fd - J.col(i)).lpNorm<Eigen::Infinity>();
+    if (err > 1e-6) std::printf("  %s: |J - FD| = %.3g\n", j.model->coordinates()[i].name.c_str(), err);
+    worst = std::max(worst, err);
+  }
+  std::printf("lenhart2015 marker Jacobian vs central differences: max |diff| = %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(InverseKinematicsReference, PsOurIKAgainstOpenSimKinematics) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  MYOKNEE_REQUIRE_DATA("ps/trc/PS_ngait_og_ss1.trc");
+  MYOKNEE_REQUIRE_DATA("ps/ik/PS_ngait_og_ss1_kinematics.mot");
+  auto m = model::compile(io::readOsim(test::dataPath("ps/models/GC5.osim")));
+  const io::MarkerTable mk = io::readTrc(test::dataPath("ps/trc/PS_ngait_og_ss1.trc"));
+  const io::Table ref = io::readSto(test::dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot"));
+  // No IK setup comes with these data: every model marker found in the trc, weight 1.
+  const IKProblem p = mechanics::makeIKProblem(*m, mk, nullptr);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto res = mechanics::runInverseKinematics(*m, mk, p, ref.time.front(), ref.time.back());
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(res.coordinates.rows(), ref.rows());
+  int notConverged = 0;
+  double worstExcess = -1e9;
+  model::Data d(*m);
+  for (Eigen::Index r = 0; r < ref.rows(); ++r) {
+    notConverged += !res.status[r].converged;
+    d.q = mechanics::coordinatesFromTable(*m, ref).row(r).transpose();
+    const Eigen::Index f = mechanics::frameRange(mk, ref.time[r], ref.time[r]).first;
+    const double costRef = mechanics::calcIKCost(*m, d, p, mk, f);
+    worstExcess = std::max(worstExcess, (res.status[r].cost - costRef) / costRef);
+  }
+  std::printf("ps ss1: %zu markers, %ld frames in %.1f ms (%.2f ms/frame), %d not converged; worst (ours - ref)/ref cost %.4f\n",
+              p.markers.size(), static_cast<long>(ref.rows()), ms, ms / ref.rows(), notConverged, worstExcess);
+  std::printf("RMS difference per coordinate, ours vs OpenSim (deg or m):\n");
+  for (int i = 0; i < m->numCoordinates(); ++i) {
+    const auto& c = m->coordinates()[i];
+    const int col = ref.column(c.name);
+    if (col < 0) continue;
+    double s = 0;
+    for (Eigen::Index r = 0; r < ref.rows(); ++r) {
+      const double a = mechanics::coordinatesFromTable(*m, res.coordinates).row(r).transpose()[i];
+      const double b = mechanics::coordinatesFromTable(*m, ref).row(r).transpose()[i];
+      s += std::pow((a - b) * degreesOrMetres(c), 2);
+    }
+    std::printf("  %-20s %.4f\n", c.name.c_str(), std::sqrt(s / ref.rows()));
+  }
+  EXPECT_EQ(notConverged, 0);
+  // Unknown weights and tasks behind the reference: only require that our optimum is not
+  // worse than the reference coordinates under our own (unit-weight) cost.
+  EXPECT_LE(worstExcess, 1e-6);
+}
