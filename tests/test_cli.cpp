@@ -299,3 +299,65 @@ TEST(Cli, InspectGc5Couplers) {
     if (contains(line, "_beta ") && contains(line, "coupled") && !contains(line, "= f(")) ++coupledBeta;
   EXPECT_EQ(coupledBeta, 2) << r.output;
 }
+
+// ---- demo, ik, id through the tool ----
+
+TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
+  const fs::path dir = tempDir("cli-demo");
+  const fs::path out = dir / "demo";
+  const RunResult r = runCli(dir, {"demo", "--out", out.string()});
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* f : {"demo_markers.trc", "demo_grf.mot", "demo_external_loads.xml", "demo_ik.mot",
+                        "demo_ik_marker_errors.sto", "demo_id.sto", "demo_coordinates_true.mot"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_NE(r.output.find("0 not converged"), std::string::npos) << r.output;
+  const RunResult again = runCli(dir, {"demo", "--out", out.string()});
+  EXPECT_EQ(again.exitCode, 2);
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
+}
+
+TEST(Cli, IdWithAMissingModelFailsWithoutOutput) {
+  const fs::path dir = tempDir("cli-ik-id");
+  ASSERT_EQ(runCli(dir, {"demo", "--out", (dir / "demo").string()}).exitCode, 0);
+  const RunResult noModel = runCli(dir, {"id", "--model", (dir / "none.osim").string(), "--coordinates",
+                                         (dir / "demo" / "demo_ik.mot").string(), "--out", (dir / "x.sto").string()});
+  EXPECT_NE(noModel.exitCode, 0);
+  EXPECT_NE(noModel.output.find("none.osim"), std::string::npos) << noModel.output;
+  EXPECT_FALSE(fs::exists(dir / "x.sto"));
+}
+
+TEST(Cli, IdOnJamWalkingWritesOpenSimColumnsAndRejectsBadRanges) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  const fs::path dir = tempDir("cli-id-jam");
+  const std::string model = dataPath("jam-walking/model/lenhart2015.osim");
+  const std::string q = dataPath("jam-walking/reference/results/comak/walking_values.sto");
+  const std::string loads = dataPath("jam-walking/motion/overground_17_ext_loads.xml");
+  const fs::path out = dir / "id.sto";
+  const RunResult r = runCli(dir, {"id", "--model", model, "--coordinates", q, "--external-loads", loads, "--lowpass", "6",
+                                   "--start", "1.26", "--end", "2.32", "--exclude", "Muscles", "--out", out.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string text = readText(out);
+  EXPECT_NE(text.find("hip_flex_r_moment"), std::string::npos);
+  EXPECT_NE(text.find("ankle_flex_l_force"), std::string::npos);  // Coupled in OpenSim 4: "_force"
+  EXPECT_NE(text.find("nRows=107"), std::string::npos);
+
+  const fs::path bad = dir / "bad.sto";
+  const RunResult late = runCli(dir, {"id", "--model", model, "--coordinates", q, "--external-loads", loads,
+                                      "--start", "9", "--end", "10", "--out", bad.string()});
+  EXPECT_EQ(late.exitCode, 2) << late.output;
+  EXPECT_NE(late.output.find("walking_values.sto"), std::string::npos) << late.output;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST(Cli, IkOnJamWalkingRejectsATimeRangeOutsideTheMarkers) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  const fs::path dir = tempDir("cli-ik-jam");
+  const fs::path out = dir / "ik.mot";
+  const RunResult r = runCli(dir, {"ik", "--model", dataPath("jam-walking/model/lenhart2015.osim"), "--markers",
+                                   dataPath("jam-walking/motion/overground_17.trc"), "--start", "5", "--end", "6", "--out",
+                                   out.string()});
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("overground_17.trc"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}

@@ -9,6 +9,8 @@
 #include "myoknee/io/trc.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/mechanics/inverse_dynamics_trial.h"
+#include "myoknee/mechanics/inverse_kinematics.h"
+#include "myoknee/mechanics/kinematics.h"
 #include "myoknee/units.h"
 
 #include <fmt/format.h>
@@ -51,12 +53,30 @@ int runDemo(const DemoArgs& a) {
   io::writeSto(trial.loads.data, (dir / "demo_grf.mot").string());
   io::writeExternalLoads(trial.loads, (dir / "demo_external_loads.xml").string(), "demo_grf.mot");
 
-  // Inverse dynamics with OpenSim's filtering of the coordinates.
+  // Inverse kinematics from the noisy markers (every marker weight 1).
+  const mechanics::IKProblem problem = mechanics::makeIKProblem(*model, trial.markers, nullptr);
+  const mechanics::IKResult ik =
+      mechanics::runInverseKinematics(*model, trial.markers, problem, trial.markers.time.front(), trial.markers.time.back());
+  io::writeSto(ik.coordinates, (dir / "demo_ik.mot").string());
+  io::writeSto(ik.markerErrors, (dir / "demo_ik_marker_errors.sto").string());
+  int unconverged = 0;
+  for (const auto& st : ik.status) unconverged += st.converged ? 0 : 1;
+  const Eigen::MatrixXd qIk = mechanics::coordinatesFromTable(*model, ik.coordinates);
+  const Eigen::MatrixXd qTrue = mechanics::coordinatesFromTable(*model, trial.coordinates);
+  double worstAngle = 0, worstTranslation = 0;
+  for (int c = 0; c < model->numCoordinates(); ++c) {
+    const double e = (qIk.col(c) - qTrue.col(c)).cwiseAbs().maxCoeff();
+    if (model->coordinates()[c].motionType == model::MotionType::Rotational) worstAngle = std::max(worstAngle, e);
+    else worstTranslation = std::max(worstTranslation, e);
+  }
+
+  // Inverse dynamics of the IK result, with OpenSim's filtering of the coordinates.
   const mechanics::ExternalLoadSet loads(*model, trial.loads);
   mechanics::InverseDynamicsTrialSettings s;
   s.lowpassCutoff = 6;
-  const io::Table id = mechanics::runInverseDynamicsTrial(*model, trial.coordinates, &loads, s);
+  const io::Table id = mechanics::runInverseDynamicsTrial(*model, ik.coordinates, &loads, s);
   io::writeSto(id, (dir / "demo_id.sto").string());
+  const io::Table idTrue = mechanics::runInverseDynamicsTrial(*model, trial.coordinates, &loads, s);
 
   auto peak = [&](const std::string& label) {
     const auto col = id.data.col(id.requireColumn(label));
@@ -64,9 +84,15 @@ int runDemo(const DemoArgs& a) {
   };
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("\nmyoknee demo — {} frames in {:.2f} s, outputs in {}\n", id.rows(), secs, dir.string());
+  fmt::print("  inverse kinematics: {} frames, {} not converged; marker RMS mean {:.2f} mm, max {:.2f} mm\n", ik.status.size(),
+             unconverged, 1e3 * ik.markerErrors.data.col(1).mean(), 1e3 * ik.markerErrors.data.col(2).maxCoeff());
+  fmt::print("  coordinates vs the truth: worst angle {:.2f} deg, worst translation {:.2f} mm\n", worstAngle * kRadToDeg,
+             1e3 * worstTranslation);
+  fmt::print("  knee moment from IK vs from the true kinematics: max difference {:.2f} N·m\n",
+             maxColumnDifference(id, idTrue, "knee_angle_r_moment"));
   fmt::print("  inverse dynamics (6 Hz): peak |moment| hip flexion {:.1f}, knee {:.1f}, ankle {:.1f} N·m\n",
              peak("hip_flexion_r_moment"), peak("knee_angle_r_moment"), peak("ankle_angle_r_moment"));
-  return 0;
+  return unconverged == 0 ? 0 : 1;
 }
 
 }  // namespace
