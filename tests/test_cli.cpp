@@ -8,12 +8,14 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using myoknee::test::dataPath;
@@ -360,4 +362,57 @@ TEST(Cli, IkOnJamWalkingRejectsATimeRangeOutsideTheMarkers) {
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("overground_17.trc"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, IdRejectsCoordinatesWithAMissingColumnOrNaN) {
+  MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
+  const fs::path dir = tempDir("cli-id-bad");
+  const std::string model = dataPath("jam-walking/model/lenhart2015.osim");
+  const std::string text = readText(dataPath("jam-walking/reference/results/comak/walking_values.sto"));
+
+  // A copy without the hip_flex_r column (header says 53 columns: fix it to 52).
+  {
+    std::istringstream in(text);
+    std::ofstream out(dir / "missing.sto");
+    bool body = false;
+    int drop = -1;
+    for (std::string line; std::getline(in, line);) {
+      if (!body) {
+        if (line.rfind("nColumns=", 0) == 0) line = "nColumns=52";
+        out << line << "\n";
+        if (line == "endheader") body = true;
+        continue;
+      }
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, '\t');) f.push_back(x);
+      if (drop < 0) drop = static_cast<int>(std::find(f.begin(), f.end(), "hip_flex_r") - f.begin());
+      f.erase(f.begin() + drop);
+      for (size_t k = 0; k < f.size(); ++k) out << (k ? "\t" : "") << f[k];
+      out << "\n";
+    }
+  }
+  const RunResult missing = runCli(dir, {"id", "--model", model, "--coordinates", (dir / "missing.sto").string(), "--out",
+                                         (dir / "a.sto").string()});
+  EXPECT_EQ(missing.exitCode, 2) << missing.output;
+  EXPECT_NE(missing.output.find("missing.sto"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("hip_flex_r"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(dir / "a.sto"));
+
+  // A copy with NaN in the 5th data row.
+  {
+    std::string nan = text;
+    size_t pos = nan.find("endheader");
+    for (int k = 0; k < 6; ++k) pos = nan.find('\n', pos + 1);
+    const size_t tab = nan.find('\t', pos + 1);
+    const size_t end = nan.find('\t', tab + 1);
+    nan.replace(tab + 1, end - tab - 1, "NaN");
+    std::ofstream(dir / "nan.sto") << nan;
+  }
+  const RunResult withNan = runCli(dir, {"id", "--model", model, "--coordinates", (dir / "nan.sto").string(), "--out",
+                                         (dir / "b.sto").string()});
+  EXPECT_EQ(withNan.exitCode, 2) << withNan.output;
+  EXPECT_NE(withNan.output.find("nan.sto"), std::string::npos) << withNan.output;
+  EXPECT_NE(withNan.output.find("line"), std::string::npos) << withNan.output;
+  EXPECT_FALSE(fs::exists(dir / "b.sto"));
 }
