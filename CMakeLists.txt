@@ -24,6 +24,9 @@ find_package(pugixml REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(spdlog REQUIRED CONFIG)
 find_package(CLI11 QUIET CONFIG)
+find_package(PkgConfig REQUIRED)
+# IPOPT has no CMake config; its pkg-config file gives /usr/include/coin and the libraries.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(nlohmann_json REQUIRED CONFIG)
 
 # The library: one concept per file under src/myoknee/<area>/.
@@ -31,7 +34,7 @@ file(GLOB_RECURSE MYOKNEE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(myoknee ${MYOKNEE_SOURCES})
 target_include_directories(myoknee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(myoknee PUBLIC SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen
-                      PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog)
+                      PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog PkgConfig::IPOPT)
 target_compile_options(myoknee PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # Simbody's headers use std::iterator, deprecated in C++17.
 target_compile_options(myoknee PUBLIC -Wno-deprecated-declarations)
