@@ -1,0 +1,39 @@
+#include "myoknee/muscle/rigid_tendon.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace myoknee::muscle {
+
+RigidTendonState rigidTendonState(const MillardCurves& c, const RigidTendonMuscle& m, double lmt, double vmt) {
+  RigidTendonState s;
+  const double lopt = m.optimalFiberLength;
+  const double h = lopt * std::sin(m.pennationAngleAtOptimal);
+  const double minLength = std::max(0.01 * lopt, h / std::sin(m.maximumPennationAngle));
+  const double along = lmt - m.tendonSlackLength;
+  double lm = std::sqrt(h * h + along * along);
+  double cosA, vm;
+  if (along <= 0 || lm < minLength) {
+    // Fibre at its minimum length, at the maximum pennation angle; it does not move.
+    lm = minLength;
+    cosA = std::sqrt(std::max(0.0, 1 - (h / lm) * (h / lm)));
+    vm = 0;
+  } else {
+    cosA = along / lm;
+    vm = vmt * cosA;
+  }
+  s.fiberLength = lm;
+  s.normFiberLength = lm / lopt;
+  s.cosPennation = cosA;
+  s.pennationAngle = std::acos(std::clamp(cosA, -1.0, 1.0));
+  s.fiberVelocity = vm;
+  s.normFiberVelocity = vm / (lopt * m.maxContractionVelocity);
+  s.activeForceLength = c.activeForceLength.value(s.normFiberLength);
+  s.forceVelocity = c.forceVelocity.value(s.normFiberVelocity);
+  s.passiveForceLength = c.fiberForceLength.value(s.normFiberLength);
+  s.activeForcePerActivation = m.maxIsometricForce * s.activeForceLength * s.forceVelocity * cosA;
+  s.passiveForce = m.maxIsometricForce * s.passiveForceLength * cosA;
+  return s;
+}
+
+}  // namespace myoknee::muscle

@@ -1,0 +1,46 @@
+// Rigid-tendon Millard2012 muscle force, as OpenSim's static optimisation uses it
+// (Millard et al. 2013; OpenSim MuscleFixedWidthPennationModel, Millard2012EquilibriumMuscle):
+//   fibre along the tendon axis  lM·cos α = lMT − lTs  (tendon at its slack length),
+//   constant thickness            h = lopt·sin α0 = lM·sin α  ⇒  lM = √(h² + (lMT − lTs)²),
+//   fibre velocity                vM = vMT·cos α  (d/dt of the above with lTs constant),
+//   active force along the tendon F = a·Fmax·fL(lM/lopt)·fV(vM/(lopt·vmax))·cos α,
+//   passive force along the tendon Fp = Fmax·fPE(lM/lopt)·cos α.
+// Units: m, m/s, N, rad; vmax in optimal fibre lengths per second.
+#pragma once
+
+#include "myoknee/muscle/millard_curves.h"
+
+namespace myoknee::muscle {
+
+/// Parameters of one muscle (OpenSim names in the comments).
+struct RigidTendonMuscle {
+  double maxIsometricForce = 0;         ///< max_isometric_force [N]
+  double optimalFiberLength = 0;        ///< optimal_fiber_length [m]
+  double tendonSlackLength = 0;         ///< tendon_slack_length [m]
+  double pennationAngleAtOptimal = 0;   ///< pennation_angle_at_optimal [rad]
+  double maxContractionVelocity = 10;   ///< max_contraction_velocity [lopt/s]
+  double maximumPennationAngle = 1.4706289056333368;  ///< acos(0.1), OpenSim's default cap [rad]
+};
+
+/// Fibre state and forces for one frame.
+struct RigidTendonState {
+  double fiberLength = 0, normFiberLength = 0;      ///< lM [m], lM/lopt
+  double pennationAngle = 0, cosPennation = 1;      ///< α [rad]
+  double fiberVelocity = 0, normFiberVelocity = 0;  ///< vM [m/s] (> 0 lengthening), vM/(lopt·vmax)
+  double activeForceLength = 0, forceVelocity = 0, passiveForceLength = 0;  ///< fL, fV, fPE
+  double activeForcePerActivation = 0;  ///< Fmax·fL·fV·cos α [N]: F = a · this
+  double passiveForce = 0;              ///< Fmax·fPE·cos α [N]
+};
+
+/// Fibre kinematics and the force terms at MTU length `lmt` [m] and lengthening speed `vmt`
+/// [m/s]. The fibre is held at OpenSim's minimum length max(0.01·lopt, h/sin α_max) when the
+/// MTU is shorter than that allows.
+RigidTendonState rigidTendonState(const MillardCurves& curves, const RigidTendonMuscle& m, double lmt, double vmt);
+
+/// Tendon force of the rigid-tendon muscle at activation `a`: a·Fmax·fL·fV·cos α (+ the passive
+/// part when `withPassive`).
+inline double rigidTendonForce(const RigidTendonState& s, double activation, bool withPassive) {
+  return activation * s.activeForcePerActivation + (withPassive ? s.passiveForce : 0.0);
+}
+
+}  // namespace myoknee::muscle
