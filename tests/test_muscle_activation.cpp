@@ -109,6 +109,7 @@ TEST(Activation, ReproducesCeinmsReferenceActivations) {
   std::vector<long> refColumn, mapRow;
   for (const auto& m : subject.mtus) {
     filters.push_back(makeActivationFilter(m.c1, m.c2, m.name.c_str()));
+    filters.back().clampExcitation = false;  // CEINMS 479be7c did not clamp (semimem_r EMG peaks at 1.00033)
     refColumn.push_back(ref.find(m.name));
     mapRow.push_back(std::find(map.outputs.begin(), map.outputs.end(), m.name) - map.outputs.begin());
     ASSERT_GE(refColumn.back(), 0);

@@ -23,14 +23,13 @@ ActivationFilter makeActivationFilter(double c1, double c2, const char* where) {
 }
 
 double neuralActivation(const ActivationFilter& f, const NeuralState& s, double e) {
-  e = std::clamp(e, 0.0, 1.0);
+  if (f.clampExcitation) e = std::clamp(e, 0.0, 1.0);
   double u1 = s.u1, u2 = s.u2;
   if (s.count == 2) u1 = u2 = 0.5 * (s.e1 + s.e2);  // third sample: remove the start-up transient
   return f.alpha * e - f.beta1 * u1 - f.beta2 * u2;
 }
 
 void pushNeural(NeuralState& s, double u, double e) {
-  e = std::clamp(e, 0.0, 1.0);
   if (s.count == 2) s.u1 = 0.5 * (s.e1 + s.e2);  // the state the third sample was computed from
   s.u2 = s.u1;
   s.u1 = u;
@@ -41,7 +40,7 @@ void pushNeural(NeuralState& s, double u, double e) {
 
 double stepNeural(const ActivationFilter& f, NeuralState& s, double e) {
   const double u = neuralActivation(f, s, e);
-  pushNeural(s, u, e);
+  pushNeural(s, u, f.clampExcitation ? std::clamp(e, 0.0, 1.0) : e);
   return u;
 }
 

@@ -13,6 +13,9 @@ namespace myoknee::muscle {
 struct ActivationFilter {
   double c1 = -0.5, c2 = -0.5;
   double alpha = 0.25, beta1 = -1, beta2 = 0.25;
+  /// Clamp excitations to [0, 1] at the input (current CEINMS). CEINMS at commit 479be7c (2013,
+  /// the shared reference outputs) did not clamp.
+  bool clampExcitation = true;
 };
 
 /// The filter for C1, C2. Throws InputError unless −1 < C1 < 1 and −1 < C2 < 1 (`where` names
@@ -28,12 +31,12 @@ struct NeuralState {
   long count = 0;         ///< samples pushed so far
 };
 
-/// Neural activation u(t) for excitation `e` (clamped to [0, 1], as CEINMS does) from `state`,
+/// Neural activation u(t) for excitation `e` (clamped to [0, 1] if f.clampExcitation) from `state`,
 /// without changing the state (an optimiser can probe a frame).
 double neuralActivation(const ActivationFilter& f, const NeuralState& state, double e);
 
 /// Accepts the sample: shifts u(t) and e into the state (u(t−2) ← u(t−1) ← u(t)).
-void pushNeural(NeuralState& state, double u, double e);
+void pushNeural(NeuralState& state, double u, double e);  // e as given to neuralActivation, clamped by the caller
 
 /// One filter step: neuralActivation then pushNeural; returns u(t).
 double stepNeural(const ActivationFilter& f, NeuralState& state, double e);

@@ -105,8 +105,9 @@ double ceinmsPennation(double lRef, double phiRef, double lm) {
   return std::asin(v);
 }
 
-double ceinmsStiffFibreLength(const CeinmsMtuParameters& p, double lmt) {
-  const double h = p.optimalFibreLength * std::sin(p.pennationAngle);
+double ceinmsStiffFibreLength(const CeinmsMtuParameters& p, double lmt, double a, CeinmsForceVariant variant) {
+  const double l0 = variant == CeinmsForceVariant::legacy2013 ? ceinmsOptimalFibreLength(p, a) : p.optimalFibreLength;
+  const double h = l0 * std::sin(p.pennationAngle);
   const double along = lmt - p.tendonSlackLength;
   return std::sqrt(h * h + along * along);
 }

@@ -61,8 +61,10 @@ inline double ceinmsOptimalFibreLength(const CeinmsMtuParameters& p, double a) {
 /// Pennation at constant thickness: φ = asin(lRef·sin φ0 / lm), 0 if the argument ≤ 0, π/2 if ≥ 1.
 double ceinmsPennation(double referenceLength, double pennationAtReference, double fibreLength);
 
-/// Stiff tendon (lt = lts): lm = √((l0·sin φ0)² + (lmt − lts)²).
-double ceinmsStiffFibreLength(const CeinmsMtuParameters& p, double lmt);
+/// Stiff tendon (lt = lts): lm = √((l0·sin φ0)² + (lmt − lts)²). The legacy2013 variant uses
+/// l0(a) in place of l0 (CEINMS 479be7c), hence the activation argument.
+double ceinmsStiffFibreLength(const CeinmsMtuParameters& p, double lmt, double activation = 1,
+                              CeinmsForceVariant variant = CeinmsForceVariant::spec);
 
 /// Fibre force along the tendon and its parts for one frame.
 struct CeinmsFibreForce {

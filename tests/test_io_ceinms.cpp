@@ -1,0 +1,55 @@
+// CEINMS file readers: data tables, subject XML, excitation generator; bad input.
+#include "myoknee/io/ceinms.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "myoknee/error.h"
+#include "shared_data.h"
+
+using namespace myoknee;
+
+namespace {
+std::string write(const std::string& name, const std::string& text) {
+  const auto path = (test::tempDir("io-ceinms-" + name) / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+}  // namespace
+
+TEST(IoCeinms, ReadsTableWithHeader) {
+  const auto t = io::readCeinmsTable(write("a.txt", "datacolumns 3\ndatarows 2\ntime\tm1\tm2\n0\t1\t2\n0.5\t3\t4\n"));
+  ASSERT_EQ(t.rows(), 2u);
+  ASSERT_EQ(t.columns(), 2u);
+  EXPECT_EQ(t.labels[1], "m2");
+  EXPECT_DOUBLE_EQ(t.at(1, 0), 3);
+  EXPECT_EQ(t.find("m1"), 0);
+  EXPECT_EQ(t.find("x"), -1);
+}
+
+TEST(IoCeinms, BadTablesAreClearErrors) {
+  EXPECT_THROW(io::readCeinmsTable(write("b.txt", "datacolumns 3\ndatarows 1\ntime\tm1\tm2\n0\t1\n")), InputError);
+  EXPECT_THROW(io::readCeinmsTable(write("c.txt", "datacolumns 2\ndatarows 1\ntime\tm1\n0\tnan\n")), InputError);
+  EXPECT_THROW(io::readCeinmsTable(write("d.txt", "datacolumns 2\ndatarows 3\ntime\tm1\n0\t1\n")), InputError);
+  EXPECT_THROW(io::readCeinmsTable(write("e.txt", "1 2 3\n")), InputError);
+}
+
+TEST(IoCeinms, ReadsTheSharedSubjectAndGenerator) {
+  MYOKNEE_REQUIRE_DATA("ceinms/TestData/unix/uncalibratedSubject.xml");
+  const auto s = io::readCeinmsSubject(test::dataPath("ceinms/TestData/unix/uncalibratedSubject.xml"), true);
+  ASSERT_EQ(s.mtus.size(), 34u);
+  EXPECT_EQ(s.curves.size(), 4u);
+  EXPECT_EQ(s.dofs.size(), 4u);
+  EXPECT_EQ(s.mtus[1].name, "addlong_r");
+  EXPECT_NEAR(s.mtus[1].pennationAngle, 6 * 3.14159265358979323846 / 180, 1e-15);
+  const auto g = io::readCeinmsExcitationMap(test::dataPath("ceinms/TestCfg/emgGenerator/emgGenerator-16To34.xml"));
+  EXPECT_EQ(g.inputs.size(), 16u);
+  ASSERT_EQ(g.outputs.size(), 34u);
+  std::size_t empty = 0;
+  for (const auto& t : g.terms) empty += t.empty();
+  EXPECT_EQ(empty, 2u);  // illiacus_r, psoas_r
+  const auto lmt = io::readCeinmsTable(test::dataPath("ceinms/TestData/unix/_Running1_/lmt.txt"));
+  EXPECT_EQ(lmt.rows(), 78u);
+  EXPECT_EQ(lmt.columns(), 34u);
+}

@@ -1,0 +1,119 @@
+// CEINMS MTU: spline curves, pennation, stiff and elastic tendon, and the CEINMS reference fibre
+// lengths and forces of the shared test data.
+#include "myoknee/muscle/ceinms_muscle.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "myoknee/io/ceinms.h"
+#include "shared_data.h"
+
+using namespace myoknee;
+using namespace myoknee::muscle;
+
+TEST(CeinmsMuscle, SplineInterpolatesAndReproducesCubics) {
+  std::vector<double> x{0, 0.3, 0.7, 1.2, 2.0, 2.1}, y;
+  for (double v : x) y.push_back(1 - 2 * v + 0.5 * v * v - 0.25 * v * v * v);
+  const CeinmsCurve c(x, y);
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(c.value(x[i]), y[i], 1e-14);
+  // FMM end conditions reproduce a cubic exactly.
+  for (double v = 0; v <= 2.1; v += 0.05) EXPECT_NEAR(c.value(v), 1 - 2 * v + 0.5 * v * v - 0.25 * v * v * v, 1e-12);
+  EXPECT_DOUBLE_EQ(c.value(-1), y.front());
+  EXPECT_DOUBLE_EQ(c.value(5), y.back());
+}
+
+TEST(CeinmsMuscle, DefaultCurveAnchors) {
+  const CeinmsCurves c = CeinmsCurves::defaults();
+  std::printf("CEINMS default curves: fa(1.045) = %.6g, fa(1) = %.6g, fv(0) = %.6g, fv(-1) = %.6g, fp(1.5) = %.6g, ft(0.0123) = %.6g\n",
+              c.activeForceLength.value(1.045), c.activeForceLength.value(1), c.forceVelocity.value(0),
+              c.forceVelocity.value(-1), c.passiveForceLength.value(1.5), c.tendonForceStrain.value(0.0123));
+  EXPECT_NEAR(c.forceVelocity.value(0), 1, 1e-12);
+  EXPECT_NEAR(c.forceVelocity.value(-1), 0, 1e-12);
+  EXPECT_NEAR(c.activeForceLength.value(1.045), 0.993333, 1e-12);
+  EXPECT_NEAR(c.tendonForceStrain.value(0), 0, 1e-12);
+}
+
+TEST(CeinmsMuscle, StiffTendonAndPennationAtConstantThickness) {
+  CeinmsMtuParameters p;
+  p.optimalFibreLength = 0.1, p.pennationAngle = 0.2, p.tendonSlackLength = 0.3, p.maxIsometricForce = 1000;
+  const double lm = ceinmsStiffFibreLength(p, 0.4);
+  EXPECT_NEAR(lm, std::hypot(0.1 * std::sin(0.2), 0.1), 1e-15);
+  const double phi = ceinmsPennation(p.optimalFibreLength, p.pennationAngle, lm);
+  EXPECT_NEAR(lm * std::sin(phi), 0.1 * std::sin(0.2), 1e-15);
+  EXPECT_NEAR(lm * std::cos(phi), 0.1, 1e-15);
+  EXPECT_DOUBLE_EQ(ceinmsOptimalFibreLength(p, 1), 0.1);
+  EXPECT_DOUBLE_EQ(ceinmsOptimalFibreLength(p, 0), 0.1 * 1.15);
+}
+
+TEST(CeinmsMuscle, ElasticTendonEquilibriumResidualBelow1e8N) {
+  const CeinmsCurves c = CeinmsCurves::defaults();
+  CeinmsMtuParameters p;
+  p.optimalFibreLength = 0.09, p.pennationAngle = 0.1, p.tendonSlackLength = 0.25, p.maxIsometricForce = 1500;
+  p.strengthCoefficient = 1.3;
+  double worst = 0;
+  int maxIter = 0, solved = 0;
+  for (double a : {0.05, 0.3, 0.8, 1.0})
+    for (double lmt = 0.33; lmt <= 0.37; lmt += 0.005) {
+      const double stiff = ceinmsStiffFibreLength(p, lmt);
+      const CeinmsElasticResult r = ceinmsElasticFibreLength(c, p, a, lmt, stiff, 0.004);
+      if (!r.bracketed) continue;
+      ++solved;
+      worst = std::max(worst, std::abs(r.residual));
+      maxIter = std::max(maxIter, r.iterations);
+      EXPECT_LE(r.fibreLength, stiff + 1e-12);  // the tendon stretches, so the fibre is shorter
+    }
+  std::printf("CEINMS elastic tendon: %d solves, max |Ft - Fm| = %.3g N, max iterations %d\n", solved, worst, maxIter);
+  EXPECT_GT(solved, 20);
+  EXPECT_LT(worst, 1e-8);
+}
+
+TEST(CeinmsMuscle, ReproducesCeinmsReferenceFibreLengthsAndForces) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-output/fiberLengths.csv");
+  const std::string dir = "ceinms/TestData/unix/";
+  const auto subject = io::readCeinmsSubject(test::dataPath(dir + "uncalibratedSubject.xml"), true);
+  const auto lmt = io::readCeinmsTable(test::dataPath(dir + "_Running1_/lmt.txt"));
+  const auto refL = io::readCeinmsTable(test::dataPath("ceinms/reference-output/fiberLengths.csv"));
+  const auto refV = io::readCeinmsTable(test::dataPath("ceinms/reference-output/fiberVelocities.csv"));
+  const auto refF = io::readCeinmsTable(test::dataPath("ceinms/reference-output/muscleTendonForces.csv"));
+  const auto refA = io::readCeinmsTable(test::dataPath("ceinms/reference-output/activations.csv"));
+  ASSERT_EQ(lmt.rows(), refL.rows());
+  const CeinmsCurves curves = CeinmsCurves::defaults();  // the subject's mtuDefault curves are these
+  double maxL = 0, maxFrel = 0, sumFrel = 0;
+  long nF = 0;
+  for (const auto& m : subject.mtus) {
+    CeinmsMtuParameters p;
+    p.optimalFibreLength = m.optimalFibreLength, p.pennationAngle = m.pennationAngle;
+    p.tendonSlackLength = m.tendonSlackLength, p.maxIsometricForce = m.maxIsometricForce;
+    p.strengthCoefficient = m.strengthCoefficient, p.damping = subject.damping, p.percentageChange = subject.percentageChange;
+    const long cl = lmt.find(m.name), cr = refL.find(m.name);
+    ASSERT_GE(cl, 0);
+    ASSERT_GE(cr, 0);
+    for (std::size_t r = 0; r < lmt.rows(); ++r) {
+      // Reference activation at the same time (CEINMS 479be7c's stiff tendon uses l0(a)).
+      std::size_t ra = 0;
+      while (ra < refA.rows() && std::abs(refA.time[ra] - lmt.time[r]) > 1e-6) ++ra;
+      ASSERT_LT(ra, refA.rows());
+      const double a = refA.at(ra, refA.find(m.name));
+      const double lm = ceinmsStiffFibreLength(p, lmt.at(r, cl), a, CeinmsForceVariant::legacy2013);
+      maxL = std::max(maxL, std::abs(lm - refL.at(r, cr)));
+      // Force from the reference activation and fibre velocity (legacy formula).
+      const double f = ceinmsFibreForce(curves, p, a, lm, refV.at(r, refV.find(m.name)), CeinmsForceVariant::legacy2013).force;
+      const double fr = refF.at(r, refF.find(m.name));
+      if (std::abs(fr) > 1) {
+        const double rel = std::abs(f - fr) / std::abs(fr);
+        maxFrel = std::max(maxFrel, rel);
+        sumFrel += rel;
+        ++nF;
+      }
+    }
+  }
+  std::printf("CEINMS stiff-tendon fibre lengths (_Running1_, %zu frames x %zu MTUs): max |lm - lm_ref| = %.3g m\n",
+              lmt.rows(), subject.mtus.size(), maxL);
+  std::printf("CEINMS MTU forces from reference a and vm (legacy 2013 formula, |F| > 1 N, %ld samples): "
+              "max relative error %.3g, mean %.3g\n", nF, maxFrel, nF ? sumFrel / nF : 0.0);
+  EXPECT_LT(maxL, 1e-6);
+  EXPECT_LT(maxFrel, 1e-4);  // inputs a, vm and the reference forces carry 6 significant digits
+}
