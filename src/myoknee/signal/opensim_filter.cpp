@@ -1,6 +1,7 @@
 #include "myoknee/signal/opensim_filter.h"
 
 #include "myoknee/error.h"
+#include "myoknee/signal/filtfilt.h"
 #include "myoknee/signal/gcv_spline.h"
 
 #include <algorithm>
@@ -17,12 +18,8 @@ std::vector<double> padLikeOpenSim(const std::vector<double>& s, int pad) {
   if (pad < 0 || pad > n - 1)
     throw InputError("padLikeOpenSim: pad " + std::to_string(pad) + " must be in 0.." + std::to_string(n - 1));
   std::vector<double> out(static_cast<size_t>(n + 2 * pad));
-  // Point reflection about the end samples: s[-k] = 2 s[0] - s[k], s[n-1+k] = 2 s[n-1] - s[n-1-k].
-  for (int k = 1; k <= pad; ++k) {
-    out[pad - k] = 2.0 * s[0] - s[k];
-    out[pad + n - 1 + k] = 2.0 * s[n - 1] - s[n - 1 - k];
-  }
-  std::copy(s.begin(), s.end(), out.begin() + pad);
+  // Point reflection about the end samples, the same odd extension as SciPy's filtfilt.
+  oddExtend(s.data(), n, pad, out.data());
   return out;
 }
 

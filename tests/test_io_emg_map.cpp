@@ -1,0 +1,63 @@
+// The EMG-channel → muscle map reader: the dm-bouncy map and bad files.
+#include "myoknee/error.h"
+#include "myoknee/io/emg_map.h"
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using myoknee::InputError;
+using myoknee::io::readEmgMap;
+using myoknee::test::dataPath;
+using myoknee::test::tempDir;
+
+namespace {
+
+std::string writeFile(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const auto p = (dir / name).string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string errorOf(const std::string& path) {
+  try {
+    readEmgMap(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(EmgMap, ReadsTheDmBouncyMap) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/emg_to_muscle_map.csv");
+  const auto map = readEmgMap(dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"));
+  EXPECT_EQ(map.entries.size(), 23u);
+  EXPECT_EQ(map.channels().size(), 15u);
+  EXPECT_EQ(map.entries[1].channel, "bifem");
+  EXPECT_EQ(map.entries[1].muscle, "bfsh_r");
+  EXPECT_EQ(map.entries[1].line, 3);
+}
+
+TEST(EmgMap, ToleratesSpacesCommentsAndCrLf) {
+  const auto dir = tempDir("emg-map-ok");
+  const auto map = readEmgMap(writeFile(dir, "m.csv", "# map\r\nemg_channel, muscle\r\n\r\n gmax , glmax1_r\r\ngmax,glmax2_r\r\n"));
+  ASSERT_EQ(map.entries.size(), 2u);
+  EXPECT_EQ(map.entries[0].channel, "gmax");
+  EXPECT_EQ(map.entries[0].muscle, "glmax1_r");
+  EXPECT_EQ(map.channels(), std::vector<std::string>{"gmax"});
+}
+
+TEST(EmgMap, BadFilesNameTheLine) {
+  const auto dir = tempDir("emg-map-bad");
+  EXPECT_NE(errorOf(writeFile(dir, "h.csv", "channel,muscle\na,b\n")).find("h.csv: line 1"), std::string::npos);
+  EXPECT_NE(errorOf(writeFile(dir, "f.csv", "emg_channel,muscle\na,b,c\n")).find("f.csv: line 2"), std::string::npos);
+  EXPECT_NE(errorOf(writeFile(dir, "e.csv", "emg_channel,muscle\na,\n")).find("e.csv: line 2"), std::string::npos);
+  const std::string dup = errorOf(writeFile(dir, "d.csv", "emg_channel,muscle\na,m\nb,m\n"));
+  EXPECT_NE(dup.find("d.csv: line 3"), std::string::npos) << dup;
+  EXPECT_NE(dup.find("line 2"), std::string::npos) << dup;
+  EXPECT_NE(errorOf(writeFile(dir, "n.csv", "emg_channel,muscle\n")).find("no channel"), std::string::npos);
+  EXPECT_THROW(readEmgMap((dir / "absent.csv").string()), InputError);
+}
