@@ -198,11 +198,12 @@ TEST(Emg, DmBouncyMapOnP1Lenhart2015) {
   EXPECT_EQ(r.excitations.labels.size(), 23u);
   EXPECT_EQ(r.musclesWithoutEmg.size(), 21u);
   EXPECT_EQ(r.excitations.rows(), ik.rows());
-  // Same time base: excitations = envelope / channel maximum; glmax1-3 share gmax.
+  // Same time base (the IK .mot writes times to 1e-8 s, so interpolation moves values by
+  // < 1e-7): excitations = envelope / channel maximum; glmax1-3 share gmax.
   const int gmax = emg.requireColumn("gmax");
   const int glmax2 = r.excitations.requireColumn("glmax2_r");
   const double mx = emg.data.col(gmax).maxCoeff();
-  for (Eigen::Index i = 0; i < ik.rows(); ++i) EXPECT_NEAR(r.excitations.data(i, glmax2), emg.data(i, gmax) / mx, 1e-15);
+  for (Eigen::Index i = 0; i < ik.rows(); ++i) EXPECT_NEAR(r.excitations.data(i, glmax2), emg.data(i, gmax) / mx, 1e-7);
   EXPECT_EQ(r.excitations.data.col(r.excitations.requireColumn("glmax1_r")), r.excitations.data.col(glmax2));
   EXPECT_TRUE(std::find(r.musclesWithoutEmg.begin(), r.musclesWithoutEmg.end(), "semiten_r") != r.musclesWithoutEmg.end());
   std::string without;
