@@ -63,7 +63,7 @@ int runEmg(const EmgArgs& a) {
                                              s.lowpass, s.lowpassOrder)
                                : fmt::format("myoknee emg: {}; envelopes as given", a.emg));
   std::string maxima;
-  for (size_t c = 0; c < r.channels.size(); ++c) maxima += fmt::format(" {}={:.9g}", r.channels[c], r.maxima[c]);
+  for (size_t c = 0; c < r.channels.size(); ++c) maxima += fmt::format("{} {} {:.9g}", c == 0 ? ":" : ",", r.channels[c], r.maxima[c]);
   out.comments.push_back("normalised by the per-channel maxima" + maxima);
   if (!muscles.empty()) {
     std::string without;
