@@ -62,3 +62,4 @@ void BM_ZeroPhaseBandpassOneChannel(benchmark::State& state) {
 
 BENCHMARK(BM_EmgPipeline16Channels2000Hz5s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ZeroPhaseBandpassOneChannel)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();

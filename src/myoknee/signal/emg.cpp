@@ -121,7 +121,7 @@ EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Tab
     }
   }
   r.channels = map.channels();
-  const Eigen::MatrixXd env = calcEnvelopes(trial, r.channels, s);
+  Eigen::MatrixXd env = calcEnvelopes(trial, r.channels, s);
 
   // Step 5: the per-channel maximum over the trial and the MVC recordings.
   const Eigen::Index nc = env.cols();
@@ -142,7 +142,7 @@ EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Tab
     if (!(r.maxima[static_cast<size_t>(c)] > 0.0))
       throw InputError(inputMessage(trial.source, "channel '" + r.channels[static_cast<size_t>(c)] + "'",
                                     fmt::format("maximum envelope {} is not positive: cannot normalise", r.maxima[static_cast<size_t>(c)])));
-  Eigen::MatrixXd norm = env;
+  Eigen::MatrixXd& norm = env;  // normalised in place
   for (Eigen::Index c = 0; c < nc; ++c) norm.col(c) /= r.maxima[static_cast<size_t>(c)];
 
   // Step 6: the output time base.

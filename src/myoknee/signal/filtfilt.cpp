@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 
 namespace myoknee::signal {
 
@@ -17,6 +18,8 @@ void oddExtend(const double* s, int n, int pad, double* out) {
 }
 
 ZeroPhaseFilter::ZeroPhaseFilter(Sos sos) : sos_(std::move(sos)) {
+  if (sos_.empty() || sos_.size() > static_cast<size_t>(kMaxSections))
+    throw InputError(fmt::format("zero-phase filter: {} sections; 1 to {} expected", sos_.size(), kMaxSections));
   // Rule 1: sections with b2 = 0 or a2 = 0 (first-order ones) count once, not twice.
   int b2zero = 0, a2zero = 0;
   for (const SosSection& s : sos_) {
@@ -33,18 +36,27 @@ ZeroPhaseFilter::ZeroPhaseFilter(Sos sos) : sos_(std::move(sos)) {
   }
 }
 
-void ZeroPhaseFilter::pass(double* v, int m, double scale) const {
-  for (size_t k = 0; k < sos_.size(); ++k) {
-    const SosSection& s = sos_[k];
-    double z0 = zi_[k][0] * scale, z1 = zi_[k][1] * scale;
-    const double b0 = s[0], b1 = s[1], b2 = s[2], a1 = s[4], a2 = s[5];
-    for (int i = 0; i < m; ++i) {
-      const double x = v[i];
-      const double y = b0 * x + z0;
-      z0 = b1 * x - a1 * y + z1;
-      z1 = b2 * x - a2 * y;
-      v[i] = y;
+void ZeroPhaseFilter::pass(double* v, int m, double scale, bool backward) const {
+  // All sections per sample, as scipy's sosfilt does: the sections' recurrences overlap in the
+  // processor instead of waiting on one another. State on the stack (at most kMaxSections).
+  const int ns = static_cast<int>(sos_.size());
+  std::array<double, 2 * kMaxSections> z;
+  for (int k = 0; k < ns; ++k) {
+    z[2 * k] = zi_[k][0] * scale;
+    z[2 * k + 1] = zi_[k][1] * scale;
+  }
+  const SosSection* sec = sos_.data();
+  const int step = backward ? -1 : 1;
+  for (int i = backward ? m - 1 : 0, c = 0; c < m; ++c, i += step) {
+    double x = v[i];
+    for (int k = 0; k < ns; ++k) {
+      const SosSection& s = sec[k];
+      const double y = s[0] * x + z[2 * k];
+      z[2 * k] = s[1] * x - s[4] * y + z[2 * k + 1];
+      z[2 * k + 1] = s[2] * x - s[5] * y;
+      x = y;
     }
+    v[i] = x;
   }
 }
 
@@ -55,11 +67,10 @@ void ZeroPhaseFilter::apply(const double* x, int n, double* y, std::vector<doubl
   if (static_cast<int>(work.size()) < m) work.resize(static_cast<size_t>(m));
   double* v = work.data();
   oddExtend(x, n, padlen_, v);
-  // Forward from x_ext[0] times the steady state; backward from the last forward output.
-  pass(v, m, v[0]);
-  std::reverse(v, v + m);
-  pass(v, m, v[0]);
-  std::reverse(v, v + m);
+  // Forward from x_ext[0] times the steady state; backward (the reversed signal) from the last
+  // forward output.
+  pass(v, m, v[0], false);
+  pass(v, m, v[m - 1], true);
   std::copy(v + padlen_, v + padlen_ + n, y);
 }
 

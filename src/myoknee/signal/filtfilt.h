@@ -30,7 +30,11 @@ void oddExtend(const double* s, int n, int pad, double* out);
 /// to the longest signal.
 class ZeroPhaseFilter {
  public:
+  /// Most sections a filter may have (a band filter of prototype order 64).
+  static constexpr int kMaxSections = 64;
+
   ZeroPhaseFilter() = default;
+  /// Throws InputError for no sections or more than kMaxSections.
   explicit ZeroPhaseFilter(Sos sos);
 
   /// SciPy's default padlen for these sections (rule 1 above).
@@ -49,9 +53,9 @@ class ZeroPhaseFilter {
   std::vector<double> apply(const std::vector<double>& x) const;
 
  private:
-  // One direct form II transposed pass over v[0..m) in place, in the given direction,
-  // starting from the steady state scaled by `scale`.
-  void pass(double* v, int m, double scale) const;
+  // One direct form II transposed pass over v[0..m) in place, forward or backward (which is
+  // the forward pass of the reversed signal), from the steady state scaled by `scale`.
+  void pass(double* v, int m, double scale, bool backward) const;
 
   Sos sos_;
   std::vector<std::array<double, 2>> zi_;
