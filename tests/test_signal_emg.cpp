@@ -92,6 +92,23 @@ TEST(Emg, RawPipelineEqualsScipy) {
   const double envMax = myoknee::test::findRecord(ref, "emg", "envelope_max").groups.at(0).at(0);
   const int stride = 20;
   const EmgSettings s;  // 30–300 Hz order 4, notch 50 Hz Q 30, low-pass 6 Hz order 4
+  // The input is the script's, and so are the band-pass and notch stages.
+  auto stageDeviation = [&](const std::vector<double>& y, const char* stage) {
+    const auto& r = myoknee::test::findRecord(ref, "emg", stage).groups.at(0);
+    double d = 0.0, scale = 0.0;
+    for (size_t k = 0; k < r.size(); ++k) {
+      d = std::max(d, std::abs(y[k * stride] - r[k]));
+      scale = std::max(scale, std::abs(r[k]));
+    }
+    return d / scale;
+  };
+  EXPECT_LT(stageDeviation(x, "input"), 1e-15);
+  const auto bp = ZeroPhaseFilter(designButterworth(4, BandType::Bandpass, 30.0, 300.0, 2000.0)).apply(x);
+  const auto notched = ZeroPhaseFilter(Sos{designNotch(50.0, 30.0, 2000.0)}).apply(bp);
+  EXPECT_LT(stageDeviation(bp, "bandpass"), 1e-9);
+  EXPECT_LT(stageDeviation(notched, "notch"), 1e-9);
+  std::cout << "[ figures ] EMG stages vs SciPy: band-pass " << stageDeviation(bp, "bandpass") << ", notch "
+            << stageDeviation(notched, "notch") << " of their peaks\n";
   const Eigen::MatrixXd e = calcEnvelopes(trial, {"ch"}, s);
   double dev = 0.0;
   for (size_t k = 0; k < env.size(); ++k) dev = std::max(dev, std::abs(e(static_cast<Eigen::Index>(k * stride), 0) - env[k]));
