@@ -1,0 +1,114 @@
+// C3D → MarkerTable / GRF Table / analog Table (see c3d_export.h).
+#include "myoknee/io/c3d_export.h"
+
+#include "myoknee/error.h"
+
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace myoknee::io {
+
+Eigen::Matrix3d parseAxisRotation(const std::string& spec) {
+  if (spec.empty() || spec == "none") return Eigen::Matrix3d::Identity();
+  const std::string s = spec == "yup" ? "x,z,-y" : spec;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
+  std::stringstream in(s);
+  std::string item;
+  int row = 0;
+  while (std::getline(in, item, ',')) {
+    if (row > 2) break;
+    double sign = 1;
+    if (!item.empty() && (item[0] == '-' || item[0] == '+')) sign = item[0] == '-' ? -1 : 1, item = item.substr(1);
+    if (item.size() != 1 || (item[0] != 'x' && item[0] != 'y' && item[0] != 'z' && item[0] != 'X' && item[0] != 'Y' && item[0] != 'Z'))
+      throw InputError(inputMessage("", "--rotate " + spec, "expected none, yup or three signed axes such as x,z,-y"));
+    R(row++, std::tolower(static_cast<unsigned char>(item[0])) - 'x') = sign;
+  }
+  if (row != 3 || std::getline(in, item, ',') || std::abs(R.determinant() - 1.0) > 1e-12)
+    throw InputError(inputMessage("", "--rotate " + spec, "three signed axes forming a right-handed frame expected (e.g. x,z,-y)"));
+  return R;
+}
+
+double c3dUnitsToMetres(const C3dFile& f) {
+  if (f.pointUnits.empty() || f.pointUnits == "mm") return 1e-3;
+  if (f.pointUnits == "cm") return 1e-2;
+  if (f.pointUnits == "m") return 1.0;
+  throw InputError(inputMessage(f.source, "POINT:UNITS", "mm, cm or m expected, found '" + f.pointUnits + "'"));
+}
+
+MarkerTable c3dMarkerTable(const C3dFile& f, const Eigen::Matrix3d& R_OL) {
+  MarkerTable m;
+  m.markers = f.pointLabels;
+  m.dataRate = f.pointRate;
+  m.units = "m";
+  m.source = f.source;
+  const double k = c3dUnitsToMetres(f);
+  const Eigen::Index n = f.points.rows();
+  const int nm = static_cast<int>(f.pointLabels.size());
+  m.time.resize(n);
+  m.xyz.resize(n, 3 * nm);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    m.time[r] = static_cast<double>(r) / f.pointRate;
+    for (int i = 0; i < nm; ++i)
+      m.xyz.block<1, 3>(r, 3 * i) = (R_OL * (k * f.points.block<1, 3>(r, 3 * i).transpose())).transpose();
+  }
+  return m;
+}
+
+Table c3dGrfTable(const C3dFile& f, const std::vector<ForcePlateLoads>& plates, const Eigen::Matrix3d& R_OL) {
+  Table t;
+  t.name = "ground reaction forces from " + f.source;
+  const double k = c3dUnitsToMetres(f);
+  const Eigen::Index n = f.analog.rows();
+  const int np = static_cast<int>(plates.size());
+  for (int p = 1; p <= np; ++p) {
+    for (const char* c : {"vx", "vy", "vz"}) t.labels.push_back(fmt::format("{}_ground_force_{}", p, c));
+    for (const char* c : {"px", "py", "pz"}) t.labels.push_back(fmt::format("{}_ground_force_{}", p, c));
+  }
+  for (int p = 1; p <= np; ++p)
+    for (const char* c : {"x", "y", "z"}) t.labels.push_back(fmt::format("{}_ground_torque_{}", p, c));
+  t.time.resize(n);
+  t.data.resize(n, 9 * np);
+  for (Eigen::Index s = 0; s < n; ++s) {
+    t.time[s] = static_cast<double>(s) / f.analogRate;
+    for (int p = 0; p < np; ++p) {
+      const ForcePlateLoads& L = plates[p];
+      t.data.block<1, 3>(s, 6 * p) = (R_OL * L.force.row(s).transpose()).transpose();
+      t.data.block<1, 3>(s, 6 * p + 3) = (R_OL * (k * L.cop.row(s).transpose())).transpose();
+      t.data.block<1, 3>(s, 6 * np + 3 * p) = (R_OL * (k * L.freeMoment.row(s).transpose())).transpose();
+    }
+  }
+  t.comments.push_back("forces N (reaction on the subject), centre of pressure m, free moment about the COP N·m");
+  return t;
+}
+
+Table c3dAnalogTable(const C3dFile& f, const std::vector<std::string>& labels) {
+  std::vector<int> cols;
+  if (labels.empty()) {
+    for (int c = 0; c < static_cast<int>(f.analogLabels.size()); ++c) cols.push_back(c);
+  } else {
+    for (const auto& l : labels) {
+      const int c = f.analogIndex(l);
+      if (c < 0) throw InputError(inputMessage(f.source, "ANALOG:LABELS", fmt::format("no analog channel '{}'", l)));
+      cols.push_back(c);
+    }
+  }
+  Table t;
+  t.name = "analog channels from " + f.source;
+  const Eigen::Index n = f.analog.rows();
+  t.time.resize(n);
+  t.data.resize(n, static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t j = 0; j < cols.size(); ++j) {
+    t.labels.push_back(f.analogLabels[cols[j]]);
+    t.data.col(static_cast<Eigen::Index>(j)) = f.analog.col(cols[j]);
+  }
+  for (Eigen::Index s = 0; s < n; ++s) t.time[s] = static_cast<double>(s) / f.analogRate;
+  std::string units;
+  for (int c : cols) units += (units.empty() ? "" : " ") + (f.analogUnits[c].empty() ? std::string("?") : f.analogUnits[c]);
+  t.comments.push_back("units (ANALOG:UNITS, per column): " + units);
+  return t;
+}
+
+}  // namespace myoknee::io
