@@ -1,6 +1,7 @@
 // Tests of the myoknee command-line tool, run as users run it: the built binary (MYOKNEE_CLI)
 // with its output captured to a file. Real models come from ../shared/data (skipped when
 // absent); bad inputs are written to a temporary folder.
+#include "myoknee/io/table.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -360,4 +361,28 @@ TEST(Cli, IkOnJamWalkingRejectsATimeRangeOutsideTheMarkers) {
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("overground_17.trc"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// ---- c3d-export ----
+
+TEST(Cli, C3dExportWritesTrcGrfAndEmg) {
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  const fs::path dir = tempDir("cli-c3d");
+  const std::string c3d = myoknee::test::dataPath("ps/c3d/PS_ngait_og_ss1.c3d");
+  const RunResult r = runCli(dir, {"c3d-export", c3d, "--out", (dir / "out").string(), "--rotate=-x,z,y", "--emg-channels", "vasmed", "vaslat"});
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* f : {"PS_ngait_og_ss1.trc", "PS_ngait_og_ss1_grf.mot", "PS_ngait_og_ss1_emg.sto"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  EXPECT_NE(r.output.find("51 markers"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 force plates"), std::string::npos) << r.output;
+  const auto emg = myoknee::io::readSto((dir / "out" / "PS_ngait_og_ss1_emg.sto").string());
+  EXPECT_EQ(emg.labels, (std::vector<std::string>{"vasmed", "vaslat"}));
+  EXPECT_EQ(emg.rows(), 1450);
+  const RunResult again = runCli(dir, {"c3d-export", c3d, "--out", (dir / "out").string()});
+  EXPECT_EQ(again.exitCode, 2);
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
+  const RunResult badRotation = runCli(dir, {"c3d-export", c3d, "--out", (dir / "bad").string(), "--rotate", "x,y,q"});
+  EXPECT_EQ(badRotation.exitCode, 2);
+  EXPECT_FALSE(fs::exists(dir / "bad")) << "nothing is written for bad input";
 }

@@ -1,0 +1,92 @@
+// myoknee c3d-export: a .c3d to <stem>.trc (markers), <stem>_grf.mot (force plates, OpenSim
+// column names) and <stem>_analog.sto or <stem>_emg.sto (analog channels).
+#include "commands.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/c3d.h"
+#include "myoknee/io/c3d_export.h"
+#include "myoknee/io/c3d_force_plates.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+namespace myoknee::cli {
+
+namespace {
+
+struct C3dExportArgs {
+  std::string input, out, rotate = "none", unloaded = "centre";
+  std::vector<std::string> emgChannels;
+  double fzThreshold = 10.0;
+  bool negate = false, overwrite = false;
+};
+
+int runC3dExport(const C3dExportArgs& a) {
+  namespace fs = std::filesystem;
+  const Eigen::Matrix3d R = io::parseAxisRotation(a.rotate);
+  io::ForcePlateOptions opt;
+  opt.fzThreshold = a.fzThreshold;
+  opt.negate = a.negate;
+  if (a.unloaded == "centre") opt.unloaded = io::CopWhenUnloaded::Centre;
+  else if (a.unloaded == "zero") opt.unloaded = io::CopWhenUnloaded::Zero;
+  else if (a.unloaded == "nan") opt.unloaded = io::CopWhenUnloaded::NaN;
+  else throw InputError(fmt::format("--cop-unloaded '{}': expected centre, zero or nan", a.unloaded));
+
+  const std::string stem = fs::path(a.input).stem().string();
+  const fs::path dir(a.out);
+  const std::string trc = (dir / (stem + ".trc")).string();
+  const std::string grf = (dir / (stem + "_grf.mot")).string();
+  const std::string analog = (dir / (stem + (a.emgChannels.empty() ? "_analog.sto" : "_emg.sto"))).string();
+  if (fs::exists(dir))
+    for (const auto& p : {trc, grf, analog}) checkOutputPath(p, a.overwrite);
+
+  // Read and convert everything before writing anything, so bad input leaves no output.
+  const io::C3dFile f = io::readC3d(a.input);
+  const io::MarkerTable markers = io::c3dMarkerTable(f, R);
+  const auto plates = io::calcForcePlateLoads(f, opt);
+  io::Table forces = io::c3dGrfTable(f, plates, R);
+  forces.name = stem + "_grf";
+  forces.comments.push_back(fmt::format("myoknee c3d-export {}: rotation {}, |Fz| threshold {} N", a.input, a.rotate, a.fzThreshold));
+  io::Table channels = io::c3dAnalogTable(f, a.emgChannels);
+  channels.name = stem + (a.emgChannels.empty() ? "_analog" : "_emg");
+
+  fs::create_directories(dir);
+  io::writeTrc(markers, trc, "mm");
+  const bool writeGrf = !plates.empty();
+  if (writeGrf) io::writeSto(forces, grf);
+  const bool writeAnalog = !channels.labels.empty();
+  if (writeAnalog) io::writeSto(channels, analog);
+
+  std::cout << fmt::format("{}: c3d frames {}–{} ({} frames, {} Hz), {} markers ({}), {} analog channels at {} Hz, {} force plates, {} events\n",
+                           a.input, f.firstFrame, f.lastFrame, f.numFrames(), f.pointRate, f.pointLabels.size(), f.pointUnits,
+                           f.analogLabels.size(), f.analogRate, f.plates.size(), f.events.size());
+  for (const auto& e : f.events) std::cout << fmt::format("  event {} {} at {:.4f} s\n", e.context, e.label, e.time);
+  std::cout << fmt::format("wrote {}{}{} (t = 0 at c3d frame {})\n", trc, writeGrf ? ", " + grf : std::string(),
+                           writeAnalog ? ", " + analog : std::string(), f.firstFrame);
+  return 0;
+}
+
+}  // namespace
+
+Command addC3dExport(CLI::App& app) {
+  auto args = std::make_shared<C3dExportArgs>();
+  Command c;
+  c.app = app.add_subcommand("c3d-export", "Export a .c3d to .trc markers, a GRF .mot (OpenSim names) and analog/EMG .sto");
+  auto* cmd = c.app;
+  cmd->add_option("input", args->input, "C3D file (Intel byte order, float or integer)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->add_option("--rotate", args->rotate,
+                  "Lab → output axes: none, yup (x,z,-y) or three signed lab axes, e.g. --rotate=-x,z,y (the ps trc/grf frame)");
+  cmd->add_option("--emg-channels", args->emgChannels, "Analog channels to export (by label) to <stem>_emg.sto; default: all to <stem>_analog.sto");
+  cmd->add_option("--fz-threshold", args->fzThreshold, "Vertical force (N) below which the COP is not computed");
+  cmd->add_option("--cop-unloaded", args->unloaded, "COP below the threshold: centre (of the plate), zero or nan");
+  cmd->add_flag("--negate-forces", args->negate, "The plate channels hold the load on the plate, not on the subject (non-Nexus files)");
+  cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
+  c.run = [args] { return runC3dExport(*args); };
+  return c;
+}
+
+}  // namespace myoknee::cli
