@@ -63,7 +63,7 @@ int runC3dExport(const C3dExportArgs& a) {
   std::cout << fmt::format("{}: c3d frames {}–{} ({} frames, {} Hz), {} markers ({}), {} analog channels at {} Hz, {} force plates, {} events\n",
                            a.input, f.firstFrame, f.lastFrame, f.numFrames(), f.pointRate, f.pointLabels.size(), f.pointUnits,
                            f.analogLabels.size(), f.analogRate, f.plates.size(), f.events.size());
-  for (const auto& e : f.events) std::cout << fmt::format("  event {} {} at {:.4f} s\n", e.context, e.label, e.time);
+  for (const auto& e : f.events) std::cout << fmt::format("  event {} {} at {:.4f} s (c3d time: frame 1 at 0 s)\n", e.context, e.label, e.time);
   std::cout << fmt::format("wrote {}{}{} (t = 0 at c3d frame {})\n", trc, writeGrf ? ", " + grf : std::string(),
                            writeAnalog ? ", " + analog : std::string(), f.firstFrame);
   return 0;
