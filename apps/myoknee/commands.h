@@ -21,6 +21,7 @@ Command addInverseKinematics(CLI::App& app);
 Command addInverseDynamics(CLI::App& app);
 Command addDemo(CLI::App& app);
 Command addEmg(CLI::App& app);
+Command addC3dExport(CLI::App& app);
 
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
