@@ -37,3 +37,4 @@ void BM_ForcePlateLoadsPsSs1(benchmark::State& state) {
 
 BENCHMARK(BM_ReadC3dPsSs1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ForcePlateLoadsPsSs1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
