@@ -128,7 +128,7 @@ TEST(Emg, RawPipelineEqualsScipy) {
             << " of the envelope peak; normalised: " << devNorm << "; range [" << r.smallest << ", " << r.largest << "]\n";
 }
 
-TEST(Emg, MvcMaximaNormaliseAndValuesAboveOneAreReportedAndKept) {
+TEST(Emg, MvcMaximaNormaliseAndValuesAboveOneAreReportedAndClamped) {
   const std::vector<double> x = emgLikeSignal();
   const Table trial = makeTable(x, 2000.0, {{"a", 1.0}, {"b", 1.0}}, "trial.sto");
   // An MVC with channel a twice as strong and b half as strong as in the trial.
@@ -143,14 +143,19 @@ TEST(Emg, MvcMaximaNormaliseAndValuesAboveOneAreReportedAndKept) {
   EXPECT_EQ(r.maximumFrom[1], "trial.sto");
   EXPECT_NEAR(r.excitations.data.col(0).maxCoeff(), 0.5, 1e-12);
   EXPECT_NEAR(r.excitations.data.col(1).maxCoeff(), 1.0, 1e-12);
-  // Normalised by the MVC alone, channel b reaches 2: warned about, not clamped.
+  // Normalised by the MVC alone, channel b reaches 2: warned about and clamped to 1 by default,
+  // kept as computed with clamp = false.
   s.trialInMaximum = false;
   const EmgExcitations m = calcExcitations(trial, {mvc}, map, {}, nullptr, s);
-  EXPECT_NEAR(m.largest, 2.0, 1e-12);
+  EXPECT_NEAR(m.largest, 1.0, 1e-12);
   const bool warned = std::any_of(m.warnings.begin(), m.warnings.end(), [](const std::string& w) {
-    return w.find("channel 'b'") != std::string::npos && w.find("above 1") != std::string::npos;
+    return w.find("channel 'b'") != std::string::npos && w.find("above 1") != std::string::npos &&
+           w.find("clamped") != std::string::npos;
   });
   EXPECT_TRUE(warned);
+  s.clamp = false;
+  const EmgExcitations kept = calcExcitations(trial, {mvc}, map, {}, nullptr, s);
+  EXPECT_NEAR(kept.largest, 2.0, 1e-12);
 }
 
 TEST(Emg, CeinmsRunning1EnvelopesNormaliseAndResampleToTheLmtTimes) {

@@ -24,7 +24,7 @@ struct EmgArgs {
   std::vector<double> bandpass{30.0, 300.0};
   double notch = 50.0, notchQ = 30.0, lowpass = 6.0;
   int bandOrder = 4, lowpassOrder = 4;
-  bool raw = false, envelope = false, mvcOnly = false, overwrite = false;
+  bool raw = false, envelope = false, mvcOnly = false, overwrite = false, noClamp = false;
 };
 
 int runEmg(const EmgArgs& a) {
@@ -41,6 +41,7 @@ int runEmg(const EmgArgs& a) {
   s.lowpass = a.lowpass;
   s.lowpassOrder = a.lowpassOrder;
   s.trialInMaximum = !a.mvcOnly;
+  s.clamp = !a.noClamp;
   if (a.mvcOnly && a.mvc.empty()) throw InputError("--mvc-only needs at least one --mvc recording");
 
   // NaN is admitted by the reader so that the pipeline can name the channel and time.
@@ -110,7 +111,8 @@ Command addEmg(CLI::App& app) {
   auto* raw = cmd->add_flag("--raw", args->raw, "The EMG is raw: run band-pass, notch, rectification and low-pass");
   auto* env = cmd->add_flag("--envelope", args->envelope, "The EMG is already envelopes: only normalise, resample and map");
   raw->excludes(env);
-  cmd->add_flag("--mvc-only", args->mvcOnly, "Normalise by the MVC maxima alone (values above 1 are kept and reported)");
+  cmd->add_flag("--mvc-only", args->mvcOnly, "Normalise by the MVC maxima alone (values above 1 are clamped and reported)");
+  cmd->add_flag("--no-clamp", args->noClamp, "Keep normalised values outside [0, 1] as computed (still reported)");
   cmd->add_option("--out", args->out, "Output excitations (.sto, one column per mapped muscle)")->required();
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing output file");
   c.run = [args] { return runEmg(*args); };

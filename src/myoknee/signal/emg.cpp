@@ -95,13 +95,14 @@ Eigen::MatrixXd resampleLinear(const std::vector<double>& time, const Eigen::Mat
 namespace {
 
 // A warning for one channel's values outside [0, 1], or an empty string.
-std::string rangeWarning(const std::string& source, const std::string& channel, const Eigen::VectorXd& v) {
+std::string rangeWarning(const std::string& source, const std::string& channel, const Eigen::VectorXd& v, bool clamp) {
   const Eigen::Index above = (v.array() > 1.0).count(), below = (v.array() < 0.0).count();
   std::string w;
   if (above > 0) w += fmt::format("{} samples above 1 (max {:.4g})", above, v.maxCoeff());
   if (below > 0) w += fmt::format("{}{} samples below 0 (min {:.3g})", w.empty() ? "" : ", ", below, v.minCoeff());
   if (w.empty()) return w;
-  return inputMessage(source, "channel '" + channel + "'", "normalised excitation has " + w + "; kept as computed");
+  return inputMessage(source, "channel '" + channel + "'",
+                      "normalised excitation has " + w + (clamp ? "; clamped to [0, 1]" : "; kept as computed"));
 }
 
 }  // namespace
@@ -154,9 +155,10 @@ EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Tab
     out.time = trial.time;
   }
   for (Eigen::Index c = 0; c < nc; ++c) {
-    const std::string w = rangeWarning(trial.source, r.channels[static_cast<size_t>(c)], norm.col(c));
+    const std::string w = rangeWarning(trial.source, r.channels[static_cast<size_t>(c)], norm.col(c), s.clamp);
     if (!w.empty()) r.warnings.push_back(w);
   }
+  if (s.clamp) norm = norm.cwiseMax(0.0).cwiseMin(1.0);
   r.largest = norm.size() ? norm.maxCoeff() : 0.0;
   r.smallest = norm.size() ? norm.minCoeff() : 0.0;
 

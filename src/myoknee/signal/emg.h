@@ -12,10 +12,12 @@
 // (signal/filtfilt.h); the whole chain equals SciPy's to rounding (tests/fixtures/emg_reference.py).
 // With input that is already envelopes (raw = false) steps 1–4 are skipped.
 //
-// Values are kept as computed, not clamped: with the trial in the maximum (the default) they are
-// at most 1; a normalisation by the MVC recordings alone can exceed 1, and the low-pass can
-// undershoot 0 slightly after a burst. Both are reported in warnings (count and extreme), and a
-// later stage (activation dynamics) decides what to do with them, as CEINMS clamps there.
+// Normalised values are clamped to [0, 1] by default (EmgSettings::clamp): an excitation outside
+// that range has no meaning, and it does occur — a normalisation by the MVC recordings alone can
+// exceed 1, and the zero-phase low-pass of a rectified signal undershoots 0 near bursts and at the
+// ends (SciPy's odd padding reflects a near-zero first sample to negative values: −0.27 of the
+// maximum at the first sample of ps ss1's peroneus). Every clamped channel is reported in the
+// warnings (count and extreme); clamp = false keeps the values as computed.
 #pragma once
 
 #include "myoknee/io/emg_map.h"
@@ -38,6 +40,7 @@ struct EmgSettings {
   double lowpass = 6.0;            ///< envelope cutoff (Hz)
   int lowpassOrder = 4;            ///< envelope low-pass order
   bool trialInMaximum = true;      ///< the trial's own envelope takes part in the maximum
+  bool clamp = true;               ///< clamp normalised excitations to [0, 1] (reported per channel)
 };
 
 /// The zero-phase filters of steps 1, 2 and 4 designed for one sampling rate fs (Hz).
