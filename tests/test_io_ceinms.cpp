@@ -20,12 +20,12 @@ std::string write(const std::string& name, const std::string& text) {
 
 TEST(IoCeinms, ReadsTableWithHeader) {
   const auto t = io::readCeinmsTable(write("a.txt", "datacolumns 3\ndatarows 2\ntime\tm1\tm2\n0\t1\t2\n0.5\t3\t4\n"));
-  ASSERT_EQ(t.rows(), 2u);
-  ASSERT_EQ(t.columns(), 2u);
+  ASSERT_EQ(t.time.size(), 2u);
+  ASSERT_EQ(t.labels.size(), 2u);
   EXPECT_EQ(t.labels[1], "m2");
-  EXPECT_DOUBLE_EQ(t.at(1, 0), 3);
-  EXPECT_EQ(t.find("m1"), 0);
-  EXPECT_EQ(t.find("x"), -1);
+  EXPECT_DOUBLE_EQ(t.data(1, 0), 3);
+  EXPECT_EQ(t.column("m1"), 0);
+  EXPECT_EQ(t.column("x"), -1);
 }
 
 TEST(IoCeinms, BadTablesAreClearErrors) {
@@ -50,6 +50,6 @@ TEST(IoCeinms, ReadsTheSharedSubjectAndGenerator) {
   for (const auto& t : g.terms) empty += t.empty();
   EXPECT_EQ(empty, 2u);  // illiacus_r, psoas_r
   const auto lmt = io::readCeinmsTable(test::dataPath("ceinms/TestData/unix/_Running1_/lmt.txt"));
-  EXPECT_EQ(lmt.rows(), 78u);
-  EXPECT_EQ(lmt.columns(), 34u);
+  EXPECT_EQ(lmt.time.size(), 78u);
+  EXPECT_EQ(lmt.labels.size(), 34u);
 }

@@ -97,10 +97,10 @@ TEST(Activation, ReproducesCeinmsReferenceActivations) {
   const auto emg = io::readCeinmsTable(test::dataPath(dir + "_Running1_/emg.txt"));
   const auto ref = io::readCeinmsTable(test::dataPath("ceinms/reference-output/activations.csv"));
   ASSERT_EQ(map.outputs.size(), subject.mtus.size());
-  ASSERT_EQ(ref.columns(), subject.mtus.size());
+  ASSERT_EQ(ref.labels.size(), subject.mtus.size());
   std::vector<long> inputColumn;
   for (const auto& name : map.inputs) {
-    inputColumn.push_back(emg.find(name));
+    inputColumn.push_back(emg.column(name));
     ASSERT_GE(inputColumn.back(), 0) << name;
   }
   const std::size_t n = subject.mtus.size();
@@ -110,7 +110,7 @@ TEST(Activation, ReproducesCeinmsReferenceActivations) {
   for (const auto& m : subject.mtus) {
     filters.push_back(makeActivationFilter(m.c1, m.c2, m.name.c_str()));
     filters.back().clampExcitation = false;  // CEINMS 479be7c did not clamp (semimem_r EMG peaks at 1.00033)
-    refColumn.push_back(ref.find(m.name));
+    refColumn.push_back(ref.column(m.name));
     mapRow.push_back(std::find(map.outputs.begin(), map.outputs.end(), m.name) - map.outputs.begin());
     ASSERT_GE(refColumn.back(), 0);
     ASSERT_LT(mapRow.back(), static_cast<long>(map.outputs.size()));
@@ -121,11 +121,11 @@ TEST(Activation, ReproducesCeinmsReferenceActivations) {
     const bool out = r < ref.rows() && std::abs(ref.time[r] - emg.time[row]) < 1e-6;
     for (std::size_t j = 0; j < n; ++j) {
       double e = 0;
-      for (const auto& term : map.terms[mapRow[j]]) e += term.weight * emg.at(row, inputColumn[term.input]);
+      for (const auto& term : map.terms[mapRow[j]]) e += term.weight * emg.data(row, inputColumn[term.input]);
       const double u = stepNeural(filters[j], states[j], e);
       const double a = exponentialActivation(u, subject.mtus[j].shapeFactor);
       if (out) {
-        maxErr = std::max(maxErr, std::abs(a - ref.at(r, refColumn[j])));
+        maxErr = std::max(maxErr, std::abs(a - ref.data(r, refColumn[j])));
         ++compared;
       }
     }

@@ -79,7 +79,7 @@ TEST(CeinmsMuscle, ReproducesCeinmsReferenceFibreLengthsAndForces) {
   const auto refV = io::readCeinmsTable(test::dataPath("ceinms/reference-output/fiberVelocities.csv"));
   const auto refF = io::readCeinmsTable(test::dataPath("ceinms/reference-output/muscleTendonForces.csv"));
   const auto refA = io::readCeinmsTable(test::dataPath("ceinms/reference-output/activations.csv"));
-  ASSERT_EQ(lmt.rows(), refL.rows());
+  ASSERT_EQ(lmt.time.size(), refL.rows());
   const CeinmsCurves curves = CeinmsCurves::defaults();  // the subject's mtuDefault curves are these
   double maxL = 0, maxFrel = 0, sumFrel = 0;
   long nF = 0;
@@ -88,20 +88,20 @@ TEST(CeinmsMuscle, ReproducesCeinmsReferenceFibreLengthsAndForces) {
     p.optimalFibreLength = m.optimalFibreLength, p.pennationAngle = m.pennationAngle;
     p.tendonSlackLength = m.tendonSlackLength, p.maxIsometricForce = m.maxIsometricForce;
     p.strengthCoefficient = m.strengthCoefficient, p.damping = subject.damping, p.percentageChange = subject.percentageChange;
-    const long cl = lmt.find(m.name), cr = refL.find(m.name);
+    const long cl = lmt.column(m.name), cr = refL.column(m.name);
     ASSERT_GE(cl, 0);
     ASSERT_GE(cr, 0);
-    for (std::size_t r = 0; r < lmt.rows(); ++r) {
+    for (std::size_t r = 0; r < lmt.time.size(); ++r) {
       // Reference activation at the same time (CEINMS 479be7c's stiff tendon uses l0(a)).
       std::size_t ra = 0;
       while (ra < refA.rows() && std::abs(refA.time[ra] - lmt.time[r]) > 1e-6) ++ra;
       ASSERT_LT(ra, refA.rows());
-      const double a = refA.at(ra, refA.find(m.name));
-      const double lm = ceinmsStiffFibreLength(p, lmt.at(r, cl), a, CeinmsForceVariant::legacy2013);
-      maxL = std::max(maxL, std::abs(lm - refL.at(r, cr)));
+      const double a = refA.data(ra, refA.column(m.name));
+      const double lm = ceinmsStiffFibreLength(p, lmt.data(r, cl), a, CeinmsForceVariant::legacy2013);
+      maxL = std::max(maxL, std::abs(lm - refL.data(r, cr)));
       // Force from the reference activation and fibre velocity (legacy formula).
-      const double f = ceinmsFibreForce(curves, p, a, lm, refV.at(r, refV.find(m.name)), CeinmsForceVariant::legacy2013).force;
-      const double fr = refF.at(r, refF.find(m.name));
+      const double f = ceinmsFibreForce(curves, p, a, lm, refV.data(r, refV.column(m.name)), CeinmsForceVariant::legacy2013).force;
+      const double fr = refF.data(r, refF.column(m.name));
       if (std::abs(fr) > 1) {
         const double rel = std::abs(f - fr) / std::abs(fr);
         maxFrel = std::max(maxFrel, rel);
@@ -111,7 +111,7 @@ TEST(CeinmsMuscle, ReproducesCeinmsReferenceFibreLengthsAndForces) {
     }
   }
   std::printf("CEINMS stiff-tendon fibre lengths (_Running1_, %zu frames x %zu MTUs): max |lm - lm_ref| = %.3g m\n",
-              lmt.rows(), subject.mtus.size(), maxL);
+              lmt.time.size(), subject.mtus.size(), maxL);
   std::printf("CEINMS MTU forces from reference a and vm (legacy 2013 formula, |F| > 1 N, %ld samples): "
               "max relative error %.3g, mean %.3g\n", nF, maxFrel, nF ? sumFrel / nF : 0.0);
   EXPECT_LT(maxL, 1e-6);

@@ -6,6 +6,7 @@
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
+#include "myoknee/io/ceinms.h"
 #include "myoknee/signal/emg.h"
 #include "shared_data.h"
 
@@ -52,35 +53,6 @@ EmgMap makeMap(const std::vector<std::pair<std::string, std::string>>& pairs) {
 }
 
 // CEINMS's own data files: "datacolumns N", "datarows R", then labels and rows (no endheader).
-Table readCeinmsTable(const std::string& path) {
-  std::ifstream in(path);
-  Table t;
-  t.source = path;
-  std::string line;
-  int rows = 0, cols = 0;
-  while (std::getline(in, line)) {
-    std::istringstream ss(line);
-    std::string key;
-    ss >> key;
-    if (key == "datacolumns") ss >> cols;
-    else if (key == "datarows") ss >> rows;
-    else break;
-  }
-  std::istringstream labels(line);
-  std::string w;
-  labels >> w;
-  while (labels >> w) t.labels.push_back(w);
-  EXPECT_EQ(static_cast<int>(t.labels.size()) + 1, cols);
-  t.data.resize(rows, cols - 1);
-  for (int r = 0; r < rows; ++r) {
-    double v;
-    in >> v;
-    t.time.push_back(v);
-    for (int c = 0; c < cols - 1; ++c) in >> t.data(r, c);
-  }
-  EXPECT_TRUE(in) << path;
-  return t;
-}
 
 }  // namespace
 
@@ -160,8 +132,8 @@ TEST(Emg, MvcMaximaNormaliseAndValuesAboveOneAreReportedAndClamped) {
 
 TEST(Emg, CeinmsRunning1EnvelopesNormaliseAndResampleToTheLmtTimes) {
   MYOKNEE_REQUIRE_DATA("ceinms/TestData/unix/_Running1_/emg.txt");
-  const Table emg = readCeinmsTable(dataPath("ceinms/TestData/unix/_Running1_/emg.txt"));
-  const Table lmt = readCeinmsTable(dataPath("ceinms/TestData/unix/_Running1_/lmt.txt"));
+  const Table emg = myoknee::io::readCeinmsTable(dataPath("ceinms/TestData/unix/_Running1_/emg.txt"));
+  const Table lmt = myoknee::io::readCeinmsTable(dataPath("ceinms/TestData/unix/_Running1_/lmt.txt"));
   ASSERT_EQ(emg.labels.size(), 16u);
   EXPECT_NEAR(uniformSamplingRate(emg), 2000.0, 1e-6);
   EmgMap map;

@@ -74,19 +74,15 @@ std::vector<std::string> splitWords(const char* s) {
 
 }  // namespace
 
-long CeinmsTable::find(const std::string& label) const {
-  for (std::size_t i = 0; i < labels.size(); ++i)
-    if (labels[i] == label) return static_cast<long>(i);
-  return -1;
-}
-
-CeinmsTable readCeinmsTable(const std::string& path) {
+Table readCeinmsTable(const std::string& path) {
   const std::string content = text::readFile(path);
   text::LineReader lines(content);
   std::string_view line;
   long declaredColumns = -1, declaredRows = -1;
   std::vector<std::string_view> f;
-  CeinmsTable t;
+  Table t;
+  t.source = path;
+  std::vector<double> values;
   bool haveLabels = false;
   while (lines.next(line)) {
     if (text::isBlank(line)) continue;
@@ -117,13 +113,15 @@ CeinmsTable readCeinmsTable(const std::string& path) {
       double x = 0;
       if (text::parseDouble(f[i], x) != text::NumberStatus::ok || !std::isfinite(x))
         throw InputError(inputMessage(path, where, "expected a finite number, found " + text::inQuotes(f[i])));
-      if (i == 0) t.time.push_back(x); else t.values.push_back(x);
+      if (i == 0) t.time.push_back(x); else values.push_back(x);
     }
   }
   if (!haveLabels) throw InputError(inputMessage(path, "", "no label row starting with 'time'"));
-  if (declaredRows >= 0 && static_cast<long>(t.rows()) != declaredRows)
+  if (declaredRows >= 0 && static_cast<long>(t.time.size()) != declaredRows)
     throw InputError(inputMessage(path, "", "datarows is " + std::to_string(declaredRows) + " but the file has " +
-                                                std::to_string(t.rows()) + " rows"));
+                                                std::to_string(t.time.size()) + " rows"));
+  t.data = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), static_cast<Eigen::Index>(t.time.size()), static_cast<Eigen::Index>(t.labels.size()));
   return t;
 }
 

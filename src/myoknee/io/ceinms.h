@@ -5,27 +5,18 @@
 // later form (<inputSignals>/<mapping><excitation id><input weight>). Formats: ceinms.md §8.
 #pragma once
 
+#include "myoknee/io/table.h"
+
 #include <string>
 #include <vector>
 
 namespace myoknee::io {
 
-/// A CEINMS data table: column labels after the time column, and row-major values.
-struct CeinmsTable {
-  std::vector<std::string> labels;  ///< without the time column
-  std::vector<double> time;
-  std::vector<double> values;  ///< rows × labels.size(), row-major
-  std::size_t rows() const { return time.size(); }
-  std::size_t columns() const { return labels.size(); }
-  double at(std::size_t row, std::size_t column) const { return values[row * labels.size() + column]; }
-  /// Index of the column named `label`, or -1.
-  long find(const std::string& label) const;
-};
-
 /// Reads a CEINMS data file. Throws InputError (file, line, what) on a malformed header, a row
 /// with the wrong number of fields, a non-numeric or non-finite value, or a row count that
 /// disagrees with "datarows".
-CeinmsTable readCeinmsTable(const std::string& path);
+/// The result is an io::Table like any other time series (labels without the time column).
+Table readCeinmsTable(const std::string& path);
 
 /// A curve of the subject's mtuDefault.
 struct CeinmsCurveSpec {
