@@ -34,7 +34,7 @@ void calcInverseDynamics(const Model& model, Data& data, const std::vector<BodyL
     for (const auto& lig : model.ligaments()) {
       muscle::calcPathState(model, data, lig.path, true, data.pathState);
       const auto f = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
-      muscle::addInPathTension(model, data, lig.path, data.pathState, f.total, data.bodyForces);
+      muscle::addInPathTension(model, data, lig.path, data.pathState, f.total, data.bodyForces, data.mobilityForces);
     }
   }
   // External loads.

@@ -129,6 +129,14 @@ bool physicalInertia(const BodySpec& b) {
          I[2] + slop >= std::abs(2 * I[3]);
 }
 
+/// A moving point's body-frame location at the coordinates' default values.
+SVec3 pointLocationAt(const muscle::PathPoint& p, const Model& m) {
+  SVec3 p_F = p.p_F;
+  for (int k = 0; k < 3; ++k)
+    if (p.location[k]) p_F[k] = p.location[k]->calc(m.coordinates()[p.locationCoordinate[k].value].defaultValue);
+  return p.X_BF * p_F;
+}
+
 }  // namespace
 
 double Model::totalMass() const {
@@ -355,11 +363,39 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
     m.markers_.push_back(mk);
   }
 
-  // Ligaments on their paths.
-  auto compilePath = [&](const PathSpec& ps, const std::string& where) {
+  // Wrap objects on their bodies: X_BW from the frame, translation and xyz_body_rotation.
+  std::map<std::string, int> wrapIndex;
+  for (const auto& ws : spec.wrapObjects) {
+    const std::string where = fmt::format("wrap object '{}'", ws.name);
+    const ResolvedFrame f = frames.resolve(ws.frame, where);
+    muscle::WrapObject w;
+    w.name = ws.name;
+    w.body = BodyId{m.bodyIndex_.at(f.body)};
+    w.X_BW = f.X_BF * Transform(bodyFixedXYZ(ws.xyzBodyRotation), toSimTK(ws.translation));
+    w.active = ws.active;
+    if (!muscle::parseQuadrant(ws.quadrant, w.quadrant))
+      throw InputError(inputMessage(spec.file, where, fmt::format("quadrant '{}': expected all, x, y, z with an optional + or -", ws.quadrant)));
+    switch (ws.kind) {
+      case WrapObjectSpec::Kind::Ellipsoid: w.kind = muscle::WrapObject::Kind::Ellipsoid; w.radii = toSimTK(ws.dimensions); break;
+      case WrapObjectSpec::Kind::Cylinder: w.kind = muscle::WrapObject::Kind::Cylinder; w.radii = SVec3(ws.radius); w.length = ws.length; break;
+      case WrapObjectSpec::Kind::Sphere: w.kind = muscle::WrapObject::Kind::Sphere; w.radii = SVec3(ws.radius); break;
+      case WrapObjectSpec::Kind::Torus: w.kind = muscle::WrapObject::Kind::Torus; w.radii = SVec3(ws.innerRadius, ws.outerRadius, 0); break;
+    }
+    if (w.kind != muscle::WrapObject::Kind::Torus && !(w.radii[0] > 0 && w.radii[1] > 0 && w.radii[2] > 0))
+      throw InputError(inputMessage(spec.file, where, "radius / dimensions must be > 0"));
+    if (wrapIndex.count(ws.name))
+      throw InputError(inputMessage(spec.file, where, "duplicate wrap object name"));
+    wrapIndex[ws.name] = static_cast<int>(m.wrapObjects_.size());
+    m.wrapObjects_.push_back(w);
+  }
+
+  // Geometry paths: points resolved to bodies, moving-point functions compiled, wraps resolved.
+  std::string torusPaths;
+  auto compilePath = [&](const PathSpec& ps, const std::string& where, const std::string& owner) {
     muscle::GeometryPath path;
     for (const auto& pt : ps.points) {
-      const ResolvedFrame f = frames.resolve(pt.frame, where + " path point '" + pt.name + "'");
+      const std::string pwhere = where + " path point '" + pt.name + "'";
+      const ResolvedFrame f = frames.resolve(pt.frame, pwhere);
       muscle::PathPoint p;
       p.body = BodyId{m.bodyIndex_.at(f.body)};
       p.p_B = f.X_BF * toSimTK(pt.location);
@@ -368,15 +404,46 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
         p.rangeMin = pt.rangeMin;
         p.rangeMax = pt.rangeMax;
       }
-      if (pt.kind == PathPointSpec::Kind::Moving) path.hasMovingPoints = true;
+      if (pt.kind == PathPointSpec::Kind::Moving) {
+        p.X_BF = f.X_BF;
+        p.p_F = toSimTK(pt.location);
+        const std::optional<FunctionSpec>* fns[3] = {&pt.xLocation, &pt.yLocation, &pt.zLocation};
+        const std::string* cs[3] = {&pt.xCoordinate, &pt.yCoordinate, &pt.zCoordinate};
+        for (int k = 0; k < 3; ++k) {
+          if (!fns[k]->has_value()) continue;
+          p.locationCoordinate[k] = m.requireCoordinate(*cs[k], spec.file + ": " + pwhere);
+          try {
+            p.location[k] = std::make_shared<Function1D>(**fns[k]);
+          } catch (const InputError& e) {
+            throw InputError(inputMessage(spec.file, pwhere, e.what()));
+          }
+        }
+        if (p.moving()) p.p_B = pointLocationAt(p, m);
+      }
       path.points.push_back(p);
     }
     if (path.points.size() < 2)
       throw InputError(inputMessage(spec.file, where, "a path needs at least two path points"));
-    path.wrapsIgnored = static_cast<int>(ps.wraps.size());
+    const int n = static_cast<int>(path.points.size());
+    for (const auto& pw : ps.wraps) {
+      auto it = wrapIndex.find(pw.wrapObject);
+      if (it == wrapIndex.end())
+        throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap refers to unknown wrap object '{}'", pw.wrapObject)));
+      muscle::PathWrap w;
+      w.object = it->second;
+      w.method = pw.method;
+      w.rangeBegin = pw.rangeBegin < 1 ? 0 : pw.rangeBegin - 1;
+      w.rangeEnd = pw.rangeEnd < 1 ? n - 1 : pw.rangeEnd - 1;
+      if (w.rangeBegin >= n || w.rangeEnd >= n)
+        throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap range {} {} is outside the path's {} points", pw.rangeBegin, pw.rangeEnd, n)));
+      if (m.wrapObjects_[w.object].kind == muscle::WrapObject::Kind::Torus) {
+        torusPaths += (torusPaths.empty() ? "" : ", ") + owner;
+        continue;
+      }
+      path.wraps.push_back(w);
+    }
     return path;
   };
-  std::string wrapped;
   for (const auto& ls : spec.ligaments) {
     if (!ls.appliesForce) continue;
     const std::string where = ls.source.xmlPath.empty() ? "Blankevoort1991Ligament '" + ls.name + "'" : ls.source.xmlPath;
@@ -385,14 +452,26 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
     Ligament l;
     l.name = ls.name;
     l.parameters = tissue::BlankevoortParameters{ls.linearStiffness, ls.slackLength, ls.transitionStrain, ls.dampingCoefficient};
-    l.path = compilePath(ls.path, where);
-    if (l.path.hasMovingPoints)
-      throw InputError(inputMessage(spec.file, where, "MovingPathPoints on ligament paths are not supported yet"));
-    if (l.path.wrapsIgnored) wrapped += (wrapped.empty() ? "" : ", ") + l.name;
+    l.path = compilePath(ls.path, where, ls.name);
     m.ligaments_.push_back(std::move(l));
   }
-  if (!wrapped.empty())
-    m.warnings_.push_back("ligament path wraps are not applied yet (straight segments between path points): " + wrapped);
+  for (const auto& ms : spec.muscles) {
+    const std::string where = ms.source.xmlPath.empty() ? "muscle '" + ms.name + "'" : ms.source.xmlPath;
+    Muscle mu;
+    mu.name = ms.name;
+    mu.type = ms.type;
+    mu.maxIsometricForce = ms.maxIsometricForce;
+    mu.optimalFiberLength = ms.optimalFiberLength;
+    mu.tendonSlackLength = ms.tendonSlackLength;
+    mu.pennationAngleAtOptimal = ms.pennationAngleAtOptimal;
+    mu.maxContractionVelocity = ms.maxContractionVelocity;
+    mu.appliesForce = ms.appliesForce;
+    mu.properties = ms.properties;
+    mu.path = compilePath(ms.path, where, ms.name);
+    m.muscles_.push_back(std::move(mu));
+  }
+  if (!torusPaths.empty())
+    m.warnings_.push_back("WrapTorus wraps are not applied yet (paths treated without them): " + torusPaths);
 
   for (const auto& s : spec.springs) {
     if (!s.appliesForce) continue;

@@ -25,11 +25,18 @@ Data::Data(const Model& model) : state(model.defaultState()) {
     markerStations_.push_back(mk.p_BM);
   }
   stationJacobian_.resize(3 * nm, nu);
-  size_t maxPoints = 0;
-  for (const auto& l : model.ligaments()) maxPoints = std::max(maxPoints, l.path.points.size());
-  pathState.p_G.reserve(maxPoints);
-  pathState.v_G.reserve(maxPoints);
-  pathState.active.reserve(maxPoints);
+  pathBodyForces.resize(nb);
+  pathMobilityForces.resize(nu);
+  pathGeneralizedForces.resize(nu);
+  size_t maxNodes = 0, maxWraps = 0;
+  auto grow = [&](const muscle::GeometryPath& p) {
+    maxNodes = std::max(maxNodes, p.points.size() + 2 * p.wraps.size());
+    maxWraps = std::max(maxWraps, p.wraps.size());
+  };
+  for (const auto& l : model.ligaments()) grow(l.path);
+  for (const auto& m : model.muscles()) grow(m.path);
+  pathState.nodes.reserve(maxNodes);
+  pathState.wrapped.reserve(maxWraps);
 }
 
 }  // namespace myoknee::model

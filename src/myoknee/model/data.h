@@ -28,6 +28,9 @@ class Data {
   SimTK::Vector mobilityForces, knownUdot, residual;
   Eigen::VectorXd tau;                 ///< generalized forces, coordinate order (calcInverseDynamics)
   muscle::PathState pathState;         ///< workspace for one path evaluation
+  /// Workspace of muscle::calcMomentArms (Simbody order).
+  SimTK::Vector_<SimTK::SpatialVec> pathBodyForces;
+  SimTK::Vector pathMobilityForces, pathGeneralizedForces;
 
   // Workspace of calcMarkerJacobian (Simbody order).
   SimTK::Array_<SimTK::MobilizedBodyIndex> markerBodies_;

@@ -10,6 +10,7 @@
 
 #include <Simbody.h>
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -67,6 +68,17 @@ struct Ligament {
   muscle::GeometryPath path;
 };
 
+/// A muscle's path and the MuscleSpec parameters the muscle stages need (SI units).
+struct Muscle {
+  std::string name;
+  std::string type;
+  double maxIsometricForce = 0, optimalFiberLength = 0, tendonSlackLength = 0;
+  double pennationAngleAtOptimal = 0, maxContractionVelocity = 10;
+  bool appliesForce = true;
+  std::map<std::string, double> properties;
+  muscle::GeometryPath path;
+};
+
 /// The immutable model. Not copyable (it owns the Simbody System).
 class Model {
  public:
@@ -89,6 +101,8 @@ class Model {
   const std::vector<Coupler>& couplers() const { return couplers_; }
   const std::vector<Spring>& springs() const { return springs_; }
   const std::vector<Ligament>& ligaments() const { return ligaments_; }
+  const std::vector<Muscle>& muscles() const { return muscles_; }
+  const std::vector<muscle::WrapObject>& wrapObjects() const { return wrapObjects_; }
   const SimTK::Vec3& gravity() const { return gravity_; }
   double totalMass() const;
   /// Findings of compile() that do not stop it (e.g. non-physical inertia used as given).
@@ -124,6 +138,8 @@ class Model {
   std::vector<Coupler> couplers_;
   std::vector<Spring> springs_;
   std::vector<Ligament> ligaments_;
+  std::vector<Muscle> muscles_;
+  std::vector<muscle::WrapObject> wrapObjects_;
   std::unordered_map<std::string, int> coordinateIndex_, bodyIndex_, markerIndex_;
   std::vector<std::string> warnings_;
 };
