@@ -20,6 +20,7 @@ Command addInspect(CLI::App& app);
 Command addInverseKinematics(CLI::App& app);
 Command addInverseDynamics(CLI::App& app);
 Command addDemo(CLI::App& app);
+Command addMuscles(CLI::App& app);
 
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log details of each stage");
 
-  std::vector<Command> commands{addInspect(app), addInverseKinematics(app), addInverseDynamics(app), addDemo(app)};
+  std::vector<Command> commands{addInspect(app), addInverseKinematics(app), addInverseDynamics(app), addDemo(app), addMuscles(app)};
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%l] %v");
