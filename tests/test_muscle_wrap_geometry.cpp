@@ -120,3 +120,23 @@ TEST(WrapGeometry, LengthIsContinuousAsTheWrapEngages) {
   std::printf("cylinder: largest length step over 1e-4 m steps of the segment: %.3g m\n", maxJump);
   EXPECT_LT(maxJump, 1e-4);
 }
+
+TEST(WrapGeometry, TorusKeepsThePathInsideTheRing) {
+  // Ring of radius 0.1 about z, tube radius 0.02. A segment through the hole well inside the ring
+  // does not wrap; one crossing the tube is pushed into the hole, around the tube's inner side.
+  const double inner = 0.02, outer = 0.1;
+  const WrapResult through = wrapTorus(Vec3(0.01, 0, 0.2), Vec3(0.01, 0, -0.2), inner, outer, Quadrant{});
+  EXPECT_FALSE(through.wrapped());
+  const Vec3 p(0.1, 0.0, 0.2), q(0.1, 0.0, -0.2);
+  const WrapResult r = wrapTorus(p, q, inner, outer, Quadrant{});
+  ASSERT_TRUE(r.wrapped());
+  // Tangent points on the tube (distance `inner` from the centre circle) on its inner side.
+  auto tube = [&](const Vec3& x) { return std::sqrt(x[2] * x[2] + std::pow(std::hypot(x[0], x[1]) - outer, 2)); };
+  EXPECT_NEAR(tube(r.r1), inner, 1e-9);
+  EXPECT_NEAR(tube(r.r2), inner, 1e-9);
+  EXPECT_LT(std::hypot(0.5 * (r.r1 + r.r2)[0], 0.5 * (r.r1 + r.r2)[1]), outer);
+  // Analytic in the x–z plane: a half-wrap around a circle of radius 0.02 from (0.1, ±0.2).
+  const double d = std::hypot(0.2, 0.0), expected = 2 * std::sqrt(d * d - inner * inner) +
+                                                    inner * (M_PI - 2 * std::acos(inner / d));
+  EXPECT_NEAR(r.pathLength(p, q), expected, 1e-9);
+}

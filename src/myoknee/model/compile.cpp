@@ -381,8 +381,9 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
       case WrapObjectSpec::Kind::Sphere: w.kind = muscle::WrapObject::Kind::Sphere; w.radii = SVec3(ws.radius); break;
       case WrapObjectSpec::Kind::Torus: w.kind = muscle::WrapObject::Kind::Torus; w.radii = SVec3(ws.innerRadius, ws.outerRadius, 0); break;
     }
-    if (w.kind != muscle::WrapObject::Kind::Torus && !(w.radii[0] > 0 && w.radii[1] > 0 && w.radii[2] > 0))
-      throw InputError(inputMessage(spec.file, where, "radius / dimensions must be > 0"));
+    const bool torus = w.kind == muscle::WrapObject::Kind::Torus;
+    if (torus ? !(ws.innerRadius > 0 && ws.outerRadius > ws.innerRadius) : !(w.radii[0] > 0 && w.radii[1] > 0 && w.radii[2] > 0))
+      throw InputError(inputMessage(spec.file, where, torus ? "a torus needs 0 < inner_radius < outer_radius" : "radius / dimensions must be > 0"));
     if (wrapIndex.count(ws.name))
       throw InputError(inputMessage(spec.file, where, "duplicate wrap object name"));
     wrapIndex[ws.name] = static_cast<int>(m.wrapObjects_.size());
@@ -390,8 +391,7 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
   }
 
   // Geometry paths: points resolved to bodies, moving-point functions compiled, wraps resolved.
-  std::string torusPaths;
-  auto compilePath = [&](const PathSpec& ps, const std::string& where, const std::string& owner) {
+  auto compilePath = [&](const PathSpec& ps, const std::string& where) {
     muscle::GeometryPath path;
     for (const auto& pt : ps.points) {
       const std::string pwhere = where + " path point '" + pt.name + "'";
@@ -436,10 +436,6 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
       w.rangeEnd = pw.rangeEnd < 1 ? n - 1 : pw.rangeEnd - 1;
       if (w.rangeBegin >= n || w.rangeEnd >= n)
         throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap range {} {} is outside the path's {} points", pw.rangeBegin, pw.rangeEnd, n)));
-      if (m.wrapObjects_[w.object].kind == muscle::WrapObject::Kind::Torus) {
-        torusPaths += (torusPaths.empty() ? "" : ", ") + owner;
-        continue;
-      }
       path.wraps.push_back(w);
     }
     return path;
@@ -452,7 +448,7 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
     Ligament l;
     l.name = ls.name;
     l.parameters = tissue::BlankevoortParameters{ls.linearStiffness, ls.slackLength, ls.transitionStrain, ls.dampingCoefficient};
-    l.path = compilePath(ls.path, where, ls.name);
+    l.path = compilePath(ls.path, where);
     m.ligaments_.push_back(std::move(l));
   }
   for (const auto& ms : spec.muscles) {
@@ -467,11 +463,9 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec) {
     mu.maxContractionVelocity = ms.maxContractionVelocity;
     mu.appliesForce = ms.appliesForce;
     mu.properties = ms.properties;
-    mu.path = compilePath(ms.path, where, ms.name);
+    mu.path = compilePath(ms.path, where);
     m.muscles_.push_back(std::move(mu));
   }
-  if (!torusPaths.empty())
-    m.warnings_.push_back("WrapTorus wraps are not applied yet (paths treated without them): " + torusPaths);
 
   for (const auto& s : spec.springs) {
     if (!s.appliesForce) continue;

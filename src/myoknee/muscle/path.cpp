@@ -59,7 +59,7 @@ WrapResult wrapOver(const WrapObject& w, const Vec3& p_W, const Vec3& q_W) {
     case WrapObject::Kind::Cylinder: return wrapCylinder(p_W, q_W, w.radii[0], w.quadrant);
     case WrapObject::Kind::Sphere: return wrapSphere(p_W, q_W, w.radii[0], w.quadrant);
     case WrapObject::Kind::Ellipsoid: return wrapEllipsoid(p_W, q_W, w.radii, w.quadrant);
-    case WrapObject::Kind::Torus: break;  // rejected by compile()
+    case WrapObject::Kind::Torus: return wrapTorus(p_W, q_W, w.radii[0], w.radii[1], w.quadrant);
   }
   return WrapResult{};
 }

@@ -38,7 +38,7 @@ struct WrapObject {
   Kind kind = Kind::Ellipsoid;
   model::BodyId body;
   SimTK::Transform X_BW;
-  SimTK::Vec3 radii{0};   ///< ellipsoid semi-axes; sphere and cylinder: radius in [0]
+  SimTK::Vec3 radii{0};   ///< ellipsoid semi-axes; sphere and cylinder: radius in [0]; torus: inner, outer radius
   double length = 0;      ///< cylinder length (recorded; the wrap treats the cylinder as infinite)
   Quadrant quadrant;
   bool active = true;

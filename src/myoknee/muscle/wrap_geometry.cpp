@@ -250,4 +250,66 @@ WrapResult wrapEllipsoid(const Vec3& p, const Vec3& q, const Vec3& radii, Quadra
   return best.result;
 }
 
+namespace {
+
+/// Squared distance from the point x to the circle of radius R about z in the z = 0 plane.
+double circleDistanceSq(const Vec3& x, double R) {
+  return x.normSqr() + R * R - 2 * R * std::hypot(x[0], x[1]);
+}
+
+/// Local minimum of the distance from p + u (q − p) to the circle, searched from u = 0 toward the
+/// other end: sampled, then refined by golden section.
+Vec3 nearestOnLineToCircle(const Vec3& p, const Vec3& q, double R) {
+  const int n = 64;
+  const Vec3 d = q - p;
+  auto f = [&](double u) { return circleDistanceSq(p + u * d, R); };
+  // Samples over u ∈ [−0.5, 1.5].
+  const double u0 = -0.5, du = 2.0 / n;
+  const int start = n / 4;  // the sample at u = 0
+  // The local minimum reached by descending over the samples from u = 0.
+  int k = start;
+  int dir = f(u0 + (k + 1) * du) < f(u0 + k * du) ? 1 : -1;
+  while (k + dir >= 0 && k + dir <= n && f(u0 + (k + dir) * du) < f(u0 + k * du)) k += dir;
+  double lo = u0 + (k - 1) * du, hi = u0 + (k + 1) * du;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = f(x1), f2 = f(x2);
+  for (int it = 0; it < 80 && hi - lo > 1e-13; ++it) {
+    if (f1 < f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - g * (hi - lo); f1 = f(x1); }
+    else { lo = x1; x1 = x2; f1 = f2; x2 = lo + g * (hi - lo); f2 = f(x2); }
+  }
+  return p + 0.5 * (lo + hi) * d;
+}
+
+}  // namespace
+
+WrapResult wrapTorus(const Vec3& p, const Vec3& q, double innerRadius, double outerRadius, Quadrant quadrant) {
+  WrapResult out;
+  if ((q - p).norm() == 0) return out;
+  // Nearest points of the line to the centre circle, descending from each end.
+  const std::array<Vec3, 2> a{nearestOnLineToCircle(p, q, outerRadius), nearestOnLineToCircle(q, p, outerRadius)};
+  const std::array<double, 2> dist{circleDistanceSq(a[0], outerRadius), circleDistanceSq(a[1], outerRadius)};
+  int pick = dist[0] < dist[1] ? 0 : 1;
+  if (quadrant.sign != 0) {
+    const bool ok0 = a[0][quadrant.axis] * quadrant.sign > 0, ok1 = a[1][quadrant.axis] * quadrant.sign > 0;
+    if (ok0 && ok1) pick = dist[0] < dist[1] ? 0 : 1;
+    else if (ok0) pick = 0;
+    else if (ok1) pick = 1;
+    else return out;
+  }
+  const double rho = std::hypot(a[pick][0], a[pick][1]);
+  if (rho == 0) return out;
+  const Vec3 c(a[pick][0] * outerRadius / rho, a[pick][1] * outerRadius / rho, 0);
+  // Cylinder frame at c: x toward the torus centre, y = −z, z = x × y (tangent to the circle).
+  const Vec3 ex = -c / c.norm(), ey(0, 0, -1), ez = SimTK::cross(ex, ey);
+  auto toCyl = [&](const Vec3& x) { const Vec3 r = x - c; return Vec3(SimTK::dot(r, ex), SimTK::dot(r, ey), SimTK::dot(r, ez)); };
+  auto fromCyl = [&](const Vec3& x) { return c + x[0] * ex + x[1] * ey + x[2] * ez; };
+  WrapResult cyl = wrapCylinder(toCyl(p), toCyl(q), innerRadius, Quadrant{0, 1});
+  if (!cyl.wrapped()) { out.status = cyl.status; return out; }
+  out.status = WrapStatus::Wrapped;
+  out.r1 = fromCyl(cyl.r1);
+  out.r2 = fromCyl(cyl.r2);
+  out.arcLength = cyl.arcLength;
+  return out;
+}
+
 }  // namespace myoknee::muscle

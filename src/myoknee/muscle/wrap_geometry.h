@@ -66,4 +66,14 @@ WrapResult wrapSphere(const SimTK::Vec3& p, const SimTK::Vec3& q, double radius,
 /// and sample the curve at 100 points; `method` is recorded but this solver serves all three.
 WrapResult wrapEllipsoid(const SimTK::Vec3& p, const SimTK::Vec3& q, const SimTK::Vec3& radii, Quadrant quadrant);
 
+/// Torus about z_W: centre circle of radius `outerRadius` in the z = 0 plane, tube radius
+/// `innerRadius`. OpenSim's WrapTorus (after SIMM's torus_wrap): the path is threaded through the
+/// ring. The point c of the centre circle nearest the line PQ is found (local minima of the distance
+/// from the line to the circle searched from both ends; the nearer one, or with a quadrant the one on
+/// the allowed side, else no wrap); a cylinder of radius `innerRadius` is placed at c with its x axis
+/// toward the torus centre, y = −z_W and z tangent to the circle, and the segment is wrapped over
+/// it with quadrant +x (so the path stays inside the hole). Not a geodesic of the torus: moment arms
+/// by virtual work and −dL/dq differ where c moves with P and Q.
+WrapResult wrapTorus(const SimTK::Vec3& p, const SimTK::Vec3& q, double innerRadius, double outerRadius, Quadrant quadrant);
+
 }  // namespace myoknee::muscle
