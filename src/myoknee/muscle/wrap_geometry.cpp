@@ -238,7 +238,7 @@ WrapResult wrapEllipsoid(const Vec3& p, const Vec3& q, const Vec3& radii, Quadra
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
   PlaneWrap f1 = eval(x1), f2 = eval(x2);
   PlaneWrap best = eval(0.0);
-  for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
+  for (int it = 0; it < 60 && hi - lo > 1e-7; ++it) {
     if (f1.length < f2.length) {
       hi = x2; x2 = x1; f2 = f1; x1 = hi - g * (hi - lo); f1 = eval(x1);
     } else {
