@@ -72,10 +72,9 @@ int runId(const IdArgs& a) {
   io::Table out = mechanics::runInverseDynamicsTrial(*model, q, loads.get(), s);
   out.comments.push_back(fmt::format("myoknee id: model {}, coordinates {}, external loads {}, low-pass {} Hz",
                                      a.model, a.coordinates, a.externalLoads.empty() ? "none" : a.externalLoads, a.lowpass));
-  out.comments.push_back(fmt::format("forces: gravity, external loads{}{}; not included: muscles, articular contact{}",
+  out.comments.push_back(fmt::format("forces: gravity, external loads{}{}; not included: muscles, articular contact",
                                      s.forces.springs ? ", SpringGeneralizedForce" : "",
-                                     s.forces.ligaments ? ", Blankevoort1991Ligament (straight paths)" : "",
-                                     model->ligaments().empty() ? "" : ", ligament path wrapping"));
+                                     s.forces.ligaments ? ", Blankevoort1991Ligament (paths with their wraps)" : ""));
   io::writeSto(out, a.out);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} ({} frames × {} generalized forces) in {:.2f} s", a.out, out.rows(), out.labels.size(), secs);
