@@ -22,6 +22,7 @@ Command addInverseDynamics(CLI::App& app);
 Command addDemo(CLI::App& app);
 Command addEmg(CLI::App& app);
 Command addC3dExport(CLI::App& app);
+Command addMuscles(CLI::App& app);
 
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
