@@ -2,6 +2,7 @@
 // with its output captured to a file. Real models come from ../shared/data (skipped when
 // absent); bad inputs are written to a temporary folder.
 #include "myoknee/io/table.h"
+#include "cli_runner.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -21,40 +22,11 @@
 namespace fs = std::filesystem;
 using myoknee::test::dataPath;
 using myoknee::test::tempDir;
+using myoknee::test::readText;
+using myoknee::test::RunResult;
+using myoknee::test::runCli;
 
 namespace {
-
-struct RunResult {
-  int exitCode = -1;
-  std::string output;  ///< stdout and stderr together
-};
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// Runs `myoknee <args>` with stdout and stderr captured in `<dir>/cli-output.txt`.
-RunResult runCli(const fs::path& dir, std::initializer_list<std::string> args) {
-  const fs::path out = dir / "cli-output.txt";
-  std::string command = quoted(MYOKNEE_CLI);
-  for (const auto& a : args) command += " " + quoted(a);
-  command += " > " + quoted(out.string()) + " 2>&1";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.output = readText(out);
-  fs::remove(out);
-  return r;
-}
 
 /// The first integer after `label` at the start of a line of the report, or -1.
 int countAfter(const std::string& output, const std::string& label) {

@@ -2,6 +2,7 @@
 // times, a raw synthetic EMG file, and bad input (missing channel, NaN, existing output).
 #include "emg_reference.h"
 #include "myoknee/io/table.h"
+#include "cli_runner.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -17,30 +18,10 @@
 namespace fs = std::filesystem;
 using myoknee::test::dataPath;
 using myoknee::test::tempDir;
+using myoknee::test::RunResult;
+using myoknee::test::runCli;
 
 namespace {
-
-struct CliRun {
-  int exitCode = -1;
-  std::string output;
-};
-
-// `myoknee <args>` with stdout and stderr captured.
-CliRun runCli(const fs::path& dir, std::initializer_list<std::string> args) {
-  const fs::path out = dir / "cli-output.txt";
-  std::string command = std::string("'") + MYOKNEE_CLI + "'";
-  for (const auto& a : args) command += " '" + a + "'";
-  command += " > '" + out.string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(out);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.output = ss.str();
-  fs::remove(out);
-  return r;
-}
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -63,7 +44,7 @@ TEST(CliEmg, DmBouncyEnvelopesOnP1Lenhart2015) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
   const fs::path dir = tempDir("cli-emg-dm");
   const std::string out = (dir / "excitations.sto").string();
-  const CliRun r = runCli(dir, {"emg", "--emg", dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"), "--map",
+  const RunResult r = runCli(dir, {"emg", "--emg", dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"), "--map",
                              dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"), "--model", dataPath("dm-bouncy/model/P1_lenhart2015.osim"),
                              "--times", dataPath("dm-bouncy/trial/DM_bouncy1_1_IK.mot"), "--envelope", "--out", out});
   std::cout << "---- myoknee emg (dm-bouncy, exit " << r.exitCode << ")\n" << r.output;
@@ -77,12 +58,12 @@ TEST(CliEmg, DmBouncyEnvelopesOnP1Lenhart2015) {
   EXPECT_LE(t.data.maxCoeff(), 1.0);
   EXPECT_GE(t.data.minCoeff(), 0.0);
   // Existing output: refused without --overwrite.
-  const CliRun again = runCli(dir, {"emg", "--emg", dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"), "--map",
+  const RunResult again = runCli(dir, {"emg", "--emg", dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"), "--map",
                                  dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"), "--envelope", "--out", out});
   EXPECT_EQ(again.exitCode, 2);
   EXPECT_TRUE(contains(again.output, "--overwrite"));
   // Raw filters on 120 Hz envelopes: the 300 Hz edge is above Nyquist, a clear error.
-  const CliRun raw = runCli(dir, {"emg", "--emg", dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"), "--map",
+  const RunResult raw = runCli(dir, {"emg", "--emg", dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"), "--map",
                                dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"), "--raw", "--out", (dir / "raw.sto").string()});
   EXPECT_EQ(raw.exitCode, 2) << raw.output;
   EXPECT_TRUE(contains(raw.output, "half the sampling rate")) << raw.output;
@@ -94,7 +75,7 @@ TEST(CliEmg, RawSyntheticEmgAndBadInput) {
   writeRawSto(dir / "raw.sto");
   std::ofstream(dir / "map.csv") << "emg_channel,muscle\na,ma\nb,mb1\nb,mb2\n";
   const std::string out = (dir / "e.sto").string();
-  const CliRun r = runCli(dir, {"emg", "--emg", (dir / "raw.sto").string(), "--map", (dir / "map.csv").string(), "--raw", "--notch", "50",
+  const RunResult r = runCli(dir, {"emg", "--emg", (dir / "raw.sto").string(), "--map", (dir / "map.csv").string(), "--raw", "--notch", "50",
                              "--out", out});
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const auto t = myoknee::io::readSto(out);
@@ -108,16 +89,47 @@ TEST(CliEmg, RawSyntheticEmgAndBadInput) {
                          (dir / "x.sto").string()}).exitCode, 2);
   // A mapped channel missing from the file: names the file and the channel, no output.
   std::ofstream(dir / "map2.csv") << "emg_channel,muscle\na,ma\nzz,mz\n";
-  const CliRun missing = runCli(dir, {"emg", "--emg", (dir / "raw.sto").string(), "--map", (dir / "map2.csv").string(), "--raw", "--out",
+  const RunResult missing = runCli(dir, {"emg", "--emg", (dir / "raw.sto").string(), "--map", (dir / "map2.csv").string(), "--raw", "--out",
                                    (dir / "m.sto").string()});
   EXPECT_EQ(missing.exitCode, 2);
   EXPECT_TRUE(contains(missing.output, "raw.sto: channel 'zz'")) << missing.output;
   EXPECT_FALSE(fs::exists(dir / "m.sto"));
   // NaN samples: the file, the channel and the time.
   writeRawSto(dir / "nan.sto", 1000);
-  const CliRun nan = runCli(dir, {"emg", "--emg", (dir / "nan.sto").string(), "--map", (dir / "map.csv").string(), "--raw", "--out",
+  const RunResult nan = runCli(dir, {"emg", "--emg", (dir / "nan.sto").string(), "--map", (dir / "map.csv").string(), "--raw", "--out",
                                (dir / "n.sto").string()});
   EXPECT_EQ(nan.exitCode, 2);
   EXPECT_TRUE(contains(nan.output, "nan.sto: channel 'b', time 0.5: NaN sample")) << nan.output;
   EXPECT_FALSE(fs::exists(dir / "n.sto"));
+}
+
+TEST(CliEmg, RawEmgFromThePsC3dOnTheIkTimeBase) {
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  const fs::path dir = tempDir("cli-emg-c3d");
+  {
+    std::ofstream map(dir / "map.csv");
+    map << "emg_channel,muscle\nvasmed,vasmed_l\nvaslat,vaslat_l\nrf,recfem_l\nmedgas,gasmed_l\nsemimem,semimem_l\n";
+  }
+  // The ps trc and IK start at c3d frame 618 (OrigDataStartFrame), the c3d at frame 611: 7 frames at 120 Hz.
+  const fs::path out = dir / "excitations.sto";
+  const RunResult r = runCli(dir, {"emg", "--c3d", dataPath("ps/c3d/PS_ngait_og_ss1.c3d"), "--raw", "--map",
+                                   (dir / "map.csv").string(), "--model", dataPath("ps/models/GC5.osim"),
+                                   "--time-shift=-0.0583333333333", "--times", dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot"),
+                                   "--out", out.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const myoknee::io::Table t = myoknee::io::readSto(out.string());
+  EXPECT_EQ(t.rows(), 132);
+  EXPECT_EQ(t.labels.size(), 5u);
+  EXPECT_GE(t.data.minCoeff(), 0.0);
+  EXPECT_LE(t.data.maxCoeff(), 1.0);
+  // A channel the map names but the c3d lacks is an error naming the channel.
+  {
+    std::ofstream map(dir / "bad.csv");
+    map << "emg_channel,muscle\nnot_a_channel,vasmed_l\n";
+  }
+  const RunResult bad = runCli(dir, {"emg", "--c3d", dataPath("ps/c3d/PS_ngait_og_ss1.c3d"), "--raw", "--map",
+                                     (dir / "bad.csv").string(), "--out", (dir / "bad.sto").string()});
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("not_a_channel"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad.sto"));
 }

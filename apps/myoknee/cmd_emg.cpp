@@ -1,6 +1,9 @@
 // myoknee emg: EMG → normalised per-muscle excitations (.sto), for the EMG-assisted solutions.
 #include "commands.h"
 
+#include "myoknee/io/c3d.h"
+#include "myoknee/io/c3d_export.h"
+
 #include "myoknee/error.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/osim.h"
@@ -10,7 +13,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -19,7 +24,8 @@ namespace myoknee::cli {
 namespace {
 
 struct EmgArgs {
-  std::string emg, map, model, times, out;
+  std::string emg, c3d, map, model, times, out;
+  double timeShift = 0.0;
   std::vector<std::string> mvc;
   std::vector<double> bandpass{30.0, 300.0};
   double notch = 50.0, notchQ = 30.0, lowpass = 6.0;
@@ -44,11 +50,20 @@ int runEmg(const EmgArgs& a) {
   s.clamp = !a.noClamp;
   if (a.mvcOnly && a.mvc.empty()) throw InputError("--mvc-only needs at least one --mvc recording");
 
-  // NaN is admitted by the reader so that the pipeline can name the channel and time.
-  const io::Table trial = io::readSto(a.emg, true);
-  std::vector<io::Table> mvc;
-  for (const auto& m : a.mvc) mvc.push_back(io::readSto(m, true));
   const io::EmgMap map = io::readEmgMap(a.map);
+  // EMG from a .sto/.mot or from the analog channels of a .c3d (the mapped channels, by label).
+  // NaN is admitted by the .sto reader so that the pipeline can name the channel and time.
+  auto readEmg = [&](const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    io::Table t = ext == ".c3d" ? io::c3dAnalogTable(io::readC3d(path), map.channels()) : io::readSto(path, true);
+    for (double& time : t.time) time += a.timeShift;
+    return t;
+  };
+  if (a.emg.empty() == a.c3d.empty()) throw InputError("give the trial's EMG as exactly one of --emg FILE.sto or --c3d FILE.c3d");
+  const io::Table trial = readEmg(a.emg.empty() ? a.c3d : a.emg);
+  std::vector<io::Table> mvc;
+  for (const auto& m : a.mvc) mvc.push_back(readEmg(m));
   std::vector<std::string> muscles;
   if (!a.model.empty())
     for (const auto& m : io::readOsim(a.model).muscles) muscles.push_back(m.name);
@@ -94,11 +109,15 @@ Command addEmg(CLI::App& app) {
   Command c;
   c.app = app.add_subcommand("emg",
                              "EMG → per-muscle excitations (.sto): band-pass, notch, rectification, 6 Hz envelope, normalisation "
-                             "to the per-channel maximum, resampling, channel → muscle map. (TODO: --c3d input, reading the "
-                             "analog channels of a C3D file, comes with the C3D reader.)");
+                             "to the per-channel maximum, resampling, channel → muscle map; from a .sto or a .c3d");
   auto* cmd = c.app;
-  cmd->add_option("--emg", args->emg, "EMG of the trial (.sto/.mot: time + one column per channel)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--mvc", args->mvc, "MVC recordings (.sto/.mot, same channels), processed alike, for the maxima")->check(CLI::ExistingFile);
+  cmd->add_option("--emg", args->emg, "EMG of the trial (.sto/.mot: time + one column per channel)")->check(CLI::ExistingFile);
+  cmd->add_option("--c3d", args->c3d, "EMG of the trial from a .c3d: the analog channels named in the map (t = 0 at its first frame)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--mvc", args->mvc, "MVC recordings (.sto/.mot or .c3d, same channels), processed alike, for the maxima")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--time-shift", args->timeShift,
+                  "Seconds added to the EMG times (e.g. to put t = 0 at the first frame of a cropped .trc)")->capture_default_str();
   cmd->add_option("--map", args->map, "Channel → muscle map (.csv with columns emg_channel,muscle)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--model", args->model, "OpenSim model (.osim): check the mapped muscles and list those without EMG")->check(CLI::ExistingFile);
   cmd->add_option("--times", args->times, "Resample to the time base of this file (.mot/.sto, e.g. the IK coordinates)")->check(CLI::ExistingFile);
