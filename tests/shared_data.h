@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include "myoknee/error.h"
+
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace myoknee::test {
 
@@ -24,6 +29,22 @@ inline std::filesystem::path tempDir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// Writes `content` to `path` byte for byte (for the bad-input files tests make).
+inline void writeText(const std::filesystem::path& path, const std::string& content) {
+  std::ofstream(path, std::ios::binary) << content;
+}
+
+/// Runs `f`, expects an InputError, and checks that its message holds every piece.
+inline void expectInputError(const std::function<void()>& f, const std::vector<std::string>& pieces) {
+  try {
+    f();
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    for (const auto& piece : pieces) EXPECT_NE(message.find(piece), std::string::npos) << "'" << piece << "' not in: " << message;
+  }
 }
 
 }  // namespace myoknee::test

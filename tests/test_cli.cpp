@@ -26,6 +26,8 @@ using myoknee::test::readText;
 using myoknee::test::RunResult;
 using myoknee::test::runCli;
 
+using myoknee::test::writeText;
+
 namespace {
 
 /// The first integer after `label` at the start of a line of the report, or -1.
@@ -49,9 +51,6 @@ int fileCount(const fs::path& dir) {
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
   return n;
 }
-
-void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
-
 // A small valid OpenSim 4 model: one body on a pin.
 const char* kTinyModel = R"(<?xml version="1.0" encoding="UTF-8" ?>
 <OpenSimDocument Version="40000">

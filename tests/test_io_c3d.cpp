@@ -21,6 +21,8 @@ using namespace myoknee::io;
 using myoknee::test::dataPath;
 using myoknee::test::tempDir;
 
+using myoknee::test::expectInputError;
+
 namespace {
 
 // ---- a tiny C3D writer for the synthetic files (Intel, integer data) ---------------------------
@@ -132,17 +134,6 @@ std::string writeFile(const std::string& name, const std::vector<std::uint8_t>& 
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   return path;
 }
-
-void expectInputError(const std::function<void()>& f, const std::vector<std::string>& pieces) {
-  try {
-    f();
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    for (const auto& p : pieces) EXPECT_NE(m.find(p), std::string::npos) << "'" << p << "' not in: " << m;
-  }
-}
-
 }  // namespace
 
 // ---- synthetic file ---------------------------------------------------------------------------

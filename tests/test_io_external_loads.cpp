@@ -8,18 +8,14 @@
 
 #include <fstream>
 
+using myoknee::test::writeText;
+
 namespace {
 
 using myoknee::InputError;
 using myoknee::io::ExternalLoads;
 using myoknee::io::readExternalLoads;
 namespace fs = std::filesystem;
-
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-}
-
 // The labels of a force's three columns, for readable comparisons.
 std::vector<std::string> labelsOf(const ExternalLoads& l, const std::array<int, 3>& c) {
   std::vector<std::string> out;

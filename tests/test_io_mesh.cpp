@@ -16,6 +16,8 @@
 
 #include <unistd.h>
 
+using myoknee::test::writeText;
+
 namespace {
 
 using myoknee::InputError;
@@ -23,12 +25,6 @@ using myoknee::io::readMesh;
 using myoknee::io::TriangleMesh;
 using myoknee::io::writeStl;
 namespace fs = std::filesystem;
-
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
 // Edge statistics of an indexed mesh: number of distinct undirected edges and how many
 // triangles use each.
 struct EdgeStats {

@@ -20,23 +20,10 @@ using myoknee::io::writeSto;
 using myoknee::test::dataPath;
 using myoknee::test::tempDir;
 
+using myoknee::test::writeText;
+using myoknee::test::expectInputError;
+
 namespace {
-
-void writeText(const std::filesystem::path& path, const std::string& content) {
-  std::ofstream(path, std::ios::binary) << content;
-}
-
-// Runs `f`, expects an InputError, and checks that its message holds every piece.
-void expectInputError(const std::function<void()>& f, const std::vector<std::string>& pieces) {
-  try {
-    f();
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const auto& piece : pieces) EXPECT_NE(message.find(piece), std::string::npos) << "'" << piece << "' not in: " << message;
-  }
-}
-
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // A small valid version=1 file, for the bad-input tests to break one line of.

@@ -15,23 +15,10 @@ using myoknee::io::readTrc;
 using myoknee::test::dataPath;
 using myoknee::test::tempDir;
 
+using myoknee::test::writeText;
+using myoknee::test::expectInputError;
+
 namespace {
-
-void writeText(const std::filesystem::path& path, const std::string& content) {
-  std::ofstream(path, std::ios::binary) << content;
-}
-
-// Runs `f`, expects an InputError, and checks that its message holds every piece.
-void expectInputError(const std::function<void()>& f, const std::vector<std::string>& pieces) {
-  try {
-    f();
-    ADD_FAILURE() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    for (const auto& piece : pieces) EXPECT_NE(message.find(piece), std::string::npos) << "'" << piece << "' not in: " << message;
-  }
-}
-
 // Header of a two-marker file in `units` declaring `frames` frames; data rows are appended.
 std::string smallHeader(const std::string& units, int frames) {
   return "PathFileType\t4\t(X/Y/Z)\tsmall.trc\n"
