@@ -1,11 +1,15 @@
-// Rigid-tendon Millard2012 muscle force, as OpenSim's static optimisation uses it
-// (Millard et al. 2013; OpenSim MuscleFixedWidthPennationModel, Millard2012EquilibriumMuscle):
+// Rigid-tendon Millard2012 muscle force (Millard et al. 2013; OpenSim
+// MuscleFixedWidthPennationModel, Millard2012EquilibriumMuscle):
 //   fibre along the tendon axis  lM·cos α = lMT − lTs  (tendon at its slack length),
 //   constant thickness            h = lopt·sin α0 = lM·sin α  ⇒  lM = √(h² + (lMT − lTs)²),
 //   fibre velocity                vM = vMT·cos α  (d/dt of the above with lTs constant),
 //   active force along the tendon F = a·Fmax·fL(lM/lopt)·fV(vM/(lopt·vmax))·cos α,
 //   passive force along the tendon Fp = Fmax·fPE(lM/lopt)·cos α.
 // Units: m, m/s, N, rad; vmax in optimal fibre lengths per second.
+// OpenSim 3.3's StaticOptimization (use_muscle_physiology) writes the fibre force a·Fmax·fL·fV,
+// without cos α and without passive force: the ps reference forces are reproduced to 0.25 % that
+// way and are off by exactly 1/cos α otherwise (tests/test_muscle_rigid_tendon_reference.cpp).
+// That force is activeForcePerActivation / cos α here.
 #pragma once
 
 #include "myoknee/muscle/millard_curves.h"
