@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <memory>
 
 namespace {
 
@@ -17,18 +18,36 @@ std::string data(const std::string& rel) {
   return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
 }
 
-/// One frame of lenhart2015 walking: kinematics, GRF, ligaments, inverse dynamics.
-void BM_InverseDynamicsFrameLenhart2015(benchmark::State& state) {
-  using namespace myoknee;
+using namespace myoknee;
+
+/// The jam-walking trial: lenhart2015, its COMAK coordinates and its ground reaction forces.
+struct JamWalking {
+  std::unique_ptr<const model::Model> model;
+  io::Table q;
+  std::unique_ptr<mechanics::ExternalLoadSet> loads;
+};
+
+/// Loads the trial, or marks the benchmark skipped and returns false when the data is absent.
+bool loadJamWalking(benchmark::State& state, JamWalking& j) {
   const std::string osim = data("jam-walking/model/lenhart2015.osim");
   if (!std::filesystem::exists(osim)) {
     state.SkipWithError("shared data not found");
-    return;
+    return false;
   }
-  const auto model = model::compile(io::readOsim(osim));
-  const io::Table q = io::readSto(data("jam-walking/reference/results/comak/walking_values.sto"));
-  const io::ExternalLoads ext = io::readExternalLoads(data("jam-walking/motion/overground_17_ext_loads.xml"));
-  const mechanics::ExternalLoadSet loads(*model, ext);
+  j.model = model::compile(io::readOsim(osim));
+  j.q = io::readSto(data("jam-walking/reference/results/comak/walking_values.sto"));
+  j.loads = std::make_unique<mechanics::ExternalLoadSet>(
+      *j.model, io::readExternalLoads(data("jam-walking/motion/overground_17_ext_loads.xml")));
+  return true;
+}
+
+/// One frame of lenhart2015 walking: kinematics, GRF, ligaments, inverse dynamics.
+void BM_InverseDynamicsFrameLenhart2015(benchmark::State& state) {
+  JamWalking j;
+  if (!loadJamWalking(state, j)) return;
+  const auto& model = j.model;
+  const io::Table& q = j.q;
+  const mechanics::ExternalLoadSet& loads = *j.loads;
   const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, q);
   model::Data d(*model);
   mechanics::InverseDynamicsOptions options;
@@ -50,16 +69,11 @@ void BM_InverseDynamicsFrameLenhart2015(benchmark::State& state) {
 
 /// The whole jam-walking trial through runInverseDynamicsTrial (filter, splines, 107 frames).
 void BM_InverseDynamicsTrialJamWalking(benchmark::State& state) {
-  using namespace myoknee;
-  const std::string osim = data("jam-walking/model/lenhart2015.osim");
-  if (!std::filesystem::exists(osim)) {
-    state.SkipWithError("shared data not found");
-    return;
-  }
-  const auto model = model::compile(io::readOsim(osim));
-  const io::Table q = io::readSto(data("jam-walking/reference/results/comak/walking_values.sto"));
-  const io::ExternalLoads ext = io::readExternalLoads(data("jam-walking/motion/overground_17_ext_loads.xml"));
-  const mechanics::ExternalLoadSet loads(*model, ext);
+  JamWalking j;
+  if (!loadJamWalking(state, j)) return;
+  const auto& model = j.model;
+  const io::Table& q = j.q;
+  const mechanics::ExternalLoadSet& loads = *j.loads;
   mechanics::InverseDynamicsTrialSettings s;
   s.lowpassCutoff = 6;
   s.startTime = 1.26;

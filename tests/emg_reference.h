@@ -2,6 +2,8 @@
 // signal it was computed on, generated here the same way.
 #pragma once
 
+#include "myoknee/signal/butterworth.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,6 +67,15 @@ inline std::vector<double> emgLikeSignal() {
     x[i] = 1e-3 * (burst * u + 0.3 * std::sin(2 * pi * 50 * t) + 0.05 * std::sin(2 * pi * 13 * t + 0.3) + 0.2);
   }
   return x;
+}
+
+/// The filter band named as emg_reference.py names it ("lowpass", "highpass", "bandpass", "bandstop").
+inline myoknee::signal::BandType bandType(const std::string& s) {
+  using myoknee::signal::BandType;
+  if (s == "lowpass") return BandType::Lowpass;
+  if (s == "highpass") return BandType::Highpass;
+  if (s == "bandpass") return BandType::Bandpass;
+  return BandType::Bandstop;
 }
 
 }  // namespace myoknee::test

@@ -12,17 +12,11 @@
 #include <iostream>
 
 using namespace myoknee::signal;
+using myoknee::test::bandType;
 using myoknee::test::findRecord;
 using myoknee::test::readEmgReference;
 
 namespace {
-
-BandType bandType(const std::string& s) {
-  if (s == "lowpass") return BandType::Lowpass;
-  if (s == "highpass") return BandType::Highpass;
-  if (s == "bandpass") return BandType::Bandpass;
-  return BandType::Bandstop;
-}
 
 // Largest |x - y| relative to the largest |y| (the coefficient scale).
 double relativeDeviation(const std::vector<double>& x, const std::vector<double>& y) {

@@ -12,17 +12,11 @@
 #include <iostream>
 
 using namespace myoknee::signal;
+using myoknee::test::bandType;
 using myoknee::test::emgLikeSignal;
 using myoknee::test::readEmgReference;
 
 namespace {
-
-BandType bandType(const std::string& s) {
-  if (s == "lowpass") return BandType::Lowpass;
-  if (s == "highpass") return BandType::Highpass;
-  if (s == "bandpass") return BandType::Bandpass;
-  return BandType::Bandstop;
-}
 
 double maxAbs(const std::vector<double>& v) {
   double m = 0.0;
