@@ -25,7 +25,7 @@ struct BodyLoad {
 struct InverseDynamicsOptions {
   bool gravity = true;
   bool springs = true;    ///< SpringGeneralizedForce
-  bool ligaments = true;  ///< Blankevoort1991Ligament (straight path segments in this stage)
+  bool ligaments = true;  ///< Blankevoort1991Ligament on its (wrapped) path
 };
 
 /// τ = M(q) q̈ + C(q, q̇) − τ_gravity − τ_springs − τ_ligaments − Jᵀ F_external, from data.q, data.qdot,
