@@ -1,0 +1,69 @@
+// Static optimisation per frame, as OpenSim's StaticOptimization analysis (Anderson & Pandy 2001,
+// J Biomech 34:153–161; OpenSim 3.3 StaticOptimizationTarget):
+//
+//     minimise   Σ_j a_j² + Σ_k c_k²
+//     subject to Σ_j r_ij F_j a_j + Σ_k o_k c_k = τ_i   for every free coordinate i
+//                a_min ≤ a_j ≤ 1,  min_control_k ≤ c_k ≤ max_control_k
+//
+// a_j: muscle activations; F_j [N]: the rigid-tendon muscle's active force at a = 1
+// (muscle/rigid_tendon.h) at the frame's fibre length and speed; r_ij [m]: moment arms with the
+// coupler constraints enforced (r_i + Σ_d r_d ∂q_d/∂q_i); c_k: CoordinateActuator controls of
+// optimal force o_k [N·m or N]; τ_i: inverse-dynamics generalized forces, those of a coupler-
+// dependent coordinate folded onto its independent one (τ_i + τ_d ∂q_d/∂q_i). The free
+// coordinates are those neither locked nor coupler-dependent (OpenSim's unconstrained ones).
+// Each frame is one dense QP solved by solve::QPSolver (Goldfarb–Idnani).
+#pragma once
+
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/external_loads.h"
+#include "myoknee/model/model.h"
+#include "myoknee/solve/qp.h"
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace myoknee::solve {
+
+enum class MuscleForceConvention {
+  /// F = Fmax·fL·fV·cos α, the rigid-tendon tendon force (OpenSim 4).
+  TendonForce,
+  /// F = Fmax·fL·fV, the fibre force without cos α (what OpenSim 3.3's SO uses and writes).
+  FibreForceOpenSim33,
+};
+
+struct StaticOptimizationSettings {
+  double lowpassCutoff = 6;  ///< Hz, for the coordinates (negative: none)
+  double startTime = -std::numeric_limits<double>::infinity();
+  double endTime = std::numeric_limits<double>::infinity();
+  MuscleForceConvention convention = MuscleForceConvention::FibreForceOpenSim33;
+  /// Subtract the moments of the passive muscle forces (Fmax·fPE, same convention) from τ.
+  bool subtractPassive = false;
+  double minActivation = 0;  ///< lower bound of the activations
+  double maxActivation = 1;
+  int maxIterations = 500;   ///< QP active-set changes per frame
+};
+
+struct StaticOptimizationFrame {
+  double time = 0;
+  QPStatus status = QPStatus::IterationLimit;
+  int iterations = 0;
+  double kktResidual = 0;
+  double maxMomentError = 0;  ///< max_i |Σ r F a + Σ o c − τ_i| at the solution [N·m or N]
+};
+
+struct StaticOptimizationResult {
+  io::Table activation;  ///< "Static Optimization": muscle activations then actuator controls
+  io::Table force;       ///< muscle forces a·F [N] then actuator forces c·o
+  std::vector<model::CoordinateId> coordinates;  ///< the constrained (free) coordinates
+  std::vector<StaticOptimizationFrame> frames;
+};
+
+/// Runs inverse dynamics (mechanics::runInverseDynamicsTrial with `loads`) on the coordinate
+/// table, then static optimisation at each of its frames in [startTime, endTime]. Throws
+/// InputError as the inverse dynamics does; numerical trouble is reported per frame, not thrown.
+StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, const io::Table& coordinates,
+                                                    const mechanics::ExternalLoadSet* loads,
+                                                    const StaticOptimizationSettings& settings);
+
+}  // namespace myoknee::solve

@@ -1,0 +1,121 @@
+// Static optimisation against OpenSim 3.3 (issue 4, ps/reference-opensim): activations of the
+// knee-spanning left muscles on ps GC5 with the reference's IK and ground reaction forces.
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/solve/static_optimization.h"
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+using namespace myoknee;
+
+namespace {
+
+const char* kKneeMuscles[] = {"bflh_l", "bfsh_l", "gaslat_l", "gasmed_l", "grac_l", "recfem_l", "sart_l",
+                              "semimem_l", "semiten_l", "tfl_l", "vasint_l", "vaslat_l", "vasmed_l"};
+
+/// R² = 1 − Σ(ours − ref)² / Σ(ref − mean ref)² over the reference rows found in `ours` (±1e-6 s).
+/// Also gives the largest |ours − ref| in `maxAbs`.
+double rSquared(const io::Table& ours, const io::Table& ref, const std::string& label, double& maxAbs) {
+  const int co = ours.column(label), cr = ref.column(label);
+  if (co < 0 || cr < 0) return NAN;
+  std::vector<double> o, r;
+  for (Eigen::Index i = 0; i < ref.rows(); ++i) {
+    auto it = std::lower_bound(ours.time.begin(), ours.time.end(), ref.time[i] - 1e-6);
+    if (it == ours.time.end() || std::abs(*it - ref.time[i]) > 1e-6) continue;
+    o.push_back(ours.data(it - ours.time.begin(), co));
+    r.push_back(ref.data(i, cr));
+  }
+  double mean = 0;
+  for (double v : r) mean += v;
+  mean /= static_cast<double>(r.size());
+  double res = 0, tot = 0;
+  maxAbs = 0;
+  for (size_t i = 0; i < r.size(); ++i) maxAbs = std::max(maxAbs, std::abs(o[i] - r[i]));
+  for (size_t i = 0; i < r.size(); ++i) res += (o[i] - r[i]) * (o[i] - r[i]), tot += (r[i] - mean) * (r[i] - mean);
+  return 1 - res / tot;
+}
+
+struct SoRun {
+  solve::StaticOptimizationResult result;
+  int optimal = 0;
+  double worstMomentError = 0, worstKkt = 0;
+  int maxIterations = 0;
+};
+
+SoRun runTrial(const model::Model& model, const std::string& trial, const io::Table& ref, solve::MuscleForceConvention conv,
+             bool subtractPassive) {
+  const io::Table ik = io::readSto(test::dataPath("ps/ik/PS_ngait_og_" + trial + "_kinematics.mot"));
+  const io::ExternalLoads ext = io::readExternalLoads(test::dataPath("ps/grf/PS_ngait_og_" + trial + "_External_Forces.xml"),
+                                                      test::dataPath("ps/grf/PS_ngait_og_" + trial + "_kinetics.mot"));
+  const mechanics::ExternalLoadSet loads(model, ext);
+  solve::StaticOptimizationSettings s;
+  s.lowpassCutoff = 6;
+  s.startTime = ref.time.front() - 1e-6;
+  s.endTime = ref.time.back() + 1e-6;
+  s.convention = conv;
+  s.subtractPassive = subtractPassive;
+  SoRun run;
+  run.result = solve::runStaticOptimizationTrial(model, ik, &loads, s);
+  for (const auto& f : run.result.frames) {
+    if (f.status != solve::QPStatus::Optimal) {
+      std::printf("  %s frame t = %.6f: %s, KKT residual %.3g\n", trial.c_str(), f.time, solve::toString(f.status).c_str(),
+                  f.kktResidual);
+      continue;
+    }
+    ++run.optimal;
+    run.worstMomentError = std::max(run.worstMomentError, f.maxMomentError);
+    run.worstKkt = std::max(run.worstKkt, f.kktResidual);
+    run.maxIterations = std::max(run.maxIterations, f.iterations);
+  }
+  return run;
+}
+
+}  // namespace
+
+TEST(StaticOptimization, PsAgainstOpenSim33) {
+  MYOKNEE_REQUIRE_DATA("ps/reference-opensim/PS_ngait_og_ss3_StaticOptimization_activation.sto");
+  const auto model = model::compile(io::readOsim(test::dataPath("ps/models/GC5.osim")));
+  for (const std::string trial : {"ss1", "ss3"}) {
+    const io::Table ref =
+        io::readSto(test::dataPath("ps/reference-opensim/PS_ngait_og_" + trial + "_StaticOptimization_activation.sto"));
+    struct Variant {
+      const char* name;
+      solve::MuscleForceConvention conv;
+      bool passive;
+    };
+    const Variant variants[] = {{"fibre (3.3)", solve::MuscleForceConvention::FibreForceOpenSim33, false},
+                                {"tendon ·cos α", solve::MuscleForceConvention::TendonForce, false},
+                                {"fibre − passive", solve::MuscleForceConvention::FibreForceOpenSim33, true},
+                                {"tendon − passive", solve::MuscleForceConvention::TendonForce, true}};
+    for (size_t vi = 0; vi < 4; ++vi) {
+      const Variant& v = variants[vi];
+      const SoRun run = runTrial(*model, trial, ref, v.conv, v.passive);
+      const auto& frames = run.result.frames;
+      std::printf("%s %-16s: %d/%zu frames optimal, max iterations %d, worst KKT %.3g, worst |Ax − τ| %.3g\n",
+                  trial.c_str(), v.name, run.optimal, frames.size(), run.maxIterations, run.worstKkt,
+                  run.worstMomentError);
+      double worst = 1;
+      std::string worstName;
+      std::printf("  R²:");
+      for (const char* mu : kKneeMuscles) {
+        double maxAbs = 0;
+        const double r2 = rSquared(run.result.activation, ref, mu, maxAbs);
+        std::printf(" %s %.4f (max |Δa| %.3f)", mu, r2, maxAbs);
+        // Asserted for OpenSim 3.3's convention only (fibre force, passive not subtracted):
+        // the other variants are printed to show which one the reference used.
+        if (vi == 0) EXPECT_GT(r2, 0.95) << trial << " " << mu;
+        if (r2 < worst) worst = r2, worstName = mu;
+      }
+      std::printf("\n  worst %s %.3f\n", worstName.c_str(), worst);
+      // Asserted: the frames cover the reference, and every optimal frame meets τ.
+      EXPECT_EQ(frames.size(), static_cast<size_t>(ref.rows()));
+      EXPECT_LT(run.worstMomentError, 1e-6);
+    }
+  }
+}
