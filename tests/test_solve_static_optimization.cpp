@@ -112,7 +112,19 @@ TEST(StaticOptimization, PsAgainstOpenSim33) {
         if (vi == 0) EXPECT_GT(r2, 0.95) << trial << " " << mu;
         if (r2 < worst) worst = r2, worstName = mu;
       }
-      std::printf("\n  worst %s %.3f\n", worstName.c_str(), worst);
+      std::printf("\n  worst %s %.4f\n", worstName.c_str(), worst);
+      // Printed only: every column of the reference (all muscles and the reserve actuators).
+      double worstAll = 1, worstAbs = 0;
+      std::string worstAllName, worstAbsName;
+      for (const std::string& label : ref.labels) {
+        double maxAbs = 0;
+        const double r2 = rSquared(run.result.activation, ref, label, maxAbs);
+        if (std::isnan(r2)) continue;
+        if (r2 < worstAll) worstAll = r2, worstAllName = label;
+        if (maxAbs > worstAbs) worstAbs = maxAbs, worstAbsName = label;
+      }
+      std::printf("  all %zu columns: worst R² %s %.4f, worst max |Δ| %s %.4f\n", ref.labels.size(),
+                  worstAllName.c_str(), worstAll, worstAbsName.c_str(), worstAbs);
       // Asserted: the frames cover the reference, and every optimal frame meets τ.
       EXPECT_EQ(frames.size(), static_cast<size_t>(ref.rows()));
       EXPECT_LT(run.worstMomentError, 1e-6);
