@@ -412,3 +412,21 @@ TEST(Cli, C3dExportWritesTrcGrfAndEmg) {
   EXPECT_EQ(badRotation.exitCode, 2);
   EXPECT_FALSE(fs::exists(dir / "bad")) << "nothing is written for bad input";
 }
+
+TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const fs::path dir = tempDir("cli-so");
+  const std::vector<std::string> base = {"so", "--model", dataPath("ps/models/GC5.osim"), "--coordinates",
+                                         dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot"), "--external-loads",
+                                         dataPath("ps/grf/PS_ngait_og_ss1_External_Forces.xml"), "--out",
+                                         (dir / "ss1").string()};
+  const RunResult r = runCli(dir, {base[0], base[1], base[2], base[3], base[4], base[5], base[6], base[7], base[8]});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string status = readText(dir / "ss1_StaticOptimization_status.sto");
+  EXPECT_NE(status.find("max_moment_error"), std::string::npos);
+  EXPECT_NE(readText(dir / "ss1_StaticOptimization_activation.sto").find("vasmed_l"), std::string::npos);
+  EXPECT_NE(r.output.find("0 not optimal"), std::string::npos) << r.output;
+  // Running again without --overwrite replaces nothing.
+  const RunResult again = runCli(dir, {base[0], base[1], base[2], base[3], base[4], base[5], base[6], base[7], base[8]});
+  EXPECT_EQ(again.exitCode, 2) << again.output;
+}

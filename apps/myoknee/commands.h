@@ -23,6 +23,7 @@ Command addDemo(CLI::App& app);
 Command addEmg(CLI::App& app);
 Command addC3dExport(CLI::App& app);
 Command addMuscles(CLI::App& app);
+Command addStaticOptimization(CLI::App& app);
 
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.

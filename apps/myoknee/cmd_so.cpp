@@ -1,0 +1,115 @@
+// myoknee so: static optimisation of a trial (OpenSim StaticOptimization semantics).
+#include "commands.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/solve/static_optimization.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+namespace myoknee::cli {
+
+namespace {
+
+struct SoArgs {
+  std::string model, coordinates, externalLoads, grf, reserves, out, convention = "opensim33";
+  double lowpass = 6;
+  std::optional<double> start, end;
+  bool overwrite = false;
+};
+
+int runSo(const SoArgs& a) {
+  const std::string activationFile = a.out + "_StaticOptimization_activation.sto";
+  const std::string forceFile = a.out + "_StaticOptimization_force.sto";
+  const std::string statusFile = a.out + "_StaticOptimization_status.sto";
+  for (const auto& f : {activationFile, forceFile, statusFile}) checkOutputPath(f, a.overwrite);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  auto spec = io::readOsim(a.model);
+  if (!a.reserves.empty()) io::readActuatorForceSet(a.reserves, spec);
+  const auto model = model::compile(spec);
+  for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  const io::Table q = io::readSto(a.coordinates);
+  std::unique_ptr<mechanics::ExternalLoadSet> loads;
+  if (!a.externalLoads.empty()) {
+    const io::ExternalLoads ext = io::readExternalLoads(a.externalLoads, a.grf.empty() ? std::nullopt : std::optional<std::string>(a.grf));
+    for (const auto& w : ext.warnings) spdlog::warn("{}", w);
+    loads = std::make_unique<mechanics::ExternalLoadSet>(*model, ext);
+  }
+
+  solve::StaticOptimizationSettings s;
+  s.lowpassCutoff = a.lowpass;
+  s.startTime = a.start.value_or(q.time.front());
+  s.endTime = a.end.value_or(q.time.back());
+  if (a.convention == "opensim33") s.convention = solve::MuscleForceConvention::FibreForceOpenSim33;
+  else if (a.convention == "tendon") s.convention = solve::MuscleForceConvention::TendonForce;
+  else throw InputError(fmt::format("--convention '{}': expected opensim33 or tendon", a.convention));
+
+  spdlog::info("static optimisation of {} ({} muscles) over {}–{} s", model->name(), model->muscles().size(), s.startTime, s.endTime);
+  const solve::StaticOptimizationResult r = solve::runStaticOptimizationTrial(*model, q, loads.get(), s);
+
+  // Per-frame solver report: status (0 optimal, 1 infeasible, 2 not positive definite, 3 iteration
+  // limit), iterations, KKT residual and the largest moment error.
+  io::Table status;
+  status.name = "Static Optimization status";
+  status.labels = {"status", "iterations", "kkt_residual", "max_moment_error"};
+  status.data.resize(static_cast<Eigen::Index>(r.frames.size()), 4);
+  int bad = 0;
+  for (size_t i = 0; i < r.frames.size(); ++i) {
+    const auto& f = r.frames[i];
+    status.time.push_back(f.time);
+    status.data.row(static_cast<Eigen::Index>(i)) << static_cast<double>(f.status), f.iterations, f.kktResidual, f.maxMomentError;
+    if (f.status != solve::QPStatus::Optimal) {
+      ++bad;
+      spdlog::warn("t = {:.4f} s: {} after {} iterations (KKT residual {:.3g}, moment error {:.3g})", f.time,
+                   solve::toString(f.status), f.iterations, f.kktResidual, f.maxMomentError);
+    }
+  }
+  status.comments.push_back("status: 0 optimal, 1 infeasible, 2 hessian not positive definite, 3 iteration limit");
+  io::Table activation = r.activation, force = r.force;
+  const std::string how = fmt::format("myoknee so: model {}, coordinates {}, low-pass {} Hz, muscle force convention {}; {} of {} frames not optimal",
+                                      a.model, a.coordinates, a.lowpass, a.convention, bad, r.frames.size());
+  activation.comments.push_back(how);
+  force.comments.push_back(how);
+  io::writeSto(activation, activationFile);
+  io::writeSto(force, forceFile);
+  io::writeSto(status, statusFile);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("wrote {}, {} and {} ({} frames, {} not optimal) in {:.2f} s", activationFile, forceFile, statusFile,
+               r.frames.size(), bad, secs);
+  return bad == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Command addStaticOptimization(CLI::App& app) {
+  auto args = std::make_shared<SoArgs>();
+  Command c;
+  c.app = app.add_subcommand("so", "Static optimisation of a trial (min Σa² + Σc² subject to the inverse-dynamics moments)");
+  auto* cmd = c.app;
+  cmd->add_option("--model", args->model, "OpenSim model (.osim)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--coordinates", args->coordinates, "Coordinates (.mot/.sto)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--external-loads", args->externalLoads, "ExternalLoads .xml")->check(CLI::ExistingFile);
+  cmd->add_option("--grf", args->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
+  cmd->add_option("--reserves", args->reserves, "Reserve actuators (ForceSet .xml of CoordinateActuators) added to the model")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
+  cmd->add_option("--start", args->start, "First time (s)");
+  cmd->add_option("--end", args->end, "Last time (s)");
+  cmd->add_option("--convention", args->convention,
+                  "Muscle force per activation: opensim33 (fibre force a·Fmax·fL·fV, as OpenSim 3.3) or tendon (·cos α)")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Output prefix: <prefix>_StaticOptimization_{activation,force,status}.sto")->required();
+  cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
+  c.run = [args] { return runSo(*args); };
+  return c;
+}
+
+}  // namespace myoknee::cli
