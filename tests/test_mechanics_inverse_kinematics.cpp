@@ -48,8 +48,9 @@ io::MarkerTable exactMarkers(const model::Model& m, const io::Table& truth, Eige
   mk.time = truth.time;
   mk.xyz.resize(truth.rows(), 3 * m.numMarkers());
   qTrue.resize(truth.rows(), m.numCoordinates());
+  const Eigen::MatrixXd qTruthSI = mechanics::coordinatesFromTable(m, truth);
   for (Eigen::Index r = 0; r < truth.rows(); ++r) {
-    d.q = mechanics::coordinatesFromTable(m, truth).row(r).transpose();
+    d.q = qTruthSI.row(r).transpose();
     mechanics::applyCouplers(m, d.q);
     qTrue.row(r) = d.q.transpose();
     mechanics::calcPositionKinematics(m, d);
@@ -117,10 +118,11 @@ TEST(InverseKinematics, RecoversExactCoordinatesOnDemoModel) {
   ASSERT_EQ(res.coordinates.rows(), static_cast<Eigen::Index>(mk.time.size()));
   double worst = 0;
   int maxIter = 0;
+  const Eigen::MatrixXd qSolved = mechanics::coordinatesFromTable(*m, res.coordinates);
   for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
     EXPECT_TRUE(res.status[r].converged) << "frame " << r << " iterations " << res.status[r].iterations;
     maxIter = std::max(maxIter, res.status[r].iterations);
-    const Eigen::VectorXd q = mechanics::coordinatesFromTable(*m, res.coordinates).row(r).transpose();
+    const Eigen::VectorXd q = qSolved.row(r).transpose();
     worst = std::max(worst, (q - qTrue.row(r).transpose()).lpNorm<Eigen::Infinity>());
   }
   std::printf("noise-free demo IK: max |q - q_true| = %.3g (rad or m), max iterations %d (first frame %d)\n", worst, maxIter,
@@ -137,10 +139,12 @@ TEST(InverseKinematics, NoisyMarkersGivePlausibleCoordinatesAndKeepBounds) {
   for (int r = 10; r < 20; ++r) trial.markers.xyz.block<1, 3>(r, 0).setConstant(std::nan(""));
   auto res = mechanics::runInverseKinematics(*m, trial.markers, p, 0.0, 1.0);
   double worstAngle = 0, worstTrans = 0;
+  const Eigen::MatrixXd qTruthSI = mechanics::coordinatesFromTable(*m, trial.coordinates);
+  const Eigen::MatrixXd qSolved = mechanics::coordinatesFromTable(*m, res.coordinates);
   for (Eigen::Index r = 0; r < res.coordinates.rows(); ++r) {
     EXPECT_TRUE(res.status[r].converged) << "frame " << r;
-    const Eigen::VectorXd q = mechanics::coordinatesFromTable(*m, res.coordinates).row(r).transpose();
-    const Eigen::VectorXd qt = mechanics::coordinatesFromTable(*m, trial.coordinates).row(r).transpose();
+    const Eigen::VectorXd q = qSolved.row(r).transpose();
+    const Eigen::VectorXd qt = qTruthSI.row(r).transpose();
     for (int i = 0; i < m->numCoordinates(); ++i) {
       const auto& c = m->coordinates()[i];
       if (c.clamped) {
@@ -272,8 +276,9 @@ TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
   const int nc = j.model->numCoordinates();
   Eigen::VectorXd worst = Eigen::VectorXd::Zero(nc);
   double worstRatio = 0;
+  const Eigen::MatrixXd qReference = mechanics::coordinatesFromTable(*j.model, j.reference);
   for (int r : {0, 60, 120, 240, 360, 472}) {
-    const Eigen::VectorXd qRef = mechanics::coordinatesFromTable(*j.model, j.reference).row(r).transpose();
+    const Eigen::VectorXd qRef = qReference.row(r).transpose();
     const Eigen::Index f = mechanics::frameRange(j.markers, j.reference.time[r], j.reference.time[r]).first;
     d.q = qRef;
     const double costRef = mechanics::calcIKCost(*j.model, d, j.problem, j.markers, f);
@@ -344,9 +349,10 @@ TEST(InverseKinematicsReference, PsOurIKAgainstOpenSimKinematics) {
   int notConverged = 0;
   double worstExcess = -1e9;
   model::Data d(*m);
+  const Eigen::MatrixXd qReference = mechanics::coordinatesFromTable(*m, ref);
   for (Eigen::Index r = 0; r < ref.rows(); ++r) {
     notConverged += !res.status[r].converged;
-    d.q = mechanics::coordinatesFromTable(*m, ref).row(r).transpose();
+    d.q = qReference.row(r).transpose();
     const Eigen::Index f = mechanics::frameRange(mk, ref.time[r], ref.time[r]).first;
     const double costRef = mechanics::calcIKCost(*m, d, p, mk, f);
     worstExcess = std::max(worstExcess, (res.status[r].cost - costRef) / costRef);
@@ -354,14 +360,16 @@ TEST(InverseKinematicsReference, PsOurIKAgainstOpenSimKinematics) {
   std::printf("ps ss1: %zu markers, %ld frames in %.1f ms (%.2f ms/frame), %d not converged; worst (ours - ref)/ref cost %.4f\n",
               p.markers.size(), static_cast<long>(ref.rows()), ms, ms / ref.rows(), notConverged, worstExcess);
   std::printf("RMS difference per coordinate, ours vs OpenSim (deg or m):\n");
+  const Eigen::MatrixXd qOurs = mechanics::coordinatesFromTable(*m, res.coordinates);
+  const Eigen::MatrixXd qOpenSim = mechanics::coordinatesFromTable(*m, ref);
   for (int i = 0; i < m->numCoordinates(); ++i) {
     const auto& c = m->coordinates()[i];
     const int col = ref.column(c.name);
     if (col < 0) continue;
     double s = 0;
     for (Eigen::Index r = 0; r < ref.rows(); ++r) {
-      const double a = mechanics::coordinatesFromTable(*m, res.coordinates).row(r).transpose()[i];
-      const double b = mechanics::coordinatesFromTable(*m, ref).row(r).transpose()[i];
+      const double a = qOurs(r, i);
+      const double b = qOpenSim(r, i);
       s += std::pow((a - b) * degreesOrMetres(c), 2);
     }
     std::printf("  %-20s %.4f\n", c.name.c_str(), std::sqrt(s / ref.rows()));
