@@ -57,10 +57,27 @@ if(MYOKNEE_BUILD_TESTS)
   target_link_libraries(myoknee_tests PRIVATE myoknee GTest::gtest GTest::gtest_main pugixml::pugixml fmt::fmt)
   target_compile_definitions(myoknee_tests PRIVATE
     MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    MYOKNEE_FIGURES_DIR="${CMAKE_CURRENT_BINARY_DIR}/figures"
     MYOKNEE_CLI="$<TARGET_FILE:myoknee_cli>")
   add_dependencies(myoknee_tests myoknee_cli)
   include(GoogleTest)
-  gtest_discover_tests(myoknee_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # The figures the tests record (tests/figures.h) are checked against docs/validation.md after
+  # every test has run: ValidationFiguresReset clears them first, ValidationFiguresMatchTheDocs
+  # compares them last (ctest fixtures order the three, also under -j).
+  gtest_discover_tests(myoknee_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
+                       FIXTURES_REQUIRED validation_figures_reset FIXTURES_SETUP validation_figures)
+  add_test(NAME ValidationFiguresReset COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/figures)
+  set_tests_properties(ValidationFiguresReset PROPERTIES FIXTURES_SETUP validation_figures_reset)
+  add_test(NAME ValidationFiguresMatchTheDocs
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures/check_validation_figures.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/docs/validation.md ${CMAKE_CURRENT_BINARY_DIR}/figures)
+  set_tests_properties(ValidationFiguresMatchTheDocs PROPERTIES FIXTURES_REQUIRED validation_figures SKIP_RETURN_CODE 77)
+  # Under CI a reference test whose data is missing fails instead of skipping (tests/shared_data.h).
+  add_test(NAME CiFailsWhenSharedDataIsMissing
+           COMMAND myoknee_tests --gtest_filter=InverseDynamicsTrial.JamWalkingReproducesOpenSim)
+  set_tests_properties(CiFailsWhenSharedDataIsMissing PROPERTIES
+                       ENVIRONMENT "CI=true;MYOKNEE_DATA=${CMAKE_CURRENT_BINARY_DIR}/no-such-data"
+                       PASS_REGULAR_EXPRESSION "CI: shared data not found")
 endif()
 
 if(MYOKNEE_BUILD_BENCH)

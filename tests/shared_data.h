@@ -36,6 +36,15 @@ inline void writeText(const std::filesystem::path& path, const std::string& cont
   std::ofstream(path, std::ios::binary) << content;
 }
 
+/// True under CI (environment CI set to anything but "", "0" or "false"): there every reference
+/// must run, so a test that would skip for missing data or tools fails instead.
+inline bool underCi() {
+  const char* ci = std::getenv("CI");
+  if (!ci) return false;
+  const std::string v = ci;
+  return !(v.empty() || v == "0" || v == "false" || v == "FALSE" || v == "False");
+}
+
 /// Runs `f`, expects an InputError, and checks that its message holds every piece.
 inline void expectInputError(const std::function<void()>& f, const std::vector<std::string>& pieces) {
   try {
@@ -49,10 +58,17 @@ inline void expectInputError(const std::function<void()>& f, const std::vector<s
 
 }  // namespace myoknee::test
 
-/// Skips the current test unless the shared data file exists.
+/// Skips the current test (fails it under CI) with `message`.
+#define MYOKNEE_SKIP_OR_FAIL_UNDER_CI(message)                                                  \
+  do {                                                                                          \
+    if (::myoknee::test::underCi()) GTEST_FAIL() << "CI: " << message;                          \
+    GTEST_SKIP() << message;                                                                    \
+  } while (0)
+
+/// Skips the current test unless the shared data file exists; under CI a missing file fails it.
 #define MYOKNEE_REQUIRE_DATA(relative)                                                         \
   do {                                                                                          \
     if (!std::filesystem::exists(::myoknee::test::dataPath(relative)))                          \
-      GTEST_SKIP() << "shared data not found: " << ::myoknee::test::dataPath(relative)          \
-                   << " (set MYOKNEE_DATA or place ../shared/data beside the checkout)";        \
+      MYOKNEE_SKIP_OR_FAIL_UNDER_CI("shared data not found: " << ::myoknee::test::dataPath(relative) \
+                   << " (set MYOKNEE_DATA or place ../shared/data beside the checkout)");      \
   } while (0)

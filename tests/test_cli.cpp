@@ -308,8 +308,15 @@ TEST(Cli, IdOnJamWalkingWritesOpenSimColumnsAndRejectsBadRanges) {
   const std::string q = dataPath("jam-walking/reference/results/comak/walking_values.sto");
   const std::string loads = dataPath("jam-walking/motion/overground_17_ext_loads.xml");
   const fs::path out = dir / "id.sto";
+  // Its femoral cartilage mesh is missing: inverse dynamics includes articular contact unless excluded.
+  const RunResult noMesh = runCli(dir, {"id", "--model", model, "--coordinates", q, "--external-loads", loads, "--lowpass", "6",
+                                        "--start", "1.26", "--end", "2.32", "--exclude", "Muscles", "--out", out.string()});
+  EXPECT_EQ(noMesh.exitCode, 2) << noMesh.output;
+  EXPECT_NE(noMesh.output.find("lenhart2015-R-femur-cartilage.stl"), std::string::npos) << noMesh.output;
+  EXPECT_NE(noMesh.output.find("--exclude Contacts"), std::string::npos) << noMesh.output;
+  EXPECT_FALSE(fs::exists(out));
   const RunResult r = runCli(dir, {"id", "--model", model, "--coordinates", q, "--external-loads", loads, "--lowpass", "6",
-                                   "--start", "1.26", "--end", "2.32", "--exclude", "Muscles", "--out", out.string()});
+                                   "--start", "1.26", "--end", "2.32", "--exclude", "Muscles", "Contacts", "--out", out.string()});
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const std::string text = readText(out);
   EXPECT_NE(text.find("hip_flex_r_moment"), std::string::npos);
@@ -318,7 +325,7 @@ TEST(Cli, IdOnJamWalkingWritesOpenSimColumnsAndRejectsBadRanges) {
 
   const fs::path bad = dir / "bad.sto";
   const RunResult late = runCli(dir, {"id", "--model", model, "--coordinates", q, "--external-loads", loads,
-                                      "--start", "9", "--end", "10", "--out", bad.string()});
+                                      "--start", "9", "--end", "10", "--exclude", "Contacts", "--out", bad.string()});
   EXPECT_EQ(late.exitCode, 2) << late.output;
   EXPECT_NE(late.output.find("walking_values.sto"), std::string::npos) << late.output;
   EXPECT_FALSE(fs::exists(bad));
@@ -364,8 +371,8 @@ TEST(Cli, IdRejectsCoordinatesWithAMissingColumnOrNaN) {
       out << "\n";
     }
   }
-  const RunResult missing = runCli(dir, {"id", "--model", model, "--coordinates", (dir / "missing.sto").string(), "--out",
-                                         (dir / "a.sto").string()});
+  const RunResult missing = runCli(dir, {"id", "--model", model, "--coordinates", (dir / "missing.sto").string(),
+                                         "--exclude", "Contacts", "--out", (dir / "a.sto").string()});
   EXPECT_EQ(missing.exitCode, 2) << missing.output;
   EXPECT_NE(missing.output.find("missing.sto"), std::string::npos) << missing.output;
   EXPECT_NE(missing.output.find("hip_flex_r"), std::string::npos) << missing.output;

@@ -92,6 +92,16 @@ TEST(EquilibriumResidual, WithoutContactAndMusclesItIsMinusInverseDynamics) {
   ro.muscles = false;
   Eigen::VectorXd r(11);
   mechanics::calcEquilibriumResidual(m, d, {}, ro, ws, r);
-  mechanics::calcInverseDynamics(m, d, {});
+  mechanics::InverseDynamicsOptions noContact;
+  noContact.contacts = false;
+  mechanics::calcInverseDynamics(m, d, {}, noContact);
   for (Eigen::Index i = 0; i < 11; ++i) EXPECT_NEAR(r[i], -d.tau[ws.secondary[static_cast<size_t>(i)].value], 1e-9);
+  // With contact, the residual equals minus inverse dynamics with contact (both at the same poses).
+  ro.contact = true;
+  mechanics::calcEquilibriumResidual(m, d, {}, ro, ws, r);
+  mechanics::calcInverseDynamics(m, d, {});
+  double worst = 0;
+  for (Eigen::Index i = 0; i < 11; ++i) worst = std::max(worst, std::abs(r[i] + d.tau[ws.secondary[static_cast<size_t>(i)].value]));
+  std::printf("residual with contact vs −(inverse dynamics with contact): %.3g\n", worst);
+  EXPECT_LT(worst, 1e-9);
 }

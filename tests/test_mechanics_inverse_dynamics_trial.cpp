@@ -3,6 +3,7 @@
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/mechanics/inverse_dynamics_trial.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -57,19 +58,68 @@ TEST(InverseDynamicsTrial, JamWalkingReproducesOpenSim) {
   const io::Table ref = io::readSto(test::dataPath("jam-walking/reference/results/inverse-dynamics/walking_inverse_dynamics.sto"));
   ASSERT_EQ(id.rows(), ref.rows());
 
-  // Asserted: coordinates outside the knee, whose generalized forces do not depend on the knee's
-  // ligaments and articular contact (not modelled in this stage; their mesh is missing anyway).
-  const std::regex asserted("^(pelvis|hip|ankle|subt|mtp|lumbar).*");
+  // Asserted: every coordinate outside the right knee and patella (pelvis, both hips, lumbar, arms,
+  // neck, the left knee and patella, ankles, subtalars, mtps), whose generalized forces do not depend
+  // on the right knee's articular contact: its femoral cartilage mesh is missing from the data.
+  // Achieved 2.6e-9 – 3.2e-9 (round-off of the reference's 8 significant digits).
+  const std::regex rightKnee("^(knee_.*_r|pf_.*_r)_(moment|force)$");
   int checked = 0;
+  double worst = 0;
   for (const auto& d : compare(id, ref)) {
-    const bool assertIt = std::regex_match(d.label, asserted);
-    std::printf("%-22s RMS diff %10.3g (peak |ref| %8.2f)%s\n", d.label.c_str(), d.rms, d.peak, assertIt ? "" : "  [reported]");
+    const bool assertIt = !std::regex_match(d.label, rightKnee);
+    std::printf("%-22s RMS diff %10.3g (peak |ref| %8.2f)%s\n", d.label.c_str(), d.rms, d.peak, assertIt ? "" : "  [right knee: reported]");
     if (assertIt) {
-      EXPECT_LT(d.rms, 1.0) << d.label;
+      EXPECT_LT(d.rms, 1e-8) << d.label;
+      worst = std::max(worst, d.rms);
       ++checked;
     }
   }
-  EXPECT_GE(checked, 19);
+  MYOKNEE_FIGURE("worst_rms_outside_right_knee", worst);
+  EXPECT_EQ(checked, 52 - 12);
+
+  // With the exact bias acceleration (not OpenSim's) the knee_l coupling moves the other columns.
+  model::CompileOptions exact = model::CompileOptions::withoutContact();
+  exact.customJointBias = model::CustomJointBias::Exact;
+  const auto exactModel = model::compile(io::readOsim(test::dataPath("jam-walking/model/lenhart2015.osim")), exact);
+  const mechanics::ExternalLoadSet exactLoads(*exactModel, ext);
+  double worstExact = 0;
+  for (const auto& d : compare(mechanics::runInverseDynamicsTrial(*exactModel, q, &exactLoads, s), ref))
+    if (!std::regex_match(d.label, rightKnee)) worstExact = std::max(worstExact, d.rms);
+  MYOKNEE_FIGURE("exact_bias_worst_rms_outside_right_knee", worstExact);
+  EXPECT_GT(worstExact, 0.05);
+}
+
+TEST(InverseDynamicsTrial, P1Lenhart2015WithContactReproducesOpenSim451OnEveryColumn) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/reference-opensim/inverse_dynamics_6Hz/inverse_dynamics_6Hz.sto");
+  const auto model = model::compile(io::readOsim(test::dataPath("dm-bouncy/model/P1_lenhart2015.osim")));
+  const io::Table q = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_IK.mot"));
+  const io::ExternalLoads ext = io::readExternalLoads(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml"));
+  const mechanics::ExternalLoadSet loads(*model, ext);
+  for (const auto& [cutoff, file] : std::vector<std::pair<double, std::string>>{
+           {6.0, "inverse_dynamics_6Hz/inverse_dynamics_6Hz.sto"}, {-1.0, "inverse_dynamics_raw/inverse_dynamics_raw.sto"}}) {
+    mechanics::InverseDynamicsTrialSettings s;
+    s.lowpassCutoff = cutoff;
+    const io::Table id = mechanics::runInverseDynamicsTrial(*model, q, &loads, s);
+    const io::Table ref = io::readSto(test::dataPath("dm-bouncy/reference-opensim/" + file));
+    ASSERT_EQ(id.rows(), ref.rows());
+    // Every column: the right knee and patella include ligaments, springs and articular contact.
+    const std::regex rightKnee("^(knee_.*_r|pf_.*_r)_(moment|force)$");
+    double worstKnee = 0, worstOther = 0;
+    int columns = 0;
+    for (const auto& d : compare(id, ref)) {
+      const bool knee = std::regex_match(d.label, rightKnee);
+      std::printf("%-6s %-22s RMS diff %10.3g (peak |ref| %8.2f)\n", cutoff > 0 ? "6 Hz" : "raw", d.label.c_str(), d.rms, d.peak);
+      (knee ? worstKnee : worstOther) = std::max(knee ? worstKnee : worstOther, d.rms);
+      ++columns;
+    }
+    const std::string tag = cutoff > 0 ? "6Hz" : "raw";
+    MYOKNEE_FIGURE(tag + "_worst_rms_outside_right_knee", worstOther);
+    MYOKNEE_FIGURE(tag + "_worst_rms_right_knee", worstKnee);
+    EXPECT_EQ(columns, 52);
+    EXPECT_LT(worstOther, 1e-8);
+    EXPECT_LT(worstKnee, 0.06);
+  }
 }
 
 TEST(InverseDynamicsTrial, TimeRangeOutsideTheDataIsAnInputError) {

@@ -2,6 +2,7 @@
 // joints: transform, velocity, acceleration and the generalized forces of applied body forces.
 #include "myoknee/io/osim.h"
 #include "myoknee/model/custom_joint_mobilizer.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -37,7 +38,7 @@ struct OneJoint {
   SimTK::State state;
 };
 
-void build(OneJoint& s, const model::JointSpec& j, bool ours) {
+void build(OneJoint& s, const model::JointSpec& j, bool ours, model::CustomJointBias bias = model::CustomJointBias::FunctionBased) {
   const SimTK::Body::Rigid body(SimTK::MassProperties(2.5, SimTK::Vec3(0.01, -0.02, 0.03), SimTK::Inertia(0.05, 0.04, 0.03)));
   const SimTK::Transform X_PF(SimTK::Rotation(0.3, SimTK::UnitVec3(1, 2, 3)), SimTK::Vec3(0.1, -0.2, 0.05));
   const SimTK::Transform X_BM(SimTK::Rotation(-0.2, SimTK::UnitVec3(0, 1, 1)), SimTK::Vec3(-0.03, 0.02, 0.01));
@@ -59,7 +60,7 @@ void build(OneJoint& s, const model::JointSpec& j, bool ours) {
   }
   const int nq = static_cast<int>(j.coordinates.size());
   if (ours) {
-    s.mobod = model::addCustomJointMobilizer(s.matter, s.matter.updGround(), X_PF, body, X_BM, nq, axes);
+    s.mobod = model::addCustomJointMobilizer(s.matter, s.matter.updGround(), X_PF, body, X_BM, nq, axes, bias);
     for (auto* f : functions) delete f;
   } else {
     s.mobod = SimTK::MobilizedBody::FunctionBased(s.matter.updGround(), X_PF, body, X_BM, nq, functions, coords, axisVectors);
@@ -80,11 +81,11 @@ struct Comparison {
   double simbodyVsFd = 0;     ///< FunctionBased's acceleration vs the same
 };
 
-/// Compares both mobilizers at random states.
-Comparison compareJoint(const model::JointSpec& j) {
+/// Compares our mobilizer (with the given bias) with FunctionBased at random states.
+Comparison compareJoint(const model::JointSpec& j, model::CustomJointBias bias) {
   OneJoint ref, ours;
   build(ref, j, false);
-  build(ours, j, true);
+  build(ours, j, true, bias);
   const int nq = static_cast<int>(j.coordinates.size());
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-1, 1);
@@ -139,26 +140,53 @@ model::JointSpec joint(const model::ModelSpec& spec, const std::string& name) {
 
 }  // namespace
 
-TEST(CustomJointMobilizer, AgainstSimbodyFunctionBasedAndFiniteDifferencesOnRealJoints) {
+TEST(CustomJointMobilizer, DefaultEqualsSimbodyFunctionBasedOnEveryCustomJointOfTheSharedModels) {
+  int checked = 0;
+  double worst = 0;
+  for (const std::string file : {"ps/models/GC5.osim", "dm-bouncy/model/P1_lenhart2015.osim", "jam-walking/model/lenhart2015.osim", "dm/DM.osim"}) {
+    MYOKNEE_REQUIRE_DATA(file);
+    const auto spec = io::readOsim(test::dataPath(file));
+    for (const auto& j : spec.joints) {
+      if (j.type != model::JointType::Custom) continue;
+      const Comparison c = compareJoint(j, model::CustomJointBias::FunctionBased);
+      std::printf("%-40s %-18s vs FunctionBased: kinematics %.3g, acceleration and residual forces %.3g\n", file.c_str(),
+                  j.name.c_str(), c.kinematics, c.dynamics);
+      EXPECT_LT(c.kinematics, 1e-12) << file << " " << j.name;
+      EXPECT_LT(c.dynamics, 1e-11) << file << " " << j.name;
+      worst = std::max({worst, c.kinematics, c.dynamics});
+      ++checked;
+    }
+  }
+  MYOKNEE_FIGURE("joints", checked);
+  MYOKNEE_FIGURE("worst_difference", worst);
+  EXPECT_GE(checked, 60);
+}
+
+TEST(CustomJointMobilizer, ExactBiasIsTheDerivativeOfTheVelocityOnRealJoints) {
   MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
   MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
   const auto gc5 = io::readOsim(test::dataPath("ps/models/GC5.osim"));
   const auto p1 = io::readOsim(test::dataPath("dm-bouncy/model/P1_lenhart2015.osim"));
-  // Joints whose axes each have their own coordinate: identical to FunctionBased.
+  // Joints whose rotation i is driven by mobility i: Exact and FunctionBased are the same.
   for (const auto& [spec, name] : std::vector<std::pair<const model::ModelSpec*, std::string>>{
            {&gc5, "patellofemoral_l"}, {&gc5, "hip_l"}, {&gc5, "ground_pelvis"}, {&p1, "knee_r"}, {&p1, "pf_r"}, {&p1, "hip_r"}}) {
-    const Comparison c = compareJoint(joint(*spec, name));
-    std::printf("%-16s vs FunctionBased: kinematics %.3g, acceleration and residual forces %.3g; acceleration vs FD %.3g\n",
+    const Comparison c = compareJoint(joint(*spec, name), model::CustomJointBias::Exact);
+    std::printf("%-16s Exact vs FunctionBased: kinematics %.3g, acceleration and residual forces %.3g; acceleration vs FD %.3g\n",
                 name.c_str(), c.kinematics, c.dynamics, c.oursVsFd);
     EXPECT_LT(c.kinematics, 1e-12) << name;
-    EXPECT_LT(c.dynamics, 1e-10) << name;
-    EXPECT_LT(c.oursVsFd, 1e-6) << name;
+    EXPECT_LT(c.dynamics, 1e-12) << name;
+    EXPECT_LT(c.oursVsFd, 5e-9) << name;
   }
-  // walker_knee: three rotations and two translations all functions of knee_angle. Positions and
-  // velocities equal FunctionBased; the bias acceleration Ḣu differs, and ours is the derivative.
-  const Comparison c = compareJoint(joint(gc5, "walker_knee_l"));
-  std::printf("walker_knee_l    vs FunctionBased: kinematics %.3g, acceleration and residual forces %.3g; acceleration vs FD: "
-              "ours %.3g, FunctionBased %.3g (|u| ≤ 2 rad/s)\n", c.kinematics, c.dynamics, c.oursVsFd, c.simbodyVsFd);
-  EXPECT_LT(c.kinematics, 1e-12);
-  EXPECT_LT(c.oursVsFd, 1e-6);
+  // Three rotations as functions of one coordinate (walker_knee, lenhart2015's knee_l): positions and
+  // velocities equal FunctionBased; FunctionBased's Ḣu is not the derivative of its velocity, Exact's is.
+  for (const auto& [spec, name] : std::vector<std::pair<const model::ModelSpec*, std::string>>{{&gc5, "walker_knee_l"}, {&p1, "knee_l"}}) {
+    const Comparison c = compareJoint(joint(*spec, name), model::CustomJointBias::Exact);
+    std::printf("%-16s Exact vs FunctionBased: kinematics %.3g, acceleration and residual forces %.3g; acceleration vs FD: "
+                "Exact %.3g, FunctionBased %.3g (|u| ≤ 2 rad/s)\n", name.c_str(), c.kinematics, c.dynamics, c.oursVsFd, c.simbodyVsFd);
+    EXPECT_LT(c.kinematics, 1e-12) << name;
+    EXPECT_LT(c.oursVsFd, 1e-8) << name;
+    EXPECT_GT(c.simbodyVsFd, 1e-2) << name;  // the correction is real
+    MYOKNEE_FIGURE(name + "_functionbased_vs_fd", c.simbodyVsFd);
+    MYOKNEE_FIGURE(name + "_exact_vs_fd", c.oursVsFd);
+  }
 }

@@ -35,7 +35,7 @@ Eigen::MatrixXd readCsv(const std::string& path, Eigen::Index rows, Eigen::Index
 TEST(EmgC3d, PsRawChannelsEqualScipyAndLieInUnitRange) {
   MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
   if (std::system("/usr/bin/python3 -c 'import scipy.signal' > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "Debian's SciPy (/usr/bin/python3 with python3-scipy) is needed for this reference";
+    MYOKNEE_SKIP_OR_FAIL_UNDER_CI("Debian's SciPy (/usr/bin/python3 with python3-scipy) is needed for this reference");
   for (const std::string trial : {"ss1", "ss3"}) {
     const io::C3dFile c3d = io::readC3d(test::dataPath("ps/c3d/PS_ngait_og_" + trial + ".c3d"));
     const io::Table raw = io::c3dAnalogTable(c3d, kChannels);

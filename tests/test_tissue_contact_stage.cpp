@@ -9,6 +9,7 @@
 #include "myoknee/mechanics/kinematics.h"
 
 #include "contact_fixtures.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -185,4 +186,55 @@ TEST(ContactStage, MissingContactMeshIsAnInputErrorUnlessSkipped) {
                          {"femur_cartilage", "lenhart2015-R-femur-cartilage.stl", "lenhart2015.osim", spec.name});
   const auto skipped = model::compile(spec, model::CompileOptions::withoutContact());
   EXPECT_TRUE(skipped->contacts().empty());
+}
+
+TEST(ContactStage, P1Lenhart2015EqualsOpenSim451ForceReporter) {
+  // OpenSim 4.5.1's ForceReporter at the same prescribed, unfiltered kinematics (reference-opensim).
+  const std::string refFile = "dm-bouncy/reference-opensim/analyze_raw/analyze_raw_ForceReporter_forces.sto";
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA(refFile);
+  const Loaded l = load("dm-bouncy/model/P1_lenhart2015.osim");
+  const io::Table ref = io::readSto(test::dataPath(refFile));
+  ASSERT_EQ(ref.rows(), l.Q.rows());
+  model::Data data(*l.model);
+  // Worst |ours − OpenSim| of the total force (N), moment (N·m), area (mm²), mean and max pressure
+  // (kPa) and centre of pressure (mm, where in contact), over all frames and the three pairs.
+  double force = 0, moment = 0, area = 0, pressure = 0, cop = 0, peak = 0;
+  int frames = 0;
+  for (Eigen::Index r = 0; r < ref.rows(); ++r) {
+    ASSERT_NEAR(ref.time[r], l.time[r], 1e-9);
+    setFrame(l, data, r);
+    calcContacts(*l.model, data);
+    for (size_t k = 0; k < l.model->contacts().size(); ++k) {
+      const auto& c = l.model->contacts()[k];
+      const std::string p = c.parameters.name + "." + l.model->contactMeshes()[c.castingMesh].mesh.name + ".total.";
+      const ContactSummary& t = data.contacts[k].total;
+      const auto col = [&](const std::string& q) { return ref.data(r, ref.requireColumn(p + q)); };
+      for (int a = 0; a < 3; ++a) {
+        const std::string x(1, "xyz"[a]);
+        force = std::max(force, std::abs(t.force[a] - col("contact_force_" + x)));
+        moment = std::max(moment, std::abs(t.moment[a] - col("contact_moment_" + x)));
+        if (t.numContacting > 0) cop = std::max(cop, 1e3 * std::abs(t.centerOfPressure[a] - col("center_of_pressure_" + x)));
+        peak = std::max(peak, std::abs(col("contact_force_" + x)));
+      }
+      area = std::max(area, 1e6 * std::abs(t.contactArea - col("contact_area")));
+      pressure = std::max({pressure, 1e-3 * std::abs(t.meanPressure - col("mean_pressure")),
+                           1e-3 * std::abs(t.maxPressure - col("max_pressure"))});
+    }
+    ++frames;
+  }
+  std::printf("P1 contact vs OpenSim 4.5.1 over %d frames, 3 pairs (peak component %.1f N): force %.3g N, moment %.3g N·m, "
+              "area %.3g mm², pressure %.3g kPa, centre of pressure %.3g mm\n", frames, peak, force, moment, area, pressure, cop);
+  MYOKNEE_FIGURE("worst_force_N", force);
+  MYOKNEE_FIGURE("worst_moment_Nm", moment);
+  MYOKNEE_FIGURE("worst_area_mm2", area);
+  MYOKNEE_FIGURE("worst_pressure_kPa", pressure);
+  MYOKNEE_FIGURE("worst_cop_mm", cop);
+  EXPECT_GT(peak, 50);
+  // Achieved: the reference's 10 significant digits (8e-9 N, 2e-10 N·m, 5e-5 mm², 2e-6 kPa, 5e-8 mm).
+  EXPECT_LT(force, 1e-7);
+  EXPECT_LT(moment, 1e-8);
+  EXPECT_LT(area, 5e-4);
+  EXPECT_LT(pressure, 2e-5);
+  EXPECT_LT(cop, 5e-7);
 }

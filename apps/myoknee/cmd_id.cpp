@@ -31,8 +31,6 @@ int runId(const IdArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto spec = io::readOsim(a.model);
   for (const auto& w : spec.warnings) spdlog::debug("{}", w);
-  const auto model = model::compile(spec, model::CompileOptions::withoutContact());
-  for (const auto& w : model->warnings()) spdlog::warn("{}", w);
   const io::Table q = io::readSto(a.coordinates);
 
   mechanics::InverseDynamicsTrialSettings s;
@@ -46,18 +44,28 @@ int runId(const IdArgs& a) {
     if (e == "Muscles" || e == "muscles") excludeMuscles = true;
     else if (e == "Ligaments" || e == "Blankevoort1991Ligament") s.forces.ligaments = false;
     else if (e == "Springs" || e == "SpringGeneralizedForce") s.forces.springs = false;
-    else if (e == "Actuators" || e == "actuators" || e == "Contacts" || e == "Smith2018ArticularContactForce") {
-      // Actuators carry no control in inverse dynamics; articular contact is not in this stage.
+    else if (e == "Contacts" || e == "Smith2018ArticularContactForce") s.forces.contacts = false;
+    else if (e == "Actuators" || e == "actuators") {
+      // Actuators carry no control in inverse dynamics.
     } else if (e == "All") {
       excludeMuscles = excludeLoads = true;
-      s.forces.ligaments = s.forces.springs = false;
+      s.forces.ligaments = s.forces.springs = s.forces.contacts = false;
     } else {
       throw InputError(fmt::format("--exclude '{}': expected Muscles, Ligaments, Springs, Actuators, Contacts or All", e));
     }
   }
+  // Articular contact needs the contact meshes; a missing one stops the run unless contact is excluded.
+  const bool withContact = s.forces.contacts && !spec.contacts.empty();
+  std::unique_ptr<const model::Model> model;
+  try {
+    model = model::compile(spec, withContact ? model::CompileOptions{} : model::CompileOptions::withoutContact());
+  } catch (const InputError& e) {
+    if (!withContact) throw;
+    throw InputError(std::string(e.what()) + " (inverse dynamics includes articular contact; --exclude Contacts runs without it)");
+  }
+  for (const auto& w : model->warnings()) spdlog::warn("{}", w);
   if (!excludeMuscles && !spec.muscles.empty())
     spdlog::warn("muscle forces are not part of inverse dynamics yet: the result equals OpenSim's with forces_to_exclude = Muscles");
-  if (!spec.contacts.empty()) spdlog::warn("articular contact forces are not part of inverse dynamics yet: knee columns lack them");
 
   const auto loads = excludeLoads ? nullptr : readExternalLoadSet(*model, a.externalLoads, a.grf);
 
@@ -67,9 +75,10 @@ int runId(const IdArgs& a) {
   io::Table out = mechanics::runInverseDynamicsTrial(*model, q, loads.get(), s);
   out.comments.push_back(fmt::format("myoknee id: model {}, coordinates {}, external loads {}, low-pass {} Hz",
                                      a.model, a.coordinates, a.externalLoads.empty() ? "none" : a.externalLoads, a.lowpass));
-  out.comments.push_back(fmt::format("forces: gravity, external loads{}{}; not included: muscles, articular contact",
+  out.comments.push_back(fmt::format("forces: gravity, external loads{}{}{}; not included: muscles",
                                      s.forces.springs ? ", SpringGeneralizedForce" : "",
-                                     s.forces.ligaments ? ", Blankevoort1991Ligament (paths with their wraps)" : ""));
+                                     s.forces.ligaments ? ", Blankevoort1991Ligament (paths with their wraps)" : "",
+                                     withContact ? ", Smith2018ArticularContactForce" : ""));
   io::writeSto(out, a.out);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} ({} frames × {} generalized forces) in {:.2f} s", a.out, out.rows(), out.labels.size(), secs);

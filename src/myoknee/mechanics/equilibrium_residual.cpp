@@ -85,6 +85,7 @@ InverseDynamicsOptions inverseDynamicsOptions(const ResidualOptions& options) {
   ido.gravity = options.gravity;
   ido.springs = options.springs;
   ido.ligaments = options.ligaments;
+  ido.contacts = false;  // added here, frozen or with their stiffness
   return ido;
 }
 

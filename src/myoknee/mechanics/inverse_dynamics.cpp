@@ -2,6 +2,7 @@
 
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/path.h"
+#include "myoknee/tissue/contact_stage.h"
 
 namespace myoknee::mechanics {
 
@@ -36,6 +37,11 @@ void calcInverseDynamics(const Model& model, Data& data, const std::vector<BodyL
       const auto f = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
       muscle::addInPathTension(model, data, lig.path, data.pathState, f.total, data.bodyForces, data.mobilityForces);
     }
+  }
+  // Articular contact at the prescribed poses.
+  if (options.contacts && !model.contacts().empty()) {
+    tissue::calcContacts(model, data);
+    tissue::addInContactForces(model, data, data.bodyForces);
   }
   // External loads.
   for (const auto& l : loads) {

@@ -26,11 +26,15 @@ struct InverseDynamicsOptions {
   bool gravity = true;
   bool springs = true;    ///< SpringGeneralizedForce
   bool ligaments = true;  ///< Blankevoort1991Ligament on its (wrapped) path
+  /// Smith2018ArticularContactForce at the prescribed poses (the pairs the model was compiled
+  /// with; none when compiled without contact).
+  bool contacts = true;
 };
 
-/// τ = M(q) q̈ + C(q, q̇) − τ_gravity − τ_springs − τ_ligaments − Jᵀ F_external, from data.q, data.qdot,
-/// data.qddot (coordinate order) and the given loads. Writes data.state (realized to
-/// Velocity), data.bodyForces, data.mobilityForces, data.pathState, data.residual and data.tau.
+/// τ = M(q) q̈ + C(q, q̇) − τ_gravity − τ_springs − τ_ligaments − τ_contact − Jᵀ F_external, from data.q,
+/// data.qdot, data.qddot (coordinate order) and the given loads. Writes data.state (realized to
+/// Velocity), data.bodyForces, data.mobilityForces, data.pathState, data.residual, data.tau and,
+/// with contacts, what tissue::calcContacts writes.
 void calcInverseDynamics(const Model& model, Data& data, const std::vector<BodyLoad>& loads,
                          const InverseDynamicsOptions& options = {});
 

@@ -13,15 +13,17 @@ io::Table runInverseDynamicsTrial(const Model& model, const io::Table& coordinat
                                   const InverseDynamicsTrialSettings& settings) {
   const Eigen::MatrixXd q = coordinatesFromTable(model, coordinates);
 
-  // The output times: the coordinate samples in the range (as OpenSim's tool writes them).
-  std::vector<double> at;
-  for (double t : coordinates.time)
-    if (t >= settings.startTime - 1e-9 && t <= settings.endTime + 1e-9) at.push_back(t);
+  // The output times: the rows OpenSim's tool solves (signal::outputTimesLikeOpenSim).
+  const std::vector<double> at =
+      signal::outputTimesLikeOpenSim(coordinates.time, settings.lowpassCutoff, settings.startTime, settings.endTime);
   if (at.empty())
     throw InputError(inputMessage(coordinates.source, "",
         fmt::format("time range {}–{} s holds no sample of the coordinates ({}–{} s)", settings.startTime,
                     settings.endTime, coordinates.time.front(), coordinates.time.back())));
-  if (loads && (at.front() < loads->startTime() - 1e-9 || at.back() > loads->endTime() + 1e-9))
+  // OpenSim's resampled rows may lie a round-off before the data (and its splines extrapolate the
+  // loads there): half a coordinate sample is accepted, more is an error.
+  const double slack = coordinates.time.size() > 1 ? 0.5 * (coordinates.time[1] - coordinates.time[0]) : 1e-9;
+  if (loads && (at.front() < loads->startTime() - slack || at.back() > loads->endTime() + slack))
     throw InputError(inputMessage(loads->file(), "",
         fmt::format("external loads cover {}–{} s, but inverse dynamics needs {}–{} s", loads->startTime(),
                     loads->endTime(), at.front(), at.back())));

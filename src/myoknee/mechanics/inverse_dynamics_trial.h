@@ -20,7 +20,8 @@ struct InverseDynamicsTrialSettings {
   InverseDynamicsOptions forces;  ///< which model forces take part
 };
 
-/// Runs inverse dynamics over the coordinate samples in [startTime, endTime]. Output: a
+/// Runs inverse dynamics at the rows OpenSim's tool solves in [startTime, endTime]
+/// (signal::outputTimesLikeOpenSim: with filtering, its resampled rows). Output: a
 /// version=1 table "Inverse Dynamics Generalized Forces" with columns <coord>_moment for
 /// rotational and <coord>_force for other coordinates, N·m and N. Throws InputError when the
 /// range holds no sample or lies outside the external loads' data.

@@ -267,7 +267,8 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
             axes.axis[a] = SimTK::UnitVec3(rot[a]);
             axes.axis[a + 3] = SimTK::UnitVec3(trans[a]);
           }
-          mobod = addCustomJointMobilizer(*m.matter_, parent, X_PF, body, X_BM, static_cast<int>(j.coordinates.size()), axes);
+          mobod = addCustomJointMobilizer(*m.matter_, parent, X_PF, body, X_BM, static_cast<int>(j.coordinates.size()), axes,
+                                          options.customJointBias);
           break;
         }
       }

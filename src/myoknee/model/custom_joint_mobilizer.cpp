@@ -15,8 +15,8 @@ struct AxisValues {
 
 class CustomJointImpl final : public SimTK::MobilizedBody::Custom::Implementation {
  public:
-  CustomJointImpl(SimTK::SimbodyMatterSubsystem& matter, int nq, const CustomJointAxes& axes)
-      : Implementation(matter, nq, nq, 0), matter_(&matter), nq_(nq), axes_(axes) {}
+  CustomJointImpl(SimTK::SimbodyMatterSubsystem& matter, int nq, const CustomJointAxes& axes, CustomJointBias bias)
+      : Implementation(matter, nq, nq, 0), matter_(&matter), nq_(nq), axes_(axes), bias_(bias) {}
 
   Implementation* clone() const override { return new CustomJointImpl(*this); }
   void setIndex(SimTK::MobilizedBodyIndex mbx) { mbx_ = mbx; }
@@ -113,16 +113,32 @@ class CustomJointImpl final : public SimTK::MobilizedBody::Custom::Implementatio
     w[2] = R12 * Vec3(axes_.axis[2]);
   }
 
-  /// As prepare(), with second derivatives and ẇ_i = (Σ_{l<i} w_l θ̇_l) × w_i; returns q̇ (= u).
+  /// As prepare(), with second derivatives and the axis rates ẇ_i of the chosen bias; returns q̇ (= u).
   const Real* prepareRates(const State& s, AxisValues& v, std::array<Vec3, 3>& w, std::array<Vec3, 3>& wdot) const {
     prepare(s, true, v, w);
     const Real* qdot = stateU(s);
-    Vec3 omega(0);
-    for (int i = 0; i < 3; ++i) {
-      wdot[i] = omega % w[i];
-      const int c = axes_.coordinate[i];
-      if (c >= 0) omega += w[i] * (v.d1[i] * qdot[c]);
+    if (bias_ == CustomJointBias::Exact) {
+      // ẇ_i = (Σ_{l<i} w_l θ̇_l) × w_i.
+      Vec3 omega(0);
+      for (int i = 0; i < 3; ++i) {
+        wdot[i] = omega % w[i];
+        const int c = axes_.coordinate[i];
+        if (c >= 0) omega += w[i] * (v.d1[i] * qdot[c]);
+      }
+      return qdot;
     }
+    // FunctionBased: ω with only mobility 0 moving, and with every mobility but 2 (all when nq < 3).
+    Vec3 omega0(0), omegaNot2(0);
+    for (int i = 0; i < 3; ++i) {
+      const int c = axes_.coordinate[i];
+      if (c < 0) continue;
+      const Vec3 wi = w[i] * (v.d1[i] * qdot[c]);
+      if (c == 0) omega0 += wi;
+      if (c != 2 || nq_ < 3) omegaNot2 += wi;
+    }
+    wdot[0] = Vec3(0);
+    wdot[1] = omega0 % w[1];
+    wdot[2] = omegaNot2 % w[2];
     return qdot;
   }
 
@@ -130,14 +146,16 @@ class CustomJointImpl final : public SimTK::MobilizedBody::Custom::Implementatio
   SimTK::MobilizedBodyIndex mbx_;
   int nq_;
   CustomJointAxes axes_;
+  CustomJointBias bias_;
 };
 
 }  // namespace
 
 SimTK::MobilizedBody addCustomJointMobilizer(SimTK::SimbodyMatterSubsystem& matter, SimTK::MobilizedBody& parent,
                                              const SimTK::Transform& X_PF, const SimTK::Body& body,
-                                             const SimTK::Transform& X_BM, int nq, const CustomJointAxes& axes) {
-  auto* impl = new CustomJointImpl(matter, nq, axes);
+                                             const SimTK::Transform& X_BM, int nq, const CustomJointAxes& axes,
+                                             CustomJointBias bias) {
+  auto* impl = new CustomJointImpl(matter, nq, axes, bias);
   SimTK::MobilizedBody::Custom mobod(parent, impl, X_PF, body, X_BM);
   // The implementation reads its q and u from the state, so it needs its own index; Simbody owns it.
   impl->setIndex(mobod.getMobilizedBodyIndex());

@@ -2,6 +2,7 @@
 // shared read-only by every thread. Per-thread mutable state lives in Data (model/data.h).
 #pragma once
 
+#include "myoknee/model/custom_joint_mobilizer.h"
 #include "myoknee/model/function.h"
 #include "myoknee/model/ids.h"
 #include "myoknee/muscle/path.h"
@@ -89,7 +90,15 @@ struct CompileOptions {
   /// whose file is missing is then an InputError. False skips every contact, for stages that do
   /// not need it or models whose meshes are missing (jam-walking's lenhart2015).
   bool contact = true;
-  static CompileOptions withoutContact() { return CompileOptions{false}; }
+  /// The CustomJoint mobilizers' bias acceleration: FunctionBased (OpenSim's, the default) or
+  /// Exact, which corrects it for joints whose rotations follow one coordinate through functions
+  /// (model/custom_joint_mobilizer.h says what and by how much).
+  CustomJointBias customJointBias = CustomJointBias::FunctionBased;
+  static CompileOptions withoutContact() {
+    CompileOptions o;
+    o.contact = false;
+    return o;
+  }
 };
 
 class Model;
@@ -176,8 +185,8 @@ class Model {
   std::vector<std::string> warnings_;
 };
 
-/// Validates a spec and builds the Model on Simbody: OpenSim CustomJoint as
-/// MobilizedBody::FunctionBased (rotation axes first, then translations), WeldJoint as Weld,
+/// Validates a spec and builds the Model on Simbody: OpenSim CustomJoint as our own mobilizer with
+/// the kinematics of MobilizedBody::FunctionBased (rotation axes first, then translations), WeldJoint as Weld,
 /// PinJoint as Pin; body inertia shifted from the centre of mass to the body origin; markers and
 /// springs resolved to ids. Throws InputError naming the element when the spec is inconsistent
 /// (unknown frame or coordinate, a body with two parent joints, a loop, an unsupported function).

@@ -76,6 +76,58 @@ std::vector<double> lowpassIIRLikeOpenSim(const std::vector<double>& s, double T
   return x;
 }
 
+namespace {
+
+/// Storage::lowpassIIR's sample interval (the smallest step) and whether it resamples at it.
+struct ResampleRule {
+  double dtMin = std::numeric_limits<double>::infinity();
+  bool resample = false;
+};
+ResampleRule resampleRule(const std::vector<double>& t) {
+  ResampleRule r;
+  for (size_t i = 1; i < t.size(); ++i) r.dtMin = std::min(r.dtMin, t[i] - t[i - 1]);
+  const double dtMean = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  r.resample = dtMean - r.dtMin > std::numeric_limits<double>::epsilon();
+  return r;
+}
+
+/// Storage::resample(T, 5) -> GCVSplineSet::constructStorage(0, T): t = t0, t += T while t <= t_last.
+std::vector<double> resampledTimes(const std::vector<double>& t, double T) {
+  std::vector<double> out;
+  for (double x = t.front(); x <= t.back(); x += T) out.push_back(x);
+  return out;
+}
+
+std::vector<double> paddedTimes(const std::vector<double>& time) {
+  const int n = static_cast<int>(time.size());
+  if (n < 2) throw InputError("OpenSim filter: needs at least 2 rows to pad");
+  // Storage::pad(getSize()/2).
+  return padLikeOpenSim(time, n / 2);
+}
+
+}  // namespace
+
+std::vector<double> filteredTimesLikeOpenSim(const std::vector<double>& time, double cutoff) {
+  checkTime(time, static_cast<Eigen::Index>(time.size()));
+  if (cutoff < 0.0) return time;
+  std::vector<double> padded = paddedTimes(time);
+  const ResampleRule rule = resampleRule(padded);
+  return rule.resample ? resampledTimes(padded, rule.dtMin) : padded;
+}
+
+std::vector<double> outputTimesLikeOpenSim(const std::vector<double>& time, double cutoff, double start, double end) {
+  if (time.empty() || start > time.back() || end < time.front() || start > end) return {};
+  const std::vector<double> rows = filteredTimesLikeOpenSim(time, cutoff);
+  // Storage::findIndex: the last row at or before t (the first row when t precedes them all).
+  const auto findIndex = [&rows](double t) {
+    const auto it = std::upper_bound(rows.begin(), rows.end(), t);
+    return it == rows.begin() ? size_t{0} : static_cast<size_t>(it - rows.begin()) - 1;
+  };
+  const size_t first = findIndex(std::max(start, time.front()));
+  const size_t last = findIndex(std::min(end, time.back()));
+  return {rows.begin() + static_cast<std::ptrdiff_t>(first), rows.begin() + static_cast<std::ptrdiff_t>(last) + 1};
+}
+
 FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns, double cutoff) {
   checkTime(time, columns.rows());
   FilteredTable out;
@@ -85,10 +137,8 @@ FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Ei
     return out;
   }
   const int n = static_cast<int>(time.size());
-  if (n < 2) throw InputError("OpenSim filter: needs at least 2 rows to pad");
-  // Storage::pad(getSize()/2) on the time column and every data column.
+  out.time = paddedTimes(time);
   const int pad = n / 2;
-  out.time = padLikeOpenSim(time, pad);
   const Eigen::Index np = static_cast<Eigen::Index>(out.time.size());
   out.columns.resize(np, columns.cols());
   std::vector<double> col(n);
@@ -98,13 +148,9 @@ FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Ei
     for (Eigen::Index i = 0; i < np; ++i) out.columns(i, c) = p[i];
   }
   // Storage::lowpassIIR: T = smallest step; resample at T when the mean step is larger by > Eps.
-  double dtMin = std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = 1; i < np; ++i) dtMin = std::min(dtMin, out.time[i] - out.time[i - 1]);
-  const double dtMean = (out.time.back() - out.time.front()) / static_cast<double>(np - 1);
-  if (dtMean - dtMin > std::numeric_limits<double>::epsilon()) {
-    // Storage::resample(T, 5) -> GCVSplineSet::constructStorage(0, T): t = t0, t += T while t <= t_last.
-    std::vector<double> t;
-    for (double x = out.time.front(); x <= out.time.back(); x += dtMin) t.push_back(x);
+  const ResampleRule rule = resampleRule(out.time);
+  if (rule.resample) {
+    std::vector<double> t = resampledTimes(out.time, rule.dtMin);
     Eigen::MatrixXd resampled(static_cast<Eigen::Index>(t.size()), columns.cols());
     for (Eigen::Index c = 0; c < columns.cols(); ++c) {
       std::vector<double> y(out.columns.col(c).data(), out.columns.col(c).data() + np);
@@ -118,7 +164,7 @@ FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Ei
   std::vector<double> y(static_cast<size_t>(rows));
   for (Eigen::Index c = 0; c < out.columns.cols(); ++c) {
     for (Eigen::Index i = 0; i < rows; ++i) y[i] = out.columns(i, c);
-    const std::vector<double> f = lowpassIIRLikeOpenSim(y, dtMin, cutoff);
+    const std::vector<double> f = lowpassIIRLikeOpenSim(y, rule.dtMin, cutoff);
     for (Eigen::Index i = 0; i < rows; ++i) out.columns(i, c) = f[i];
   }
   return out;

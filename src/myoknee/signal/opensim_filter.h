@@ -28,8 +28,12 @@
 //  4. q, u and udot at each output time are the spline's value, 1st and 2nd derivative
 //     (InverseDynamicsSolver::solve with the FunctionSet). The output times are the storage's own
 //     row times (after padding) from findIndex(max(first_time, time_range[0])) to
-//     findIndex(min(last_time, time_range[1])), so with a wide time_range the padded rows are
-//     solved and written too; callers here pass the times they want explicitly.
+//     findIndex(min(last_time, time_range[1])), findIndex giving the last row at or before the
+//     time. Resampled rows drift from the file's times by round-off (120 Hz times written with 8
+//     decimals: dtMin = 0.00833333, so OpenSim's rows run -1.6e-7 … 0.79999952 s for a 0–0.8 s
+//     file), and with a wide time_range the padded rows are solved and written too.
+//     outputTimesLikeOpenSim gives the same rows, the range clamped to the file's own first and
+//     last times (padded rows are extrapolation, never wanted).
 #pragma once
 
 #include <Eigen/Core>
@@ -76,5 +80,15 @@ struct FilteredTable {
   Eigen::MatrixXd columns;
 };
 FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns, double cutoff);
+
+/// The row times of the storage that OpenSim fits its splines to (step 1, times only): `time`
+/// itself without filtering (cutoff < 0), else the padded and, for non-uniform steps, resampled
+/// times. Throws InputError as padAndLowpassLikeOpenSim.
+std::vector<double> filteredTimesLikeOpenSim(const std::vector<double>& time, double cutoff);
+
+/// The times OpenSim's tools solve (step 4) for coordinates sampled at `time`: the rows of
+/// filteredTimesLikeOpenSim from findIndex(max(start, time.front())) to findIndex(min(end,
+/// time.back())). Empty when [start, end] does not meet [time.front(), time.back()].
+std::vector<double> outputTimesLikeOpenSim(const std::vector<double>& time, double cutoff, double start, double end);
 
 }  // namespace myoknee::signal
