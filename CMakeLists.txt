@@ -58,6 +58,7 @@ if(MYOKNEE_BUILD_TESTS)
   target_compile_definitions(myoknee_tests PRIVATE
     MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     MYOKNEE_FIGURES_DIR="${CMAKE_CURRENT_BINARY_DIR}/figures"
+    MYOKNEE_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-tmp"
     MYOKNEE_CLI="$<TARGET_FILE:myoknee_cli>")
   add_dependencies(myoknee_tests myoknee_cli)
   include(GoogleTest)

@@ -46,8 +46,8 @@ bool loadPs(benchmark::State& state, PsTrial& p) {
   for (double& t : raw.time) t -= (618 - c3d.firstFrame) / c3d.frameRate;  // t = 0 at the first TRC frame
   p.excitations = signal::calcExcitations(raw, {}, map, {}, nullptr, signal::EmgSettings{}).excitations;
   p.settings.coordinates = {"hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
-  p.settings.startTime = p.ik.time.front();
-  p.settings.endTime = p.ik.time.back();
+  p.settings.trial.startTime = p.ik.time.front();
+  p.settings.trial.endTime = p.ik.time.back();
   return true;
 }
 

@@ -86,7 +86,7 @@ void BM_InverseDynamicsTrialJamWalking(benchmark::State& state) {
   const auto& model = j.model;
   const io::Table& q = j.q;
   const mechanics::ExternalLoadSet& loads = *j.loads;
-  mechanics::InverseDynamicsTrialSettings s;
+  mechanics::TrialSettings s;
   s.lowpassCutoff = 6;
   s.startTime = 1.26;
   s.endTime = 2.32;

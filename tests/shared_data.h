@@ -23,9 +23,10 @@ inline std::filesystem::path sharedDataDir() {
 /// Full path of a file under the shared data folder (e.g. "dm/DM.osim").
 inline std::string dataPath(const std::string& relative) { return (sharedDataDir() / relative).lexically_normal().string(); }
 
-/// A fresh empty temporary directory for a test's outputs.
+/// A fresh empty temporary directory for a test's outputs, inside this build tree (two checkouts
+/// testing at once do not share it).
 inline std::filesystem::path tempDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("myoknee-test-" + name);
+  auto dir = std::filesystem::path(MYOKNEE_TEST_TMP_DIR) / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -18,9 +18,9 @@ TEST(CliContact, P1Lenhart2015AtBouncyIKWritesForcesLigamentsAndMaps) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
   const fs::path dir = tempDir("cli-contact-p1");
   const std::string model = dataPath("dm-bouncy/model/P1_lenhart2015.osim");
-  // Five frames of the trial (a map is ~1 MB of ASCII per pair and frame).
+  // Seven frames of the trial (a map is ~1 MB of ASCII per pair and frame; speeds need 6 rows).
   io::Table ik = io::readSto(dataPath("dm-bouncy/trial/DM_bouncy1_1_IK.mot"));
-  const Eigen::Index n = 5;
+  const Eigen::Index n = 7;
   ik.time.resize(n);
   ik.data.conservativeResize(n, Eigen::NoChange);
   const std::string q = (dir / "ik5.mot").string();
@@ -38,8 +38,13 @@ TEST(CliContact, P1Lenhart2015AtBouncyIKWritesForcesLigamentsAndMaps) {
   std::printf("myoknee contact P1: max |medial TF force y| %.1f N over %d frames\n", maxMedial, static_cast<int>(n));
   EXPECT_TRUE(c.data.col(fy).allFinite());
   const io::Table l = io::readSto((out / "p1_ligaments.sto").string());
-  EXPECT_EQ(l.labels.size(), 4u * 76u);
+  EXPECT_EQ(l.labels.size(), 6u * 76u);
   EXPECT_GE(l.data.col(l.requireColumn("MCLd1.force_total")).minCoeff(), 0.0);
+  // Speeds from the splines drive the damping (ITB1 lengthens over these frames).
+  EXPECT_GT(l.data.col(l.requireColumn("ITB1.lengthening_speed")).cwiseAbs().maxCoeff(), 1e-4);
+  const Eigen::VectorXd total = l.data.col(l.requireColumn("PT1.force_total")), spring = l.data.col(l.requireColumn("PT1.force_spring")),
+                        damping = l.data.col(l.requireColumn("PT1.force_damping"));
+  EXPECT_LT((total - spring - damping).cwiseAbs().maxCoeff(), 1e-12);
   // The series lists one map per frame, each a VTK XML PolyData with pressure cell data.
   const std::string pvd = readText(out / "p1_contact_tf_contact_Med_tibia_cartilage_Med.pvd");
   EXPECT_EQ(std::count(pvd.begin(), pvd.end(), '\n') - 5, n) << pvd.substr(0, 400);

@@ -50,7 +50,7 @@ TEST(InverseDynamicsTrial, JamWalkingReproducesOpenSim) {
   const io::Table q = io::readSto(test::dataPath("jam-walking/reference/results/comak/walking_values.sto"));
   const io::ExternalLoads ext = io::readExternalLoads(test::dataPath("jam-walking/motion/overground_17_ext_loads.xml"));
   const mechanics::ExternalLoadSet loads(*model, ext);
-  mechanics::InverseDynamicsTrialSettings s;
+  mechanics::TrialSettings s;
   s.lowpassCutoff = 6;
   s.startTime = 1.26;
   s.endTime = 2.32;
@@ -98,7 +98,7 @@ TEST(InverseDynamicsTrial, P1Lenhart2015WithContactReproducesOpenSim451OnEveryCo
   const mechanics::ExternalLoadSet loads(*model, ext);
   for (const auto& [cutoff, file] : std::vector<std::pair<double, std::string>>{
            {6.0, "inverse_dynamics_6Hz/inverse_dynamics_6Hz.sto"}, {-1.0, "inverse_dynamics_raw/inverse_dynamics_raw.sto"}}) {
-    mechanics::InverseDynamicsTrialSettings s;
+    mechanics::TrialSettings s;
     s.lowpassCutoff = cutoff;
     const io::Table id = mechanics::runInverseDynamicsTrial(*model, q, &loads, s);
     const io::Table ref = io::readSto(test::dataPath("dm-bouncy/reference-opensim/" + file));
@@ -118,7 +118,7 @@ TEST(InverseDynamicsTrial, P1Lenhart2015WithContactReproducesOpenSim451OnEveryCo
     MYOKNEE_FIGURE(tag + "_worst_rms_right_knee", worstKnee);
     EXPECT_EQ(columns, 52);
     EXPECT_LT(worstOther, 1e-8);
-    EXPECT_LT(worstKnee, 0.06);
+    EXPECT_LT(worstKnee, 0.035);
   }
 }
 
@@ -126,7 +126,7 @@ TEST(InverseDynamicsTrial, TimeRangeOutsideTheDataIsAnInputError) {
   MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
   const auto model = model::compile(io::readOsim(test::dataPath("jam-walking/model/lenhart2015.osim")), model::CompileOptions::withoutContact());
   const io::Table q = io::readSto(test::dataPath("jam-walking/reference/results/comak/walking_values.sto"));
-  mechanics::InverseDynamicsTrialSettings s;
+  mechanics::TrialSettings s;
   s.startTime = 5.0;
   s.endTime = 6.0;
   try {
@@ -145,7 +145,7 @@ TEST(InverseDynamicsTrial, PsGaitMomentsArePlausible) {
     const io::Table q = io::readSto(test::dataPath("ps/ik/PS_ngait_og_" + trial + "_kinematics.mot"));
     const io::ExternalLoads ext = io::readExternalLoads(test::dataPath("ps/grf/PS_ngait_og_" + trial + "_External_Forces.xml"));
     const mechanics::ExternalLoadSet loads(*model, ext);
-    mechanics::InverseDynamicsTrialSettings s;
+    mechanics::TrialSettings s;
     s.lowpassCutoff = 6;
     const io::Table id = mechanics::runInverseDynamicsTrial(*model, q, &loads, s);
     auto range = [&](const std::string& label) {

@@ -139,8 +139,8 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
     const io::Table ex = psExcitations(trial, trcStart, map, *model);
     solve::EmgAssistedSettings s;
     s.coordinates = {"hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
-    s.startTime = ik.time.front();
-    s.endTime = ik.time.back();
+    s.trial.startTime = ik.time.front();
+    s.trial.endTime = ik.time.back();
 
     // Sample frames: the gradient solution against simulated annealing (CEINMS's per-frame
     // settings: T 20, rt 0.3, NS 15, NT 5, ε 1e-3) on the same frame and history, SA started
@@ -214,8 +214,8 @@ TEST(EmgAssisted, DmBouncyOnLenhart2015) {
   solve::EmgAssistedSettings s;
   // Primary coordinates as the upstream COMAK setup; the 11 secondary knee coordinates follow the file.
   s.coordinates = {"hip_flex_r", "hip_add_r", "hip_rot_r", "knee_flex_r", "ankle_flex_r"};
-  s.startTime = 0.0;
-  s.endTime = 0.8;
+  s.trial.startTime = 0.0;
+  s.trial.endTime = 0.8;
   // Without folding, the vasti (inserted on the patella) have no moment arm about knee_flex_r:
   // the patella moves by its own prescribed coordinates.
   const solve::EmgAssistedResult plain = solve::runEmgAssistedTrial(*model, ik, &loads, ex, s);

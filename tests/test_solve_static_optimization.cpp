@@ -55,9 +55,9 @@ SoRun runTrial(const model::Model& model, const std::string& trial, const io::Ta
                                                       test::dataPath("ps/grf/PS_ngait_og_" + trial + "_kinetics.mot"));
   const mechanics::ExternalLoadSet loads(model, ext);
   solve::StaticOptimizationSettings s;
-  s.lowpassCutoff = 6;
-  s.startTime = ref.time.front() - 1e-6;
-  s.endTime = ref.time.back() + 1e-6;
+  s.trial.lowpassCutoff = 6;
+  s.trial.startTime = ref.time.front() - 1e-6;
+  s.trial.endTime = ref.time.back() + 1e-6;
   s.convention = conv;
   s.subtractPassive = subtractPassive;
   SoRun run;

@@ -8,7 +8,9 @@
 #include "myoknee/model/data.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/tissue/blankevoort_ligament.h"
+#include "figures.h"
 #include "shared_data.h"
+#include "myoknee/signal/opensim_filter.h"
 
 #include <gtest/gtest.h>
 
@@ -125,3 +127,80 @@ TEST(LigamentsOnModel, OnlyStretchedBundlesPullAndTheLoopDoesNoWork) {
   runLoop(true, 2000);  // ellipsoid-wrapped: reported
 }
 
+
+TEST(LigamentsOnModel, P1Lenhart2015EqualsOpenSim451ForceReporter) {
+  // OpenSim 4.5.1's ForceReporter at the same prescribed, unfiltered kinematics (reference-opensim),
+  // speeds from quintic GCV splines of the coordinates as its AnalyzeTool computes them.
+  const std::string refFile = "dm-bouncy/reference-opensim/analyze_raw/analyze_raw_ForceReporter_forces.sto";
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA(refFile);
+  const auto model = model::compile(io::readOsim(test::dataPath("dm-bouncy/model/P1_lenhart2015.osim")),
+                                    model::CompileOptions::withoutContact());
+  const io::Table ik = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_IK.mot"));
+  const io::Table ref = io::readSto(test::dataPath(refFile));
+  const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, ik);
+  const signal::SplinedKinematics k = signal::splineKinematicsLikeOpenSim(ik.time, Q, -1, ik.time);
+  model::Data data(*model);
+  // Three kinds of path: straight (exact), one cylinder wrap (OpenSim 4.5 skips the tangency
+  // adjustment of a path's only wrap without a visualizer: its path is never shorter than ours),
+  // ellipsoid wraps (OpenSim's chords and iterated tangents: never longer than ours).
+  enum Kind { Straight, SingleCylinder, Ellipsoid };
+  const char* kindName[] = {"straight", "single cylinder", "ellipsoid"};
+  struct Worst { double lengthMin = 0, lengthMax = 0, force = 0; std::string forceName; int count = 0; };
+  Worst worst[3];
+  for (size_t l = 0; l < model->ligaments().size(); ++l) {
+    const auto& lig = model->ligaments()[l];
+    Kind kind = Straight;
+    for (const auto& w : lig.path.wraps) {
+      const auto wk = model->wrapObjects()[static_cast<size_t>(w.object)].kind;
+      if (wk == muscle::WrapObject::Kind::Ellipsoid) kind = Ellipsoid;
+      else if (wk == muscle::WrapObject::Kind::Cylinder && lig.path.wraps.size() == 1 && kind == Straight) kind = SingleCylinder;
+    }
+    const int lengthCol = ref.requireColumn(lig.name + ".length"), forceCol = ref.requireColumn(lig.name + ".force_total");
+    Worst& w = worst[kind];
+    ++w.count;
+    double dMin = 0, dMax = 0, dF = 0;
+    for (Eigen::Index f = 0; f < ref.rows(); ++f) {
+      data.q = k.q.row(f).transpose();
+      data.qdot = k.qdot.row(f).transpose();
+      mechanics::calcVelocityKinematics(*model, data);
+      muscle::calcPathState(*model, data, lig.path, true, data.pathState);
+      const auto F = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
+      const double d = data.pathState.length - ref.data(f, lengthCol);
+      dMin = std::min(dMin, d);
+      dMax = std::max(dMax, d);
+      dF = std::max(dF, std::abs(F.total - ref.data(f, forceCol)));
+    }
+    w.lengthMin = std::min(w.lengthMin, dMin);
+    w.lengthMax = std::max(w.lengthMax, dMax);
+    if (dF > w.force) w.force = dF, w.forceName = lig.name;
+    if (kind == Straight) {
+      EXPECT_LT(std::max(-dMin, dMax), 2e-10) << lig.name;
+      EXPECT_LT(dF, 1e-8) << lig.name;
+    } else if (kind == SingleCylinder) {
+      EXPECT_GT(dMin, -7e-5) << lig.name;
+      EXPECT_LT(dMax, 1e-9) << lig.name;
+      EXPECT_LT(dF, 0.12) << lig.name;
+    } else {
+      // OpenSim's chords make its path shorter; its tangent iteration stops a few 1e-8 m early.
+      EXPECT_GT(dMin, -5e-8) << lig.name;
+      EXPECT_LT(dMax, 6e-6) << lig.name;
+      EXPECT_LT(dF, 0.08) << lig.name;
+    }
+  }
+  for (int kind = 0; kind < 3; ++kind) {
+    const Worst& w = worst[kind];
+    std::printf("%-16s %2d ligaments: length ours − OpenSim %.3g … %.3g m, worst force %.3g N (%s)\n", kindName[kind], w.count,
+                w.lengthMin, w.lengthMax, w.force, w.forceName.c_str());
+  }
+  MYOKNEE_FIGURE("straight_count", worst[Straight].count);
+  MYOKNEE_FIGURE("straight_length_m", std::max(-worst[Straight].lengthMin, worst[Straight].lengthMax));
+  MYOKNEE_FIGURE("straight_force_N", worst[Straight].force);
+  MYOKNEE_FIGURE("single_cylinder_count", worst[SingleCylinder].count);
+  MYOKNEE_FIGURE("single_cylinder_length_shortfall_m", -worst[SingleCylinder].lengthMin);
+  MYOKNEE_FIGURE("single_cylinder_force_N", worst[SingleCylinder].force);
+  MYOKNEE_FIGURE("ellipsoid_count", worst[Ellipsoid].count);
+  MYOKNEE_FIGURE("ellipsoid_length_excess_m", worst[Ellipsoid].lengthMax);
+  MYOKNEE_FIGURE("ellipsoid_length_shortfall_m", -worst[Ellipsoid].lengthMin);
+  MYOKNEE_FIGURE("ellipsoid_force_N", worst[Ellipsoid].force);
+}

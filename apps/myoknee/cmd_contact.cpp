@@ -8,6 +8,7 @@
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/mechanics/trial.h"
 #include "myoknee/tissue/contact_stage.h"
 
 #include <fmt/format.h>
@@ -23,7 +24,8 @@ namespace {
 
 struct ContactArgs {
   std::string model, coordinates, out, prefix;
-  bool overwrite = false, vtp = false;
+  double lowpass = -1;
+  bool overwrite = false, vtp = false, quasiStatic = false;
 };
 
 /// Appends one summary's columns (labels on the first call) in JAM's order and names.
@@ -78,9 +80,27 @@ int runContact(const ContactArgs& a) {
   const auto model = model::compile(spec);  // a missing contact mesh stops here, before any output
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
   if (model->contacts().empty()) throw InputError(inputMessage(a.model, "ForceSet", "the model has no active contact force"));
+  // q and q̇ at the file's rows, as OpenSim's AnalyzeTool derives them (quintic GCV splines of the
+  // optionally low-passed coordinates): the speeds drive the ligament damping. Quasi-static (and
+  // with fewer than the 6 rows a quintic spline needs): the file's values, zero speeds.
   const io::Table qt = io::readSto(a.coordinates);
-  const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, qt);
-  const Eigen::Index nf = Q.rows();
+  const bool quasiStatic = a.quasiStatic || qt.rows() < 6;
+  if (quasiStatic && !a.quasiStatic)
+    spdlog::warn("{}: {} rows, fewer than the 6 a quintic spline needs for speeds: quasi-static (no ligament damping)",
+                 a.coordinates, qt.rows());
+  mechanics::Trial kin;
+  if (quasiStatic) {
+    kin.time = qt.time;
+    kin.q = mechanics::coordinatesFromTable(*model, qt);
+    kin.qdot = Eigen::MatrixXd::Zero(kin.q.rows(), kin.q.cols());
+  } else {
+    mechanics::TrialSettings ts;
+    ts.lowpassCutoff = a.lowpass;
+    ts.times = qt.time;
+    ts.inverseDynamics = ts.musclePaths = false;
+    kin = mechanics::prepareTrial(*model, qt, nullptr, nullptr, ts);
+  }
+  const Eigen::Index nf = kin.frames();
 
   // Every output path, checked before anything is written.
   const std::string prefix = a.prefix.empty() ? model->name() : a.prefix;
@@ -110,32 +130,36 @@ int runContact(const ContactArgs& a) {
   io::Table contact, ligaments;
   contact.name = "Contact forces (myoknee contact)";
   ligaments.name = "Ligament forces (myoknee contact)";
-  contact.time = ligaments.time = qt.time;
+  contact.time = ligaments.time = kin.time;
+  const char* ligamentColumns[] = {"force_total", "force_spring", "force_damping", "length", "lengthening_speed", "strain"};
   for (const auto& l : model->ligaments())
-    for (const char* m : {"force_total", "force_spring", "length", "strain"}) ligaments.labels.push_back(l.name + "." + m);
+    for (const char* m : ligamentColumns) ligaments.labels.push_back(l.name + "." + m);
   ligaments.data.resize(nf, static_cast<Eigen::Index>(ligaments.labels.size()));
   std::vector<double> row;
   std::vector<std::vector<std::pair<double, std::string>>> series(model->contacts().size());
   double maxForce = 0;
   for (Eigen::Index f = 0; f < nf; ++f) {
-    data.q = Q.row(f).transpose();
-    mechanics::calcPositionKinematics(*model, data);
+    data.q = kin.q.row(f).transpose();
+    data.qdot = kin.qdot.row(f).transpose();
+    mechanics::calcVelocityKinematics(*model, data);
     tissue::calcContacts(*model, data);
     row.clear();
     contactRow(*model, data, f == 0 ? &contact.labels : nullptr, row);
     if (f == 0) contact.data.resize(nf, static_cast<Eigen::Index>(contact.labels.size()));
     for (size_t c = 0; c < row.size(); ++c) contact.data(f, static_cast<Eigen::Index>(c)) = row[c];
     for (const auto& s : data.contacts) maxForce = std::max(maxForce, s.total.force.norm());
-    // Ligaments at the given pose, quasi-static (zero lengthening speed: no damping).
+    // Ligaments at the pose and speed (damping as OpenSim's Blankevoort1991Ligament).
     for (size_t l = 0; l < model->ligaments().size(); ++l) {
       const model::Ligament& lig = model->ligaments()[l];
-      muscle::calcPathState(*model, data, lig.path, false, data.pathState);
-      const auto lf = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, 0.0);
-      const Eigen::Index c0 = static_cast<Eigen::Index>(4 * l);
+      muscle::calcPathState(*model, data, lig.path, true, data.pathState);
+      const auto lf = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
+      const Eigen::Index c0 = static_cast<Eigen::Index>(std::size(ligamentColumns) * l);
       ligaments.data(f, c0) = lf.total;
       ligaments.data(f, c0 + 1) = lf.spring;
-      ligaments.data(f, c0 + 2) = data.pathState.length;
-      ligaments.data(f, c0 + 3) = lf.strain;
+      ligaments.data(f, c0 + 2) = lf.damping;
+      ligaments.data(f, c0 + 3) = data.pathState.length;
+      ligaments.data(f, c0 + 4) = data.pathState.lengtheningSpeed;
+      ligaments.data(f, c0 + 5) = lf.strain;
     }
     if (a.vtp)
       for (size_t k = 0; k < model->contacts().size(); ++k) {
@@ -143,14 +167,16 @@ int runContact(const ContactArgs& a) {
         const tissue::ContactPairState& s = data.contacts[k];
         io::writeContactVtp((dir / vtpName(k, f)).string(), m.vertices, m.triangles,
                             {{"pressure", &s.pressure}, {"proximity", &s.depth}, {"potential_energy", &s.energy}});
-        series[k].emplace_back(qt.time[static_cast<size_t>(f)], vtpName(k, f));
+        series[k].emplace_back(kin.time[static_cast<size_t>(f)], vtpName(k, f));
       }
   }
   const std::string note = fmt::format("myoknee contact: model {}, coordinates {} (used as given; no equilibrium)", a.model,
                                        a.coordinates);
   contact.comments = {note, "units: N, N·m, m, m², Pa; in each casting mesh frame, moments about its origin; regions "
                             "0..5 = −x, +x, −y, +y, −z (medial, right knee), +z (lateral); centres NaN without contact"};
-  ligaments.comments = {note, "units: N, m; quasi-static (zero lengthening speed, no damping)"};
+  ligaments.comments = {note, quasiStatic ? "units: N, m, m/s; quasi-static (zero lengthening speed, no damping)"
+                                            : fmt::format("units: N, m, m/s; speeds from quintic GCV splines of the coordinates{}",
+                                                          a.lowpass >= 0 ? fmt::format(" low-passed at {} Hz", a.lowpass) : std::string())};
   io::writeSto(contact, contactFile);
   io::writeSto(ligaments, ligamentFile);
   if (a.vtp)
@@ -175,6 +201,8 @@ Command addContact(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--prefix", args->prefix, "File name prefix; default: the model name");
+  cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz before the speeds (OpenSim's filter); negative: none");
+  cmd->add_flag("--quasi-static", args->quasiStatic, "Zero speeds: no ligament damping");
   cmd->add_flag("--vtp", args->vtp, "Also write pressure maps: vtp/<prefix>_contact_<force>_<mesh>_<frame>.vtp and a .pvd per pair");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args] { return runContact(*args); };

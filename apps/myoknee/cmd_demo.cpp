@@ -78,18 +78,19 @@ int runDemo(const DemoArgs& a) {
     else worstTranslation = std::max(worstTranslation, e);
   }
 
-  // Inverse dynamics of the IK result, with OpenSim's filtering of the coordinates.
+  // The trial, prepared once from the IK result (OpenSim's filtering, inverse dynamics, muscle
+  // paths); inverse dynamics of the true kinematics for comparison.
   const mechanics::ExternalLoadSet loads(*model, trial.loads);
-  mechanics::InverseDynamicsTrialSettings s;
+  mechanics::TrialSettings s;
   s.lowpassCutoff = 6;
-  const io::Table id = mechanics::runInverseDynamicsTrial(*model, ik.coordinates, &loads, s);
+  mechanics::Trial prepared = mechanics::prepareTrial(*model, ik.coordinates, &loads, nullptr, s);
+  const io::Table id = mechanics::inverseDynamicsTable(*model, prepared);
   io::writeSto(id, (dir / "demo_id.sto").string());
-  const io::Table idTrue = mechanics::runInverseDynamicsTrial(*model, trial.coordinates, &loads, s);
+  s.musclePaths = false;
+  const io::Table idTrue = mechanics::inverseDynamicsTable(*model, mechanics::prepareTrial(*model, trial.coordinates, &loads, nullptr, s));
 
-  // Static optimisation of the IK result (OpenSim 3.3 convention, warm-started QPs).
-  solve::StaticOptimizationSettings sos;
-  sos.lowpassCutoff = 6;
-  const solve::StaticOptimizationResult so = solve::runStaticOptimizationTrial(*model, ik.coordinates, &loads, sos);
+  // Static optimisation (OpenSim 3.3 convention, warm-started QPs).
+  const solve::StaticOptimizationResult so = solve::solveStaticOptimization(*model, prepared, solve::StaticOptimizationSettings{});
   io::writeSto(so.activation, (dir / "demo_so_activation.sto").string());
   io::writeSto(so.force, (dir / "demo_so_force.sto").string());
   io::writeSto(so.muscleMoment, (dir / "demo_so_muscle_moments.sto").string());
@@ -97,7 +98,7 @@ int runDemo(const DemoArgs& a) {
   for (const auto& f : so.frames) soOptimal += f.status == solve::QPStatus::Optimal ? 1 : 0, soIterations += f.iterations;
 
   // Synthetic EMG and its channel → muscle map, written as users bring them.
-  const demo::DemoEmg emg = demo::makeDemoEmg(so.activation.time);
+  const demo::DemoEmg emg = demo::makeDemoEmg(prepared.time);
   io::writeSto(emg.envelopes, (dir / "demo_emg_envelopes.sto").string());
   {
     io::AtomicFile mapFile((dir / "demo_emg_map.csv").string());
@@ -108,10 +109,11 @@ int runDemo(const DemoArgs& a) {
   const io::Table emgMuscles = study::emgPerMuscle(emg.envelopes, emg.map);
 
   // The EMG-assisted neural solution (CEINMS, elastic tendon, activation dynamics) on the same
-  // kinematics, tracking the synthetic EMG of the eight muscles that have it.
+  // trial, tracking the synthetic EMG of the eight muscles that have it.
   solve::EmgAssistedSettings eas;
   eas.coordinates = {"hip_flexion_r", "knee_angle_r", "ankle_angle_r"};
-  const solve::EmgAssistedResult ea = solve::runEmgAssistedTrial(*model, ik.coordinates, &loads, emgMuscles, eas);
+  mechanics::setTrialEmg(*model, emgMuscles, eas.trial.electromechanicalDelay, prepared);
+  const solve::EmgAssistedResult ea = solve::solveEmgAssisted(*model, prepared, eas);
   io::writeSto(ea.excitation, (dir / "demo_emg_assisted_excitation.sto").string());
   io::writeSto(ea.force, (dir / "demo_emg_assisted_force.sto").string());
   io::writeSto(ea.torque, (dir / "demo_emg_assisted_moments.sto").string());

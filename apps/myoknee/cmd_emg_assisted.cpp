@@ -82,11 +82,11 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   s.secondaryDriver = a.driver;
   if (a.secondary.empty() != a.driver.empty())
     throw InputError("--secondary-coordinates and --secondary-driver go together");
-  s.lowpassCutoff = a.lowpass;
-  s.electromechanicalDelay = a.delay;
-  s.startTime = a.start.value_or(q.time.front());
-  s.endTime = a.end.value_or(q.time.back());
-  spdlog::info("EMG-assisted ({}) solution of {} over {}–{} s", a.mode, model->name(), s.startTime, s.endTime);
+  s.trial.lowpassCutoff = a.lowpass;
+  s.trial.electromechanicalDelay = a.delay;
+  s.trial.startTime = a.start.value_or(q.time.front());
+  s.trial.endTime = a.end.value_or(q.time.back());
+  spdlog::info("EMG-assisted ({}) solution of {} over {}–{} s", a.mode, model->name(), s.trial.startTime, s.trial.endTime);
   const solve::EmgAssistedResult r = solve::runEmgAssistedTrial(*model, q, loads.get(), excitations, s);
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
 

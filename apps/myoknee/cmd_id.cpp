@@ -33,7 +33,7 @@ int runId(const IdArgs& a) {
   for (const auto& w : spec.warnings) spdlog::debug("{}", w);
   const io::Table q = io::readSto(a.coordinates);
 
-  mechanics::InverseDynamicsTrialSettings s;
+  mechanics::TrialSettings s;
   s.lowpassCutoff = a.lowpass;
   s.startTime = a.start.value_or(q.time.front());
   s.endTime = a.end.value_or(q.time.back());

@@ -93,7 +93,7 @@ int runJcf(const JcfArgs& a) {
   const double bodyWeight = a.bodyWeight.value_or(model->totalMass() * model->gravity().norm());
 
   mechanics::JointReactionTrialSettings s;
-  s.lowpassCutoff = a.lowpass;
+  s.trial.lowpassCutoff = a.lowpass;
   s.joints = a.joints;
   s.frame = mechanics::parseReactionFrame(a.inFrame);
   const auto r = mechanics::runJointReactionTrial(*model, q, loads.get(), forces, s);

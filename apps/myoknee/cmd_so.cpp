@@ -40,16 +40,16 @@ int runSo(const SoArgs& a) {
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);
 
   solve::StaticOptimizationSettings s;
-  s.lowpassCutoff = a.lowpass;
-  s.startTime = a.start.value_or(q.time.front());
-  s.endTime = a.end.value_or(q.time.back());
+  s.trial.lowpassCutoff = a.lowpass;
+  s.trial.startTime = a.start.value_or(q.time.front());
+  s.trial.endTime = a.end.value_or(q.time.back());
   if (a.convention == "opensim33") s.convention = solve::MuscleForceConvention::FibreForceOpenSim33;
   else if (a.convention == "tendon") s.convention = solve::MuscleForceConvention::TendonForce;
   else throw InputError(fmt::format("--convention '{}': expected opensim33 or tendon", a.convention));
   s.volumeWeighted = a.volumeWeighted;
   s.warmStart = !a.coldStart;
 
-  spdlog::info("static optimisation of {} ({} muscles) over {}–{} s", model->name(), model->muscles().size(), s.startTime, s.endTime);
+  spdlog::info("static optimisation of {} ({} muscles) over {}–{} s", model->name(), model->muscles().size(), s.trial.startTime, s.trial.endTime);
   const solve::StaticOptimizationResult r = solve::runStaticOptimizationTrial(*model, q, loads.get(), s);
 
   // Per-frame solver report: status (0 optimal, 1 infeasible, 2 not positive definite, 3 iteration

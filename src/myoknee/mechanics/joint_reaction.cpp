@@ -3,7 +3,6 @@
 #include "myoknee/error.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/path.h"
-#include "myoknee/signal/opensim_filter.h"
 
 #include <fmt/format.h>
 
@@ -77,10 +76,7 @@ JointReactionWorkspace::JointReactionWorkspace(const Model& model) {
   bodyOfMobod.assign(static_cast<size_t>(nb), model::BodyId{0});
   for (size_t b = 0; b < model.bodies().size(); ++b)
     if (model.bodies()[b].mobod.isValid()) bodyOfMobod[model.bodies()[b].mobod] = model::BodyId{static_cast<int>(b)};
-  for (const auto& a : model.spec().actuators) {
-    const auto c = model.findCoordinate(a.coordinate);
-    actuatorQ.push_back(a.appliesForce && c ? static_cast<int>(model.coordinate(*c).q) : -1);
-  }
+  for (const auto& a : model.actuators()) actuatorQ.push_back(static_cast<int>(model.coordinate(a.coordinate).q));
 }
 
 void calcJointReactions(const Model& model, Data& data, const std::vector<BodyLoad>& loads,
@@ -104,7 +100,7 @@ void calcJointReactions(const Model& model, Data& data, const std::vector<BodyLo
   }
   if (actuation.actuatorForce)
     for (size_t a = 0; a < ws.actuatorQ.size(); ++a)
-      if (ws.actuatorQ[a] >= 0) data.mobilityForces[ws.actuatorQ[a]] += (*actuation.actuatorForce)[static_cast<Eigen::Index>(a)];
+      data.mobilityForces[ws.actuatorQ[a]] += (*actuation.actuatorForce)[static_cast<Eigen::Index>(a)];
 
   // What the applied forces leave unexplained: constraint forces on dependent and locked
   // coordinates, and the mismatch on the unconstrained ones (reported, couplers folded).
@@ -182,27 +178,27 @@ JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Tab
   }
   if (!missing.empty())
     throw InputError(inputMessage(forces.source, "", fmt::format("a force column for every muscle of the model; missing: {}", missing)));
-  const auto& actuators = model.spec().actuators;
+  const auto& actuators = model.actuators();
   std::vector<int> actuatorCol(actuators.size(), -1);
   for (size_t a = 0; a < actuators.size(); ++a) {
     actuatorCol[a] = forces.column(actuators[a].name);
-    if (actuatorCol[a] < 0 && actuators[a].appliesForce) r.actuatorsNotGiven.push_back(actuators[a].name);
+    if (actuatorCol[a] < 0) r.actuatorsNotGiven.push_back(actuators[a].name);
   }
 
-  // Times: those of the force table, which must lie within the coordinates (and loads).
-  const double tol = 1e-6;
+  // Kinematics at the times of the force table, which must lie within the coordinates (and loads).
   const double t0 = coordinates.time.front(), t1 = coordinates.time.back();
-  if (forces.time.front() < t0 - tol || forces.time.back() > t1 + tol)
+  if (forces.time.front() < t0 - 1e-6 || forces.time.back() > t1 + 1e-6)
     throw InputError(inputMessage(forces.source, "",
         fmt::format("times within the coordinates' {}–{} s; the forces cover {}–{} s", t0, t1, forces.time.front(), forces.time.back())));
-  std::vector<double> at(forces.time.size());
-  for (size_t i = 0; i < at.size(); ++i) at[i] = std::clamp(forces.time[i], t0, t1);
-  if (loads && (at.front() < loads->startTime() - tol || at.back() > loads->endTime() + tol))
+  TrialSettings ts = settings.trial;
+  ts.times = forces.time;
+  ts.inverseDynamics = ts.musclePaths = false;
+  const Trial k = prepareTrial(model, coordinates, loads, nullptr, ts);
+  const double tol = 1e-6;
+  if (loads && (k.time.front() < loads->startTime() - tol || k.time.back() > loads->endTime() + tol))
     throw InputError(inputMessage(loads->file(), "",
-        fmt::format("external loads cover {}–{} s, but the forces need {}–{} s", loads->startTime(), loads->endTime(), at.front(), at.back())));
-
-  const Eigen::MatrixXd Q = coordinatesFromTable(model, coordinates);
-  const signal::SplinedKinematics k = signal::splineKinematicsLikeOpenSim(coordinates.time, Q, settings.lowpassCutoff, at);
+        fmt::format("external loads cover {}–{} s, but the forces need {}–{} s", loads->startTime(), loads->endTime(),
+                    k.time.front(), k.time.back())));
 
   // Output table.
   r.loads.name = "Joint Reaction Loads";
@@ -215,9 +211,9 @@ JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Tab
                                                                      : std::string("ground");
     for (const char* c : kComponents) r.loads.labels.push_back(fmt::format("{}_on_{}_in_{}_{}", j.name, child, in, c));
   }
-  const Eigen::Index nf = static_cast<Eigen::Index>(at.size());
+  const Eigen::Index nf = static_cast<Eigen::Index>(k.time.size());
   r.loads.data.resize(nf, static_cast<Eigen::Index>(r.loads.labels.size()));
-  r.maxResidual.resize(at.size());
+  r.maxResidual.resize(k.time.size());
 
   model::Data data(model);
   JointReactionWorkspace ws(model);
@@ -236,9 +232,9 @@ JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Tab
     bodyLoads.clear();
     if (loads) {
       calcPositionKinematics(model, data);
-      loads->calcLoads(model, data, at[static_cast<size_t>(f)], bodyLoads);
+      loads->calcLoads(model, data, k.time[static_cast<size_t>(f)], bodyLoads);
     }
-    calcJointReactions(model, data, bodyLoads, actuation, settings.forces, r.joints, settings.frame, ws, out);
+    calcJointReactions(model, data, bodyLoads, actuation, settings.trial.forces, r.joints, settings.frame, ws, out);
     r.maxResidual[static_cast<size_t>(f)] = ws.maxResidual;
     for (size_t j = 0; j < out.size(); ++j)
       for (int c = 0; c < 3; ++c) {

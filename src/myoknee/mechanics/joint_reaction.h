@@ -31,6 +31,7 @@
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/mechanics/inverse_dynamics.h"
+#include "myoknee/mechanics/trial.h"
 
 #include <string>
 #include <vector>
@@ -65,14 +66,14 @@ struct JointReactionWorkspace {
   SimTK::Vector_<SimTK::SpatialVec> A_GB;  ///< body spatial accelerations, ground
   SimTK::Vector_<SimTK::SpatialVec> F_GB;  ///< reaction on each body at its origin, ground
   std::vector<model::BodyId> bodyOfMobod;  ///< mobilized body index → model body
-  std::vector<int> actuatorQ;              ///< spec actuator → Simbody q index, -1 when it applies no force
+  std::vector<int> actuatorQ;              ///< model actuator → Simbody q index
   double maxResidual = 0;                  ///< see the header comment
 };
 
 /// Forces a frame applies beyond the model's own (gravity, springs, ligaments, external loads).
 struct AppliedActuation {
   const Eigen::VectorXd* muscleTension = nullptr;  ///< per model muscle, N (path tension)
-  const Eigen::VectorXd* actuatorForce = nullptr;  ///< per spec actuator, N·m or N (generalized force)
+  const Eigen::VectorXd* actuatorForce = nullptr;  ///< per model actuator (Model::actuators()), N·m or N
 };
 
 /// Reactions of `joints` at data.q, data.qdot, data.qddot with the given loads and actuation.
@@ -85,10 +86,11 @@ void calcJointReactions(const Model& model, Data& data, const std::vector<BodyLo
                         JointReactionWorkspace& ws, std::vector<JointReaction>& out);
 
 struct JointReactionTrialSettings {
-  double lowpassCutoff = 6;  ///< Hz for the coordinates (negative: none), as the analysis that made the forces
+  /// The kinematics: filtered (6 Hz by default, as the analysis that made the forces) and splined
+  /// at the forces' times (TrialSettings::times is set from them); `trial.forces`: the model forces applied.
+  TrialSettings trial;
   std::vector<std::string> joints;  ///< empty: all
   ReactionFrame frame = ReactionFrame::Child;
-  InverseDynamicsOptions forces;
 };
 
 struct JointReactionTrialResult {

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -465,6 +466,13 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
     if (!s.appliesForce) continue;
     m.springs_.push_back(Spring{s.name, m.requireCoordinate(s.coordinate, spec.file + ": SpringGeneralizedForce '" + s.name + "'"),
                                 s.stiffness, s.restLength, s.viscosity});
+  }
+  for (const auto& a : spec.actuators) {
+    if (!a.appliesForce) continue;
+    const double inf = std::numeric_limits<double>::infinity();
+    m.actuators_.push_back(CoordinateActuator{
+        a.name, m.requireCoordinate(a.coordinate, spec.file + ": CoordinateActuator '" + a.name + "'"), a.optimalForce,
+        a.minControl <= -1e9 ? -inf : a.minControl, a.maxControl >= 1e9 ? inf : a.maxControl});
   }
   return model;
 }

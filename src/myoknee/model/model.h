@@ -63,6 +63,14 @@ struct Spring {
   double stiffness = 0, restLength = 0, viscosity = 0;
 };
 
+/// CoordinateActuator compiled (reserves, residuals): generalized force optimalForce × control on
+/// one coordinate, control in [minControl, maxControl] (±infinity where the file gives none).
+struct CoordinateActuator {
+  std::string name;
+  CoordinateId coordinate;
+  double optimalForce = 1, minControl = -1e9, maxControl = 1e9;
+};
+
 /// Blankevoort1991Ligament compiled: parameters and path.
 struct Ligament {
   std::string name;
@@ -136,6 +144,8 @@ class Model {
   const Marker& marker(MarkerId id) const { return markers_[id.value]; }
   const std::vector<Coupler>& couplers() const { return couplers_; }
   const std::vector<Spring>& springs() const { return springs_; }
+  /// The force-applying CoordinateActuators (those with appliesForce = false are left out).
+  const std::vector<CoordinateActuator>& actuators() const { return actuators_; }
   const std::vector<Ligament>& ligaments() const { return ligaments_; }
   const std::vector<Muscle>& muscles() const { return muscles_; }
   const std::vector<muscle::WrapObject>& wrapObjects() const { return wrapObjects_; }
@@ -176,6 +186,7 @@ class Model {
   std::vector<Marker> markers_;
   std::vector<Coupler> couplers_;
   std::vector<Spring> springs_;
+  std::vector<CoordinateActuator> actuators_;
   std::vector<Ligament> ligaments_;
   std::vector<Muscle> muscles_;
   std::vector<muscle::WrapObject> wrapObjects_;

@@ -31,6 +31,7 @@ MusclePathTrial calcMusclePathTrial(const model::Model& model, model::Data& data
       out.coordinates.push_back(model::CoordinateId{c});
       out.momentArm.push_back(Eigen::MatrixXd::Zero(nf, nm));
     }
+  out.coordinateColumn = column;
 
   Eigen::VectorXd r(nc);
   for (Eigen::Index f = 0; f < nf; ++f) {

@@ -17,6 +17,7 @@ struct MusclePathTrial {
   /// matrix of moment arms (m, or dimensionless for translational coordinates).
   std::vector<model::CoordinateId> coordinates;
   std::vector<Eigen::MatrixXd> momentArm;
+  std::vector<int> coordinateColumn;  ///< per model coordinate: its index in coordinates / momentArm, −1 if unspanned
   int framesWithWrap = 0;  ///< frames where at least one muscle wraps
 };
 

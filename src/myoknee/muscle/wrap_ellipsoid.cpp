@@ -203,8 +203,11 @@ WrapResult wrapEllipsoidOpenSim(const Vec3& p1, const Vec3& p2, const Vec3& a, Q
         const double n = v.norm();
         if (n > 0) sum += v / n;
       }
+      // OpenSim works in coordinates scaled by 3/(a₀+a₁+a₂), so its unit fan vector is the mean
+      // radius long in metres.
       const double n = sum.norm();
-      const Vec3 fanPoint = mid + (n > 0 ? sum / n : Vec3(0));
+      const double meanRadius = (a[0] + a[1] + a[2]) / 3;
+      const Vec3 fanPoint = mid + (n > 0 ? (meanRadius / n) * sum : Vec3(0));
       if (mu[best] <= kMuBlendMin) {
         c1 = nearestPointOnEllipsoid(a, fanPoint);
         fanWeight = 1;

@@ -1,10 +1,14 @@
 // The EMG-assisted and hybrid neural solutions of CEINMS over a trial (ceinms.md §6), on an
-// OpenSim model:
-//   coordinates ─► inverse dynamics (OpenSim's tool, low-pass) ─► τ_ID on the tracked coordinates
-//   coordinates ─► muscle paths ─► lmt, moment arms (couplers folded, as static optimisation)
-//   per-muscle EMG excitations ─► ẽ_j(t − d) (electromechanical delay d, linear interpolation)
+// OpenSim model, from the trial stage (mechanics/trial.h):
+//   τ_ID on the tracked coordinates (couplers folded), lmt and moment arms (couplers folded, as
+//   static optimisation), the delayed EMG ẽ_j(t − d) of the muscles with EMG;
 //   per frame: solveEmgAssistedFrame (emg_assisted_frame.h), then the accepted excitations,
 //   neural activations and fibre lengths become the history of the next frame.
+// Tracked coordinates (default): the free coordinates a muscle spans, except the secondary
+// coordinates of a 12-DoF knee (joints knee_r, pf_r other than knee_flex_r: their generalized
+// forces are carried by ligaments and contact, which this solver does not model; fold them onto
+// flexion with secondaryCoordinates/secondaryDriver, or use COMAK). Those left out are named in
+// the result's warnings with the reason.
 // Muscles: those that span a tracked coordinate (|r| > momentArmThreshold at some frame). Their
 // CEINMS parameters are converted from the model's (muscle/ceinms_conversion.h).
 // Modes: assisted — every muscle is a variable, those with EMG start from and are penalised
@@ -14,12 +18,11 @@
 #pragma once
 
 #include "myoknee/io/table.h"
-#include "myoknee/mechanics/external_loads.h"
+#include "myoknee/mechanics/trial.h"
 #include "myoknee/model/model.h"
 #include "myoknee/solve/emg_assisted_frame.h"
 
 #include <functional>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,11 +34,9 @@ struct EmgAssistedSettings {
   EmgAssistedMode mode = EmgAssistedMode::Assisted;
   EmgAssistedWeights weights;
   EmgAssistedSolverSettings solver;
-  std::vector<std::string> coordinates;  ///< tracked coordinates (empty: every free one a muscle spans)
-  double lowpassCutoff = 6;              ///< Hz, coordinates (negative: none)
-  double startTime = -std::numeric_limits<double>::infinity();
-  double endTime = std::numeric_limits<double>::infinity();
-  double electromechanicalDelay = 0.015;  ///< d [s] (CEINMS mtuDefault emDelay, typical value)
+  std::vector<std::string> coordinates;  ///< tracked coordinates (empty: the default above)
+  /// How runEmgAssistedTrial prepares the trial (6 Hz low-pass; range; electromechanical delay).
+  mechanics::TrialSettings trial;
   double c1 = -0.5, c2 = -0.5;            ///< activation filter (CEINMS initial guess)
   double shapeFactor = -1;                ///< exponential shape A (CEINMS range (−3, 0))
   double momentArmThreshold = 1e-4;       ///< [m] a muscle spans a coordinate above this
@@ -70,11 +71,15 @@ struct EmgAssistedResult {
 using EmgAssistedObserver = std::function<void(int frame, const EmgAssistedFrameInput&, const EmgAssistedFrameSolver&,
                                                const Eigen::VectorXd& excitation, const EmgAssistedFrameReport&)>;
 
-/// Runs the neural solution. `excitations`: time + one column per muscle with EMG (normalised,
-/// 0..1, e.g. signal::calcExcitations). Throws InputError (no partial result) for a column that
-/// names no model muscle, a NaN or a value outside [0, 1] + 1e-9, EMG not covering [t0, t1 − d]
-/// (before its first sample the first value is held, with a warning),
-/// an unknown or non-free tracked coordinate, or a coordinate table that inverse dynamics refuses.
+/// Runs the neural solution on a prepared trial (inverse dynamics, muscle paths and EMG). Throws
+/// InputError (no partial result) for an unknown or non-free tracked coordinate, or a bad
+/// secondary coordinate or driver.
+EmgAssistedResult solveEmgAssisted(const model::Model& model, const mechanics::Trial& trial, const EmgAssistedSettings& settings,
+                                   const EmgAssistedObserver& observer = {});
+
+/// prepareTrial(coordinates, loads, &excitations, settings.trial), then solveEmgAssisted.
+/// `excitations`: time + one column per muscle with EMG (normalised, 0..1, e.g.
+/// signal::calcExcitations). Throws InputError as prepareTrial and solveEmgAssisted do.
 EmgAssistedResult runEmgAssistedTrial(const model::Model& model, const io::Table& coordinates,
                                       const mechanics::ExternalLoadSet* loads, const io::Table& excitations,
                                       const EmgAssistedSettings& settings, const EmgAssistedObserver& observer = {});

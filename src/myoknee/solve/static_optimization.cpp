@@ -1,11 +1,9 @@
 #include "myoknee/solve/static_optimization.h"
 
-#include "myoknee/mechanics/inverse_dynamics_trial.h"
-#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/error.h"
+#include "myoknee/io/opensim_labels.h"
 #include "myoknee/muscle/millard_curves.h"
-#include "myoknee/muscle/path_trial.h"
 #include "myoknee/muscle/rigid_tendon.h"
-#include "myoknee/signal/opensim_filter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,180 +12,194 @@ namespace myoknee::solve {
 
 namespace {
 
-double boundOrInfinity(double v) {
-  const double inf = std::numeric_limits<double>::infinity();
-  return v >= 1e9 ? inf : (v <= -1e9 ? -inf : v);
+/// The trial's QP: variables are the muscle activations, then the controls of the actuators that
+/// act on a free coordinate; one equality per free coordinate. The weights, bounds and actuator
+/// columns are set once; the muscle columns and τ per frame.
+struct Problem {
+  int muscles = 0, rows = 0;
+  std::vector<int> actuator;     ///< per actuator variable: its index in model.actuators()
+  std::vector<int> actuatorRow;  ///< per actuator variable: its free-coordinate row
+  QPProblem qp;
+  Eigen::VectorXd residual, muscleMoment;  ///< per-frame workspaces (rows)
+  int variables() const { return muscles + static_cast<int>(actuator.size()); }
+};
+
+/// w_j = 1, or the volumes Fmax·l0 over their mean (force-producing muscles only).
+std::vector<double> muscleWeights(const model::Model& model, bool volumeWeighted) {
+  const auto& muscles = model.muscles();
+  std::vector<double> w(muscles.size(), 1.0);
+  if (!volumeWeighted) return w;
+  double sum = 0;
+  int count = 0;
+  for (const model::Muscle& mu : muscles)
+    if (mu.appliesForce) sum += mu.maxIsometricForce * mu.optimalFiberLength, ++count;
+  const double mean = count > 0 ? sum / count : 1.0;
+  for (size_t j = 0; j < muscles.size(); ++j)
+    if (muscles[j].appliesForce && mean > 0) w[j] = muscles[j].maxIsometricForce * muscles[j].optimalFiberLength / mean;
+  return w;
 }
 
-std::string idColumn(const model::Coordinate& c) {
-  return c.name + (c.motionType == model::MotionType::Translational ? "_force" : "_moment");
+Problem buildProblem(const model::Model& model, const mechanics::Trial& trial, const StaticOptimizationSettings& s,
+                     const std::vector<double>& weight) {
+  Problem p;
+  p.muscles = static_cast<int>(model.muscles().size());
+  p.rows = static_cast<int>(trial.freeCoordinates.size());
+  for (size_t a = 0; a < model.actuators().size(); ++a) {
+    const int r = trial.freeRow[static_cast<size_t>(model.actuators()[a].coordinate.value)];
+    if (r < 0) continue;
+    p.actuator.push_back(static_cast<int>(a));
+    p.actuatorRow.push_back(r);
+  }
+  const int n = p.variables();
+  p.qp.H = Eigen::MatrixXd::Identity(n, n);
+  p.qp.g = Eigen::VectorXd::Zero(n);
+  p.qp.A = Eigen::MatrixXd::Zero(p.rows, n);
+  p.qp.b = Eigen::VectorXd::Zero(p.rows);
+  p.qp.lower.resize(n);
+  p.qp.upper.resize(n);
+  p.residual.resize(p.rows);
+  p.muscleMoment.resize(p.rows);
+  for (int j = 0; j < p.muscles; ++j) {
+    const bool on = model.muscles()[static_cast<size_t>(j)].appliesForce;
+    p.qp.H(j, j) = weight[static_cast<size_t>(j)];
+    p.qp.lower[j] = on ? s.minActivation : 0.0;
+    p.qp.upper[j] = on ? s.maxActivation : 0.0;
+  }
+  for (size_t k = 0; k < p.actuator.size(); ++k) {
+    const model::CoordinateActuator& act = model.actuators()[static_cast<size_t>(p.actuator[k])];
+    const int v = p.muscles + static_cast<int>(k);
+    p.qp.lower[v] = act.minControl;
+    p.qp.upper[v] = act.maxControl;
+    p.qp.A(p.actuatorRow[k], v) = act.optimalForce;
+  }
+  return p;
+}
+
+/// Per-frame muscle force per activation (and passive force) from the rigid-tendon muscle.
+struct MuscleForces {
+  std::vector<muscle::MillardCurves> curves;
+  std::vector<muscle::RigidTendonMuscle> params;
+  Eigen::VectorXd active, passive;
+};
+
+MuscleForces makeMuscleForces(const model::Model& model) {
+  MuscleForces m;
+  for (const model::Muscle& mu : model.muscles()) {
+    m.curves.push_back(muscle::buildMillardCurves(mu.properties, mu.name));
+    m.params.push_back(muscle::rigidTendonMuscle(mu));
+  }
+  m.active.resize(static_cast<Eigen::Index>(model.muscles().size()));
+  m.passive.resize(m.active.size());
+  return m;
+}
+
+void calcMuscleForces(const model::Model& model, const mechanics::Trial& trial, int f, MuscleForceConvention convention,
+                      MuscleForces& m) {
+  const bool noCos = convention == MuscleForceConvention::FibreForceOpenSim33;
+  for (Eigen::Index j = 0; j < m.active.size(); ++j) {
+    const muscle::RigidTendonState s = muscle::rigidTendonState(m.curves[static_cast<size_t>(j)], m.params[static_cast<size_t>(j)],
+                                                                trial.paths.length(f, j), trial.paths.lengtheningSpeed(f, j));
+    const double scale = noCos ? 1.0 / s.cosPennation : 1.0;
+    const bool on = model.muscles()[static_cast<size_t>(j)].appliesForce;
+    m.active[j] = on ? s.activeForcePerActivation * scale : 0.0;
+    m.passive[j] = on ? s.passiveForce * scale : 0.0;
+  }
+}
+
+/// The frame's equalities: A = [r·F | o], b = τ (less the passive moments when asked).
+void setFrameConstraints(const mechanics::Trial& trial, int f, const MuscleForces& m, bool subtractPassive, Problem& p) {
+  p.qp.b = trial.freeGeneralizedForce.row(f).transpose();
+  for (int r = 0; r < p.rows; ++r) {
+    const model::CoordinateId c = trial.freeCoordinates[static_cast<size_t>(r)];
+    for (int j = 0; j < p.muscles; ++j) {
+      const double arm = trial.momentArm(f, c, j);
+      p.qp.A(r, j) = arm * m.active[j];
+      if (subtractPassive) p.qp.b[r] -= arm * m.passive[j];
+    }
+  }
+}
+
+io::Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
+  io::Table t;
+  t.name = name;
+  t.labels = labels;
+  t.time = time;
+  t.data.resize(static_cast<Eigen::Index>(time.size()), static_cast<Eigen::Index>(labels.size()));
+  return t;
+}
+
+/// The result's tables, labelled with OpenSim's names, and the per-frame records.
+StaticOptimizationResult makeResult(const model::Model& model, const mechanics::Trial& trial, const Problem& p) {
+  StaticOptimizationResult out;
+  std::vector<std::string> variables;
+  for (const model::Muscle& mu : model.muscles()) variables.push_back(mu.name);
+  for (int a : p.actuator) variables.push_back(model.actuators()[static_cast<size_t>(a)].name);
+  out.activation = makeTable("Static Optimization", variables, trial.time);
+  out.force = makeTable("Static Optimization", variables, trial.time);
+  std::vector<std::string> rows;
+  for (model::CoordinateId c : trial.freeCoordinates)
+    rows.push_back(io::generalizedForceLabel(model.coordinate(c).name, model.coordinate(c).motionType));
+  out.momentTarget = makeTable("Static Optimization moment target", rows, trial.time);
+  out.muscleMoment = makeTable("Static Optimization muscle moments", rows, trial.time);
+  out.coordinates = trial.freeCoordinates;
+  out.frames.resize(trial.time.size());
+  return out;
+}
+
+/// Writes frame f of `out` from the QP's solution.
+void recordFrame(Problem& p, const QPResult& res, const MuscleForces& m, int f, double time,
+                 StaticOptimizationResult& out) {
+  StaticOptimizationFrame& fr = out.frames[static_cast<size_t>(f)];
+  fr.time = time;
+  fr.status = res.status;
+  fr.iterations = res.iterations;
+  fr.kktResidual = res.kktResidual;
+  p.residual.noalias() = p.qp.A * res.x;
+  p.residual -= p.qp.b;
+  fr.maxMomentError = p.rows > 0 ? p.residual.cwiseAbs().maxCoeff() : 0.0;
+  out.momentTarget.data.row(f) = p.qp.b.transpose();
+  p.muscleMoment.noalias() = p.qp.A.leftCols(p.muscles) * res.x.head(p.muscles);
+  out.muscleMoment.data.row(f) = p.muscleMoment.transpose();
+  for (int j = 0; j < p.variables(); ++j) {
+    out.activation.data(f, j) = res.x[j];
+    out.force.data(f, j) = res.x[j] * (j < p.muscles ? m.active[j] : p.qp.A(p.actuatorRow[static_cast<size_t>(j - p.muscles)], j));
+  }
+  for (int j = p.muscles; j < p.variables(); ++j) {
+    const double reserve = std::abs(out.force.data(f, j));
+    if (reserve > fr.maxReserve || fr.maxReserveColumn < 0) {
+      fr.maxReserve = reserve;
+      fr.maxReserveColumn = j;
+    }
+  }
 }
 
 }  // namespace
 
+StaticOptimizationResult solveStaticOptimization(const model::Model& model, const mechanics::Trial& trial,
+                                                 const StaticOptimizationSettings& settings) {
+  if (trial.freeGeneralizedForce.size() == 0 || trial.paths.length.size() == 0)
+    throw std::logic_error("solveStaticOptimization: the trial needs inverse dynamics and muscle paths");
+  const std::vector<double> weight = muscleWeights(model, settings.volumeWeighted);
+  Problem p = buildProblem(model, trial, settings, weight);
+  MuscleForces m = makeMuscleForces(model);
+  StaticOptimizationResult out = makeResult(model, trial, p);
+  out.muscleWeight = weight;
+  QPSolver solver(p.variables(), p.rows);
+  for (int f = 0; f < trial.frames(); ++f) {
+    calcMuscleForces(model, trial, f, settings.convention, m);
+    setFrameConstraints(trial, f, m, settings.subtractPassive, p);
+    const QPResult& res = solver.solve(p.qp, settings.maxIterations, settings.warmStart ? QPStart::Warm : QPStart::Cold);
+    recordFrame(p, res, m, f, trial.time[static_cast<size_t>(f)], out);
+  }
+  return out;
+}
+
 StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, const io::Table& coordinates,
                                                     const mechanics::ExternalLoadSet* loads,
                                                     const StaticOptimizationSettings& settings) {
-  // Inverse dynamics at the coordinate samples in range (filtered and splined as OpenSim does).
-  mechanics::InverseDynamicsTrialSettings ids;
-  ids.lowpassCutoff = settings.lowpassCutoff;
-  ids.startTime = settings.startTime;
-  ids.endTime = settings.endTime;
-  const io::Table id = mechanics::runInverseDynamicsTrial(model, coordinates, loads, ids);
-
-  // q, q̇ at the same times, and the muscle paths there.
-  const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(model, coordinates);
-  const signal::SplinedKinematics k =
-      signal::splineKinematicsLikeOpenSim(coordinates.time, Q, settings.lowpassCutoff, id.time);
-  model::Data data(model);
-  const muscle::MusclePathTrial paths = muscle::calcMusclePathTrial(model, data, k.q, k.qdot, true);
-
-  StaticOptimizationResult out;
-  const auto& coords = model.coordinates();
-  std::vector<int> row(coords.size(), -1);  // coordinate → constraint row
-  for (size_t c = 0; c < coords.size(); ++c) {
-    if (coords[c].locked || coords[c].dependent) continue;
-    row[c] = static_cast<int>(out.coordinates.size());
-    out.coordinates.push_back(model::CoordinateId{static_cast<int>(c)});
-  }
-  const int m = static_cast<int>(out.coordinates.size());
-
-  // ID columns: per constrained row, its own column and those of its dependents with ∂q_d/∂q_i.
-  std::vector<int> idCol(coords.size(), -1);
-  for (size_t c = 0; c < coords.size(); ++c) idCol[c] = id.column(idColumn(coords[c]));
-
-  const auto& muscles = model.muscles();
-  const auto& actuators = model.spec().actuators;
-  const int nm = static_cast<int>(muscles.size());
-  std::vector<int> actRow, actIndex;  // actuators that act on a constrained coordinate
-  for (size_t a = 0; a < actuators.size(); ++a) {
-    const auto cid = model.findCoordinate(actuators[a].coordinate);
-    if (!actuators[a].appliesForce || !cid || row[cid->value] < 0) continue;
-    actIndex.push_back(static_cast<int>(a));
-    actRow.push_back(row[cid->value]);
-  }
-  const int na = static_cast<int>(actIndex.size());
-  const int n = nm + na;
-
-  std::vector<muscle::MillardCurves> curves;
-  std::vector<muscle::RigidTendonMuscle> params;
-  curves.reserve(muscles.size());
-  for (const model::Muscle& mu : muscles) {
-    curves.push_back(muscle::buildMillardCurves(mu.properties, mu.name));
-    const muscle::RigidTendonMuscle p = muscle::rigidTendonMuscle(mu);
-    params.push_back(p);
-  }
-  // Path-trial coordinate index per constrained row (-1: no muscle spans it).
-  std::vector<int> pathIndex(m, -1);
-  for (size_t pc = 0; pc < paths.coordinates.size(); ++pc) {
-    const int r = row[paths.coordinates[pc].value];
-    if (r >= 0) pathIndex[r] = static_cast<int>(pc);
-  }
-
-  const Eigen::Index frames = id.rows();
-  out.activation.name = "Static Optimization";
-  out.force.name = "Static Optimization";
-  for (const model::Muscle& mu : muscles) out.activation.labels.push_back(mu.name);
-  for (int a : actIndex) out.activation.labels.push_back(actuators[a].name);
-  out.force.labels = out.activation.labels;
-  out.activation.time = out.force.time = id.time;
-  out.activation.data.resize(frames, n);
-  out.force.data.resize(frames, n);
-  out.frames.resize(static_cast<size_t>(frames));
-  out.momentTarget.name = "Static Optimization moment target";
-  out.muscleMoment.name = "Static Optimization muscle moments";
-  for (model::CoordinateId c : out.coordinates) out.momentTarget.labels.push_back(idColumn(coords[c.value]));
-  out.muscleMoment.labels = out.momentTarget.labels;
-  out.momentTarget.time = out.muscleMoment.time = id.time;
-  out.momentTarget.data.resize(frames, m);
-  out.muscleMoment.data.resize(frames, m);
-
-  QPProblem p;
-  p.H = Eigen::MatrixXd::Identity(n, n);
-  p.g = Eigen::VectorXd::Zero(n);
-  p.A = Eigen::MatrixXd::Zero(m, n);
-  p.b = Eigen::VectorXd::Zero(m);
-  p.lower.resize(n);
-  p.upper.resize(n);
-  // Objective weights: 1, or the muscle volumes Fmax·l0 over their mean.
-  out.muscleWeight.assign(static_cast<size_t>(nm), 1.0);
-  if (settings.volumeWeighted) {
-    double sum = 0;
-    int count = 0;
-    for (const model::Muscle& mu : muscles)
-      if (mu.appliesForce) sum += mu.maxIsometricForce * mu.optimalFiberLength, ++count;
-    const double mean = count > 0 ? sum / count : 1.0;
-    for (int j = 0; j < nm; ++j)
-      if (muscles[j].appliesForce && mean > 0) out.muscleWeight[j] = muscles[j].maxIsometricForce * muscles[j].optimalFiberLength / mean;
-  }
-  for (int j = 0; j < nm; ++j) {
-    p.H(j, j) = out.muscleWeight[j];
-    p.lower[j] = muscles[j].appliesForce ? settings.minActivation : 0.0;
-    p.upper[j] = muscles[j].appliesForce ? settings.maxActivation : 0.0;
-  }
-  for (int a = 0; a < na; ++a) {
-    const auto& s = actuators[actIndex[a]];
-    p.lower[nm + a] = boundOrInfinity(s.minControl);
-    p.upper[nm + a] = boundOrInfinity(s.maxControl);
-    p.A(actRow[a], nm + a) = s.optimalForce;
-  }
-  Eigen::VectorXd force(nm), passive(nm), residual(m), muscleTau(m);
-  QPSolver solver(n, m);
-  const bool noCos = settings.convention == MuscleForceConvention::FibreForceOpenSim33;
-
-  for (Eigen::Index f = 0; f < frames; ++f) {
-    for (int j = 0; j < nm; ++j) {
-      const muscle::RigidTendonState s =
-          muscle::rigidTendonState(curves[j], params[j], paths.length(f, j), paths.lengtheningSpeed(f, j));
-      const double scale = noCos ? 1.0 / s.cosPennation : 1.0;
-      force[j] = muscles[j].appliesForce ? s.activeForcePerActivation * scale : 0.0;
-      passive[j] = muscles[j].appliesForce ? s.passiveForce * scale : 0.0;
-    }
-    p.b.setZero();
-    for (size_t c = 0; c < coords.size(); ++c) {
-      if (idCol[c] < 0) continue;
-      if (row[c] >= 0) p.b[row[c]] += id.data(f, idCol[c]);
-    }
-    for (const model::Coupler& cp : model.couplers()) {
-      const int r = row[cp.independent.value], col = idCol[cp.dependent.value];
-      if (r < 0 || col < 0) continue;
-      const double dqd = cp.scale * cp.function->calc(k.q(f, cp.independent.value), 1);
-      p.b[r] += id.data(f, col) * dqd;
-    }
-    for (int r = 0; r < m; ++r) {
-      if (pathIndex[r] < 0) continue;
-      const Eigen::MatrixXd& R = paths.momentArm[pathIndex[r]];
-      for (int j = 0; j < nm; ++j) {
-        p.A(r, j) = R(f, j) * force[j];
-        if (settings.subtractPassive) p.b[r] -= R(f, j) * passive[j];
-      }
-    }
-    const QPResult& res =
-        solver.solve(p, settings.maxIterations, settings.warmStart ? QPStart::Warm : QPStart::Cold);
-    StaticOptimizationFrame& fr = out.frames[f];
-    fr.time = id.time[f];
-    fr.status = res.status;
-    fr.iterations = res.iterations;
-    fr.kktResidual = res.kktResidual;
-    residual.noalias() = p.A * res.x;
-    residual -= p.b;
-    fr.maxMomentError = m > 0 ? residual.cwiseAbs().maxCoeff() : 0.0;
-    out.momentTarget.data.row(f) = p.b.transpose();
-    muscleTau.noalias() = p.A.leftCols(nm) * res.x.head(nm);
-    out.muscleMoment.data.row(f) = muscleTau.transpose();
-    for (int j = 0; j < n; ++j) {
-      out.activation.data(f, j) = res.x[j];
-      out.force.data(f, j) = res.x[j] * (j < nm ? force[j] : p.A(actRow[j - nm], j));
-    }
-    for (int a = 0; a < na; ++a) {
-      const double reserve = std::abs(out.force.data(f, nm + a));
-      if (reserve > fr.maxReserve || fr.maxReserveColumn < 0) {
-        fr.maxReserve = reserve;
-        fr.maxReserveColumn = nm + a;
-      }
-    }
-  }
-  return out;
+  mechanics::TrialSettings ts = settings.trial;
+  ts.inverseDynamics = ts.musclePaths = true;
+  return solveStaticOptimization(model, mechanics::prepareTrial(model, coordinates, loads, nullptr, ts), settings);
 }
 
 }  // namespace myoknee::solve

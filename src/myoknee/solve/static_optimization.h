@@ -11,6 +11,7 @@
 // optimal force o_k [N·m or N]; τ_i: inverse-dynamics generalized forces, those of a coupler-
 // dependent coordinate folded onto its independent one (τ_i + τ_d ∂q_d/∂q_i). The free
 // coordinates are those neither locked nor coupler-dependent (OpenSim's unconstrained ones).
+// τ, r and the path lengths come from the trial stage (mechanics/trial.h).
 // Each frame is one dense QP solved by solve::QPSolver (Goldfarb–Idnani), warm-started from the
 // previous frame's active bounds (the solution is the same as a cold start; see QPStart).
 //
@@ -21,11 +22,10 @@
 #pragma once
 
 #include "myoknee/io/table.h"
-#include "myoknee/mechanics/external_loads.h"
+#include "myoknee/mechanics/trial.h"
 #include "myoknee/model/model.h"
 #include "myoknee/solve/qp.h"
 
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -39,9 +39,8 @@ enum class MuscleForceConvention {
 };
 
 struct StaticOptimizationSettings {
-  double lowpassCutoff = 6;  ///< Hz, for the coordinates (negative: none)
-  double startTime = -std::numeric_limits<double>::infinity();
-  double endTime = std::numeric_limits<double>::infinity();
+  /// How runStaticOptimizationTrial prepares the trial (6 Hz low-pass by default; the range).
+  mechanics::TrialSettings trial;
   MuscleForceConvention convention = MuscleForceConvention::FibreForceOpenSim33;
   /// Subtract the moments of the passive muscle forces (Fmax·fPE, same convention) from τ.
   bool subtractPassive = false;
@@ -75,9 +74,13 @@ struct StaticOptimizationResult {
   std::vector<double> muscleWeight;  ///< w_j of the objective, per muscle
 };
 
-/// Runs inverse dynamics (mechanics::runInverseDynamicsTrial with `loads`) on the coordinate
-/// table, then static optimisation at each of its frames in [startTime, endTime]. Throws
-/// InputError as the inverse dynamics does; numerical trouble is reported per frame, not thrown.
+/// Static optimisation at every frame of a prepared trial (with inverse dynamics and muscle paths).
+/// Numerical trouble is reported per frame, not thrown.
+StaticOptimizationResult solveStaticOptimization(const model::Model& model, const mechanics::Trial& trial,
+                                                 const StaticOptimizationSettings& settings);
+
+/// prepareTrial(coordinates, loads, settings.trial), then solveStaticOptimization. Throws InputError
+/// as prepareTrial does.
 StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, const io::Table& coordinates,
                                                     const mechanics::ExternalLoadSet* loads,
                                                     const StaticOptimizationSettings& settings);

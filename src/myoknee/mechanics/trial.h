@@ -1,0 +1,93 @@
+// The trial stage: what every per-frame solver needs from one trial, prepared once.
+//
+//   coordinates (.mot/.sto table, matched to the model by name here, once)
+//     ─► frames: the rows OpenSim's tools solve in [start, end] (signal::outputTimesLikeOpenSim),
+//        or the times the caller gives
+//     ─► q, q̇, q̈ at the frames: OpenSim's padding, low-pass, resampling and quintic GCV splines
+//   q, q̇, q̈ + external loads ─► inverse dynamics τ of every coordinate, and τ folded onto the free
+//        coordinates (neither locked nor coupler-dependent): τ_i + Σ_d τ_d ∂q_d/∂q_i
+//   q, q̇ ─► muscle paths: lengths, lengthening speeds, moment arms (couplers folded)
+//   EMG excitations (table, matched to the muscles by name here, once) ─► ẽ_j(t − d) at the frames
+//
+// Static optimisation, EMG-assisted, joint reaction, the demo and the coming COMAK, calibration
+// and study stages consume a Trial; none of them prepares its own or looks results up by name.
+// Everything is indexed by CoordinateId and muscle index (model order).
+#pragma once
+
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/external_loads.h"
+#include "myoknee/mechanics/inverse_dynamics.h"
+#include "myoknee/muscle/path_trial.h"
+
+#include <Eigen/Core>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace myoknee::mechanics {
+
+struct TrialSettings {
+  /// Low-pass cut-off of the coordinates [Hz], OpenSim's filter; negative: none (OpenSim's tools'
+  /// default; gait analyses use 6 Hz).
+  double lowpassCutoff = 6;
+  double startTime = -std::numeric_limits<double>::infinity();
+  double endTime = std::numeric_limits<double>::infinity();
+  /// Explicit frame times (within the coordinates' time range); empty: OpenSim's rows in [start, end].
+  std::vector<double> times;
+  bool inverseDynamics = true;    ///< compute τ (needs the external loads, if any)
+  InverseDynamicsOptions forces;  ///< which model forces inverse dynamics applies
+  bool musclePaths = true;        ///< compute the muscle paths at the frames
+  /// Electromechanical delay d [s] applied to the EMG (CEINMS's emDelay, a typical value).
+  double electromechanicalDelay = 0.015;
+};
+
+struct Trial {
+  std::vector<double> time;        ///< the frames [s]
+  /// frames × model coordinates, SI: OpenSim's splines of the file's values, coupler-dependent
+  /// coordinates included as the file gives them (as OpenSim's tools use them).
+  Eigen::MatrixXd q, qdot, qddot;
+  /// Inverse dynamics: frames × model coordinates [N·m or N] (empty when not computed).
+  Eigen::MatrixXd generalizedForce;
+  /// The free coordinates (model order), their row per model coordinate (−1: not free), and τ
+  /// folded onto them: frames × free coordinates.
+  std::vector<model::CoordinateId> freeCoordinates;
+  std::vector<int> freeRow;
+  Eigen::MatrixXd freeGeneralizedForce;
+  /// Muscle lengths, speeds and moment arms at the frames (couplers folded; empty when not computed).
+  muscle::MusclePathTrial paths;
+  /// EMG: per model muscle whether it has a channel, and frames × muscles ẽ(t − d) (NaN without
+  /// EMG); empty without an EMG table.
+  std::vector<char> hasEmg;
+  Eigen::MatrixXd emg;
+  double electromechanicalDelay = 0;
+  /// The external loads inverse dynamics applied (not owned; null without loads), for stages that
+  /// re-evaluate them at other poses (joint reaction, COMAK).
+  const ExternalLoadSet* loads = nullptr;
+  std::vector<std::string> warnings;
+
+  int frames() const { return static_cast<int>(time.size()); }
+  /// Moment arms of the model's muscles about coordinate c at frame f (zero row for an unspanned c).
+  double momentArm(int frame, model::CoordinateId c, int muscle) const;
+};
+
+/// Prepares the trial. `loads` may be null (no external loads) and is kept by pointer in the result;
+/// `excitations` may be null (no EMG): otherwise time + one column per muscle with EMG (normalised,
+/// 0..1, e.g. signal::calcExcitations). Throws InputError (naming the file and what was expected)
+/// for a model coordinate without a column, a time range or explicit times outside the data or the
+/// loads, an EMG column that names no model muscle, a NaN or value outside [0, 1] + 1e-9, or EMG not
+/// covering the frames shifted by the delay (before its first sample, by at most the delay, the
+/// first value is held, with a warning).
+Trial prepareTrial(const model::Model& model, const io::Table& coordinates, const ExternalLoadSet* loads,
+                   const io::Table* excitations, const TrialSettings& settings);
+
+/// Sets the trial's EMG (hasEmg, emg, electromechanicalDelay) from an excitation table, with the
+/// checks and warnings of prepareTrial: for callers whose EMG is made after the trial (the demo).
+void setTrialEmg(const model::Model& model, const io::Table& excitations, double electromechanicalDelay, Trial& trial);
+
+/// The rows of `trial.generalizedForce` as OpenSim's InverseDynamicsTool writes them: version=1
+/// table "Inverse Dynamics Generalized Forces", one column per coordinate named by
+/// io::generalizedForceLabel.
+io::Table inverseDynamicsTable(const model::Model& model, const Trial& trial);
+
+}  // namespace myoknee::mechanics
