@@ -11,7 +11,7 @@
 namespace myoknee::test {
 
 /// Appends the triangle (a, b, c) wound so that its normal points along `toward`.
-inline void addTriangle(io::TriangleMesh& m, int a, int b, int c, const Eigen::Vector3d& toward) {
+inline void addTriangle(model::TriangleMesh& m, int a, int b, int c, const Eigen::Vector3d& toward) {
   const Eigen::Vector3d n = (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
   if (n.dot(toward) >= 0) m.triangles.push_back({a, b, c});
   else m.triangles.push_back({a, c, b});
@@ -20,8 +20,8 @@ inline void addTriangle(io::TriangleMesh& m, int a, int b, int c, const Eigen::V
 /// A height field y = f(x, z) on [−half, half]² with `cells` cells a side (even, so z = 0 is a
 /// grid line), each cell cut along a diagonal mirrored across z = 0. Normals toward ±y.
 template <class F>
-io::TriangleMesh heightField(double half, int cells, F f, double normalY) {
-  io::TriangleMesh m;
+model::TriangleMesh heightField(double half, int cells, F f, double normalY) {
+  model::TriangleMesh m;
   const double s = 2 * half / cells;
   auto id = [&](int i, int k) { return i * (cells + 1) + k; };
   for (int i = 0; i <= cells; ++i)
@@ -46,13 +46,13 @@ io::TriangleMesh heightField(double half, int cells, F f, double normalY) {
 }
 
 /// The plane y = 0, normal +y.
-inline io::TriangleMesh planeMesh(double half, int cells) {
+inline model::TriangleMesh planeMesh(double half, int cells) {
   return heightField(half, cells, [](double, double) { return 0.0; }, +1.0);
 }
 
 /// The lower cap of a sphere of radius R centred at (0, R, 0) (lowest point at the origin),
 /// normals outward (−y near the bottom). Vertices lie on the sphere.
-inline io::TriangleMesh sphereCapMesh(double R, double half, int cells) {
+inline model::TriangleMesh sphereCapMesh(double R, double half, int cells) {
   return heightField(half, cells, [R](double x, double z) { return R - std::sqrt(R * R - x * x - z * z); }, -1.0);
 }
 

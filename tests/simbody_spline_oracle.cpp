@@ -1,4 +1,4 @@
-// Simbody's own GCVSPL fit, used as the oracle for signal::GCVSpline. Compiled as C++17 (see
+// Simbody's own GCVSPL fit, used as the oracle for model::GCVSpline. Compiled as C++17 (see
 // CMakeLists.txt): Simbody 3.7's SimTKcommon headers do not compile as C++20 with GCC 12
 // (ambiguous operator== on its index types).
 #include "simbody_spline_oracle.h"

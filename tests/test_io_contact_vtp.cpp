@@ -18,7 +18,7 @@ TEST(ContactVtp, RoundTripsTheMeshAndWritesCellData) {
   const std::vector<double> pressure{0, 2.5e6}, depth{0, 1e-3};
   const std::string path = (dir / "map.vtp").string();
   io::writeContactVtp(path, v, t, {{"pressure", &pressure}, {"proximity", &depth}});
-  const io::TriangleMesh m = io::readMesh(path);
+  const model::TriangleMesh m = io::readMesh(path);
   ASSERT_EQ(m.vertices.size(), 4u);
   ASSERT_EQ(m.triangles.size(), 2u);
   EXPECT_EQ(m.triangles[1], (std::array<int, 3>{1, 3, 2}));

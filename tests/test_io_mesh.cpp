@@ -22,7 +22,7 @@ namespace {
 
 using myoknee::InputError;
 using myoknee::io::readMesh;
-using myoknee::io::TriangleMesh;
+using myoknee::model::TriangleMesh;
 using myoknee::io::writeStl;
 namespace fs = std::filesystem;
 // Edge statistics of an indexed mesh: number of distinct undirected edges and how many

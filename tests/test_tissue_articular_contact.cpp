@@ -12,6 +12,11 @@
 
 using namespace myoknee;
 using namespace myoknee::tissue;
+using myoknee::model::buildContactMesh;
+using myoknee::model::ContactMesh;
+using myoknee::model::ContactMeshProperties;
+using myoknee::model::kRegionLateral;
+using myoknee::model::kRegionMedial;
 
 namespace {
 

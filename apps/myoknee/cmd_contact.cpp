@@ -9,6 +9,8 @@
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/muscle/path.h"
+#include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/tissue/contact_stage.h"
 
 #include <fmt/format.h>
@@ -62,7 +64,7 @@ void contactRow(const model::Model& model, const model::Data& data, std::vector<
     if (labels) labels->push_back(base + ".num_contacting_triangles");
     row.push_back(s.total.numContacting);
     summaryColumns(base + ".total.", "", s.total, labels, row);
-    for (int r = 0; r < tissue::kNumContactRegions; ++r)
+    for (int r = 0; r < model::kNumContactRegions; ++r)
       summaryColumns(base + ".regional.", "_" + std::to_string(r), s.regional[r], labels, row);
   }
 }
@@ -163,7 +165,7 @@ int runContact(const ContactArgs& a) {
     }
     if (a.vtp)
       for (size_t k = 0; k < model->contacts().size(); ++k) {
-        const tissue::ContactMesh& m = model->contactMeshes()[model->contacts()[k].castingMesh].mesh;
+        const model::ContactMesh& m = model->contactMeshes()[model->contacts()[k].castingMesh].mesh;
         const tissue::ContactPairState& s = data.contacts[k];
         io::writeContactVtp((dir / vtpName(k, f)).string(), m.vertices, m.triangles,
                             {{"pressure", &s.pressure}, {"proximity", &s.depth}, {"potential_energy", &s.energy}});

@@ -48,7 +48,7 @@ std::string readAll(const std::string& path) {
 // nanoseconds per vertex with no per-entry allocation.
 class VertexMerger {
  public:
-  VertexMerger(TriangleMesh& mesh, std::size_t expected) : mesh_(mesh) {
+  VertexMerger(model::TriangleMesh& mesh, std::size_t expected) : mesh_(mesh) {
     std::size_t capacity = 64;
     while (capacity < 2 * expected) capacity *= 2;
     slots_.assign(capacity, -1);
@@ -95,12 +95,12 @@ class VertexMerger {
     }
   }
 
-  TriangleMesh& mesh_;
+  model::TriangleMesh& mesh_;
   std::vector<int> slots_;
 };
 
 // Appends a polygon of vertex indices as a triangle fan (v0, vi, vi+1).
-void addFan(TriangleMesh& mesh, const std::vector<int>& poly) {
+void addFan(model::TriangleMesh& mesh, const std::vector<int>& poly) {
   for (std::size_t i = 1; i + 1 < poly.size(); ++i) mesh.triangles.push_back({poly[0], poly[i], poly[i + 1]});
 }
 
@@ -165,7 +165,7 @@ std::string lineRef(int n) { return "line " + std::to_string(n); }
 
 // Binary STL: 80-byte header, uint32 triangle count, then per triangle 12 little-endian float32
 // (normal, three vertices) and a uint16 attribute: 50 bytes.
-void readBinaryStl(const std::string& path, const std::string& bytes, std::uint32_t count, TriangleMesh& mesh) {
+void readBinaryStl(const std::string& path, const std::string& bytes, std::uint32_t count, model::TriangleMesh& mesh) {
   mesh.triangles.reserve(count);
   mesh.vertices.reserve(count / 2 + 16);
   VertexMerger merge(mesh, count / 2 + 16);
@@ -181,7 +181,7 @@ void readBinaryStl(const std::string& path, const std::string& bytes, std::uint3
 
 // ASCII STL: solid / facet normal / outer loop / vertex x y z (three or more) / endloop / endfacet /
 // endsolid. Loops with more than three vertices are fanned.
-void readAsciiStl(const std::string& path, const std::string& bytes, TriangleMesh& mesh) {
+void readAsciiStl(const std::string& path, const std::string& bytes, model::TriangleMesh& mesh) {
   VertexMerger merge(mesh, bytes.size() / 200);
   Lines lines(bytes);
   std::string_view line;
@@ -217,7 +217,7 @@ void readAsciiStl(const std::string& path, const std::string& bytes, TriangleMes
 // Binary or ASCII is decided by size: a binary STL is exactly 84 + 50 n bytes where n is the
 // count at byte 80 (binary files may also start with "solid"); otherwise a file starting with
 // "solid" (and has no NUL byte in its first KiB) is ASCII, and anything else is a truncated or corrupt binary STL.
-void readStl(const std::string& path, const std::string& bytes, TriangleMesh& mesh) {
+void readStl(const std::string& path, const std::string& bytes, model::TriangleMesh& mesh) {
   std::uint32_t count = 0;
   if (bytes.size() >= 84) std::memcpy(&count, bytes.data() + 80, 4);
   const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
@@ -272,7 +272,7 @@ pugi::xml_node namedArray(const pugi::xml_node& parent, const char* name) {
 
 // Points (3-component DataArray) and Polys (connectivity + offsets) of every Piece; polygons with
 // more than three vertices are fanned. Vertices are not merged: VTP indices already share them.
-void readVtp(const std::string& path, const std::string& bytes, TriangleMesh& mesh) {
+void readVtp(const std::string& path, const std::string& bytes, model::TriangleMesh& mesh) {
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_buffer(bytes.data(), bytes.size());
   if (!parsed)
@@ -339,7 +339,7 @@ void readVtp(const std::string& path, const std::string& bytes, TriangleMesh& me
 
 // "v x y z [w]" and "f a b c ..." with a, a/t, a//n or a/t/n (1-based; negative counts back from
 // the last vertex so far). Other statements (vt, vn, o, g, s, usemtl, mtllib, #) are ignored.
-void readObj(const std::string& path, const std::string& bytes, TriangleMesh& mesh) {
+void readObj(const std::string& path, const std::string& bytes, model::TriangleMesh& mesh) {
   Lines lines(bytes);
   std::string_view line;
   std::vector<int> polygon;
@@ -375,8 +375,8 @@ void readObj(const std::string& path, const std::string& bytes, TriangleMesh& me
 
 }  // namespace
 
-TriangleMesh readMesh(const std::string& path) {
-  TriangleMesh mesh;
+model::TriangleMesh readMesh(const std::string& path) {
+  model::TriangleMesh mesh;
   mesh.source = path;
   const std::string ext = lowerExtension(path);
   if (ext != ".stl" && ext != ".vtp" && ext != ".obj")
@@ -388,7 +388,7 @@ TriangleMesh readMesh(const std::string& path) {
   return mesh;
 }
 
-void writeStl(const TriangleMesh& mesh, const std::string& path) {
+void writeStl(const model::TriangleMesh& mesh, const std::string& path) {
   // One buffer: header, count, then normal + three vertices + attribute per triangle.
   const std::size_t n = mesh.triangles.size();
   std::string bytes(84 + 50 * n, '\0');

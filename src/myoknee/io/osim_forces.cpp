@@ -1,5 +1,6 @@
 // Force elements of an .osim (muscles, ligaments, contact, springs, coordinate actuators) and
 // the Smith2018 contact meshes they use.
+#include "myoknee/io/mesh.h"
 #include "myoknee/io/osim_reader.h"
 
 #include <cstring>
@@ -168,10 +169,12 @@ void readContactMesh(OsimContext& ctx, pugi::xml_node node, const std::string& o
   const std::string found = findMesh(ctx.modelDir, file);
   m.meshFound = !found.empty();
   m.meshFile = m.meshFound ? found : file;
+  if (m.meshFound) m.mesh = std::make_shared<const model::TriangleMesh>(readMesh(m.meshFile));
   if (const std::string back = childText(node, "mesh_back_file"); !back.empty()) {
     const std::string backFound = findMesh(ctx.modelDir, back);
     m.meshBackFound = !backFound.empty();
     m.meshBackFile = m.meshBackFound ? backFound : back;
+    if (m.meshBackFound) m.backMesh = std::make_shared<const model::TriangleMesh>(readMesh(m.meshBackFile));
   }
   ctx.spec.contactMeshes.push_back(std::move(m));
 }

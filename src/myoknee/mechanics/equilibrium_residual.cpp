@@ -3,6 +3,7 @@
 #include "myoknee/error.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/path.h"
+#include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/tissue/contact_stage.h"
 
 #include <fmt/format.h>

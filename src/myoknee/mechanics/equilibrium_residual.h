@@ -6,6 +6,7 @@
 
 #include "myoknee/mechanics/inverse_dynamics.h"
 #include "myoknee/muscle/rigid_tendon.h"
+#include "myoknee/tissue/articular_contact.h"
 
 #include <Eigen/Core>
 #include <Eigen/LU>

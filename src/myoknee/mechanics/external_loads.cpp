@@ -33,7 +33,7 @@ ExternalLoadSet::ExternalLoadSet(const Model& model, const io::ExternalLoads& lo
     Channel c;
     std::vector<double> v(d.data.rows());
     for (Eigen::Index r = 0; r < d.data.rows(); ++r) v[r] = d.data(r, column);
-    if (v.size() > 3) c.spline = signal::GCVSpline(3, d.time, v);
+    if (v.size() > 3) c.spline = model::GCVSpline(3, d.time, v);
     else { c.t = d.time; c.v = v; }
     return c;
   };

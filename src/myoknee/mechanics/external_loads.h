@@ -4,7 +4,7 @@
 
 #include "myoknee/io/external_loads.h"
 #include "myoknee/mechanics/inverse_dynamics.h"
-#include "myoknee/signal/gcv_spline.h"
+#include "myoknee/model/gcv_spline.h"
 
 #include <array>
 #include <vector>
@@ -36,7 +36,7 @@ class ExternalLoadSet {
  private:
   /// A time series of one data column with OpenSim's interpolation.
   struct Channel {
-    signal::GCVSpline spline;     // used when the table has more than 3 rows
+    model::GCVSpline spline;     // used when the table has more than 3 rows
     std::vector<double> t, v;     // piecewise-linear / constant cases
     double calc(double time) const;
   };

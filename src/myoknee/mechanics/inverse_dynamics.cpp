@@ -2,6 +2,7 @@
 
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/path.h"
+#include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/tissue/contact_stage.h"
 
 namespace myoknee::mechanics {

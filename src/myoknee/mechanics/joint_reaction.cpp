@@ -187,15 +187,15 @@ JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Tab
 
   // Kinematics at the times of the force table, which must lie within the coordinates (and loads).
   const double t0 = coordinates.time.front(), t1 = coordinates.time.back();
-  if (forces.time.front() < t0 - 1e-6 || forces.time.back() > t1 + 1e-6)
+  const double slack = coordinates.time.size() > 1 ? 0.5 * (coordinates.time[1] - coordinates.time[0]) : 1e-6;
+  if (forces.time.front() < t0 - slack || forces.time.back() > t1 + slack)
     throw InputError(inputMessage(forces.source, "",
         fmt::format("times within the coordinates' {}–{} s; the forces cover {}–{} s", t0, t1, forces.time.front(), forces.time.back())));
   TrialSettings ts = settings.trial;
   ts.times = forces.time;
   ts.inverseDynamics = ts.musclePaths = false;
   const Trial k = prepareTrial(model, coordinates, loads, nullptr, ts);
-  const double tol = 1e-6;
-  if (loads && (k.time.front() < loads->startTime() - tol || k.time.back() > loads->endTime() + tol))
+  if (loads && (k.time.front() < loads->startTime() - slack || k.time.back() > loads->endTime() + slack))
     throw InputError(inputMessage(loads->file(), "",
         fmt::format("external loads cover {}–{} s, but the forces need {}–{} s", loads->startTime(), loads->endTime(),
                     k.time.front(), k.time.back())));

@@ -3,6 +3,7 @@
 
 #include "myoknee/io/table.h"
 #include "myoknee/model/data.h"
+#include "myoknee/model/realize.h"
 
 namespace myoknee::mechanics {
 
@@ -17,15 +18,9 @@ using model::Model;
 /// model coordinate order.
 Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table);
 
-/// Sets every coupler-dependent coordinate of q from its independent coordinate
-/// (q_dep = scale · f(q_indep)). Writes q only.
-void applyCouplers(const Model& model, Eigen::Ref<Eigen::VectorXd> q);
-
-/// Copies data.q into the state and realizes Position. Writes data.state.
-void calcPositionKinematics(const Model& model, Data& data);
-
-/// Copies data.q and data.qdot into the state and realizes Velocity. Writes data.state.
-void calcVelocityKinematics(const Model& model, Data& data);
+using model::applyCouplers;
+using model::calcPositionKinematics;
+using model::calcVelocityKinematics;
 
 /// Marker positions in ground at the realized state. Writes data.markers_G.
 void calcMarkerPositions(const Model& model, Data& data);

@@ -21,13 +21,13 @@ std::vector<double> frameTimes(const io::Table& coordinates, const TrialSettings
   if (coordinates.time.empty()) throw InputError(inputMessage(coordinates.source, "", "a coordinate table with at least one row"));
   const double t0 = coordinates.time.front(), t1 = coordinates.time.back();
   if (!s.times.empty()) {
-    const double tol = 1e-6;
+    // Within the coordinates, or a round-off outside as OpenSim's resampled rows are (where the
+    // splines extrapolate): half a sample.
+    const double tol = coordinates.time.size() > 1 ? 0.5 * (coordinates.time[1] - coordinates.time[0]) : 1e-6;
     if (s.times.front() < t0 - tol || s.times.back() > t1 + tol)
       throw InputError(inputMessage(coordinates.source, "",
           fmt::format("times within the coordinates' {}–{} s; {}–{} s were asked", t0, t1, s.times.front(), s.times.back())));
-    std::vector<double> at(s.times.size());
-    for (size_t i = 0; i < at.size(); ++i) at[i] = std::clamp(s.times[i], t0, t1);
-    return at;
+    return s.times;
   }
   std::vector<double> at = signal::outputTimesLikeOpenSim(coordinates.time, s.lowpassCutoff, s.startTime, s.endTime);
   if (at.empty())

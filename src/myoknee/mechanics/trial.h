@@ -33,7 +33,8 @@ struct TrialSettings {
   double lowpassCutoff = 6;
   double startTime = -std::numeric_limits<double>::infinity();
   double endTime = std::numeric_limits<double>::infinity();
-  /// Explicit frame times (within the coordinates' time range); empty: OpenSim's rows in [start, end].
+  /// Explicit frame times (within the coordinates' time range, or outside it by at most half a
+  /// sample, as OpenSim's resampled rows can be); empty: OpenSim's rows in [start, end].
   std::vector<double> times;
   bool inverseDynamics = true;    ///< compute τ (needs the external loads, if any)
   InverseDynamicsOptions forces;  ///< which model forces inverse dynamics applies

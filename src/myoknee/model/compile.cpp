@@ -4,7 +4,6 @@
 #include "myoknee/model/custom_joint_mobilizer.h"
 #include "myoknee/model/compile_contact.h"
 #include "myoknee/model/model.h"
-#include "myoknee/muscle/wrap_ellipsoid.h"
 
 #include <fmt/format.h>
 
@@ -115,7 +114,7 @@ bool physicalInertia(const BodySpec& b) {
 }
 
 /// A moving point's body-frame location at the coordinates' default values.
-SVec3 pointLocationAt(const muscle::PathPoint& p, const Model& m) {
+SVec3 pointLocationAt(const PathPoint& p, const Model& m) {
   SVec3 p_F = p.p_F;
   for (int k = 0; k < 3; ++k)
     if (p.location[k]) p_F[k] = p.location[k]->calc(m.coordinates()[p.locationCoordinate[k].value].defaultValue);
@@ -351,20 +350,20 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
   for (const auto& ws : spec.wrapObjects) {
     const std::string where = fmt::format("wrap object '{}'", ws.name);
     const ResolvedFrame f = frames.resolve(ws.frame, where);
-    muscle::WrapObject w;
+    WrapObject w;
     w.name = ws.name;
     w.body = BodyId{m.bodyIndex_.at(f.body)};
     w.X_BW = f.X_BF * Transform(bodyFixedXYZ(ws.xyzBodyRotation), toSimTK(ws.translation));
     w.active = ws.active;
-    if (!muscle::parseQuadrant(ws.quadrant, w.quadrant))
+    if (!parseQuadrant(ws.quadrant, w.quadrant))
       throw InputError(inputMessage(spec.file, where, fmt::format("quadrant '{}': expected all, x, y, z with an optional + or -", ws.quadrant)));
     switch (ws.kind) {
-      case WrapObjectSpec::Kind::Ellipsoid: w.kind = muscle::WrapObject::Kind::Ellipsoid; w.radii = toSimTK(ws.dimensions); break;
-      case WrapObjectSpec::Kind::Cylinder: w.kind = muscle::WrapObject::Kind::Cylinder; w.radii = SVec3(ws.radius); w.length = ws.length; break;
-      case WrapObjectSpec::Kind::Sphere: w.kind = muscle::WrapObject::Kind::Sphere; w.radii = SVec3(ws.radius); break;
-      case WrapObjectSpec::Kind::Torus: w.kind = muscle::WrapObject::Kind::Torus; w.radii = SVec3(ws.innerRadius, ws.outerRadius, 0); break;
+      case WrapObjectSpec::Kind::Ellipsoid: w.kind = WrapObject::Kind::Ellipsoid; w.radii = toSimTK(ws.dimensions); break;
+      case WrapObjectSpec::Kind::Cylinder: w.kind = WrapObject::Kind::Cylinder; w.radii = SVec3(ws.radius); w.length = ws.length; break;
+      case WrapObjectSpec::Kind::Sphere: w.kind = WrapObject::Kind::Sphere; w.radii = SVec3(ws.radius); break;
+      case WrapObjectSpec::Kind::Torus: w.kind = WrapObject::Kind::Torus; w.radii = SVec3(ws.innerRadius, ws.outerRadius, 0); break;
     }
-    const bool torus = w.kind == muscle::WrapObject::Kind::Torus;
+    const bool torus = w.kind == WrapObject::Kind::Torus;
     if (torus ? !(ws.innerRadius > 0 && ws.outerRadius > ws.innerRadius) : !(w.radii[0] > 0 && w.radii[1] > 0 && w.radii[2] > 0))
       throw InputError(inputMessage(spec.file, where, torus ? "a torus needs 0 < inner_radius < outer_radius" : "radius / dimensions must be > 0"));
     if (wrapIndex.count(ws.name))
@@ -375,11 +374,11 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
 
   // Geometry paths: points resolved to bodies, moving-point functions compiled, wraps resolved.
   auto compilePath = [&](const PathSpec& ps, const std::string& where) {
-    muscle::GeometryPath path;
+    GeometryPath path;
     for (const auto& pt : ps.points) {
       const std::string pwhere = where + " path point '" + pt.name + "'";
       const ResolvedFrame f = frames.resolve(pt.frame, pwhere);
-      muscle::PathPoint p;
+      PathPoint p;
       p.body = BodyId{m.bodyIndex_.at(f.body)};
       p.p_B = f.X_BF * toSimTK(pt.location);
       if (pt.kind == PathPointSpec::Kind::Conditional) {
@@ -412,10 +411,10 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
       auto it = wrapIndex.find(pw.wrapObject);
       if (it == wrapIndex.end())
         throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap refers to unknown wrap object '{}'", pw.wrapObject)));
-      muscle::PathWrap w;
+      PathWrap w;
       w.object = it->second;
       w.method = pw.method;
-      if (!muscle::parseEllipsoidMethod(pw.method, w.ellipsoidMethod))
+      if (!parseEllipsoidMethod(pw.method, w.ellipsoidMethod))
         throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap method '{}' is not hybrid, midpoint or axial", pw.method)));
       w.rangeBegin = pw.rangeBegin < 1 ? 0 : pw.rangeBegin - 1;
       w.rangeEnd = pw.rangeEnd < 1 ? n - 1 : pw.rangeEnd - 1;
@@ -432,7 +431,7 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
       throw InputError(inputMessage(spec.file, where, "slack_length must be > 0 and linear_stiffness >= 0"));
     Ligament l;
     l.name = ls.name;
-    l.parameters = tissue::BlankevoortParameters{ls.linearStiffness, ls.slackLength, ls.transitionStrain, ls.dampingCoefficient};
+    l.parameters = BlankevoortParameters{ls.linearStiffness, ls.slackLength, ls.transitionStrain, ls.dampingCoefficient};
     l.path = compilePath(ls.path, where);
     m.ligaments_.push_back(std::move(l));
   }

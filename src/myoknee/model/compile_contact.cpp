@@ -1,7 +1,7 @@
 #include "myoknee/model/compile_contact.h"
 
 #include "myoknee/error.h"
-#include "myoknee/io/mesh.h"
+#include "myoknee/model/contact_mesh.h"
 
 #include <fmt/format.h>
 
@@ -17,29 +17,26 @@ SimTK::Rotation bodyFixedXYZ(const model::Vec3& a) {
 
 ContactMeshOnBody compileMesh(const ModelSpec& spec, const ContactMeshSpec& ms, const FramePlacer& place) {
   const std::string where = ms.source.xmlPath.empty() ? "Smith2018ContactMesh '" + ms.name + "'" : ms.source.xmlPath;
-  if (!ms.meshFound)
+  if (!ms.mesh)
     throw InputError(inputMessage(spec.file, where,
                                   fmt::format("contact mesh '{}' of model '{}': mesh file '{}' not found", ms.name,
                                               spec.name, ms.meshFile)));
-  tissue::ContactMeshProperties props;
+  ContactMeshProperties props;
   props.elasticModulus = ms.elasticModulus;
   props.poissonsRatio = ms.poissonsRatio;
   props.thickness = ms.thickness;
   props.useVariableThickness = ms.useVariableThickness;
   props.minThickness = ms.minThickness;
   props.maxThickness = ms.maxThickness;
-  io::TriangleMesh back;
   if (ms.useVariableThickness) {
-    if (!ms.meshBackFound)
+    if (!ms.backMesh)
       throw InputError(inputMessage(spec.file, where,
                                     fmt::format("contact mesh '{}' of model '{}': use_variable_thickness needs "
                                                 "mesh_back_file, and '{}' was not found",
                                                 ms.name, spec.name, ms.meshBackFile)));
-    back = io::readMesh(ms.meshBackFile);
   }
-  const io::TriangleMesh mesh = io::readMesh(ms.meshFile);
   ContactMeshOnBody out;
-  out.mesh = tissue::buildContactMesh(ms.name, mesh, props, ms.useVariableThickness ? &back : nullptr);
+  out.mesh = buildContactMesh(ms.name, *ms.mesh, props, ms.useVariableThickness ? ms.backMesh.get() : nullptr);
   const auto [body, X_BF] = place(ms.frame, where);
   out.body = body;
   out.X_BM = X_BF * SimTK::Transform(bodyFixedXYZ(ms.orientation),
@@ -69,7 +66,7 @@ void compileContacts(const ModelSpec& spec, const FramePlacer& place, std::vecto
     if (!cs.appliesForce) continue;
     Contact c;
     c.parameters.name = cs.name;
-    c.parameters.law = cs.formulation == "nonlinear" ? tissue::FoundationLaw::Nonlinear : tissue::FoundationLaw::Linear;
+    c.parameters.law = cs.formulation == "nonlinear" ? FoundationLaw::Nonlinear : FoundationLaw::Linear;
     c.parameters.lumped = cs.useLumpedModel;
     c.parameters.minProximity = cs.minProximity;
     c.parameters.maxProximity = cs.maxProximity;

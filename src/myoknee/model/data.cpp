@@ -33,7 +33,7 @@ Data::Data(const Model& model) : state(model.defaultState()) {
   contactOnTarget_G = contactOnCasting_G;
   contactX_TC.assign(model.contacts().size(), Eigen::Isometry3d::Identity());
   size_t maxNodes = 0, maxWraps = 0;
-  auto grow = [&](const muscle::GeometryPath& p) {
+  auto grow = [&](const GeometryPath& p) {
     maxNodes = std::max(maxNodes, p.points.size() + 2 * p.wraps.size());
     maxWraps = std::max(maxWraps, p.wraps.size());
   };

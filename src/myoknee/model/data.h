@@ -2,6 +2,7 @@
 // per-frame stages need; the stages write the fields their comments name.
 #pragma once
 
+#include "myoknee/model/contact_state.h"
 #include "myoknee/model/model.h"
 
 #include <Eigen/Core>
@@ -28,13 +29,13 @@ class Data {
   SimTK::Vector_<SimTK::SpatialVec> bodyForces;
   SimTK::Vector mobilityForces, knownUdot, residual;
   Eigen::VectorXd tau;                 ///< generalized forces, coordinate order (calcInverseDynamics)
-  muscle::PathState pathState;         ///< workspace for one path evaluation
+  PathState pathState;         ///< workspace for one path evaluation
   /// Workspace of muscle::calcMomentArms (Simbody order).
   SimTK::Vector_<SimTK::SpatialVec> pathBodyForces;
   SimTK::Vector pathMobilityForces, pathGeneralizedForces;
 
   // Contact (tissue/contact_stage.h): per pair, in Model::contacts() order.
-  std::vector<tissue::ContactPairState> contacts;  ///< per-triangle values, resultants, stiffness
+  std::vector<ContactPairState> contacts;  ///< per-triangle values, resultants, stiffness
   /// Spatial forces (moment about the body origin, force; in ground) of each pair on its casting
   /// and target bodies.
   std::vector<SimTK::SpatialVec> contactOnCasting_G, contactOnTarget_G;

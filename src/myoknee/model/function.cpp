@@ -68,7 +68,7 @@ Function1D::Function1D(const FunctionSpec& spec) : spec_(spec) {
       inner_ = std::make_shared<const Function1D>(*spec_.inner);
       break;
     case K::GCVSpline:
-      gcv_ = signal::GCVSpline(spec_.degree, spec_.x, spec_.y);
+      gcv_ = model::GCVSpline(spec_.degree, spec_.x, spec_.y);
       break;
     case K::PiecewiseLinear: {
       checkKnots(spec_);

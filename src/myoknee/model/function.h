@@ -3,7 +3,7 @@
 #pragma once
 
 #include "myoknee/model/spec.h"
-#include "myoknee/signal/gcv_spline.h"
+#include "myoknee/model/gcv_spline.h"
 
 #include <memory>
 #include <vector>
@@ -26,7 +26,7 @@ namespace myoknee::model {
 ///    OpenSim throws for derivative order 3; here order 3 is 6 d_k inside, 0 outside.
 ///  - PiecewiseLinearFunction: linear between knots, extrapolated with the end segments'
 ///    slopes; derivatives of order >= 2 are 0.
-///  - GCVSpline: interpolating natural spline of degree 1/3/5/7 (signal::GCVSpline), which
+///  - GCVSpline: interpolating natural spline of degree 1/3/5/7 (model::GCVSpline), which
 ///    extrapolates as a polynomial of degree m-1.
 class Function1D {
  public:
@@ -43,7 +43,7 @@ class Function1D {
   FunctionSpec spec_;
   std::vector<double> b_, c_, d_;            // SimmSpline cubic / piecewise-linear slope coefficients
   std::vector<double> coef_;                 // Linear / Polynomial coefficients (highest power first)
-  signal::GCVSpline gcv_;                    // GCVSpline
+  model::GCVSpline gcv_;                    // GCVSpline
   std::shared_ptr<const Function1D> inner_;  // Multiplier
 };
 

@@ -2,13 +2,13 @@
 // shared read-only by every thread. Per-thread mutable state lives in Data (model/data.h).
 #pragma once
 
+#include "myoknee/model/contact_mesh.h"
 #include "myoknee/model/custom_joint_mobilizer.h"
 #include "myoknee/model/function.h"
 #include "myoknee/model/ids.h"
-#include "myoknee/muscle/path.h"
-#include "myoknee/tissue/articular_contact.h"
-#include "myoknee/tissue/blankevoort_ligament.h"
+#include "myoknee/model/path.h"
 #include "myoknee/model/spec.h"
+#include "myoknee/model/tissue_parameters.h"
 
 #include <Simbody.h>
 
@@ -74,13 +74,13 @@ struct CoordinateActuator {
 /// Blankevoort1991Ligament compiled: parameters and path.
 struct Ligament {
   std::string name;
-  tissue::BlankevoortParameters parameters;
-  muscle::GeometryPath path;
+  BlankevoortParameters parameters;
+  GeometryPath path;
 };
 
 /// A contact mesh (Smith2018ContactMesh) on its body: X_BM is the mesh frame in the body frame.
 struct ContactMeshOnBody {
-  tissue::ContactMesh mesh;
+  ContactMesh mesh;
   BodyId body;
   SimTK::Transform X_BM;
 };
@@ -88,7 +88,7 @@ struct ContactMeshOnBody {
 /// Smith2018ArticularContactForce compiled: the pair's parameters and its two meshes (indices
 /// into Model::contactMeshes()).
 struct Contact {
-  tissue::ContactPairParameters parameters;
+  ContactPairParameters parameters;
   int castingMesh = -1, targetMesh = -1;
 };
 
@@ -120,7 +120,7 @@ struct Muscle {
   double pennationAngleAtOptimal = 0, maxContractionVelocity = 10;
   bool appliesForce = true;
   std::map<std::string, double> properties;
-  muscle::GeometryPath path;
+  GeometryPath path;
 };
 
 /// The immutable model. Not copyable (it owns the Simbody System).
@@ -148,7 +148,7 @@ class Model {
   const std::vector<CoordinateActuator>& actuators() const { return actuators_; }
   const std::vector<Ligament>& ligaments() const { return ligaments_; }
   const std::vector<Muscle>& muscles() const { return muscles_; }
-  const std::vector<muscle::WrapObject>& wrapObjects() const { return wrapObjects_; }
+  const std::vector<WrapObject>& wrapObjects() const { return wrapObjects_; }
   /// Contact meshes and pairs (empty when compiled without contact).
   const std::vector<ContactMeshOnBody>& contactMeshes() const { return contactMeshes_; }
   const std::vector<Contact>& contacts() const { return contacts_; }
@@ -189,7 +189,7 @@ class Model {
   std::vector<CoordinateActuator> actuators_;
   std::vector<Ligament> ligaments_;
   std::vector<Muscle> muscles_;
-  std::vector<muscle::WrapObject> wrapObjects_;
+  std::vector<WrapObject> wrapObjects_;
   std::vector<ContactMeshOnBody> contactMeshes_;
   std::vector<Contact> contacts_;
   std::unordered_map<std::string, int> coordinateIndex_, bodyIndex_, markerIndex_;

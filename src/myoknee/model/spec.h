@@ -3,6 +3,8 @@
 // units (m, kg, s, rad), with OpenSim's names kept so that outputs use the user's vocabulary.
 #pragma once
 
+#include "myoknee/model/triangle_mesh.h"
+
 #include <Eigen/Core>
 
 #include <array>
@@ -198,6 +200,9 @@ struct ContactMeshSpec {
   double minThickness = 0, maxThickness = 0;  ///< bounds of the variable thickness
   bool meshFound = false;
   bool meshBackFound = false;  ///< meshBackFile given and found
+  /// The meshes as io/ read them (null when the file is missing): compile() builds the contact
+  /// meshes from these and reads no files itself.
+  std::shared_ptr<const TriangleMesh> mesh, backMesh;
   SourceRef source;
 };
 

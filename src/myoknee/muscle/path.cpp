@@ -12,11 +12,6 @@ namespace myoknee::muscle {
 
 using SimTK::Vec3;
 
-void PathState::reserve(const GeometryPath& path) {
-  nodes.reserve(path.points.size() + 2 * path.wraps.size());
-  wrapped.assign(path.wraps.size(), 0);
-}
-
 namespace {
 
 /// Location of a path point in its body frame at the coordinates q.

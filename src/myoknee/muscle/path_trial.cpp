@@ -1,6 +1,6 @@
 #include "myoknee/muscle/path_trial.h"
 
-#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/model/realize.h"
 #include "myoknee/muscle/path.h"
 
 #include <algorithm>
@@ -36,14 +36,14 @@ MusclePathTrial calcMusclePathTrial(const model::Model& model, model::Data& data
   Eigen::VectorXd r(nc);
   for (Eigen::Index f = 0; f < nf; ++f) {
     data.q = Q.row(f).transpose();
-    mechanics::applyCouplers(model, data.q);
+    model::applyCouplers(model, data.q);
     if (withSpeed) {
       data.qdot = Qdot.row(f).transpose();
       for (const auto& cp : model.couplers())
         data.qdot[cp.dependent.value] = cp.scale * cp.function->calc(data.q[cp.independent.value], 1) * data.qdot[cp.independent.value];
-      mechanics::calcVelocityKinematics(model, data);
+      model::calcVelocityKinematics(model, data);
     } else {
-      mechanics::calcPositionKinematics(model, data);
+      model::calcPositionKinematics(model, data);
     }
     bool anyWrap = false;
     for (int m = 0; m < nm; ++m) {

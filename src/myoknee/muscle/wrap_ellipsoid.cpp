@@ -114,16 +114,6 @@ Vec3 unscaled(const Vec3& v, const Vec3& a) { return Vec3(v[0] * a[0], v[1] * a[
 
 }  // namespace
 
-bool parseEllipsoidMethod(const std::string& text, EllipsoidMethod& out) {
-  std::string s;
-  for (char ch : text) s += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (s.empty() || s == "hybrid") out = EllipsoidMethod::Hybrid;
-  else if (s == "midpoint") out = EllipsoidMethod::Midpoint;
-  else if (s == "axial") out = EllipsoidMethod::Axial;
-  else return false;
-  return true;
-}
-
 Vec3 nearestPointOnEllipsoid(const Vec3& a, const Vec3& x, int keepAxis) {
   const double scale = (a[0] + a[1] + a[2]) / 3;
   // OpenSim's special case: a coordinate (the given one, else any that is zero, preferring the

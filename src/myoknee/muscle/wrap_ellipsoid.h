@@ -11,7 +11,7 @@
 //       that plane);
 //     - hybrid (OpenSim's default): axial when PQ is within acos(0.9) of an axis, the "fan"
 //       (normalised mean of sv→nearest-surface-point directions at 298 chord points, added to the
-//       chord midpoint and projected on the surface) when it is farther than acos(0.7073), a blend
+//       chord midpoint at OpenSim's length, the mean radius (a₀+a₁+a₂)/3, and projected on the surface) when it is farther than acos(0.7073), a blend
 //       of the two in between; the axial weight fades out when its sv nears the chord ends (30 %).
 //  3. With a quadrant (±x, ±y, ±z), a c1 on the forbidden side is mirrored onto the allowed side
 //     and pulled toward the dividing plane by the fan weight, then projected on the surface.
@@ -35,10 +35,8 @@
 
 namespace myoknee::muscle {
 
-enum class EllipsoidMethod { Hybrid, Midpoint, Axial };
-
-/// Parses a PathWrap <method> ("hybrid", "midpoint", "axial"; case-insensitive; empty = hybrid).
-bool parseEllipsoidMethod(const std::string& text, EllipsoidMethod& out);
+using model::EllipsoidMethod;
+using model::parseEllipsoidMethod;
 
 /// The wrap of segment P→Q (in W) over the ellipsoid with semi-axes `radii`, as OpenSim computes it.
 WrapResult wrapEllipsoidOpenSim(const SimTK::Vec3& p, const SimTK::Vec3& q, const SimTK::Vec3& radii, Quadrant quadrant,

@@ -9,17 +9,6 @@ namespace myoknee::muscle {
 
 using SimTK::Vec3;
 
-bool parseQuadrant(const std::string& text, Quadrant& out) {
-  std::string s;
-  for (char c : text) if (!std::isspace(static_cast<unsigned char>(c))) s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (s == "all" || s.empty()) { out = Quadrant{}; return true; }
-  int sign = 1;
-  if (s[0] == '+' || s[0] == '-') { sign = s[0] == '-' ? -1 : 1; s = s.substr(1); }
-  if (s.size() != 1 || s[0] < 'x' || s[0] > 'z') return false;
-  out = Quadrant{s[0] - 'x', sign};
-  return true;
-}
-
 namespace {
 
 constexpr double kTwoPi = 2 * M_PI;

@@ -18,6 +18,8 @@
 // shortest plane section, kept as a lower bound of every planar path.
 #pragma once
 
+#include "myoknee/model/path.h"
+
 #include <SimTKcommon/SmallMatrix.h>
 
 #include <string>
@@ -26,15 +28,8 @@ namespace myoknee::muscle {
 
 enum class WrapStatus { NoWrap, InsideRadius, Wrapped, Mandatory };
 
-/// Quadrant constraint: axis 0/1/2 (x/y/z) and sign ±1, or sign 0 for "all".
-struct Quadrant {
-  int axis = 0;
-  int sign = 0;
-};
-
-/// Parses OpenSim's quadrant strings ("all", "x", "+x", "-x", ..., case-insensitive); returns
-/// false for anything else.
-bool parseQuadrant(const std::string& text, Quadrant& out);
+using model::parseQuadrant;
+using model::Quadrant;
 
 /// Result of one wrap, in the wrap frame: tangent points r1 (after P) and r2 (before Q) and the
 /// length of the surface curve between them (m).

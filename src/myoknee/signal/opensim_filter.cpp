@@ -2,7 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/signal/filtfilt.h"
-#include "myoknee/signal/gcv_spline.h"
+#include "myoknee/model/gcv_spline.h"
 
 #include <algorithm>
 #include <cmath>
@@ -154,7 +154,7 @@ FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Ei
     Eigen::MatrixXd resampled(static_cast<Eigen::Index>(t.size()), columns.cols());
     for (Eigen::Index c = 0; c < columns.cols(); ++c) {
       std::vector<double> y(out.columns.col(c).data(), out.columns.col(c).data() + np);
-      const GCVSpline spline(5, out.time, y);
+      const model::GCVSpline spline(5, out.time, y);
       for (size_t i = 0; i < t.size(); ++i) resampled(static_cast<Eigen::Index>(i), c) = spline.calc(t[i]);
     }
     out.time = std::move(t);
@@ -184,7 +184,7 @@ SplinedKinematics splineKinematicsLikeOpenSim(const std::vector<double>& time, c
   for (Eigen::Index c = 0; c < nc; ++c) {
     for (Eigen::Index i = 0; i < rows; ++i) y[i] = table.columns(i, c);
     // GCVSplineSet(5, storage): quintic, error variance 0.
-    const GCVSpline spline(5, table.time, y);
+    const model::GCVSpline spline(5, table.time, y);
     for (Eigen::Index i = 0; i < nt; ++i) {
       out.q(i, c) = spline.calc(at[i], 0);
       out.qdot(i, c) = spline.calc(at[i], 1);

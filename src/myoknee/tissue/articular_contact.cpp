@@ -46,10 +46,10 @@ struct Accumulator {
 };
 
 /// Tries one target triangle in double precision; true when it is hit within [lo, hi].
-bool tryTriangle(const ContactMesh& target, int t, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double lo,
-                 double hi, double slack, RayHit& hit) {
+bool tryTriangle(const model::ContactMesh& target, int t, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double lo,
+                 double hi, double slack, model::RayHit& hit) {
   const auto& tri = target.triangles[t];
-  if (!intersectTriangle(o, dir, target.vertices[tri[0]], target.vertices[tri[1]], target.vertices[tri[2]], slack, hit))
+  if (!model::intersectTriangle(o, dir, target.vertices[tri[0]], target.vertices[tri[1]], target.vertices[tri[2]], slack, hit))
     return false;
   if (hit.distance < lo || hit.distance > hi) return false;
   hit.triangle = t;
@@ -58,22 +58,13 @@ bool tryTriangle(const ContactMesh& target, int t, const Eigen::Vector3d& o, con
 
 }  // namespace
 
-void ContactPairState::resize(int n) {
-  hitTriangle.assign(n, -1);
-  depth.assign(n, 0.0);
-  pressure.assign(n, 0.0);
-  energy.assign(n, 0.0);
-  pressureSlope.assign(n, 0.0);
-  depthGradient.assign(n, Vector6d::Zero());
-}
-
-void calcArticularContact(const ContactPairParameters& pair, const ContactMesh& casting, const ContactMesh& target,
+void calcArticularContact(const ContactPairParameters& pair, const model::ContactMesh& casting, const model::ContactMesh& target,
                           const Eigen::Isometry3d& X_TC, const ContactOptions& options, ContactPairState& state) {
   const int nc = casting.numTriangles();
   const Eigen::Matrix3d R_TC = X_TC.linear();
   const Eigen::Vector3d p_TC = X_TC.translation();
   const double lo = pair.minProximity, hi = pair.maxProximity;
-  std::array<Accumulator, kNumContactRegions> regions;
+  std::array<Accumulator, model::kNumContactRegions> regions;
   Accumulator total;
   Matrix6d K = Matrix6d::Zero();
   state.coherentHits = 0;
@@ -86,7 +77,7 @@ void calcArticularContact(const ContactPairParameters& pair, const ContactMesh& 
     const Eigen::Vector3d dir = -(R_TC * n);
 
     // Cached triangle, then its neighbours, then the BVH.
-    RayHit hit;
+    model::RayHit hit;
     bool found = false;
     const int prev = options.temporalCoherence ? state.hitTriangle[i] : -1;
     if (prev >= 0) {
@@ -98,7 +89,7 @@ void calcArticularContact(const ContactPairParameters& pair, const ContactMesh& 
     if (!found) {
       ++state.bvhQueries;
       // Embree takes t ≥ 0: start the ray at d = min and shift the distance back.
-      RayHit coarse;
+      model::RayHit coarse;
       if (target.bvh->intersect(o + lo * dir, dir, 0.0, hi - lo, coarse))
         found = tryTriangle(target, coarse.triangle, o, dir, lo - 1e-9, hi + 1e-9, 1e-4, hit);
     }
@@ -140,11 +131,11 @@ void calcArticularContact(const ContactPairParameters& pair, const ContactMesh& 
     const Eigen::Vector3d f = -r.pressure * A * n;
     total.add(c, f, d, r.pressure, A, state.energy[i]);
     const std::uint8_t bits = casting.regions[i];
-    for (int k = 0; k < kNumContactRegions; ++k)
+    for (int k = 0; k < model::kNumContactRegions; ++k)
       if (bits & (1u << k)) regions[k].add(c, f, d, r.pressure, A, state.energy[i]);
   }
   total.finish(state.total);
-  for (int k = 0; k < kNumContactRegions; ++k) regions[k].finish(state.regional[k]);
+  for (int k = 0; k < model::kNumContactRegions; ++k) regions[k].finish(state.regional[k]);
   state.stiffness = K;
 }
 

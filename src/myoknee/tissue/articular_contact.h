@@ -8,7 +8,8 @@
 // points (see contactWrenchOnTarget).
 #pragma once
 
-#include "myoknee/tissue/contact_mesh.h"
+#include "myoknee/model/contact_mesh.h"
+#include "myoknee/model/contact_state.h"
 #include "myoknee/tissue/elastic_foundation.h"
 
 #include <Eigen/Core>
@@ -21,51 +22,13 @@
 
 namespace myoknee::tissue {
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using model::Matrix6d;
+using model::Vector6d;
 
-/// The properties of the force element (not of the meshes).
-struct ContactPairParameters {
-  std::string name;
-  FoundationLaw law = FoundationLaw::Linear;
-  bool lumped = true;            ///< use_lumped_contact_model
-  double minProximity = 0;       ///< [m]; rays hitting at d < min count as no hit
-  double maxProximity = 0.01;    ///< [m]; rays hitting at d > max count as no hit
-};
+using model::ContactPairParameters;
 
-/// Resultants of the contacting triangles of a region (or of the whole mesh), in C.
-struct ContactSummary {
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< Σ p·A·(−n) on the casting body [N]
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  ///< Σ c × p·A·(−n), about C's origin [N·m]
-  Eigen::Vector3d centerOfPressure = Eigen::Vector3d::Constant(std::nan(""));   ///< Σ p·A·c / Σ p·A; NaN without contact
-  Eigen::Vector3d centerOfProximity = Eigen::Vector3d::Constant(std::nan(""));  ///< Σ d·A·c / Σ d·A
-  double contactArea = 0;                          ///< Σ A where p > 0 [m²]
-  double meanProximity = 0, maxProximity = 0;      ///< over contacting triangles [m]
-  double meanPressure = 0, maxPressure = 0;        ///< over contacting triangles [Pa]
-  double energy = 0;                               ///< Σ U [J]
-  int numContacting = 0;
-};
-
-/// Per-thread buffers of one pair, sized once for the casting mesh (no allocation per frame).
-struct ContactPairState {
-  ContactPairState() = default;
-  explicit ContactPairState(const ContactMesh& casting) { resize(casting.numTriangles()); }
-  void resize(int numCastingTriangles);
-
-  std::vector<int> hitTriangle;         ///< target triangle hit last time (−1: none): temporal coherence
-  std::vector<double> depth;            ///< proximity d per casting triangle [m] (0 without a hit)
-  std::vector<double> pressure;         ///< [Pa]
-  std::vector<double> energy;           ///< U per triangle [J]
-  std::vector<double> pressureSlope;    ///< dp/dd [Pa/m]
-  std::vector<Vector6d> depthGradient;  ///< ∂d/∂(δθ, δp) per triangle (filled when the stiffness is asked)
-  ContactSummary total;
-  std::array<ContactSummary, kNumContactRegions> regional;
-  /// ∂(moment, force)/∂(δθ, δp): the change of (total.moment, total.force) when the casting frame
-  /// moves by X_TC ← X_TC·(Rot(δθ), δp), δθ and δp in C (rotation first, SimTK SpatialVec order).
-  Matrix6d stiffness = Matrix6d::Zero();
-  int coherentHits = 0;  ///< rays resolved by the cached triangle or its neighbours
-  int bvhQueries = 0;    ///< rays that went to the BVH
-};
+using model::ContactPairState;
+using model::ContactSummary;
 
 struct ContactOptions {
   bool temporalCoherence = true;  ///< try the cached triangle and its neighbours first
@@ -80,7 +43,7 @@ struct ContactOptions {
 /// ∂d_i/∂δθ = (x_i × m_i)/(m_i·n_i), ∂d_i/∂δp = m_i/(m_i·n_i), and
 /// K = Σ_i (dp/dd)_i·A_i·[c_i × (−n_i); −n_i]·(∂d_i/∂δ)ᵀ (hit triangles held fixed).
 /// Writes every field of `state`.
-void calcArticularContact(const ContactPairParameters& pair, const ContactMesh& casting, const ContactMesh& target,
+void calcArticularContact(const ContactPairParameters& pair, const model::ContactMesh& casting, const model::ContactMesh& target,
                           const Eigen::Isometry3d& X_TC, const ContactOptions& options, ContactPairState& state);
 
 /// The wrench (moment about T's origin, force; in T) that the pair applies to the target body,

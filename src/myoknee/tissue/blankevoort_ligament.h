@@ -2,16 +2,11 @@
 // conventions (../shared/specs/comak-jam.md §4). Pure functions of a few numbers.
 #pragma once
 
+#include "myoknee/model/tissue_parameters.h"
+
 namespace myoknee::tissue {
 
-/// k: linear stiffness in N per unit strain; l0: slack length (m); transitionStrain ε_t;
-/// damping c in N·s per unit strain.
-struct BlankevoortParameters {
-  double linearStiffness = 1.0;
-  double slackLength = 1.0;
-  double transitionStrain = 0.06;
-  double dampingCoefficient = 0.003;
-};
+using model::BlankevoortParameters;
 
 struct LigamentForce {
   double spring = 0, damping = 0, total = 0;  ///< N, tension positive

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "myoknee/model/data.h"
+#include "myoknee/tissue/articular_contact.h"
 
 namespace myoknee::tissue {
 

@@ -14,9 +14,11 @@
 // thickness) they continue along their tangent (C¹), so that a deep ray gives a large finite force.
 #pragma once
 
+#include "myoknee/model/tissue_parameters.h"
+
 namespace myoknee::tissue {
 
-enum class FoundationLaw { Linear, Nonlinear };
+using model::FoundationLaw;
 
 /// Pressure p [Pa], its derivative dp/dd [Pa/m] and the energy per unit area U/A [J/m²].
 struct FoundationResponse {

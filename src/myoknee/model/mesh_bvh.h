@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-namespace myoknee::tissue {
+namespace myoknee::model {
 
 /// A ray hit: the triangle, the signed distance along the ray and the barycentric coordinates.
 struct RayHit {
@@ -44,4 +44,4 @@ class MeshBvh {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace myoknee::tissue
+}  // namespace myoknee::model

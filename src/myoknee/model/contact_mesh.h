@@ -2,8 +2,8 @@
 // elastic-layer properties (uniform or variable thickness) and the BVH used for ray casting.
 #pragma once
 
-#include "myoknee/io/mesh.h"
-#include "myoknee/tissue/mesh_bvh.h"
+#include "myoknee/model/triangle_mesh.h"
+#include "myoknee/model/mesh_bvh.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace myoknee::tissue {
+namespace myoknee::model {
 
 /// Elastic-layer properties of a contact mesh (SI units).
 struct ContactMeshProperties {
@@ -55,7 +55,7 @@ struct ContactMesh {
 /// its d > max → min is a defect: here d > max → max). Throws InputError naming the mesh and the
 /// file for a degenerate triangle (zero area), for no triangles, or for variable thickness
 /// without a back mesh.
-ContactMesh buildContactMesh(const std::string& name, const io::TriangleMesh& mesh,
-                             const ContactMeshProperties& properties, const io::TriangleMesh* back = nullptr);
+ContactMesh buildContactMesh(const std::string& name, const model::TriangleMesh& mesh,
+                             const ContactMeshProperties& properties, const model::TriangleMesh* back = nullptr);
 
-}  // namespace myoknee::tissue
+}  // namespace myoknee::model

@@ -1,4 +1,4 @@
-#include "myoknee/tissue/mesh_bvh.h"
+#include "myoknee/model/mesh_bvh.h"
 
 #include <embree3/rtcore.h>
 
@@ -7,7 +7,7 @@
 #include <mutex>
 #include <stdexcept>
 
-namespace myoknee::tissue {
+namespace myoknee::model {
 namespace {
 
 /// One Embree device for the process (devices are heavy; scenes on it are independent).
@@ -100,4 +100,4 @@ bool MeshBvh::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
   return true;
 }
 
-}  // namespace myoknee::tissue
+}  // namespace myoknee::model

@@ -1,6 +1,6 @@
 // Contact meshes: normals, areas, centres, regions and neighbours of a known grid; variable
 // thickness from a back mesh, clamped; bad meshes are InputErrors.
-#include "myoknee/tissue/contact_mesh.h"
+#include "myoknee/model/contact_mesh.h"
 
 #include "contact_fixtures.h"
 #include "shared_data.h"
@@ -10,7 +10,7 @@
 #include <algorithm>
 
 using namespace myoknee;
-using namespace myoknee::tissue;
+using namespace myoknee::model;
 
 TEST(ContactMesh, GeometryOfAGrid) {
   const ContactMesh m = buildContactMesh("plane", test::planeMesh(0.01, 4), {});
@@ -36,7 +36,7 @@ TEST(ContactMesh, GeometryOfAGrid) {
 
 TEST(ContactMesh, VariableThicknessFromTheBackMesh) {
   // Back mesh: a plane 4 mm below the surface, tilted so that the thickness varies along x.
-  io::TriangleMesh back = test::planeMesh(0.02, 8);
+  model::TriangleMesh back = test::planeMesh(0.02, 8);
   for (auto& v : back.vertices) v.y() = -0.004 + 0.1 * v.x();
   ContactMeshProperties p;
   p.useVariableThickness = true;
@@ -48,7 +48,7 @@ TEST(ContactMesh, VariableThicknessFromTheBackMesh) {
     EXPECT_NEAR(m.thickness[t], expected, 1e-12) << t;
   }
   // Deeper than max → max (JAM sets min there); a miss → min.
-  io::TriangleMesh far = back;
+  model::TriangleMesh far = back;
   for (auto& v : far.vertices) v.y() = -0.05;
   EXPECT_NEAR(buildContactMesh("s", test::planeMesh(0.01, 4), p, &far).thickness[0], 0.005, 1e-15);
   for (auto& v : far.vertices) v.y() = +0.05;
@@ -56,7 +56,7 @@ TEST(ContactMesh, VariableThicknessFromTheBackMesh) {
 }
 
 TEST(ContactMesh, BadMeshesAreInputErrors) {
-  io::TriangleMesh degenerate;
+  model::TriangleMesh degenerate;
   degenerate.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   degenerate.triangles = {{0, 1, 2}};
   degenerate.source = "flat.stl";

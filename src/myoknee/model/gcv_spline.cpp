@@ -1,4 +1,4 @@
-#include "myoknee/signal/gcv_spline.h"
+#include "myoknee/model/gcv_spline.h"
 
 #include "myoknee/error.h"
 
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <string>
 
-namespace myoknee::signal {
+namespace myoknee::model {
 namespace {
 
 constexpr int kMaxOrder = 8;  // 2m for the heptic spline
@@ -175,4 +175,4 @@ double GCVSpline::calc(double t, int order) const {
 static_assert(fallingFactorial(5, 2) == 20.0);
 static_assert(kMaxOrder == 8);
 
-}  // namespace myoknee::signal
+}  // namespace myoknee::model

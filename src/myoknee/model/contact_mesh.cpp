@@ -1,4 +1,4 @@
-#include "myoknee/tissue/contact_mesh.h"
+#include "myoknee/model/contact_mesh.h"
 
 #include "myoknee/error.h"
 
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace myoknee::tissue {
+namespace myoknee::model {
 namespace {
 
 /// Triangles that share a vertex with each triangle (itself excluded), as CSR arrays.
@@ -34,8 +34,8 @@ void buildNeighbours(ContactMesh& m) {
 
 }  // namespace
 
-ContactMesh buildContactMesh(const std::string& name, const io::TriangleMesh& mesh,
-                             const ContactMeshProperties& properties, const io::TriangleMesh* back) {
+ContactMesh buildContactMesh(const std::string& name, const model::TriangleMesh& mesh,
+                             const ContactMeshProperties& properties, const model::TriangleMesh* back) {
   ContactMesh m;
   m.name = name;
   m.file = mesh.source;
@@ -94,4 +94,4 @@ ContactMesh buildContactMesh(const std::string& name, const io::TriangleMesh& me
   return m;
 }
 
-}  // namespace myoknee::tissue
+}  // namespace myoknee::model

@@ -1,6 +1,6 @@
-// signal::GCVSpline: OpenSim's GCVSpline (error variance 0) — interpolating natural spline.
+// model::GCVSpline: OpenSim's GCVSpline (error variance 0) — interpolating natural spline.
 #include "myoknee/error.h"
-#include "myoknee/signal/gcv_spline.h"
+#include "myoknee/model/gcv_spline.h"
 
 #include "simbody_spline_oracle.h"
 
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-using myoknee::signal::GCVSpline;
+using myoknee::model::GCVSpline;
 
 namespace {
 

@@ -29,9 +29,8 @@
 #pragma once
 
 #include <vector>
-#include <vector>
 
-namespace myoknee::signal {
+namespace myoknee::model {
 
 /// Interpolating natural spline of degree 1, 3, 5 or 7 through (x, y): OpenSim's GCVSpline with
 /// error variance 0. Immutable after construction; calc() is thread-safe and allocation-free.
@@ -61,4 +60,4 @@ class GCVSpline {
   std::vector<double> anchor_, invH_, coef_;
 };
 
-}  // namespace myoknee::signal
+}  // namespace myoknee::model

@@ -1,5 +1,5 @@
 // Ray casting: Möller–Trumbore in double precision and the Embree BVH agree on a known mesh.
-#include "myoknee/tissue/mesh_bvh.h"
+#include "myoknee/model/mesh_bvh.h"
 
 #include "contact_fixtures.h"
 
@@ -8,7 +8,7 @@
 #include <limits>
 
 using namespace myoknee;
-using namespace myoknee::tissue;
+using namespace myoknee::model;
 
 TEST(MeshBvh, MollerTrumboreGivesSignedDistanceAndBarycentrics) {
   const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
@@ -25,7 +25,7 @@ TEST(MeshBvh, MollerTrumboreGivesSignedDistanceAndBarycentrics) {
 }
 
 TEST(MeshBvh, FindsTheTriangleUnderEveryPointOfAPlane) {
-  const io::TriangleMesh plane = test::planeMesh(0.01, 10);
+  const model::TriangleMesh plane = test::planeMesh(0.01, 10);
   const MeshBvh bvh(plane.vertices, plane.triangles);
   int agreed = 0;
   for (int i = 0; i < 50; ++i) {
