@@ -9,6 +9,7 @@
 #include "myoknee/mechanics/inverse_kinematics.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/model/data.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -105,7 +106,7 @@ TEST(InverseKinematics, ResidualJacobianWithCouplerMatchesFiniteDifferences) {
     worst = std::max(worst, (fd - J.col(k)).lpNorm<Eigen::Infinity>());
   }
   std::printf("marker Jacobian with coupler vs central differences: max |diff| = %.3g m/rad\n", worst);
-  EXPECT_LT(worst, 1e-7);
+  EXPECT_LT(worst, 1e-9);  // achieved 1.7e-10 (the differences' truncation and round-off)
 }
 
 TEST(InverseKinematics, RecoversExactCoordinatesOnDemoModel) {
@@ -125,10 +126,10 @@ TEST(InverseKinematics, RecoversExactCoordinatesOnDemoModel) {
     const Eigen::VectorXd q = qSolved.row(r).transpose();
     worst = std::max(worst, (q - qTrue.row(r).transpose()).lpNorm<Eigen::Infinity>());
   }
-  std::printf("noise-free demo IK: max |q - q_true| = %.3g (rad or m), max iterations %d (first frame %d)\n", worst, maxIter,
-              res.status[0].iterations);
-  EXPECT_LT(worst, 1e-6);
-  EXPECT_LT(res.markerErrors.data.col(2).maxCoeff(), 1e-8);
+  std::printf("noise-free demo IK: max |q - q_true| = %.3g (rad or m), max marker error %.3g m, max iterations %d (first frame %d)\n",
+              worst, res.markerErrors.data.col(2).maxCoeff(), maxIter, res.status[0].iterations);
+  EXPECT_LT(worst, 1e-10);  // achieved 1.9e-12
+  EXPECT_LT(res.markerErrors.data.col(2).maxCoeff(), 1e-12);  // achieved 2e-13 m
 }
 
 TEST(InverseKinematics, NoisyMarkersGivePlausibleCoordinatesAndKeepBounds) {
@@ -157,8 +158,8 @@ TEST(InverseKinematics, NoisyMarkersGivePlausibleCoordinatesAndKeepBounds) {
   }
   std::printf("1 mm noise demo IK: max angle error %.3f deg, max translation error %.2f mm, mean RMS %.3f mm\n", worstAngle,
               1e3 * worstTrans, 1e3 * res.markerErrors.data.col(1).mean());
-  EXPECT_LT(worstAngle, 3.0);
-  EXPECT_LT(worstTrans, 0.003);
+  EXPECT_LT(worstAngle, 2.0);     // achieved 1.16°
+  EXPECT_LT(worstTrans, 0.0025);  // achieved 1.69 mm
   // The RMS marker error of a least-squares fit to 1 mm (SD per axis) noise: below sqrt(3) mm.
   EXPECT_LT(res.markerErrors.data.col(1).mean(), 0.0018);
 }
@@ -255,53 +256,99 @@ TEST(InverseKinematicsReference, JamWalkingMarkerErrorsAtOpenSimCoordinates) {
     dRms = std::max(dRms, std::abs(ours.data(r, 1) - j.referenceErrors.data(r, 1)));
     dMax = std::max(dMax, std::abs(ours.data(r, 2) - j.referenceErrors.data(r, 2)));
   }
-  std::printf("jam-walking, %ld frames: max |dRMS| = %.4f mm, max |dmax| = %.4f mm, max |dtotal| = %.3g m^2\n",
-              static_cast<long>(ours.rows()), 1e3 * dRms, 1e3 * dMax, dTotal);
+  std::printf("jam-walking, %ld frames: max |dRMS| = %.3g m, max |dmax| = %.3g m, max |dtotal| = %.3g m^2\n",
+              static_cast<long>(ours.rows()), dRms, dMax, dTotal);
   std::printf("frame 0: ours total %.8f RMS %.8f max %.8f; OpenSim %.8f %.8f %.8f\n", ours.data(0, 0), ours.data(0, 1),
               ours.data(0, 2), j.referenceErrors.data(0, 0), j.referenceErrors.data(0, 1), j.referenceErrors.data(0, 2));
-  EXPECT_LT(dRms, 1e-4);
-  EXPECT_LT(dMax, 1e-4);
+  MYOKNEE_FIGURE("worst_rms_difference_m", dRms);
+  MYOKNEE_FIGURE("worst_max_difference_m", dMax);
+  // Achieved 5.2e-9 m (RMS), 1.2e-8 m (max), 5.5e-9 m²: the reference's 8 decimals, and those of
+  // the coordinates it was computed from.
+  EXPECT_LT(dRms, 2e-8);
+  EXPECT_LT(dMax, 5e-8);
+  EXPECT_LT(dTotal, 2e-8);
 }
 
-TEST(InverseKinematicsReference, JamWalkingOurCostIsNotAboveOpenSims) {
+TEST(InverseKinematicsReference, JamWalkingFromTheDefaultPoseReachesOpenSimsMarkerErrors) {
   MYOKNEE_REQUIRE_DATA("jam-walking/model/lenhart2015.osim");
-  MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml");
+  MYOKNEE_REQUIRE_DATA("jam-walking/reference/results/comak-inverse-kinematics/walking_ik_marker_errors.sto");
   // The reference .mot does not follow COMAK's secondary coupler functions (knee_tx_r differs by
   // 2 cm from the spline at frame 0; the patella stays at its defaults, which it would only do if
   // it were free and unobserved), so the reference IK ran with free secondary coordinates:
-  // solve the same problem.
+  // solve the same problem. The whole trial as the tool runs it, away from OpenSim's answer:
+  // frame 0 from the model's default pose (pelvis at the origin, 55 deg or m from OpenSim's
+  // coordinates), each next frame from our previous solution.
   JamWalking j = loadJamWalking(false);
+  const auto res = mechanics::runInverseKinematics(*j.model, j.markers, j.problem, j.reference.time.front(), j.reference.time.back());
+  ASSERT_EQ(res.markerErrors.rows(), j.referenceErrors.rows());
+  const Eigen::Index n = res.markerErrors.rows();
   model::Data d(*j.model);
   mechanics::IKWorkspace ws(*j.model, j.problem);
-  const int nc = j.model->numCoordinates();
-  Eigen::VectorXd worst = Eigen::VectorXd::Zero(nc);
-  double worstRatio = 0;
   const Eigen::MatrixXd qReference = mechanics::coordinatesFromTable(*j.model, j.reference);
-  for (int r : {0, 60, 120, 240, 360, 472}) {
+  double startAway = 0;
+  for (int k : ws.free)
+    startAway = std::max(startAway, std::abs(j.model->coordinates()[k].defaultValue - qReference(0, k)) * degreesOrMetres(j.model->coordinates()[k]));
+  int converged = 0, lower = 0;
+  double dRms = 0, dMax = 0, rmsExcess = -1, worstRatioAfterFirst = 0, ratioFirst = 0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    converged += res.status[r].converged;
+    dRms = std::max(dRms, std::abs(res.markerErrors.data(r, 1) - j.referenceErrors.data(r, 1)));
+    dMax = std::max(dMax, std::abs(res.markerErrors.data(r, 2) - j.referenceErrors.data(r, 2)));
+    rmsExcess = std::max(rmsExcess, res.markerErrors.data(r, 1) - j.referenceErrors.data(r, 1));
+    d.q = qReference.row(r).transpose();
+    const Eigen::Index f = mechanics::frameRange(j.markers, j.reference.time[r], j.reference.time[r]).first;
+    const double ratio = res.status[r].cost / mechanics::calcIKCost(*j.model, d, j.problem, j.markers, f);
+    (r == 0 ? ratioFirst : worstRatioAfterFirst) = std::max(r == 0 ? ratioFirst : worstRatioAfterFirst, ratio);
+    lower += ratio < 1;
+  }
+  std::printf("jam-walking IK, %ld frames, frame 0 started %.1f deg or m from OpenSim's answer: %d converged; cost / OpenSim's "
+              "cost %.7f at frame 0, at most %.7f after it (lower at %d frames); marker RMS at most %.3g m above OpenSim's, "
+              "max |dRMS| %.3g m, max |dmax| %.3g m\n", static_cast<long>(n), startAway, converged, ratioFirst,
+              worstRatioAfterFirst, lower, rmsExcess, dRms, dMax);
+  MYOKNEE_FIGURE("start_away", startAway);
+  MYOKNEE_FIGURE("converged", converged);
+  MYOKNEE_FIGURE("cost_ratio_frame_0", ratioFirst);
+  MYOKNEE_FIGURE("worst_cost_ratio_after_frame_0", worstRatioAfterFirst);
+  MYOKNEE_FIGURE("frames_below_opensims_cost", lower);
+  MYOKNEE_FIGURE("rms_excess_m", rmsExcess);
+  MYOKNEE_FIGURE("worst_rms_difference_m", dRms);
+  MYOKNEE_FIGURE("worst_max_difference_m", dMax);
+  // OpenSim stopped at its ik_accuracy of 1e-5: from frame 1 on our minimum is below its cost
+  // (the marker errors differ by up to 0.17 mm RMS, 2.6 mm max, mostly through the poorly observed
+  // forearm rotations). Frame 0, from the default pose, ends in a neighbouring minimum 0.16 % above.
+  EXPECT_GT(startAway, 10.0);
+  EXPECT_EQ(converged, n);
+  EXPECT_LT(worstRatioAfterFirst, 1.0);
+  EXPECT_EQ(lower, n - 1);
+  EXPECT_LT(ratioFirst, 1.003);
+  EXPECT_LT(rmsExcess, 1e-4);
+  EXPECT_LT(dRms, 3e-4);
+  EXPECT_LT(dMax, 5e-3);
+
+  // OpenSim's answer polished by our solver (started at it) is the minimum the trial reached from
+  // the default pose: the same marker errors.
+  double worstPolished = 0, worstPolishedRatio = 0;
+  for (int r : {60, 120, 240, 360, 472}) {
     const Eigen::VectorXd qRef = qReference.row(r).transpose();
     const Eigen::Index f = mechanics::frameRange(j.markers, j.reference.time[r], j.reference.time[r]).first;
     d.q = qRef;
     const double costRef = mechanics::calcIKCost(*j.model, d, j.problem, j.markers, f);
     d.q = qRef;
-    const auto t0 = std::chrono::steady_clock::now();
     const mechanics::FrameStatus st = mechanics::solveIKFrame(*j.model, d, j.problem, ws, j.markers, f);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("frame %3d: OpenSim cost %.6e, ours %.6e (ratio %.5f), converged %d in %d iterations, %.2f ms\n", r, costRef,
-                st.cost, st.cost / costRef, st.converged, st.iterations, ms);
-    EXPECT_TRUE(st.converged);
-    worstRatio = std::max(worstRatio, st.cost / costRef);
-    for (const char* n : {"ankle_flex_l", "subt_angle_l", "pro_sup_l", "ankle_flex_r"}) {
-      const auto& c = j.model->coordinate(*j.model->findCoordinate(n));
-      const int i = j.model->findCoordinate(n)->value;
-      std::printf("    %s ours %.3f ref %.3f range [%.2f %.2f] deg\n", n, d.q[i] / kDeg, qRef[i] / kDeg, c.rangeMin / kDeg, c.rangeMax / kDeg);
-    }
-    for (int i = 0; i < nc; ++i)
-      worst[i] = std::max(worst[i], std::abs(d.q[i] - qRef[i]) * degreesOrMetres(j.model->coordinates()[i]));
+    EXPECT_TRUE(st.converged) << r;
+    const mechanics::MarkerErrors e = mechanics::calcMarkerErrors(*j.model, d, j.problem, j.markers, f);
+    const double diff = std::max(std::abs(e.rms - res.markerErrors.data(r, 1)), std::abs(e.max - res.markerErrors.data(r, 2)));
+    std::printf("  frame %3d: OpenSim cost %.8e, polished %.8e (ratio %.7f, %d iterations); marker RMS / max polished %.8f / "
+                "%.8f, trial %.8f / %.8f m\n", r, costRef, st.cost, st.cost / costRef, st.iterations, e.rms, e.max,
+                res.markerErrors.data(r, 1), res.markerErrors.data(r, 2));
+    worstPolished = std::max(worstPolished, diff);
+    worstPolishedRatio = std::max(worstPolishedRatio, st.cost / costRef);
   }
-  std::printf("largest |ours - OpenSim| per coordinate over those frames (deg or m):\n");
-  for (int i = 0; i < nc; ++i)
-    if (worst[i] > 1e-3) std::printf("  %s %.4f\n", j.model->coordinates()[i].name.c_str(), worst[i]);
-  EXPECT_LE(worstRatio, 1.0 + 1e-4);
+  std::printf("  OpenSim's answer polished vs the trial from the default pose: marker RMS and max to %.3g m, cost ratio <= %.7f\n",
+              worstPolished, worstPolishedRatio);
+  MYOKNEE_FIGURE("polished_vs_trial_m", worstPolished);
+  EXPECT_LT(worstPolished, 1e-9);
+  EXPECT_LT(worstPolishedRatio, 1.0);
 }
 
 TEST(InverseKinematicsReference, JamWalkingMarkerJacobianMatchesFiniteDifferences) {
@@ -330,7 +377,7 @@ TEST(InverseKinematicsReference, JamWalkingMarkerJacobianMatchesFiniteDifference
     worst = std::max(worst, err);
   }
   std::printf("lenhart2015 marker Jacobian vs central differences: max |diff| = %.3g\n", worst);
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst, 2e-9);  // achieved 2.7e-10
 }
 
 TEST(InverseKinematicsReference, PsOurIKAgainstOpenSimKinematics) {
@@ -375,7 +422,9 @@ TEST(InverseKinematicsReference, PsOurIKAgainstOpenSimKinematics) {
     std::printf("  %-20s %.4f\n", c.name.c_str(), std::sqrt(s / ref.rows()));
   }
   EXPECT_EQ(notConverged, 0);
-  // Unknown weights and tasks behind the reference: only require that our optimum is not
-  // worse than the reference coordinates under our own (unit-weight) cost.
-  EXPECT_LE(worstExcess, 1e-6);
+  // Unknown weights and tasks behind the reference: only require that our optimum is below the
+  // reference coordinates' cost under our own (unit-weight) cost; it is at every frame by at least
+  // 5.8 %.
+  MYOKNEE_FIGURE("worst_cost_excess", worstExcess);
+  EXPECT_LT(worstExcess, -0.03);
 }
