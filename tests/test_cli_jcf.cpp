@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 namespace fs = std::filesystem;
 using myoknee::test::dataPath;
 using myoknee::test::readText;
@@ -30,9 +33,22 @@ TEST(Cli, JcfOnPsWritesReactionLoadsAndKneeContact) {
   const auto loads = myoknee::io::readSto((dir / "out" / "JointReaction_ReactionLoads.sto").string());
   EXPECT_GE(loads.column("walker_knee_l_on_tibia_l_in_tibia_l_fy"), 0);
   EXPECT_GE(loads.column("back_on_torso_in_torso_pz"), 0);
+  // The forces file has a column for every muscle and actuator: no actuator is taken as 0.
+  EXPECT_EQ(r.output.find("has no column"), std::string::npos) << r.output;
+  // The written knee reaction is the library's, against OpenSim 3.3's (JointReaction.PsReference…:
+  // fz 0.728 N RMSE, the other components 0.034 N at most).
+  const auto ref = myoknee::io::readSto(dataPath("ps/reference-opensim/PS_ngait_og_ss1_JointReaction_ReactionLoads.sto"));
+  ASSERT_EQ(loads.rows(), ref.rows());
+  for (const char* c : {"fx", "fy", "fz"}) {
+    const std::string label = std::string("walker_knee_l_on_tibia_l_in_tibia_l_") + c;
+    const double rmse = std::sqrt((loads.data.col(loads.requireColumn(label)) - ref.data.col(ref.requireColumn(label))).squaredNorm() / ref.rows());
+    std::printf("myoknee jcf ss1 %s vs OpenSim 3.3: RMSE %.3f N\n", label.c_str(), rmse);
+    EXPECT_LT(rmse, c[1] == 'z' ? 1.5 : 0.08) << label;
+  }
   const auto contact = myoknee::io::readSto((dir / "out" / "knee_contact_forces.sto").string());
   const int total = contact.requireColumn("walker_knee_l_F_total"), totalBw = contact.requireColumn("walker_knee_l_F_total_BW");
-  EXPECT_NEAR(contact.data(40, total) / contact.data(40, totalBw), 75.0 * 9.80665, 1.0);  // GC5 is 75 kg
+  // GC5 is 75 kg: the BW column is the total over 75 g (to the file's digits).
+  EXPECT_NEAR(contact.data(40, total) / contact.data(40, totalBw), 75.0 * 9.80665, 1e-4 * 75.0 * 9.80665);
   const std::string text = readText(dir / "out" / "knee_contact_forces.sto");
   EXPECT_NE(text.find("method=Winby2009 medial_distance=0.02 m lateral_distance=0.02 m"), std::string::npos) << text.substr(0, 800);
   // Again without --overwrite: refused; with it: replaced.
@@ -47,14 +63,29 @@ TEST(Cli, JcfRejectsAMissingMuscleColumnAndTimesOutsideTheCoordinates) {
   const int c = forces.requireColumn("vasmed_l");
   forces.labels[static_cast<size_t>(c)] = "vasmed_l_renamed";
   myoknee::io::writeSto(forces, (dir / "missing.sto").string());
+  const int c2 = forces.requireColumn("recfem_l");
+  forces.labels[static_cast<size_t>(c2)] = "recfem_l_renamed";
+  myoknee::io::writeSto(forces, (dir / "missing2.sto").string());
+  forces.labels[static_cast<size_t>(c2)] = "recfem_l";
   forces.labels[static_cast<size_t>(c)] = "vasmed_l";
   for (double& t : forces.time) t += 5;
   myoknee::io::writeSto(forces, (dir / "late.sto").string());
 
   const RunResult missing = runJcf(dir, (dir / "missing.sto").string(), (dir / "a").string());
   EXPECT_EQ(missing.exitCode, 2) << missing.output;
-  EXPECT_NE(missing.output.find("missing: vasmed_l"), std::string::npos) << missing.output;
+  // Exactly the one muscle the file lacks is named.
+  const size_t at = missing.output.find("missing: ");
+  ASSERT_NE(at, std::string::npos) << missing.output;
+  const std::string named = missing.output.substr(at + 9, missing.output.find_first_of("\n", at) - at - 9);
+  EXPECT_EQ(named, "vasmed_l") << missing.output;
   EXPECT_FALSE(fs::exists(dir / "a" / "JointReaction_ReactionLoads.sto"));
+  const RunResult missing2 = runJcf(dir, (dir / "missing2.sto").string(), (dir / "a2").string());
+  EXPECT_EQ(missing2.exitCode, 2) << missing2.output;
+  const size_t at2 = missing2.output.find("missing: ");
+  ASSERT_NE(at2, std::string::npos) << missing2.output;
+  const std::string named2 = missing2.output.substr(at2 + 9, missing2.output.find_first_of("\n", at2) - at2 - 9);
+  EXPECT_TRUE(named2 == "recfem_l, vasmed_l" || named2 == "vasmed_l, recfem_l") << missing2.output;
+  EXPECT_FALSE(fs::exists(dir / "a2" / "JointReaction_ReactionLoads.sto"));
   const RunResult late = runJcf(dir, (dir / "late.sto").string(), (dir / "b").string());
   EXPECT_EQ(late.exitCode, 2) << late.output;
   EXPECT_NE(late.output.find("times within the coordinates"), std::string::npos) << late.output;
