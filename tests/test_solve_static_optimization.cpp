@@ -4,6 +4,7 @@
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
 #include "myoknee/solve/static_optimization.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -86,33 +87,56 @@ TEST(StaticOptimization, PsAgainstOpenSim33) {
         io::readSto(test::dataPath("ps/reference-opensim/PS_ngait_og_" + trial + "_StaticOptimization_activation.sto"));
     struct Variant {
       const char* name;
+      const char* key;
       solve::MuscleForceConvention conv;
       bool passive;
     };
-    const Variant variants[] = {{"fibre (3.3)", solve::MuscleForceConvention::FibreForceOpenSim33, false},
-                                {"tendon ·cos α", solve::MuscleForceConvention::TendonForce, false},
-                                {"fibre − passive", solve::MuscleForceConvention::FibreForceOpenSim33, true},
-                                {"tendon − passive", solve::MuscleForceConvention::TendonForce, true}};
+    const Variant variants[] = {{"fibre (3.3)", "fibre", solve::MuscleForceConvention::FibreForceOpenSim33, false},
+                                {"tendon ·cos α", "tendon", solve::MuscleForceConvention::TendonForce, false},
+                                {"fibre − passive", "fibre_passive", solve::MuscleForceConvention::FibreForceOpenSim33, true},
+                                {"tendon − passive", "tendon_passive", solve::MuscleForceConvention::TendonForce, true}};
+    // The bound that tells the conventions apart: the worst knee-muscle R² and the largest |Δa| of
+    // the knee muscles. OpenSim 3.3's convention (fibre force, passive not subtracted) passes it
+    // (ss1 0.9786 / 0.007, ss3 0.9886 / 0.006); the tendon force (·cos α) fails it (0.9759 / 0.040,
+    // 0.9862 / 0.020), and so do both with the passive moments subtracted.
+    const double r2Bound = trial == "ss1" ? 0.977 : 0.987, deltaBound = 0.012;
     for (size_t vi = 0; vi < 4; ++vi) {
       const Variant& v = variants[vi];
+      const std::string key = trial + "_" + v.key;
       const SoRun run = runTrial(*model, trial, ref, v.conv, v.passive);
       const auto& frames = run.result.frames;
       std::printf("%s %-16s: %d/%zu frames optimal, max iterations %d, worst KKT %.3g, worst |Ax − τ| %.3g\n",
                   trial.c_str(), v.name, run.optimal, frames.size(), run.maxIterations, run.worstKkt,
                   run.worstMomentError);
-      double worst = 1;
+      double worst = 1, secondWorst = 1, worstDelta = 0;
       std::string worstName;
       std::printf("  R²:");
       for (const char* mu : kKneeMuscles) {
         double maxAbs = 0;
         const double r2 = rSquared(run.result.activation, ref, mu, maxAbs);
         std::printf(" %s %.4f (max |Δa| %.3f)", mu, r2, maxAbs);
-        // Asserted for OpenSim 3.3's convention only (fibre force, passive not subtracted):
-        // the other variants are printed to show which one the reference used.
-        if (vi == 0) EXPECT_GT(r2, 0.95) << trial << " " << mu;
-        if (r2 < worst) worst = r2, worstName = mu;
+        if (r2 < worst) secondWorst = worst, worst = r2, worstName = mu;
+        else if (r2 < secondWorst) secondWorst = r2;
+        worstDelta = std::max(worstDelta, maxAbs);
       }
-      std::printf("\n  worst %s %.4f\n", worstName.c_str(), worst);
+      std::printf("\n  worst %s %.4f (the others ≥ %.4f), largest max |Δa| %.3f; separating bound R² > %.3f and |Δa| < %.3f: %s\n",
+                  worstName.c_str(), worst, secondWorst, worstDelta, r2Bound, deltaBound,
+                  worst > r2Bound && worstDelta < deltaBound ? "passes" : "fails");
+      MYOKNEE_FIGURE(key + "_worst_knee_r2", worst);
+      MYOKNEE_FIGURE(key + "_other_knee_r2", secondWorst);
+      MYOKNEE_FIGURE(key + "_worst_knee_max_delta_a", worstDelta);
+      MYOKNEE_FIGURE(key + "_optimal", run.optimal);
+      MYOKNEE_FIGURE(key + "_max_iterations", run.maxIterations);
+      MYOKNEE_FIGURE(key + "_worst_kkt", run.worstKkt);
+      MYOKNEE_FIGURE(key + "_worst_moment_error", run.worstMomentError);
+      if (vi == 0) {
+        EXPECT_EQ(worstName, "grac_l");
+        EXPECT_GT(worst, r2Bound);
+        EXPECT_LT(worstDelta, deltaBound);
+        EXPECT_GT(secondWorst, 0.995);  // 0.997 (ss1) / 0.996 (ss3)
+      } else {
+        EXPECT_FALSE(worst > r2Bound && worstDelta < deltaBound) << v.name << " would pass the bound";
+      }
       // Printed only: every column of the reference (all muscles and the reserve actuators).
       double worstAll = 1, worstAbs = 0;
       std::string worstAllName, worstAbsName;
@@ -125,9 +149,13 @@ TEST(StaticOptimization, PsAgainstOpenSim33) {
       }
       std::printf("  all %zu columns: worst R² %s %.4f, worst max |Δ| %s %.4f\n", ref.labels.size(),
                   worstAllName.c_str(), worstAll, worstAbsName.c_str(), worstAbs);
-      // Asserted: the frames cover the reference, and every optimal frame meets τ.
+      // Asserted: the frames cover the reference, every frame is optimal, every frame meets τ.
+      // Achieved: KKT and |Ax − τ| ≤ 6e-13 without, ≤ 6.5e-11 with the passive moments subtracted.
       EXPECT_EQ(frames.size(), static_cast<size_t>(ref.rows()));
-      EXPECT_LT(run.worstMomentError, 1e-6);
+      EXPECT_EQ(run.optimal, static_cast<int>(frames.size())) << v.name;
+      EXPECT_LT(run.worstMomentError, v.passive ? 3e-10 : 3e-12);
+      EXPECT_LT(run.worstKkt, v.passive ? 3e-10 : 3e-12);
+      EXPECT_LE(run.maxIterations, 90);
     }
   }
 }
@@ -156,5 +184,11 @@ TEST(StaticOptimization, PsWarmStartEqualsColdStart) {
   const double diff = (warm.activation.data - cold.activation.data).cwiseAbs().maxCoeff();
   std::printf("ps ss1 SO, %zu frames: active-set changes cold %ld (max %d a frame), warm %ld (max %d); max |a_warm - a_cold| %.2e\n",
               warm.frames.size(), itCold, maxCold, itWarm, maxWarm, diff);
-  EXPECT_LT(diff, 1e-8);
+  MYOKNEE_FIGURE("cold_changes", itCold);
+  MYOKNEE_FIGURE("cold_max_changes", maxCold);
+  MYOKNEE_FIGURE("warm_changes", itWarm);
+  MYOKNEE_FIGURE("warm_max_changes", maxWarm);
+  MYOKNEE_FIGURE("max_difference", diff);
+  EXPECT_LT(diff, 1e-14);            // achieved 1.8e-15
+  EXPECT_LT(10 * itWarm, itCold);    // 397 against 7981
 }
