@@ -7,6 +7,7 @@
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -67,17 +68,25 @@ TEST(EquilibriumResidual, NewtonJacobianMatchesCentralDifferencesOnDM) {
     d.q[c] = q;
     Jfd.col(i) = (rp - rm) / (2 * h);
   }
-  double worst = 0;
+  double worst = 0, best = 1;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double rel = (J.col(i) - Jfd.col(i)).norm() / Jfd.col(i).norm();
     worst = std::max(worst, rel);
+    best = std::min(best, rel);
     std::printf("  column %-10s |dr/dq| %.4g, relative error of the Newton Jacobian %.2e\n",
                 m.coordinate(ws.secondary[static_cast<size_t>(i)]).name.c_str(), Jfd.col(i).norm(), rel);
   }
   const double whole = (J - Jfd).norm() / Jfd.norm();
   std::printf("DM Newton Jacobian vs central differences: worst column %.2e, whole matrix %.2e\n", worst, whole);
-  EXPECT_LT(whole, 1e-2);
-  EXPECT_LT(worst, 5e-2);
+  MYOKNEE_FIGURE("best_column", best);
+  MYOKNEE_FIGURE("worst_column", worst);
+  MYOKNEE_FIGURE("whole_matrix", whole);
+  MYOKNEE_FIGURE("pf_contact_force", d.contacts[1].total.force.norm());
+  MYOKNEE_FIGURE("pf_contact_triangles", d.contacts[1].total.numContacting);
+  // Achieved: whole matrix 2.3e-6, columns 1.5e-7 – 3.8e-5 (the central differences' own error).
+  EXPECT_LT(whole, 5e-6);
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(d.contacts[1].total.force.norm(), 1e4);  // a heavily loaded frame: the contact term matters
 }
 
 TEST(EquilibriumResidual, WithoutContactAndMusclesItIsMinusInverseDynamics) {
@@ -95,7 +104,11 @@ TEST(EquilibriumResidual, WithoutContactAndMusclesItIsMinusInverseDynamics) {
   mechanics::InverseDynamicsOptions noContact;
   noContact.contacts = false;
   mechanics::calcInverseDynamics(m, d, {}, noContact);
-  for (Eigen::Index i = 0; i < 11; ++i) EXPECT_NEAR(r[i], -d.tau[ws.secondary[static_cast<size_t>(i)].value], 1e-9);
+  double worstOff = 0;
+  for (Eigen::Index i = 0; i < 11; ++i) worstOff = std::max(worstOff, std::abs(r[i] + d.tau[ws.secondary[static_cast<size_t>(i)].value]));
+  std::printf("residual without contact and muscles vs −(inverse dynamics): %.3g\n", worstOff);
+  MYOKNEE_FIGURE("without_contact", worstOff);
+  EXPECT_LT(worstOff, 1e-11);
   // With contact, the residual equals minus inverse dynamics with contact (both at the same poses).
   ro.contact = true;
   mechanics::calcEquilibriumResidual(m, d, {}, ro, ws, r);
@@ -103,5 +116,6 @@ TEST(EquilibriumResidual, WithoutContactAndMusclesItIsMinusInverseDynamics) {
   double worst = 0;
   for (Eigen::Index i = 0; i < 11; ++i) worst = std::max(worst, std::abs(r[i] + d.tau[ws.secondary[static_cast<size_t>(i)].value]));
   std::printf("residual with contact vs −(inverse dynamics with contact): %.3g\n", worst);
-  EXPECT_LT(worst, 1e-9);
+  MYOKNEE_FIGURE("with_contact", worst);
+  EXPECT_LT(worst, 2e-11);  // achieved 3.6e-12
 }

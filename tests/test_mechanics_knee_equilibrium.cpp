@@ -6,6 +6,7 @@
 #include "myoknee/mechanics/knee_equilibrium.h"
 
 #include "myoknee/model/data.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
 
@@ -97,12 +98,16 @@ TEST(KneeEquilibrium, NewtonFindsTheEquilibriumOfABlockOnSprings) {
   std::printf("toy Newton: %s in %d iterations (%d residual evaluations); θ %.10f (exact %.10f), ty %.10f (exact %.10f)\n",
               mechanics::toString(rep.status), rep.newtonIterations, rep.residualEvaluations, data.q[0], theta, data.q[2],
               -kMass * kG / kTyK);
+  const double eTheta = std::abs(data.q[0] - theta), eTy = std::abs(data.q[2] + kMass * kG / kTyK);
+  std::printf("toy Newton: |θ − exact| %.3g rad, |tx| %.3g m, |ty − exact| %.3g m\n", eTheta, std::abs(data.q[1]), eTy);
+  MYOKNEE_FIGURE("iterations", rep.newtonIterations);
+  MYOKNEE_FIGURE("worst_error", std::max({eTheta, eTy, std::abs(data.q[1])}));
   ASSERT_EQ(rep.status, mechanics::EquilibriumStatus::Converged);
   EXPECT_LE(rep.residualNorm, 1.0);
-  EXPECT_NEAR(data.q[0], theta, 1e-9);
-  EXPECT_NEAR(data.q[1], 0.0, 1e-11);
-  EXPECT_NEAR(data.q[2], -kMass * kG / kTyK, 1e-11);
-  EXPECT_LE(rep.newtonIterations, 8);
+  EXPECT_NEAR(data.q[0], theta, 1e-12);
+  EXPECT_NEAR(data.q[1], 0.0, 1e-12);
+  EXPECT_NEAR(data.q[2], -kMass * kG / kTyK, 1e-12);
+  EXPECT_EQ(rep.newtonIterations, 7);
 }
 
 TEST(KneeEquilibrium, JacobianMatchesTheAnalyticStiffness) {
@@ -138,9 +143,14 @@ TEST(KneeEquilibrium, SettleAloneReachesTheSameEquilibrium) {
   const auto rep = mechanics::settleKneeEquilibrium(*model, data, {}, o, ws);
   std::printf("toy settle: %s in %d steps; θ %.8f (exact %.8f)\n", mechanics::toString(rep.status), rep.settleSteps,
               data.q[0], exactAngle());
+  std::printf("toy settle: |θ − exact| %.3g rad, |ty − exact| %.3g m\n", std::abs(data.q[0] - exactAngle()),
+              std::abs(data.q[2] + kMass * kG / kTyK));
+  MYOKNEE_FIGURE("settle_steps", rep.settleSteps);
   ASSERT_TRUE(rep.converged());
-  EXPECT_NEAR(data.q[0], exactAngle(), 1e-6);
-  EXPECT_NEAR(data.q[2], -kMass * kG / kTyK, 1e-8);
+  EXPECT_LE(rep.settleSteps, 30);  // 22
+  MYOKNEE_FIGURE("angle_error", std::abs(data.q[0] - exactAngle()));
+  EXPECT_NEAR(data.q[0], exactAngle(), 2e-8);          // 5.2e-9: the settle's looser tolerance
+  EXPECT_NEAR(data.q[2], -kMass * kG / kTyK, 2e-12);   // 3.5e-13
 }
 
 TEST(KneeEquilibrium, AnUnconvergedSolveIsReportedAsSuch) {
@@ -186,8 +196,13 @@ TEST(KneeEquilibrium, AnExternalForceShiftsTheEquilibriumByForceOverStiffness) {
   loads.external.push_back(l);
   const auto rep = mechanics::solveKneeEquilibrium(*model, data, loads, o, ws);
   ASSERT_TRUE(rep.converged());
-  EXPECT_NEAR(data.q[1], 10.0 / kTxK, 1e-11);
   // Rotation: kθ θ = −m g e cos θ − F e sin θ + 0.2 (the x force at the offset centre of mass).
   const double t = data.q[0];
-  EXPECT_NEAR(kRotK * t + kMass * kG * kOffset * std::cos(t) + 10 * kOffset * std::sin(t) - 0.2, 0.0, 1e-9);
+  const double eTx = std::abs(data.q[1] - 10.0 / kTxK);
+  const double eRot = std::abs(kRotK * t + kMass * kG * kOffset * std::cos(t) + 10 * kOffset * std::sin(t) - 0.2);
+  std::printf("toy with an external load: |tx − F/k| %.3g m, rotation balance %.3g N·m\n", eTx, eRot);
+  MYOKNEE_FIGURE("tx_error", eTx);
+  MYOKNEE_FIGURE("rotation_balance", eRot);
+  EXPECT_LT(eTx, 1e-13);
+  EXPECT_LT(eRot, 1e-11);
 }
