@@ -4,11 +4,13 @@
 #include "myoknee/tissue/articular_contact.h"
 
 #include "contact_fixtures.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 using namespace myoknee;
 using namespace myoknee::tissue;
@@ -79,14 +81,23 @@ double evaluateForce(FoundationLaw law, double depth, ContactPairState& s) {
 
 TEST(ArticularContact, SpherePlaneLinearMatchesClosedForm) {
   ContactPairState s(fixture().plane);
+  double previous = 1;
   for (double depth : {0.25e-3, 0.5e-3, 1e-3, 2e-3}) {
     const double F = evaluateForce(FoundationLaw::Linear, depth, s), ref = linearClosedForm(depth);
-    std::printf("sphere-plane linear: depth %.2f mm  F = %.3f N  closed form %.3f N  error %.4f %%\n", depth * 1e3, F,
-                ref, 100 * (F - ref) / ref);
-    EXPECT_NEAR(F, ref, 0.01 * ref);
-    EXPECT_NEAR(s.total.force.x(), 0, 1e-9 * F);
     const double a = std::sqrt(2 * kR * depth - depth * depth);
-    EXPECT_NEAR(s.total.contactArea, M_PI * a * a, 0.02 * M_PI * a * a);
+    const double error = (F - ref) / ref;
+    std::printf("sphere-plane linear: depth %.2f mm  F = %.3f N  closed form %.3f N  error %.4f %%; area %.4f %% off π a²\n",
+                depth * 1e3, F, ref, 100 * error, 100 * (s.total.contactArea / (M_PI * a * a) - 1));
+    const std::string d = std::to_string(static_cast<int>(std::lround(depth * 1e5)));  // 25, 50, 100, 200 (1e-5 m)
+    MYOKNEE_FIGURE("F_" + d, F);
+    MYOKNEE_FIGURE("closed_form_" + d, ref);
+    MYOKNEE_FIGURE("error_percent_" + d, 100 * error);
+    // Achieved −0.35 % … −0.04 %: the discretisation of the disc's edge, which falls as it grows.
+    EXPECT_LT(std::abs(error), 0.005);
+    EXPECT_LT(std::abs(error), previous);
+    previous = std::abs(error);
+    EXPECT_NEAR(s.total.force.x(), 0, 1e-9 * F);
+    EXPECT_NEAR(s.total.contactArea, M_PI * a * a, 0.003 * M_PI * a * a);  // within 0.15 %
     // The energy is ∫F dδ of the same law.
     EXPECT_GT(s.total.energy, 0);
   }
@@ -94,11 +105,19 @@ TEST(ArticularContact, SpherePlaneLinearMatchesClosedForm) {
 
 TEST(ArticularContact, SpherePlaneNonlinearMatchesIntegral) {
   ContactPairState s(fixture().plane);
+  double previous = 1;
   for (double depth : {0.25e-3, 0.5e-3, 1e-3, 2e-3}) {
     const double F = evaluateForce(FoundationLaw::Nonlinear, depth, s), ref = nonlinearIntegral(depth);
+    const double error = (F - ref) / ref;
     std::printf("sphere-plane nonlinear: depth %.2f mm  F = %.3f N  integral %.3f N  error %.4f %%\n", depth * 1e3, F,
-                ref, 100 * (F - ref) / ref);
-    EXPECT_NEAR(F, ref, 0.01 * ref);
+                ref, 100 * error);
+    const std::string d = std::to_string(static_cast<int>(std::lround(depth * 1e5)));
+    MYOKNEE_FIGURE("F_" + d, F);
+    MYOKNEE_FIGURE("integral_" + d, ref);
+    MYOKNEE_FIGURE("error_percent_" + d, 100 * error);
+    EXPECT_LT(std::abs(error), 0.005);  // −0.36 % … −0.05 %
+    EXPECT_LT(std::abs(error), previous);
+    previous = std::abs(error);
   }
 }
 
@@ -111,7 +130,10 @@ TEST(ArticularContact, EnergyIsTheIntegralOfForce) {
   evaluateForce(FoundationLaw::Nonlinear, depth - h, s);
   const double Um = s.total.energy;
   const double F = evaluateForce(FoundationLaw::Nonlinear, depth, s);
-  EXPECT_NEAR((Up - Um) / (2 * h), F, 1e-3 * F);
+  const double rel = std::abs((Up - Um) / (2 * h) - F) / F;
+  std::printf("dU/dδ against F (nonlinear, δ = 1 mm): relative difference %.3g\n", rel);
+  MYOKNEE_FIGURE("relative_difference", rel);
+  EXPECT_LT(rel, 5e-9);  // 7.8e-10
 }
 
 TEST(ArticularContact, SymmetricCaseSplitsEquallyBetweenRegions) {
@@ -120,6 +142,9 @@ TEST(ArticularContact, SymmetricCaseSplitsEquallyBetweenRegions) {
   const ContactSummary& medial = s.regional[kRegionMedial];
   const ContactSummary& lateral = s.regional[kRegionLateral];
   std::printf("symmetric split: total %.6f N, medial %.6f N, lateral %.6f N\n", F, -medial.force.y(), -lateral.force.y());
+  MYOKNEE_FIGURE("total", F);
+  MYOKNEE_FIGURE("medial", -medial.force.y());
+  MYOKNEE_FIGURE("lateral", -lateral.force.y());
   EXPECT_NEAR(medial.force.y(), lateral.force.y(), 1e-9 * F);
   EXPECT_NEAR(-medial.force.y() - lateral.force.y(), F, 1e-9 * F);
   EXPECT_NEAR(medial.contactArea, lateral.contactArea, 1e-12);
@@ -171,7 +196,8 @@ TEST(ArticularContact, StiffnessMatchesCentralDifferences) {
     const double err = test::relativeStiffnessError(K, test::finiteDifferenceStiffness(X, eval, 1e-7));
     std::printf("sphere-plane stiffness (%s): relative FD error %.2e\n", law == FoundationLaw::Linear ? "linear" : "nonlinear",
                 err);
-    EXPECT_LT(err, 1e-4);
+    MYOKNEE_FIGURE(law == FoundationLaw::Linear ? "linear" : "nonlinear", err);
+    EXPECT_LT(err, 5e-6);  // 1.1e-6: the differences' truncation
   }
 }
 

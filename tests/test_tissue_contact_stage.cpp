@@ -71,26 +71,32 @@ Matrix6d keptStiffness(const ContactMesh& cm, const ContactPairState& s, const s
 }
 
 /// For each pair: the largest FD error of the stiffness over `rows` where the pair is in contact.
-/// The analytic stiffness holds the hit triangles fixed; a ray that leaves the edge of the target
+/// The stiffness asserted is the library's: data.contacts[k].stiffness after calcContacts with
+/// stiffness on. It equals the sum of its triangles' terms (re-assembled here) to round-off; the
+/// analytic stiffness holds the hit triangles fixed, and a ray that leaves the edge of the target
 /// mesh (or jumps to another surface) within the ±h stencil makes the force itself jump, so such
-/// triangles are counted, reported and left out of both sides of the comparison.
-void checkStiffness(const Loaded& l, const std::vector<Eigen::Index>& rows) {
+/// triangles are counted, reported and left out of both sides of the comparison; at frames where
+/// none switches, the library's whole stiffness is compared with the differences directly.
+/// `bound` is the asserted FD error (near the worst achieved over the model's pairs).
+void checkStiffness(const Loaded& l, const std::vector<Eigen::Index>& rows, double bound) {
   model::Data data(*l.model);
   for (int k = 0; k < static_cast<int>(l.model->contacts().size()); ++k) {
     const model::Contact& c = l.model->contacts()[k];
     const ContactMesh& cm = l.model->contactMeshes()[c.castingMesh].mesh;
     const ContactMesh& tm = l.model->contactMeshes()[c.targetMesh].mesh;
-    double worst = 0;
-    int checked = 0;
+    double worst = 0, worstAll = 0, worstNoSwitch = 0, worstAssembly = 0;
+    int checked = 0, switchMin = 1 << 30, switchMax = 0, trianglesMin = 1 << 30, trianglesMax = 0, framesNoSwitch = 0;
     for (Eigen::Index row : rows) {
       setFrame(l, data, row);
       ContactOptions withK;
       withK.stiffness = true;
-      calcContactPair(*l.model, data, k, withK);
+      calcContacts(*l.model, data, withK);
       const ContactPairState& base = data.contacts[k];
       if (base.total.numContacting == 0) continue;
       ContactPairState scratch(cm);
       std::vector<char> keep(cm.numTriangles(), 1);
+      // The library's stiffness is the sum of its triangles' terms.
+      const double assembly = test::relativeStiffnessError(base.stiffness, keptStiffness(cm, base, keep));
       auto eval = [&](const Eigen::Isometry3d& X) {
         scratch.hitTriangle = base.hitTriangle;
         calcArticularContact(c.parameters, cm, tm, X, {}, scratch);
@@ -105,24 +111,50 @@ void checkStiffness(const Loaded& l, const std::vector<Eigen::Index>& rows) {
       const double errAll = test::relativeStiffnessError(base.stiffness, Kfd);
       const double err = test::relativeStiffnessError(keptStiffness(cm, base, keep), Kfd);
       std::printf("%s %s t = %.3f s: |F| = %.1f N, %d triangles (%d switch within ±h), stiffness FD error %.2e "
-                  "(%.2e with the switching ones)\n",
+                  "(library's whole stiffness %.2e; it equals the sum of its triangles to %.1e)\n",
                   l.model->name().c_str(), c.parameters.name.c_str(), l.time[row], base.total.force.norm(),
-                  base.total.numContacting, left, err, errAll);
+                  base.total.numContacting, left, err, errAll, assembly);
       worst = std::max(worst, err);
+      worstAll = std::max(worstAll, errAll);
+      worstAssembly = std::max(worstAssembly, assembly);
+      if (left == 0) worstNoSwitch = std::max(worstNoSwitch, errAll), ++framesNoSwitch;
+      switchMin = std::min(switchMin, left), switchMax = std::max(switchMax, left);
+      trianglesMin = std::min(trianglesMin, base.total.numContacting), trianglesMax = std::max(trianglesMax, base.total.numContacting);
       ++checked;
     }
-    std::printf("%s %s: worst stiffness FD error %.2e over %d frames in contact\n", l.model->name().c_str(),
-                c.parameters.name.c_str(), worst, checked);
-    EXPECT_LT(worst, 1e-4) << c.parameters.name;
+    std::printf("%s %s: worst stiffness FD error %.2e over %d frames in contact (library's whole stiffness %.2e at the %d "
+                "frames where no ray switches, %.2e with the switching rays); %d–%d of %d–%d triangles switch\n",
+                l.model->name().c_str(), c.parameters.name.c_str(), worst, checked, worstNoSwitch, framesNoSwitch, worstAll,
+                switchMin, switchMax, trianglesMin, trianglesMax);
+    const std::string key = c.parameters.name;
+    MYOKNEE_FIGURE(key + "_worst_fd_error", worst);
+    MYOKNEE_FIGURE(key + "_switch_min", switchMin);
+    MYOKNEE_FIGURE(key + "_switch_max", switchMax);
+    MYOKNEE_FIGURE(key + "_triangles_min", trianglesMin);
+    MYOKNEE_FIGURE(key + "_triangles_max", trianglesMax);
+    MYOKNEE_FIGURE(key + "_error_with_switching", worstAll);
+    EXPECT_GT(checked, 3) << key;
+    EXPECT_LT(worst, bound) << key;
+    EXPECT_LT(worstAssembly, 1e-13) << key;
+    if (framesNoSwitch > 0) EXPECT_LT(worstNoSwitch, bound) << key;
   }
 }
 
-/// Total force of each pair over the trial: finite, and zero exactly when no triangle touches.
-void checkTrial(const Loaded& l) {
+/// Total force of each pair over the trial: finite, and zero exactly when no triangle touches;
+/// the range of |F| and the frames separated are recorded and asserted (`expected`: per pair the
+/// lowest and highest |F| [N] and the frames separated).
+struct TrialExpectation {
+  double lo, hi;
+  int separated;
+};
+
+void checkTrial(const Loaded& l, const std::vector<TrialExpectation>& expected) {
   model::Data data(*l.model);
   const int np = static_cast<int>(l.model->contacts().size());
+  ASSERT_EQ(static_cast<int>(expected.size()), np);
   std::vector<double> lo(np, std::numeric_limits<double>::infinity()), hi(np, 0);
   std::vector<int> separated(np, 0);
+  double worstBalance = 0;
   for (Eigen::Index row = 0; row < l.Q.rows(); ++row) {
     setFrame(l, data, row);
     calcContacts(*l.model, data);
@@ -142,13 +174,23 @@ void checkTrial(const Loaded& l) {
       const SimTK::Vec3 oT = l.model->matter().getMobilizedBody(l.model->body(mT.body).mobod).getBodyOriginLocation(data.state);
       const SimTK::SpatialVec& wC = data.contactOnCasting_G[k];
       const SimTK::SpatialVec& wT = data.contactOnTarget_G[k];
-      EXPECT_LT((wC[1] + wT[1]).norm(), 1e-9 * (1 + f));
-      EXPECT_LT((wC[0] + oC % wC[1] + wT[0] + oT % wT[1]).norm(), 1e-9 * (1 + f));
+      worstBalance = std::max({worstBalance, (wC[1] + wT[1]).norm() / (1 + f), (wC[0] + oC % wC[1] + wT[0] + oT % wT[1]).norm() / (1 + f)});
     }
   }
-  for (int k = 0; k < np; ++k)
-    std::printf("%s %s over %d frames: |F| from %.1f to %.1f N, separated in %d frames\n", l.model->name().c_str(),
-                l.model->contacts()[k].parameters.name.c_str(), static_cast<int>(l.Q.rows()), lo[k], hi[k], separated[k]);
+  for (int k = 0; k < np; ++k) {
+    const std::string name = l.model->contacts()[k].parameters.name;
+    std::printf("%s %s over %d frames: |F| from %.1f to %.1f N, separated in %d frames\n", l.model->name().c_str(), name.c_str(),
+                static_cast<int>(l.Q.rows()), lo[k], hi[k], separated[k]);
+    MYOKNEE_FIGURE(name + "_force_min", lo[k]);
+    MYOKNEE_FIGURE(name + "_force_max", hi[k]);
+    MYOKNEE_FIGURE(name + "_frames_separated", separated[k]);
+    EXPECT_NEAR(lo[k], expected[k].lo, 0.001 * expected[k].hi + 0.05) << name;
+    EXPECT_NEAR(hi[k], expected[k].hi, 0.001 * expected[k].hi) << name;
+    EXPECT_EQ(separated[k], expected[k].separated) << name;
+  }
+  std::printf("%s: the wrenches on the two bodies balance to %.3g (relative to 1 + |F|)\n", l.model->name().c_str(), worstBalance);
+  MYOKNEE_FIGURE("worst_balance", worstBalance);
+  EXPECT_LT(worstBalance, 1e-14);  // 2e-16
 }
 
 }  // namespace
@@ -158,25 +200,25 @@ TEST(ContactStage, DMStiffnessMatchesCentralDifferences) {
   MYOKNEE_REQUIRE_DATA(kIK);
   const Loaded l = load("dm/DM.osim");
   ASSERT_EQ(l.model->contacts().size(), 2u);
-  checkStiffness(l, {0, 24, 48, 72, 96});
+  checkStiffness(l, {0, 24, 48, 72, 96}, 1e-8);  // worst 1.9e-9 (pf_contact), 2.3e-10 (knee_contact)
 }
 
 TEST(ContactStage, P1Lenhart2015StiffnessMatchesCentralDifferences) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
   const Loaded l = load("dm-bouncy/model/P1_lenhart2015.osim");
   ASSERT_EQ(l.model->contacts().size(), 3u);
-  checkStiffness(l, {0, 24, 48, 72, 96});
+  checkStiffness(l, {0, 24, 48, 72, 96}, 1.5e-9);  // worst 2.7e-10
 }
 
 TEST(ContactStage, DMForcesOverTheTrial) {
   MYOKNEE_REQUIRE_DATA("dm/DM.osim");
   MYOKNEE_REQUIRE_DATA(kIK);
-  checkTrial(load("dm/DM.osim"));
+  checkTrial(load("dm/DM.osim"), {{0.0, 492.5, 3}, {10223.8, 34422.9, 0}});
 }
 
 TEST(ContactStage, P1Lenhart2015ForcesOverTheTrial) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
-  checkTrial(load("dm-bouncy/model/P1_lenhart2015.osim"));
+  checkTrial(load("dm-bouncy/model/P1_lenhart2015.osim"), {{53.5, 73.2, 0}, {28.2, 39.4, 0}, {24.5, 43.3, 0}});
 }
 
 TEST(ContactStage, MissingContactMeshIsAnInputErrorUnlessSkipped) {
