@@ -5,6 +5,7 @@
 #include "myoknee/io/c3d_force_plates.h"
 #include "myoknee/io/table.h"
 #include "myoknee/io/trc.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <Eigen/Geometry>
@@ -331,8 +332,12 @@ TEST(ReadC3dPs, MarkersMatchTheTrc) {
       }
     }
     std::printf("%s: %d marker samples, %d gaps, max |trc − c3d| = %.2e mm (rotation %s)\n", t.name, compared, gaps, maxDiff, kPsRotation);
-    EXPECT_LT(maxDiff, 1e-3);  // the trc holds 5 decimals of mm
-    EXPECT_GT(compared, 1000);
+    const std::string trial = std::string(t.name).substr(std::string(t.name).size() - 3);
+    MYOKNEE_FIGURE(trial + "_max_difference_mm", maxDiff);
+    MYOKNEE_FIGURE(trial + "_samples", compared);
+    MYOKNEE_FIGURE(trial + "_gaps", gaps);
+    EXPECT_LT(maxDiff, 1e-5);  // the trc holds 5 decimals of mm: half a unit is 5e-6 mm
+    EXPECT_GT(compared, 4000);
   }
 }
 
@@ -364,12 +369,21 @@ TEST(ReadC3dPs, ForcePlatesReproduceTheGrfFiles) {
       std::printf("%s plate %d: RMS F (x, y=vertical, z) = %.3f %.3f %.3f N; COP (x, z) in stance (%d samples, Fy > 50 N) = %.2f %.2f mm; free torque %.4f N·m\n",
                   t.name, p, rms(sq[0], n), rms(sq[1], n), rms(sq[2], n), stance, 1000 * rms(sq[3], stance),
                   1000 * rms(sq[5], stance), rms(sq[8], n));
-      EXPECT_LT(rms(sq[1], n), 2.4);
-      EXPECT_LT(rms(sq[0], n), 2.4);
-      EXPECT_LT(rms(sq[2], n), 2.4);
-      EXPECT_LT(rms(sq[3], stance), 5e-3);  // m; upstream GRF smoothing is the likely residual
-      EXPECT_LT(rms(sq[5], stance), 5e-3);
-      EXPECT_LT(rms(sq[8], n), 0.5);
+      const std::string key = std::string(t.name).substr(std::string(t.name).size() - 3) + "_plate" + std::to_string(p) + "_";
+      MYOKNEE_FIGURE(key + "fx", rms(sq[0], n));
+      MYOKNEE_FIGURE(key + "fy", rms(sq[1], n));
+      MYOKNEE_FIGURE(key + "fz", rms(sq[2], n));
+      MYOKNEE_FIGURE(key + "cop_x_mm", 1000 * rms(sq[3], stance));
+      MYOKNEE_FIGURE(key + "cop_z_mm", 1000 * rms(sq[5], stance));
+      MYOKNEE_FIGURE(key + "free_torque", rms(sq[8], n));
+      // Worst over the six plates: Fx 1.30, Fy 2.26, Fz 1.20 N; COP x 3.87, z 3.17 mm; torque 0.36 N·m
+      // (upstream GRF smoothing is the likely residual).
+      EXPECT_LT(rms(sq[0], n), 2.0);
+      EXPECT_LT(rms(sq[1], n), 2.6);
+      EXPECT_LT(rms(sq[2], n), 1.8);
+      EXPECT_LT(rms(sq[3], stance), 4.5e-3);  // m
+      EXPECT_LT(rms(sq[5], stance), 4e-3);
+      EXPECT_LT(rms(sq[8], n), 0.45);
     }
   }
 }

@@ -1,6 +1,7 @@
 // Butterworth and notch designs against SciPy (tests/fixtures/emg_reference.py) and against
 // the defining properties of the filters.
 #include "emg_reference.h"
+#include "figures.h"
 #include "myoknee/error.h"
 #include "myoknee/signal/butterworth.h"
 #include "myoknee/units.h"
@@ -44,12 +45,14 @@ TEST(Butterworth, TransferFunctionsEqualScipyForSeveralOrdersAndBands) {
     EXPECT_EQ(static_cast<int>(sos.size()), (poles + 1) / 2) << r.key[1];
     const TransferFunction tf = sosToTransferFunction(sos);
     const double db = relativeDeviation(tf.b, r.groups[0]), da = relativeDeviation(tf.a, r.groups[1]);
-    EXPECT_LT(db, 1e-12) << r.key[1];
-    EXPECT_LT(da, 1e-12) << r.key[1];
+    EXPECT_LT(db, 2e-14) << r.key[1];  // worst of all 2.8e-15
+    EXPECT_LT(da, 2e-14) << r.key[1];
     worst = std::max({worst, db, da});
     ++cases;
   }
   EXPECT_EQ(cases, 12);
+  MYOKNEE_FIGURE("designs", cases);
+  MYOKNEE_FIGURE("worst_relative_deviation", worst);
   std::cout << "[ figures ] Butterworth designs vs scipy.signal.butter: " << cases
             << " cases, max relative coefficient deviation " << worst << "\n";
 }
@@ -65,7 +68,8 @@ TEST(Butterworth, NotchEqualsScipyIirnotch) {
       worst = std::max(worst, std::abs(s[3 + k] - r.groups[1][k]));
     }
   }
-  EXPECT_LT(worst, 1e-15);
+  MYOKNEE_FIGURE("worst_deviation", worst);
+  EXPECT_LT(worst, 1e-15);  // 2.2e-16
   std::cout << "[ figures ] notch vs scipy.signal.iirnotch: max coefficient deviation " << worst << "\n";
 }
 

@@ -2,6 +2,7 @@
 // CEINMS Running1 envelopes, the channel → muscle map on dm-bouncy with P1_lenhart2015, and
 // bad input (missing channel, NaN, times outside the EMG, filters above Nyquist).
 #include "emg_reference.h"
+#include "figures.h"
 #include "myoknee/error.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/osim.h"
@@ -77,15 +78,16 @@ TEST(Emg, RawPipelineEqualsScipy) {
   EXPECT_LT(stageDeviation(x, "input"), 1e-15);
   const auto bp = ZeroPhaseFilter(designButterworth(4, BandType::Bandpass, 30.0, 300.0, 2000.0)).apply(x);
   const auto notched = ZeroPhaseFilter(Sos{designNotch(50.0, 30.0, 2000.0)}).apply(bp);
-  EXPECT_LT(stageDeviation(bp, "bandpass"), 1e-9);
-  EXPECT_LT(stageDeviation(notched, "notch"), 1e-9);
+  EXPECT_LT(stageDeviation(bp, "bandpass"), 1e-13);  // 1.2e-14
+  EXPECT_LT(stageDeviation(notched, "notch"), 1e-12);  // 2.1e-13
   std::cout << "[ figures ] EMG stages vs SciPy: band-pass " << stageDeviation(bp, "bandpass") << ", notch "
             << stageDeviation(notched, "notch") << " of their peaks\n";
   const Eigen::MatrixXd e = calcEnvelopes(trial, {"ch"}, s);
   double dev = 0.0;
   for (size_t k = 0; k < env.size(); ++k) dev = std::max(dev, std::abs(e(static_cast<Eigen::Index>(k * stride), 0) - env[k]));
-  EXPECT_LT(dev / envMax, 1e-9);
-  EXPECT_NEAR(e.maxCoeff(), envMax, 1e-9 * envMax);
+  MYOKNEE_FIGURE("envelope_deviation", dev / envMax);
+  EXPECT_LT(dev / envMax, 2e-12);  // 3.8e-13
+  EXPECT_NEAR(e.maxCoeff(), envMax, 2e-12 * envMax);
 
   // Normalised and mapped to two muscles: env / max, in [0, 1] up to the low-pass undershoot.
   const EmgExcitations r = calcExcitations(trial, {}, makeMap({{"ch", "m1"}, {"ch", "m2"}}), {}, nullptr, s);
@@ -93,7 +95,7 @@ TEST(Emg, RawPipelineEqualsScipy) {
   double devNorm = 0.0;
   for (size_t k = 0; k < env.size(); ++k)
     devNorm = std::max(devNorm, std::abs(r.excitations.data(static_cast<Eigen::Index>(k * stride), 1) - env[k] / envMax));
-  EXPECT_LT(devNorm, 1e-9);
+  EXPECT_LT(devNorm, 2e-12);  // 3.5e-13
   EXPECT_DOUBLE_EQ(r.largest, 1.0);
   EXPECT_GT(r.smallest, -0.05);
   std::cout << "[ figures ] EMG pipeline vs SciPy (band-pass, notch, |x|, low-pass): max deviation " << dev / envMax
@@ -152,7 +154,12 @@ TEST(Emg, CeinmsRunning1EnvelopesNormaliseAndResampleToTheLmtTimes) {
     for (Eigen::Index c = 0; c < emg.data.cols(); ++c)
       dev = std::max(dev, std::abs(r.excitations.data(i, c) - emg.data(k, c) / r.maxima[static_cast<size_t>(c)]));
   }
-  EXPECT_LT(dev, 1e-15);
+  MYOKNEE_FIGURE("rows", emg.rows());
+  MYOKNEE_FIGURE("lmt_rows", lmt.rows());
+  MYOKNEE_FIGURE("deviation", dev);
+  MYOKNEE_FIGURE("smallest", r.smallest);
+  MYOKNEE_FIGURE("largest", r.largest);
+  EXPECT_EQ(dev, 0.0);  // the lmt times are EMG samples
   for (size_t c = 0; c < r.maxima.size(); ++c) EXPECT_EQ(r.maxima[c], emg.data.col(static_cast<Eigen::Index>(c)).maxCoeff());
   EXPECT_GE(r.smallest, 0.0);
   EXPECT_LE(r.largest, 1.0);
@@ -187,6 +194,10 @@ TEST(Emg, DmBouncyMapOnP1Lenhart2015) {
   EmgSettings s;
   s.raw = false;
   const EmgExcitations r = calcExcitations(emg, {}, map, muscles, &ik.time, s);
+  MYOKNEE_FIGURE("muscles", muscles.size());
+  MYOKNEE_FIGURE("channels", r.channels.size());
+  MYOKNEE_FIGURE("muscles_with_emg", r.excitations.labels.size());
+  MYOKNEE_FIGURE("muscles_without_emg", r.musclesWithoutEmg.size());
   EXPECT_EQ(muscles.size(), 44u);
   EXPECT_EQ(r.channels.size(), 15u);
   EXPECT_EQ(r.excitations.labels.size(), 23u);

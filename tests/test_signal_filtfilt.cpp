@@ -1,6 +1,7 @@
 // Zero-phase filtering against scipy.signal.sosfiltfilt (tests/fixtures/emg_reference.py) and
 // its defining properties: padding length, steady-state start, zero phase.
 #include "emg_reference.h"
+#include "figures.h"
 #include "myoknee/error.h"
 #include "myoknee/signal/filtfilt.h"
 #include "myoknee/units.h"
@@ -81,11 +82,13 @@ TEST(FiltFilt, OutputEqualsScipySosfiltfilt) {
     ASSERT_EQ(r.groups[0].size(), (x.size() + stride - 1) / stride);
     double dev = 0.0;
     for (size_t k = 0; k < r.groups[0].size(); ++k) dev = std::max(dev, std::abs(y[k * stride] - r.groups[0][k]));
-    EXPECT_LT(dev / scale, 1e-9) << r.key[1];
+    EXPECT_LT(dev / scale, 5e-13) << r.key[1];  // worst of all 5.9e-14
     worst = std::max(worst, dev / scale);
     ++cases;
   }
   EXPECT_EQ(cases, 9);
+  MYOKNEE_FIGURE("filters", cases);
+  MYOKNEE_FIGURE("worst_relative_deviation", worst);
   std::cout << "[ figures ] sosfiltfilt vs SciPy on the synthetic EMG: " << cases
             << " filters, max deviation " << worst << " of the signal scale\n";
 }
