@@ -6,6 +6,7 @@
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/model/data.h"
 #include "myoknee/muscle/path.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -117,7 +118,9 @@ MomentArmCheck checkMomentArms(const model::Model& model, const Eigen::MatrixXd&
   return out;
 }
 
-void reportAndCheck(const std::string& file, const std::string& motion, int frames) {
+/// `bounds`: the asserted max error of the four categories (straight/one cylinder, 2+ cylinders,
+/// 2+ cylinders converged, ellipsoid), near what is achieved; a category without checks is skipped.
+void reportAndCheck(const std::string& file, const std::string& motion, int frames, const double (&bounds)[4]) {
   const auto model = model::compile(io::readOsim(test::dataPath(file)), model::CompileOptions::withoutContact());
   const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, io::readSto(test::dataPath(motion)));
   const MomentArmCheck exact = checkMomentArms(*model, Q, frames, 0);
@@ -130,11 +133,17 @@ void reportAndCheck(const std::string& file, const std::string& motion, int fram
   std::printf("  2+ cylinders (OpenSim's 8 passes / 0.5 mm): %d checks, max %.3g m at %s\n", multi.checks, multi.maxError, multi.worst.c_str());
   std::printf("  2+ cylinders, passes converged:  %d checks, max %.3g m\n", multiConverged.checks, multiConverged.maxError);
   std::printf("  paths with ellipsoids:   %d checks, max |r − (−dL/dq)| = %.3g m at %s\n", ell.checks, ell.maxError, ell.worst.c_str());
+  const MomentArmCheck* all[4] = {&exact, &multi, &multiConverged, &ell};
+  const char* names[4] = {"straight_or_one_cylinder", "two_cylinders", "two_cylinders_converged", "ellipsoid"};
+  for (int k = 0; k < 4; ++k) {
+    MYOKNEE_FIGURE(std::string(names[k]) + "_checks", all[k]->checks);
+    MYOKNEE_FIGURE(std::string(names[k]) + "_max_error", all[k]->maxError);
+    if (all[k]->checks > 0) EXPECT_LT(all[k]->maxError, bounds[k]) << names[k];
+  }
+  MYOKNEE_FIGURE("frames", exact.frames);
+  MYOKNEE_FIGURE("frames_with_a_wrap", exact.framesWithWrap);
+  EXPECT_EQ(exact.framesWithWrap, exact.frames);
   EXPECT_GT(exact.checks, 100);
-  EXPECT_LT(exact.maxError, 1e-6);
-  EXPECT_LT(multi.maxError, 1e-4);
-  EXPECT_LT(multiConverged.maxError, 1e-6);
-  EXPECT_LT(ell.maxError, 5e-3);
 }
 
 }  // namespace
@@ -196,10 +205,12 @@ TEST(MusclePath, MovingPointSpeedAndMomentArmMatchFiniteDifferences) {
 
 TEST(MusclePath, Lenhart2015MomentArmsEqualMinusDLdq) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
-  reportAndCheck("dm-bouncy/model/P1_lenhart2015.osim", "dm-bouncy/trial/DM_bouncy1_1_IK.mot", 25);
+  // Achieved 1.7e-10 m (straight or one cylinder), 2.9e-3 m (ellipsoid: OpenSim's wrap plane).
+  reportAndCheck("dm-bouncy/model/P1_lenhart2015.osim", "dm-bouncy/trial/DM_bouncy1_1_IK.mot", 25, {1e-9, 0, 0, 5e-3});
 }
 
 TEST(MusclePath, GC5MomentArmsEqualMinusDLdq) {
   MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
-  reportAndCheck("ps/models/GC5.osim", "ps/ik/PS_ngait_og_ss1_kinematics.mot", 25);
+  // Achieved 1.9e-10 m, 1.5e-5 m (two cylinders, OpenSim's 8 passes), 1.7e-9 m (passes converged).
+  reportAndCheck("ps/models/GC5.osim", "ps/ik/PS_ngait_og_ss1_kinematics.mot", 25, {1e-9, 5e-5, 1e-8, 0});
 }

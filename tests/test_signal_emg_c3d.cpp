@@ -3,6 +3,7 @@
 #include "myoknee/io/c3d_export.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/signal/emg.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -59,7 +60,7 @@ TEST(EmgC3d, PsRawChannelsEqualScipyAndLieInUnitRange) {
     const Eigen::MatrixXd ref = readCsv((dir / "scipy.csv").string(), raw.rows(), static_cast<Eigen::Index>(kChannels.size()));
 
     const double maxDiff = (ours - ref).cwiseAbs().maxCoeff();
-    EXPECT_LT(maxDiff, 1e-9);
+    EXPECT_LT(maxDiff, 1e-12);  // 2.2e-13 (ss1), 2.0e-13 (ss3)
 
     // The excitations the pipeline hands on (one muscle per channel here) lie in [0, 1]: the
     // low-pass undershoot at the ends is clamped and reported.
@@ -70,7 +71,14 @@ TEST(EmgC3d, PsRawChannelsEqualScipyAndLieInUnitRange) {
                 "unclamped range [%.3g, %.3g]); excitations in [%.3g, %.3g], %zu channels clamped\n",
                 trial.c_str(), kChannels.size(), static_cast<long>(raw.rows()), fs, maxDiff, ours.minCoeff(), ours.maxCoeff(),
                 ex.excitations.data.minCoeff(), ex.excitations.data.maxCoeff(), ex.warnings.size());
+    MYOKNEE_FIGURE(trial + "_max_difference", maxDiff);
+    MYOKNEE_FIGURE(trial + "_unclamped_min", ours.minCoeff());
+    MYOKNEE_FIGURE(trial + "_unclamped_max", ours.maxCoeff());
+    MYOKNEE_FIGURE(trial + "_excitation_min", ex.excitations.data.minCoeff());
+    MYOKNEE_FIGURE(trial + "_excitation_max", ex.excitations.data.maxCoeff());
+    MYOKNEE_FIGURE(trial + "_channels_clamped", ex.warnings.size());
     EXPECT_GE(ex.excitations.data.minCoeff(), 0.0);
     EXPECT_LE(ex.excitations.data.maxCoeff(), 1.0);
+    EXPECT_EQ(ex.warnings.size(), trial == "ss1" ? 5u : 3u);  // one warning per clamped channel
   }
 }
