@@ -8,6 +8,7 @@
 #include "myoknee/muscle/path_surrogate.h"
 #include "myoknee/muscle/path_trial.h"
 #include "cli_runner.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -68,13 +69,14 @@ std::vector<int> musclesSpanning(const Fitted& f, const std::vector<std::string>
   return out;
 }
 
-/// Prints the fit summary, and the held-out errors of all muscles and of the knee muscles.
+/// Prints and records the fit summary, and the held-out errors of all muscles and of the knee muscles.
 void report(const Fitted& f, const char* label, const std::vector<int>& knee) {
-  int maxTerms = 0, maxCoords = 0;
+  int maxTerms = 0, maxCoords = 0, totalTerms = 0;
   std::vector<int> all(f.surrogates.paths.size());
   for (size_t m = 0; m < all.size(); ++m) {
     all[m] = static_cast<int>(m);
     maxTerms = std::max(maxTerms, f.surrogates.paths[m].numTerms());
+    totalTerms += f.surrogates.paths[m].numTerms();
     maxCoords = std::max(maxCoords, static_cast<int>(f.surrogates.paths[m].coordinates.size()));
   }
   std::string worst;
@@ -82,7 +84,29 @@ void report(const Fitted& f, const char* label, const std::vector<int>& knee) {
   std::printf("%s: %zu muscles, %d exact samples, up to %d coordinates / %d terms; held-out worst over muscles:\n", label,
               all.size(), f.surrogates.samples, maxCoords, maxTerms);
   print(("all (worst length: " + worst + ")").c_str(), w);
-  print((std::to_string(knee.size()) + " knee-spanning").c_str(), worstOf(f, knee));
+  const auto k = worstOf(f, knee);
+  print((std::to_string(knee.size()) + " knee-spanning").c_str(), k);
+  // The second-worst held-out length RMS (every muscle but the worst).
+  double second = 0;
+  std::string secondName;
+  for (size_t m = 0; m < all.size(); ++m)
+    if (f.model->muscles()[m].name != worst && f.surrogates.paths[m].validation.lengthRms > second)
+      second = f.surrogates.paths[m].validation.lengthRms, secondName = f.model->muscles()[m].name;
+  std::printf("  %d terms in all; the next-worst held-out length RMS %.3g mm (%s)\n", totalTerms, 1e3 * second, secondName.c_str());
+  MYOKNEE_FIGURE("muscles", all.size());
+  MYOKNEE_FIGURE("samples", f.surrogates.samples);
+  MYOKNEE_FIGURE("max_coordinates", maxCoords);
+  MYOKNEE_FIGURE("max_terms", maxTerms);
+  MYOKNEE_FIGURE("total_terms", totalTerms);
+  MYOKNEE_FIGURE("worst_length_rms_mm", 1e3 * w.lengthRms);
+  MYOKNEE_FIGURE("worst_length_max_mm", 1e3 * w.lengthMax);
+  MYOKNEE_FIGURE("next_worst_length_rms_mm", 1e3 * second);
+  MYOKNEE_FIGURE("knee_length_rms_mm", 1e3 * k.lengthRms);
+  MYOKNEE_FIGURE("knee_length_max_mm", 1e3 * k.lengthMax);
+  MYOKNEE_FIGURE("knee_moment_arm_rms_mm", 1e3 * k.momentArmRms);
+  MYOKNEE_FIGURE("knee_moment_arm_max_mm", 1e3 * k.momentArmMax);
+  MYOKNEE_FIGURE("knee_translational_rms", k.translationalRms);
+  MYOKNEE_FIGURE("knee_translational_max", k.translationalMax);
 }
 
 /// Surrogate against the exact path at every trial frame (not only the fitted ones).
@@ -133,7 +157,8 @@ TEST(PathSurrogate, MomentArmIsMinusDerivativeOfThePolynomial) {
     }
   }
   std::printf("surrogate moment arm vs −dL/dq of the polynomial: %.3g m\n", worst);
-  EXPECT_LT(worst, 1e-8);
+  MYOKNEE_FIGURE("max_difference", worst);
+  EXPECT_LT(worst, 1e-9);  // 2.1e-10
 }
 
 TEST(PathSurrogate, Lenhart2015MatchesExactPaths) {
@@ -145,11 +170,18 @@ TEST(PathSurrogate, Lenhart2015MatchesExactPaths) {
   const auto trial = errorOverTrial(f, knee);
   std::printf("  knee-spanning muscles at all 97 IK frames: length max %.3g mm, rotational moment arm max %.3g mm, "
               "translational max %.3g\n", 1e3 * trial.lengthMax, 1e3 * trial.momentArmMax, trial.translationalMax);
-  // The knee muscles (wraps on smooth surfaces) fit to a small fraction of a millimetre.
+  MYOKNEE_FIGURE("trial_length_max_mm", 1e3 * trial.lengthMax);
+  MYOKNEE_FIGURE("trial_moment_arm_max_mm", 1e3 * trial.momentArmMax);
+  MYOKNEE_FIGURE("trial_translational_max", trial.translationalMax);
+  // The knee muscles fit to a small fraction of a millimetre. Achieved: held-out length RMS
+  // 0.078 mm, moment arm RMS 0.15 mm; at the trial's frames length 0.059 mm, moment arm 0.54 mm,
+  // translational 0.0092.
   const auto w = worstOf(f, knee);
   EXPECT_LT(w.lengthRms, 1e-4);
-  EXPECT_LT(w.momentArmRms, 1e-3);
-  EXPECT_LT(trial.lengthMax, 2e-4);
+  EXPECT_LT(w.momentArmRms, 3e-4);
+  EXPECT_LT(trial.lengthMax, 1.2e-4);
+  EXPECT_LT(trial.momentArmMax, 1.1e-3);
+  EXPECT_LT(trial.translationalMax, 0.02);
 }
 
 TEST(PathSurrogate, GC5WithCouplersMatchesExactPaths) {
@@ -163,10 +195,15 @@ TEST(PathSurrogate, GC5WithCouplersMatchesExactPaths) {
   const auto trial = errorOverTrial(f, knee);
   std::printf("  knee-spanning muscles at all 132 IK frames: length max %.3g mm, moment arm max %.3g mm\n",
               1e3 * trial.lengthMax, 1e3 * trial.momentArmMax);
+  MYOKNEE_FIGURE("trial_length_max_mm", 1e3 * trial.lengthMax);
+  MYOKNEE_FIGURE("trial_moment_arm_max_mm", 1e3 * trial.momentArmMax);
+  // Achieved: held-out length RMS 0.034 mm, moment arm RMS 0.20 mm; at the trial's frames length
+  // 0.12 mm, moment arm 0.95 mm.
   const auto w = worstOf(f, knee);
-  EXPECT_LT(w.lengthRms, 1e-4);
-  EXPECT_LT(w.momentArmRms, 1e-3);
+  EXPECT_LT(w.lengthRms, 7e-5);
+  EXPECT_LT(w.momentArmRms, 4e-4);
   EXPECT_LT(trial.lengthMax, 2e-4);
+  EXPECT_LT(trial.momentArmMax, 2e-3);
 }
 
 TEST(PathSurrogate, MusclesCommandWritesTheFitReport) {

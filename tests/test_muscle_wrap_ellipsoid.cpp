@@ -1,6 +1,7 @@
 // OpenSim's ellipsoid wrap: nearest points, the sphere limit, OpenSim's onset and quadrant rules,
 // tangency, and the comparison with the shortest planar path.
 #include "myoknee/muscle/wrap_ellipsoid.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
 
@@ -59,9 +60,12 @@ TEST(WrapEllipsoidOpenSim, NearestPointIsOnTheSurfaceAlongTheNormal) {
   }
   std::printf("nearest point: |surface| %.3g, normal misalignment %.3g, worse than a 1° grid by %.3g m\n", worstSurface,
               worstNormal, worstBrute);
-  EXPECT_LT(worstSurface, 1e-12);
-  EXPECT_LT(worstNormal, 1e-8);
-  EXPECT_LT(worstBrute, 1e-12);
+  MYOKNEE_FIGURE("surface", worstSurface);
+  MYOKNEE_FIGURE("normal", worstNormal);
+  MYOKNEE_FIGURE("nearer_grid_point", worstBrute);
+  EXPECT_LT(worstSurface, 2e-13);  // 3.1e-14
+  EXPECT_LT(worstNormal, 2e-14);   // 2.1e-15
+  EXPECT_LE(worstBrute, 0.0);      // no grid point is nearer
 }
 
 TEST(WrapEllipsoidOpenSim, EqualsTheGreatCircleOnASphere) {
@@ -81,7 +85,9 @@ TEST(WrapEllipsoidOpenSim, EqualsTheGreatCircleOnASphere) {
       ++n;
     }
   std::printf("sphere: %d wraps (hybrid, midpoint, axial) vs the great circle: max difference %.3g m\n", n, worst);
-  EXPECT_LT(worst, 1e-10);
+  MYOKNEE_FIGURE("wraps", n);
+  MYOKNEE_FIGURE("max_difference", worst);
+  EXPECT_LT(worst, 1e-15);  // 1.1e-16
 }
 
 TEST(WrapEllipsoidOpenSim, OnsetAndQuadrantFollowOpenSim) {
@@ -129,7 +135,14 @@ TEST(WrapEllipsoidOpenSim, TangentAndNoShorterThanTheShortestPlanarPath) {
   std::printf("ellipsoid, %d wraps: tangent points on the surface to %.3g, tangent to %.3g; length − shortest planar path: "
               "mean %.3g mm, max %.3g mm, min %.3g mm\n", n, worstSurface, worstTangent, 1e3 * sumExcess / n, 1e3 * maxExcess,
               1e3 * minExcess);
-  EXPECT_LT(worstSurface, 1e-12);
-  EXPECT_LT(worstTangent, 1e-10);
+  MYOKNEE_FIGURE("wraps", n);
+  MYOKNEE_FIGURE("surface", worstSurface);
+  MYOKNEE_FIGURE("tangent", worstTangent);
+  MYOKNEE_FIGURE("mean_excess_mm", 1e3 * sumExcess / n);
+  MYOKNEE_FIGURE("max_excess_mm", 1e3 * maxExcess);
+  EXPECT_LT(worstSurface, 5e-14);  // 6.4e-15
+  EXPECT_LT(worstTangent, 1e-13);  // 1.5e-14
   EXPECT_GT(minExcess, -1e-7);  // the shortest planar path is a lower bound of every planar path
+  EXPECT_NEAR(1e3 * sumExcess / n, 1.49, 0.05);
+  EXPECT_NEAR(1e3 * maxExcess, 46, 1);
 }
