@@ -10,6 +10,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/ceinms.h"
+#include "figures.h"
 #include "shared_data.h"
 
 using namespace myoknee;
@@ -134,5 +135,6 @@ TEST(Activation, ReproducesCeinmsReferenceActivations) {
   std::printf("CEINMS activations (_Running1_, %zu rows x %zu MTUs): max |a - a_ref| = %.3g\n", r, n, maxErr);
   EXPECT_EQ(r, ref.rows());
   EXPECT_GT(compared, 0u);
-  EXPECT_LT(maxErr, 1e-6);
+  MYOKNEE_FIGURE("max_difference", maxErr);
+  EXPECT_LT(maxErr, 1e-6);  // 5e-7: the reference's 6 decimals
 }

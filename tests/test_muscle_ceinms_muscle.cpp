@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "myoknee/io/ceinms.h"
+#include "figures.h"
 #include "shared_data.h"
 
 using namespace myoknee;
@@ -114,8 +115,10 @@ TEST(CeinmsMuscle, ReproducesCeinmsReferenceFibreLengthsAndForces) {
               lmt.time.size(), subject.mtus.size(), maxL);
   std::printf("CEINMS MTU forces from reference a and vm (legacy 2013 formula, |F| > 1 N, %ld samples): "
               "max relative error %.3g, mean %.3g\n", nF, maxFrel, nF ? sumFrel / nF : 0.0);
-  EXPECT_LT(maxL, 1e-6);
-  EXPECT_LT(maxFrel, 1e-4);  // inputs a, vm and the reference forces carry 6 significant digits
+  MYOKNEE_FIGURE("fibre_length_max_difference", maxL);
+  MYOKNEE_FIGURE("force_max_relative_error", maxFrel);
+  EXPECT_LT(maxL, 1e-6);      // 5e-7 m: the reference's 6 decimals
+  EXPECT_LT(maxFrel, 3e-5);  // 9.2e-6: inputs a, vm and the reference forces carry 6 significant digits
 }
 
 TEST(CeinmsMuscle, ReproducesCeinmsReferenceJointTorques) {
@@ -171,8 +174,13 @@ TEST(CeinmsMuscle, ReproducesCeinmsReferenceJointTorques) {
     std::printf("CEINMS _Running1_ %-10s (%zu MTUs): torque RMS error %.3g N·m (%.3g %% of peak %.1f N·m; worst %.3g %% "
                 "where |τ| > 5 %% of peak); from the reference forces %.3g N·m\n",
                 dof.c_str(), ma.labels.size(), rms, 100 * rms / peak, peak, 100 * worstRel, rmsRefF);
-    // The inputs (activations, velocities, moment arms) and reference torques carry 6 significant digits.
-    EXPECT_LT(rms, 1e-5 * peak);
+    MYOKNEE_FIGURE(dof + "_mtus", ma.labels.size());
+    MYOKNEE_FIGURE(dof + "_rms", rms);
+    MYOKNEE_FIGURE(dof + "_peak", peak);
+    MYOKNEE_FIGURE(dof + "_worst_relative", worstRel);
+    // The inputs (activations, velocities, moment arms) and reference torques carry 6 significant
+    // digits: RMS 2.4e-5 – 3.6e-5 N·m (≤ 9e-7 of the peak), worst relative 3.9e-5.
+    EXPECT_LT(rms, 2e-6 * peak);
     EXPECT_LT(worstRel, 1e-4);
   }
 }
