@@ -8,6 +8,7 @@
 #include "myoknee/muscle/path_trial.h"
 #include "myoknee/muscle/rigid_tendon.h"
 #include "myoknee/signal/opensim_filter.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -28,6 +29,8 @@ struct MuscleError {
   double medianPassive = 0, maxPassive = 0;  // force = a·Fmax·fL·fV·cos α + Fmax·fPE·cos α
   double medianNoFv = 0, maxNoFv = 0;        // force = a·Fmax·fL·cos α (isometric)
   double medianFibre = 0, maxFibre = 0;      // force = a·Fmax·fL·fV (fibre force, not projected on the tendon)
+  double medianRatioTendon = 0;  // F_ref / (a·Fmax·fL·fV·cos α)
+  double medianInvCos = 0;       // 1 / cos α
 };
 
 double median(std::vector<double> v) {
@@ -57,7 +60,7 @@ std::vector<MuscleError> compareTrial(const model::Model& model, const std::stri
     if (ca < 0 || cf < 0) continue;
     const muscle::MillardCurves curves = muscle::buildMillardCurves(mu.properties, mu.name);
     const muscle::RigidTendonMuscle p = muscle::rigidTendonMuscle(mu);
-    std::vector<double> eA, eP, eN, eF;
+    std::vector<double> eA, eP, eN, eF, ratio, invCos;
     for (Eigen::Index f = 0; f < force.rows(); ++f) {
       const double a = act.data(f, ca), Fref = force.data(f, cf);
       if (a <= 0.02) continue;
@@ -67,6 +70,8 @@ std::vector<MuscleError> compareTrial(const model::Model& model, const std::stri
       eP.push_back(std::abs(muscle::rigidTendonForce(s, a, true) - Fref) / std::abs(Fref));
       eF.push_back(std::abs(a * s.activeForcePerActivation / s.cosPennation - Fref) / std::abs(Fref));
       eN.push_back(std::abs(a * s.activeForcePerActivation / s.forceVelocity - Fref) / std::abs(Fref));
+      ratio.push_back(Fref / muscle::rigidTendonForce(s, a, false));
+      invCos.push_back(1 / s.cosPennation);
     }
     MuscleError e;
     e.name = mu.name;
@@ -76,6 +81,7 @@ std::vector<MuscleError> compareTrial(const model::Model& model, const std::stri
       e.medianPassive = median(eP), e.maxPassive = *std::max_element(eP.begin(), eP.end());
       e.medianFibre = median(eF), e.maxFibre = *std::max_element(eF.begin(), eF.end());
       e.medianNoFv = median(eN), e.maxNoFv = *std::max_element(eN.begin(), eN.end());
+      e.medianRatioTendon = median(ratio), e.medianInvCos = median(invCos);
     }
     out.push_back(e);
   }
@@ -115,14 +121,28 @@ TEST(RigidTendonReference, ReproducesOpenSim33StaticOptimisationForces) {
         worst[k][0] = std::max(worst[k][0], v[k][0]), worst[k][1] = std::max(worst[k][1], v[k][1]);
       }
       std::printf("\n");
+      if (e.name == "vasmed_l" || e.name == "glmin2_l") {
+        std::printf("    %s: F_ref / tendon force %.4f (median), 1/cos α %.4f\n", e.name.c_str(), e.medianRatioTendon, e.medianInvCos);
+        MYOKNEE_FIGURE(trial + "_" + e.name + "_ratio_to_tendon_force", e.medianRatioTendon);
+        MYOKNEE_FIGURE(trial + "_" + e.name + "_inverse_cos_pennation", e.medianInvCos);
+      }
       if (knownDeviation.count(e.name)) continue;
-      EXPECT_LT(e.medianFibre, 0.01) << trial << " " << e.name;
-      EXPECT_LT(e.maxFibre, 0.05) << trial << " " << e.name;
+      // Achieved: worst median 0.25 % (ss1) / 0.18 % (ss3), worst max 0.25 % / 0.18 %.
+      EXPECT_LT(e.medianFibre, 0.005) << trial << " " << e.name;
+      EXPECT_LT(e.maxFibre, 0.005) << trial << " " << e.name;
     }
     std::printf("%s: %d muscles with a > 0.02; worst median/max %%: fibre %.4f/%.4f, ·cos α %.4f/%.4f, "
                 "+passive %.4f/%.4f, fV = 1 %.4f/%.4f\n",
                 trial.c_str(), checked, 100 * worst[0][0], 100 * worst[0][1], 100 * worst[1][0], 100 * worst[1][1],
                 100 * worst[2][0], 100 * worst[2][1], 100 * worst[3][0], 100 * worst[3][1]);
+    const char* names[4] = {"fibre", "tendon", "tendon_passive", "tendon_no_fv"};
+    for (int k = 0; k < 4; ++k) {
+      MYOKNEE_FIGURE(trial + "_" + names[k] + "_worst_median_percent", 100 * worst[k][0]);
+      MYOKNEE_FIGURE(trial + "_" + names[k] + "_worst_max_percent", 100 * worst[k][1]);
+    }
+    MYOKNEE_FIGURE(trial + "_muscles", checked);
+    // The tendon force (·cos α) is not what OpenSim 3.3 wrote: its worst muscle is off by > 5 %.
+    EXPECT_GT(worst[1][0], 0.05);
     EXPECT_GT(checked, 60);
   }
 }
