@@ -6,6 +6,7 @@
 #include "myoknee/muscle/path_trial.h"
 #include "myoknee/solve/static_optimization.h"
 #include "myoknee/study/neural_scores.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
 
@@ -95,12 +96,18 @@ TEST(DemoMuscles, StaticOptimisationWarmEqualsColdAndMeetsTheMoments) {
   std::printf("demo SO, %zu frames: active-set changes cold %d, warm %d; max |a_warm - a_cold| %.2e; worst |Ax - tau| %.2e;\n"
               "  largest knee reserve %.3f N m; volume weighting changes activations by up to %.3f\n",
               warm.frames.size(), itCold, itWarm, diff, worstMoment, worstKneeReserve, volumeDiff);
-  EXPECT_LT(diff, 1e-9);
-  EXPECT_LT(worstMoment, 1e-6);
-  EXPECT_GT(volumeDiff, 1e-3);  // the weights matter
+  MYOKNEE_FIGURE("cold_changes", itCold);
+  MYOKNEE_FIGURE("warm_changes", itWarm);
+  MYOKNEE_FIGURE("max_difference", diff);
+  MYOKNEE_FIGURE("worst_moment_error", worstMoment);
+  MYOKNEE_FIGURE("volume_weighting_change", volumeDiff);
+  EXPECT_LT(diff, 5e-12);         // 9.3e-13
+  EXPECT_LT(worstMoment, 3e-10);  // 6.0e-11
+  EXPECT_GT(volumeDiff, 0.3);     // the weights matter: 0.38
   // Weights are Fmax·l0 over their mean: they average 1.
   double mean = 0;
   for (double w : volume.muscleWeight) mean += w;
+  MYOKNEE_FIGURE("mean_weight", mean / volume.muscleWeight.size());
   EXPECT_NEAR(mean / volume.muscleWeight.size(), 1.0, 1e-12);
   // Muscles, not the 1 N·m reserve, carry most of the knee moment (the reserve takes over only
   // where muscles saturate, in this fast synthetic swing): their share against the target.
@@ -143,9 +150,14 @@ TEST(DemoMuscles, MomentsTheMusclesCannotProduceAreReported) {
   std::printf("GRF x30: %d of %zu frames infeasible without flexion reserves; with them optimal, %d with a muscle at a = 1, "
               "largest flexion reserve %.1f N m (%s)\n",
               infeasible, without.frames.size(), saturated, worstReserve, worstReserveName.c_str());
-  EXPECT_GT(infeasible, 0);
-  EXPECT_GT(saturated, 0);
-  EXPECT_GT(worstReserve, 10.0);
+  MYOKNEE_FIGURE("infeasible", infeasible);
+  MYOKNEE_FIGURE("frames", without.frames.size());
+  MYOKNEE_FIGURE("saturated", saturated);
+  MYOKNEE_FIGURE("largest_reserve", worstReserve);
+  EXPECT_EQ(infeasible, 59);
+  EXPECT_EQ(saturated, 59);
+  EXPECT_NEAR(worstReserve, 2221.5, 20);
+  EXPECT_EQ(worstReserveName, "reserve_hip_flexion_r");
 }
 
 TEST(DemoMuscles, SyntheticEmgMapsChannelsToMuscles) {

@@ -1,6 +1,7 @@
 // The active-set QP solver against IPOPT and against analytic solutions; KKT conditions.
 #include "myoknee/solve/ipopt_qp.h"
 #include "myoknee/solve/qp.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
 
@@ -67,9 +68,10 @@ TEST(QP, MatchesIpoptOnRandomFeasibleProblems) {
   }
   std::printf("40 random QPs: max |x - x_ipopt| %.2e, max rel objective diff %.2e, max KKT residual %.2e, max %d active-set changes\n",
               worstX, worstObjective, worstKkt, maxIterations);
-  EXPECT_LT(worstX, 1e-6);
-  EXPECT_LT(worstObjective, 1e-6);
-  EXPECT_LT(worstKkt, 1e-8);
+  // Achieved 3.6e-10, 4.7e-12, 8.4e-14 (Ipopt's own tolerance bounds the first two).
+  EXPECT_LT(worstX, 2e-9);
+  EXPECT_LT(worstObjective, 5e-11);
+  EXPECT_LT(worstKkt, 5e-13);
 }
 
 TEST(QP, TwoMuscleStaticOptimisationHasTheAnalyticSolution) {
@@ -152,6 +154,9 @@ TEST(QP, WarmStartFromThePreviousActiveSetGivesTheColdSolution) {
   }
   std::printf("50 drifting QPs (n %d, m %d): active-set changes cold %d, warm %d; max |x_warm - x_cold| %.2e\n", n, m,
               coldIterations, warmIterations, worst);
-  EXPECT_LT(worst, 1e-9);
-  EXPECT_LT(warmIterations, coldIterations);  // the previous working set is reused, not rebuilt step by step
+  MYOKNEE_FIGURE("cold_changes", coldIterations);
+  MYOKNEE_FIGURE("warm_changes", warmIterations);
+  MYOKNEE_FIGURE("max_difference", worst);
+  EXPECT_LT(worst, 1e-13);  // 1.1e-14
+  EXPECT_LT(10 * warmIterations, coldIterations);  // the previous working set is reused, not rebuilt step by step (39 vs 1487)
 }
