@@ -3,6 +3,7 @@
 // absent); bad inputs are written to a temporary folder.
 #include "myoknee/io/table.h"
 #include "cli_runner.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,9 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <regex>
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
@@ -286,6 +290,44 @@ TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
                         "demo_ik_marker_errors.sto", "demo_id.sto", "demo_coordinates_true.mot"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_NE(r.output.find("0 not converged"), std::string::npos) << r.output;
+  // Static optimisation: every frame optimal (asserted), active-set changes a frame, reserves.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(static optimisation \(10 muscles\): (\d+)/(\d+) frames optimal, ([0-9.]+) active-set)")))
+      << r.output;
+  EXPECT_EQ(m[1].str(), m[2].str());
+  EXPECT_EQ(std::stoi(m[2].str()), 101);
+  MYOKNEE_FIGURE("so_frames_optimal", std::stod(m[1].str()));
+  MYOKNEE_FIGURE("so_changes_per_frame", std::stod(m[3].str()));  // as printed, 1 decimal
+  const auto force = myoknee::io::readSto((out / "demo_so_force.sto").string());
+  std::map<std::string, double> reserve;
+  for (const char* c : {"reserve_hip_flexion_r", "reserve_knee_angle_r", "reserve_ankle_angle_r"}) {
+    reserve[c] = force.data.col(force.requireColumn(c)).cwiseAbs().maxCoeff();
+    MYOKNEE_FIGURE(std::string("largest_") + c, reserve[c]);
+  }
+  // The scores of SO (demo_scores_so.csv, whole series): R², Pearson R², RMSE per column.
+  std::istringstream csv(readText(out / "demo_scores_so.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("estimate,reference,window,samples,rmse,r2,pearson_r2,", 0), 0u) << line;
+  std::map<std::string, std::vector<double>> scores;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_GE(f.size(), 7u) << line;
+    if (f[2] != "all") continue;
+    scores[f[0]] = {std::stod(f[5]), std::stod(f[6]), std::stod(f[4])};
+    MYOKNEE_FIGURE("so_" + f[0] + "_r2", scores[f[0]][0]);
+    MYOKNEE_FIGURE("so_" + f[0] + "_pearson_r2", scores[f[0]][1]);
+    MYOKNEE_FIGURE("so_" + f[0] + "_rmse", scores[f[0]][2]);
+  }
+  EXPECT_EQ(scores.size(), 8u + 3u);  // 8 muscles with EMG, 3 moments
+  // The muscles' moments follow inverse dynamics (R² 0.982, 0.935, 0.996; the rest is in the
+  // reserves, up to 31.6, 33.4, 2.1 N·m).
+  EXPECT_GT(scores["hip_flexion_r_moment"][0], 0.97);
+  EXPECT_GT(scores["knee_angle_r_moment"][0], 0.92);
+  EXPECT_GT(scores["ankle_angle_r_moment"][0], 0.99);
+  EXPECT_LT(reserve["reserve_knee_angle_r"], 40.0);
   const RunResult again = runCli(dir, {"demo", "--out", out.string()});
   EXPECT_EQ(again.exitCode, 2);
   EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
