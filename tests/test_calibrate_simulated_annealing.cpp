@@ -2,6 +2,7 @@
 // multimodal function (global minimum 0 at the origin among ~120 local minima in the box) and a
 // minimum on a bound; reproducibility for a fixed seed.
 #include "myoknee/calibrate/simulated_annealing.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
 
@@ -27,8 +28,11 @@ TEST(SimulatedAnnealing, FindsTheMinimumOfAShiftedQuadratic) {
               (r.x - c).cwiseAbs().maxCoeff(), r.evaluations, r.stages);
   EXPECT_TRUE(r.converged);
   EXPECT_EQ(r.evaluations, calls);
-  EXPECT_LT((r.x - c).cwiseAbs().maxCoeff(), 1e-3);
-  EXPECT_LT(r.f, 1e-6);
+  MYOKNEE_FIGURE("f", r.f);
+  MYOKNEE_FIGURE("max_error", (r.x - c).cwiseAbs().maxCoeff());
+  MYOKNEE_FIGURE("evaluations", r.evaluations);
+  EXPECT_LT((r.x - c).cwiseAbs().maxCoeff(), 1e-5);  // 2.5e-6
+  EXPECT_LT(r.f, 1e-10);                             // 1.1e-11
 }
 
 TEST(SimulatedAnnealing, EscapesTheLocalMinimaOfRastrigin) {
@@ -49,8 +53,9 @@ TEST(SimulatedAnnealing, EscapesTheLocalMinimaOfRastrigin) {
   const auto r = simulatedAnnealing(f, x0, Eigen::VectorXd::Constant(2, -5.12), Eigen::VectorXd::Constant(2, 5.12), s);
   std::printf("Rastrigin 2-D from (4.5, -3.5): f = %.3g at (%.4f, %.4f) after %ld evaluations\n", r.f, r.x[0], r.x[1],
               r.evaluations);
-  EXPECT_LT(r.f, 1e-4);
-  EXPECT_LT(r.x.cwiseAbs().maxCoeff(), 1e-3);
+  MYOKNEE_FIGURE("f", r.f);
+  EXPECT_LT(r.f, 2e-9);                        // 2.1e-10
+  EXPECT_LT(r.x.cwiseAbs().maxCoeff(), 1e-5);
 }
 
 TEST(SimulatedAnnealing, RespectsBoundsAndIsReproducible) {

@@ -14,6 +14,7 @@
 #include "myoknee/signal/emg.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/study/score.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,9 @@ struct Summary {
   std::vector<double> torqueRmse;  ///< per tracked coordinate [N·m]
 };
 
-Summary report(const std::string& what, const solve::EmgAssistedResult& r) {
+/// Prints the run and records its figures as `<key>_<quantity>` (unconverged, rmse_<coordinate>,
+/// id_range_<coordinate>, r2_<muscle>, pearson_r2_<muscle>).
+Summary report(const std::string& what, const std::string& key, const solve::EmgAssistedResult& r) {
   Summary s;
   for (const auto& f : r.frames) {
     s.unconverged += f.report.status == solve::EmgAssistedStatus::Converged ? 0 : 1;
@@ -62,13 +65,21 @@ Summary report(const std::string& what, const solve::EmgAssistedResult& r) {
     const Eigen::VectorXd id = r.inverseDynamics.data.col(static_cast<Eigen::Index>(k));
     s.torqueRmse.push_back(std::sqrt(d.squaredNorm() / static_cast<double>(d.size())));
     std::printf(" %s %.2f (ID range %.1f)", r.coordinates[k].c_str(), s.torqueRmse.back(), id.maxCoeff() - id.minCoeff());
+    MYOKNEE_FIGURE(key + "_rmse_" + r.coordinates[k], s.torqueRmse.back());
+    MYOKNEE_FIGURE(key + "_id_range_" + r.coordinates[k], id.maxCoeff() - id.minCoeff());
   }
+  MYOKNEE_FIGURE(key + "_unconverged", s.unconverged);
+  MYOKNEE_FIGURE(key + "_frames", r.frames.size());
+  MYOKNEE_FIGURE(key + "_muscles", r.muscles.size());
+  MYOKNEE_FIGURE(key + "_muscles_with_emg", r.emgTarget.labels.size());
   std::printf("\n  excitation vs EMG, R² (Pearson r²):");
   for (size_t c = 0; c < r.emgTarget.labels.size(); ++c) {
     const int col = r.excitation.column(r.emgTarget.labels[c]);
     double r2, p2;
     rSquared(r.excitation.data.col(col), r.emgTarget.data.col(static_cast<Eigen::Index>(c)), r2, p2);
     std::printf(" %s %.3f (%.3f)", r.emgTarget.labels[c].c_str(), r2, p2);
+    MYOKNEE_FIGURE(key + "_r2_" + r.emgTarget.labels[c], r2);
+    MYOKNEE_FIGURE(key + "_pearson_r2_" + r.emgTarget.labels[c], p2);
   }
   std::printf("\n");
   return s;
@@ -91,8 +102,13 @@ io::Table psExcitations(const std::string& trial, int trcStartFrame, const io::E
 /// left-knee joint reaction of GC5 with the solution's muscle forces (muscles not solved carry
 /// none: none of them crosses the left knee), against the in vivo eTibia forces in percent of the
 /// trial. Printed, not asserted: the issue asks for the figures.
-void reportContactVsETibia(const model::Model& model, const io::Table& ik, const mechanics::ExternalLoadSet& loads,
-                           const solve::EmgAssistedResult& r, const std::string& trial) {
+struct ContactScore {
+  double totalPearson = 0, totalPeakRatio = 0;
+};
+
+ContactScore reportContactVsETibia(const model::Model& model, const io::Table& ik, const mechanics::ExternalLoadSet& loads,
+                                   const solve::EmgAssistedResult& r, const std::string& trial) {
+  ContactScore out;
   io::Table forces;
   forces.time = r.force.time;
   for (const auto& m : model.muscles()) forces.labels.push_back(m.name);
@@ -121,7 +137,16 @@ void reportContactVsETibia(const model::Model& model, const io::Table& ik, const
     const study::FitScore fit = study::calcFit(a.estimate, a.reference);
     std::printf("  %s EMG-assisted %s vs eTibia: RMSE %.0f N = %.3f BW, R² %.3f (Pearson %.3f); peak ours %.0f N, measured %.0f N\n",
                 trial.c_str(), name, fit.rmse, fit.rmse / bw, fit.r2, fit.pearsonR2, a.estimate.maxCoeff(), a.reference.maxCoeff());
+    const std::string p = trial + "_" + name;
+    MYOKNEE_FIGURE(p + "_rmse", fit.rmse);
+    MYOKNEE_FIGURE(p + "_rmse_bw", fit.rmse / bw);
+    MYOKNEE_FIGURE(p + "_r2", fit.r2);
+    MYOKNEE_FIGURE(p + "_pearson_r2", fit.pearsonR2);
+    MYOKNEE_FIGURE(p + "_peak_ours", a.estimate.maxCoeff());
+    MYOKNEE_FIGURE(p + "_peak_measured", a.reference.maxCoeff());
+    if (std::string(name) == "F_total") out.totalPearson = fit.pearsonR2, out.totalPeakRatio = a.estimate.maxCoeff() / a.reference.maxCoeff();
   }
+  return out;
 }
 
 }  // namespace
@@ -165,19 +190,31 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
                   r.converged ? "converged" : "budget spent", (r.x - e).cwiseAbs().maxCoeff());
       std::printf("    gradient status %s, relative gap (f_grad − f_SA)/f_SA = %.2e\n", solve::toString(rep.status).c_str(),
                   (rep.objective - r.f) / r.f);
-      EXPECT_LE(rep.objective, r.f * (1 + 1e-4)) << "frame " << frame;
+      const std::string fk = "sa_frame_" + std::to_string(frame);
+      MYOKNEE_FIGURE(fk + "_relative_gap", (rep.objective - r.f) / r.f);
+      MYOKNEE_FIGURE(fk + "_sa_evaluations", r.evaluations);
+      MYOKNEE_FIGURE(fk + "_gradient_iterations", rep.iterations);
+      MYOKNEE_FIGURE(fk + "_gradient_converged", rep.status == solve::EmgAssistedStatus::Converged ? 1 : 0);
+      EXPECT_LE(rep.objective, r.f * (1 + 5e-6)) << "frame " << frame;  // gaps −1.2e-7 … +1.2e-6
       ++checked;
     };
     const solve::EmgAssistedResult r = solve::runEmgAssistedTrial(*model, ik, &loads, ex, s, sa);
-    const Summary sum = report("ps " + trial + " assisted (α 1, β 5, γ 10)", r);
-    // The moments are met to a few N·m (the ID ranges are 65–135 N·m). The unconverged frames are
-    // listed above (2 of 132 on ss1, 2 of 130 on ss3: line searches that find no decrease where
-    // the local model predicts one); at most 5 % of the frames may be left so.
-    for (double rmse : sum.torqueRmse) EXPECT_LT(rmse, 10.0);
-    EXPECT_LE(sum.unconverged, static_cast<int>(r.frames.size()) / 20);
+    const Summary sum = report("ps " + trial + " assisted (α 1, β 5, γ 10)", trial + "_assisted", r);
+    // The moments are met to a few N·m (the ID ranges are 65–160 N·m): RMSE hip 0.49 / 0.38, knee
+    // 4.4 / 4.0, ankle 1.4 / 2.1 N·m (ss1 / ss3). The unconverged frames are listed above (2 of 132
+    // on ss1, 0 of 130 on ss3: line searches that find no decrease where the local model predicts one).
+    ASSERT_EQ(sum.torqueRmse.size(), 3u);
+    EXPECT_LT(sum.torqueRmse[0], 1.0);
+    EXPECT_LT(sum.torqueRmse[1], 6.0);
+    EXPECT_LT(sum.torqueRmse[2], 3.0);
+    EXPECT_LE(sum.unconverged, 3);
     EXPECT_EQ(r.frames.size(), ik.time.size());
-    if (std::filesystem::exists(test::dataPath("ps/etibia/PS_ngait_og_" + trial + "_etibia.sto")))
-      reportContactVsETibia(*model, ik, loads, r, trial);
+    if (std::filesystem::exists(test::dataPath("ps/etibia/PS_ngait_og_" + trial + "_etibia.sto"))) {
+      // Uncalibrated: about 2.8× the measured peak, but the shape is followed (Pearson 0.68).
+      const ContactScore c = reportContactVsETibia(*model, ik, loads, r, trial);
+      EXPECT_GT(c.totalPearson, 0.6);
+      EXPECT_GT(c.totalPeakRatio, 2.0);
+    }
     if (trial == "ss1") {
       EXPECT_EQ(checked, 3);
     }
@@ -185,7 +222,7 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
     solve::EmgAssistedSettings h = s;
     h.mode = solve::EmgAssistedMode::Hybrid;
     const solve::EmgAssistedResult rh = solve::runEmgAssistedTrial(*model, ik, &loads, ex, h);
-    const Summary sh = report("ps " + trial + " hybrid (α 1, β 5)", rh);
+    const Summary sh = report("ps " + trial + " hybrid (α 1, β 5)", trial + "_hybrid", rh);
     EXPECT_EQ(rh.frames.size(), ik.time.size());
     // Fixed EMG muscles reproduce their EMG exactly.
     for (const auto& name : rh.emgTarget.labels)
@@ -219,7 +256,9 @@ TEST(EmgAssisted, DmBouncyOnLenhart2015) {
   // Without folding, the vasti (inserted on the patella) have no moment arm about knee_flex_r:
   // the patella moves by its own prescribed coordinates.
   const solve::EmgAssistedResult plain = solve::runEmgAssistedTrial(*model, ik, &loads, ex, s);
-  report("dm-bouncy assisted, secondary coordinates only prescribed", plain);
+  const Summary sp = report("dm-bouncy assisted, secondary coordinates only prescribed", "prescribed", plain);
+  // Without the vasti's knee moment the knee is not met (23.2 N·m RMSE; 18 frames not converged).
+  EXPECT_GT(sp.torqueRmse[3], 15.0);
   for (const auto& w : plain.warnings) std::printf("  %s\n", w.c_str());
   EXPECT_LT(plain.excitation.column("vasmed_r"), 0);
 
@@ -227,14 +266,27 @@ TEST(EmgAssisted, DmBouncyOnLenhart2015) {
                             "pf_rot_r",   "pf_tilt_r",  "pf_tx_r",   "pf_ty_r",   "pf_tz_r"};
   s.secondaryDriver = "knee_flex_r";
   const solve::EmgAssistedResult r = solve::runEmgAssistedTrial(*model, ik, &loads, ex, s);
-  const Summary sum = report("dm-bouncy assisted (α 1, β 5, γ 10), secondary coordinates folded onto knee_flex_r", r);
+  const Summary sum = report("dm-bouncy assisted (α 1, β 5, γ 10), secondary coordinates folded onto knee_flex_r", "folded", r);
   std::printf("  cubic fit RMS of the secondary coordinates on knee_flex_r (rad or m):");
-  for (size_t i = 0; i < r.secondaryFitRms.size(); ++i) std::printf(" %s %.2e", s.secondaryCoordinates[i].c_str(), r.secondaryFitRms[i]);
-  std::printf("\n");
+  double fitRad = 0, fitM = 0;
+  for (size_t i = 0; i < r.secondaryFitRms.size(); ++i) {
+    std::printf(" %s %.2e", s.secondaryCoordinates[i].c_str(), r.secondaryFitRms[i]);
+    const std::string& n = s.secondaryCoordinates[i];
+    const bool translational = n.find("_tx_") != std::string::npos || n.find("_ty_") != std::string::npos || n.find("_tz_") != std::string::npos;
+    double& w = translational ? fitM : fitRad;
+    w = std::max(w, r.secondaryFitRms[i]);
+  }
+  std::printf("\n  worst cubic fit RMS %.3g rad, %.3g m\n", fitRad, fitM);
+  MYOKNEE_FIGURE("secondary_fit_rms_rad", fitRad);
+  MYOKNEE_FIGURE("secondary_fit_rms_m", fitM);
+  EXPECT_LT(fitRad, 4e-3);
+  EXPECT_LT(fitM, 2e-4);
   for (const auto& w : r.warnings) std::printf("  %s\n", w.c_str());
   EXPECT_GE(r.excitation.column("vasmed_r"), 0);
-  EXPECT_LE(sum.unconverged, static_cast<int>(r.frames.size()) / 20);  // 1 of 97
-  // Folding brings the knee moment within a few N·m (ID range 69 N·m); the hip within 1 N·m.
-  EXPECT_LT(sum.torqueRmse[3], 3.0);
-  for (int k = 0; k < 3; ++k) EXPECT_LT(sum.torqueRmse[static_cast<size_t>(k)], 1.0);
+  EXPECT_LE(sum.unconverged, 3);  // 2 of 97
+  // Folding brings the knee moment within a few N·m (1.00 N·m RMSE, ID range 69 N·m); the hip
+  // within 0.4 N·m; the ankle 5.0 N·m.
+  EXPECT_LT(sum.torqueRmse[3], 2.0);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(sum.torqueRmse[static_cast<size_t>(k)], 0.8);
+  EXPECT_LT(sum.torqueRmse[4], 8.0);
 }

@@ -3,6 +3,7 @@
 // against simulated annealing and against a problem whose answer is known.
 #include "myoknee/calibrate/simulated_annealing.h"
 #include "myoknee/solve/emg_assisted_frame.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
 
@@ -90,8 +91,9 @@ TEST(EmgAssistedFrame, RecoversConsistentEmgExactly) {
   const EmgAssistedFrameReport rep = solver.solve(p.in, w, EmgAssistedSolverSettings{}, e);
   std::printf("consistent EMG: %s in %d iterations, f = %.3g, max |e − ẽ| = %.2e\n", toString(rep.status).c_str(),
               rep.iterations, rep.objective, (e - eTrue).cwiseAbs().maxCoeff());
+  MYOKNEE_FIGURE("max_difference", (e - eTrue).cwiseAbs().maxCoeff());
   EXPECT_EQ(rep.status, EmgAssistedStatus::Converged);
-  EXPECT_LT((e - eTrue).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((e - eTrue).cwiseAbs().maxCoeff(), 1e-9);  // 1.8e-10
   EXPECT_LT(rep.maxTorqueError, 1e-3);
 }
 
@@ -133,6 +135,12 @@ TEST(EmgAssistedFrame, GradientSolverReachesTheSimulatedAnnealingObjective) {
         Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n), sa);
     std::printf("%s: gradient f = %.6f (%d iterations, torque error %.3g N·m); SA f = %.6f (%ld evaluations)\n",
                 hybrid ? "hybrid" : "assisted", rep.objective, rep.iterations, rep.maxTorqueError, r.f, r.evaluations);
+    const std::string key = hybrid ? "hybrid" : "assisted";
+    MYOKNEE_FIGURE(key + "_gradient_f", rep.objective);
+    MYOKNEE_FIGURE(key + "_gradient_iterations", rep.iterations);
+    MYOKNEE_FIGURE(key + "_sa_f", r.f);
+    MYOKNEE_FIGURE(key + "_sa_evaluations", r.evaluations);
     EXPECT_LE(rep.objective, r.f + 1e-6 * (1 + r.f));
+    EXPECT_NEAR(rep.objective, r.f, 1e-6 * (1 + r.f));  // the same to the 6 decimals printed
   }
 }
