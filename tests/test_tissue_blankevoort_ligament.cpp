@@ -1,7 +1,12 @@
 // Kernel tests of the Blankevoort ligament: regions, continuity, energy consistent with force.
 #include "myoknee/tissue/blankevoort_ligament.h"
+#include "figures.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 using namespace myoknee::tissue;
 
@@ -46,13 +51,20 @@ TEST(Blankevoort, DampingOnlyWhenStretchedAndLengthening) {
 
 TEST(Blankevoort, SlackLengthFromReferenceStrainAndForceReproducesThem) {
   const double lref = 0.035;
+  double strainError = 0, forceError = 0;
   for (double strain : {-0.02, 0.0, 0.03, 0.06, 0.1}) {
     const double l0 = slackLengthFromReferenceStrain(lref, strain);
-    EXPECT_NEAR(lref / l0 - 1, strain, 1e-14);
+    strainError = std::max(strainError, std::abs(lref / l0 - 1 - strain));
   }
   for (double force : {0.0, 5.0, 0.5 * kP.linearStiffness * kP.transitionStrain, 40.0, 120.0}) {
     BlankevoortParameters p = kP;
     p.slackLength = slackLengthFromReferenceForce(kP, lref, force);
-    EXPECT_NEAR(calcBlankevoortForce(p, lref, 0).spring, force, 1e-9 * (1 + force));
+    forceError = std::max(forceError, std::abs(calcBlankevoortForce(p, lref, 0).spring - force) / (1 + force));
   }
+  std::printf("slack length from a reference strain: strain reproduced to %.3g; from a force: force to %.3g (relative)\n",
+              strainError, forceError);
+  MYOKNEE_FIGURE("strain_error", strainError);
+  MYOKNEE_FIGURE("force_error", forceError);
+  EXPECT_LT(strainError, 1e-15);  // 8.3e-17
+  EXPECT_LT(forceError, 2e-14);   // 2.5e-15
 }

@@ -8,6 +8,7 @@
 #include "myoknee/model/data.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/tissue/blankevoort_ligament.h"
+#include "figures.h"
 #include "shared_data.h"
 
 #include <gtest/gtest.h>
@@ -68,8 +69,10 @@ TEST(LigamentsOnModel, OnlyStretchedBundlesPullAndTheLoopDoesNoWork) {
     }
   }
   std::printf("76 bundles at 13 IK frames: %d slack (no force), %d stretched (pulling)\n", slack, taut);
-  EXPECT_GT(slack, 0);
-  EXPECT_GT(taut, 0);
+  MYOKNEE_FIGURE("slack", slack);
+  MYOKNEE_FIGURE("stretched", taut);
+  EXPECT_EQ(slack, 768);
+  EXPECT_EQ(taut, 220);
 
   // A closed loop in (knee_flex_r, knee_rot_r, knee_tx_r) around IK frame 40: the work of the
   // ligament forces, ∫ Q·dq (midpoint rule), against the drop of the stored energy at every point
@@ -119,9 +122,23 @@ TEST(LigamentsOnModel, OnlyStretchedBundlesPullAndTheLoopDoesNoWork) {
   const double extrapolated = (4 * fine.work - coarse.work) / 3;
   std::printf("  straight/cylinder bundles: error ratio 1000 → 2000 steps %.2f (work), %.2f (worst); extrapolated net work %.3g J\n",
               coarse.work / fine.work, coarse.worst / fine.worst, extrapolated);
-  EXPECT_GT(std::abs(coarse.work), 3.5 * std::abs(fine.work));
-  EXPECT_GT(coarse.worst, 3.5 * fine.worst);
-  EXPECT_LT(std::abs(extrapolated), 1e-7 * fine.Umax);
-  runLoop(true, 2000);  // ellipsoid-wrapped: reported
+  MYOKNEE_FIGURE("bundles_conservative", counts[0]);
+  MYOKNEE_FIGURE("bundles_ellipsoid", counts[1]);
+  MYOKNEE_FIGURE("net_work", fine.work);
+  MYOKNEE_FIGURE("worst_work_plus_energy_change", fine.worst);
+  MYOKNEE_FIGURE("energy_max", fine.Umax);
+  MYOKNEE_FIGURE("work_ratio", coarse.work / fine.work);
+  MYOKNEE_FIGURE("worst_ratio", coarse.worst / fine.worst);
+  MYOKNEE_FIGURE("extrapolated_net_work", extrapolated);
+  // The midpoint rule's h²: 3.97× and 3.99× per halving; the extrapolation leaves 2.7e-9 J.
+  EXPECT_GT(std::abs(coarse.work), 3.9 * std::abs(fine.work));
+  EXPECT_GT(coarse.worst, 3.9 * fine.worst);
+  EXPECT_LT(std::abs(extrapolated), 1e-8);
+  // Ellipsoid-wrapped: not exactly conservative (0.106 J of net work, 6e-4 of the energy).
+  const Loop ell = runLoop(true, 2000);
+  MYOKNEE_FIGURE("ellipsoid_net_work", ell.work);
+  MYOKNEE_FIGURE("ellipsoid_energy_max", ell.Umax);
+  MYOKNEE_FIGURE("ellipsoid_work_over_energy", ell.work / ell.Umax);
+  EXPECT_NEAR(ell.work, 0.106, 0.01);
 }
 
