@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <regex>
 
 using namespace myoknee;
@@ -63,17 +64,30 @@ TEST(InverseDynamicsTrial, JamWalkingReproducesOpenSim) {
   // on the right knee's articular contact: its femoral cartilage mesh is missing from the data.
   // Achieved 2.6e-9 – 3.2e-9 (round-off of the reference's 8 significant digits).
   const std::regex rightKnee("^(knee_.*_r|pf_.*_r)_(moment|force)$");
-  int checked = 0;
+  // The right knee and patella differ by the missing contact (with ligament wraps applied): their
+  // RMS differences, asserted to stay within 2 % of what they are, so that a change shows.
+  const std::map<std::string, double> rightKneeRms = {
+      {"pf_flex_r_moment", 0.97},  {"pf_rot_r_moment", 0.133},  {"pf_tilt_r_moment", 0.943}, {"pf_tx_r_force", 297},
+      {"pf_ty_r_force", 155},      {"pf_tz_r_force", 45.1},     {"knee_flex_r_moment", 6.97}, {"knee_add_r_moment", 13.9},
+      {"knee_rot_r_moment", 3.14}, {"knee_tx_r_force", 175},    {"knee_ty_r_force", 1530},    {"knee_tz_r_force", 63.9}};
+  int checked = 0, kneeChecked = 0;
   double worst = 0;
   for (const auto& d : compare(id, ref)) {
     const bool assertIt = !std::regex_match(d.label, rightKnee);
-    std::printf("%-22s RMS diff %10.3g (peak |ref| %8.2f)%s\n", d.label.c_str(), d.rms, d.peak, assertIt ? "" : "  [right knee: reported]");
+    std::printf("%-22s RMS diff %10.3g (peak |ref| %8.2f)%s\n", d.label.c_str(), d.rms, d.peak,
+                assertIt ? "" : "  [right knee: no femoral cartilage mesh]");
     if (assertIt) {
       EXPECT_LT(d.rms, 1e-8) << d.label;
       worst = std::max(worst, d.rms);
       ++checked;
+    } else {
+      ASSERT_EQ(rightKneeRms.count(d.label), 1u) << d.label;
+      EXPECT_NEAR(d.rms, rightKneeRms.at(d.label), 0.02 * rightKneeRms.at(d.label)) << d.label;
+      if (d.label == "knee_flex_r_moment" || d.label == "knee_ty_r_force") MYOKNEE_FIGURE(d.label + "_rms", d.rms);
+      ++kneeChecked;
     }
   }
+  EXPECT_EQ(kneeChecked, 12);
   MYOKNEE_FIGURE("worst_rms_outside_right_knee", worst);
   EXPECT_EQ(checked, 52 - 12);
 
@@ -155,6 +169,18 @@ TEST(InverseDynamicsTrial, PsGaitMomentsArePlausible) {
     const auto knee = range("knee_angle_l_moment"), ankle = range("ankle_angle_l_moment"), hip = range("hip_flexion_l_moment");
     std::printf("PS %s (left, instrumented knee): knee moment %.3f..%.3f, ankle %.3f..%.3f, hip flexion %.3f..%.3f N·m/kg\n",
                 trial.c_str(), knee.first, knee.second, ankle.first, ankle.second, hip.first, hip.second);
+    const std::pair<double, double>* ranges[3] = {&knee, &ankle, &hip};
+    const char* names[3] = {"knee", "ankle", "hip_flexion"};
+    // Achieved (N·m/kg): ss1 knee −0.491…0.396, ankle −1.571…0.169, hip −0.901…0.901; ss3 knee
+    // −1.108…0.152, ankle −1.394…0.720, hip −0.737…0.684: asserted to 0.005 N·m/kg.
+    const double expected[2][3][2] = {{{-0.491, 0.396}, {-1.571, 0.169}, {-0.901, 0.901}},
+                                      {{-1.108, 0.152}, {-1.394, 0.720}, {-0.737, 0.684}}};
+    for (int k = 0; k < 3; ++k) {
+      MYOKNEE_FIGURE(trial + "_" + names[k] + "_min", ranges[k]->first);
+      MYOKNEE_FIGURE(trial + "_" + names[k] + "_max", ranges[k]->second);
+      EXPECT_NEAR(ranges[k]->first, expected[trial == "ss1" ? 0 : 1][k][0], 0.005) << trial << " " << names[k];
+      EXPECT_NEAR(ranges[k]->second, expected[trial == "ss1" ? 0 : 1][k][1], 0.005) << trial << " " << names[k];
+    }
     // Healthy-range gait: peak knee moments of a few tenths of a N·m/kg, ankle plantarflexion
     // moment of about 1.0–2.0 N·m/kg (sign: OpenSim's, dorsiflexion positive).
     EXPECT_GT(std::max(-knee.first, knee.second), 0.2);
