@@ -56,13 +56,16 @@ TEST(JointReaction, EqualsSimbodyMobilizerReactionsOfAFreeMotion) {
   double scale = 0;
   for (const auto& j : joints) scale = std::max(scale, simbody[j.mobod][1].norm());
   ASSERT_GT(scale, 1.0);  // the motion is not trivial
+  double worst = 0;
   for (size_t k = 0; k < joints.size(); ++k) {
     const auto& F = simbody[joints[k].mobod];
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(out[k].moment[i], F[0][i], 1e-9 * scale) << joints[k].name;
-      EXPECT_NEAR(out[k].force[i], F[1][i], 1e-9 * scale) << joints[k].name;
-    }
+    for (int i = 0; i < 3; ++i)
+      worst = std::max({worst, std::abs(out[k].moment[i] - F[0][i]), std::abs(out[k].force[i] - F[1][i])});
   }
+  std::printf("demo leg free motion: our balance vs Simbody's calcMobilizerReactionForces: %.3g relative to the largest force\n",
+              worst / scale);
+  MYOKNEE_FIGURE("relative_difference", worst / scale);
+  EXPECT_LT(worst, 1e-13 * scale);
   EXPECT_LT(ws.maxResidual, 1e-8 * scale);  // forward-dynamics accelerations need no extra force
 
   // In the parent: the same vectors and point, re-expressed.
@@ -337,6 +340,7 @@ TEST(JointReaction, PsOwnStaticOptimizationKneeWithin5PercentAndContactVsETibia)
     std::printf("  worst residual at rows inside the coordinates' time range: %.3g N·m\n", inside);
     MYOKNEE_FIGURE(trial + "_worst_residual", r.maxResidual[worstRow]);
     MYOKNEE_FIGURE(trial + "_worst_residual_inside", inside);
+    MYOKNEE_FIGURE(trial + "_first_row_time", r.loads.time.front());
     EXPECT_LT(r.maxResidual[worstRow], 2e-3);
     EXPECT_LT(inside, 1e-11);
     EXPECT_EQ(r.actuatorsNotGiven.size(), 0u);

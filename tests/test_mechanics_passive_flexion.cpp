@@ -108,6 +108,7 @@ void sweepAndCompare(const std::string& modelPath, const char* label, double fit
   MYOKNEE_FIGURE("first_step_iterations", r.steps[0].report.newtonIterations);
   MYOKNEE_FIGURE("tf_force_min", tfMin);
   MYOKNEE_FIGURE("tf_force_max", tfMax);
+  MYOKNEE_FIGURE("tf_force_min_at", tfMinAt);
   MYOKNEE_FIGURE("pf_force_at_90", pf90);
   MYOKNEE_FIGURE("knee_rot_r_min", rotMin);
   MYOKNEE_FIGURE("knee_rot_r_max", rotMax);

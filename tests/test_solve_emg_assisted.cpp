@@ -212,6 +212,7 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
     if (std::filesystem::exists(test::dataPath("ps/etibia/PS_ngait_og_" + trial + "_etibia.sto"))) {
       // Uncalibrated: about 2.8× the measured peak, but the shape is followed (Pearson 0.68).
       const ContactScore c = reportContactVsETibia(*model, ik, loads, r, trial);
+      MYOKNEE_FIGURE(trial + "_F_total_peak_ratio", c.totalPeakRatio);
       EXPECT_GT(c.totalPearson, 0.6);
       EXPECT_GT(c.totalPeakRatio, 2.0);
     }
