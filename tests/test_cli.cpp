@@ -474,7 +474,7 @@ TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
   const std::string status = readText(dir / "ss1_StaticOptimization_status.sto");
   EXPECT_NE(status.find("max_moment_error"), std::string::npos);
   EXPECT_NE(readText(dir / "ss1_StaticOptimization_activation.sto").find("vasmed_l"), std::string::npos);
-  EXPECT_NE(r.output.find("0 not optimal"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(132 frames, 0 not optimal)"), std::string::npos) << r.output;  // every frame optimal
   // Running again without --overwrite replaces nothing.
   const RunResult again = runCli(dir, {base[0], base[1], base[2], base[3], base[4], base[5], base[6], base[7], base[8]});
   EXPECT_EQ(again.exitCode, 2) << again.output;
