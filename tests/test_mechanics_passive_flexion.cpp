@@ -213,15 +213,15 @@ void sweepAndCompare(const std::string& modelPath, const char* label, double fit
 TEST(PassiveFlexion, DMConvergesAtEveryStep) {
   MYOKNEE_REQUIRE_DATA("dm/DM.osim");
   MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_IK.mot");
-  // DM's patellar tilt turns fast between 85° and 90° (11.1° → 14.9°): 5° steps do not resolve it.
-  const Expected e{{{0.35, -4.69, -2.52, 1.36},
+  // DM's patellar tilt turns fast between 85° and 90° (11.0° → 14.9°): 5° steps do not resolve it.
+  const Expected e{{{0.34, -4.68, -2.52, 1.36},
                     {-2.27, -0.98, 14.61, 0.70},
                     {-1.05, 1.80, 25.02, 0.94},
-                    {0.37, 5.14, 33.63, 2.57},
-                    {1.90, 8.18, 41.67, 6.69},
-                    {3.25, 10.24, 53.21, 8.91},
-                    {3.34, 11.02, 61.80, 14.88}},
-                   {{"knee_add_r", {1.98, 1.98}}, {"knee_rot_r", {2.25, 2.65}}, {"knee_tx_r", {4.54, 5.27}},
+                    {0.37, 5.14, 33.72, 2.53},
+                    {1.85, 8.17, 41.64, 6.68},
+                    {3.18, 10.25, 52.96, 9.17},
+                    {3.34, 11.02, 61.81, 14.85}},
+                   {{"knee_add_r", {1.98, 1.98}}, {"knee_rot_r", {2.25, 2.65}}, {"knee_tx_r", {4.54, 5.26}},
                     {"knee_ty_r", {-7.88, 7.93}}, {"knee_tz_r", {8.00, 8.00}}, {"pf_flex_r", {-5.04, 7.61}},
                     {"pf_rot_r", {1.45, 1.78}},   {"pf_tilt_r", {-6.00, 6.04}}, {"pf_tx_r", {0.13, 0.30}},
                     {"pf_ty_r", {3.97, 4.26}},    {"pf_tz_r", {5.95, 5.96}}},
@@ -303,6 +303,6 @@ TEST(PassiveFlexion, SettleAloneReachesNewtonsEquilibriumOnP1) {
   EXPECT_TRUE(settle.converged());
   EXPECT_GT(settle.settleSteps, 0);
   EXPECT_LE(settle.settleSteps, 30);  // 20
-  EXPECT_LT(maxRot, 0.01);    // achieved 0.0034°
+  EXPECT_LT(maxRot, 0.01);    // achieved 0.0026°
   EXPECT_LT(maxTrans, 0.002);  // achieved 0.0004 mm
 }

@@ -174,14 +174,14 @@ TEST(PathSurrogate, Lenhart2015MatchesExactPaths) {
   MYOKNEE_FIGURE("trial_moment_arm_max_mm", 1e3 * trial.momentArmMax);
   MYOKNEE_FIGURE("trial_translational_max", trial.translationalMax);
   // The knee muscles fit to a small fraction of a millimetre. Achieved: held-out length RMS
-  // 0.078 mm, moment arm RMS 0.15 mm; at the trial's frames length 0.059 mm, moment arm 0.54 mm,
-  // translational 0.0092.
+  // 0.062 mm, moment arm RMS 0.16 mm; at the trial's frames length 0.047 mm, moment arm 0.44 mm,
+  // translational 0.0076.
   const auto w = worstOf(f, knee);
   EXPECT_LT(w.lengthRms, 1e-4);
   EXPECT_LT(w.momentArmRms, 3e-4);
-  EXPECT_LT(trial.lengthMax, 1.2e-4);
-  EXPECT_LT(trial.momentArmMax, 1.1e-3);
-  EXPECT_LT(trial.translationalMax, 0.02);
+  EXPECT_LT(trial.lengthMax, 1e-4);
+  EXPECT_LT(trial.momentArmMax, 9e-4);
+  EXPECT_LT(trial.translationalMax, 0.015);
 }
 
 TEST(PathSurrogate, GC5WithCouplersMatchesExactPaths) {

@@ -143,6 +143,6 @@ TEST(WrapEllipsoidOpenSim, TangentAndNoShorterThanTheShortestPlanarPath) {
   EXPECT_LT(worstSurface, 5e-14);  // 6.4e-15
   EXPECT_LT(worstTangent, 1e-13);  // 1.5e-14
   EXPECT_GT(minExcess, -1e-7);  // the shortest planar path is a lower bound of every planar path
-  EXPECT_NEAR(1e3 * sumExcess / n, 1.49, 0.05);
+  EXPECT_NEAR(1e3 * sumExcess / n, 1.28, 0.05);
   EXPECT_NEAR(1e3 * maxExcess, 46, 1);
 }

@@ -164,8 +164,8 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
     const io::Table ex = psExcitations(trial, trcStart, map, *model);
     solve::EmgAssistedSettings s;
     s.coordinates = {"hip_flexion_l", "knee_angle_l", "ankle_angle_l"};
-    s.startTime = ik.time.front();
-    s.endTime = ik.time.back();
+    s.trial.startTime = ik.time.front();
+    s.trial.endTime = ik.time.back();
 
     // Sample frames: the gradient solution against simulated annealing (CEINMS's per-frame
     // settings: T 20, rt 0.3, NS 15, NT 5, ε 1e-3) on the same frame and history, SA started
@@ -252,13 +252,13 @@ TEST(EmgAssisted, DmBouncyOnLenhart2015) {
   solve::EmgAssistedSettings s;
   // Primary coordinates as the upstream COMAK setup; the 11 secondary knee coordinates follow the file.
   s.coordinates = {"hip_flex_r", "hip_add_r", "hip_rot_r", "knee_flex_r", "ankle_flex_r"};
-  s.startTime = 0.0;
-  s.endTime = 0.8;
+  s.trial.startTime = 0.0;
+  s.trial.endTime = 0.8;
   // Without folding, the vasti (inserted on the patella) have no moment arm about knee_flex_r:
   // the patella moves by its own prescribed coordinates.
   const solve::EmgAssistedResult plain = solve::runEmgAssistedTrial(*model, ik, &loads, ex, s);
   const Summary sp = report("dm-bouncy assisted, secondary coordinates only prescribed", "prescribed", plain);
-  // Without the vasti's knee moment the knee is not met (23.2 N·m RMSE; 18 frames not converged).
+  // Without the vasti's knee moment the knee is not met (23.2 N·m RMSE; 15 frames not converged).
   EXPECT_GT(sp.torqueRmse[3], 15.0);
   for (const auto& w : plain.warnings) std::printf("  %s\n", w.c_str());
   EXPECT_LT(plain.excitation.column("vasmed_r"), 0);
@@ -284,7 +284,7 @@ TEST(EmgAssisted, DmBouncyOnLenhart2015) {
   EXPECT_LT(fitM, 2e-4);
   for (const auto& w : r.warnings) std::printf("  %s\n", w.c_str());
   EXPECT_GE(r.excitation.column("vasmed_r"), 0);
-  EXPECT_LE(sum.unconverged, 3);  // 2 of 97
+  EXPECT_LE(sum.unconverged, 3);  // 1 of 97
   // Folding brings the knee moment within a few N·m (1.00 N·m RMSE, ID range 69 N·m); the hip
   // within 0.4 N·m; the ankle 5.0 N·m.
   EXPECT_LT(sum.torqueRmse[3], 2.0);
