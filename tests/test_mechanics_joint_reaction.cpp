@@ -331,18 +331,11 @@ TEST(JointReaction, PsOwnStaticOptimizationKneeWithin5PercentAndContactVsETibia)
     std::printf("%s, our SO: worst residual %.3g N·m (row %ld of %zu, t = %.9f s; coordinates from %.9f s), actuators without a "
                 "column %zu\n", trial.c_str(), r.maxResidual[worstRow], static_cast<long>(worstRow), r.maxResidual.size(),
                 r.loads.time[worstRow], t.ik.time.front(), r.actuatorsNotGiven.size());
-    // Our SO met τ to 1e-13 N·m at its rows. Its first row is OpenSim's resampled −2.2e-7 s, which
-    // runJointReactionTrial clamps to the coordinates' first time (0 s): that row is left with the
-    // moment change over 2.2e-7 s (5e-4 / 9e-4 N·m); every row inside the coordinates' range is exact.
-    double inside = 0;
-    for (size_t i = 0; i < r.maxResidual.size(); ++i)
-      if (r.loads.time[i] >= t.ik.time.front() && r.loads.time[i] <= t.ik.time.back()) inside = std::max(inside, r.maxResidual[i]);
-    std::printf("  worst residual at rows inside the coordinates' time range: %.3g N·m\n", inside);
+    // Our SO met τ to 1e-13 N·m at its rows, and the reaction is evaluated at those same rows, the
+    // first of them OpenSim's resampled −2.2e-7 s (the splines extrapolate there): every row is exact.
     MYOKNEE_FIGURE(trial + "_worst_residual", r.maxResidual[worstRow]);
-    MYOKNEE_FIGURE(trial + "_worst_residual_inside", inside);
     MYOKNEE_FIGURE(trial + "_first_row_time", r.loads.time.front());
-    EXPECT_LT(r.maxResidual[worstRow], 2e-3);
-    EXPECT_LT(inside, 1e-11);
+    EXPECT_LT(r.maxResidual[worstRow], 1e-11);
     EXPECT_EQ(r.actuatorsNotGiven.size(), 0u);
     const KneeComparison k = reportKnee("our SO", trial, r.loads, ref);
     // The check is 5 % of the peak; achieved 0.23 % (ss1) and 0.12 % (ss3).
