@@ -146,3 +146,29 @@ TEST(WrapEllipsoidOpenSim, TangentAndNoShorterThanTheShortestPlanarPath) {
   EXPECT_NEAR(1e3 * sumExcess / n, 1.28, 0.05);
   EXPECT_NEAR(1e3 * maxExcess, 46, 1);
 }
+
+TEST(WrapEllipsoidOpenSim, ASegmentThatBarelyCrossesWrapsByAlmostNothing) {
+  // P1_lenhart2015's MCLp4 over Med_LigP_r at a pose met in COMAK (dm-bouncy, 0.12 s): the segment
+  // grazes the ellipsoid, the tangent points nearly coincide, and the plane's a0 lies outside its
+  // circle. The wrapped path must stay within round-off of the straight one; it once took the
+  // full turn around the ellipsoid (+36 mm) there. Moving P along the segment's normal through the
+  // onset, the length changes continuously.
+  const Vec3 radii(0.025, 0.0054, 0.0053);
+  const Vec3 p(0.013889316, 0.014460237, -0.004887951), q(-0.001644374, -0.004951742, -0.005410893);
+  const WrapResult w = wrapEllipsoidOpenSim(p, q, radii, Quadrant{}, EllipsoidMethod::Hybrid);
+  ASSERT_TRUE(w.wrapped());
+  const double excess = w.pathLength(p, q) - (q - p).norm();
+  std::printf("grazing wrap: length − straight %.3g m, arc %.3g m\n", excess, w.arcLength);
+  EXPECT_GE(excess, -1e-12);
+  EXPECT_LT(excess, 1e-9);
+  double previous = -1, worstJump = 0;
+  for (int k = -200; k <= 200; ++k) {
+    const Vec3 pk = p + Vec3(0, 0, 1e-7 * k);  // across the onset
+    const WrapResult wk = wrapEllipsoidOpenSim(pk, q, radii, Quadrant{}, EllipsoidMethod::Hybrid);
+    const double len = wk.wrapped() ? wk.pathLength(pk, q) : (q - pk).norm();
+    if (previous >= 0) worstJump = std::max(worstJump, std::abs(len - previous));
+    previous = len;
+  }
+  std::printf("largest length change between poses 0.1 µm apart across the onset: %.3g m\n", worstJump);
+  EXPECT_LT(worstJump, 1e-7);
+}

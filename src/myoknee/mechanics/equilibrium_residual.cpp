@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cassert>
 
 namespace myoknee::mechanics {
@@ -70,11 +71,11 @@ void addFrozenContactForces(const Model& model, const Data& data, ResidualWorksp
   }
 }
 
-/// r = Jᵀ·(body forces) + mobility forces − τ_ID on the secondary coordinates.
+/// r = Jᵀ·(body forces) + mobility forces − τ_ID on the row coordinates.
 void finishResidual(const Model& model, Data& data, ResidualWorkspace& ws, Eigen::Ref<Eigen::VectorXd> r) {
   model.matter().multiplyBySystemJacobianTranspose(data.state, ws.bodyForces, ws.generalizedForces);
-  for (size_t i = 0; i < ws.secondary.size(); ++i) {
-    const int c = ws.secondary[i].value;
+  for (size_t i = 0; i < ws.rows.size(); ++i) {
+    const int c = ws.rows[i].value;
     const SimTK::QIndex qi = model.coordinates()[c].q;
     r[static_cast<Eigen::Index>(i)] = ws.generalizedForces[qi] + ws.mobilityForces[qi] - data.tau[c];
   }
@@ -101,7 +102,8 @@ void calcCheapResidual(const Model& model, Data& data, const EquilibriumLoads& l
   finishResidual(model, data, ws, r);
 }
 
-/// ws.relativeJacobian for pair k: columns ∂(δθ, δp)/∂q_secondary, (δθ, δp) the motion of the
+/// ws.relativeJacobian (and ws.relativeJacobianRows) for pair k: columns ∂(δθ, δp)/∂q of the
+/// secondary (and row) coordinates, (δθ, δp) the motion of the
 /// casting frame C relative to the target frame T, expressed in C. From Simbody frame Jacobians
 /// of the casting body and of the target body at the point coinciding with C's origin:
 /// ω_rel = ω_C − ω_T, v_rel = v_C(Co) − v_T(Co), both re-expressed in C.
@@ -118,18 +120,22 @@ void calcRelativeJacobian(const Model& model, const Data& data, int k, ResidualW
   ws.frameOrigins[1] = ~mobodT.getBodyTransform(data.state) * X_GC.p();
   matter.calcFrameJacobian(data.state, ws.frameBodies, ws.frameOrigins, ws.frameJacobian);
   const SimTK::Rotation R_CG = ~X_GC.R();
-  for (size_t i = 0; i < ws.secondary.size(); ++i) {
-    const int u = static_cast<int>(model.coordinates()[ws.secondary[i].value].q);
-    const SimTK::SpatialVec& JC = ws.frameJacobian(0, u);
-    const SimTK::SpatialVec& JT = ws.frameJacobian(1, u);
-    const SimTK::Vec3 w = R_CG * (JC[0] - JT[0]);
-    const SimTK::Vec3 v = R_CG * (JC[1] - JT[1]);
-    const Eigen::Index col = static_cast<Eigen::Index>(i);
-    for (int a = 0; a < 3; ++a) {
-      ws.relativeJacobian(a, col) = w[a];
-      ws.relativeJacobian(3 + a, col) = v[a];
+  const auto fill = [&](const std::vector<model::CoordinateId>& coords, Eigen::Matrix<double, 6, Eigen::Dynamic>& out) {
+    for (size_t i = 0; i < coords.size(); ++i) {
+      const int u = static_cast<int>(model.coordinates()[coords[i].value].q);
+      const SimTK::SpatialVec& JC = ws.frameJacobian(0, u);
+      const SimTK::SpatialVec& JT = ws.frameJacobian(1, u);
+      const SimTK::Vec3 w = R_CG * (JC[0] - JT[0]);
+      const SimTK::Vec3 v = R_CG * (JC[1] - JT[1]);
+      const Eigen::Index col = static_cast<Eigen::Index>(i);
+      for (int a = 0; a < 3; ++a) {
+        out(a, col) = w[a];
+        out(3 + a, col) = v[a];
+      }
     }
-  }
+  };
+  fill(ws.secondary, ws.relativeJacobian);
+  fill(ws.rows, ws.relativeJacobianRows);
 }
 
 }  // namespace
@@ -155,9 +161,12 @@ std::vector<model::CoordinateId> coordinatesByName(const Model& model, const std
   return out;
 }
 
-ResidualWorkspace::ResidualWorkspace(const Model& model, std::vector<model::CoordinateId> secondaryCoordinates)
-    : secondary(std::move(secondaryCoordinates)) {
+ResidualWorkspace::ResidualWorkspace(const Model& model, std::vector<model::CoordinateId> secondaryCoordinates,
+                                     std::vector<model::CoordinateId> rowCoordinates)
+    : secondary(std::move(secondaryCoordinates)), rows(std::move(rowCoordinates)) {
+  if (rows.empty()) rows = secondary;
   const int ns = static_cast<int>(secondary.size());
+  const int nr = static_cast<int>(rows.size());
   const int nu = model.defaultState().getNU();
   const int nb = model.matter().getNumBodies();
   for (const auto& s : secondary)
@@ -173,14 +182,20 @@ ResidualWorkspace::ResidualWorkspace(const Model& model, std::vector<model::Coor
   }
   muscleTension = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
   bodyForces.resize(nb);
+  contactBodyForces.resize(nb);
   mobilityForces.resize(nu);
   generalizedForces.resize(nu);
+  contactGeneralizedForce.resize(nu);
+  contactGeneralizedForce.setToZero();
   frozenWrench_C.assign(model.contacts().size(), tissue::Vector6d::Zero());
   frameBodies.resize(2);
   frameOrigins.resize(2);
   frameJacobian.resize(2, nu);
   relativeJacobian = stiffnessTimesJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, ns);
-  r0 = r1 = q0 = Eigen::VectorXd::Zero(ns);
+  relativeJacobianRows = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nr);
+  contactStiffness = Eigen::MatrixXd::Zero(ns, ns);
+  r0 = r1 = Eigen::VectorXd::Zero(nr);
+  q0 = Eigen::VectorXd::Zero(ns);
 }
 
 void calcEquilibriumResidual(const Model& model, Data& data, const EquilibriumLoads& loads,
@@ -196,6 +211,9 @@ void calcEquilibriumResidual(const Model& model, Data& data, const EquilibriumLo
     co.stiffness = contactStiffness;
     tissue::calcContacts(model, data, co);
     tissue::addInContactForces(model, data, ws.bodyForces);
+    ws.contactBodyForces.setToZero();
+    tissue::addInContactForces(model, data, ws.contactBodyForces);
+    model.matter().multiplyBySystemJacobianTranspose(data.state, ws.contactBodyForces, ws.contactGeneralizedForce);
     for (size_t k = 0; k < model.contacts().size(); ++k)
       ws.frozenWrench_C[k] << data.contacts[k].total.moment, data.contacts[k].total.force;
   }
@@ -209,24 +227,32 @@ void calcEquilibriumJacobian(const Model& model, Data& data, const EquilibriumLo
   J.setZero();
 
   // Analytic contact stiffness mapped to the coordinates.
+  ws.contactStiffness.setZero();
   if (options.contact)
     for (int k = 0; k < static_cast<int>(model.contacts().size()); ++k) {
       calcRelativeJacobian(model, data, k, ws);
       const tissue::Matrix6d& K = data.contacts[k].stiffness;
       ws.stiffnessTimesJacobian.noalias() = K * ws.relativeJacobian;
-      J.noalias() += ws.relativeJacobian.transpose() * ws.stiffnessTimesJacobian;
+      J.noalias() += ws.relativeJacobianRows.transpose() * ws.stiffnessTimesJacobian;
+      ws.contactStiffness.noalias() += ws.relativeJacobian.transpose() * ws.stiffnessTimesJacobian;
     }
 
-  // Forward differences of the cheap part (contact wrenches frozen in their casting frames); at q
-  // it equals the full residual r.
-  ws.r0 = r;
+  // Forward differences of the cheap part (contact wrenches frozen in their casting frames). On a
+  // square system it equals the full residual r at q; with other rows, muscles that span no
+  // secondary coordinate are left out of it, so its base value is evaluated too.
+  const bool square = ws.rows.size() == ws.secondary.size() &&
+                      std::equal(ws.rows.begin(), ws.rows.end(), ws.secondary.begin());
+  if (square) ws.r0 = r;
+  else calcCheapResidual(model, data, loads, options, ws, ws.r0);
   const double h = options.fdStep;
   for (size_t i = 0; i < ws.secondary.size(); ++i) {
     const int c = ws.secondary[i].value;
-    const double q = data.q[c];
+    const double q = data.q[c], qdot = data.qdot[c];
     data.q[c] = q + h;
+    data.qdot[c] = qdot + options.speedPerPosition * h;
     calcCheapResidual(model, data, loads, options, ws, ws.r1);
     data.q[c] = q;
+    data.qdot[c] = qdot;
     J.col(static_cast<Eigen::Index>(i)) += (ws.r1 - ws.r0) / h;
   }
   // Leave the state at the unperturbed q.

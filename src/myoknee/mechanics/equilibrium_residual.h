@@ -42,21 +42,31 @@ struct ResidualOptions {
   bool gravity = true, springs = true, ligaments = true, muscles = true, contact = true;
   bool temporalCoherence = true;  ///< contact rays try their previous hit first
   double fdStep = 1e-6;           ///< [rad or m] forward difference of the cheap part
+  /// ∂q̇/∂q of the secondary coordinates in the Jacobian: 0 when their speeds are held (quasi-
+  /// static), 1/Δt when they follow q̇ = (q − q_previous frame)/Δt (COMAK), so the damping of
+  /// ligaments and springs enters the Jacobian.
+  double speedPerPosition = 0;
 };
 
 /// Per-thread buffers of the residual and Jacobian (sized once; no allocation per call).
 struct ResidualWorkspace {
-  ResidualWorkspace(const Model& model, std::vector<model::CoordinateId> secondary);
+  /// `rows`: the coordinates whose net generalized force is the residual; empty: the secondary
+  /// ones (a square system).
+  ResidualWorkspace(const Model& model, std::vector<model::CoordinateId> secondary, std::vector<model::CoordinateId> rows = {});
 
-  std::vector<model::CoordinateId> secondary;  ///< the unknowns, in this order
+  std::vector<model::CoordinateId> secondary;  ///< the unknowns (Jacobian columns), in this order
+  std::vector<model::CoordinateId> rows;       ///< the equations (residual rows), in this order
   std::vector<bool> translational;            ///< per secondary coordinate
   std::vector<muscle::MillardCurves> curves;  ///< per muscle
   std::vector<muscle::RigidTendonMuscle> muscleParams;
   Eigen::VectorXd muscleTension;              ///< last evaluated tension per muscle [N]
   std::vector<char> muscleSpansSecondary;     ///< per muscle: its path spans a secondary coordinate
 
-  SimTK::Vector_<SimTK::SpatialVec> bodyForces;
+  SimTK::Vector_<SimTK::SpatialVec> bodyForces, contactBodyForces;
   SimTK::Vector mobilityForces, generalizedForces;
+  /// The contact pairs' generalized force per Simbody u at the last full evaluation (−∂U/∂q for
+  /// the elastic energy U with the hit triangles fixed).
+  SimTK::Vector contactGeneralizedForce;
   /// Casting resultant of each pair (moment about the casting mesh origin, force; casting mesh
   /// frame) at the last full evaluation: held fixed by the finite differences.
   std::vector<tissue::Vector6d> frozenWrench_C;
@@ -65,15 +75,20 @@ struct ResidualWorkspace {
   SimTK::Array_<SimTK::MobilizedBodyIndex> frameBodies;
   SimTK::Array_<SimTK::Vec3> frameOrigins;
   SimTK::Matrix_<SimTK::SpatialVec> frameJacobian;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> relativeJacobian, stiffnessTimesJacobian;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> relativeJacobian, stiffnessTimesJacobian, relativeJacobianRows;
+  /// Σ_pairs J_relᵀ K J_rel on the secondary coordinates (secondary × secondary) at the last
+  /// Jacobian: the contact's part of ∂r/∂q_s, i.e. minus the Hessian of the contact energy with
+  /// the hit triangles fixed.
+  Eigen::MatrixXd contactStiffness;
   Eigen::VectorXd r0, r1, q0;
 };
 
-/// r_i = net generalized force on secondary coordinate i at data.q, data.qdot, data.qddot:
+/// r_i = net generalized force on row coordinate i (ws.rows) at data.q, data.qdot, data.qddot:
 /// Σ applied (gravity, springs, ligaments, muscles, contact, external) − (M q̈ + c(q, q̇)), i.e.
 /// minus the inverse-dynamics generalized force; zero at equilibrium. [N·m or N]
 /// With `contactStiffness` the contact pairs also compute their 6×6 stiffness. Writes
-/// data.state, data.tau, data.contacts, ws.muscleTension, ws.frozenWrench_C and `r`.
+/// data.state, data.tau, data.contacts, ws.muscleTension, ws.frozenWrench_C,
+/// ws.contactGeneralizedForce and `r`.
 void calcEquilibriumResidual(const Model& model, Data& data, const EquilibriumLoads& loads,
                              const ResidualOptions& options, ResidualWorkspace& ws, Eigen::Ref<Eigen::VectorXd> r,
                              bool contactStiffness = false);
@@ -90,9 +105,10 @@ void calcEquilibriumResidual(const Model& model, Data& data, const EquilibriumLo
 ///    derivatives and the geometric term (∂J_relᵀ/∂q)·W of contact, which is therefore kept.
 ///  - Dropped: the motion of the hit triangles (K holds them fixed) and the change of the rays'
 ///    hit set within the step (both zero almost everywhere).
+/// With options.speedPerPosition = k, each difference also moves the coordinate's speed by k·h.
 /// `evaluated`: calcEquilibriumResidual(…, contactStiffness = true) has just been called at this
 /// data.q and `r` holds its result (the solver's line search does this), so it is not repeated.
-/// Writes `J` (secondary × secondary), `r` and data.contacts (unless `evaluated`); data.state is
+/// Writes `J` (rows × secondary), `r` and data.contacts (unless `evaluated`); data.state is
 /// left realized at data.q, while data.tau, data.pathState and ws.muscleTension are those of the
 /// last perturbed evaluation.
 void calcEquilibriumJacobian(const Model& model, Data& data, const EquilibriumLoads& loads,

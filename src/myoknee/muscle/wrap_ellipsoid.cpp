@@ -252,11 +252,19 @@ WrapResult wrapEllipsoidOpenSim(const Vec3& p1, const Vec3& p2, const Vec3& a, Q
   auto angle = [&](const Vec3& X) { return std::atan2(SimTK::dot(X - centre, e2), SimTK::dot(X - centre, e1)); };
   double th2 = angle(T2);  // T1 at θ = 0; counter-clockwise sweep th2 ∈ (−π, π] → take it in [0, 2π)
   if (th2 < 0) th2 += 2 * M_PI;
-  // The counter-clockwise arc (θ from 0 to th2) lies on the side of chord T1T2 of its midpoint.
-  const Vec3 ccwMid = centre + rho * (std::cos(0.5 * th2) * e1 + std::sin(0.5 * th2) * e2);
-  const double ccwSide = SimTK::dot(n, SimTK::cross(T2 - T1, ccwMid - T1));
-  const double a0Side = SimTK::dot(n, SimTK::cross(T2 - T1, A0 - T1));
-  double dth = (ccwSide * a0Side <= 0) ? th2 : th2 - 2 * M_PI;  // signed sweep from T1 to T2
+  // OpenSim sweeps from r1 to r2 through the shorter angle as seen from a0 (CalcDistanceOnEllipsoid).
+  // In the plane's coordinates (e1, e2): Δφ, the shorter signed angle from T1 − A0 to T2 − A0, and
+  // s, the sign of dφ/dθ at T1 for counter-clockwise travel ((T1 − A0)·e1). The counter-clockwise
+  // arc (θ from 0 to th2) is the sweep when the two agree. When T1 and T2 nearly coincide (a
+  // segment that barely crosses) Δφ and the arc's start stay consistent to first order, so the
+  // near-zero arc is kept; the earlier test of an arc midpoint against chord T1T2 was lost in
+  // round-off there and once gave the full turn around the ellipsoid (MCLp4: 36 mm longer between
+  // two poses 4 µm apart).
+  const Vec3 d1 = T1 - A0, d2 = T2 - A0;
+  const double u1 = SimTK::dot(d1, e1), v1 = SimTK::dot(d1, e2), u2 = SimTK::dot(d2, e1), v2 = SimTK::dot(d2, e2);
+  const double dphi = std::atan2(u1 * v2 - v1 * u2, u1 * u2 + v1 * v2);
+  const bool ccw = (dphi >= 0) == (u1 >= 0);
+  double dth = ccw ? th2 : th2 - 2 * M_PI;  // signed sweep from T1 to T2
   // With a quadrant, a curve that starts back toward P is replaced by the far-side curve.
   if (quadrant.sign != 0) {
     const Vec3 dir1 = unscaled((dth > 0 ? 1.0 : -1.0) * e2, a);               // travel direction at T1

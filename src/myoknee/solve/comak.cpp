@@ -1,0 +1,538 @@
+#include "myoknee/solve/comak.h"
+
+#include "myoknee/error.h"
+#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/muscle/path.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace myoknee::solve {
+
+const char* toString(ComakStatus s) {
+  switch (s) {
+    case ComakStatus::Converged: return "converged";
+    case ComakStatus::IterationLimit: return "iteration limit";
+    case ComakStatus::QPFailed: return "QP failed";
+    case ComakStatus::LineSearchFailed: return "line search failed";
+  }
+  return "?";
+}
+
+int ComakResult::unconverged() const {
+  return static_cast<int>(std::count_if(frames.begin(), frames.end(), [](const ComakFrameReport& f) { return !f.converged(); }));
+}
+
+namespace {
+
+using model::CoordinateId;
+
+/// What is fixed over the trial: the coordinate classes, the optimised actuators and their cost.
+struct Problem {
+  std::vector<CoordinateId> primary, secondary, rows;
+  std::vector<char> translationalRow;
+  std::vector<int> muscles, reserves, reserveRow;
+  Eigen::VectorXd volume;      ///< V̂ per optimised muscle
+  Eigen::VectorXd maxChange;   ///< per secondary coordinate
+  Eigen::VectorXd lowerQ, upperQ;  ///< the secondary coordinates' ranges
+  std::vector<const ComakMuscleParameters*> parameters;  ///< per optimised muscle (null: defaults)
+  std::vector<int> rowU;       ///< Simbody u index of each row
+  int nm() const { return static_cast<int>(muscles.size()); }
+  int nr() const { return static_cast<int>(reserves.size()); }
+  int ns() const { return static_cast<int>(secondary.size()); }
+  int variables() const { return nm() + nr() + ns(); }
+};
+
+const ComakSecondaryCoordinate kDefaultSecondary[] = {
+    {"knee_add_r", 0.01}, {"knee_rot_r", 0.01}, {"knee_tx_r", 0.05},  {"knee_ty_r", 0.05},
+    {"knee_tz_r", 0.05},  {"pf_flex_r", 0.01},  {"pf_rot_r", 0.01},   {"pf_tilt_r", 0.01},
+    {"pf_tx_r", 0.005},   {"pf_ty_r", 0.005},   {"pf_tz_r", 0.005}};
+
+/// The classes of the coordinates, checked (each at most once; primary and secondary free).
+void classifyCoordinates(const model::Model& model, const ComakSettings& s, Problem& p) {
+  const std::string where = "COMAK settings";
+  std::set<int> seen;
+  const auto take = [&](const std::string& name, const char* kind) {
+    const CoordinateId c = model.requireCoordinate(name, where);
+    const model::Coordinate& coord = model.coordinate(c);
+    if (!seen.insert(c.value).second)
+      throw InputError(inputMessage(where, std::string(kind) + " coordinate " + name, "a coordinate listed only once"));
+    if (coord.locked || coord.dependent)
+      throw InputError(inputMessage(where, std::string(kind) + " coordinate " + name,
+                                    "a free coordinate of model " + model.name() + " (it is locked or coupler-dependent)"));
+    return c;
+  };
+  const std::vector<std::string> primary =
+      s.primary.empty() ? std::vector<std::string>{"hip_flex_r", "hip_add_r", "hip_rot_r", "knee_flex_r", "ankle_flex_r"} : s.primary;
+  for (const auto& n : primary) p.primary.push_back(take(n, "primary"));
+  std::vector<ComakSecondaryCoordinate> secondary = s.secondary;
+  if (secondary.empty()) {
+    for (const auto& d : kDefaultSecondary)
+      if (model.findCoordinate(d.name)) secondary.push_back(d);
+    if (secondary.empty())
+      throw InputError(inputMessage(model.spec().file, "JointSet",
+                                    fmt::format("secondary knee coordinates (knee_add_r, …, pf_tz_r of joints knee_r and pf_r): "
+                                                "model '{}' has none, so COMAK has nothing to solve for; list them in the settings",
+                                                model.name())));
+  }
+  p.maxChange.resize(static_cast<Eigen::Index>(secondary.size()));
+  p.lowerQ.resize(p.maxChange.size());
+  p.upperQ.resize(p.maxChange.size());
+  for (size_t i = 0; i < secondary.size(); ++i) {
+    const CoordinateId c = take(secondary[i].name, "secondary");
+    if (!(secondary[i].maxChange > 0))
+      throw InputError(inputMessage(where, "secondary coordinate " + secondary[i].name, "max_change > 0"));
+    p.secondary.push_back(c);
+    p.maxChange[static_cast<Eigen::Index>(i)] = secondary[i].maxChange;
+    p.lowerQ[static_cast<Eigen::Index>(i)] = model.coordinate(c).rangeMin;
+    p.upperQ[static_cast<Eigen::Index>(i)] = model.coordinate(c).rangeMax;
+  }
+  p.rows = p.primary;
+  p.rows.insert(p.rows.end(), p.secondary.begin(), p.secondary.end());
+  for (CoordinateId c : p.rows) {
+    p.translationalRow.push_back(model.coordinate(c).motionType == model::MotionType::Translational ? 1 : 0);
+    p.rowU.push_back(static_cast<int>(model.coordinate(c).q));
+  }
+}
+
+Problem buildProblem(const model::Model& model, const mechanics::Trial& trial, const ComakSettings& s) {
+  Problem p;
+  classifyCoordinates(model, s, p);
+  // Every force-applying muscle; reserves on the primary and secondary coordinates.
+  double maxVolume = 0;
+  for (size_t j = 0; j < model.muscles().size(); ++j) {
+    const model::Muscle& mu = model.muscles()[j];
+    if (!mu.appliesForce) continue;
+    p.muscles.push_back(static_cast<int>(j));
+    maxVolume = std::max(maxVolume, mu.maxIsometricForce * mu.optimalFiberLength);
+  }
+  p.volume.resize(p.nm());
+  p.parameters.assign(p.muscles.size(), nullptr);
+  for (int j = 0; j < p.nm(); ++j) {
+    const model::Muscle& mu = model.muscles()[static_cast<size_t>(p.muscles[static_cast<size_t>(j)])];
+    p.volume[j] = (s.volumeWeighted && maxVolume > 0) ? mu.maxIsometricForce * mu.optimalFiberLength / maxVolume : 1.0;
+  }
+  for (const ComakMuscleParameters& mp : s.muscleParameters) {
+    bool found = false;
+    for (int j = 0; j < p.nm(); ++j)
+      if (model.muscles()[static_cast<size_t>(p.muscles[static_cast<size_t>(j)])].name == mp.muscle) {
+        p.parameters[static_cast<size_t>(j)] = &mp;
+        found = true;
+      }
+    if (!found)
+      throw InputError(inputMessage("COMAK settings", "COMAKCostFunctionParameter " + mp.muscle,
+                                    "the name of a force-applying muscle of model " + model.name()));
+  }
+  for (size_t a = 0; a < model.actuators().size(); ++a) {
+    const auto it = std::find(p.rows.begin(), p.rows.end(), model.actuators()[a].coordinate);
+    if (it == p.rows.end()) continue;
+    p.reserves.push_back(static_cast<int>(a));
+    p.reserveRow.push_back(static_cast<int>(it - p.rows.begin()));
+  }
+  if (s.emgWeight > 0 && trial.emg.size() == 0)
+    throw InputError(inputMessage("COMAK settings", "EMG weight", "EMG in the trial (an excitation table) when the EMG weight is > 0"));
+  return p;
+}
+
+double valueAt(const std::shared_ptr<const model::Function1D>& f, double t, double fallback) {
+  return f ? f->calc(t, 0) : fallback;
+}
+
+/// One frame's optimisation (buffers sized once). Variables z = (a, c, Δq_s), Δq_s relative to the
+/// iterate xBase.
+class FrameSolver {
+ public:
+  FrameSolver(const model::Model& model, const Problem& p, const ComakSettings& s)
+      : model_(model), p_(p), s_(s), ws_(model, p.secondary, p.rows), qp_(p.variables(), static_cast<int>(p.rows.size())) {
+    const Eigen::Index nrow = static_cast<Eigen::Index>(p.rows.size());
+    const int n = p.variables();
+    r_ = R_ = rTrial_ = RTrial_ = udot_ = Eigen::VectorXd::Zero(nrow);
+    J_ = Eigen::MatrixXd::Zero(nrow, p.ns());
+    Am_ = Eigen::MatrixXd::Zero(nrow, p.nm());
+    armAll_ = Eigen::VectorXd::Zero(model.numCoordinates());
+    perActivation_ = passive_ = Eigen::VectorXd::Zero(p.nm());
+    qp_p_.H = Eigen::MatrixXd::Zero(n, n);
+    qp_p_.g = Eigen::VectorXd::Zero(n);
+    qp_p_.A = Eigen::MatrixXd::Zero(nrow, n);
+    qp_p_.b = Eigen::VectorXd::Zero(nrow);
+    qp_p_.lower = qp_p_.upper = Eigen::VectorXd::Zero(n);
+    z_ = zTrial_ = step_ = Eigen::VectorXd::Zero(n);
+    xBase_ = xEval_ = Eigen::VectorXd::Zero(p.ns());
+    lower_ = upper_ = weight_ = desired_ = emg_ = Eigen::VectorXd::Zero(p.nm());
+    if (s.muscleForce == ComakMuscleForce::RigidTendon) {
+      loads_.activation = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
+      loads_.passiveMuscleForce = s.passiveMuscleForce;
+    } else {
+      loads_.tension = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
+    }
+    loads_.external.reserve(8);
+    options_ = s.forces;
+    options_.fdStep = s.fdStep;
+    const int nu = model.defaultState().getNU();
+    M_.resize(nu, nu);
+    Mff_ = Eigen::MatrixXd::Zero(nrow, nrow);
+    hessQ_ = Eigen::MatrixXd::Zero(p.ns(), p.ns());
+    eig_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p.ns());
+    lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(static_cast<Eigen::Index>(nrow));
+  }
+
+  /// Solves frame `f`: data.q, data.qdot, data.qddot hold the trial's row on entry. x: the secondary
+  /// coordinates (in: start; out: solution); xPrevious: those of the previous frame (their speed
+  /// is (x − xPrevious)/Δt); act: activations and controls (in: warm start; out: solution).
+  ComakFrameReport solve(model::Data& data, const mechanics::Trial& trial, int f, double dt, const Eigen::VectorXd& xPrevious,
+                         Eigen::VectorXd& x, Eigen::VectorXd& act);
+
+  /// Per optimised muscle at the last evaluation: force per unit activation and passive force [N].
+  const Eigen::VectorXd& perActivation() const { return perActivation_; }
+  const Eigen::VectorXd& passive() const { return passive_; }
+
+ private:
+  void setFrameCost(const mechanics::Trial& trial, int f);
+  void evaluate(model::Data& data, const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::VectorXd& R, double& energy,
+                ComakFrameReport& rep);
+  void calcMuscleColumns(model::Data& data);
+  void buildQP(const Eigen::VectorXd& act);
+  double cost(const Eigen::VectorXd& z) const;
+  void calcUdotError(model::Data& data, const Eigen::VectorXd& R, ComakFrameReport& rep);
+
+  const model::Model& model_;
+  const Problem& p_;
+  const ComakSettings& s_;
+  mechanics::ResidualWorkspace ws_;
+  mechanics::EquilibriumLoads loads_;
+  mechanics::ResidualOptions options_;
+  const mechanics::Trial* trial_ = nullptr;
+  int frame_ = 0;
+  double dt_ = 0.01;
+  const Eigen::VectorXd* xPrevious_ = nullptr;
+  QPSolver qp_;
+  QPProblem qp_p_;
+  Eigen::VectorXd r_, R_, rTrial_, RTrial_, udot_, armAll_, perActivation_, passive_, z_, zTrial_, step_, xBase_, xEval_;
+  Eigen::VectorXd lower_, upper_, weight_, desired_, emg_;
+  Eigen::MatrixXd J_, Am_, Mff_, hessQ_;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
+  SimTK::Matrix M_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+};
+
+void FrameSolver::setFrameCost(const mechanics::Trial& trial, int f) {
+  const double t = trial.time[static_cast<size_t>(f)];
+  for (int j = 0; j < p_.nm(); ++j) {
+    const ComakMuscleParameters* mp = p_.parameters[static_cast<size_t>(j)];
+    weight_[j] = mp ? valueAt(mp->weight, t, 1.0) : 1.0;
+    desired_[j] = mp ? valueAt(mp->desiredActivation, t, 0.0) : 0.0;
+    lower_[j] = mp ? valueAt(mp->lowerBound, t, s_.defaultLowerBound) : s_.defaultLowerBound;
+    upper_[j] = mp ? valueAt(mp->upperBound, t, s_.defaultUpperBound) : s_.defaultUpperBound;
+    const int mj = p_.muscles[static_cast<size_t>(j)];
+    emg_[j] = (s_.emgWeight > 0 && trial.hasEmg[static_cast<size_t>(mj)]) ? trial.emg(f, mj) : std::nan("");
+  }
+}
+
+double FrameSolver::cost(const Eigen::VectorXd& z) const {
+  double J = 0;
+  for (int j = 0; j < p_.nm(); ++j) {
+    const double d = z[j] - desired_[j];
+    J += weight_[j] * p_.volume[j] * d * d;
+    if (!std::isnan(emg_[j])) J += s_.emgWeight * (z[j] - emg_[j]) * (z[j] - emg_[j]);
+  }
+  for (int k = 0; k < p_.nr(); ++k) J += s_.reserveWeight * z[p_.nm() + k] * z[p_.nm() + k];
+  return J;
+}
+
+void FrameSolver::evaluate(model::Data& data, const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::VectorXd& R, double& energy,
+                           ComakFrameReport& rep) {
+  // Secondary coordinates, their speeds from the previous frame, zero accelerations.
+  const int off = p_.nm() + p_.nr();
+  for (int i = 0; i < p_.ns(); ++i) {
+    const int c = p_.secondary[static_cast<size_t>(i)].value;
+    xEval_[i] = xBase_[i] + z[off + i];
+    data.q[c] = xEval_[i];
+    data.qdot[c] = (xEval_[i] - (*xPrevious_)[i]) / dt_;
+    data.qddot[c] = 0;
+  }
+  // The external loads at these poses (points fixed in their own frames, e.g. ground).
+  loads_.external.clear();
+  if (trial_->loads) {
+    mechanics::calcPositionKinematics(model_, data);
+    trial_->loads->calcLoads(model_, data, trial_->time[static_cast<size_t>(frame_)], loads_.external);
+  }
+  for (int j = 0; j < p_.nm(); ++j) {
+    const int mj = p_.muscles[static_cast<size_t>(j)];
+    if (s_.muscleForce == ComakMuscleForce::MaxIsometric)
+      loads_.tension[mj] = z[j] * model_.muscles()[static_cast<size_t>(mj)].maxIsometricForce;
+    else
+      loads_.activation[mj] = z[j];
+  }
+  mechanics::calcEquilibriumResidual(model_, data, loads_, options_, ws_, r, true);
+  R = r;
+  for (int k = 0; k < p_.nr(); ++k)
+    R[p_.reserveRow[static_cast<size_t>(k)]] +=
+        model_.actuators()[static_cast<size_t>(p_.reserves[static_cast<size_t>(k)])].optimalForce * z[p_.nm() + k];
+  energy = 0;
+  for (const auto& c : data.contacts) energy += c.total.energy;
+  ++rep.residualEvaluations;
+}
+
+void FrameSolver::calcMuscleColumns(model::Data& data) {
+  // At the state of the last evaluation (realized to Velocity): r_m·F_m on every row.
+  for (int j = 0; j < p_.nm(); ++j) {
+    const int mj = p_.muscles[static_cast<size_t>(j)];
+    const model::Muscle& mu = model_.muscles()[static_cast<size_t>(mj)];
+    muscle::calcPathState(model_, data, mu.path, true, data.pathState);
+    if (s_.muscleForce == ComakMuscleForce::MaxIsometric) {
+      perActivation_[j] = mu.maxIsometricForce;
+      passive_[j] = 0;
+    } else {
+      const muscle::RigidTendonState st = muscle::rigidTendonState(ws_.curves[static_cast<size_t>(mj)],
+                                                                   ws_.muscleParams[static_cast<size_t>(mj)],
+                                                                   data.pathState.length, data.pathState.lengtheningSpeed);
+      perActivation_[j] = st.activeForcePerActivation;
+      passive_[j] = s_.passiveMuscleForce ? st.passiveForce : 0.0;
+    }
+    muscle::calcMomentArms(model_, data, mu.path, data.pathState, armAll_);
+    for (size_t i = 0; i < p_.rows.size(); ++i)
+      Am_(static_cast<Eigen::Index>(i), j) = armAll_[p_.rows[i].value] * perActivation_[j];
+  }
+}
+
+void FrameSolver::buildQP(const Eigen::VectorXd& act) {
+  const int nm = p_.nm(), nr = p_.nr(), ns = p_.ns();
+  // Cost: ½ zᵀHz + gᵀz.
+  qp_p_.H.setZero();
+  qp_p_.g.setZero();
+  for (int j = 0; j < nm; ++j) {
+    qp_p_.H(j, j) = 2 * weight_[j] * p_.volume[j];
+    qp_p_.g[j] = -2 * weight_[j] * p_.volume[j] * desired_[j];
+    if (!std::isnan(emg_[j])) {
+      qp_p_.H(j, j) += 2 * s_.emgWeight;
+      qp_p_.g[j] -= 2 * s_.emgWeight * emg_[j];
+    }
+  }
+  for (int k = 0; k < nr; ++k) qp_p_.H(nm + k, nm + k) = 2 * s_.reserveWeight;
+  // Δq: the contact energy's curvature γ·∇²U = −γ·(contact stiffness), its symmetric positive part
+  // (the QP needs H > 0; the linearised U of COMAK has none), plus the proximal 2μ.
+  if (s_.contactEnergyWeight > 0) {
+    hessQ_ = -0.5 * (ws_.contactStiffness + ws_.contactStiffness.transpose());
+    eig_.compute(hessQ_);
+    hessQ_.noalias() = eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(0.0).asDiagonal() * eig_.eigenvectors().transpose();
+    qp_p_.H.bottomRightCorner(ns, ns) = s_.contactEnergyWeight * hessQ_;
+  }
+  for (int i = 0; i < ns; ++i) {
+    qp_p_.H(nm + nr + i, nm + nr + i) += 2 * s_.proximalWeight;
+    // ∂U/∂q_s = −(contact generalized force).
+    const int u = static_cast<int>(model_.coordinate(p_.secondary[static_cast<size_t>(i)]).q);
+    qp_p_.g[nm + nr + i] = -s_.contactEnergyWeight * ws_.contactGeneralizedForce[u];
+  }
+  // Constraints: A_m a + O c + J Δq = A_m a_k − r_k.
+  qp_p_.A.leftCols(nm) = Am_;
+  qp_p_.A.middleCols(nm, nr).setZero();
+  for (int k = 0; k < nr; ++k)
+    qp_p_.A(p_.reserveRow[static_cast<size_t>(k)], nm + k) =
+        model_.actuators()[static_cast<size_t>(p_.reserves[static_cast<size_t>(k)])].optimalForce;
+  qp_p_.A.rightCols(ns) = J_;
+  qp_p_.b.noalias() = Am_ * act.head(nm);
+  qp_p_.b -= r_;
+  // Bounds: activations, reserve controls (COMAK's ±1000 within the actuator's own), Δq in the
+  // trust region and the coordinate range.
+  for (int j = 0; j < nm; ++j) qp_p_.lower[j] = lower_[j], qp_p_.upper[j] = upper_[j];
+  for (int k = 0; k < nr; ++k) {
+    const model::CoordinateActuator& a = model_.actuators()[static_cast<size_t>(p_.reserves[static_cast<size_t>(k)])];
+    qp_p_.lower[nm + k] = std::max(a.minControl, -s_.reserveBound);
+    qp_p_.upper[nm + k] = std::min(a.maxControl, s_.reserveBound);
+  }
+  for (int i = 0; i < ns; ++i) {
+    qp_p_.lower[nm + nr + i] = std::max(-p_.maxChange[i], p_.lowerQ[i] - xBase_[i]);
+    qp_p_.upper[nm + nr + i] = std::min(p_.maxChange[i], p_.upperQ[i] - xBase_[i]);
+  }
+}
+
+void FrameSolver::calcUdotError(model::Data& data, const Eigen::VectorXd& R, ComakFrameReport& rep) {
+  // The acceleration error of the free (primary, secondary) coordinates with the prescribed ones
+  // held: M_ff ü = R.
+  model_.matter().calcM(data.state, M_);
+  const Eigen::Index n = static_cast<Eigen::Index>(p_.rows.size());
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) Mff_(i, j) = M_(p_.rowU[static_cast<size_t>(i)], p_.rowU[static_cast<size_t>(j)]);
+  lu_.compute(Mff_);
+  udot_ = lu_.solve(R);
+  rep.maxPrimaryUdotError = rep.maxSecondaryUdotError = rep.maxResidualForce = rep.maxResidualMoment = 0;
+  double worst = -1;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double e = std::abs(udot_[i]);
+    double& m = i < static_cast<Eigen::Index>(p_.primary.size()) ? rep.maxPrimaryUdotError : rep.maxSecondaryUdotError;
+    m = std::max(m, e);
+    double& f = p_.translationalRow[static_cast<size_t>(i)] ? rep.maxResidualForce : rep.maxResidualMoment;
+    f = std::max(f, std::abs(R[i]));
+    if (e > worst) worst = e, rep.worstRow = static_cast<int>(i);
+  }
+}
+
+ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& trial, int f, double dt,
+                                    const Eigen::VectorXd& xPrevious, Eigen::VectorXd& x, Eigen::VectorXd& act) {
+  ComakFrameReport rep;
+  rep.time = trial.time[static_cast<size_t>(f)];
+  trial_ = &trial;
+  frame_ = f;
+  dt_ = dt;
+  xPrevious_ = &xPrevious;
+  options_.speedPerPosition = 1 / dt;  // q̇_s = (q_s − q_s,previous)/Δt
+  setFrameCost(trial, f);
+  const int nm = p_.nm(), nr = p_.nr(), ns = p_.ns(), off = nm + nr;
+  for (int j = 0; j < nm; ++j) act[j] = std::clamp(act[j], lower_[j], upper_[j]);
+
+  // The iterate: z = (a, c, 0) about xBase = x.
+  xBase_ = x;
+  z_.head(off) = act;
+  z_.tail(ns).setZero();
+  double energy = 0, energyTrial = 0;
+  evaluate(data, z_, r_, R_, energy, rep);
+  double rho = 0;
+  rep.status = ComakStatus::IterationLimit;
+  for (int it = 0; it < s_.maxIterations; ++it) {
+    rep.iterations = it + 1;
+    // Linearisation at the iterate: ∂R/∂q_s (contact stiffness + differences) and the muscle columns.
+    mechanics::calcEquilibriumJacobian(model_, data, loads_, options_, ws_, r_, J_, true);
+    ++rep.jacobianEvaluations;
+    calcMuscleColumns(data);
+    buildQP(z_.head(off));
+    const QPResult& res = qp_.solve(qp_p_, 500, QPStart::Warm);
+    rep.qpIterations += res.iterations;
+    if (res.status != QPStatus::Optimal) {
+      rep.status = ComakStatus::QPFailed;
+      break;
+    }
+    // Step and the ℓ1 merit J + γU + ρ‖R‖₁ (ρ above the multipliers).
+    step_.head(off) = res.x.head(off) - z_.head(off);
+    step_.tail(ns) = res.x.tail(ns);
+    rho = std::max(rho, 1.5 * res.lambda.cwiseAbs().maxCoeff() + 1e-8);
+    const double merit0 = cost(z_) + s_.contactEnergyWeight * energy + rho * R_.cwiseAbs().sum();
+    double slope = 0;
+    for (int j = 0; j < off; ++j) slope += (qp_p_.H(j, j) * z_[j] + qp_p_.g[j]) * step_[j];
+    for (int i = 0; i < ns; ++i) slope += qp_p_.g[off + i] * step_[off + i];
+    slope -= rho * R_.cwiseAbs().sum();
+    double alpha = 1;
+    bool accepted = false;
+    for (int b = 0; b <= s_.maxBacktracks; ++b) {
+      zTrial_ = z_ + alpha * step_;
+      evaluate(data, zTrial_, rTrial_, RTrial_, energyTrial, rep);
+      const double merit = cost(zTrial_) + s_.contactEnergyWeight * energyTrial + rho * RTrial_.cwiseAbs().sum();
+      if (!s_.lineSearch || merit <= merit0 + 1e-4 * alpha * std::min(slope, 0.0)) {
+        accepted = true;
+        break;
+      }
+      alpha *= 0.5;
+    }
+    if (!accepted) {
+      // Back to the iterate (its evaluation is needed by the next Jacobian).
+      evaluate(data, z_, r_, R_, energy, rep);
+      rep.status = ComakStatus::LineSearchFailed;
+      break;
+    }
+    // Accept: the new iterate about its own base.
+    rep.lastStep = alpha * step_.tail(ns).cwiseAbs().maxCoeff();
+    xBase_ = xEval_;
+    z_.head(off) = zTrial_.head(off);
+    z_.tail(ns).setZero();
+    std::swap(r_, rTrial_);
+    std::swap(R_, RTrial_);
+    energy = energyTrial;
+    calcUdotError(data, R_, rep);
+    if (std::max(rep.maxPrimaryUdotError, rep.maxSecondaryUdotError) < s_.udotTolerance && rep.lastStep < s_.stepTolerance) {
+      rep.status = ComakStatus::Converged;
+      break;
+    }
+  }
+  if (rep.status != ComakStatus::Converged) calcUdotError(data, R_, rep);
+  rep.objective = cost(z_) + s_.contactEnergyWeight * energy;
+  x = xBase_;
+  act = z_.head(off);
+  return rep;
+}
+
+}  // namespace
+
+ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial, const ComakSettings& settings,
+                       const ComakProgress& progress) {
+  if (trial.frames() < 1) throw InputError(inputMessage("COMAK", "trial", "at least one frame"));
+  const Problem p = buildProblem(model, trial, settings);
+  ComakResult out;
+  out.primary = p.primary;
+  out.secondary = p.secondary;
+  out.rows = p.rows;
+  out.muscles = p.muscles;
+  out.reserves = p.reserves;
+  out.time = trial.time;
+  out.q = trial.q;
+  out.qdot = trial.qdot;
+  const int nf = trial.frames(), nm = p.nm(), nr = p.nr(), ns = p.ns();
+  out.activation = Eigen::MatrixXd::Zero(nf, nm + nr);
+  out.force = Eigen::MatrixXd::Zero(nf, nm + nr);
+  out.frames.resize(static_cast<size_t>(nf));
+
+  model::Data data(model);
+  Eigen::VectorXd x(ns), xPrevious(ns), xBefore(ns), act = Eigen::VectorXd::Zero(nm + nr);
+  for (int i = 0; i < ns; ++i) x[i] = trial.q(0, p.secondary[static_cast<size_t>(i)].value);
+  act.head(nm).setConstant(settings.initialActivation);
+
+  // Settle at the first frame: static equilibrium with muscle forces settleActivation·Fmax, no
+  // external loads, zero speeds and accelerations (COMAK's settle simulation comes to rest there).
+  if (settings.settle) {
+    data.q = trial.q.row(0).transpose();
+    data.qdot.setZero();
+    data.qddot.setZero();
+    mechanics::EquilibriumOptions eo;
+    eo.secondary = p.secondary;
+    eo.residual = settings.forces;
+    mechanics::EquilibriumWorkspace ews(model, eo);
+    mechanics::EquilibriumLoads sl;
+    sl.tension = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
+    for (int j : p.muscles) sl.tension[j] = settings.settleActivation * model.muscles()[static_cast<size_t>(j)].maxIsometricForce;
+    out.settle = mechanics::solveKneeEquilibrium(model, data, sl, eo, ews);
+    if (!out.settle.converged())
+      out.warnings.push_back(fmt::format("the settle at the first frame did not converge ({}, residual {:.3g}): its last iterate "
+                                         "starts the first frame", mechanics::toString(out.settle.status), out.settle.residualNorm));
+    for (int i = 0; i < ns; ++i) x[i] = data.q[p.secondary[static_cast<size_t>(i)].value];
+  }
+  xPrevious = x;
+  xBefore = x;
+
+  FrameSolver solver(model, p, settings);
+  for (int f = 0; f < nf; ++f) {
+    const double dt = nf > 1 ? (f > 0 ? trial.time[static_cast<size_t>(f)] - trial.time[static_cast<size_t>(f - 1)]
+                                      : trial.time[1] - trial.time[0])
+                             : 0.01;
+    // Start: the previous frame extrapolated at its speed.
+    if (f > 0) x = xPrevious + (xPrevious - xBefore);
+    data.q = trial.q.row(f).transpose();
+    data.qdot = trial.qdot.row(f).transpose();
+    data.qddot = trial.qddot.row(f).transpose();
+    ComakFrameReport rep = solver.solve(data, trial, f, dt, xPrevious, x, act);
+    // Record the frame.
+    for (int i = 0; i < ns; ++i) {
+      const int c = p.secondary[static_cast<size_t>(i)].value;
+      out.q(f, c) = x[i];
+      out.qdot(f, c) = (x[i] - xPrevious[i]) / dt;
+    }
+    for (int j = 0; j < nm; ++j) {
+      out.activation(f, j) = act[j];
+      out.force(f, j) = act[j] * solver.perActivation()[j] + solver.passive()[j];
+    }
+    for (int k = 0; k < nr; ++k) {
+      out.activation(f, nm + k) = act[nm + k];
+      out.force(f, nm + k) = act[nm + k] * model.actuators()[static_cast<size_t>(p.reserves[static_cast<size_t>(k)])].optimalForce;
+    }
+    out.frames[static_cast<size_t>(f)] = rep;
+    if (progress) progress(rep, f, nf);
+    xBefore = xPrevious;
+    xPrevious = x;
+  }
+  return out;
+}
+
+}  // namespace myoknee::solve

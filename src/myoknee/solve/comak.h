@@ -1,0 +1,154 @@
+// Concurrent optimisation of muscle activity and knee kinematics (COMAK; Smith et al. 2016,
+// OpenSim JAM; ../shared/specs/comak-jam.md §1; the seed paper's Eq. 2a–2d), per frame of a
+// prepared trial (mechanics/trial.h).
+//
+// Coordinates are prescribed (their motion is given, their generalized force is free), primary
+// (e.g. hip_flex/add/rot_r, knee_flex_r, ankle_flex_r: the model's forces must produce their
+// measured accelerations) or secondary (the 11 knee_*/pf_* of knee_r and pf_r: unknown, at zero
+// acceleration, speed q̇ = (q − q_previous frame)/Δt). Unknowns per frame: muscle activations a,
+// reserve controls c (CoordinateActuators on primary and secondary coordinates) and the secondary
+// coordinates q_s. With every acceleration given (prescribed and primary from the trial, 0 for the
+// secondary), the equations of motion on the primary and secondary rows read
+//
+//     R(a, c, q_s) = Σ_m r_m(q_s) F_m a_m + Σ_k o_k c_k + Q_passive(q_s, q̇_s) − τ_inertial(q_s) = 0
+//
+// (Q_passive: ligaments, articular contact, springs, gravity, external loads; τ_inertial = M q̈ + C;
+// mechanics/equilibrium_residual.h computes R and ∂R/∂q_s), i.e. the accelerations COMAK imposes.
+// The cost (seed Eq. 2c, JAM's volume and weights):
+//
+//     J = Σ_m W_m V̂_m (a_m − d_m)² + β Σ_{m with EMG} (a_m − e_m)² + ω Σ_k c_k² + γ U_contact(q_s)
+//
+// V̂ = Fmax·l0 / max over the muscles; W_m, d_m, bounds per muscle (time functions, COMAK's
+// COMAKCostFunctionParameter); e_m the trial's EMG (β = 0: the static-optimisation variant).
+// F_m per activation: Fmax (JAM's overrideActuation) or the rigid-tendon active force
+// Fmax·fL·fV·cos α (the seed's variant; its passive force optional, a constant term).
+//
+// Each frame is solved by sequential quadratic programming: at the iterate, R is linearised in
+// Δq_s = q_s − q_s,k with ∂R/∂q_s from the analytic contact stiffness and forward differences of
+// the rest (speeds moved by 1/Δt: damping included); the muscle and reserve columns are exact
+// (R is linear in a and c). The QP (solve/qp.h, warm-started)
+//
+//     min ½ zᵀ H z + gᵀ z,  z = (a, c, Δq_s)
+//     s.t. A_m a + O c + ∂R/∂q_s Δq_s = A_m a_k − r_k,   bounds on a, c and |Δq_s| ≤ max_change
+//
+// has H = diag(2 W V̂ + 2β[EMG], 2ω, 2μ) (μ, a small proximal weight on Δq_s, keeps H positive
+// definite where U is linearised) and g = (−2 W V̂ d − 2β e, 0, γ ∂U/∂q_s). The step is taken with
+// a backtracking line search on the ℓ1 merit J + ρ Σ|R| (ρ above the QP's multipliers), which
+// converges where COMAK's full steps cycle. A frame has converged when the acceleration error
+// ü_error = M_ff⁻¹ R (f: primary and secondary; the accelerations COMAK checks) is below
+// udotTolerance on every row and the last step moved no secondary coordinate by more than
+// stepTolerance. Every frame is reported (status, iterations, worst errors); nothing unconverged
+// is passed off as converged.
+#pragma once
+
+#include "myoknee/mechanics/equilibrium_residual.h"
+#include "myoknee/mechanics/knee_equilibrium.h"
+#include "myoknee/mechanics/trial.h"
+#include "myoknee/model/function.h"
+#include "myoknee/solve/qp.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace myoknee::solve {
+
+/// Muscle force per unit activation.
+enum class ComakMuscleForce {
+  MaxIsometric,  ///< F = a·Fmax (OpenSim JAM)
+  RigidTendon,   ///< F = a·Fmax·fL·fV·cos α, rigid tendon (the seed's "muscle physiology"); passive force optional
+};
+
+/// Per-muscle cost and bounds (COMAKCostFunctionParameter), functions of time; null: the defaults.
+struct ComakMuscleParameters {
+  std::string muscle;
+  std::shared_ptr<const model::Function1D> weight, desiredActivation, lowerBound, upperBound;
+};
+
+struct ComakSecondaryCoordinate {
+  std::string name;
+  double maxChange = 0.05;  ///< trust region of Δq per iteration [rad or m] (COMAK's max_change)
+};
+
+struct ComakSettings {
+  std::vector<std::string> primary;                  ///< names; empty: hip_flex/add/rot_r, knee_flex_r, ankle_flex_r
+  std::vector<ComakSecondaryCoordinate> secondary;   ///< empty: the knee_r / pf_r coordinates but knee_flex_r, COMAK's max_change
+  ComakMuscleForce muscleForce = ComakMuscleForce::MaxIsometric;
+  bool passiveMuscleForce = false;                   ///< RigidTendon only: add Fmax·fPE·cos α
+  std::vector<ComakMuscleParameters> muscleParameters;
+  double defaultLowerBound = 0.01, defaultUpperBound = 1.0;  ///< activation bounds (COMAK's defaults)
+  bool volumeWeighted = true;      ///< V̂ = Fmax·l0 / max (JAM); false: V̂ = 1
+  double reserveWeight = 1000;     ///< ω (non_muscle_actuator_weight)
+  double reserveBound = 1000;      ///< |c| ≤ this, within each actuator's own controls
+  double contactEnergyWeight = 0;  ///< γ (contact_energy_weight)
+  double emgWeight = 0;            ///< β; > 0 tracks the trial's EMG (EMG-assisted COMAK)
+  double proximalWeight = 1;       ///< μ of ½·2μ·Δq² [1/rad², 1/m²]
+  int maxIterations = 25;
+  double udotTolerance = 1.0;      ///< [rad/s² or m/s²] (COMAK's udot_tolerance)
+  double stepTolerance = 1e-4;     ///< [rad or m] largest secondary change of the last step at convergence
+  bool lineSearch = true;          ///< false: full steps, as COMAK takes them
+  int maxBacktracks = 10;
+  double initialActivation = 0.02;  ///< first frame's start (COMAK)
+  /// Settle the secondary coordinates at the first frame (static equilibrium with muscle forces
+  /// settleActivation·Fmax, no external loads, speeds zero), as COMAK's settle simulation.
+  bool settle = true;
+  double settleActivation = 0.02;
+  double fdStep = 1e-6;            ///< finite-difference step of ∂R/∂q_s [rad or m]
+  /// Which model forces take part (contact, ligaments, …). Contact rays are cast afresh at every
+  /// evaluation (no temporal coherence): a cached hit is accepted even where a nearer surface
+  /// exists (the femoral component's edges), which makes the residual depend on the path taken and
+  /// defeats the line search; the BVH query costs little more.
+  mechanics::ResidualOptions forces = [] {
+    mechanics::ResidualOptions o;
+    o.temporalCoherence = false;
+    return o;
+  }();
+};
+
+enum class ComakStatus {
+  Converged,        ///< ü error below tolerance, secondary coordinates settled
+  IterationLimit,   ///< not converged: max iterations
+  QPFailed,         ///< not converged: the QP had no solution (e.g. bounds that cannot carry the moments)
+  LineSearchFailed, ///< not converged: no step along the QP direction decreased the merit
+};
+const char* toString(ComakStatus s);
+
+struct ComakFrameReport {
+  double time = 0;
+  ComakStatus status = ComakStatus::IterationLimit;
+  int iterations = 0;
+  double maxPrimaryUdotError = 0;    ///< [rad/s² or m/s²] at the end
+  double maxSecondaryUdotError = 0;  ///< [rad/s² or m/s²]
+  double maxResidualForce = 0, maxResidualMoment = 0;  ///< |R| on translational [N] / rotational [N·m] rows
+  double lastStep = 0;               ///< max |Δq_s| of the last step
+  int worstRow = -1;                 ///< index into ComakResult::rows of the largest ü error
+  int residualEvaluations = 0, jacobianEvaluations = 0, qpIterations = 0;
+  double objective = 0;
+  bool converged() const { return status == ComakStatus::Converged; }
+};
+
+struct ComakResult {
+  std::vector<model::CoordinateId> primary, secondary, rows;  ///< rows: primary then secondary
+  std::vector<int> muscles;    ///< optimised muscles (model indices)
+  std::vector<int> reserves;   ///< optimised CoordinateActuators (model indices)
+  std::vector<double> time;
+  Eigen::MatrixXd q, qdot;     ///< frames × model coordinates: the trial's, secondary replaced by the solution
+  Eigen::MatrixXd activation;  ///< frames × (muscles, reserves): a, then c
+  Eigen::MatrixXd force;       ///< frames × (muscles, reserves): tension [N], o·c [N·m or N]
+  std::vector<ComakFrameReport> frames;
+  mechanics::EquilibriumReport settle;  ///< the settle at the first frame (when asked)
+  std::vector<std::string> warnings;
+  int unconverged() const;
+};
+
+/// Observer called after each frame (progress on long runs).
+using ComakProgress = std::function<void(const ComakFrameReport&, int frame, int frames)>;
+
+/// Runs COMAK over every frame of `trial` (its q, q̇, q̈; inverse dynamics and paths are not needed).
+/// Throws InputError for unknown or misclassified coordinates (a secondary or primary coordinate that
+/// is locked, coupler-dependent or listed twice), a muscle parameter naming no muscle, a model
+/// without the default secondary coordinates when none are given, or EMG weight without EMG.
+ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial, const ComakSettings& settings,
+                       const ComakProgress& progress = {});
+
+}  // namespace myoknee::solve

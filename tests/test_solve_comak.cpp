@@ -1,0 +1,212 @@
+// COMAK on P1_lenhart2015 / DM_bouncy1 against the seed authors' own implementation
+// (dm-bouncy/reference-comak: OpenSim 4.5.1 + JAM, the same settings), and the solver's own checks.
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/mechanics/trial.h"
+#include "myoknee/solve/comak.h"
+#include "myoknee/tissue/contact_stage.h"
+#include "myoknee/units.h"
+
+#include "figures.h"
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+using namespace myoknee;
+
+namespace {
+
+struct DmBouncy {
+  std::unique_ptr<const model::Model> model;
+  io::Table ik;
+  std::unique_ptr<mechanics::ExternalLoadSet> loads;
+  mechanics::Trial trial;
+};
+
+/// The trial of the reference's settings: 0–0.8 s every 0.01 s, 6 Hz.
+DmBouncy loadDmBouncy(const io::Table* emg = nullptr) {
+  DmBouncy d;
+  model::ModelSpec spec = io::readOsim(test::dataPath("dm-bouncy/model/P1_lenhart2015.osim"));
+  io::readActuatorForceSet(test::dataPath("dm-bouncy/model/lenhart2015_reserve_actuators.xml"), spec);
+  d.model = model::compile(spec);
+  d.ik = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_IK.mot"));
+  d.loads = std::make_unique<mechanics::ExternalLoadSet>(*d.model,
+                                                          io::readExternalLoads(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml")));
+  mechanics::TrialSettings ts;
+  for (int i = 0; i <= 80; ++i) ts.times.push_back(0.01 * i);
+  ts.inverseDynamics = ts.musclePaths = false;
+  ts.electromechanicalDelay = 0;
+  d.trial = mechanics::prepareTrial(*d.model, d.ik, d.loads.get(), emg, ts);
+  return d;
+}
+
+/// The reference's settings (reference-comak/inputs/comak_settings.xml): use_muscle_physiology
+/// (rigid-tendon active force, no passive force), contact energy weight 1, reserves weight 1000,
+/// 25 iterations, ü tolerance 1.
+solve::ComakSettings referenceSettings() {
+  solve::ComakSettings s;
+  s.muscleForce = solve::ComakMuscleForce::RigidTendon;
+  s.contactEnergyWeight = 1;
+  s.reserveWeight = 1000;
+  s.maxIterations = 25;
+  s.udotTolerance = 1;
+  return s;
+}
+
+double rms(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return std::sqrt((a - b).squaredNorm() / static_cast<double>(a.size())); }
+double r2(const Eigen::VectorXd& est, const Eigen::VectorXd& ref) {
+  return 1 - (est - ref).squaredNorm() / (ref.array() - ref.mean()).square().sum();
+}
+
+/// |total contact force| of pair k at the solution, at the reference's 101 JointMechanics times
+/// (coordinates interpolated linearly between frames).
+Eigen::VectorXd contactForceAt(const DmBouncy& d, const solve::ComakResult& r, int k, const std::vector<double>& times) {
+  model::Data data(*d.model);
+  Eigen::VectorXd out(static_cast<Eigen::Index>(times.size()));
+  const double dt = r.time[1] - r.time[0];
+  for (size_t i = 0; i < times.size(); ++i) {
+    const int f0 = std::min(static_cast<int>(std::floor(times[i] / dt + 1e-9)), static_cast<int>(r.time.size()) - 2);
+    const double w = (times[i] - r.time[static_cast<size_t>(f0)]) / dt;
+    data.q = ((1 - w) * r.q.row(f0) + w * r.q.row(f0 + 1)).transpose();
+    mechanics::calcPositionKinematics(*d.model, data);
+    tissue::calcContactPair(*d.model, data, k);
+    out[static_cast<Eigen::Index>(i)] = data.contacts[static_cast<size_t>(k)].total.force.norm();
+  }
+  return out;
+}
+
+struct PairComparison {
+  std::string name;
+  double peakOurs = 0, peakTheirs = 0, rmse = 0, r2 = 0;
+  double peakError() const { return peakOurs / peakTheirs - 1; }
+};
+
+std::vector<PairComparison> compareContact(const DmBouncy& d, const solve::ComakResult& r) {
+  const io::Table jm = io::readSto(test::dataPath("dm-bouncy/reference-comak/joint-mechanics/walking_ForceReporter_forces.sto"));
+  std::vector<PairComparison> out;
+  for (size_t k = 0; k < d.model->contacts().size(); ++k) {
+    const auto& c = d.model->contacts()[k];
+    const std::string base = c.parameters.name + "." + d.model->contactMeshes()[static_cast<size_t>(c.castingMesh)].mesh.name +
+                             ".total.contact_force_";
+    Eigen::VectorXd theirs(jm.rows());
+    for (Eigen::Index i = 0; i < jm.rows(); ++i)
+      theirs[i] = Eigen::Vector3d(jm.data(i, jm.requireColumn(base + "x")), jm.data(i, jm.requireColumn(base + "y")),
+                                  jm.data(i, jm.requireColumn(base + "z")))
+                      .norm();
+    const Eigen::VectorXd ours = contactForceAt(d, r, static_cast<int>(k), jm.time);
+    out.push_back({c.parameters.name, ours.maxCoeff(), theirs.maxCoeff(), rms(ours, theirs), r2(ours, theirs)});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/reference-comak/comak/walking_values.sto");
+  DmBouncy d = loadDmBouncy();
+  const solve::ComakResult r = solve::solveComak(*d.model, d.trial, referenceSettings());
+  int iterations = 0;
+  double worstPrimary = 0, worstSecondary = 0;
+  for (const auto& f : r.frames) {
+    iterations += f.iterations;
+    worstPrimary = std::max(worstPrimary, f.maxPrimaryUdotError);
+    worstSecondary = std::max(worstSecondary, f.maxSecondaryUdotError);
+  }
+  const double meanIterations = static_cast<double>(iterations) / static_cast<double>(r.frames.size());
+  std::printf("settle %s (%d Newton iterations); %zu frames, %d unconverged, %.2f iterations a frame; worst ü error primary %.3g, "
+              "secondary %.3g\n", mechanics::toString(r.settle.status), r.settle.newtonIterations, r.frames.size(), r.unconverged(),
+              meanIterations, worstPrimary, worstSecondary);
+  MYOKNEE_FIGURE("unconverged", r.unconverged());
+  MYOKNEE_FIGURE("mean_iterations", meanIterations);
+  MYOKNEE_FIGURE("worst_primary_udot_error", worstPrimary);
+  MYOKNEE_FIGURE("worst_secondary_udot_error", worstSecondary);
+  EXPECT_EQ(r.unconverged(), 0);
+  EXPECT_LT(worstPrimary, 1.0);
+  EXPECT_LT(worstSecondary, 1.0);
+  EXPECT_LT(meanIterations, 4.5);
+
+  // Secondary kinematics against the reference's (RMS over the 81 frames, and the mean difference).
+  const io::Table ref = io::readSto(test::dataPath("dm-bouncy/reference-comak/comak/walking_values.sto"));
+  ASSERT_EQ(ref.rows(), static_cast<Eigen::Index>(r.time.size()));
+  // Asserted near what is achieved (deg or mm).
+  const std::map<std::string, double> bound{{"knee_add_r", 0.6}, {"knee_rot_r", 0.8}, {"knee_tx_r", 2.2}, {"knee_ty_r", 0.4},
+                                            {"knee_tz_r", 0.8},  {"pf_flex_r", 3.0},  {"pf_rot_r", 0.9}, {"pf_tilt_r", 1.0},
+                                            {"pf_tx_r", 0.45},   {"pf_ty_r", 1.6},    {"pf_tz_r", 0.4}};
+  for (model::CoordinateId c : r.secondary) {
+    const model::Coordinate& coord = d.model->coordinate(c);
+    const bool rot = coord.motionType == model::MotionType::Rotational;
+    const double k = rot ? kRadToDeg : 1e3;
+    const Eigen::VectorXd theirs = ref.data.col(ref.requireColumn(coord.name)) * (rot && ref.inDegrees ? kDegToRad : 1.0);
+    const double e = rms(r.q.col(c.value), theirs) * k, mean = (r.q.col(c.value) - theirs).mean() * k;
+    std::printf("  %-10s RMS %.2f %s (mean difference %+.2f)\n", coord.name.c_str(), e, rot ? "deg" : "mm", mean);
+    MYOKNEE_FIGURE(coord.name + "_rms", e);
+    EXPECT_LT(e, bound.at(coord.name)) << coord.name;
+  }
+
+  // Contact forces (|total|) against the reference's JointMechanicsTool on its own solution.
+  for (const PairComparison& p : compareContact(d, r)) {
+    std::printf("  %-15s peak ours %.0f N, theirs %.0f N (%+.1f %%); RMSE %.0f N, R² %.3f\n", p.name.c_str(), p.peakOurs, p.peakTheirs,
+                100 * p.peakError(), p.rmse, p.r2);
+    MYOKNEE_FIGURE(p.name + "_peak_N", p.peakOurs);
+    MYOKNEE_FIGURE(p.name + "_reference_peak_N", p.peakTheirs);
+    MYOKNEE_FIGURE(p.name + "_peak_error_percent", 100 * p.peakError());
+    MYOKNEE_FIGURE(p.name + "_rmse_N", p.rmse);
+    MYOKNEE_FIGURE(p.name + "_r2", p.r2);
+    const double peakBound = p.name == "tf_contact_Lat" ? 0.15 : 0.08;
+    EXPECT_LT(std::abs(p.peakError()), peakBound) << p.name;
+    EXPECT_GT(p.r2, p.name == "pf_contact" ? 0.95 : 0.5) << p.name;
+  }
+
+  // Activations of the main muscles against the reference's, and the objective of each solution
+  // (Σ V̂a² + 1000 Σc² + U, in the same terms) frame by frame.
+  const io::Table refAct = io::readSto(test::dataPath("dm-bouncy/reference-comak/comak/walking_activations.sto"));
+  for (const std::string name : {"vasmed_r", "vaslat_r", "vasint_r", "recfem_r", "bflh_r", "bfsh_r", "semimem_r", "semiten_r",
+                                 "gasmed_r", "gaslat_r", "soleus_r", "tibant_r"}) {
+    Eigen::Index j = -1;
+    for (size_t m = 0; m < r.muscles.size(); ++m)
+      if (d.model->muscles()[static_cast<size_t>(r.muscles[m])].name == name) j = static_cast<Eigen::Index>(m);
+    ASSERT_GE(j, 0) << name;
+    const Eigen::VectorXd ours = r.activation.col(j), theirs = refAct.data.col(refAct.requireColumn("/forceset/" + name));
+    std::printf("  %-10s activation R² %.3f (peak ours %.2f, theirs %.2f)\n", name.c_str(), r2(ours, theirs), ours.maxCoeff(),
+                theirs.maxCoeff());
+    MYOKNEE_FIGURE(name + "_activation_r2", r2(ours, theirs));
+  }
+  model::Data data(*d.model);
+  double maxV = 0;
+  for (int j : r.muscles) maxV = std::max(maxV, d.model->muscles()[static_cast<size_t>(j)].maxIsometricForce *
+                                                    d.model->muscles()[static_cast<size_t>(j)].optimalFiberLength);
+  int lower = 0;
+  for (size_t f = 0; f < r.time.size(); ++f) {
+    const Eigen::Index fi = static_cast<Eigen::Index>(f);
+    double objective[2] = {0, 0};  // ours, theirs
+    for (size_t j = 0; j < r.muscles.size() + r.reserves.size(); ++j) {
+      const bool isMuscle = j < r.muscles.size();
+      const model::Muscle* mu = isMuscle ? &d.model->muscles()[static_cast<size_t>(r.muscles[j])] : nullptr;
+      const std::string name = isMuscle ? mu->name : d.model->actuators()[static_cast<size_t>(r.reserves[j - r.muscles.size()])].name;
+      const double w = isMuscle ? mu->maxIsometricForce * mu->optimalFiberLength / maxV : 1000.0;
+      const double a = r.activation(fi, static_cast<Eigen::Index>(j)), b = refAct.data(fi, refAct.requireColumn("/forceset/" + name));
+      objective[0] += w * a * a;
+      objective[1] += w * b * b;
+    }
+    for (int who = 0; who < 2; ++who) {
+      data.q = r.q.row(fi).transpose();
+      if (who == 1)
+        for (model::CoordinateId c : r.secondary) {
+          const model::Coordinate& coord = d.model->coordinate(c);
+          data.q[c.value] = ref.data(fi, ref.requireColumn(coord.name)) * (coord.motionType == model::MotionType::Rotational ? kDegToRad : 1.0);
+        }
+      mechanics::calcPositionKinematics(*d.model, data);
+      tissue::calcContacts(*d.model, data);
+      for (const auto& c : data.contacts) objective[who] += c.total.energy;
+    }
+    lower += objective[0] <= objective[1] ? 1 : 0;
+  }
+  std::printf("objective lower than the reference's own solution at %d of %zu frames\n", lower, r.time.size());
+  MYOKNEE_FIGURE("frames_with_lower_objective", lower);
+  EXPECT_GE(lower, 79);
+}
