@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace myoknee::test {
 
@@ -32,7 +33,7 @@ inline std::string readText(const std::filesystem::path& p) {
 
 /// Runs `myoknee <args>` (the binary MYOKNEE_CLI) with stdout and stderr captured in
 /// `<dir>/cli-output.txt`, removed afterwards.
-inline RunResult runCli(const std::filesystem::path& dir, std::initializer_list<std::string> args) {
+inline RunResult runCliVector(const std::filesystem::path& dir, const std::vector<std::string>& args) {
   const std::filesystem::path out = dir / "cli-output.txt";
   std::string command = quoted(MYOKNEE_CLI);
   for (const auto& a : args) command += " " + quoted(a);
@@ -43,6 +44,10 @@ inline RunResult runCli(const std::filesystem::path& dir, std::initializer_list<
   r.output = readText(out);
   std::filesystem::remove(out);
   return r;
+}
+
+inline RunResult runCli(const std::filesystem::path& dir, std::initializer_list<std::string> args) {
+  return runCliVector(dir, std::vector<std::string>(args));
 }
 
 }  // namespace myoknee::test

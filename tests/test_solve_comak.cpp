@@ -1,5 +1,6 @@
 // COMAK on P1_lenhart2015 / DM_bouncy1 against the seed authors' own implementation
 // (dm-bouncy/reference-comak: OpenSim 4.5.1 + JAM, the same settings), and the solver's own checks.
+#include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/mechanics/kinematics.h"
@@ -103,13 +104,27 @@ std::vector<PairComparison> compareContact(const DmBouncy& d, const solve::Comak
   return out;
 }
 
+/// Plain COMAK on dm-bouncy, computed once for the tests that use it.
+const std::pair<DmBouncy*, solve::ComakResult>& plainComak() {
+  static DmBouncy d = loadDmBouncy();
+  static const std::pair<DmBouncy*, solve::ComakResult> result{&d, solve::solveComak(*d.model, d.trial, referenceSettings())};
+  return result;
+}
+
+/// The first and second peak of a stance-like series: the largest value in the first and in the
+/// second half of the trial (the reference's bouncy gait has both).
+std::pair<double, double> peaks(const Eigen::VectorXd& v) {
+  const Eigen::Index h = v.size() / 2;
+  return {v.head(h).maxCoeff(), v.tail(v.size() - h).maxCoeff()};
+}
+
 }  // namespace
 
 TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
   MYOKNEE_REQUIRE_DATA("dm-bouncy/reference-comak/comak/walking_values.sto");
-  DmBouncy d = loadDmBouncy();
-  const solve::ComakResult r = solve::solveComak(*d.model, d.trial, referenceSettings());
+  const DmBouncy& d = *plainComak().first;
+  const solve::ComakResult& r = plainComak().second;
   int iterations = 0;
   double worstPrimary = 0, worstSecondary = 0;
   for (const auto& f : r.frames) {
@@ -209,4 +224,85 @@ TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
   std::printf("objective lower than the reference's own solution at %d of %zu frames\n", lower, r.time.size());
   MYOKNEE_FIGURE("frames_with_lower_objective", lower);
   EXPECT_GE(lower, 79);
+}
+
+TEST(Comak, EmgAssistedOnDmBouncyFollowsTheEmgAndMovesThePeaks) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  // The EMG envelopes through the upstream driver's map (15 channels → 23 muscles).
+  const DmBouncy& plainD = *plainComak().first;
+  const solve::ComakResult& plain = plainComak().second;
+  const io::Table envelopes = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"));
+  const io::EmgMap map = io::readEmgMap(test::dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"));
+  io::Table emg;
+  emg.source = envelopes.source;
+  emg.time = envelopes.time;
+  for (const auto& e : map.entries) {
+    emg.labels.push_back(e.muscle);
+    emg.data.conservativeResize(envelopes.rows(), static_cast<Eigen::Index>(emg.labels.size()));
+    emg.data.col(emg.data.cols() - 1) = envelopes.data.col(envelopes.requireColumn(e.channel));
+  }
+  DmBouncy d = loadDmBouncy(&emg);
+  solve::ComakSettings s = referenceSettings();
+  s.emgWeight = 1;
+  const solve::ComakResult r = solve::solveComak(*d.model, d.trial, s);
+  std::printf("EMG-assisted COMAK: %d of %zu frames unconverged\n", r.unconverged(), r.frames.size());
+  for (const auto& f : r.frames)
+    if (!f.converged())
+      std::printf("  t %.2f %s after %d iterations: ü error primary %.3g secondary %.3g, last step %.3g\n", f.time, solve::toString(f.status),
+                  f.iterations, f.maxPrimaryUdotError, f.maxSecondaryUdotError, f.lastStep);
+  MYOKNEE_FIGURE("unconverged", r.unconverged());
+  EXPECT_EQ(r.unconverged(), 0);
+
+  // Activations against the EMG, per mapped muscle: RMSE and Pearson r, plain and EMG-assisted.
+  double meanRmsePlain = 0, meanRmseEmg = 0, meanRPlain = 0, meanREmg = 0;
+  int n = 0;
+  for (size_t m = 0; m < r.muscles.size(); ++m) {
+    const int mj = r.muscles[m];
+    if (!d.trial.hasEmg[static_cast<size_t>(mj)]) continue;
+    const Eigen::VectorXd e = d.trial.emg.col(mj), a = r.activation.col(static_cast<Eigen::Index>(m)),
+                          a0 = plain.activation.col(static_cast<Eigen::Index>(m));
+    const auto pearson = [&](const Eigen::VectorXd& x) {
+      const Eigen::ArrayXd dx = x.array() - x.mean(), de = e.array() - e.mean();
+      return (dx * de).sum() / std::sqrt(dx.square().sum() * de.square().sum());
+    };
+    std::printf("  %-12s RMSE %.3f (plain %.3f), r %.2f (plain %.2f)\n", d.model->muscles()[static_cast<size_t>(mj)].name.c_str(),
+                rms(a, e), rms(a0, e), pearson(a), pearson(a0));
+    meanRmseEmg += rms(a, e);
+    meanRmsePlain += rms(a0, e);
+    meanREmg += pearson(a);
+    meanRPlain += pearson(a0);
+    ++n;
+  }
+  meanRmseEmg /= n, meanRmsePlain /= n, meanREmg /= n, meanRPlain /= n;
+  std::printf("  mean over %d muscles with EMG: RMSE %.3f (plain %.3f), Pearson r %.2f (plain %.2f)\n", n, meanRmseEmg, meanRmsePlain,
+              meanREmg, meanRPlain);
+  MYOKNEE_FIGURE("emg_muscles", n);
+  MYOKNEE_FIGURE("mean_rmse", meanRmseEmg);
+  MYOKNEE_FIGURE("mean_rmse_plain", meanRmsePlain);
+  MYOKNEE_FIGURE("mean_pearson_r", meanREmg);
+  MYOKNEE_FIGURE("mean_pearson_r_plain", meanRPlain);
+  EXPECT_EQ(n, 23);
+  EXPECT_LT(meanRmseEmg, 0.9 * meanRmsePlain);
+  EXPECT_GT(meanREmg, meanRPlain);
+
+  // Tibiofemoral peaks (first and second half of the trial) against plain COMAK; total = medial + lateral.
+  std::vector<double> times;
+  for (int i = 0; i <= 100; ++i) times.push_back(0.008 * i);
+  const Eigen::VectorXd lat = contactForceAt(d, r, 0, times), med = contactForceAt(d, r, 1, times);
+  const Eigen::VectorXd lat0 = contactForceAt(plainD, plain, 0, times), med0 = contactForceAt(plainD, plain, 1, times);
+  const std::map<std::string, std::pair<Eigen::VectorXd, Eigen::VectorXd>> series{
+      {"lateral", {lat, lat0}}, {"medial", {med, med0}}, {"total", {lat + med, lat0 + med0}}};
+  // The changes achieved (%), asserted to ±2 points.
+  const std::map<std::string, std::pair<double, double>> achieved{{"lateral", {4.1, -49.9}}, {"medial", {-1.4, 18.4}}, {"total", {-0.2, 4.2}}};
+  for (const auto& [name, v] : series) {
+    const auto [p1, p2] = peaks(v.first);
+    const auto [q1, q2] = peaks(v.second);
+    std::printf("  %-8s first peak %.0f N (plain %.0f, %+.1f %%), second %.0f N (plain %.0f, %+.1f %%)\n", name.c_str(), p1, q1,
+                100 * (p1 / q1 - 1), p2, q2, 100 * (p2 / q2 - 1));
+    MYOKNEE_FIGURE(name + "_first_peak_N", p1);
+    MYOKNEE_FIGURE(name + "_first_peak_change_percent", 100 * (p1 / q1 - 1));
+    MYOKNEE_FIGURE(name + "_second_peak_change_percent", 100 * (p2 / q2 - 1));
+    EXPECT_NEAR(100 * (p1 / q1 - 1), achieved.at(name).first, 2.0) << name;
+    EXPECT_NEAR(100 * (p2 / q2 - 1), achieved.at(name).second, 2.0) << name;
+  }
 }

@@ -7,10 +7,9 @@
 #include "myoknee/io/contact_vtp.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
+#include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/mechanics/trial.h"
-#include "myoknee/muscle/path.h"
-#include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/tissue/contact_stage.h"
 
 #include <fmt/format.h>
@@ -29,45 +28,6 @@ struct ContactArgs {
   double lowpass = -1;
   bool overwrite = false, vtp = false, quasiStatic = false;
 };
-
-/// Appends one summary's columns (labels on the first call) in JAM's order and names.
-void summaryColumns(const std::string& base, const std::string& suffix, const tissue::ContactSummary& s,
-                    std::vector<std::string>* labels, std::vector<double>& row) {
-  auto scalar = [&](const char* name, double v) {
-    if (labels) labels->push_back(base + name + suffix);
-    row.push_back(v);
-  };
-  auto vec = [&](const char* name, const Eigen::Vector3d& v) {
-    for (int k = 0; k < 3; ++k) {
-      if (labels) labels->push_back(base + name + suffix + "_" + "xyz"[k]);
-      row.push_back(v[k]);
-    }
-  };
-  scalar("contact_area", s.contactArea);
-  scalar("mean_proximity", s.meanProximity);
-  scalar("max_proximity", s.maxProximity);
-  vec("center_of_proximity", s.centerOfProximity);
-  scalar("mean_pressure", s.meanPressure);
-  scalar("max_pressure", s.maxPressure);
-  vec("center_of_pressure", s.centerOfPressure);
-  vec("contact_force", s.force);
-  vec("contact_moment", s.moment);
-}
-
-/// One row of contact columns for every pair: total, then regions 0..5.
-void contactRow(const model::Model& model, const model::Data& data, std::vector<std::string>* labels,
-                std::vector<double>& row) {
-  for (size_t k = 0; k < model.contacts().size(); ++k) {
-    const model::Contact& c = model.contacts()[k];
-    const std::string base = c.parameters.name + "." + model.contactMeshes()[c.castingMesh].mesh.name;
-    const tissue::ContactPairState& s = data.contacts[k];
-    if (labels) labels->push_back(base + ".num_contacting_triangles");
-    row.push_back(s.total.numContacting);
-    summaryColumns(base + ".total.", "", s.total, labels, row);
-    for (int r = 0; r < model::kNumContactRegions; ++r)
-      summaryColumns(base + ".regional.", "_" + std::to_string(r), s.regional[r], labels, row);
-  }
-}
 
 std::string fileSafe(std::string s) {
   for (char& ch : s)
@@ -128,54 +88,29 @@ int runContact(const ContactArgs& a) {
   std::filesystem::create_directories(a.vtp ? dir / "vtp" : dir);
   for (const auto& p : outputs) checkOutputPath(p, a.overwrite);
 
-  model::Data data(*model);
-  io::Table contact, ligaments;
+  // Contact and ligaments at every frame; pressure maps as the frames go.
+  std::vector<std::vector<std::pair<double, std::string>>> series(model->contacts().size());
+  mechanics::JointMechanicsSettings js;
+  js.ligamentDamping = !quasiStatic;
+  mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(
+      *model, kin.time, kin.q, kin.qdot, js, [&](int f, const model::Data& data) {
+        if (!a.vtp) return;
+        for (size_t k = 0; k < model->contacts().size(); ++k) {
+          const model::ContactMesh& m = model->contactMeshes()[static_cast<size_t>(model->contacts()[k].castingMesh)].mesh;
+          const tissue::ContactPairState& s = data.contacts[k];
+          io::writeContactVtp((dir / vtpName(k, f)).string(), m.vertices, m.triangles,
+                              {{"pressure", &s.pressure}, {"proximity", &s.depth}, {"potential_energy", &s.energy}});
+          series[k].emplace_back(kin.time[static_cast<size_t>(f)], vtpName(k, f));
+        }
+      });
+  io::Table& contact = jm.contact;
+  io::Table& ligaments = jm.ligaments;
   contact.name = "Contact forces (myoknee contact)";
   ligaments.name = "Ligament forces (myoknee contact)";
-  contact.time = ligaments.time = kin.time;
-  const char* ligamentColumns[] = {"force_total", "force_spring", "force_damping", "length", "lengthening_speed", "strain"};
-  for (const auto& l : model->ligaments())
-    for (const char* m : ligamentColumns) ligaments.labels.push_back(l.name + "." + m);
-  ligaments.data.resize(nf, static_cast<Eigen::Index>(ligaments.labels.size()));
-  std::vector<double> row;
-  std::vector<std::vector<std::pair<double, std::string>>> series(model->contacts().size());
-  double maxForce = 0;
-  for (Eigen::Index f = 0; f < nf; ++f) {
-    data.q = kin.q.row(f).transpose();
-    data.qdot = kin.qdot.row(f).transpose();
-    mechanics::calcVelocityKinematics(*model, data);
-    tissue::calcContacts(*model, data);
-    row.clear();
-    contactRow(*model, data, f == 0 ? &contact.labels : nullptr, row);
-    if (f == 0) contact.data.resize(nf, static_cast<Eigen::Index>(contact.labels.size()));
-    for (size_t c = 0; c < row.size(); ++c) contact.data(f, static_cast<Eigen::Index>(c)) = row[c];
-    for (const auto& s : data.contacts) maxForce = std::max(maxForce, s.total.force.norm());
-    // Ligaments at the pose and speed (damping as OpenSim's Blankevoort1991Ligament).
-    for (size_t l = 0; l < model->ligaments().size(); ++l) {
-      const model::Ligament& lig = model->ligaments()[l];
-      muscle::calcPathState(*model, data, lig.path, true, data.pathState);
-      const auto lf = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
-      const Eigen::Index c0 = static_cast<Eigen::Index>(std::size(ligamentColumns) * l);
-      ligaments.data(f, c0) = lf.total;
-      ligaments.data(f, c0 + 1) = lf.spring;
-      ligaments.data(f, c0 + 2) = lf.damping;
-      ligaments.data(f, c0 + 3) = data.pathState.length;
-      ligaments.data(f, c0 + 4) = data.pathState.lengtheningSpeed;
-      ligaments.data(f, c0 + 5) = lf.strain;
-    }
-    if (a.vtp)
-      for (size_t k = 0; k < model->contacts().size(); ++k) {
-        const model::ContactMesh& m = model->contactMeshes()[model->contacts()[k].castingMesh].mesh;
-        const tissue::ContactPairState& s = data.contacts[k];
-        io::writeContactVtp((dir / vtpName(k, f)).string(), m.vertices, m.triangles,
-                            {{"pressure", &s.pressure}, {"proximity", &s.depth}, {"potential_energy", &s.energy}});
-        series[k].emplace_back(kin.time[static_cast<size_t>(f)], vtpName(k, f));
-      }
-  }
+  const double maxForce = jm.maxContactForce;
   const std::string note = fmt::format("myoknee contact: model {}, coordinates {} (used as given; no equilibrium)", a.model,
                                        a.coordinates);
-  contact.comments = {note, "units: N, N·m, m, m², Pa; in each casting mesh frame, moments about its origin; regions "
-                            "0..5 = −x, +x, −y, +y, −z (medial, right knee), +z (lateral); centres NaN without contact"};
+  contact.comments.insert(contact.comments.begin(), note);
   ligaments.comments = {note, quasiStatic ? "units: N, m, m/s; quasi-static (zero lengthening speed, no damping)"
                                             : fmt::format("units: N, m, m/s; speeds from quintic GCV splines of the coordinates{}",
                                                           a.lowpass >= 0 ? fmt::format(" low-passed at {} Hz", a.lowpass) : std::string())};

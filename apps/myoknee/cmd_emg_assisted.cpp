@@ -31,30 +31,6 @@ struct EmgAssistedArgs {
   bool overwrite = false;
 };
 
-/// Per-muscle excitations from the EMG file's channels through the map (values as given).
-io::Table mapExcitations(const io::Table& emg, const io::EmgMap& map, const model::Model& model) {
-  std::set<std::string> muscles;
-  for (const auto& m : model.muscles()) muscles.insert(m.name);
-  io::Table out;
-  out.name = "EMG excitations";
-  out.source = emg.source;
-  out.time = emg.time;
-  out.data.resize(emg.rows(), static_cast<Eigen::Index>(map.entries.size()));
-  for (size_t i = 0; i < map.entries.size(); ++i) {
-    const io::EmgMapEntry& en = map.entries[i];
-    if (!muscles.count(en.muscle))
-      throw InputError(inputMessage(map.source, "line " + std::to_string(en.line), "a muscle of model " + model.name() +
-                                                                                      " (got '" + en.muscle + "')"));
-    const int c = emg.requireColumn(en.channel);
-    for (Eigen::Index r = 0; r < emg.rows(); ++r)
-      if (std::isnan(emg.data(r, c)))
-        throw InputError(inputMessage(emg.source, "channel " + en.channel + " at t = " + std::to_string(emg.time[r]), "a number, not NaN"));
-    out.labels.push_back(en.muscle);
-    out.data.col(static_cast<Eigen::Index>(i)) = emg.data.col(c);
-  }
-  return out;
-}
-
 int runEmgAssisted(const EmgAssistedArgs& a) {
   namespace fs = std::filesystem;
   const fs::path dir(a.out);
@@ -71,8 +47,7 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
   const io::Table q = io::readSto(a.coordinates);
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);
-  const io::EmgMap map = io::readEmgMap(a.map);
-  const io::Table excitations = mapExcitations(io::readSto(a.emg, true), map, *model);
+  const io::Table excitations = readMuscleExcitations(a.emg, a.map, *model);
 
   solve::EmgAssistedSettings s;
   s.mode = a.mode == "hybrid" ? solve::EmgAssistedMode::Hybrid : solve::EmgAssistedMode::Assisted;

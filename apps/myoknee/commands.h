@@ -9,6 +9,9 @@
 #include <memory>
 #include <string>
 
+namespace myoknee::io {
+struct Table;
+}
 namespace myoknee::model {
 class Model;
 }
@@ -37,6 +40,7 @@ Command addScore(CLI::App& app);
 Command addEmgAssisted(CLI::App& app);
 Command addContact(CLI::App& app);
 Command addPassiveFlexion(CLI::App& app);
+Command addComak(CLI::App& app);
 
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
@@ -46,5 +50,15 @@ void checkOutputPath(const std::string& path, bool overwrite);
 /// the model, its reader's warnings logged; null when `xml` is empty. Throws InputError.
 std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Model& model, const std::string& xml,
                                                                 const std::string& grf);
+
+}  // namespace myoknee::cli
+
+namespace myoknee::cli {
+
+/// Per-muscle excitations from an EMG envelopes file (`emg`: time + one column per channel,
+/// normalised) through a channel → muscle map (`map`: io/emg_map.h): one column per map entry,
+/// named by its muscle, values as given. Throws InputError naming the map line of a muscle the
+/// model does not have, the channel the file lacks, or the channel and time of a NaN.
+io::Table readMuscleExcitations(const std::string& emg, const std::string& map, const model::Model& model);
 
 }  // namespace myoknee::cli

@@ -2,13 +2,18 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
+#include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
+#include "myoknee/model/model.h"
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <set>
 #include <vector>
 
 namespace myoknee::cli {
@@ -29,6 +34,32 @@ std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Mod
   return std::make_unique<mechanics::ExternalLoadSet>(model, ext);
 }
 
+io::Table readMuscleExcitations(const std::string& emgFile, const std::string& mapFile, const model::Model& model) {
+  const io::Table emg = io::readSto(emgFile, true);
+  const io::EmgMap map = io::readEmgMap(mapFile);
+  std::set<std::string> muscles;
+  for (const auto& m : model.muscles()) muscles.insert(m.name);
+  io::Table out;
+  out.name = "EMG excitations";
+  out.source = emg.source;
+  out.time = emg.time;
+  out.data.resize(emg.rows(), static_cast<Eigen::Index>(map.entries.size()));
+  for (size_t i = 0; i < map.entries.size(); ++i) {
+    const io::EmgMapEntry& en = map.entries[i];
+    if (!muscles.count(en.muscle))
+      throw InputError(inputMessage(map.source, "line " + std::to_string(en.line), "a muscle of model " + model.name() +
+                                                                                      " (got '" + en.muscle + "')"));
+    const int c = emg.requireColumn(en.channel);
+    for (Eigen::Index r = 0; r < emg.rows(); ++r)
+      if (std::isnan(emg.data(r, c)))
+        throw InputError(inputMessage(emg.source, "channel " + en.channel + " at t = " + std::to_string(emg.time[static_cast<size_t>(r)]),
+                                      "a number, not NaN"));
+    out.labels.push_back(en.muscle);
+    out.data.col(static_cast<Eigen::Index>(i)) = emg.data.col(c);
+  }
+  return out;
+}
+
 }  // namespace myoknee::cli
 
 int main(int argc, char** argv) {
@@ -42,7 +73,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands{addInspect(app), addInverseKinematics(app), addInverseDynamics(app), addDemo(app),
                                 addEmg(app), addC3dExport(app), addMuscles(app), addStaticOptimization(app),
                                 addJointContactForce(app), addScore(app), addEmgAssisted(app), addContact(app),
-                                addPassiveFlexion(app)};
+                                addPassiveFlexion(app),      addComak(app)};
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%l] %v");

@@ -200,6 +200,8 @@ class FrameSolver {
   void buildQP(const Eigen::VectorXd& act);
   double cost(const Eigen::VectorXd& z) const;
   void calcUdotError(model::Data& data, const Eigen::VectorXd& R, ComakFrameReport& rep);
+  bool secondOrderCorrection(model::Data& data, const Eigen::VectorXd& x, double merit0, double slope, double rho, double& energy,
+                             ComakFrameReport& rep);
 
   const model::Model& model_;
   const Problem& p_;
@@ -373,6 +375,28 @@ void FrameSolver::calcUdotError(model::Data& data, const Eigen::VectorXd& R, Com
   }
 }
 
+/// After a rejected full step to x (the QP's solution; RTrial_ holds R there): the second-order
+/// correction re-solves the QP with the constraints shifted by that residual (A(x − x_k) = −R_k −
+/// R(x)), which cancels the curvature of R the linearisation missed (the Maratos effect: near the
+/// solution the ℓ1 merit otherwise rejects full steps and the iterates crawl). Accepts the
+/// corrected point when it meets the Armijo condition of the full step; leaves zTrial_, rTrial_,
+/// RTrial_ and data at it. False: the line search goes on along the original step.
+bool FrameSolver::secondOrderCorrection(model::Data& data, const Eigen::VectorXd& x, double merit0, double slope, double rho,
+                                        double& energy, ComakFrameReport& rep) {
+  const int off = p_.nm() + p_.nr(), ns = p_.ns();
+  qp_p_.b -= RTrial_;
+  const QPResult& soc = qp_.solve(qp_p_, 500, QPStart::Warm);
+  qp_p_.b += RTrial_;
+  rep.qpIterations += soc.iterations;
+  if (soc.status != QPStatus::Optimal) return false;
+  (void)x;
+  zTrial_.head(off) = soc.x.head(off);
+  zTrial_.tail(ns) = soc.x.tail(ns);
+  evaluate(data, zTrial_, rTrial_, RTrial_, energy, rep);
+  const double m = cost(zTrial_) + s_.contactEnergyWeight * energy + rho * RTrial_.cwiseAbs().sum();
+  return m <= merit0 + 1e-4 * std::min(slope, 0.0);
+}
+
 ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& trial, int f, double dt,
                                     const Eigen::VectorXd& xPrevious, Eigen::VectorXd& x, Eigen::VectorXd& act) {
   ComakFrameReport rep;
@@ -418,11 +442,17 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
     slope -= rho * R_.cwiseAbs().sum();
     double alpha = 1;
     bool accepted = false;
+    const auto merit = [&](const Eigen::VectorXd& z, const Eigen::VectorXd& R, double U) {
+      return cost(z) + s_.contactEnergyWeight * U + rho * R.cwiseAbs().sum();
+    };
     for (int b = 0; b <= s_.maxBacktracks; ++b) {
       zTrial_ = z_ + alpha * step_;
       evaluate(data, zTrial_, rTrial_, RTrial_, energyTrial, rep);
-      const double merit = cost(zTrial_) + s_.contactEnergyWeight * energyTrial + rho * RTrial_.cwiseAbs().sum();
-      if (!s_.lineSearch || merit <= merit0 + 1e-4 * alpha * std::min(slope, 0.0)) {
+      if (!s_.lineSearch || merit(zTrial_, RTrial_, energyTrial) <= merit0 + 1e-4 * alpha * std::min(slope, 0.0)) {
+        accepted = true;
+        break;
+      }
+      if (b == 0 && s_.lineSearch && secondOrderCorrection(data, res.x, merit0, slope, rho, energyTrial, rep)) {
         accepted = true;
         break;
       }
@@ -435,7 +465,7 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
       break;
     }
     // Accept: the new iterate about its own base.
-    rep.lastStep = alpha * step_.tail(ns).cwiseAbs().maxCoeff();
+    rep.lastStep = zTrial_.tail(ns).cwiseAbs().maxCoeff();
     xBase_ = xEval_;
     z_.head(off) = zTrial_.head(off);
     z_.tail(ns).setZero();

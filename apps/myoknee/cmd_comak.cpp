@@ -1,0 +1,300 @@
+// myoknee comak: concurrent optimisation of muscle activity and secondary knee kinematics (COMAK),
+// plain or EMG-assisted, with OpenSim JAM's COMAKTool settings files and output names.
+#include "commands.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/comak_settings.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/joint_mechanics.h"
+#include "myoknee/mechanics/trial.h"
+#include "myoknee/model/function.h"
+#include "myoknee/solve/comak.h"
+#include "myoknee/units.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+namespace myoknee::cli {
+
+namespace {
+
+struct ComakArgs {
+  std::string settings, model, coordinates, externalLoads, grf, reserves, out, prefix;
+  std::string emg, map, muscleForce;
+  std::vector<std::string> primary, secondary;
+  std::optional<double> start, end, step, lowpass, contactEnergyWeight, reserveWeight, udotTolerance, emgWeight;
+  std::optional<int> maxIterations;
+  double delay = 0;
+  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false;
+};
+
+/// The settings file's values, then the flags over them.
+struct Resolved {
+  std::string model, coordinates, externalLoads, reserves, out, prefix;
+  double start = -1, end = -1, step = -1, lowpass = 6;
+  solve::ComakSettings solver;
+};
+
+std::shared_ptr<const model::Function1D> function(const std::optional<model::FunctionSpec>& f) {
+  return f ? std::make_shared<const model::Function1D>(*f) : nullptr;
+}
+
+Resolved resolve(const ComakArgs& a) {
+  Resolved r;
+  if (!a.settings.empty()) {
+    const io::ComakToolSettings s = io::readComakSettings(a.settings);
+    for (const auto& n : s.notes) spdlog::info("{}", n);
+    // Files named in the settings are used unless a flag names another.
+    r.model = s.modelPath;
+    r.coordinates = s.coordinatesPath;
+    r.externalLoads = s.externalLoadsPath;
+    r.reserves = s.replaceForceSet ? std::string() : s.forceSetPath;
+    if (s.replaceForceSet && !s.forceSetFile.empty())
+      throw InputError(inputMessage(a.settings, "replace_force_set", "false (replacing the model's forces is not supported)"));
+    r.out = s.resultsDirectoryPath;
+    r.prefix = s.resultsPrefix;
+    r.start = s.startTime;
+    r.end = s.stopTime;
+    r.step = s.timeStep;
+    r.lowpass = s.lowpassCutoff;
+    r.solver.primary = s.primary;
+    for (const auto& sc : s.secondary) r.solver.secondary.push_back({sc.coordinate, sc.maxChange});
+    r.solver.settle = s.settle;
+    r.solver.maxIterations = s.maxIterations;
+    r.solver.udotTolerance = s.udotTolerance;
+    r.solver.contactEnergyWeight = s.contactEnergyWeight;
+    r.solver.reserveWeight = s.nonMuscleActuatorWeight;
+    r.solver.muscleForce = s.useMusclePhysiology ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
+    for (const auto& p : s.costParameters)
+      r.solver.muscleParameters.push_back(
+          {p.actuator, function(p.weight), function(p.desiredActivation), function(p.lowerBound), function(p.upperBound)});
+    if (s.isEmgAssisted && a.emg.empty())
+      throw InputError(inputMessage(a.settings, "is_emg_assisted", "--emg and --map with the EMG envelopes (the settings file names none)"));
+  }
+  const auto over = [](std::string& v, const std::string& flag) { if (!flag.empty()) v = flag; };
+  over(r.model, a.model);
+  over(r.coordinates, a.coordinates);
+  over(r.externalLoads, a.externalLoads);
+  over(r.reserves, a.reserves);
+  over(r.out, a.out);
+  over(r.prefix, a.prefix);
+  if (r.prefix.empty()) r.prefix = "comak";
+  if (a.start) r.start = *a.start;
+  if (a.end) r.end = *a.end;
+  if (a.step) r.step = *a.step;
+  if (a.lowpass) r.lowpass = *a.lowpass;
+  if (!a.primary.empty()) r.solver.primary = a.primary;
+  if (!a.secondary.empty()) {
+    r.solver.secondary.clear();
+    for (const auto& s : a.secondary) {
+      const auto colon = s.find(':');
+      solve::ComakSecondaryCoordinate c{s.substr(0, colon), 0.05};
+      if (colon != std::string::npos) {
+        try {
+          c.maxChange = std::stod(s.substr(colon + 1));
+        } catch (const std::exception&) {
+          throw InputError(fmt::format("--secondary '{}': expected name or name:max_change", s));
+        }
+      }
+      r.solver.secondary.push_back(c);
+    }
+  }
+  if (!a.muscleForce.empty()) {
+    if (a.muscleForce == "max-isometric") r.solver.muscleForce = solve::ComakMuscleForce::MaxIsometric;
+    else if (a.muscleForce == "rigid-tendon") r.solver.muscleForce = solve::ComakMuscleForce::RigidTendon;
+    else throw InputError(fmt::format("--muscle-force '{}': expected max-isometric or rigid-tendon", a.muscleForce));
+  }
+  r.solver.passiveMuscleForce = a.passive;
+  if (a.contactEnergyWeight) r.solver.contactEnergyWeight = *a.contactEnergyWeight;
+  if (a.reserveWeight) r.solver.reserveWeight = *a.reserveWeight;
+  if (a.udotTolerance) r.solver.udotTolerance = *a.udotTolerance;
+  if (a.maxIterations) r.solver.maxIterations = *a.maxIterations;
+  if (a.noSettle) r.solver.settle = false;
+  if (a.noLineSearch) r.solver.lineSearch = false;
+  if (!a.emg.empty()) r.solver.emgWeight = a.emgWeight.value_or(1.0);
+  if (a.emg.empty() != a.map.empty()) throw InputError("--emg and --map go together");
+  for (const auto& [value, what] : {std::pair{&r.model, "--model (or model_file in --settings)"},
+                                    {&r.coordinates, "--coordinates (or coordinates_file in --settings)"},
+                                    {&r.out, "--out (or results_directory in --settings)"}})
+    if (value->empty()) throw InputError(fmt::format("no {}", what));
+  for (const std::string* f : {&r.model, &r.coordinates, &r.externalLoads, &r.reserves})
+    if (!f->empty() && !std::filesystem::exists(*f))
+      throw InputError(inputMessage(*f, "", "file not found" + (a.settings.empty() ? std::string() : " (named in " + a.settings + "; a flag can name another)")));
+  return r;
+}
+
+io::Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
+  io::Table t;
+  t.name = name;
+  t.labels = labels;
+  t.time = time;
+  t.data = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(time.size()), static_cast<Eigen::Index>(labels.size()));
+  return t;
+}
+
+/// COMAK's convergence file, with the errors split by kind.
+io::Table convergenceTable(const solve::ComakResult& r) {
+  io::Table t = makeTable("COMAK Convergence",
+                          {"converged", "iterations", "max_udot_error", "max_primary_udot_error", "max_secondary_udot_error",
+                           "max_residual_force", "max_residual_moment", "last_step", "status"},
+                          r.time);
+  for (size_t f = 0; f < r.frames.size(); ++f) {
+    const solve::ComakFrameReport& p = r.frames[f];
+    t.data.row(static_cast<Eigen::Index>(f)) << (p.converged() ? 1 : 0), p.iterations,
+        std::max(p.maxPrimaryUdotError, p.maxSecondaryUdotError), p.maxPrimaryUdotError, p.maxSecondaryUdotError,
+        p.maxResidualForce, p.maxResidualMoment, p.lastStep, static_cast<double>(p.status);
+  }
+  t.comments = {"udot errors in rad/s^2 (rotations) or m/s^2 (translations): M_ff^-1 times the generalized-force residual; "
+                "residuals in N and N m; status 0 converged, 1 iteration limit, 2 QP failed, 3 line search failed"};
+  return t;
+}
+
+/// The optimised actuators' activations (a, then reserve controls) or forces, COMAK's names.
+io::Table actuatorTable(const model::Model& model, const solve::ComakResult& r, bool forces) {
+  std::vector<std::string> labels;
+  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name);
+  for (int k : r.reserves) labels.push_back("/forceset/" + model.actuators()[static_cast<size_t>(k)].name);
+  io::Table t = makeTable(forces ? "COMAK Actuator Forces" : "COMAK Actuator Activations", labels, r.time);
+  t.data = forces ? r.force : r.activation;
+  return t;
+}
+
+/// Coordinates as COMAK's _values.sto (bare names, degrees for rotational ones).
+io::Table valuesTable(const model::Model& model, const solve::ComakResult& r) {
+  std::vector<std::string> labels;
+  for (const auto& c : model.coordinates()) labels.push_back(c.name);
+  io::Table t = makeTable("COMAK Model Values", labels, r.time);
+  t.inDegrees = true;
+  for (int c = 0; c < model.numCoordinates(); ++c)
+    t.data.col(c) = r.q.col(c) * (model.coordinates()[static_cast<size_t>(c)].motionType == model::MotionType::Rotational ? kRadToDeg : 1.0);
+  return t;
+}
+
+/// COMAK's _states.sto: /jointset/<joint>/<coordinate>/value and /speed (radians), then activations.
+io::Table statesTable(const model::Model& model, const solve::ComakResult& r) {
+  std::vector<std::string> labels;
+  for (const auto& c : model.coordinates()) {
+    labels.push_back("/jointset/" + c.joint + "/" + c.name + "/value");
+    labels.push_back("/jointset/" + c.joint + "/" + c.name + "/speed");
+  }
+  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name + "/activation");
+  io::Table t = makeTable("COMAK Model States", labels, r.time);
+  const int nc = model.numCoordinates();
+  for (int c = 0; c < nc; ++c) {
+    t.data.col(2 * c) = r.q.col(c);
+    t.data.col(2 * c + 1) = r.qdot.col(c);
+  }
+  for (size_t j = 0; j < r.muscles.size(); ++j) t.data.col(2 * nc + static_cast<Eigen::Index>(j)) = r.activation.col(static_cast<Eigen::Index>(j));
+  return t;
+}
+
+int runComak(const ComakArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Resolved r = resolve(a);
+  namespace fs = std::filesystem;
+  const fs::path dir(r.out);
+  const std::vector<std::string> kinds{"convergence", "activations", "force", "values", "states", "contact", "ligaments"};
+  std::vector<std::string> files;
+  for (const auto& k : kinds) files.push_back((dir / (r.prefix + "_" + k + ".sto")).string());
+  if (fs::exists(dir))
+    for (const auto& f : files) checkOutputPath(f, a.overwrite);
+
+  // Model (with the reserves), trial (frames, OpenSim's filtering), EMG.
+  model::ModelSpec spec = io::readOsim(r.model);
+  if (!r.reserves.empty()) io::readActuatorForceSet(r.reserves, spec);
+  const auto model = model::compile(spec);
+  for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  const io::Table q = io::readSto(r.coordinates);
+  const auto loads = readExternalLoadSet(*model, r.externalLoads, a.grf);
+  std::optional<io::Table> emg;
+  if (!a.emg.empty()) emg = readMuscleExcitations(a.emg, a.map, *model);
+  mechanics::TrialSettings ts;
+  ts.lowpassCutoff = r.lowpass;
+  const double start = r.start >= 0 ? r.start : q.time.front(), end = r.end >= 0 ? r.end : q.time.back();
+  if (start > end) throw InputError(fmt::format("start time {} is after the end time {}", start, end));
+  if (r.step > 0)
+    for (double t = start; t <= end + 1e-9; t += r.step) ts.times.push_back(std::min(t, end));
+  ts.startTime = start;
+  ts.endTime = end;
+  ts.inverseDynamics = ts.musclePaths = false;
+  ts.electromechanicalDelay = a.delay;
+  const mechanics::Trial trial = mechanics::prepareTrial(*model, q, loads.get(), emg ? &*emg : nullptr, ts);
+  for (const auto& w : trial.warnings) spdlog::warn("{}", w);
+  spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s, {} frames; muscle force {}", emg ? " (EMG-assisted)" : "", model->name(),
+               trial.time.front(), trial.time.back(), trial.frames(),
+               r.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax");
+
+  const solve::ComakResult res = solve::solveComak(*model, trial, r.solver, [](const solve::ComakFrameReport& f, int i, int n) {
+    const auto log = f.converged() ? spdlog::level::info : spdlog::level::warn;
+    spdlog::log(log, "frame {}/{} t = {:.3f} s: {} in {} iterations (ü error primary {:.3g}, secondary {:.3g}; |R| {:.3g} N, {:.3g} N·m)",
+                i + 1, n, f.time, solve::toString(f.status), f.iterations, f.maxPrimaryUdotError, f.maxSecondaryUdotError,
+                f.maxResidualForce, f.maxResidualMoment);
+  });
+  for (const auto& w : res.warnings) spdlog::warn("{}", w);
+
+  // Outputs: COMAK's files, then the joint mechanics at the solution.
+  mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, res.time, res.q, res.qdot);
+  io::Table outs[] = {convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), valuesTable(*model, res),
+                      statesTable(*model, res), jm.contact, jm.ligaments};
+  const std::string how = fmt::format("myoknee comak: model {}, coordinates {}, external loads {}, {}; {} of {} frames not converged",
+                                      r.model, r.coordinates, r.externalLoads.empty() ? "none" : r.externalLoads,
+                                      a.settings.empty() ? "settings from flags" : "settings " + a.settings, res.unconverged(),
+                                      res.frames.size());
+  fs::create_directories(dir);
+  for (size_t i = 0; i < files.size(); ++i) {
+    outs[i].comments.insert(outs[i].comments.begin(), how);
+    io::writeSto(outs[i], files[i]);
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (res.unconverged() > 0)
+    spdlog::warn("{} of {} frames did not converge (listed above and in {})", res.unconverged(), res.frames.size(), files[0]);
+  spdlog::info("wrote {} files in {} ({} frames, {} not converged) in {:.1f} s", files.size(), r.out, res.frames.size(), res.unconverged(), secs);
+  return res.unconverged() == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Command addComak(CLI::App& app) {
+  auto a = std::make_shared<ComakArgs>();
+  Command c;
+  c.app = app.add_subcommand("comak", "Concurrent optimisation of muscle activity and secondary knee kinematics (COMAK), plain or EMG-assisted");
+  auto* cmd = c.app;
+  cmd->add_option("--settings", a->settings, "OpenSim JAM COMAKTool settings .xml (flags override its values)")->check(CLI::ExistingFile);
+  cmd->add_option("--model", a->model, "OpenSim model (.osim) with a 12-DoF knee");
+  cmd->add_option("--coordinates", a->coordinates, "Coordinates (.mot/.sto; degrees if the header says inDegrees=yes)");
+  cmd->add_option("--external-loads", a->externalLoads, "ExternalLoads .xml");
+  cmd->add_option("--grf", a->grf, "Data file of the external loads, replacing the .xml's <datafile>");
+  cmd->add_option("--reserves", a->reserves, "ForceSet .xml of CoordinateActuators added to the model (COMAK's force_set_file)");
+  cmd->add_option("--out", a->out, "Output directory (COMAK's results_directory)");
+  cmd->add_option("--prefix", a->prefix, "File name prefix (results_prefix; default comak)");
+  cmd->add_option("--start", a->start, "First time (s)");
+  cmd->add_option("--end", a->end, "Last time (s)");
+  cmd->add_option("--step", a->step, "Time step between frames (s); default: the rows of the coordinates (or time_step)");
+  cmd->add_option("--lowpass", a->lowpass, "Low-pass cut-off of the coordinates (Hz; default 6, or lowpass_filter_frequency; negative: none)");
+  cmd->add_option("--primary", a->primary, "Primary coordinates (default hip_flex_r hip_add_r hip_rot_r knee_flex_r ankle_flex_r)");
+  cmd->add_option("--secondary", a->secondary, "Secondary coordinates as name or name:max_change (default: the 11 of knee_r and pf_r)");
+  cmd->add_option("--muscle-force", a->muscleForce, "max-isometric (a·Fmax, JAM) or rigid-tendon (a·Fmax·fL·fV·cos α; use_muscle_physiology)");
+  cmd->add_flag("--passive", a->passive, "rigid-tendon: add the fibres' passive force");
+  cmd->add_option("--contact-energy-weight", a->contactEnergyWeight, "γ, weight of the articular contact energy (default 0)");
+  cmd->add_option("--reserve-weight", a->reserveWeight, "ω, weight of the reserve actuators' controls squared (default 1000)");
+  cmd->add_option("--emg", a->emg, "EMG envelopes .sto (normalised, 0..1) for EMG-assisted COMAK")->check(CLI::ExistingFile);
+  cmd->add_option("--map", a->map, "EMG channel → muscle map .csv (emg_channel,muscle)")->check(CLI::ExistingFile);
+  cmd->add_option("--emg-weight", a->emgWeight, "β, weight of (a − e_EMG)² (default 1 with --emg)");
+  cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s; default 0)");
+  cmd->add_option("--max-iterations", a->maxIterations, "Iterations per frame (default 25)");
+  cmd->add_option("--udot-tolerance", a->udotTolerance, "Converged when every ü error is below this (rad/s² or m/s²; default 1)");
+  cmd->add_flag("--no-settle", a->noSettle, "Do not settle the secondary coordinates at the first frame");
+  cmd->add_flag("--no-line-search", a->noLineSearch, "Full steps, as COMAK takes them (no globalisation)");
+  cmd->add_flag("--overwrite", a->overwrite, "Replace existing output files");
+  c.run = [a] { return runComak(*a); };
+  return c;
+}
+
+}  // namespace myoknee::cli

@@ -1,0 +1,100 @@
+#include "myoknee/mechanics/joint_mechanics.h"
+
+#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/muscle/path.h"
+#include "myoknee/tissue/blankevoort_ligament.h"
+#include "myoknee/tissue/contact_stage.h"
+
+#include <iterator>
+#include <string>
+
+namespace myoknee::mechanics {
+
+namespace {
+
+/// Appends one summary's columns (labels on the first call) in JAM's order and names.
+void summaryColumns(const std::string& base, const std::string& suffix, const tissue::ContactSummary& s,
+                    std::vector<std::string>* labels, std::vector<double>& row) {
+  auto scalar = [&](const char* name, double v) {
+    if (labels) labels->push_back(base + name + suffix);
+    row.push_back(v);
+  };
+  auto vec = [&](const char* name, const Eigen::Vector3d& v) {
+    for (int k = 0; k < 3; ++k) {
+      if (labels) labels->push_back(base + name + suffix + "_" + "xyz"[k]);
+      row.push_back(v[k]);
+    }
+  };
+  scalar("contact_area", s.contactArea);
+  scalar("mean_proximity", s.meanProximity);
+  scalar("max_proximity", s.maxProximity);
+  vec("center_of_proximity", s.centerOfProximity);
+  scalar("mean_pressure", s.meanPressure);
+  scalar("max_pressure", s.maxPressure);
+  vec("center_of_pressure", s.centerOfPressure);
+  vec("contact_force", s.force);
+  vec("contact_moment", s.moment);
+}
+
+/// One row of contact columns for every pair: total, then regions 0..5.
+void contactRow(const model::Model& model, const model::Data& data, std::vector<std::string>* labels, std::vector<double>& row) {
+  for (size_t k = 0; k < model.contacts().size(); ++k) {
+    const model::Contact& c = model.contacts()[k];
+    const std::string base = c.parameters.name + "." + model.contactMeshes()[static_cast<size_t>(c.castingMesh)].mesh.name;
+    const tissue::ContactPairState& s = data.contacts[k];
+    if (labels) labels->push_back(base + ".num_contacting_triangles");
+    row.push_back(s.total.numContacting);
+    summaryColumns(base + ".total.", "", s.total, labels, row);
+    for (int r = 0; r < model::kNumContactRegions; ++r)
+      summaryColumns(base + ".regional.", "_" + std::to_string(r), s.regional[static_cast<size_t>(r)], labels, row);
+  }
+}
+
+constexpr const char* kLigamentColumns[] = {"force_total", "force_spring", "force_damping", "length", "lengthening_speed", "strain"};
+
+}  // namespace
+
+JointMechanicsTables calcJointMechanics(const model::Model& model, const std::vector<double>& time, const Eigen::MatrixXd& q,
+                                        const Eigen::MatrixXd& qdot, const JointMechanicsSettings& settings,
+                                        const JointMechanicsFrameHook& hook) {
+  JointMechanicsTables out;
+  const Eigen::Index nf = q.rows();
+  out.contact.name = "Contact forces";
+  out.ligaments.name = "Ligament forces";
+  out.contact.time = out.ligaments.time = time;
+  for (const auto& l : model.ligaments())
+    for (const char* m : kLigamentColumns) out.ligaments.labels.push_back(l.name + "." + m);
+  out.ligaments.data.resize(nf, static_cast<Eigen::Index>(out.ligaments.labels.size()));
+  model::Data data(model);
+  std::vector<double> row;
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    data.q = q.row(f).transpose();
+    data.qdot = settings.ligamentDamping ? Eigen::VectorXd(qdot.row(f).transpose()) : Eigen::VectorXd::Zero(q.cols());
+    calcVelocityKinematics(model, data);
+    tissue::calcContacts(model, data);
+    row.clear();
+    contactRow(model, data, f == 0 ? &out.contact.labels : nullptr, row);
+    if (f == 0) out.contact.data.resize(nf, static_cast<Eigen::Index>(out.contact.labels.size()));
+    for (size_t c = 0; c < row.size(); ++c) out.contact.data(f, static_cast<Eigen::Index>(c)) = row[c];
+    for (const auto& s : data.contacts) out.maxContactForce = std::max(out.maxContactForce, s.total.force.norm());
+    // Ligaments at the pose and speed (damping as OpenSim's Blankevoort1991Ligament).
+    for (size_t l = 0; l < model.ligaments().size(); ++l) {
+      const model::Ligament& lig = model.ligaments()[l];
+      muscle::calcPathState(model, data, lig.path, true, data.pathState);
+      const auto lf = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
+      const Eigen::Index c0 = static_cast<Eigen::Index>(std::size(kLigamentColumns) * l);
+      out.ligaments.data(f, c0) = lf.total;
+      out.ligaments.data(f, c0 + 1) = lf.spring;
+      out.ligaments.data(f, c0 + 2) = lf.damping;
+      out.ligaments.data(f, c0 + 3) = data.pathState.length;
+      out.ligaments.data(f, c0 + 4) = data.pathState.lengtheningSpeed;
+      out.ligaments.data(f, c0 + 5) = lf.strain;
+    }
+    if (hook) hook(static_cast<int>(f), data);
+  }
+  out.contact.comments = {"units: N, N·m, m, m², Pa; in each casting mesh frame, moments about its origin; regions "
+                          "0..5 = −x, +x, −y, +y, −z (medial, right knee), +z (lateral); centres NaN without contact"};
+  return out;
+}
+
+}  // namespace myoknee::mechanics

@@ -1,0 +1,39 @@
+// Joint mechanics at given kinematics, as OpenSim JAM's JointMechanicsTool and ForceReporter report
+// them: per frame, every contact pair's total and regional resultants (force, moment, centres of
+// pressure and proximity, area, mean and max pressure and proximity, in the casting mesh frame)
+// and every ligament's forces, length, speed and strain, with JAM's column labels.
+#pragma once
+
+#include "myoknee/io/table.h"
+#include "myoknee/model/data.h"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <vector>
+
+namespace myoknee::mechanics {
+
+struct JointMechanicsSettings {
+  bool ligamentDamping = true;  ///< lengthening speeds (from q̇) drive the ligament damping; false: quasi-static
+};
+
+struct JointMechanicsTables {
+  /// `<force>.<casting mesh>.num_contacting_triangles`, `.total.<metric>`, `.regional.<metric>_<0..5>`
+  /// (metrics contact_area, mean/max_proximity, center_of_proximity_x|y|z, mean/max_pressure,
+  /// center_of_pressure_x|y|z, contact_force_x|y|z, contact_moment_x|y|z).
+  io::Table contact;
+  /// `<ligament>.force_total`, `.force_spring`, `.force_damping`, `.length`, `.lengthening_speed`, `.strain`.
+  io::Table ligaments;
+  double maxContactForce = 0;  ///< largest |total force| of any pair [N]
+};
+
+/// Called after each frame's evaluation (data holds its contacts), e.g. to write pressure maps.
+using JointMechanicsFrameHook = std::function<void(int frame, const model::Data& data)>;
+
+/// Evaluates frames × coordinates q (and q̇, same shape) at `time`. Writes nothing to disk.
+JointMechanicsTables calcJointMechanics(const model::Model& model, const std::vector<double>& time, const Eigen::MatrixXd& q,
+                                        const Eigen::MatrixXd& qdot, const JointMechanicsSettings& settings = {},
+                                        const JointMechanicsFrameHook& hook = {});
+
+}  // namespace myoknee::mechanics

@@ -1,0 +1,117 @@
+// myoknee comak from the command line: COMAK's settings file and output names, progress and
+// exit codes, and the bad inputs that must stop it before anything is written.
+#include "cli_runner.h"
+#include "shared_data.h"
+
+#include "myoknee/io/table.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+using namespace myoknee::test;
+
+namespace {
+
+const std::string kD = "dm-bouncy/";
+
+std::vector<std::string> baseArgs(const fs::path& out) {
+  return {"comak",
+          "--settings", dataPath(kD + "reference-comak/inputs/comak_settings.xml"),
+          "--model", dataPath(kD + "model/P1_lenhart2015.osim"),
+          "--coordinates", dataPath(kD + "trial/DM_bouncy1_1_IK.mot"),
+          "--external-loads", dataPath(kD + "trial/DM_bouncy1_1_grf_Setup.xml"),
+          "--reserves", dataPath(kD + "model/lenhart2015_reserve_actuators.xml"),
+          "--out", out.string()};
+}
+
+}  // namespace
+
+TEST(CliComak, DmBouncyWithComakSettingsWritesComakFilesAndTheJointMechanics) {
+  MYOKNEE_REQUIRE_DATA(kD + "reference-comak/inputs/comak_settings.xml");
+  const fs::path dir = tempDir("cli-comak");
+  const fs::path out = dir / "out";
+  std::vector<std::string> args = baseArgs(out);
+  args.insert(args.end(), {"--end", "0.05"});
+  const RunResult r = runCliVector(dir, args);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  // Every settings element is accounted for: the ones that do not apply are named with a reason.
+  EXPECT_NE(r.output.find("udot_worse_case_tolerance does not apply"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ipopt_max_iterations"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("frame 6/6 t = 0.050 s: converged"), std::string::npos) << r.output;
+  const myoknee::io::Table conv = myoknee::io::readSto((out / "walking_convergence.sto").string());
+  ASSERT_EQ(conv.rows(), 6);
+  EXPECT_EQ(conv.data.col(conv.requireColumn("converged")).minCoeff(), 1);
+  EXPECT_LT(conv.data.col(conv.requireColumn("max_udot_error")).maxCoeff(), 1.0);
+  const myoknee::io::Table act = myoknee::io::readSto((out / "walking_activations.sto").string());
+  EXPECT_EQ(act.labels.size(), 44u + 16u);  // 44 muscles, 16 reserves on the primary and secondary coordinates
+  EXPECT_GE(act.column("/forceset/vasmed_r"), 0);
+  const myoknee::io::Table values = myoknee::io::readSto((out / "walking_values.sto").string());
+  EXPECT_TRUE(values.inDegrees);
+  EXPECT_GE(values.column("pf_flex_r"), 0);
+  const myoknee::io::Table contact = myoknee::io::readSto((out / "walking_contact.sto").string(), true);
+  EXPECT_GE(contact.column("tf_contact_Med.tibia_cartilage_Med.total.contact_force_y"), 0);
+  EXPECT_GT(contact.data.col(contact.requireColumn("tf_contact_Med.tibia_cartilage_Med.total.contact_force_y")).cwiseAbs().maxCoeff(), 200);
+  EXPECT_TRUE(fs::exists(out / "walking_ligaments.sto"));
+  // No silent overwrite.
+  const RunResult again = runCliVector(dir, args);
+  EXPECT_EQ(again.exitCode, 2) << again.output;
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos);
+}
+
+TEST(CliComak, AFrameThatCannotConvergeIsReportedAndTheExitCodeSaysSo) {
+  MYOKNEE_REQUIRE_DATA(kD + "model/P1_lenhart2015.osim");
+  // No reserves and a primary coordinate no muscle spans (lumbar_ext): the moments cannot be met.
+  const fs::path dir = tempDir("cli-comak-fail");
+  const fs::path out = dir / "out";
+  const RunResult r = runCliVector(dir, {"comak", "--model", dataPath(kD + "model/P1_lenhart2015.osim"), "--coordinates",
+                                         dataPath(kD + "trial/DM_bouncy1_1_IK.mot"), "--external-loads",
+                                         dataPath(kD + "trial/DM_bouncy1_1_grf_Setup.xml"), "--primary", "hip_flex_r", "knee_flex_r",
+                                         "lumbar_ext", "--end", "0.02", "--out", out.string()});
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("QP failed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
+  const myoknee::io::Table conv = myoknee::io::readSto((out / "comak_convergence.sto").string());
+  EXPECT_EQ(conv.data.col(conv.requireColumn("converged")).maxCoeff(), 0);
+  EXPECT_EQ(conv.data.col(conv.requireColumn("status")).minCoeff(), 2);
+}
+
+TEST(CliComak, BadInputsStopBeforeAnythingIsWritten) {
+  MYOKNEE_REQUIRE_DATA(kD + "reference-comak/inputs/comak_settings.xml");
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const fs::path dir = tempDir("cli-comak-bad");
+  // A settings file with an element COMAK does not have.
+  {
+    std::string text = readText(dataPath(kD + "reference-comak/inputs/comak_settings.xml"));
+    text.replace(text.find("<max_iterations>"), 0, "<max_iterationz>25</max_iterationz>\n");
+    writeText(dir / "bad_settings.xml", text);
+    std::vector<std::string> args = baseArgs(dir / "out1");
+    args[2] = (dir / "bad_settings.xml").string();
+    const RunResult r = runCliVector(dir, args);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("max_iterationz"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("line"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out1"));
+  }
+  // A model without secondary knee coordinates (GC5: 1-DoF knees).
+  {
+    const RunResult r = runCliVector(dir, {"comak", "--model", dataPath("ps/models/GC5.osim"), "--coordinates",
+                                           dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot"), "--primary", "knee_angle_l", "--out",
+                                           (dir / "out2").string()});
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("secondary knee coordinates"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out2"));
+  }
+  // An EMG map naming a muscle the model does not have.
+  {
+    writeText(dir / "map.csv", "emg_channel,muscle\nvasmed,vasmed_r\nrf,rectus_femoris_r\n");
+    std::vector<std::string> args = baseArgs(dir / "out3");
+    args.insert(args.end(), {"--emg", dataPath(kD + "trial/DM_bouncy1_1_emg.sto"), "--map", (dir / "map.csv").string()});
+    const RunResult r = runCliVector(dir, args);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("rectus_femoris_r"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("map.csv"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out3"));
+  }
+}
