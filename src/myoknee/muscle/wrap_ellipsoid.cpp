@@ -21,7 +21,8 @@ constexpr double kRoundoff = 2e-13;     // SIMM's ROUNDOFF_ERROR, in units of th
 /// Largest root t > −min a_i² of Σ_i (a_i u_i / (t + a_i²))² = 1 over the n axes given (all u_i ≠ 0):
 /// the function is convex and decreasing there, so a Newton step safeguarded by bisection converges.
 template <int N>
-double secularRoot(const std::array<double, N>& a, const std::array<double, N>& u) {
+double secularRoot(const std::array<double, N>& a, const std::array<double, N>& u,
+                   double start = std::numeric_limits<double>::quiet_NaN()) {
   double amin2 = std::numeric_limits<double>::infinity(), amax = 0, un = 0;
   for (int i = 0; i < N; ++i) {
     amin2 = std::min(amin2, a[i] * a[i]);
@@ -39,7 +40,8 @@ double secularRoot(const std::array<double, N>& a, const std::array<double, N>& 
     return s - 1;
   };
   double lo = -amin2, hi = std::max(amax * std::sqrt(un), 0.0);
-  double t = hi, dg = 0;
+  // Newton from the upper bound, or from `start` (a nearby point's root) when it lies in the bracket.
+  double t = (start > lo && start < hi) ? start : hi, dg = 0;
   for (int it = 0; it < 200; ++it) {
     const double f = g(t, dg);
     if (f > 0) lo = t; else hi = t;
@@ -114,7 +116,7 @@ Vec3 unscaled(const Vec3& v, const Vec3& a) { return Vec3(v[0] * a[0], v[1] * a[
 
 }  // namespace
 
-Vec3 nearestPointOnEllipsoid(const Vec3& a, const Vec3& x, int keepAxis) {
+Vec3 nearestPointOnEllipsoid(const Vec3& a, const Vec3& x, int keepAxis, double* root) {
   const double scale = (a[0] + a[1] + a[2]) / 3;
   // OpenSim's special case: a coordinate (the given one, else any that is zero, preferring the
   // narrowest cross-section) is kept and the 2-D problem solved in the other two.
@@ -133,7 +135,9 @@ Vec3 nearestPointOnEllipsoid(const Vec3& a, const Vec3& x, int keepAxis) {
     nearestOnEllipse(a[i], a[j], x[i], x[j], scale, out[i], out[j]);
     return out;
   }
-  const double t = secularRoot<3>({a[0], a[1], a[2]}, {x[0], x[1], x[2]});
+  const double t = secularRoot<3>({a[0], a[1], a[2]}, {x[0], x[1], x[2]},
+                                  root ? *root : std::numeric_limits<double>::quiet_NaN());
+  if (root) *root = t;
   return Vec3(a[0] * a[0] * x[0] / (t + a[0] * a[0]), a[1] * a[1] * x[1] / (t + a[1] * a[1]),
               a[2] * a[2] * x[2] / (t + a[2] * a[2]));
 }
@@ -187,9 +191,12 @@ WrapResult wrapEllipsoidOpenSim(const Vec3& p1, const Vec3& p2, const Vec3& a, Q
     if (method == EllipsoidMethod::Hybrid && mu[best] < kMuBlendMax) {
       // The fan: mean direction from chord points to their nearest surface points.
       Vec3 sum(0);
+      // Each sample's secular root starts Newton at its neighbour's: the same points, fewer steps.
+      double tNear = std::numeric_limits<double>::quiet_NaN();
       for (int i = 1; i < kFanSamples - 1; ++i) {
         const Vec3 s = r1 + (double(i) / kFanSamples) * r1r2;
-        Vec3 v = nearestPointOnEllipsoid(a, s) - s;
+        const Vec3 nearest = nearestPointOnEllipsoid(a, s, -1, &tNear);
+        Vec3 v = nearest - s;
         const double n = v.norm();
         if (n > 0) sum += v / n;
       }

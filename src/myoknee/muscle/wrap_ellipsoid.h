@@ -45,7 +45,9 @@ WrapResult wrapEllipsoidOpenSim(const SimTK::Vec3& p, const SimTK::Vec3& q, cons
 /// The point of the ellipsoid nearest x (Eberly's construction: x_i = a_i² u_i / (t + a_i²) with
 /// the largest root t of Σ (a_i u_i / (t + a_i²))² = 1). With `keepAxis` ≥ 0, or when a coordinate of
 /// x is zero (OpenSim's special case), that coordinate is kept and the nearest point of the central
-/// ellipse of the other two axes is returned.
-SimTK::Vec3 nearestPointOnEllipsoid(const SimTK::Vec3& radii, const SimTK::Vec3& x, int keepAxis = -1);
+/// ellipse of the other two axes is returned. `root`, when given, is Newton's start for t (NaN: none;
+/// a nearby point's root saves steps) and receives this point's t.
+SimTK::Vec3 nearestPointOnEllipsoid(const SimTK::Vec3& radii, const SimTK::Vec3& x, int keepAxis = -1,
+                                    double* root = nullptr);
 
 }  // namespace myoknee::muscle

@@ -1,0 +1,99 @@
+// COMAK over the dm-bouncy trial (P1_lenhart2015, DM_bouncy1, 0–0.8 s every 0.01 s: 81 frames;
+// the seed authors' settings), plain and EMG-assisted: time per frame (the whole trial, settle
+// included, divided by the frames), iterations per frame, full evaluations (contact with its
+// stiffness, ligaments, muscles, inverse dynamics) per iteration, heap allocations per frame.
+// The seed authors' implementation takes 8.5 s a frame plain and 6.6 s EMG-assisted on this kind
+// of machine. Skipped without ../shared/data.
+#include "myoknee/io/emg_map.h"
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/trial.h"
+#include "myoknee/solve/comak.h"
+
+#include "allocation_counter.h"
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+namespace {
+
+using namespace myoknee;
+
+std::string data(const std::string& relative) {
+  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / relative).lexically_normal().string();
+}
+
+struct Setup {
+  std::unique_ptr<const model::Model> model;
+  std::unique_ptr<mechanics::ExternalLoadSet> loads;
+  mechanics::Trial plain, emg;
+};
+
+Setup* load() {
+  static Setup s;
+  static bool tried = false;
+  if (tried) return s.model ? &s : nullptr;
+  tried = true;
+  if (!std::filesystem::exists(data("dm-bouncy/model/P1_lenhart2015.osim"))) return nullptr;
+  model::ModelSpec spec = io::readOsim(data("dm-bouncy/model/P1_lenhart2015.osim"));
+  io::readActuatorForceSet(data("dm-bouncy/model/lenhart2015_reserve_actuators.xml"), spec);
+  s.model = model::compile(spec);
+  const io::Table ik = io::readSto(data("dm-bouncy/trial/DM_bouncy1_1_IK.mot"));
+  s.loads = std::make_unique<mechanics::ExternalLoadSet>(*s.model, io::readExternalLoads(data("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml")));
+  const io::Table envelopes = io::readSto(data("dm-bouncy/trial/DM_bouncy1_1_emg.sto"));
+  const io::EmgMap map = io::readEmgMap(data("dm-bouncy/trial/emg_to_muscle_map.csv"));
+  io::Table emg;
+  emg.time = envelopes.time;
+  emg.data.resize(envelopes.rows(), static_cast<Eigen::Index>(map.entries.size()));
+  for (size_t i = 0; i < map.entries.size(); ++i) {
+    emg.labels.push_back(map.entries[i].muscle);
+    emg.data.col(static_cast<Eigen::Index>(i)) = envelopes.data.col(envelopes.requireColumn(map.entries[i].channel));
+  }
+  mechanics::TrialSettings ts;
+  for (int i = 0; i <= 80; ++i) ts.times.push_back(0.01 * i);
+  ts.inverseDynamics = ts.musclePaths = false;
+  ts.electromechanicalDelay = 0;
+  s.plain = mechanics::prepareTrial(*s.model, ik, s.loads.get(), nullptr, ts);
+  s.emg = mechanics::prepareTrial(*s.model, ik, s.loads.get(), &emg, ts);
+  return &s;
+}
+
+void run(benchmark::State& state, bool emgAssisted) {
+  Setup* s = load();
+  if (!s) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  solve::ComakSettings settings;
+  settings.muscleForce = solve::ComakMuscleForce::RigidTendon;
+  settings.contactEnergyWeight = 1;
+  if (emgAssisted) settings.emgWeight = 1;
+  const mechanics::Trial& trial = emgAssisted ? s->emg : s->plain;
+  long allocs = 0, frames = 0, iterations = 0, evaluations = 0, unconverged = 0;
+  for (auto _ : state) {
+    const long a0 = allocationCount.load();
+    const solve::ComakResult r = solve::solveComak(*s->model, trial, settings);
+    allocs += allocationCount.load() - a0;
+    frames += static_cast<long>(r.frames.size());
+    for (const auto& f : r.frames) iterations += f.iterations, evaluations += f.residualEvaluations;
+    unconverged += r.unconverged();
+  }
+  state.counters["frames"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kAvgIterations);
+  state.counters["s_per_frame"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["iterations/frame"] = static_cast<double>(iterations) / static_cast<double>(frames);
+  state.counters["evaluations/iteration"] = static_cast<double>(evaluations) / static_cast<double>(iterations);
+  state.counters["allocs/frame"] = static_cast<double>(allocs) / static_cast<double>(frames);
+  state.counters["unconverged"] = static_cast<double>(unconverged);
+}
+
+void BM_ComakDmBouncy(benchmark::State& state) { run(state, false); }
+void BM_ComakDmBouncyEmgAssisted(benchmark::State& state) { run(state, true); }
+
+}  // namespace
+
+BENCHMARK(BM_ComakDmBouncy)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
+BENCHMARK(BM_ComakDmBouncyEmgAssisted)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
+
+BENCHMARK_MAIN();
