@@ -49,3 +49,26 @@ TEST(TextScan, CountsTrimAndQuotes) {
   EXPECT_EQ(inQuotes("ab"), "'ab'");
   EXPECT_EQ(inQuotes(std::string(50, 'x')), "'" + std::string(40, 'x') + "...'");
 }
+
+TEST(TextScan, TokensAreSplitAtAnyWhiteSpace) {
+  std::string_view s = "  v\t1.5\r\n-2 \f3\v\n";
+  EXPECT_EQ(nextToken(s), "v");
+  EXPECT_EQ(nextToken(s), "1.5");
+  EXPECT_EQ(nextToken(s), "-2");
+  EXPECT_EQ(nextToken(s), "3");
+  EXPECT_EQ(nextToken(s), "");
+  EXPECT_EQ(nextToken(s), "");
+}
+
+TEST(TextScan, ParseIntegerTakesASignAndWholeTokensOnly) {
+  long n = 0;
+  EXPECT_TRUE(parseInteger("-3", n));
+  EXPECT_EQ(n, -3);
+  EXPECT_TRUE(parseInteger("+12", n));
+  EXPECT_EQ(n, 12);
+  EXPECT_FALSE(parseInteger("", n));
+  EXPECT_FALSE(parseInteger("+", n));
+  EXPECT_FALSE(parseInteger("+-1", n));
+  EXPECT_FALSE(parseInteger("4/5", n));
+  EXPECT_FALSE(parseInteger("1.0", n));
+}

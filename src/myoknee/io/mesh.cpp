@@ -3,44 +3,29 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/text_scan.h"
 
 #include <Eigen/Geometry>
 #include <pugixml.hpp>
 
 #include <algorithm>
-
-#include <charconv>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <string_view>
 
 namespace myoknee::io {
 namespace {
 
 namespace fs = std::filesystem;
+using text::lineRef;
+using text::nextToken;
 
 // Binary STL is little-endian; the float and integer copies below assume a little-endian host.
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "binary STL I/O assumes a little-endian host");
 
 // ---------------------------------------------------------------------------------------------
 // Shared helpers
-
-// The whole file as bytes; InputError when it cannot be read.
-std::string readAll(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(inputMessage(path, "", "mesh file not found"));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(inputMessage(path, "", "cannot open mesh file"));
-  std::string bytes;
-  in.seekg(0, std::ios::end);
-  bytes.resize(static_cast<std::size_t>(in.tellg()));
-  in.seekg(0, std::ios::beg);
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!in) throw InputError(inputMessage(path, "", "read failed"));
-  return bytes;
-}
 
 // Merges bitwise-identical vertices: each distinct (x, y, z) gets one index. -0.0 is folded into
 // +0.0 first, so the two zeros (geometrically the same point) share a vertex. An open-addressing
@@ -110,55 +95,8 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
-
-// A cursor over the lines of a text buffer, with line numbers for messages.
-class Lines {
- public:
-  explicit Lines(std::string_view text) : text_(text) {}
-  // The next line without its end-of-line, with leading and trailing blanks removed.
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    std::size_t end = text_.find('\n', pos_);
-    if (end == std::string_view::npos) end = text_.size();
-    line = text_.substr(pos_, end - pos_);
-    pos_ = end + 1;
-    ++number_;
-    while (!line.empty() && isSpace(line.front())) line.remove_prefix(1);
-    while (!line.empty() && isSpace(line.back())) line.remove_suffix(1);
-    return true;
-  }
-  int number() const { return number_; }
-
- private:
-  std::string_view text_;
-  std::size_t pos_ = 0;
-  int number_ = 0;
-};
-
-// Splits off the next blank-separated token of `s`.
-std::string_view nextToken(std::string_view& s) {
-  while (!s.empty() && isSpace(s.front())) s.remove_prefix(1);
-  std::size_t n = 0;
-  while (n < s.size() && !isSpace(s[n])) ++n;
-  const std::string_view token = s.substr(0, n);
-  s.remove_prefix(n);
-  return token;
-}
-
-bool parseDouble(std::string_view token, double& v) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  const auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
-  return ec == std::errc() && p == token.data() + token.size();
-}
-
-bool parseInt(std::string_view token, long& v) {
-  if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-  const auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
-  return ec == std::errc() && p == token.data() + token.size();
-}
-
-std::string lineRef(int n) { return "line " + std::to_string(n); }
+// A number as the mesh formats write it (decimal or scientific, optional sign).
+bool parseNumber(std::string_view token, double& v) { return text::parseDouble(token, v) == text::NumberStatus::ok; }
 
 // ---------------------------------------------------------------------------------------------
 // STL
@@ -183,7 +121,7 @@ void readBinaryStl(const std::string& path, const std::string& bytes, std::uint3
 // endsolid. Loops with more than three vertices are fanned.
 void readAsciiStl(const std::string& path, const std::string& bytes, model::TriangleMesh& mesh) {
   VertexMerger merge(mesh, bytes.size() / 200);
-  Lines lines(bytes);
+  text::LineReader lines(bytes);
   std::string_view line;
   std::vector<int> loop;
   bool inLoop = false;
@@ -192,26 +130,26 @@ void readAsciiStl(const std::string& path, const std::string& bytes, model::Tria
     const std::string_view key = nextToken(rest);
     if (key.empty() || key == "solid" || key == "endsolid" || key == "facet" || key == "endfacet") continue;
     if (key == "outer") {
-      if (inLoop) throw InputError(inputMessage(path, lineRef(lines.number()), "expected endloop before a new outer loop"));
+      if (inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected endloop before a new outer loop"));
       inLoop = true;
       loop.clear();
     } else if (key == "vertex") {
       double x, y, z;
-      if (!inLoop) throw InputError(inputMessage(path, lineRef(lines.number()), "vertex outside an outer loop"));
-      if (!parseDouble(nextToken(rest), x) || !parseDouble(nextToken(rest), y) || !parseDouble(nextToken(rest), z))
-        throw InputError(inputMessage(path, lineRef(lines.number()), "expected \"vertex x y z\" with three numbers"));
+      if (!inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "vertex outside an outer loop"));
+      if (!parseNumber(nextToken(rest), x) || !parseNumber(nextToken(rest), y) || !parseNumber(nextToken(rest), z))
+        throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected \"vertex x y z\" with three numbers"));
       loop.push_back(merge.add(x, y, z));
     } else if (key == "endloop") {
       if (!inLoop || loop.size() < 3)
-        throw InputError(inputMessage(path, lineRef(lines.number()), "expected at least three vertices before endloop"));
+        throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected at least three vertices before endloop"));
       addFan(mesh, loop);
       inLoop = false;
     } else {
-      throw InputError(inputMessage(path, lineRef(lines.number()),
+      throw InputError(inputMessage(path, lineRef(lines.lineNumber()),
                                     "unexpected \"" + std::string(key) + "\" (expected an ASCII STL keyword)"));
     }
   }
-  if (inLoop) throw InputError(inputMessage(path, lineRef(lines.number()), "file ends inside an outer loop"));
+  if (inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "file ends inside an outer loop"));
 }
 
 // Binary or ASCII is decided by size: a binary STL is exactly 84 + 50 n bytes where n is the
@@ -222,8 +160,7 @@ void readStl(const std::string& path, const std::string& bytes, model::TriangleM
   if (bytes.size() >= 84) std::memcpy(&count, bytes.data() + 80, 4);
   const std::uint64_t expected = 84 + 50 * static_cast<std::uint64_t>(count);
   if (bytes.size() >= 84 && bytes.size() == expected) return readBinaryStl(path, bytes, count, mesh);
-  std::size_t start = 0;
-  while (start < bytes.size() && isSpace(bytes[start])) ++start;
+  const std::size_t start = std::min(bytes.find_first_not_of(" \t\r\n\f\v"), bytes.size());
   const std::string_view head(bytes.data(), std::min<std::size_t>(bytes.size(), 1024));
   if (bytes.compare(start, 5, "solid") == 0 && head.find('\0') == std::string_view::npos)
     return readAsciiStl(path, bytes, mesh);
@@ -253,11 +190,11 @@ std::vector<T> readDataArray(const std::string& path, const pugi::xml_node& arra
     if (token.empty()) break;
     if constexpr (std::is_floating_point_v<T>) {
       double v;
-      if (!parseDouble(token, v)) throw InputError(inputMessage(path, what, "expected a number, found \"" + std::string(token) + "\""));
+      if (!parseNumber(token, v)) throw InputError(inputMessage(path, what, "expected a number, found \"" + std::string(token) + "\""));
       values.push_back(v);
     } else {
       long v;
-      if (!parseInt(token, v)) throw InputError(inputMessage(path, what, "expected an integer, found \"" + std::string(token) + "\""));
+      if (!text::parseInteger(token, v)) throw InputError(inputMessage(path, what, "expected an integer, found \"" + std::string(token) + "\""));
       values.push_back(static_cast<T>(v));
     }
   }
@@ -340,7 +277,7 @@ void readVtp(const std::string& path, const std::string& bytes, model::TriangleM
 // "v x y z [w]" and "f a b c ..." with a, a/t, a//n or a/t/n (1-based; negative counts back from
 // the last vertex so far). Other statements (vt, vn, o, g, s, usemtl, mtllib, #) are ignored.
 void readObj(const std::string& path, const std::string& bytes, model::TriangleMesh& mesh) {
-  Lines lines(bytes);
+  text::LineReader lines(bytes);
   std::string_view line;
   std::vector<int> polygon;
   while (lines.next(line)) {
@@ -348,26 +285,26 @@ void readObj(const std::string& path, const std::string& bytes, model::TriangleM
     const std::string_view key = nextToken(rest);
     if (key == "v") {
       double x, y, z;
-      if (!parseDouble(nextToken(rest), x) || !parseDouble(nextToken(rest), y) || !parseDouble(nextToken(rest), z))
-        throw InputError(inputMessage(path, lineRef(lines.number()), "expected \"v x y z\" with three numbers"));
+      if (!parseNumber(nextToken(rest), x) || !parseNumber(nextToken(rest), y) || !parseNumber(nextToken(rest), z))
+        throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected \"v x y z\" with three numbers"));
       mesh.vertices.emplace_back(x, y, z);
     } else if (key == "f") {
       polygon.clear();
       for (std::string_view token = nextToken(rest); !token.empty(); token = nextToken(rest)) {
         long index;
-        if (!parseInt(token.substr(0, token.find('/')), index))
-          throw InputError(inputMessage(path, lineRef(lines.number()),
+        if (!text::parseInteger(token.substr(0, token.find('/')), index))
+          throw InputError(inputMessage(path, lineRef(lines.lineNumber()),
                                         "expected a vertex index (i, i/t, i//n or i/t/n), found \"" + std::string(token) + "\""));
         const long n = static_cast<long>(mesh.vertices.size());
         const long zeroBased = index > 0 ? index - 1 : n + index;
         if (index == 0 || zeroBased < 0 || zeroBased >= n)
-          throw InputError(inputMessage(path, lineRef(lines.number()),
+          throw InputError(inputMessage(path, lineRef(lines.lineNumber()),
                                         "vertex index " + std::to_string(index) + " out of range (" +
                                             std::to_string(n) + " vertices defined so far)"));
         polygon.push_back(static_cast<int>(zeroBased));
       }
       if (polygon.size() < 3)
-        throw InputError(inputMessage(path, lineRef(lines.number()), "expected a face with at least three vertices"));
+        throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected a face with at least three vertices"));
       addFan(mesh, polygon);
     }
   }
@@ -381,7 +318,9 @@ model::TriangleMesh readMesh(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".stl" && ext != ".vtp" && ext != ".obj")
     throw InputError(inputMessage(path, "", "unknown mesh extension \"" + ext + "\" (expected .stl, .vtp or .obj)"));
-  const std::string bytes = readAll(path);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(inputMessage(path, "", "mesh file not found"));
+  const std::string bytes = text::readFile(path);
   if (ext == ".stl") readStl(path, bytes, mesh);
   else if (ext == ".vtp") readVtp(path, bytes, mesh);
   else readObj(path, bytes, mesh);

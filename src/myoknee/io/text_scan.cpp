@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -44,15 +45,39 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-NumberStatus parseDouble(std::string_view s, double& value) {
-  // from_chars rejects a leading '+', which other writers sometimes emit.
+std::string_view nextToken(std::string_view& s) {
+  constexpr std::string_view whiteSpace = " \t\r\n\f\v";
+  const std::size_t begin = std::min(s.find_first_not_of(whiteSpace), s.size());
+  const std::size_t end = std::min(s.find_first_of(whiteSpace, begin), s.size());
+  const std::string_view token = s.substr(begin, end - begin);
+  s.remove_prefix(end);
+  return token;
+}
+
+namespace {
+
+// from_chars rejects a leading '+', which other writers sometimes emit.
+std::string_view withoutPlus(std::string_view s) {
   if (s.size() > 1 && s.front() == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+  return s;
+}
+
+}  // namespace
+
+NumberStatus parseDouble(std::string_view s, double& value) {
+  s = withoutPlus(s);
   const char* first = s.data();
   const char* last = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(first, last, value);
   if (ec == std::errc::result_out_of_range && ptr == last) return NumberStatus::outOfRange;
   if (ec != std::errc() || ptr != last || s.empty()) return NumberStatus::notANumber;
   return NumberStatus::ok;
+}
+
+bool parseInteger(std::string_view s, long& value) {
+  s = withoutPlus(s);
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  return ec == std::errc() && ptr == s.data() + s.size() && !s.empty();
 }
 
 bool parseCount(std::string_view s, long& value) {

@@ -35,12 +35,21 @@ inline bool isBlank(std::string_view s) { return trim(s).empty(); }
 /// Whether `c` separates whitespace-delimited fields (space, tab, carriage return).
 inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
+/// Splits off the next field of `s` separated by white space of any kind (spaces, tabs, line
+/// ends, form and vertical feeds, so that it also walks the text of a multi-line element);
+/// empty when only white space is left.
+std::string_view nextToken(std::string_view& s);
+
 /// Outcome of parsing a number.
 enum class NumberStatus { ok, notANumber, outOfRange };
 
 /// Parses all of `s` as one double (decimal or scientific, optional sign, "nan", "inf").
 /// Anything left over after the number makes it notANumber.
 NumberStatus parseDouble(std::string_view s, double& value);
+
+/// Parses all of `s` as an integer with an optional sign (a leading '+' as parseDouble takes
+/// it); false if it is not one.
+bool parseInteger(std::string_view s, long& value);
 
 /// Parses all of `s` (trimmed) as a non-negative integer; false if it is not one.
 bool parseCount(std::string_view s, long& value);
