@@ -245,13 +245,12 @@ TEST(ReadOsim, DmForces) {
   const auto* addbrev = byName(spec.muscles, "addbrev_r");
   ASSERT_TRUE(addbrev);
   EXPECT_EQ(addbrev->type, "Millard2012EquilibriumMuscle");
-  EXPECT_DOUBLE_EQ(addbrev->maxIsometricForce, 303.69999999999999);
-  EXPECT_DOUBLE_EQ(addbrev->optimalFiberLength, 0.10972);
-  EXPECT_DOUBLE_EQ(addbrev->tendonSlackLength, 0.038309999999999997);
-  EXPECT_DOUBLE_EQ(addbrev->pennationAngleAtOptimal, 0.106465084372);
+  EXPECT_DOUBLE_EQ(addbrev->parameters.maxIsometricForce, 303.69999999999999);
+  EXPECT_DOUBLE_EQ(addbrev->parameters.optimalFibreLength, 0.10972);
+  EXPECT_DOUBLE_EQ(addbrev->parameters.tendonSlackLength, 0.038309999999999997);
+  EXPECT_DOUBLE_EQ(addbrev->parameters.pennationAngleAtOptimal, 0.106465084372);
   EXPECT_TRUE(addbrev->appliesForce);
-  EXPECT_DOUBLE_EQ(addbrev->properties.at("ForceVelocityCurve/isometric_slope"), 5.0);
-  EXPECT_DOUBLE_EQ(addbrev->properties.at("min_control"), 0.01);
+  EXPECT_DOUBLE_EQ(addbrev->curveParameters.forceVelocity.isometricSlope, 5.0);
   ASSERT_EQ(addbrev->path.points.size(), 2u);
   EXPECT_EQ(addbrev->path.points[0].frame, "pelvis");
   EXPECT_EQ(addbrev->path.points[1].frame, "femur_r");
@@ -354,13 +353,15 @@ TEST(ReadOsim, Gc5ForcesAndRajagopal) {
   EXPECT_EQ(gc5.markers.size(), 47u);
   const auto* addbrev = byName(gc5.muscles, "addbrev_r");
   ASSERT_TRUE(addbrev);
-  EXPECT_DOUBLE_EQ(addbrev->maxIsometricForce, 625.819672131148);
+  EXPECT_DOUBLE_EQ(addbrev->parameters.maxIsometricForce, 625.819672131148);
   EXPECT_EQ(addbrev->path.points[0].frame, "pelvis");
   ASSERT_EQ(addbrev->path.wraps.size(), 1u);
   EXPECT_EQ(addbrev->path.wraps[0].wrapObject, "AB_at_femshaft_r");
   EXPECT_EQ(addbrev->path.wraps[0].rangeBegin, -1);
-  EXPECT_DOUBLE_EQ(addbrev->properties.at("ActiveForceLengthCurve/max_norm_active_fiber_length"), 1.9);
-  EXPECT_DOUBLE_EQ(addbrev->properties.at("ignore_tendon_compliance"), 1.0);
+  // The file's ActiveForceLengthCurve; the curves it does not give keep OpenSim's defaults.
+  EXPECT_DOUBLE_EQ(addbrev->curveParameters.activeForceLength.minNormActiveFibreLength, 0.25);
+  EXPECT_DOUBLE_EQ(addbrev->curveParameters.activeForceLength.maxNormActiveFibreLength, 1.9);
+  EXPECT_DOUBLE_EQ(addbrev->curveParameters.activeForceLength.minimumValue, 0.0);
   const auto* lumbar = byName(gc5.actuators, "lumbar_ext");
   ASSERT_TRUE(lumbar);
   EXPECT_DOUBLE_EQ(lumbar->optimalForce, 10);
@@ -376,9 +377,9 @@ TEST(ReadOsim, Gc5ForcesAndRajagopal) {
   EXPECT_EQ(raj.actuators.size(), 3u);
   EXPECT_EQ(raj.couplers.size(), 2u);
   // GC5 weakened the left-knee muscles to 0.6 of the scaled model.
-  EXPECT_NEAR(byName(gc5.muscles, "vasmed_l")->maxIsometricForce,
-              0.6 * byName(raj.muscles, "vasmed_l")->maxIsometricForce, 1e-6);
-  EXPECT_DOUBLE_EQ(byName(gc5.muscles, "vasmed_r")->maxIsometricForce, byName(raj.muscles, "vasmed_r")->maxIsometricForce);
+  EXPECT_NEAR(byName(gc5.muscles, "vasmed_l")->parameters.maxIsometricForce,
+              0.6 * byName(raj.muscles, "vasmed_l")->parameters.maxIsometricForce, 1e-6);
+  EXPECT_DOUBLE_EQ(byName(gc5.muscles, "vasmed_r")->parameters.maxIsometricForce, byName(raj.muscles, "vasmed_r")->parameters.maxIsometricForce);
 }
 
 TEST(ReadOsim, BadForces) {
@@ -508,7 +509,9 @@ TEST(ReadOsim, FunctionsPointsAndWrapKinds) {
   const auto& m = spec.muscles[0];
   EXPECT_EQ(m.type, "Thelen2003Muscle");
   EXPECT_FALSE(m.appliesForce);
-  EXPECT_DOUBLE_EQ(m.properties.at("FmaxTendonStrain"), 0.04);
+  EXPECT_DOUBLE_EQ(m.parameters.tendonSlackLength, 0.2);
+  // A Thelen2003Muscle has no Millard curves: their parameters stay OpenSim's defaults.
+  EXPECT_DOUBLE_EQ(m.curveParameters.tendonForceLength.strainAtOneNormForce, 0.049);
   ASSERT_EQ(m.path.points.size(), 3u);
   EXPECT_EQ(m.path.points[1].kind, model::PathPointSpec::Kind::Conditional);
   EXPECT_EQ(m.path.points[1].coordinate, "q");

@@ -9,16 +9,16 @@ using namespace myoknee;
 
 TEST(CeinmsConversion, CopiesTheHillParametersAndUsesCeinmsDefaults) {
   model::Muscle m;
-  m.maxIsometricForce = 1500;
-  m.optimalFiberLength = 0.09;
-  m.tendonSlackLength = 0.25;
-  m.pennationAngleAtOptimal = 0.2;
-  m.maxContractionVelocity = 8;
+  m.parameters.maxIsometricForce = 1500;
+  m.parameters.optimalFibreLength = 0.09;
+  m.parameters.tendonSlackLength = 0.25;
+  m.parameters.pennationAngleAtOptimal = 0.2;
+  m.parameters.maxContractionVelocity = 8;
   const muscle::CeinmsMtuParameters p = muscle::ceinmsParametersFromOsim(m);
   EXPECT_EQ(p.maxIsometricForce, 1500);
   EXPECT_EQ(p.optimalFibreLength, 0.09);
   EXPECT_EQ(p.tendonSlackLength, 0.25);
-  EXPECT_EQ(p.pennationAngle, 0.2);
+  EXPECT_EQ(p.pennationAngleAtOptimal, 0.2);
   EXPECT_EQ(p.maxContractionVelocity, 8);
   EXPECT_EQ(p.strengthCoefficient, 1);
   EXPECT_EQ(p.damping, 0.1);
@@ -26,7 +26,7 @@ TEST(CeinmsConversion, CopiesTheHillParametersAndUsesCeinmsDefaults) {
   // Stiff tendon at lmt = lts + l0·cos φ0: the fibre is at l0, so the isometric force at a = 1
   // is F0·fa(1)·cos φ0 (passive 0 at l0).
   const auto c = muscle::CeinmsCurves::defaults();
-  const double lmt = p.tendonSlackLength + p.optimalFibreLength * std::cos(p.pennationAngle);
+  const double lmt = p.tendonSlackLength + p.optimalFibreLength * std::cos(p.pennationAngleAtOptimal);
   const double lm = muscle::ceinmsStiffFibreLength(p, lmt);
   EXPECT_NEAR(lm, p.optimalFibreLength, 1e-12);
   const auto f = muscle::ceinmsFibreForce(c, p, 1.0, lm, 0.0);
@@ -35,10 +35,10 @@ TEST(CeinmsConversion, CopiesTheHillParametersAndUsesCeinmsDefaults) {
 
 TEST(CeinmsConversion, ContinuationBracketFindsTheSameEquilibrium) {
   model::Muscle m;
-  m.maxIsometricForce = 1000;
-  m.optimalFiberLength = 0.1;
-  m.tendonSlackLength = 0.2;
-  m.pennationAngleAtOptimal = 0.1;
+  m.parameters.maxIsometricForce = 1000;
+  m.parameters.optimalFibreLength = 0.1;
+  m.parameters.tendonSlackLength = 0.2;
+  m.parameters.pennationAngleAtOptimal = 0.1;
   const muscle::CeinmsMtuParameters p = muscle::ceinmsParametersFromOsim(m);
   const auto c = muscle::CeinmsCurves::defaults();
   for (double a : {0.05, 0.4, 0.9}) {

@@ -39,10 +39,10 @@ TEST(CeinmsMuscle, DefaultCurveAnchors) {
 
 TEST(CeinmsMuscle, StiffTendonAndPennationAtConstantThickness) {
   CeinmsMtuParameters p;
-  p.optimalFibreLength = 0.1, p.pennationAngle = 0.2, p.tendonSlackLength = 0.3, p.maxIsometricForce = 1000;
+  p.optimalFibreLength = 0.1, p.pennationAngleAtOptimal = 0.2, p.tendonSlackLength = 0.3, p.maxIsometricForce = 1000;
   const double lm = ceinmsStiffFibreLength(p, 0.4);
   EXPECT_NEAR(lm, std::hypot(0.1 * std::sin(0.2), 0.1), 1e-15);
-  const double phi = ceinmsPennation(p.optimalFibreLength, p.pennationAngle, lm);
+  const double phi = ceinmsPennation(p.optimalFibreLength, p.pennationAngleAtOptimal, lm);
   EXPECT_NEAR(lm * std::sin(phi), 0.1 * std::sin(0.2), 1e-15);
   EXPECT_NEAR(lm * std::cos(phi), 0.1, 1e-15);
   EXPECT_DOUBLE_EQ(ceinmsOptimalFibreLength(p, 1), 0.1);
@@ -52,7 +52,7 @@ TEST(CeinmsMuscle, StiffTendonAndPennationAtConstantThickness) {
 TEST(CeinmsMuscle, ElasticTendonEquilibriumResidualBelow1e8N) {
   const CeinmsCurves c = CeinmsCurves::defaults();
   CeinmsMtuParameters p;
-  p.optimalFibreLength = 0.09, p.pennationAngle = 0.1, p.tendonSlackLength = 0.25, p.maxIsometricForce = 1500;
+  p.optimalFibreLength = 0.09, p.pennationAngleAtOptimal = 0.1, p.tendonSlackLength = 0.25, p.maxIsometricForce = 1500;
   p.strengthCoefficient = 1.3;
   double worst = 0;
   int maxIter = 0, solved = 0;
@@ -86,7 +86,7 @@ TEST(CeinmsMuscle, ReproducesCeinmsReferenceFibreLengthsAndForces) {
   long nF = 0;
   for (const auto& m : subject.mtus) {
     CeinmsMtuParameters p;
-    p.optimalFibreLength = m.optimalFibreLength, p.pennationAngle = m.pennationAngle;
+    p.optimalFibreLength = m.optimalFibreLength, p.pennationAngleAtOptimal = m.pennationAngle;
     p.tendonSlackLength = m.tendonSlackLength, p.maxIsometricForce = m.maxIsometricForce;
     p.strengthCoefficient = m.strengthCoefficient, p.damping = subject.damping, p.percentageChange = subject.percentageChange;
     const long cl = lmt.column(m.name), cr = refL.column(m.name);
@@ -136,7 +136,7 @@ TEST(CeinmsMuscle, ReproducesCeinmsReferenceJointTorques) {
   for (std::size_t j = 0; j < subject.mtus.size(); ++j) {
     const auto& m = subject.mtus[j];
     CeinmsMtuParameters p;
-    p.optimalFibreLength = m.optimalFibreLength, p.pennationAngle = m.pennationAngle;
+    p.optimalFibreLength = m.optimalFibreLength, p.pennationAngleAtOptimal = m.pennationAngle;
     p.tendonSlackLength = m.tendonSlackLength, p.maxIsometricForce = m.maxIsometricForce;
     p.strengthCoefficient = m.strengthCoefficient, p.damping = subject.damping, p.percentageChange = subject.percentageChange;
     for (std::size_t r = 0; r < lmt.time.size(); ++r) {

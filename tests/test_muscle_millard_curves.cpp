@@ -116,16 +116,17 @@ TEST(MillardCurves, DerivativesMatchFiniteDifferences) {
 
 TEST(MillardCurves, ModelParametersAreUsed) {
   // GC5's ActiveForceLengthCurve (ps/models/GC5.osim): 0.25, 0.77, 1.9, slope 0.75, minimum 0.
-  const MillardCurves c = buildMillardCurves({{"ActiveForceLengthCurve/min_norm_active_fiber_length", 0.25},
-                                              {"ActiveForceLengthCurve/transition_norm_fiber_length", 0.77},
-                                              {"ActiveForceLengthCurve/max_norm_active_fiber_length", 1.9},
-                                              {"ActiveForceLengthCurve/shallow_ascending_slope", 0.75},
-                                              {"ActiveForceLengthCurve/minimum_value", 0.0}});
+  MillardCurveParameters gc5;
+  gc5.activeForceLength = {0.25, 0.77, 1.9, 0.75, 0.0};
+  const MillardCurves c = buildMillardCurves(gc5);
   EXPECT_NEAR(c.activeForceLength.value(0.25), 0, 1e-15);
   EXPECT_NEAR(c.activeForceLength.value(1.9), 0, 1e-15);
   EXPECT_NEAR(c.activeForceLength.value(1), 1, 1e-12);
   EXPECT_GT(c.activeForceLength.value(0.3), 0);
-  EXPECT_THROW(buildMillardCurves({{"FiberForceLengthCurve/curviness", 0.5}}), InputError);  // only one optional set
-  EXPECT_THROW(buildMillardCurves({{"ForceVelocityCurve/max_eccentric_velocity_force_multiplier", 0.9}}, "vasmed_r"),
-               InputError);
+  MillardCurveParameters oneOptional;
+  oneOptional.fibreForceLength.curviness = 0.5;  // only one of the three optionals set
+  EXPECT_THROW(buildMillardCurves(oneOptional), InputError);
+  MillardCurveParameters slowEccentric;
+  slowEccentric.forceVelocity.maxEccentricVelocityForceMultiplier = 0.9;
+  EXPECT_THROW(buildMillardCurves(slowEccentric, "vasmed_r"), InputError);
 }

@@ -31,7 +31,7 @@ model::ModelSpec demoWithMuscle(bool wrapActive) {
   s.wrapObjects.push_back(w);
   model::MuscleSpec m;
   m.name = "vastus";
-  m.maxIsometricForce = 1000;
+  m.parameters.maxIsometricForce = 1000;
   model::PathPointSpec a, b, c;
   a.frame = "femur_r"; a.name = "origin"; a.location = {0.03, -0.2, 0};
   b.frame = "femur_r"; b.name = "cond"; b.location = {0.035, -0.3, 0.002};

@@ -10,7 +10,7 @@ using namespace myoknee::muscle;
 TEST(RigidTendon, IsometricAtOptimalLength) {
   const MillardCurves c = buildMillardCurves({});
   RigidTendonMuscle m;
-  m.maxIsometricForce = 1000, m.optimalFiberLength = 0.1, m.tendonSlackLength = 0.2, m.pennationAngleAtOptimal = 0.3;
+  m.maxIsometricForce = 1000, m.optimalFibreLength = 0.1, m.tendonSlackLength = 0.2, m.pennationAngleAtOptimal = 0.3;
   // MTU length that puts the fibre at lopt: lopt·cos α0 + lTs.
   const double lmt = 0.1 * std::cos(0.3) + 0.2;
   const RigidTendonState s = rigidTendonState(c, m, lmt, 0);
@@ -24,7 +24,7 @@ TEST(RigidTendon, IsometricAtOptimalLength) {
 TEST(RigidTendon, FibreVelocityIsTheTimeDerivativeOfFibreLength) {
   const MillardCurves c = buildMillardCurves({});
   RigidTendonMuscle m;
-  m.maxIsometricForce = 800, m.optimalFiberLength = 0.08, m.tendonSlackLength = 0.25, m.pennationAngleAtOptimal = 0.4;
+  m.maxIsometricForce = 800, m.optimalFibreLength = 0.08, m.tendonSlackLength = 0.25, m.pennationAngleAtOptimal = 0.4;
   const double lmt = 0.33, vmt = -0.12, dt = 1e-6;
   const RigidTendonState s = rigidTendonState(c, m, lmt, vmt);
   const double fd = (rigidTendonState(c, m, lmt + vmt * dt, 0).fiberLength - rigidTendonState(c, m, lmt - vmt * dt, 0).fiberLength) / (2 * dt);
@@ -38,7 +38,7 @@ TEST(RigidTendon, FibreVelocityIsTheTimeDerivativeOfFibreLength) {
 TEST(RigidTendon, PassiveForceWhenStretched) {
   const MillardCurves c = buildMillardCurves({});
   RigidTendonMuscle m;
-  m.maxIsometricForce = 500, m.optimalFiberLength = 0.1, m.tendonSlackLength = 0.2;
+  m.maxIsometricForce = 500, m.optimalFibreLength = 0.1, m.tendonSlackLength = 0.2;
   const RigidTendonState s = rigidTendonState(c, m, 0.2 + 0.17, 0);
   EXPECT_NEAR(s.normFiberLength, 1.7, 1e-12);
   EXPECT_NEAR(s.passiveForce, 500, 1e-9);
@@ -47,7 +47,7 @@ TEST(RigidTendon, PassiveForceWhenStretched) {
 TEST(RigidTendon, SlackMtuHoldsTheMinimumFibreLength) {
   const MillardCurves c = buildMillardCurves({});
   RigidTendonMuscle m;
-  m.maxIsometricForce = 500, m.optimalFiberLength = 0.1, m.tendonSlackLength = 0.2, m.pennationAngleAtOptimal = 0.2;
+  m.maxIsometricForce = 500, m.optimalFibreLength = 0.1, m.tendonSlackLength = 0.2, m.pennationAngleAtOptimal = 0.2;
   const RigidTendonState s = rigidTendonState(c, m, 0.19, 0.3);
   EXPECT_NEAR(s.fiberLength, 0.1 * std::sin(0.2) / std::sin(m.maximumPennationAngle), 1e-15);
   EXPECT_EQ(s.fiberVelocity, 0);

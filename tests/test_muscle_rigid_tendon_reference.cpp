@@ -58,7 +58,7 @@ std::vector<MuscleError> compareTrial(const model::Model& model, const std::stri
     const model::Muscle& mu = muscles[m];
     const int ca = act.column(mu.name), cf = force.column(mu.name);
     if (ca < 0 || cf < 0) continue;
-    const muscle::MillardCurves curves = muscle::buildMillardCurves(mu.properties, mu.name);
+    const muscle::MillardCurves curves = muscle::buildMillardCurves(mu.curveParameters, mu.name);
     const muscle::RigidTendonMuscle p = muscle::rigidTendonMuscle(mu);
     std::vector<double> eA, eP, eN, eF, ratio, invCos;
     for (Eigen::Index f = 0; f < force.rows(); ++f) {

@@ -28,7 +28,7 @@ struct Synthetic {
       m.name = "m" + std::to_string(j);
       m.mtu.optimalFibreLength = 0.08 + 0.01 * j;
       m.mtu.tendonSlackLength = 0.20 + 0.02 * j;
-      m.mtu.pennationAngle = 0.05 * j;
+      m.mtu.pennationAngleAtOptimal = 0.05 * j;
       m.mtu.maxIsometricForce = f0[j];
       m.filter = muscle::makeActivationFilter(-0.5, -0.5);
       m.shapeFactor = -1;

@@ -26,10 +26,10 @@ model::MuscleSpec muscle(const std::string& name, double fmax, double l0, double
   model::MuscleSpec m;
   m.name = name;
   m.type = "Millard2012EquilibriumMuscle";
-  m.maxIsometricForce = fmax;
-  m.optimalFiberLength = l0;
-  m.pennationAngleAtOptimal = penn;
-  m.maxContractionVelocity = 10;
+  m.parameters.maxIsometricForce = fmax;
+  m.parameters.optimalFibreLength = l0;
+  m.parameters.pennationAngleAtOptimal = penn;
+  m.parameters.maxContractionVelocity = 10;
   int k = 0;
   for (const Point& pt : points) {
     model::PathPointSpec s;
@@ -85,7 +85,7 @@ void addDemoMuscles(model::ModelSpec& s) {
 
   // Tendon slack lengths: each fibre at its optimal length (along its pennated direction) in the
   // middle posture of the demo trial (hip 10°, knee 32° flexion, ankle 0): L = l_s + l0·cos α0.
-  for (auto& m : s.muscles) m.tendonSlackLength = 0.1;  // placeholder for the path evaluation
+  for (auto& m : s.muscles) m.parameters.tendonSlackLength = 0.1;  // placeholder for the path evaluation
   const auto model = model::compile(s);
   model::Data data(*model);
   Eigen::MatrixXd q = Eigen::MatrixXd::Zero(1, model->numCoordinates());
@@ -94,8 +94,8 @@ void addDemoMuscles(model::ModelSpec& s) {
   q(0, model->findCoordinate("knee_angle_r")->value) = 32 * kDegToRad;
   const muscle::MusclePathTrial paths = muscle::calcMusclePathTrial(*model, data, q, Eigen::MatrixXd(), false);
   for (size_t j = 0; j < s.muscles.size(); ++j) {
-    auto& m = s.muscles[j];
-    m.tendonSlackLength = paths.length(0, static_cast<Eigen::Index>(j)) - m.optimalFiberLength * std::cos(m.pennationAngleAtOptimal);
+    model::MuscleParameters& p = s.muscles[j].parameters;
+    p.tendonSlackLength = paths.length(0, static_cast<Eigen::Index>(j)) - p.optimalFibreLength * std::cos(p.pennationAngleAtOptimal);
   }
 }
 

@@ -4,6 +4,7 @@
 #include "myoknee/io/osim_reader.h"
 
 #include <cstring>
+#include <initializer_list>
 
 namespace myoknee::io::detail {
 
@@ -25,19 +26,62 @@ bool hasElementChild(pugi::xml_node node) {
   return false;
 }
 
-// Every scalar property of a muscle, curve sub-elements as "CurveName/property".
-void collectScalars(pugi::xml_node node, const std::string& prefix, std::map<std::string, double>& out) {
-  for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling()) {
-    if (c.type() != pugi::node_element) continue;
-    const std::string tag = c.name();
-    if (hasElementChild(c)) {
-      if (prefix.empty() && tag.size() > 5 && tag.compare(tag.size() - 5, 5, "Curve") == 0)
-        collectScalars(c, tag + "/", out);
-      continue;
-    }
+// A curve property (element name) and the parameter it sets.
+struct CurveProperty {
+  const char* name;
+  double* value;
+};
+
+// Sets the parameters named by the scalar children of `curve`; the others keep their values.
+void readCurveProperties(pugi::xml_node curve, std::initializer_list<CurveProperty> properties) {
+  for (pugi::xml_node c = curve.first_child(); c; c = c.next_sibling()) {
+    if (c.type() != pugi::node_element || hasElementChild(c)) continue;
     double v = 0;
-    if (parseScalar(c.child_value(), v)) out[prefix + tag] = v;
+    for (const CurveProperty& p : properties)
+      if (std::strcmp(c.name(), p.name) == 0 && parseScalar(c.child_value(), v)) *p.value = v;
   }
+}
+
+// The Millard2012 curve parameters from the muscle's curve elements (<ActiveForceLengthCurve>,
+// <ForceVelocityCurve>, <FiberForceLengthCurve>, <TendonForceLengthCurve>, each holding its
+// properties); what the file does not give keeps OpenSim's default.
+model::MillardCurveParameters readCurveParameters(pugi::xml_node muscle) {
+  model::MillardCurveParameters p;
+  auto& a = p.activeForceLength;
+  auto& v = p.forceVelocity;
+  auto& f = p.fibreForceLength;
+  auto& t = p.tendonForceLength;
+  for (pugi::xml_node c = muscle.first_child(); c; c = c.next_sibling()) {
+    if (c.type() != pugi::node_element || !hasElementChild(c)) continue;
+    const std::string curve = c.name();
+    if (curve == "ActiveForceLengthCurve")
+      readCurveProperties(c, {{"min_norm_active_fiber_length", &a.minNormActiveFibreLength},
+                              {"transition_norm_fiber_length", &a.transitionNormFibreLength},
+                              {"max_norm_active_fiber_length", &a.maxNormActiveFibreLength},
+                              {"shallow_ascending_slope", &a.shallowAscendingSlope},
+                              {"minimum_value", &a.minimumValue}});
+    else if (curve == "ForceVelocityCurve")
+      readCurveProperties(c, {{"concentric_slope_at_vmax", &v.concentricSlopeAtVmax},
+                              {"concentric_slope_near_vmax", &v.concentricSlopeNearVmax},
+                              {"isometric_slope", &v.isometricSlope},
+                              {"eccentric_slope_at_vmax", &v.eccentricSlopeAtVmax},
+                              {"eccentric_slope_near_vmax", &v.eccentricSlopeNearVmax},
+                              {"max_eccentric_velocity_force_multiplier", &v.maxEccentricVelocityForceMultiplier},
+                              {"concentric_curviness", &v.concentricCurviness},
+                              {"eccentric_curviness", &v.eccentricCurviness}});
+    else if (curve == "FiberForceLengthCurve")
+      readCurveProperties(c, {{"strain_at_zero_force", &f.strainAtZeroForce},
+                              {"strain_at_one_norm_force", &f.strainAtOneNormForce},
+                              {"stiffness_at_low_force", &f.stiffnessAtLowForce},
+                              {"stiffness_at_one_norm_force", &f.stiffnessAtOneNormForce},
+                              {"curviness", &f.curviness}});
+    else if (curve == "TendonForceLengthCurve")
+      readCurveProperties(c, {{"strain_at_one_norm_force", &t.strainAtOneNormForce},
+                              {"stiffness_at_one_norm_force", &t.stiffnessAtOneNormForce},
+                              {"norm_force_at_toe_end", &t.normForceAtToeEnd},
+                              {"curviness", &t.curviness}});
+  }
+  return p;
 }
 
 pugi::xml_node geometryPathOf(const OsimContext& ctx, pugi::xml_node force) {
@@ -51,15 +95,16 @@ void readMuscle(OsimContext& ctx, pugi::xml_node node, const std::string& path) 
   m.name = nameOf(node);
   m.type = node.name();
   m.source = {ctx.xml.path, xmlPath(node)};
-  m.maxIsometricForce = childNumber(ctx.xml, node, "max_isometric_force", 0.0);
-  m.optimalFiberLength = childNumber(ctx.xml, node, "optimal_fiber_length", 0.0);
-  m.tendonSlackLength = childNumber(ctx.xml, node, "tendon_slack_length", 0.0);
-  m.pennationAngleAtOptimal = childNumber(ctx.xml, node, "pennation_angle_at_optimal", 0.0);
-  m.maxContractionVelocity = childNumber(ctx.xml, node, "max_contraction_velocity", m.maxContractionVelocity);
-  if (m.maxIsometricForce < 0 || m.optimalFiberLength <= 0 || m.tendonSlackLength < 0)
+  model::MuscleParameters& p = m.parameters;
+  p.maxIsometricForce = childNumber(ctx.xml, node, "max_isometric_force", 0.0);
+  p.optimalFibreLength = childNumber(ctx.xml, node, "optimal_fiber_length", 0.0);
+  p.tendonSlackLength = childNumber(ctx.xml, node, "tendon_slack_length", 0.0);
+  p.pennationAngleAtOptimal = childNumber(ctx.xml, node, "pennation_angle_at_optimal", 0.0);
+  p.maxContractionVelocity = childNumber(ctx.xml, node, "max_contraction_velocity", p.maxContractionVelocity);
+  if (p.maxIsometricForce < 0 || p.optimalFibreLength <= 0 || p.tendonSlackLength < 0)
     fail(ctx.xml, node, "muscle needs max_isometric_force >= 0, optimal_fiber_length > 0, tendon_slack_length >= 0");
   m.appliesForce = appliesForce(ctx, node);
-  collectScalars(node, "", m.properties);
+  m.curveParameters = readCurveParameters(node);
   m.path = readGeometryPath(ctx, geometryPathOf(ctx, node), path);
   ctx.spec.muscles.push_back(std::move(m));
 }

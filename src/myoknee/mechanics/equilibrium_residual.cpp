@@ -163,7 +163,7 @@ ResidualWorkspace::ResidualWorkspace(const Model& model, std::vector<model::Coor
   for (const auto& s : secondary)
     translational.push_back(model.coordinate(s).motionType == model::MotionType::Translational);
   for (const model::Muscle& mu : model.muscles()) {
-    curves.push_back(muscle::buildMillardCurves(mu.properties, mu.name));
+    curves.push_back(muscle::buildMillardCurves(mu.curveParameters, mu.name));
     const muscle::RigidTendonMuscle p = muscle::rigidTendonMuscle(mu);
     muscleParams.push_back(p);
     bool spans = false;

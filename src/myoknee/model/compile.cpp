@@ -440,13 +440,9 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
     Muscle mu;
     mu.name = ms.name;
     mu.type = ms.type;
-    mu.maxIsometricForce = ms.maxIsometricForce;
-    mu.optimalFiberLength = ms.optimalFiberLength;
-    mu.tendonSlackLength = ms.tendonSlackLength;
-    mu.pennationAngleAtOptimal = ms.pennationAngleAtOptimal;
-    mu.maxContractionVelocity = ms.maxContractionVelocity;
+    mu.parameters = ms.parameters;
+    mu.curveParameters = ms.curveParameters;
     mu.appliesForce = ms.appliesForce;
-    mu.properties = ms.properties;
     mu.path = compilePath(ms.path, where);
     m.muscles_.push_back(std::move(mu));
   }

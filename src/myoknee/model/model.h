@@ -12,7 +12,6 @@
 
 #include <Simbody.h>
 
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -116,10 +115,9 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
 struct Muscle {
   std::string name;
   std::string type;
-  double maxIsometricForce = 0, optimalFiberLength = 0, tendonSlackLength = 0;
-  double pennationAngleAtOptimal = 0, maxContractionVelocity = 10;
+  MuscleParameters parameters;
+  MillardCurveParameters curveParameters;
   bool appliesForce = true;
-  std::map<std::string, double> properties;
   GeometryPath path;
 };
 

@@ -3,13 +3,12 @@
 // units (m, kg, s, rad), with OpenSim's names kept so that outputs use the user's vocabulary.
 #pragma once
 
+#include "myoknee/model/muscle_parameters.h"
 #include "myoknee/model/triangle_mesh.h"
 
 #include <Eigen/Core>
 
 #include <array>
-
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -165,17 +164,15 @@ struct PathSpec {
   std::vector<PathWrapSpec> wraps;
 };
 
-/// A Hill-type muscle (Millard2012EquilibriumMuscle or Thelen2003Muscle) with its path.
-/// `properties` keeps every scalar property by its OpenSim name (curve parameters included,
-/// e.g. "ActiveForceLengthCurve/min_norm_active_fiber_length").
+/// A Hill-type muscle (Millard2012EquilibriumMuscle or Thelen2003Muscle) with its path: its Hill
+/// parameters and its Millard2012 curve parameters (OpenSim's defaults where the file has none).
 struct MuscleSpec {
   std::string name;
   std::string type;
-  double maxIsometricForce = 0, optimalFiberLength = 0, tendonSlackLength = 0;
-  double pennationAngleAtOptimal = 0, maxContractionVelocity = 10;
+  MuscleParameters parameters;
+  MillardCurveParameters curveParameters;
   bool appliesForce = true;
   PathSpec path;
-  std::map<std::string, double> properties;
   SourceRef source;
 };
 

@@ -3,12 +3,7 @@
 namespace myoknee::muscle {
 
 CeinmsMtuParameters ceinmsParametersFromOsim(const model::Muscle& m) {
-  CeinmsMtuParameters p;
-  p.optimalFibreLength = m.optimalFiberLength;
-  p.tendonSlackLength = m.tendonSlackLength;
-  p.maxIsometricForce = m.maxIsometricForce;
-  p.pennationAngle = m.pennationAngleAtOptimal;
-  p.maxContractionVelocity = m.maxContractionVelocity;
+  CeinmsMtuParameters p{m.parameters};
   p.strengthCoefficient = 1;
   p.damping = 0.1;
   p.percentageChange = 0.15;

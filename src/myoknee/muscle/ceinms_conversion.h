@@ -1,6 +1,7 @@
 // OpenSim Millard2012EquilibriumMuscle (and any muscle with the same four Hill parameters) →
 // CEINMS MTU parameters, as a CEINMS subject file is usually made from a scaled OpenSim model
-// (ceinms.md §3, "Initial l0/lts come from a scaled OpenSim model"):
+// (ceinms.md §3, "Initial l0/lts come from a scaled OpenSim model"). The five Hill parameters
+// carry over as they are (CeinmsMtuParameters extends model::MuscleParameters):
 //   optimalFibreLength  l0  = optimal_fiber_length          [m]
 //   tendonSlackLength   lts = tendon_slack_length           [m]
 //   maxIsometricForce   F0  = max_isometric_force           [N]

@@ -107,7 +107,7 @@ double ceinmsPennation(double lRef, double phiRef, double lm) {
 
 double ceinmsStiffFibreLength(const CeinmsMtuParameters& p, double lmt, double a, CeinmsForceVariant variant) {
   const double l0 = variant == CeinmsForceVariant::legacy2013 ? ceinmsOptimalFibreLength(p, a) : p.optimalFibreLength;
-  const double h = l0 * std::sin(p.pennationAngle);
+  const double h = l0 * std::sin(p.pennationAngleAtOptimal);
   const double along = lmt - p.tendonSlackLength;
   return std::sqrt(h * h + along * along);
 }
@@ -120,13 +120,13 @@ CeinmsFibreForce ceinmsFibreForce(const CeinmsCurves& c, const CeinmsMtuParamete
   if (variant == CeinmsForceVariant::legacy2013) {
     normActive = normPassive = lm / l0a;
     f.normFibreVelocity = 0.002 * vm / l0a;
-    f.pennation = ceinmsPennation(l0a, p.pennationAngle, lm);
+    f.pennation = ceinmsPennation(l0a, p.pennationAngleAtOptimal, lm);
   } else {
     normActive = lm / l0a;
     normPassive = lm / p.optimalFibreLength;
     f.normFibreVelocity = std::clamp(vm / p.optimalFibreLength, -p.maxContractionVelocity, p.maxContractionVelocity) /
                           p.maxContractionVelocity;
-    f.pennation = ceinmsPennation(p.optimalFibreLength, p.pennationAngle, lm);
+    f.pennation = ceinmsPennation(p.optimalFibreLength, p.pennationAngleAtOptimal, lm);
   }
   f.normFibreLength = normActive;
   f.activeForceLength = c.activeForceLength.value(normActive);
@@ -139,7 +139,7 @@ CeinmsFibreForce ceinmsFibreForce(const CeinmsCurves& c, const CeinmsMtuParamete
 }
 
 double ceinmsTendonForce(const CeinmsCurves& c, const CeinmsMtuParameters& p, double lmt, double lm) {
-  const double phi = ceinmsPennation(p.optimalFibreLength, p.pennationAngle, lm);
+  const double phi = ceinmsPennation(p.optimalFibreLength, p.pennationAngleAtOptimal, lm);
   const double lt = lmt - lm * std::cos(phi);
   const double strain = (lt - p.tendonSlackLength) / p.tendonSlackLength;
   return p.strengthCoefficient * p.maxIsometricForce * c.tendonForceStrain.value(strain);

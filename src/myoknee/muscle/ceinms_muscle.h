@@ -6,6 +6,8 @@
 // Curves are built once; per-frame functions do not allocate.
 #pragma once
 
+#include "myoknee/model/muscle_parameters.h"
+
 #include <vector>
 
 namespace myoknee::muscle {
@@ -35,14 +37,12 @@ struct CeinmsCurves {
   static CeinmsCurves defaults();
 };
 
-/// Parameters of one MTU (subject file names in the comments).
-struct CeinmsMtuParameters {
-  double optimalFibreLength = 0;      ///< optimalFibreLength l0 [m]
-  double pennationAngle = 0;          ///< pennationAngle at l0, φ0 [rad]
-  double tendonSlackLength = 0;       ///< tendonSlackLength lts [m]
-  double maxIsometricForce = 0;       ///< maxIsometricForce F0 [N]
+/// Parameters of one MTU (subject file names in the comments): the Hill parameters, as CEINMS
+/// names them optimalFibreLength l0 [m], pennationAngle φ0 at l0 [rad] (pennationAngleAtOptimal
+/// here), tendonSlackLength lts [m], maxIsometricForce F0 [N] and maxContractionVelocity vmax
+/// [l0/s], and CEINMS's own three.
+struct CeinmsMtuParameters : model::MuscleParameters {
   double strengthCoefficient = 1;     ///< strengthCoefficient s
-  double maxContractionVelocity = 10; ///< maxContractionVelocity vmax [l0/s]
   double damping = 0.1;               ///< damping dm (of the normalised velocity)
   double percentageChange = 0.15;     ///< percentageChange γ of l0 with activation
 };

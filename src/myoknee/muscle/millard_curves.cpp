@@ -25,11 +25,6 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw InputError(inputMessage("", "", what));
 }
 
-double get(const std::map<std::string, double>& m, const std::string& key, double fallback) {
-  const auto it = m.find(key);
-  return it == m.end() ? fallback : it->second;
-}
-
 }  // namespace
 
 void BezierCurve::addCorner(double x0, double y0, double dydx0, double x1, double y1, double dydx1, double c) {
@@ -84,8 +79,8 @@ CurveValue BezierCurve::evaluate(double x) const {
 }
 
 BezierCurve buildActiveForceLengthCurve(const ActiveForceLengthParams& p) {
-  const double x0 = p.minNormActiveFiberLength, x1 = p.transitionNormFiberLength, x2 = 1.0,
-               x3 = p.maxNormActiveFiberLength, ylow = p.minimumValue, dydx = p.shallowAscendingSlope;
+  const double x0 = p.minNormActiveFibreLength, x1 = p.transitionNormFibreLength, x2 = 1.0,
+               x3 = p.maxNormActiveFibreLength, ylow = p.minimumValue, dydx = p.shallowAscendingSlope;
   const double rootEps = std::sqrt(2.220446049250313e-16);
   require(x0 >= 0 && x1 > x0 + rootEps && x2 > x1 + rootEps && x3 > x2 + rootEps,
           "ActiveForceLengthCurve: 0 <= min_norm_active_fiber_length < transition_norm_fiber_length < 1 < max_norm_active_fiber_length is required");
@@ -138,7 +133,7 @@ BezierCurve buildForceVelocityCurve(const ForceVelocityParams& p) {
   return k;
 }
 
-BezierCurve buildFiberForceLengthCurve(const FiberForceLengthParams& p) {
+BezierCurve buildFiberForceLengthCurve(const FibreForceLengthParams& p) {
   const double e0 = p.strainAtZeroForce, e1 = p.strainAtOneNormForce;
   require(e1 > e0, "FiberForceLengthCurve: strain_at_one_norm_force must exceed strain_at_zero_force");
   const bool kLowSet = p.stiffnessAtLowForce >= 0, kIsoSet = p.stiffnessAtOneNormForce >= 0, cSet = p.curviness >= 0;
@@ -187,40 +182,10 @@ BezierCurve buildTendonForceLengthCurve(const TendonForceLengthParams& p) {
   return k;
 }
 
-MillardCurves buildMillardCurves(const std::map<std::string, double>& m, const std::string& muscle) {
+MillardCurves buildMillardCurves(const MillardCurveParameters& p, const std::string& muscle) {
   try {
-    ActiveForceLengthParams a;
-    const std::string A = "ActiveForceLengthCurve/";
-    a.minNormActiveFiberLength = get(m, A + "min_norm_active_fiber_length", a.minNormActiveFiberLength);
-    a.transitionNormFiberLength = get(m, A + "transition_norm_fiber_length", a.transitionNormFiberLength);
-    a.maxNormActiveFiberLength = get(m, A + "max_norm_active_fiber_length", a.maxNormActiveFiberLength);
-    a.shallowAscendingSlope = get(m, A + "shallow_ascending_slope", a.shallowAscendingSlope);
-    a.minimumValue = get(m, A + "minimum_value", a.minimumValue);
-    ForceVelocityParams v;
-    const std::string V = "ForceVelocityCurve/";
-    v.concentricSlopeAtVmax = get(m, V + "concentric_slope_at_vmax", v.concentricSlopeAtVmax);
-    v.concentricSlopeNearVmax = get(m, V + "concentric_slope_near_vmax", v.concentricSlopeNearVmax);
-    v.isometricSlope = get(m, V + "isometric_slope", v.isometricSlope);
-    v.eccentricSlopeAtVmax = get(m, V + "eccentric_slope_at_vmax", v.eccentricSlopeAtVmax);
-    v.eccentricSlopeNearVmax = get(m, V + "eccentric_slope_near_vmax", v.eccentricSlopeNearVmax);
-    v.maxEccentricVelocityForceMultiplier = get(m, V + "max_eccentric_velocity_force_multiplier", v.maxEccentricVelocityForceMultiplier);
-    v.concentricCurviness = get(m, V + "concentric_curviness", v.concentricCurviness);
-    v.eccentricCurviness = get(m, V + "eccentric_curviness", v.eccentricCurviness);
-    FiberForceLengthParams f;
-    const std::string F = "FiberForceLengthCurve/";
-    f.strainAtZeroForce = get(m, F + "strain_at_zero_force", f.strainAtZeroForce);
-    f.strainAtOneNormForce = get(m, F + "strain_at_one_norm_force", f.strainAtOneNormForce);
-    f.stiffnessAtLowForce = get(m, F + "stiffness_at_low_force", f.stiffnessAtLowForce);
-    f.stiffnessAtOneNormForce = get(m, F + "stiffness_at_one_norm_force", f.stiffnessAtOneNormForce);
-    f.curviness = get(m, F + "curviness", f.curviness);
-    TendonForceLengthParams t;
-    const std::string T = "TendonForceLengthCurve/";
-    t.strainAtOneNormForce = get(m, T + "strain_at_one_norm_force", t.strainAtOneNormForce);
-    t.stiffnessAtOneNormForce = get(m, T + "stiffness_at_one_norm_force", t.stiffnessAtOneNormForce);
-    t.normForceAtToeEnd = get(m, T + "norm_force_at_toe_end", t.normForceAtToeEnd);
-    t.curviness = get(m, T + "curviness", t.curviness);
-    return {buildActiveForceLengthCurve(a), buildForceVelocityCurve(v), buildFiberForceLengthCurve(f),
-            buildTendonForceLengthCurve(t)};
+    return {buildActiveForceLengthCurve(p.activeForceLength), buildForceVelocityCurve(p.forceVelocity),
+            buildFiberForceLengthCurve(p.fibreForceLength), buildTendonForceLengthCurve(p.tendonForceLength)};
   } catch (const InputError& e) {
     if (muscle.empty()) throw;
     throw InputError(inputMessage("", "muscle " + muscle, e.what()));

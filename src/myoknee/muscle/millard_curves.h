@@ -7,7 +7,8 @@
 // The curves are built once from the parameters; evaluation does not allocate.
 #pragma once
 
-#include <map>
+#include "myoknee/model/muscle_parameters.h"
+
 #include <string>
 
 namespace myoknee::muscle {
@@ -49,33 +50,17 @@ class BezierCurve {
   double x0_ = 0, y0_ = 0, dydx0_ = 0, x1_ = 0, y1_ = 0, dydx1_ = 0;
 };
 
-/// ActiveForceLengthCurve (OpenSim 4 defaults). Curviness is fixed at 1 by OpenSim.
-struct ActiveForceLengthParams {
-  double minNormActiveFiberLength = 0.47, transitionNormFiberLength = 0.73, maxNormActiveFiberLength = 1.8;
-  double shallowAscendingSlope = 0.8, minimumValue = 0.1;
-};
-/// ForceVelocityCurve (OpenSim 4 defaults); x = normalised fibre velocity (> 0 lengthening).
-struct ForceVelocityParams {
-  double concentricSlopeAtVmax = 0, concentricSlopeNearVmax = 0.25, isometricSlope = 5;
-  double eccentricSlopeAtVmax = 0, eccentricSlopeNearVmax = 0.15, maxEccentricVelocityForceMultiplier = 1.4;
-  double concentricCurviness = 0.6, eccentricCurviness = 0.9;
-};
-/// FiberForceLengthCurve; the optional stiffnesses and curviness default (all three unset) to
-/// kIso = 2/(e1 − e0), kLow = 0.2, curviness 0.75, as OpenSim 4 does. Negative = unset.
-struct FiberForceLengthParams {
-  double strainAtZeroForce = 0, strainAtOneNormForce = 0.7;
-  double stiffnessAtLowForce = -1, stiffnessAtOneNormForce = -1, curviness = -1;
-};
-/// TendonForceLengthCurve; unset optionals default to kIso = 1.375/e0, fToe = 2/3, curviness 0.5.
-struct TendonForceLengthParams {
-  double strainAtOneNormForce = 0.049;
-  double stiffnessAtOneNormForce = -1, normForceAtToeEnd = -1, curviness = -1;
-};
+/// The curves' parameters are the model's (model/muscle_parameters.h, OpenSim 4 defaults).
+using model::ActiveForceLengthParams;
+using model::FibreForceLengthParams;
+using model::ForceVelocityParams;
+using model::MillardCurveParameters;
+using model::TendonForceLengthParams;
 
 /// Builders (throw InputError when the parameters violate OpenSim's constraints).
 BezierCurve buildActiveForceLengthCurve(const ActiveForceLengthParams& p);
 BezierCurve buildForceVelocityCurve(const ForceVelocityParams& p);
-BezierCurve buildFiberForceLengthCurve(const FiberForceLengthParams& p);
+BezierCurve buildFiberForceLengthCurve(const FibreForceLengthParams& p);
 BezierCurve buildTendonForceLengthCurve(const TendonForceLengthParams& p);
 
 /// The four curves of one Millard2012EquilibriumMuscle.
@@ -83,9 +68,7 @@ struct MillardCurves {
   BezierCurve activeForceLength, forceVelocity, fiberForceLength, tendonForceLength;
 };
 
-/// The curves from a MuscleSpec::properties map ("ActiveForceLengthCurve/min_norm_active_fiber_length",
-/// "ForceVelocityCurve/concentric_curviness", ...); absent properties take OpenSim's defaults.
-/// `muscle` names the muscle in error messages.
-MillardCurves buildMillardCurves(const std::map<std::string, double>& properties, const std::string& muscle = "");
+/// The four curves from a muscle's curve parameters. `muscle` names the muscle in error messages.
+MillardCurves buildMillardCurves(const MillardCurveParameters& parameters, const std::string& muscle = "");
 
 }  // namespace myoknee::muscle

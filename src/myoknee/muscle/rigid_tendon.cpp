@@ -7,19 +7,11 @@
 
 namespace myoknee::muscle {
 
-RigidTendonMuscle rigidTendonMuscle(const model::Muscle& m) {
-  RigidTendonMuscle p;
-  p.maxIsometricForce = m.maxIsometricForce;
-  p.optimalFiberLength = m.optimalFiberLength;
-  p.tendonSlackLength = m.tendonSlackLength;
-  p.pennationAngleAtOptimal = m.pennationAngleAtOptimal;
-  p.maxContractionVelocity = m.maxContractionVelocity;
-  return p;
-}
+RigidTendonMuscle rigidTendonMuscle(const model::Muscle& m) { return {m.parameters}; }
 
 RigidTendonState rigidTendonState(const MillardCurves& c, const RigidTendonMuscle& m, double lmt, double vmt) {
   RigidTendonState s;
-  const double lopt = m.optimalFiberLength;
+  const double lopt = m.optimalFibreLength;
   const double h = lopt * std::sin(m.pennationAngleAtOptimal);
   const double minLength = std::max(0.01 * lopt, h / std::sin(m.maximumPennationAngle));
   const double along = lmt - m.tendonSlackLength;

@@ -12,6 +12,7 @@
 // That force is activeForcePerActivation / cos α here.
 #pragma once
 
+#include "myoknee/model/muscle_parameters.h"
 #include "myoknee/muscle/millard_curves.h"
 
 namespace myoknee::model {
@@ -20,17 +21,12 @@ struct Muscle;
 
 namespace myoknee::muscle {
 
-/// Parameters of one muscle (OpenSim names in the comments).
-struct RigidTendonMuscle {
-  double maxIsometricForce = 0;         ///< max_isometric_force [N]
-  double optimalFiberLength = 0;        ///< optimal_fiber_length [m]
-  double tendonSlackLength = 0;         ///< tendon_slack_length [m]
-  double pennationAngleAtOptimal = 0;   ///< pennation_angle_at_optimal [rad]
-  double maxContractionVelocity = 10;   ///< max_contraction_velocity [lopt/s]
+/// Parameters of one muscle: its Hill parameters and the cap on its pennation.
+struct RigidTendonMuscle : model::MuscleParameters {
   double maximumPennationAngle = 1.4706289056333368;  ///< acos(0.1), OpenSim's default cap [rad]
 };
 
-/// The parameters of a compiled model muscle (its Millard2012 properties, SI units).
+/// The parameters of a compiled model muscle (its Hill parameters, OpenSim's default cap).
 RigidTendonMuscle rigidTendonMuscle(const model::Muscle& m);
 
 /// Fibre state and forces for one frame.

@@ -32,10 +32,10 @@ std::vector<double> muscleWeights(const model::Model& model, bool volumeWeighted
   double sum = 0;
   int count = 0;
   for (const model::Muscle& mu : muscles)
-    if (mu.appliesForce) sum += mu.maxIsometricForce * mu.optimalFiberLength, ++count;
+    if (mu.appliesForce) sum += mu.parameters.maxIsometricForce * mu.parameters.optimalFibreLength, ++count;
   const double mean = count > 0 ? sum / count : 1.0;
   for (size_t j = 0; j < muscles.size(); ++j)
-    if (muscles[j].appliesForce && mean > 0) w[j] = muscles[j].maxIsometricForce * muscles[j].optimalFiberLength / mean;
+    if (muscles[j].appliesForce && mean > 0) w[j] = muscles[j].parameters.maxIsometricForce * muscles[j].parameters.optimalFibreLength / mean;
   return w;
 }
 
@@ -85,7 +85,7 @@ struct MuscleForces {
 MuscleForces makeMuscleForces(const model::Model& model) {
   MuscleForces m;
   for (const model::Muscle& mu : model.muscles()) {
-    m.curves.push_back(muscle::buildMillardCurves(mu.properties, mu.name));
+    m.curves.push_back(muscle::buildMillardCurves(mu.curveParameters, mu.name));
     m.params.push_back(muscle::rigidTendonMuscle(mu));
   }
   m.active.resize(static_cast<Eigen::Index>(model.muscles().size()));
