@@ -49,8 +49,8 @@ TEST(MillardCurves, DefaultAnchors) {
   std::printf("Millard anchors: fL(1) = %.15g, fL(0.47) = %.15g, fL(1.8) = %.15g, fV(0) = %.15g, fV(-1) = %.15g, fV(1) = %.15g, "
               "fPE(1) = %.3g, fPE(1.7) = %.15g, fT(1) = %.3g, fT(1.049) = %.15g\n",
               c.activeForceLength.value(1), c.activeForceLength.value(0.47), c.activeForceLength.value(1.8),
-              c.forceVelocity.value(0), c.forceVelocity.value(-1), c.forceVelocity.value(1), c.fiberForceLength.value(1),
-              c.fiberForceLength.value(1.7), c.tendonForceLength.value(1), c.tendonForceLength.value(1 + eT));
+              c.forceVelocity.value(0), c.forceVelocity.value(-1), c.forceVelocity.value(1), c.fibreForceLength.value(1),
+              c.fibreForceLength.value(1.7), c.tendonForceLength.value(1), c.tendonForceLength.value(1 + eT));
   EXPECT_NEAR(c.activeForceLength.value(1), 1, 1e-12);
   EXPECT_NEAR(c.activeForceLength.derivative(1), 0, 1e-10);
   EXPECT_NEAR(c.activeForceLength.value(0.47), 0.1, 1e-12);
@@ -61,20 +61,20 @@ TEST(MillardCurves, DefaultAnchors) {
   EXPECT_NEAR(c.forceVelocity.value(-1), 0, 1e-12);
   EXPECT_NEAR(c.forceVelocity.value(1), 1.4, 1e-12);
   EXPECT_NEAR(c.forceVelocity.value(-1.5), 0, 1e-15);
-  EXPECT_NEAR(c.fiberForceLength.value(1), 0, 1e-15);
-  EXPECT_NEAR(c.fiberForceLength.value(1.7), 1, 1e-12);
-  EXPECT_NEAR(c.fiberForceLength.derivative(1.7), 2 / 0.7, 1e-9);
+  EXPECT_NEAR(c.fibreForceLength.value(1), 0, 1e-15);
+  EXPECT_NEAR(c.fibreForceLength.value(1.7), 1, 1e-12);
+  EXPECT_NEAR(c.fibreForceLength.derivative(1.7), 2 / 0.7, 1e-9);
   EXPECT_NEAR(c.tendonForceLength.value(1), 0, 1e-15);
   EXPECT_NEAR(c.tendonForceLength.value(1 + eT), 1, 1e-12);
   EXPECT_NEAR(c.tendonForceLength.derivative(1 + eT), 1.375 / eT, 1e-8);
   // Beyond the Bezier range the curves continue linearly with the end slopes.
-  EXPECT_NEAR(c.fiberForceLength.value(1.8), 1 + 0.1 * 2 / 0.7, 1e-12);
+  EXPECT_NEAR(c.fibreForceLength.value(1.8), 1 + 0.1 * 2 / 0.7, 1e-12);
   EXPECT_NEAR(c.tendonForceLength.value(1.06), 1 + 0.011 * 1.375 / eT, 1e-10);
 }
 
 TEST(MillardCurves, SegmentJoinsAreC1) {
   const auto& c = defaults();
-  const BezierCurve* curves[] = {&c.activeForceLength, &c.forceVelocity, &c.fiberForceLength, &c.tendonForceLength};
+  const BezierCurve* curves[] = {&c.activeForceLength, &c.forceVelocity, &c.fibreForceLength, &c.tendonForceLength};
   double worstV = 0, worstS = 0;
   for (const auto* k : curves) {
     double dv, ds;
@@ -99,7 +99,7 @@ TEST(MillardCurves, MonotoneWhereTheyShouldBe) {
     return true;
   };
   EXPECT_TRUE(nondecreasing(c.forceVelocity, -1.2, 1.2));
-  EXPECT_TRUE(nondecreasing(c.fiberForceLength, 0.9, 1.9));
+  EXPECT_TRUE(nondecreasing(c.fibreForceLength, 0.9, 1.9));
   EXPECT_TRUE(nondecreasing(c.tendonForceLength, 0.99, 1.08));
   EXPECT_TRUE(nondecreasing(c.activeForceLength, 0.4, 1.0));
   EXPECT_FALSE(nondecreasing(c.activeForceLength, 1.0, 1.9));
@@ -108,7 +108,7 @@ TEST(MillardCurves, MonotoneWhereTheyShouldBe) {
 TEST(MillardCurves, DerivativesMatchFiniteDifferences) {
   const auto& c = defaults();
   const double e = std::max({maxDerivativeError(c.activeForceLength, 0.3, 1.9), maxDerivativeError(c.forceVelocity, -1.1, 1.1),
-                             maxDerivativeError(c.fiberForceLength, 0.95, 1.8),
+                             maxDerivativeError(c.fibreForceLength, 0.95, 1.8),
                              maxDerivativeError(c.tendonForceLength, 0.995, 1.06)});
   std::printf("Millard curves: max relative derivative error vs central differences: %.3g\n", e);
   EXPECT_LT(e, 1e-5);  // h·f'' at the second-derivative jumps where the curves meet their linear extensions

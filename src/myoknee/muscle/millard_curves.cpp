@@ -133,7 +133,7 @@ BezierCurve buildForceVelocityCurve(const ForceVelocityParams& p) {
   return k;
 }
 
-BezierCurve buildFiberForceLengthCurve(const FibreForceLengthParams& p) {
+BezierCurve buildFibreForceLengthCurve(const FibreForceLengthParams& p) {
   const double e0 = p.strainAtZeroForce, e1 = p.strainAtOneNormForce;
   require(e1 > e0, "FiberForceLengthCurve: strain_at_one_norm_force must exceed strain_at_zero_force");
   const bool kLowSet = p.stiffnessAtLowForce >= 0, kIsoSet = p.stiffnessAtOneNormForce >= 0, cSet = p.curviness >= 0;
@@ -185,7 +185,7 @@ BezierCurve buildTendonForceLengthCurve(const TendonForceLengthParams& p) {
 MillardCurves buildMillardCurves(const MillardCurveParameters& p, const std::string& muscle) {
   try {
     return {buildActiveForceLengthCurve(p.activeForceLength), buildForceVelocityCurve(p.forceVelocity),
-            buildFiberForceLengthCurve(p.fibreForceLength), buildTendonForceLengthCurve(p.tendonForceLength)};
+            buildFibreForceLengthCurve(p.fibreForceLength), buildTendonForceLengthCurve(p.tendonForceLength)};
   } catch (const InputError& e) {
     if (muscle.empty()) throw;
     throw InputError(inputMessage("", "muscle " + muscle, e.what()));

@@ -60,12 +60,12 @@ using model::TendonForceLengthParams;
 /// Builders (throw InputError when the parameters violate OpenSim's constraints).
 BezierCurve buildActiveForceLengthCurve(const ActiveForceLengthParams& p);
 BezierCurve buildForceVelocityCurve(const ForceVelocityParams& p);
-BezierCurve buildFiberForceLengthCurve(const FibreForceLengthParams& p);
+BezierCurve buildFibreForceLengthCurve(const FibreForceLengthParams& p);
 BezierCurve buildTendonForceLengthCurve(const TendonForceLengthParams& p);
 
 /// The four curves of one Millard2012EquilibriumMuscle.
 struct MillardCurves {
-  BezierCurve activeForceLength, forceVelocity, fiberForceLength, tendonForceLength;
+  BezierCurve activeForceLength, forceVelocity, fibreForceLength, tendonForceLength;
 };
 
 /// The four curves from a muscle's curve parameters. `muscle` names the muscle in error messages.

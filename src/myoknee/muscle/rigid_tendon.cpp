@@ -26,15 +26,15 @@ RigidTendonState rigidTendonState(const MillardCurves& c, const RigidTendonMuscl
     cosA = along / lm;
     vm = vmt * cosA;
   }
-  s.fiberLength = lm;
-  s.normFiberLength = lm / lopt;
+  s.fibreLength = lm;
+  s.normFibreLength = lm / lopt;
   s.cosPennation = cosA;
   s.pennationAngle = std::acos(std::clamp(cosA, -1.0, 1.0));
-  s.fiberVelocity = vm;
-  s.normFiberVelocity = vm / (lopt * m.maxContractionVelocity);
-  s.activeForceLength = c.activeForceLength.value(s.normFiberLength);
-  s.forceVelocity = c.forceVelocity.value(s.normFiberVelocity);
-  s.passiveForceLength = c.fiberForceLength.value(s.normFiberLength);
+  s.fibreVelocity = vm;
+  s.normFibreVelocity = vm / (lopt * m.maxContractionVelocity);
+  s.activeForceLength = c.activeForceLength.value(s.normFibreLength);
+  s.forceVelocity = c.forceVelocity.value(s.normFibreVelocity);
+  s.passiveForceLength = c.fibreForceLength.value(s.normFibreLength);
   s.activeForcePerActivation = m.maxIsometricForce * s.activeForceLength * s.forceVelocity * cosA;
   s.passiveForce = m.maxIsometricForce * s.passiveForceLength * cosA;
   return s;

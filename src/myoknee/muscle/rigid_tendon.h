@@ -31,9 +31,9 @@ RigidTendonMuscle rigidTendonMuscle(const model::Muscle& m);
 
 /// Fibre state and forces for one frame.
 struct RigidTendonState {
-  double fiberLength = 0, normFiberLength = 0;      ///< lM [m], lM/lopt
+  double fibreLength = 0, normFibreLength = 0;      ///< lM [m], lM/lopt
   double pennationAngle = 0, cosPennation = 1;      ///< α [rad]
-  double fiberVelocity = 0, normFiberVelocity = 0;  ///< vM [m/s] (> 0 lengthening), vM/(lopt·vmax)
+  double fibreVelocity = 0, normFibreVelocity = 0;  ///< vM [m/s] (> 0 lengthening), vM/(lopt·vmax)
   double activeForceLength = 0, forceVelocity = 0, passiveForceLength = 0;  ///< fL, fV, fPE
   double activeForcePerActivation = 0;  ///< Fmax·fL·fV·cos α [N]: F = a · this
   double passiveForce = 0;              ///< Fmax·fPE·cos α [N]
