@@ -193,8 +193,8 @@ TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
   }
   model::Data data(*d.model);
   double maxV = 0;
-  for (int j : r.muscles) maxV = std::max(maxV, d.model->muscles()[static_cast<size_t>(j)].maxIsometricForce *
-                                                    d.model->muscles()[static_cast<size_t>(j)].optimalFiberLength);
+  for (int j : r.muscles) maxV = std::max(maxV, d.model->muscles()[static_cast<size_t>(j)].parameters.maxIsometricForce *
+                                                    d.model->muscles()[static_cast<size_t>(j)].parameters.optimalFibreLength);
   int lower = 0;
   for (size_t f = 0; f < r.time.size(); ++f) {
     const Eigen::Index fi = static_cast<Eigen::Index>(f);
@@ -203,7 +203,7 @@ TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
       const bool isMuscle = j < r.muscles.size();
       const model::Muscle* mu = isMuscle ? &d.model->muscles()[static_cast<size_t>(r.muscles[j])] : nullptr;
       const std::string name = isMuscle ? mu->name : d.model->actuators()[static_cast<size_t>(r.reserves[j - r.muscles.size()])].name;
-      const double w = isMuscle ? mu->maxIsometricForce * mu->optimalFiberLength / maxV : 1000.0;
+      const double w = isMuscle ? mu->parameters.maxIsometricForce * mu->parameters.optimalFibreLength / maxV : 1000.0;
       const double a = r.activation(fi, static_cast<Eigen::Index>(j)), b = refAct.data(fi, refAct.requireColumn("/forceset/" + name));
       objective[0] += w * a * a;
       objective[1] += w * b * b;

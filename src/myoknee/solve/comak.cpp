@@ -110,13 +110,13 @@ Problem buildProblem(const model::Model& model, const mechanics::Trial& trial, c
     const model::Muscle& mu = model.muscles()[j];
     if (!mu.appliesForce) continue;
     p.muscles.push_back(static_cast<int>(j));
-    maxVolume = std::max(maxVolume, mu.maxIsometricForce * mu.optimalFiberLength);
+    maxVolume = std::max(maxVolume, mu.parameters.maxIsometricForce * mu.parameters.optimalFibreLength);
   }
   p.volume.resize(p.nm());
   p.parameters.assign(p.muscles.size(), nullptr);
   for (int j = 0; j < p.nm(); ++j) {
     const model::Muscle& mu = model.muscles()[static_cast<size_t>(p.muscles[static_cast<size_t>(j)])];
-    p.volume[j] = (s.volumeWeighted && maxVolume > 0) ? mu.maxIsometricForce * mu.optimalFiberLength / maxVolume : 1.0;
+    p.volume[j] = (s.volumeWeighted && maxVolume > 0) ? mu.parameters.maxIsometricForce * mu.parameters.optimalFibreLength / maxVolume : 1.0;
   }
   for (const ComakMuscleParameters& mp : s.muscleParameters) {
     bool found = false;
@@ -267,7 +267,7 @@ void FrameSolver::evaluate(model::Data& data, const Eigen::VectorXd& z, Eigen::V
   for (int j = 0; j < p_.nm(); ++j) {
     const int mj = p_.muscles[static_cast<size_t>(j)];
     if (s_.muscleForce == ComakMuscleForce::MaxIsometric)
-      loads_.tension[mj] = z[j] * model_.muscles()[static_cast<size_t>(mj)].maxIsometricForce;
+      loads_.tension[mj] = z[j] * model_.muscles()[static_cast<size_t>(mj)].parameters.maxIsometricForce;
     else
       loads_.activation[mj] = z[j];
   }
@@ -288,7 +288,7 @@ void FrameSolver::calcMuscleColumns(model::Data& data) {
     const model::Muscle& mu = model_.muscles()[static_cast<size_t>(mj)];
     muscle::calcPathState(model_, data, mu.path, true, data.pathState);
     if (s_.muscleForce == ComakMuscleForce::MaxIsometric) {
-      perActivation_[j] = mu.maxIsometricForce;
+      perActivation_[j] = mu.parameters.maxIsometricForce;
       passive_[j] = 0;
     } else {
       const muscle::RigidTendonState st = muscle::rigidTendonState(ws_.curves[static_cast<size_t>(mj)],
@@ -522,7 +522,7 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
     mechanics::EquilibriumWorkspace ews(model, eo);
     mechanics::EquilibriumLoads sl;
     sl.tension = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
-    for (int j : p.muscles) sl.tension[j] = settings.settleActivation * model.muscles()[static_cast<size_t>(j)].maxIsometricForce;
+    for (int j : p.muscles) sl.tension[j] = settings.settleActivation * model.muscles()[static_cast<size_t>(j)].parameters.maxIsometricForce;
     out.settle = mechanics::solveKneeEquilibrium(model, data, sl, eo, ews);
     if (!out.settle.converged())
       out.warnings.push_back(fmt::format("the settle at the first frame did not converge ({}, residual {:.3g}): its last iterate "
