@@ -3,8 +3,10 @@
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/mechanics/equilibrium_residual.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/muscle/path.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/tissue/contact_stage.h"
 #include "myoknee/units.h"
@@ -305,4 +307,126 @@ TEST(Comak, EmgAssistedOnDmBouncyFollowsTheEmgAndMovesThePeaks) {
     EXPECT_NEAR(100 * (p1 / q1 - 1), achieved.at(name).first, 2.0) << name;
     EXPECT_NEAR(100 * (p2 / q2 - 1), achieved.at(name).second, 2.0) << name;
   }
+}
+
+// The linearisation each COMAK iteration's QP stands on, checked against full evaluations of the
+// residual R (the equations of motion on the primary + secondary rows, as the solver builds them:
+// mechanics::calcEquilibriumResidual, speeds q̇_s = Δq/Δt, the trial's loads) at a stance frame of
+// dm-bouncy. The muscle columns r_m·Fmax are exact (R is linear in the tensions); the secondary
+// columns ∂R/∂q_s (analytic contact stiffness + forward differences) predict a small step to
+// at least second order. In accelerations: ü = M_ff⁻¹ R, the quantity COMAK's tolerance is on.
+TEST(Comak, LinearisationPredictsTheFullEvaluation) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_IK.mot");
+  const DmBouncy d = loadDmBouncy();
+  const model::Model& m = *d.model;
+  std::vector<model::CoordinateId> secondary, rows;
+  for (const char* n : {"knee_add_r", "knee_rot_r", "knee_tx_r", "knee_ty_r", "knee_tz_r", "pf_flex_r", "pf_rot_r", "pf_tilt_r",
+                        "pf_tx_r", "pf_ty_r", "pf_tz_r"})
+    secondary.push_back(m.requireCoordinate(n, "test"));
+  for (const char* n : {"hip_flex_r", "hip_add_r", "hip_rot_r", "knee_flex_r", "ankle_flex_r"}) rows.push_back(m.requireCoordinate(n, "test"));
+  rows.insert(rows.end(), secondary.begin(), secondary.end());
+  const Eigen::Index nr = static_cast<Eigen::Index>(rows.size()), ns = static_cast<Eigen::Index>(secondary.size());
+
+  const int f = 20;  // 0.20 s, loaded stance
+  const double dt = d.trial.time[1] - d.trial.time[0];
+  model::Data data(m);
+  data.q = d.trial.q.row(f).transpose();
+  data.qdot = d.trial.qdot.row(f).transpose();
+  data.qddot = d.trial.qddot.row(f).transpose();
+  Eigen::VectorXd qPrev(ns);
+  for (Eigen::Index i = 0; i < ns; ++i) {
+    const int c = secondary[static_cast<size_t>(i)].value;
+    qPrev[i] = d.trial.q(f - 1, c);
+    data.qdot[c] = (data.q[c] - qPrev[i]) / dt;
+    data.qddot[c] = 0;
+  }
+  mechanics::ResidualWorkspace ws(m, secondary, rows);
+  mechanics::ResidualOptions opt = solve::ComakSettings{}.forces;
+  opt.speedPerPosition = 1 / dt;
+  mechanics::EquilibriumLoads loads;
+  loads.tension = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(m.muscles().size()), 0.0);
+  for (size_t j = 0; j < m.muscles().size(); ++j) loads.tension[static_cast<Eigen::Index>(j)] = 0.05 * m.muscles()[j].parameters.maxIsometricForce;
+  const model::Data base = data;
+  // Evaluates R at secondary coordinates q0 + dq (speeds following) and the given tensions.
+  const auto evaluate = [&](const Eigen::VectorXd& dq, Eigen::VectorXd& R) {
+    data = base;
+    for (Eigen::Index i = 0; i < ns; ++i) {
+      const int c = secondary[static_cast<size_t>(i)].value;
+      data.q[c] += dq[i];
+      data.qdot[c] = (data.q[c] - qPrev[i]) / dt;
+    }
+    mechanics::calcPositionKinematics(m, data);
+    loads.external.clear();
+    d.loads->calcLoads(m, data, d.trial.time[f], loads.external);
+    mechanics::calcEquilibriumResidual(m, data, loads, opt, ws, R, true);
+  };
+  Eigen::VectorXd R0(nr), R1(nr);
+  Eigen::MatrixXd J(nr, ns);
+  evaluate(Eigen::VectorXd::Zero(ns), R0);
+  mechanics::calcEquilibriumJacobian(m, data, loads, opt, ws, R0, J, true);
+  // M_ff at the frame, for accelerations.
+  SimTK::Matrix M;
+  m.matter().calcM(data.state, M);
+  Eigen::MatrixXd Mff(nr, nr);
+  for (Eigen::Index i = 0; i < nr; ++i)
+    for (Eigen::Index k = 0; k < nr; ++k) Mff(i, k) = M(static_cast<int>(m.coordinate(rows[static_cast<size_t>(i)]).q), static_cast<int>(m.coordinate(rows[static_cast<size_t>(k)]).q));
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Mff);
+
+  // Muscle columns: moment arm × Fmax per unit activation, against R after raising one muscle's
+  // activation by 0.1 (its tension by 0.1·Fmax), for every muscle that spans a row.
+  double worstMuscle = 0, largestColumn = 0;
+  int checked = 0;
+  Eigen::VectorXd arms(m.numCoordinates()), column(nr);
+  for (size_t j = 0; j < m.muscles().size(); ++j) {
+    const model::Muscle& mu = m.muscles()[j];
+    data = base;
+    mechanics::calcVelocityKinematics(m, data);
+    muscle::calcPathState(m, data, mu.path, true, data.pathState);
+    muscle::calcMomentArms(m, data, mu.path, data.pathState, arms);
+    for (Eigen::Index i = 0; i < nr; ++i) column[i] = arms[rows[static_cast<size_t>(i)].value] * mu.parameters.maxIsometricForce;
+    if (column.cwiseAbs().maxCoeff() == 0) continue;
+    const double t0 = loads.tension[static_cast<Eigen::Index>(j)];
+    loads.tension[static_cast<Eigen::Index>(j)] = t0 + 0.1 * mu.parameters.maxIsometricForce;
+    evaluate(Eigen::VectorXd::Zero(ns), R1);
+    loads.tension[static_cast<Eigen::Index>(j)] = t0;
+    const Eigen::VectorXd predicted = lu.solve(R0 + 0.1 * column), full = lu.solve(R1);
+    worstMuscle = std::max(worstMuscle, (predicted - full).cwiseAbs().maxCoeff());
+    largestColumn = std::max(largestColumn, lu.solve(0.1 * column).cwiseAbs().maxCoeff());
+    ++checked;
+  }
+  std::printf("muscle columns: %d muscles, worst |ü predicted − ü evaluated| %.3g (largest change %.3g) rad/s² or m/s²\n", checked,
+              worstMuscle, largestColumn);
+  MYOKNEE_FIGURE("muscle_columns_checked", checked);
+  MYOKNEE_FIGURE("muscle_column_worst_udot_error", worstMuscle);
+  MYOKNEE_FIGURE("muscle_column_largest_udot_change", largestColumn);
+  EXPECT_GE(checked, 40);
+  EXPECT_LT(worstMuscle, 1e-14 * largestColumn);  // round-off (1.3e-16 relative)
+
+  // Secondary columns: a step along a fixed direction (1e-4 rad and 1e-5 m per coordinate,
+  // alternating signs), and half of it: the prediction error falls at least quadratically.
+  Eigen::VectorXd dir(ns);
+  for (Eigen::Index i = 0; i < ns; ++i) {
+    const bool translational = m.coordinate(secondary[static_cast<size_t>(i)]).motionType == model::MotionType::Translational;
+    dir[i] = (i % 2 ? -1.0 : 1.0) * (translational ? 1e-5 : 1e-4) * (1 + 0.1 * static_cast<double>(i));
+  }
+  double err[2], change[2];
+  for (int h = 0; h < 2; ++h) {
+    const Eigen::VectorXd dq = dir * (h == 0 ? 1.0 : 0.5);
+    evaluate(dq, R1);
+    const Eigen::VectorXd predicted = lu.solve(R0 + J * dq), full = lu.solve(R1);
+    err[h] = (predicted - full).cwiseAbs().maxCoeff();
+    change[h] = (full - lu.solve(R0)).cwiseAbs().maxCoeff();
+  }
+  const double ratio = err[0] / err[1];
+  std::printf("secondary columns: step 1: |ü error| %.3g of a change %.3g; half step: %.3g of %.3g; ratio %.2f\n", err[0], change[0],
+              err[1], change[1], ratio);
+  MYOKNEE_FIGURE("secondary_column_relative_error", err[0] / change[0]);
+  MYOKNEE_FIGURE("secondary_column_relative_error_half_step", err[1] / change[1]);
+  MYOKNEE_FIGURE("secondary_column_error_ratio", ratio);
+  // Printed 1.7e-3 and 3.3e-4: at least second order (the ratio is 10, above 4, because the contact
+  // part is exact for fixed hit triangles and the rest is a forward difference of step 1e-6).
+  EXPECT_LT(err[0] / change[0], 2.5e-3);
+  EXPECT_LT(err[1] / change[1], 5e-4);
+  EXPECT_GT(ratio, 3.5);
 }
