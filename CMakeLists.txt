@@ -73,6 +73,13 @@ if(MYOKNEE_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures/check_validation_figures.py
                    ${CMAKE_CURRENT_SOURCE_DIR}/docs/validation.md ${CMAKE_CURRENT_BINARY_DIR}/figures)
   set_tests_properties(ValidationFiguresMatchTheDocs PROPERTIES FIXTURES_REQUIRED validation_figures SKIP_RETURN_CODE 77)
+  # myoknee stats against statsmodels' AnovaRM and scipy's ttest_rel on one score table (its
+  # figures go with the others'; skipped, exit 77, without statsmodels outside CI).
+  add_test(NAME StatsmodelsAgreement
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures/statsmodels_agreement.py
+                   $<TARGET_FILE:myoknee_cli> ${CMAKE_CURRENT_BINARY_DIR}/test-tmp/statsmodels ${CMAKE_CURRENT_BINARY_DIR}/figures)
+  set_tests_properties(StatsmodelsAgreement PROPERTIES SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED validation_figures_reset FIXTURES_SETUP validation_figures)
   # Under CI a reference test whose data is missing fails instead of skipping (tests/shared_data.h).
   add_test(NAME CiFailsWhenSharedDataIsMissing
            COMMAND myoknee_tests --gtest_filter=InverseDynamicsTrial.JamWalkingReproducesOpenSim)

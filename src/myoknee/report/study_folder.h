@@ -1,0 +1,49 @@
+// The files of a study's output folder that the report reads (the layout `myoknee study` writes):
+//
+//   STUDY_OUT/scores.csv                                   the tidy score table (io/score_table.h)
+//   STUDY_OUT/<subject>/<trial>/<variant>/<quantity>_estimate.sto   quantity ∈ contact_force,
+//   STUDY_OUT/<subject>/<trial>/<variant>/<quantity>_reference.sto  excitation, moment; one
+//                                         column per item (muscle, coordinate, total|medial|lateral)
+//   STUDY_OUT/<subject>/<trial>/<variant>/convergence.sto  per frame: status (0 converged, else
+//                                         the solver's failure code), iterations
+//   STUDY_OUT/*.xml|*.toml|*.txt|*.json, <variant>/settings.*   settings and versions, shown as
+//                                         they are
+//
+// A series pair is taken when both files exist; a missing reference (e.g. no in vivo data for a
+// trial) leaves the estimate out of the comparison figures, and is listed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace myoknee::report {
+
+struct RunId {
+  std::string subject, trial, variant;
+  std::string name() const { return subject + "/" + trial + "/" + variant; }
+};
+
+struct SeriesFiles {
+  RunId run;
+  std::string quantity;
+  std::string estimate, reference;  ///< paths; reference empty when absent
+};
+
+struct ConvergenceFile {
+  RunId run;
+  std::string path;
+};
+
+struct StudyFiles {
+  std::string folder;
+  std::string scores;  ///< path of scores.csv
+  std::vector<SeriesFiles> series;
+  std::vector<ConvergenceFile> convergence;
+  std::vector<std::string> settings;  ///< settings and version files, in name order
+};
+
+/// The files of `folder` in the layout above, in name order (subject, trial, variant). Throws
+/// InputError when the folder or its scores.csv does not exist.
+StudyFiles findStudyFiles(const std::string& folder);
+
+}  // namespace myoknee::report
