@@ -17,6 +17,23 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(MYOKNEE_BUILD_TESTS "Build the unit and reference tests" ON)
 option(MYOKNEE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# A second build (build-asan in .ci/run) runs the tests under AddressSanitizer and
+# UndefinedBehaviorSanitizer; any report stops the program (no recovery).
+option(MYOKNEE_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
+# libFuzzer targets for the readers (fuzz/, clang only; fuzz/run runs them).
+option(MYOKNEE_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; implies the sanitizers)" OFF)
+if(MYOKNEE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MYOKNEE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(MYOKNEE_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(MYOKNEE_SANITIZE)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -g")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Simbody REQUIRED CONFIG)
 find_package(Eigen3 REQUIRED CONFIG)
@@ -79,6 +96,16 @@ if(MYOKNEE_BUILD_TESTS)
   set_tests_properties(CiFailsWhenSharedDataIsMissing PROPERTIES
                        ENVIRONMENT "CI=true;MYOKNEE_DATA=${CMAKE_CURRENT_BINARY_DIR}/no-such-data"
                        PASS_REGULAR_EXPRESSION "CI: shared data not found")
+endif()
+
+if(MYOKNEE_FUZZ)
+  file(GLOB MYOKNEE_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(src ${MYOKNEE_FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE myoknee)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 if(MYOKNEE_BUILD_BENCH)

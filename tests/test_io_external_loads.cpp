@@ -175,7 +175,7 @@ TEST(IoExternalLoads, BadXmlAndForceWithoutIdentifiers) {
   const auto dir = myoknee::test::tempDir("loads-bad");
   const std::string xml = (dir / "loads.xml").string();
   writeText(xml, "<OpenSimDocument><ExternalLoads><objects>");
-  expectError(xml, {xml, "XML error"});
+  expectError(xml, {xml, "line 1", "not well-formed XML"});
   writeText(xml, "<OpenSimDocument><Model/></OpenSimDocument>");
   expectError(xml, {xml, "<ExternalLoads>"});
   writeText(xml, "<ExternalLoads><objects><ExternalForce name=\"z\"><applied_to_body>b</applied_to_body>"

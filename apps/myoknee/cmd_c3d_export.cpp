@@ -5,6 +5,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/c3d.h"
 #include "myoknee/io/c3d_export.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/c3d_force_plates.h"
 
 #include <fmt/format.h>
@@ -40,8 +41,9 @@ int runC3dExport(const C3dExportArgs& a) {
   const std::string trc = (dir / (stem + ".trc")).string();
   const std::string grf = (dir / (stem + "_grf.mot")).string();
   const std::string analog = (dir / (stem + (a.emgChannels.empty() ? "_analog.sto" : "_emg.sto"))).string();
-  if (fs::exists(dir))
-    for (const auto& p : {trc, grf, analog}) checkOutputPath(p, a.overwrite);
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(a.out);
+  for (const auto& p : {trc, grf, analog}) outputs.add(p);
 
   // Read and convert everything before writing anything, so bad input leaves no output.
   const io::C3dFile f = io::readC3d(a.input);
@@ -53,12 +55,14 @@ int runC3dExport(const C3dExportArgs& a) {
   io::Table channels = io::c3dAnalogTable(f, a.emgChannels);
   channels.name = stem + (a.emgChannels.empty() ? "_analog" : "_emg");
 
-  fs::create_directories(dir);
-  io::writeTrc(markers, trc, "mm");
+  io::writeTrc(markers, outputs.stage(trc), "mm");
   const bool writeGrf = !plates.empty();
-  if (writeGrf) io::writeSto(forces, grf);
+  if (writeGrf) io::writeSto(forces, outputs.stage(grf));
+  else outputs.skip(grf);
   const bool writeAnalog = !channels.labels.empty();
-  if (writeAnalog) io::writeSto(channels, analog);
+  if (writeAnalog) io::writeSto(channels, outputs.stage(analog));
+  else outputs.skip(analog);
+  outputs.commit();
 
   std::cout << fmt::format("{}: c3d frames {}–{} ({} frames, {} Hz), {} markers ({}), {} analog channels at {} Hz, {} force plates, {} events\n",
                            a.input, f.firstFrame, f.lastFrame, f.numFrames(), f.pointRate, f.pointLabels.size(), f.pointUnits,

@@ -5,6 +5,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/comak_settings.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/trial.h"
@@ -203,8 +204,9 @@ int runComak(const ComakArgs& a) {
   const std::vector<std::string> kinds{"convergence", "activations", "force", "values", "states", "contact", "ligaments"};
   std::vector<std::string> files;
   for (const auto& k : kinds) files.push_back((dir / (r.prefix + "_" + k + ".sto")).string());
-  if (fs::exists(dir))
-    for (const auto& f : files) checkOutputPath(f, a.overwrite);
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(r.out);
+  for (const auto& f : files) outputs.add(f);
 
   // Model (with the reserves), trial (frames, OpenSim's filtering), EMG.
   model::ModelSpec spec = io::readOsim(r.model);
@@ -247,11 +249,11 @@ int runComak(const ComakArgs& a) {
                                       r.model, r.coordinates, r.externalLoads.empty() ? "none" : r.externalLoads,
                                       a.settings.empty() ? "settings from flags" : "settings " + a.settings, res.unconverged(),
                                       res.frames.size());
-  fs::create_directories(dir);
   for (size_t i = 0; i < files.size(); ++i) {
     outs[i].comments.insert(outs[i].comments.begin(), how);
-    io::writeSto(outs[i], files[i]);
+    io::writeSto(outs[i], outputs.stage(files[i]));
   }
+  outputs.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (res.unconverged() > 0)
     spdlog::warn("{} of {} frames did not converge (listed above and in {})", res.unconverged(), res.frames.size(), files[0]);

@@ -6,6 +6,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/contact_vtp.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/kinematics.h"
@@ -85,8 +86,9 @@ int runContact(const ContactArgs& a) {
       outputs.push_back((dir / pvdName(k)).string());
       for (Eigen::Index f = 0; f < nf; ++f) outputs.push_back((dir / vtpName(k, f)).string());
     }
-  std::filesystem::create_directories(a.vtp ? dir / "vtp" : dir);
-  for (const auto& p : outputs) checkOutputPath(p, a.overwrite);
+  io::OutputSet outputSet(a.overwrite);
+  outputSet.folder(a.out);
+  for (const auto& p : outputs) outputSet.add(p);
 
   // Contact and ligaments at every frame; pressure maps as the frames go.
   std::vector<std::vector<std::pair<double, std::string>>> series(model->contacts().size());
@@ -98,7 +100,7 @@ int runContact(const ContactArgs& a) {
         for (size_t k = 0; k < model->contacts().size(); ++k) {
           const model::ContactMesh& m = model->contactMeshes()[static_cast<size_t>(model->contacts()[k].castingMesh)].mesh;
           const tissue::ContactPairState& s = data.contacts[k];
-          io::writeContactVtp((dir / vtpName(k, f)).string(), m.vertices, m.triangles,
+          io::writeContactVtp(outputSet.stage((dir / vtpName(k, f)).string()), m.vertices, m.triangles,
                               {{"pressure", &s.pressure}, {"proximity", &s.depth}, {"potential_energy", &s.energy}});
           series[k].emplace_back(kin.time[static_cast<size_t>(f)], vtpName(k, f));
         }
@@ -114,10 +116,11 @@ int runContact(const ContactArgs& a) {
   ligaments.comments = {note, quasiStatic ? "units: N, m, m/s; quasi-static (zero lengthening speed, no damping)"
                                             : fmt::format("units: N, m, m/s; speeds from quintic GCV splines of the coordinates{}",
                                                           a.lowpass >= 0 ? fmt::format(" low-passed at {} Hz", a.lowpass) : std::string())};
-  io::writeSto(contact, contactFile);
-  io::writeSto(ligaments, ligamentFile);
+  io::writeSto(contact, outputSet.stage(contactFile));
+  io::writeSto(ligaments, outputSet.stage(ligamentFile));
   if (a.vtp)
-    for (size_t k = 0; k < model->contacts().size(); ++k) io::writePvd((dir / pvdName(k)).string(), series[k]);
+    for (size_t k = 0; k < model->contacts().size(); ++k) io::writePvd(outputSet.stage((dir / pvdName(k)).string()), series[k]);
+  outputSet.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} ({} frames, {} contact pairs, max |F| {:.1f} N) and {} ({} ligaments){} in {:.2f} s", contactFile,
                nf, model->contacts().size(), maxForce, ligamentFile, model->ligaments().size(),

@@ -12,6 +12,7 @@
 #include "myoknee/mechanics/inverse_kinematics.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/solve/static_optimization.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/study/neural_scores.h"
@@ -45,7 +46,15 @@ int runDemo(const DemoArgs& a) {
   const fs::path dir(a.out);
   if (fs::exists(dir) && !fs::is_empty(dir) && !a.overwrite)
     throw InputError(inputMessage(a.out, "", "output folder exists and is not empty; pass --overwrite to replace its files"));
-  fs::create_directories(dir);
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(a.out);
+  for (const char* name : {"demo_markers.trc", "demo_coordinates_true.mot", "demo_grf.mot", "demo_external_loads.xml", "demo_ik.mot",
+                           "demo_ik_marker_errors.sto", "demo_id.sto", "demo_so_activation.sto", "demo_so_force.sto",
+                           "demo_so_muscle_moments.sto", "demo_emg_envelopes.sto", "demo_emg_map.csv",
+                           "demo_emg_assisted_excitation.sto", "demo_emg_assisted_force.sto", "demo_emg_assisted_moments.sto",
+                           "demo_scores_so.csv", "demo_scores_emg_assisted.csv"})
+    outputs.add((dir / name).string());
+  auto output = [&](const std::string& name) { return outputs.stage((dir / name).string()); };
   const auto t0 = std::chrono::steady_clock::now();
 
   // The model (with muscles and reserves) and a synthetic trial: true coordinates, noisy
@@ -56,17 +65,17 @@ int runDemo(const DemoArgs& a) {
   const demo::DemoTrial trial = demo::makeDemoTrial(*model, 1.0, 100.0);
   spdlog::info("demo model '{}': {} bodies, {} coordinates, {} markers, {:.2f} kg", model->name(), model->numBodies() - 1,
                model->numCoordinates(), model->numMarkers(), model->totalMass());
-  io::writeTrc(trial.markers, (dir / "demo_markers.trc").string());
-  io::writeSto(trial.coordinates, (dir / "demo_coordinates_true.mot").string());
-  io::writeSto(trial.loads.data, (dir / "demo_grf.mot").string());
-  io::writeExternalLoads(trial.loads, (dir / "demo_external_loads.xml").string(), "demo_grf.mot");
+  io::writeTrc(trial.markers, output("demo_markers.trc"));
+  io::writeSto(trial.coordinates, output("demo_coordinates_true.mot"));
+  io::writeSto(trial.loads.data, output("demo_grf.mot"));
+  io::writeExternalLoads(trial.loads, output("demo_external_loads.xml"), "demo_grf.mot");
 
   // Inverse kinematics from the noisy markers (every marker weight 1).
   const mechanics::IKProblem problem = mechanics::makeIKProblem(*model, trial.markers, nullptr);
   const mechanics::IKResult ik =
       mechanics::runInverseKinematics(*model, trial.markers, problem, trial.markers.time.front(), trial.markers.time.back());
-  io::writeSto(ik.coordinates, (dir / "demo_ik.mot").string());
-  io::writeSto(ik.markerErrors, (dir / "demo_ik_marker_errors.sto").string());
+  io::writeSto(ik.coordinates, output("demo_ik.mot"));
+  io::writeSto(ik.markerErrors, output("demo_ik_marker_errors.sto"));
   int unconverged = 0;
   for (const auto& st : ik.status) unconverged += st.converged ? 0 : 1;
   const Eigen::MatrixXd qIk = mechanics::coordinatesFromTable(*model, ik.coordinates);
@@ -85,23 +94,23 @@ int runDemo(const DemoArgs& a) {
   s.lowpassCutoff = 6;
   mechanics::Trial prepared = mechanics::prepareTrial(*model, ik.coordinates, &loads, nullptr, s);
   const io::Table id = mechanics::inverseDynamicsTable(*model, prepared);
-  io::writeSto(id, (dir / "demo_id.sto").string());
+  io::writeSto(id, output("demo_id.sto"));
   s.musclePaths = false;
   const io::Table idTrue = mechanics::inverseDynamicsTable(*model, mechanics::prepareTrial(*model, trial.coordinates, &loads, nullptr, s));
 
   // Static optimisation (OpenSim 3.3 convention, warm-started QPs).
   const solve::StaticOptimizationResult so = solve::solveStaticOptimization(*model, prepared, solve::StaticOptimizationSettings{});
-  io::writeSto(so.activation, (dir / "demo_so_activation.sto").string());
-  io::writeSto(so.force, (dir / "demo_so_force.sto").string());
-  io::writeSto(so.muscleMoment, (dir / "demo_so_muscle_moments.sto").string());
+  io::writeSto(so.activation, output("demo_so_activation.sto"));
+  io::writeSto(so.force, output("demo_so_force.sto"));
+  io::writeSto(so.muscleMoment, output("demo_so_muscle_moments.sto"));
   int soOptimal = 0, soIterations = 0;
   for (const auto& f : so.frames) soOptimal += f.status == solve::QPStatus::Optimal ? 1 : 0, soIterations += f.iterations;
 
   // Synthetic EMG and its channel → muscle map, written as users bring them.
   const demo::DemoEmg emg = demo::makeDemoEmg(prepared.time);
-  io::writeSto(emg.envelopes, (dir / "demo_emg_envelopes.sto").string());
+  io::writeSto(emg.envelopes, output("demo_emg_envelopes.sto"));
   {
-    io::AtomicFile mapFile((dir / "demo_emg_map.csv").string());
+    io::AtomicFile mapFile(output("demo_emg_map.csv"));
     mapFile.stream() << "emg_channel,muscle\n";
     for (const auto& e : emg.map.entries) mapFile.stream() << e.channel << "," << e.muscle << "\n";
     mapFile.commit();
@@ -114,9 +123,9 @@ int runDemo(const DemoArgs& a) {
   eas.coordinates = {"hip_flexion_r", "knee_angle_r", "ankle_angle_r"};
   mechanics::setTrialEmg(*model, emgMuscles, eas.trial.electromechanicalDelay, prepared);
   const solve::EmgAssistedResult ea = solve::solveEmgAssisted(*model, prepared, eas);
-  io::writeSto(ea.excitation, (dir / "demo_emg_assisted_excitation.sto").string());
-  io::writeSto(ea.force, (dir / "demo_emg_assisted_force.sto").string());
-  io::writeSto(ea.torque, (dir / "demo_emg_assisted_moments.sto").string());
+  io::writeSto(ea.excitation, output("demo_emg_assisted_excitation.sto"));
+  io::writeSto(ea.force, output("demo_emg_assisted_force.sto"));
+  io::writeSto(ea.torque, output("demo_emg_assisted_moments.sto"));
   const int eaUnconverged = ea.unconverged();
 
   // Scores of each neural solution: activations (SO) or excitations (EMG-assisted) vs EMG, muscle
@@ -132,10 +141,12 @@ int runDemo(const DemoArgs& a) {
   for (const auto& sc : scored) {
     std::vector<study::ColumnScore> all = sc.emg;
     all.insert(all.end(), sc.moments.begin(), sc.moments.end());
-    io::AtomicFile f((dir / ("demo_scores_" + sc.name + ".csv")).string());
+    io::AtomicFile f(output("demo_scores_" + sc.name + ".csv"));
     f.stream() << study::scoresToCsv(all);
     f.commit();
   }
+
+  outputs.commit();
 
   auto peak = [&](const std::string& label) {
     const auto col = id.data.col(id.requireColumn(label));

@@ -5,6 +5,7 @@
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/solve/emg_assisted.h"
 
@@ -28,7 +29,7 @@ struct EmgAssistedArgs {
   std::string driver;
   double alpha = 1, beta = 5, gamma = 10, delay = 0.015, lowpass = 6;
   std::optional<double> start, end;
-  bool overwrite = false;
+  bool overwrite = false, gammaGiven = false;
 };
 
 int runEmgAssisted(const EmgAssistedArgs& a) {
@@ -38,9 +39,12 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   std::vector<std::string> files;
   for (const auto& n : names) files.push_back((dir / ("emg_assisted_" + n + ".sto")).string());
   // The folder is made only once everything has been computed (no output on bad input).
-  if (fs::exists(dir))
-    for (const auto& f : files) checkOutputPath(f, a.overwrite);
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(a.out);
+  for (const auto& f : files) outputs.add(f);
   if (a.mode != "assisted" && a.mode != "hybrid") throw InputError(fmt::format("--mode '{}': expected assisted or hybrid", a.mode));
+  if (a.mode == "hybrid" && a.gammaGiven)
+    throw InputError("--gamma weighs the EMG tracking of assisted mode; hybrid mode fixes the EMG muscles and has no such term");
   const auto t0 = std::chrono::steady_clock::now();
 
   const auto model = model::compile(io::readOsim(a.model), model::CompileOptions::withoutContact());
@@ -90,12 +94,12 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   moments.data.conservativeResize(Eigen::NoChange, 2 * r.torque.data.cols());
   moments.data.rightCols(r.torque.data.cols()) = r.inverseDynamics.data;
   io::Table outs[] = {r.excitation, r.activation, r.force, r.fibreLength, moments, status};
-  fs::create_directories(dir);
   for (size_t i = 0; i < files.size(); ++i) {
     outs[i].comments.push_back(how);
     if (i == 2) outs[i].comments.push_back("muscle forces in N (tendon force of the CEINMS elastic-tendon muscle); muscles that span no tracked coordinate are not listed");
-    io::writeSto(outs[i], files[i]);
+    io::writeSto(outs[i], outputs.stage(files[i]));
   }
+  outputs.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} files in {} ({} frames × {} muscles, {} not converged) in {:.2f} s", files.size(), a.out, r.frames.size(),
                r.muscles.size(), r.unconverged(), secs);
@@ -125,17 +129,20 @@ Command addEmgAssisted(CLI::App& app) {
   cmd->add_option("--secondary-driver", args->driver, "The tracked coordinate the secondary ones follow (e.g. knee_flex_r)");
   cmd->add_option("--mode", args->mode, "assisted (EMG muscles adjusted, others synthesised) or hybrid (EMG muscles fixed)")
       ->capture_default_str();
-  cmd->add_option("--alpha", args->alpha, "Weight of Σ(τ_ID − τ)² [1/(N·m)²]")->capture_default_str();
-  cmd->add_option("--beta", args->beta, "Weight of Σe²")->capture_default_str();
-  cmd->add_option("--gamma", args->gamma, "Weight of Σ|e − e_EMG| (assisted mode)")->capture_default_str();
-  cmd->add_option("--delay", args->delay, "Electromechanical delay in s")->capture_default_str();
+  cmd->add_option("--alpha", args->alpha, "Weight of Σ(τ_ID − τ)² [1/(N·m)²]")->capture_default_str()->check(nonNegativeNumber());
+  cmd->add_option("--beta", args->beta, "Weight of Σe²")->capture_default_str()->check(nonNegativeNumber());
+  cmd->add_option("--gamma", args->gamma, "Weight of Σ|e − e_EMG| (assisted mode)")->capture_default_str()->check(nonNegativeNumber());
+  cmd->add_option("--delay", args->delay, "Electromechanical delay in s")->capture_default_str()->check(nonNegativeNumber());
   cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
   cmd->add_option("--start", args->start, "First time (s)");
   cmd->add_option("--end", args->end, "Last time (s)");
   cmd->add_option("--out", args->out, "Output folder: emg_assisted_{excitations,activations,forces,fiber_lengths,moments,status}.sto")
       ->required();
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
-  c.run = [args] { return runEmgAssisted(*args); };
+  c.run = [args, cmd] {
+    args->gammaGiven = cmd->count("--gamma") > 0;
+    return runEmgAssisted(*args);
+  };
   return c;
 }
 

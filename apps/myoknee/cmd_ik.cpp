@@ -4,6 +4,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/ik_settings.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/io/trc.h"
 #include "myoknee/mechanics/inverse_kinematics.h"
@@ -54,8 +55,9 @@ int runIk(const IkOptions& o) {
     tasks = setup->tasks;
   }
   const std::string errorsOut = markerErrorPath(o.out);
-  checkOutputPath(o.out, o.overwrite);
-  checkOutputPath(errorsOut, o.overwrite);
+  io::OutputSet outputs(o.overwrite);
+  outputs.add(o.out);
+  outputs.add(errorsOut);
 
   model::ModelSpec spec = io::readOsim(o.model);
   if (!o.markerSet.empty()) {
@@ -74,6 +76,7 @@ int runIk(const IkOptions& o) {
   if (setup && setup->timeRange) { start = (*setup->timeRange)[0]; end = (*setup->timeRange)[1]; }
   if (o.start) start = *o.start;
   if (o.end) end = *o.end;
+  if (start > end) throw InputError(fmt::format("--start {} s is after --end {} s (or the setup's time_range)", start, end));
   spdlog::info("model {}: {} coordinates, {} markers; {} markers tracked from {}", model->name(), model->numCoordinates(),
                model->numMarkers(), problem.markers.size(), o.markers);
   spdlog::info("solving {:.4f}–{:.4f} s", start, end);
@@ -86,9 +89,13 @@ int runIk(const IkOptions& o) {
     spdlog::debug("t = {:.4f} s: {} in {} iterations, cost {:.4g}, RMS {:.2f} mm", res.coordinates.time[r],
                   st.converged ? "converged" : "NOT converged", st.iterations, st.cost, 1e3 * res.markerErrors.data(r, 1));
     if (!st.converged) badTimes.push_back(res.coordinates.time[r]);
+    if (st.noMarkers)
+      spdlog::warn("t = {:.4f} s: no tracked marker present in {}; the previous frame's coordinates are written, marker errors NaN",
+                   res.coordinates.time[r], o.markers);
   }
-  io::writeSto(res.coordinates, o.out);
-  io::writeSto(res.markerErrors, errorsOut);
+  io::writeSto(res.coordinates, outputs.stage(o.out));
+  io::writeSto(res.markerErrors, outputs.stage(errorsOut));
+  outputs.commit();
 
   spdlog::info("{} frames: marker RMS mean {:.2f} mm, max {:.2f} mm; largest marker error {:.2f} mm", n,
                1e3 * res.markerErrors.data.col(1).mean(), 1e3 * res.markerErrors.data.col(1).maxCoeff(),

@@ -5,6 +5,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_reaction.h"
 #include "myoknee/mechanics/knee_compartments.h"
@@ -73,11 +74,10 @@ int runJcf(const JcfArgs& a) {
   namespace fs = std::filesystem;
   const std::string loadsFile = (fs::path(a.out) / "JointReaction_ReactionLoads.sto").string();
   const std::string contactFile = (fs::path(a.out) / "knee_contact_forces.sto").string();
-  // The folder may be new (its parent must exist); it is created once the results are ready.
-  if (fs::exists(a.out))
-    for (const auto& f : {loadsFile, contactFile}) checkOutputPath(f, a.overwrite);
-  else
-    checkOutputPath(a.out, false);
+  // The folder may be new; it is created once the results are ready.
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(a.out);
+  for (const auto& f : {loadsFile, contactFile}) outputs.add(f);
   if (a.bodyWeight.has_value() == a.bodyWeightFromModel)
     throw InputError("give exactly one of --body-weight N and --body-weight-from-model");
   if (a.bodyWeight && !(*a.bodyWeight > 0)) throw InputError(fmt::format("--body-weight {}: expected a positive force in N", *a.bodyWeight));
@@ -147,9 +147,9 @@ int runJcf(const JcfArgs& a) {
       fmt::format("method=Winby2009 medial_distance={} m lateral_distance={} m body_weight={} N ({})", a.medialDistance,
                   a.lateralDistance, bodyWeight, a.bodyWeight ? "--body-weight" : "model mass x |g|"),
       fmt::format("myoknee jcf: model {}, coordinates {}, forces {}", a.model, a.coordinates, a.forces)};
-  fs::create_directories(a.out);
-  io::writeSto(reaction, loadsFile);
-  io::writeSto(contact, contactFile);
+  io::writeSto(reaction, outputs.stage(loadsFile));
+  io::writeSto(contact, outputs.stage(contactFile));
+  outputs.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} and {} ({} frames, {} joints) in {:.2f} s; largest unexplained generalized force {:.3g}", loadsFile,
                contactFile, r.loads.rows(), r.joints.size(), secs, worst);

@@ -5,9 +5,11 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/mechanics/trial.h"
 #include "myoknee/muscle/path_surrogate.h"
 #include "myoknee/muscle/path_trial.h"
 #include "myoknee/signal/opensim_filter.h"
@@ -62,11 +64,15 @@ io::Table musclesTable(const model::Model& model, const std::vector<double>& tim
 
 int runMuscles(const MusclesArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  // The folder is checked now; the file names (one per spanned coordinate) are known after the paths.
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(a.out);
   const auto spec = io::readOsim(a.model);
   const auto model = model::compile(spec, model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
   if (model->muscles().empty()) throw InputError(inputMessage(a.model, "ForceSet", "the model has no muscles"));
   const io::Table qt = io::readSto(a.coordinates);
+  mechanics::requireSplineRows(qt);
   const Eigen::MatrixXd q = mechanics::coordinatesFromTable(*model, qt);
   // Speeds as OpenSim's AnalyzeTool gets them: (optionally low-passed) quintic GCV splines.
   const signal::SplinedKinematics k = signal::splineKinematicsLikeOpenSim(qt.time, q, a.lowpass, qt.time);
@@ -86,17 +92,16 @@ int runMuscles(const MusclesArgs& a) {
                        musclesTable(*model, qt.time, trial.momentArm[c], "MomentArm_" + cname));
   }
   const std::string surrogateReport = (dir / (prefix + "_PathSurrogate_fit.csv")).string();
-  std::filesystem::create_directories(dir);
-  for (const auto& f : files) checkOutputPath((dir / f.first).string(), a.overwrite);
-  if (a.surrogate) checkOutputPath(surrogateReport, a.overwrite);
+  for (const auto& f : files) outputs.add((dir / f.first).string());
+  if (a.surrogate) outputs.add(surrogateReport);
   for (auto& f : files) {
     f.second.comments.push_back(fmt::format("myoknee muscles: model {}, coordinates {}, low-pass {}", a.model, a.coordinates,
                                             a.lowpass >= 0 ? fmt::format("{} Hz", a.lowpass) : std::string("none")));
-    io::writeSto(f.second, (dir / f.first).string());
+    io::writeSto(f.second, outputs.stage((dir / f.first).string()));
   }
   if (a.surrogate) {
     const muscle::MusclePathSurrogates s = muscle::fitMusclePathSurrogates(*model, data, k.q);
-    writeSurrogateReport(*model, s, surrogateReport);
+    writeSurrogateReport(*model, s, outputs.stage(surrogateReport));
     double worst = 0;
     std::string worstName;
     for (size_t m = 0; m < s.paths.size(); ++m)
@@ -107,6 +112,7 @@ int runMuscles(const MusclesArgs& a) {
     spdlog::info("path surrogates fitted from {} exact samples; worst held-out length RMS {:.3f} mm ({}); report {}",
                  s.samples, 1e3 * worst, worstName, surrogateReport);
   }
+  outputs.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} files to {} ({} frames × {} muscles, {} coordinates spanned; a wrap active in {} frames) in {:.2f} s",
                files.size(), a.out, q.rows(), model->muscles().size(), trial.coordinates.size(), trial.framesWithWrap, secs);

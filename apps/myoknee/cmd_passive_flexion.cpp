@@ -7,6 +7,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/function_set.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/passive_flexion.h"
 #include "myoknee/units.h"
@@ -26,7 +27,7 @@ struct PassiveFlexionArgs {
   std::string model, out, prefix;
   double start = 0, end = 90, step = 5, activation = 0.01;
   int maxIterations = 40;
-  bool overwrite = false, noPassive = false, noSettle = false;
+  bool overwrite = false, noPassive = false, noSettle = false, timing = false;
 };
 
 int runPassiveFlexion(const PassiveFlexionArgs& a) {
@@ -55,8 +56,9 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
   const std::string conFile = (dir / (prefix + "_passive_flexion_contact.sto")).string();
   const std::string statusFile = (dir / (prefix + "_passive_flexion_status.sto")).string();
   const std::string fnFile = (dir / (prefix + "_secondary_coordinate_functions.xml")).string();
-  std::filesystem::create_directories(dir);
-  for (const auto& p : {kinFile, ligFile, conFile, statusFile, fnFile}) checkOutputPath(p, a.overwrite);
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(a.out);
+  for (const auto& p : {kinFile, ligFile, conFile, statusFile, fnFile}) outputs.add(p);
 
   model::Data data(*model);
   const auto result = mechanics::runPassiveFlexion(
@@ -72,15 +74,18 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
   io::Table kin = mechanics::secondaryKinematicsTable(*model, result, o);
   io::Table lig = mechanics::ligamentForceTable(*model, result);
   io::Table con = mechanics::contactForceTable(*model, result);
-  io::Table status = mechanics::passiveFlexionStatusTable(result);
+  io::Table status = mechanics::passiveFlexionStatusTable(result, a.timing);
   for (io::Table* t : {&kin, &lig, &con, &status}) t->comments.insert(t->comments.begin(), note);
-  io::writeSto(kin, kinFile);
-  io::writeSto(lig, ligFile);
-  io::writeSto(con, conFile);
-  io::writeSto(status, statusFile);
+  io::writeSto(kin, outputs.stage(kinFile));
+  io::writeSto(lig, outputs.stage(ligFile));
+  io::writeSto(con, outputs.stage(conFile));
+  io::writeSto(status, outputs.stage(statusFile));
   const auto functions = mechanics::fitSecondaryFunctions(*model, result);
   if (!functions.empty() && functions.front().function.x.size() >= 2)
-    io::writeFunctionSet(fnFile, prefix + "_secondary_coordinate_functions", functions);
+    io::writeFunctionSet(outputs.stage(fnFile), prefix + "_secondary_coordinate_functions", functions);
+  else
+    outputs.skip(fnFile);
+  outputs.commit();
 
   int failed = 0, iterations = 0;
   double seconds = 0;
@@ -117,8 +122,10 @@ Command addPassiveFlexion(CLI::App& app) {
   cmd->add_option("--activation", args->activation, "Constant activation of every muscle")->capture_default_str();
   cmd->add_flag("--no-passive-muscle-force", args->noPassive, "Leave out the muscles' passive fibre force");
   cmd->add_option("--max-iterations", args->maxIterations, "Newton iterations per solve")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   cmd->add_flag("--no-settle", args->noSettle, "Do not fall back to the damped settle when Newton fails");
+  cmd->add_flag("--timing", args->timing, "Also write each step's wall time (a `seconds` column) in the status file; "
+                                          "without it two runs give identical files");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args] { return runPassiveFlexion(*args); };
   return c;

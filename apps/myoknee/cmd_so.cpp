@@ -4,6 +4,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/solve/static_optimization.h"
 
@@ -29,7 +30,8 @@ int runSo(const SoArgs& a) {
   const std::string activationFile = a.out + "_StaticOptimization_activation.sto";
   const std::string forceFile = a.out + "_StaticOptimization_force.sto";
   const std::string statusFile = a.out + "_StaticOptimization_status.sto";
-  for (const auto& f : {activationFile, forceFile, statusFile}) checkOutputPath(f, a.overwrite);
+  io::OutputSet outputs(a.overwrite);
+  for (const auto& f : {activationFile, forceFile, statusFile}) outputs.add(f);
   const auto t0 = std::chrono::steady_clock::now();
 
   auto spec = io::readOsim(a.model);
@@ -85,9 +87,10 @@ int runSo(const SoArgs& a) {
                                       a.volumeWeighted ? "sum (Fmax l0 / mean) a^2 + sum c^2" : "sum a^2 + sum c^2", bad, r.frames.size());
   activation.comments.push_back(how);
   force.comments.push_back(how);
-  io::writeSto(activation, activationFile);
-  io::writeSto(force, forceFile);
-  io::writeSto(status, statusFile);
+  io::writeSto(activation, outputs.stage(activationFile));
+  io::writeSto(force, outputs.stage(forceFile));
+  io::writeSto(status, outputs.stage(statusFile));
+  outputs.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {}, {} and {} ({} frames, {} not optimal) in {:.2f} s", activationFile, forceFile, statusFile,
                r.frames.size(), bad, secs);

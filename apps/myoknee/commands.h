@@ -42,6 +42,12 @@ Command addContact(CLI::App& app);
 Command addPassiveFlexion(CLI::App& app);
 Command addComak(CLI::App& app);
 
+/// CLI11 checks of a number option with plain messages (CLI11's own ranges print the limits of a
+/// double): "expected a number > 0" / "expected a number ≥ 0" / "expected a finite number".
+CLI::Validator positiveNumber();
+CLI::Validator nonNegativeNumber();
+CLI::Validator finiteNumber();
+
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
 void checkOutputPath(const std::string& path, bool overwrite);

@@ -4,6 +4,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/model/model.h"
@@ -18,17 +19,50 @@
 
 namespace myoknee::cli {
 
+namespace {
+CLI::Validator numberCheck(const std::string& what, bool (*ok)(double)) {
+  return CLI::Validator(
+      [what, ok](std::string& text) -> std::string {
+        double v = 0;
+        size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || used == 0 || !ok(v)) return "expected " + what + ", got '" + text + "'";
+        return std::string();
+      },
+      "NUMBER");
+}
+}  // namespace
+
+CLI::Validator positiveNumber() {
+  return numberCheck("a number > 0", [](double v) { return std::isfinite(v) && v > 0; });
+}
+CLI::Validator nonNegativeNumber() {
+  return numberCheck("a number >= 0", [](double v) { return std::isfinite(v) && v >= 0; });
+}
+CLI::Validator finiteNumber() {
+  return numberCheck("a finite number", [](double v) { return std::isfinite(v); });
+}
+
 void checkOutputPath(const std::string& path, bool overwrite) {
+  io::cleanStaleTemporaries(path);
   if (!overwrite && std::filesystem::exists(path))
     throw InputError(inputMessage(path, "", "output exists; pass --overwrite to replace it"));
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty() && !std::filesystem::exists(parent))
     throw InputError(inputMessage(path, "", "output folder " + parent.string() + " does not exist"));
+  io::requireWritableFolder(parent.string(), path);
 }
 
 std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Model& model, const std::string& xml,
                                                                 const std::string& grf) {
-  if (xml.empty()) return nullptr;
+  if (xml.empty()) {
+    if (!grf.empty()) throw InputError("--grf " + grf + ": replaces the data file of --external-loads, which was not given");
+    return nullptr;
+  }
   const io::ExternalLoads ext = io::readExternalLoads(xml, grf.empty() ? std::nullopt : std::optional<std::string>(grf));
   for (const auto& w : ext.warnings) spdlog::warn("{}", w);
   return std::make_unique<mechanics::ExternalLoadSet>(model, ext);
@@ -74,7 +108,25 @@ int main(int argc, char** argv) {
                                 addEmg(app), addC3dExport(app), addMuscles(app), addStaticOptimization(app),
                                 addJointContactForce(app), addScore(app), addEmgAssisted(app), addContact(app),
                                 addPassiveFlexion(app),      addComak(app)};
-  CLI11_PARSE(app, argc, argv);
+  // Command-line errors are bad input like any other: "myoknee <sub>: error: …" and exit 2
+  // (CLI11's own exit codes 104–109 are not used); --help and --version exit 0 as CLI11 prints them.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string sub;
+    for (int i = 1; i < argc && sub.empty(); ++i)
+      for (const auto& c : commands)
+        if (c.app->get_name() == argv[i]) sub = c.app->get_name();
+    std::cerr << "myoknee" << (sub.empty() ? "" : " " + sub) << ": error: " << e.what() << "\n"
+              << "run 'myoknee" << (sub.empty() ? "" : " " + sub) << " --help' for the options\n";
+    return 2;
+  }
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%l] %v");
 

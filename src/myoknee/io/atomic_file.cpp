@@ -8,10 +8,21 @@
 
 namespace myoknee::io {
 
+namespace {
+/// The name to show for `path`: a file staged by an OutputSet (".../.myoknee-tmp-<pid>/name") is
+/// reported under its final name.
+std::string shownName(const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.parent_path().filename().string().rfind(".myoknee-tmp-", 0) == 0)
+    return (p.parent_path().parent_path() / p.filename()).string();
+  return path;
+}
+}  // namespace
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   tmp_ = path_ + ".tmp-" + std::to_string(::getpid());
   out_.open(tmp_, std::ios::out | std::ios::trunc);
-  if (!out_) throw InputError(inputMessage(path_, "", "cannot open for writing"));
+  if (!out_) throw InputError(inputMessage(shownName(path_), "", "cannot open for writing"));
   out_.precision(17);
 }
 
@@ -25,11 +36,11 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::commit() {
   out_.flush();
-  if (!out_) throw InputError(inputMessage(path_, "", "write failed"));
   out_.close();
+  if (!out_) throw InputError(inputMessage(shownName(path_), "", "write failed (disk full or the file cannot be written)"));
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
-  if (ec) throw InputError(inputMessage(path_, "", "cannot rename temporary file: " + ec.message()));
+  if (ec) throw InputError(inputMessage(shownName(path_), "", "cannot rename temporary file: " + ec.message()));
   committed_ = true;
 }
 

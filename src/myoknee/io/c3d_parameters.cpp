@@ -3,6 +3,7 @@
 #include "myoknee/io/c3d.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/text_scan.h"
 
 #include <fmt/format.h>
 
@@ -72,7 +73,7 @@ std::vector<C3dParameter> readParameters(const Bytes& b, std::size_t start) {
     if (pos + 4 + n > b.size())
       throw InputError(inputMessage(b.file(), fmt::format("byte {}", pos),
                                     fmt::format("parameter section truncated in the record after {} (file is {} bytes)", previous, b.size())));
-    const std::string name = upper(text(b, pos + 2, n, "a parameter name"));
+    const std::string name = text::printable(upper(text(b, pos + 2, n, "a parameter name")));
     const std::size_t offsetAt = pos + 2 + n;
     const std::string what = id < 0 ? "group " + name : "parameter " + name;
     const int next = b.u16(offsetAt);

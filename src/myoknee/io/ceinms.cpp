@@ -41,8 +41,11 @@ struct Xml {
   std::string file;
   pugi::xml_document doc;
   explicit Xml(const std::string& path) : file(path) {
-    const auto r = doc.load_file(path.c_str());
-    if (!r) throw InputError(inputMessage(path, "", std::string("cannot read the XML: ") + r.description()));
+    const std::string bytes = text::readFile(path);
+    const auto r = doc.load_buffer(bytes.data(), bytes.size());
+    if (!r)
+      throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, r.offset)),
+                                    std::string("not well-formed XML: ") + r.description()));
   }
   double number(pugi::xml_node parent, const char* name, double fallback, bool required) const {
     const pugi::xml_node n = parent.child(name);

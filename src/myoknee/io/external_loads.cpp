@@ -3,6 +3,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/text_scan.h"
 
 #include <pugixml.hpp>
 
@@ -105,9 +106,11 @@ ExternalLoads readExternalLoads(const std::string& path, const std::optional<std
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(inputMessage(path, "", "file not found"));
   pugi::xml_document doc;
-  const pugi::xml_parse_result parsed = doc.load_file(path.c_str());
+  const std::string bytes = text::readFile(path);
+  const pugi::xml_parse_result parsed = doc.load_buffer(bytes.data(), bytes.size());
   if (!parsed)
-    throw InputError(inputMessage(path, "byte " + std::to_string(parsed.offset), std::string("XML error: ") + parsed.description()));
+    throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, parsed.offset)),
+                                  std::string("not well-formed XML: ") + parsed.description()));
   const pugi::xml_node root = findExternalLoads(doc);
   if (!root) throw InputError(inputMessage(path, "", "expected an <ExternalLoads> element"));
   loads.name = root.attribute("name").as_string();

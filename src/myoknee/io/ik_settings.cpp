@@ -78,6 +78,8 @@ IKTaskSet parseTaskSet(const XmlFile& f, pugi::xml_node set) {
     c.name = name;
     c.apply = apply;
     c.weight = weight;
+    c.source = f.path;
+    c.where = detail::where(f, t);
     const std::string vt = detail::childText(t, "value_type");
     if (vt.empty() || vt == "default_value") c.valueType = IKCoordinateTask::ValueType::DefaultValue;
     else if (vt == "manual_value") c.valueType = IKCoordinateTask::ValueType::ManualValue;

@@ -29,6 +29,7 @@ struct IKCoordinateTask {
   double weight = 1.0;
   ValueType valueType = ValueType::DefaultValue;
   double value = 0.0;
+  std::string source, where;  ///< the file and the element (with its line) it was read from, for messages
 };
 
 struct IKTaskSet {

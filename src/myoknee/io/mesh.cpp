@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <string_view>
@@ -124,11 +125,28 @@ void readAsciiStl(const std::string& path, const std::string& bytes, model::Tria
   text::LineReader lines(bytes);
   std::string_view line;
   std::vector<int> loop;
-  bool inLoop = false;
+  bool inLoop = false, inFacet = false, ended = false;
   while (lines.next(line)) {
     std::string_view rest = line;
     const std::string_view key = nextToken(rest);
-    if (key.empty() || key == "solid" || key == "endsolid" || key == "facet" || key == "endfacet") continue;
+    if (key.empty()) continue;
+    if (ended) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "unexpected \"" + std::string(key) + "\" after endsolid"));
+    if (key == "solid") continue;
+    if (key == "endsolid") {
+      if (inFacet) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected endfacet before endsolid"));
+      ended = true;
+      continue;
+    }
+    if (key == "facet") {
+      if (inFacet || inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected endfacet before a new facet"));
+      inFacet = true;
+      continue;
+    }
+    if (key == "endfacet") {
+      if (!inFacet || inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "endfacet without a complete facet"));
+      inFacet = false;
+      continue;
+    }
     if (key == "outer") {
       if (inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected endloop before a new outer loop"));
       inLoop = true;
@@ -138,6 +156,8 @@ void readAsciiStl(const std::string& path, const std::string& bytes, model::Tria
       if (!inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "vertex outside an outer loop"));
       if (!parseNumber(nextToken(rest), x) || !parseNumber(nextToken(rest), y) || !parseNumber(nextToken(rest), z))
         throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected \"vertex x y z\" with three numbers"));
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+        throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected a vertex of three finite numbers"));
       loop.push_back(merge.add(x, y, z));
     } else if (key == "endloop") {
       if (!inLoop || loop.size() < 3)
@@ -150,6 +170,8 @@ void readAsciiStl(const std::string& path, const std::string& bytes, model::Tria
     }
   }
   if (inLoop) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "file ends inside an outer loop"));
+  if (inFacet) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "file ends inside a facet (truncated?)"));
+  if (!ended) throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "file ends without endsolid (truncated?)"));
 }
 
 // Binary or ASCII is decided by size: a binary STL is exactly 84 + 50 n bytes where n is the
@@ -213,7 +235,8 @@ void readVtp(const std::string& path, const std::string& bytes, model::TriangleM
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_buffer(bytes.data(), bytes.size());
   if (!parsed)
-    throw InputError(inputMessage(path, "byte " + std::to_string(parsed.offset), std::string("XML error: ") + parsed.description()));
+    throw InputError(inputMessage(path, lineRef(text::lineAtOffset(bytes, parsed.offset)),
+                                  std::string("not well-formed XML: ") + parsed.description()));
   const pugi::xml_node file = doc.child("VTKFile");
   if (!file || std::string(file.attribute("type").as_string()) != "PolyData")
     throw InputError(inputMessage(path, "<VTKFile>", "expected a VTKFile of type=\"PolyData\""));
@@ -324,6 +347,9 @@ model::TriangleMesh readMesh(const std::string& path) {
   if (ext == ".stl") readStl(path, bytes, mesh);
   else if (ext == ".vtp") readVtp(path, bytes, mesh);
   else readObj(path, bytes, mesh);
+  for (std::size_t k = 0; k < mesh.vertices.size(); ++k)
+    if (!mesh.vertices[k].allFinite())
+      throw InputError(inputMessage(path, "vertex " + std::to_string(k + 1), "expected three finite coordinates (NaN or infinity found)"));
   return mesh;
 }
 

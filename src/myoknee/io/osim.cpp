@@ -7,6 +7,7 @@
 #include "myoknee/io/osim_reader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <set>
@@ -300,8 +301,10 @@ void readJoint3(OsimContext& ctx, pugi::xml_node jointProp, const std::string& c
 // Mass properties shared by both versions; inertia as 6 values (4.x) or inertia_xx.. (3.x).
 void readMassProperties(OsimContext& ctx, pugi::xml_node node, model::BodySpec& b) {
   b.mass = childNumber(ctx.xml, node, "mass", 0.0);
+  if (!std::isfinite(b.mass)) fail(ctx.xml, node.child("mass"), "mass must be a finite number");
   if (b.mass < 0) fail(ctx.xml, node.child("mass"), "mass must not be negative");
   b.massCenter = childVec3(ctx.xml, node, "mass_center", model::Vec3::Zero());
+  if (!b.massCenter.allFinite()) fail(ctx.xml, node.child("mass_center"), "mass_center must be 3 finite numbers");
   if (const pugi::xml_node in = node.child("inertia")) {
     const auto v = numbers(ctx.xml, in);
     if (v.size() != 6 && v.size() != 3) fail(ctx.xml, in, "inertia needs 6 numbers (Ixx Iyy Izz Ixy Ixz Iyz)");
@@ -310,6 +313,9 @@ void readMassProperties(OsimContext& ctx, pugi::xml_node node, model::BodySpec& 
     const char* names[6] = {"inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz"};
     for (int i = 0; i < 6; ++i) b.inertia[i] = childNumber(ctx.xml, node, names[i], 0.0);
   }
+  for (int i = 0; i < 6; ++i)
+    if (!std::isfinite(b.inertia[i]))
+      fail(ctx.xml, node.child("inertia") ? node.child("inertia") : node, "inertia must be finite numbers");
 }
 
 // 3.x display geometry: VisibleObject/GeometrySet/objects/DisplayGeometry, or geometry_files.
@@ -463,8 +469,18 @@ void readActuatorForceSet(const std::string& path, model::ModelSpec& spec) {
   loadXml(path, xml);
   OsimContext ctx(xml, spec, fs::path(path).parent_path());
   const pugi::xml_node set = documentChild(xml, "ForceSet", nullptr);
-  for (pugi::xml_node f : set.child("objects").children())
-    if (f.type() == pugi::node_element) readForce(ctx, f);
+  std::set<std::string> coordinates;
+  for (const auto& c : spec.coordinates) coordinates.insert(c.name);
+  for (pugi::xml_node f : set.child("objects").children()) {
+    if (f.type() != pugi::node_element) continue;
+    const size_t before = spec.actuators.size();
+    readForce(ctx, f);
+    // A reserve on a coordinate the model lacks is an error here, naming this file and element
+    // (not the model file, as compile() would).
+    for (size_t i = before; i < spec.actuators.size(); ++i)
+      if (!coordinates.count(spec.actuators[i].coordinate))
+        fail(xml, f.child("coordinate"), "coordinate '" + spec.actuators[i].coordinate + "' does not exist in model '" + spec.name + "'");
+  }
   checkReferences(ctx);
 }
 

@@ -206,6 +206,8 @@ Table readSto(const std::string& path, bool allowNaN) {
                                   "the header says nRows=" + std::to_string(counts.nRows) + " but the file has " +
                                       std::to_string(table.time.size()) + " data rows"));
 
+  if (table.time.empty())
+    throw InputError(inputMessage(path, lineRef(labelLine), "expected data rows after the label row, found none"));
   const auto nRows = static_cast<Eigen::Index>(table.time.size());
   table.data = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       values.data(), nRows, static_cast<Eigen::Index>(nData));

@@ -34,7 +34,7 @@ struct Table {
 /// whitespace-separated numbers. Throws InputError (file, line, what was expected) for a missing
 /// endheader, a row with the wrong number of values, a non-numeric value, NaN, or time that is
 /// not increasing. `allowNaN` admits NaN values (e.g. marker gaps), never in the time column.
-/// Also rejected: infinite values, duplicate or empty labels, nRows/nColumns that disagree with
+/// Also rejected: a file without data rows, infinite values, duplicate or empty labels, nRows/nColumns that disagree with
 /// the file, inDegrees other than yes/no. The first column is time whatever its label
 /// (kept in timeLabel); nRows, nColumns, inDegrees and version are interpreted, not kept in
 /// `header`; a first line without '=' is the name, else the name is the file stem.

@@ -88,6 +88,24 @@ bool parseCount(std::string_view s, long& value) {
 
 std::string lineRef(int number) { return "line " + std::to_string(number); }
 
+int lineAtOffset(std::string_view content, std::ptrdiff_t offset) {
+  const std::size_t end = offset < 0 ? 0 : std::min(content.size(), static_cast<std::size_t>(offset));
+  int line = 1;
+  for (std::size_t i = 0; i < end; ++i) line += content[i] == '\n' ? 1 : 0;
+  return line;
+}
+
+std::string printable(std::string_view s) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x20 && u < 0x7f) out += ch;
+    else out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
+  }
+  return out;
+}
+
 std::string inQuotes(std::string_view s) {
   constexpr std::size_t maxLength = 40;
   const bool shorten = s.size() > maxLength;

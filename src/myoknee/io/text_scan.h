@@ -57,6 +57,12 @@ bool parseCount(std::string_view s, long& value);
 /// "line N", the conventional `where` of an InputError for line N.
 std::string lineRef(int number);
 
+/// The 1-based line of byte `offset` in `content` (parse errors of XML readers are given by line).
+int lineAtOffset(std::string_view content, std::ptrdiff_t offset);
+
+/// `s` with every byte outside printable ASCII written as \xNN (garbage in a message stays readable).
+std::string printable(std::string_view s);
+
 /// `s` in single quotes for a message, shortened to 40 characters.
 std::string inQuotes(std::string_view s);
 

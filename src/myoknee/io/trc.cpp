@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -56,6 +57,11 @@ int MarkerTable::marker(const std::string& name) const {
     if (markers[k] == name) return static_cast<int>(k);
   return -1;
 }
+
+namespace {
+// Largest plausible |marker coordinate| in metres (a capture volume is metres across).
+constexpr double kMaxMarkerDistance = 100.0;
+}  // namespace
 
 MarkerTable readTrc(const std::string& path) {
   const std::string content = text::readFile(path);
@@ -176,6 +182,17 @@ MarkerTable readTrc(const std::string& path) {
                                                                          " but the file has " +
                                                                          std::to_string(table.time.size()) + " data rows"));
 
+  if (table.time.empty())
+    throw InputError(inputMessage(path, lineRef(lines.lineNumber()), "expected marker frames after the header, found none"));
+  // Plausibility: a gait lab is metres across. Positions beyond kMaxMarkerDistance (after the unit
+  // conversion) are almost always millimetres declared as metres; the file is refused, not used.
+  double largest = 0;
+  for (double v : xyz)
+    if (!std::isnan(v)) largest = std::max(largest, std::abs(v));
+  if (largest > kMaxMarkerDistance)
+    throw InputError(inputMessage(path, lineRef(3), fmt::format("a marker coordinate of {:.4g} m (Units {}): positions beyond {} m are "
+                                                                "not plausible; are the Units right (mm written as m)?",
+                                                                largest, table.units, kMaxMarkerDistance)));
   table.xyz = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       xyz.data(), static_cast<Eigen::Index>(table.time.size()), static_cast<Eigen::Index>(nCoordinates));
   return table;

@@ -27,7 +27,7 @@ struct MarkerTable {
 /// Empty fields and rows shorter than the marker count are gaps: a marker with any coordinate
 /// missing is NaN in all three. Also rejected (with the line): NumMarkers or NumFrames that
 /// disagree with the file, duplicate marker names, non-numeric values, extra non-empty fields,
-/// time that does not increase.
+/// time that does not increase, no frames, and (plausibility) a coordinate beyond ±100 m (mm declared as m).
 MarkerTable readTrc(const std::string& path);
 
 }  // namespace myoknee::io

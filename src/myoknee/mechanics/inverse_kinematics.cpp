@@ -126,7 +126,10 @@ IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, cons
     }
     for (const auto& t : tasks->coordinates) {
       if (!t.apply || t.weight <= 0) continue;
-      const model::CoordinateId id = model.requireCoordinate(t.name, "IK coordinate task");
+      if (!model.findCoordinate(t.name))
+        throw InputError(inputMessage(t.source, t.where, fmt::format("IK coordinate task: coordinate '{}' does not exist in model '{}'",
+                                                                     t.name, model.name())));
+      const model::CoordinateId id = *model.findCoordinate(t.name);
       IKCoordinateTarget c{id, t.weight, model.coordinate(id).defaultValue, -1};
       if (t.valueType == io::IKCoordinateTask::ValueType::ManualValue)
         c.value = isRotational(model.coordinate(id)) ? t.value * kDegToRad : t.value;
@@ -135,6 +138,17 @@ IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, cons
       p.coordinates.push_back(c);
     }
   }
+  // Too few markers to determine the coordinates: fewer equations (3 per marker, 1 per
+  // coordinate task) than free coordinates is an error, naming the counts.
+  int free = 0;
+  for (const auto& c : model.coordinates()) free += (!c.locked && !c.prescribed && !c.dependent) ? 1 : 0;
+  const size_t equations = 3 * p.markers.size() + p.coordinates.size();
+  if (equations < static_cast<size_t>(free))
+    throw InputError(inputMessage(markers.source, "",
+        fmt::format("{} tracked marker{} ({} of the marker file's {}) and {} coordinate task{} give {} equations for the {} free "
+                    "coordinates of model '{}': too few markers to determine the coordinates",
+                    p.markers.size(), p.markers.size() == 1 ? "" : "s", p.markers.size(), markers.markers.size(), p.coordinates.size(),
+                    p.coordinates.size() == 1 ? "" : "s", equations, free, model.name())));
   return p;
 }
 
@@ -380,6 +394,13 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
     for (int i = 0; i < nc; ++i)
       res.coordinates.data(row, i) = data.q[i] / (isRotational(model.coordinates()[i]) ? kDegToRad : 1.0);
     res.markerErrors.data.row(row) << e.totalSquared, e.rms, e.max;
+    bool any = false;
+    for (const auto& m : problem.markers) any = any || markerPresent(markers, f, m.column);
+    if (!any) {  // nothing measured: not a marker error of 0
+      res.status[row].noMarkers = true;
+      res.status[row].converged = false;
+      res.markerErrors.data.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
   }
   return res;
 }

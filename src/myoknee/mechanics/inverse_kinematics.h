@@ -65,6 +65,7 @@ struct FrameStatus {
   bool converged = false;
   int iterations = 0;
   double cost = 0.0;  ///< weighted cost at the solution, m² (+ coordinate task terms)
+  bool noMarkers = false;  ///< no tracked marker present: the previous frame's coordinates held, marker errors NaN, not converged
 };
 
 /// Marker errors of one frame as OpenSim reports them in <name>_ik_marker_errors.sto.

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace myoknee::mechanics {
 
 namespace {
@@ -16,6 +18,13 @@ int findCoordinateColumn(const io::Table& table, const model::Coordinate& c) {
   return col;
 }
 
+}  // namespace
+
+namespace {
+// Largest plausible |angle| (rad, two turns) and |translation| (m) of a coordinate in a file.
+constexpr double kMaxPlausibleAngle = 4 * kPi;
+constexpr double kMaxPlausibleTranslation = 100.0;
+constexpr double kMaxPlausibleCoupled = 1000.0;
 }  // namespace
 
 Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table) {
@@ -32,6 +41,27 @@ Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table)
     }
     const double scale = (table.inDegrees && c.motionType == model::MotionType::Rotational) ? kDegToRad : 1.0;
     q.col(i) = table.data.col(col) * scale;
+    // Plausibility: an angle beyond two turns or a translation beyond a lab's size is a unit error
+    // (degrees written with inDegrees=no, mm as m) or garbage; refused, naming the column and time.
+    // Coupled coordinates are not converted from degrees (OpenSim's rule), so only garbage is caught.
+    const bool rotational = c.motionType == model::MotionType::Rotational;
+    const bool coupled = !rotational && c.motionType != model::MotionType::Translational;
+    const double bound = rotational ? kMaxPlausibleAngle : coupled ? kMaxPlausibleCoupled : kMaxPlausibleTranslation;
+    for (Eigen::Index r = 0; r < q.rows(); ++r) {
+      const double v = q(r, i);
+      if (std::abs(v) <= bound) continue;
+      const std::string where = fmt::format("column '{}', time {}", table.labels[static_cast<size_t>(col)], table.time[static_cast<size_t>(r)]);
+      if (coupled)
+        throw InputError(inputMessage(table.source, where, fmt::format("{:.6g} is not a plausible coordinate value (beyond ±{})", v,
+                                                                       kMaxPlausibleCoupled)));
+      if (rotational)
+        throw InputError(inputMessage(table.source, where,
+            fmt::format("{:.6g} {} is not a plausible angle (beyond ±{:.0f} degrees){}", table.data(r, col),
+                        table.inDegrees ? "degrees" : "rad", kMaxPlausibleAngle * kRadToDeg,
+                        table.inDegrees ? "" : "; the header says inDegrees=no: were degrees written as radians?")));
+      throw InputError(inputMessage(table.source, where,
+          fmt::format("{:.6g} m is not a plausible translation (beyond ±{} m)", v, kMaxPlausibleTranslation)));
+    }
   }
   return q;
 }

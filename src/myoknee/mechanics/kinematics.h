@@ -15,7 +15,7 @@ using model::Model;
 /// converted from degrees when the file says inDegrees=yes (OpenSim converts Rotational
 /// coordinates only, not Coupled ones). A model coordinate missing from the file is an
 /// InputError unless it is locked (then its default value is used). Rows: table rows; columns:
-/// model coordinate order.
+/// model coordinate order. Plausibility errors (column, time): Rotational beyond ±720°, Translational beyond ±100 m.
 Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table);
 
 using model::applyCouplers;

@@ -124,7 +124,7 @@ io::Table contactForceTable(const Model& model, const PassiveFlexionResult& r) {
   return t;
 }
 
-io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r) {
+io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r, bool withSeconds) {
   io::Table t;
   t.name = "Passive flexion status (myoknee passive-flexion)";
   t.time = stepTimes(r);
@@ -138,6 +138,10 @@ io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r) {
     t.data.row(i) << s.flexion * kRadToDeg, e.converged() ? 1.0 : 0.0, static_cast<double>(e.status),
         e.newtonIterations, e.settleSteps, e.residualEvaluations, e.residualNorm, e.maxForceResidual, e.maxMomentResidual,
         s.seconds;
+  }
+  if (!withSeconds) {  // wall time differs run to run: only on request, so that outputs are reproducible
+    t.labels.pop_back();
+    t.data.conservativeResize(Eigen::NoChange, t.data.cols() - 1);
   }
   t.comments = {"status: 0 converged, 1 converged_after_settle, 2 max_iterations, 3 line_search_failed, "
                 "4 singular_jacobian, 5 settle_failed; residual_norm = max |r_i|/tolerance_i (≤ 1 converged)"};

@@ -56,8 +56,9 @@ io::Table ligamentForceTable(const Model& model, const PassiveFlexionResult& r);
 /// time = step index; <force>.<casting mesh>.total.contact_force_x … regional.contact_force_{x,y,z}_{4,5}.
 io::Table contactForceTable(const Model& model, const PassiveFlexionResult& r);
 /// time = step index; flexion [deg], converged (1/0), status code, Newton iterations, settle
-/// steps, residual evaluations, scaled residual norm, max |force| and |moment| residual, seconds.
-io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r);
+/// steps, residual evaluations, scaled residual norm, max |force| and |moment| residual, and with
+/// `withSeconds` the wall time of each solve (left out by default: two runs give the same bytes).
+io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r, bool withSeconds = false);
 
 /// Per secondary coordinate a SimmSpline of the converged steps, x = flexion [rad], y = the
 /// coordinate [rad or m], named by the coordinate.

@@ -14,11 +14,18 @@
 
 namespace myoknee::mechanics {
 
+void requireSplineRows(const io::Table& coordinates) {
+  if (coordinates.time.size() < kMinSplineRows)
+    throw InputError(inputMessage(coordinates.source, "",
+        fmt::format("{} data row{}; the quintic GCV splines of the coordinates (OpenSim's) need at least {}",
+                    coordinates.time.size(), coordinates.time.size() == 1 ? "" : "s", kMinSplineRows)));
+}
+
 namespace {
 
 /// The frames: the explicit times (checked against the coordinates), else OpenSim's rows.
 std::vector<double> frameTimes(const io::Table& coordinates, const TrialSettings& s) {
-  if (coordinates.time.empty()) throw InputError(inputMessage(coordinates.source, "", "a coordinate table with at least one row"));
+  requireSplineRows(coordinates);
   const double t0 = coordinates.time.front(), t1 = coordinates.time.back();
   if (!s.times.empty()) {
     // Within the coordinates, or a round-off outside as OpenSim's resampled rows are (where the

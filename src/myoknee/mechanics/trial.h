@@ -82,6 +82,12 @@ struct Trial {
 Trial prepareTrial(const model::Model& model, const io::Table& coordinates, const ExternalLoadSet* loads,
                    const io::Table* excitations, const TrialSettings& settings);
 
+/// Fewest coordinate rows a trial takes: OpenSim's quintic GCV spline needs 6 points.
+constexpr size_t kMinSplineRows = 6;
+/// Throws InputError naming the coordinates file when it has fewer than kMinSplineRows rows
+/// (prepareTrial calls it; so does any other user of the coordinate splines).
+void requireSplineRows(const io::Table& coordinates);
+
 /// Sets the trial's EMG (hasEmg, emg, electromechanicalDelay) from an excitation table, with the
 /// checks and warnings of prepareTrial: for callers whose EMG is made after the trial (the demo).
 void setTrialEmg(const model::Model& model, const io::Table& excitations, double electromechanicalDelay, Trial& trial);

@@ -61,7 +61,14 @@ Eigen::MatrixXd calcEnvelopes(const io::Table& emg, const std::vector<std::strin
     return out;
   }
   const double fs = uniformSamplingRate(emg);
-  const EmgFilterBank bank(s, fs);
+  // The filters' edges must lie below the file's Nyquist frequency: say which file.
+  const EmgFilterBank bank = [&] {
+    try {
+      return EmgFilterBank(s, fs);
+    } catch (const InputError& e) {
+      throw InputError(inputMessage(emg.source, "", fmt::format("raw EMG sampled at {:.6g} Hz: {}", fs, e.what())));
+    }
+  }();
   if (n < bank.minLength())
     throw InputError(inputMessage(emg.source, "", fmt::format("{} samples; the filters need at least {}", n, bank.minLength())));
   std::vector<double> work(static_cast<size_t>(n + 2 * bank.minLength()));

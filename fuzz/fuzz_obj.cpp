@@ -1,0 +1,7 @@
+// Fuzz target: io::readMesh on .obj.
+#include "fuzz_input.h"
+#include "myoknee/io/mesh.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return myoknee::fuzz::fuzzFile(data, size, "input.obj", [](const std::string& path) { (void)myoknee::io::readMesh(path); });
+}

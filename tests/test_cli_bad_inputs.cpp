@@ -1,0 +1,579 @@
+// The catalogue of bad inputs (issue 14): every reader and every subcommand, each case made in the
+// test's temporary folder from the shared data (truncated, corrupted, edited; nothing committed),
+// run through the built tool, and checked for the exit code, the message (file and place) and that
+// nothing was written (the case's folder holds exactly what it held before the run).
+#include "cli_runner.h"
+#include "shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using myoknee::test::dataPath;
+using myoknee::test::readText;
+using myoknee::test::runCliVector;
+using myoknee::test::tempDir;
+using myoknee::test::writeText;
+
+namespace {
+
+struct CaseRun {
+  std::vector<std::string> args;
+  std::vector<std::string> pieces;  ///< every one must be in the tool's output
+  int exitCode = 2;
+};
+
+struct Case {
+  const char* name;
+  std::function<CaseRun(const fs::path& dir)> make;
+};
+
+std::string D(const std::string& rel) { return dataPath(rel); }
+
+const std::string kGc5 = "ps/models/GC5.osim";
+const std::string kPsQ = "ps/ik/PS_ngait_og_ss1_kinematics.mot";
+const std::string kPsLoads = "ps/grf/PS_ngait_og_ss1_External_Forces.xml";
+const std::string kPsGrf = "ps/grf/PS_ngait_og_ss1_kinetics.mot";
+const std::string kPsTrc = "ps/trc/PS_ngait_og_ss1.trc";
+const std::string kPsC3d = "ps/c3d/PS_ngait_og_ss1.c3d";
+const std::string kDm = "dm-bouncy/model/P1_lenhart2015.osim";
+const std::string kDmReserves = "dm-bouncy/model/lenhart2015_reserve_actuators.xml";
+const std::string kDmQ = "dm-bouncy/trial/DM_bouncy1_1_IK.mot";
+const std::string kDmEmg = "dm-bouncy/trial/DM_bouncy1_1_emg.sto";
+const std::string kDmMap = "dm-bouncy/trial/emg_to_muscle_map.csv";
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text) {
+    if (c == '\n') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& ls, size_t n) {
+  std::string out;
+  for (size_t i = 0; i < n && i < ls.size(); ++i) out += ls[i] + "\n";
+  return out;
+}
+
+/// Index of the label row of a .sto/.mot (the first non-blank line after endheader).
+size_t labelRow(const std::vector<std::string>& ls) {
+  size_t i = 0;
+  while (i < ls.size() && ls[i].rfind("endheader", 0) != 0) ++i;
+  ++i;
+  while (i < ls.size() && ls[i].find_first_not_of(" \t\r") == std::string::npos) ++i;
+  return i;
+}
+
+/// A .sto/.mot with its header and only the first `rows` data rows (nRows made consistent).
+std::string stoRows(const std::string& rel, size_t rows) {
+  const auto ls = lines(readText(D(rel)));
+  const std::string text = join(ls, labelRow(ls) + 1 + rows);
+  return std::regex_replace(text, std::regex("nRows=[0-9]+"), "nRows=" + std::to_string(rows));
+}
+
+/// A .sto/.mot with the value of column `label` in data row `row` (0-based) replaced by `value`.
+std::string stoWithValue(const std::string& rel, const std::string& label, size_t row, const std::string& value) {
+  auto ls = lines(readText(D(rel)));
+  const size_t lr = labelRow(ls);
+  auto split = [](const std::string& s) {
+    std::vector<std::string> f;
+    std::string cur;
+    for (char c : s) {
+      if (c == '\t' || c == ' ') {
+        if (!cur.empty()) f.push_back(cur);
+        cur.clear();
+      } else if (c != '\r') {
+        cur += c;
+      }
+    }
+    if (!cur.empty()) f.push_back(cur);
+    return f;
+  };
+  const auto labels = split(ls[lr]);
+  size_t col = 0;
+  while (col < labels.size() && labels[col] != label) ++col;
+  EXPECT_LT(col, labels.size()) << label << " not in " << rel;
+  auto fields = split(ls[lr + 1 + row]);
+  fields[col] = value;
+  std::string joined;
+  for (size_t i = 0; i < fields.size(); ++i) joined += (i ? "\t" : "") + fields[i];
+  ls[lr + 1 + row] = joined;
+  return join(ls, ls.size());
+}
+
+std::string replaceFirst(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' not found";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string put(const fs::path& dir, const std::string& name, const std::string& content) {
+  writeText(dir / name, content);
+  return (dir / name).string();
+}
+
+/// A copy of the dm-bouncy model in `dir` whose Geometry folder links the contact meshes, with
+/// `mesh` (one of them) replaced by `content` under the name `newName`.
+std::string dmModelWithMesh(const fs::path& dir, const std::string& mesh, const std::string& newName, const std::string& content) {
+  fs::create_directories(dir / "model" / "Geometry");
+  std::string osim = readText(D(kDm));
+  size_t at = 0;
+  while ((at = osim.find(">" + mesh + "<", at)) != std::string::npos) {
+    osim.replace(at + 1, mesh.size(), newName);
+    at += newName.size();
+  }
+  writeText(dir / "model" / "P1.osim", osim);
+  for (const char* m : {"Femoral_Component.stl", "Tibial_Insert_Med.stl", "Tibial_Insert_Lat.stl",
+                        "lenhart2015-R-patella-cartilage.stl", "lenhart2015-R-patella-bone.stl"})
+    if (m != mesh) fs::create_symlink(D(std::string("dm-bouncy/model/Geometry/") + m), dir / "model" / "Geometry" / m);
+  writeText(dir / "model" / "Geometry" / newName, content);
+  return (dir / "model" / "P1.osim").string();
+}
+
+/// The ASCII STL cut right after the last complete facet in its first half (no endsolid).
+std::string stlCutAfterFacet(const std::string& rel) {
+  const std::string text = readText(D(rel));
+  const auto at = text.rfind("endfacet", text.size() / 2);
+  return text.substr(0, text.find('\n', at) + 1);
+}
+
+/// An IKTaskSet tracking every marker of the .trc (weight 1) plus the given coordinate tasks.
+std::string taskSet(const std::string& trcRel, const std::string& coordinateTasks) {
+  const auto ls = lines(readText(D(trcRel)));
+  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n<OpenSimDocument Version=\"30000\">\n<IKTaskSet name=\"tasks\">\n<objects>\n";
+  std::string cur;
+  std::vector<std::string> names;
+  for (char c : ls[3] + "\t") {
+    if (c == '\t') {
+      if (!cur.empty() && cur != "Frame#" && cur != "Time") names.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  for (const auto& n : names) xml += "<IKMarkerTask name=\"" + n + "\"><apply>true</apply><weight>1</weight></IKMarkerTask>\n";
+  return xml + coordinateTasks + "</objects>\n</IKTaskSet>\n</OpenSimDocument>\n";
+}
+
+/// `line` with its tab-separated field `k` (0-based) replaced by `value`.
+std::string setField(const std::string& line, size_t k, const std::string& value) {
+  size_t start = 0;
+  for (size_t i = 0; i < k; ++i) start = line.find('\t', start) + 1;
+  const size_t end = line.find('\t', start);
+  return line.substr(0, start) + value + (end == std::string::npos ? "" : line.substr(end));
+}
+
+/// A .trc keeping only the first `keep` markers (header counts made consistent).
+std::string trcFirstMarkers(const std::string& rel, int keep) {
+  auto ls = lines(readText(D(rel)));
+  auto cut = [](const std::string& s, size_t fields) {
+    size_t n = 0, i = 0;
+    for (; i < s.size(); ++i)
+      if (s[i] == '\t' && ++n == fields) break;
+    return s.substr(0, i);
+  };
+  ls[2] = setField(ls[2], 3, std::to_string(keep));
+  ls[3] = cut(ls[3], 2 + 3 * keep);
+  ls[4] = cut(ls[4], 2 + 3 * keep);
+  for (size_t i = 5; i < ls.size(); ++i) ls[i] = cut(ls[i], 2 + 3 * keep);
+  return join(ls, ls.size());
+}
+
+std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+const std::vector<Case>& cases() {
+  static const std::vector<Case> all = {
+      // ---- .sto / .mot (io/table) through every subcommand that reads coordinates
+      {"id_coordinates_zero_rows",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kPsQ, 0));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: " + q + ": line ", "expected data rows after the label row"}};
+       }},
+      {"so_coordinates_zero_rows",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kPsQ, 0));
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", q, "--out", (d / "so").string()},
+                    {"myoknee so: error: " + q + ": line ", "expected data rows"}};
+       }},
+      {"emg_assisted_coordinates_zero_rows",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kDmQ, 0));
+         return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", q, "--emg", D(kDmEmg), "--map", D(kDmMap), "--out",
+                     (d / "ea").string()},
+                    {"myoknee emg-assisted: error: " + q + ": line ", "expected data rows"}};
+       }},
+      {"contact_coordinates_zero_rows",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kDmQ, 0));
+         return CaseRun{{"contact", "--model", D(kDm), "--coordinates", q, "--out", (d / "c").string()},
+                    {"myoknee contact: error: " + q + ": line ", "expected data rows"}};
+       }},
+      {"emg_times_zero_rows",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kDmQ, 0));
+         return CaseRun{{"emg", "--emg", D(kDmEmg), "--map", D(kDmMap), "--envelope", "--times", q, "--out", (d / "e.sto").string()},
+                    {"myoknee emg: error: " + q + ": line ", "expected data rows"}};
+       }},
+      {"emg_envelopes_zero_rows",
+       [](const fs::path& d) {
+         const auto e = put(d, "emg.sto", stoRows(kDmEmg, 0));
+         return CaseRun{{"emg", "--emg", e, "--map", D(kDmMap), "--raw", "--out", (d / "e.sto").string()},
+                    {"myoknee emg: error: " + e + ": line ", "expected data rows"}};
+       }},
+      {"jcf_forces_zero_rows",
+       [](const fs::path& d) {
+         const auto f = put(d, "forces.sto", stoRows(kPsQ, 0));
+         return CaseRun{{"jcf", "--model", D(kGc5), "--coordinates", D(kPsQ), "--forces", f, "--body-weight-from-model", "--out",
+                     (d / "jcf").string()},
+                    {"myoknee jcf: error: " + f + ": line ", "expected data rows"}};
+       }},
+      {"id_coordinates_one_row",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kPsQ, 1));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: " + q + ": ", "1 data row;", "need at least 6"}};
+       }},
+      {"so_coordinates_two_rows",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kPsQ, 2));
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", q, "--out", (d / "so").string()},
+                    {"myoknee so: error: " + q + ": ", "2 data rows;", "need at least 6"}};
+       }},
+      {"muscles_coordinates_two_rows",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoRows(kPsQ, 2));
+         return CaseRun{{"muscles", "--model", D(kGc5), "--coordinates", q, "--out", (d / "m").string()},
+                    {"myoknee muscles: error: " + q + ": ", "2 data rows;"}};
+       }},
+      {"id_coordinates_not_a_number",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoWithValue(kPsQ, "hip_flexion_r", 3, "12,5"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: " + q + ": line ", "hip_flexion_r", "expected a number, found '12,5'"}};
+       }},
+      {"id_coordinates_time_not_increasing",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoWithValue(kPsQ, "time", 5, "0"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: " + q + ": line ", "does not increase"}};
+       }},
+      {"id_coordinates_truncated_row",
+       [](const fs::path& d) {
+         std::string t = readText(D(kPsQ));
+         t = t.substr(0, t.size() - 40);
+         const auto q = put(d, "q.mot", t);
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: " + q + ": line ", "truncated row?"}};
+       }},
+      // ---- plausibility of coordinates (mechanics/kinematics)
+      {"id_degrees_declared_radians",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", replaceFirst(readText(D(kPsQ)), "inDegrees=yes", "inDegrees=no"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: " + q + ": column '", "not a plausible angle", "inDegrees=no"}};
+       }},
+      {"so_coordinate_1e30",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoWithValue(kPsQ, "hip_flexion_r", 4, "1e30"));
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", q, "--out", (d / "so").string()},
+                    {"myoknee so: error: " + q + ": column 'hip_flexion_r', time ", "not a plausible angle"}};
+       }},
+      {"contact_knee_translation_1e20",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoWithValue(kDmQ, "knee_tx_r", 2, "1e20"));
+         return CaseRun{{"contact", "--model", D(kDm), "--coordinates", q, "--out", (d / "c").string()},
+                    {"myoknee contact: error: " + q + ": column 'knee_tx_r', time ", "not a plausible translation"}};
+       }},
+      {"contact_knee_translation_1km",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoWithValue(kDmQ, "knee_ty_r", 0, "1000"));
+         return CaseRun{{"contact", "--model", D(kDm), "--coordinates", q, "--out", (d / "c").string()},
+                    {"myoknee contact: error: " + q + ": column 'knee_ty_r'", "1000 m is not a plausible translation"}};
+       }},
+      // ---- .osim (io/osim) and the reserves ForceSet
+      {"inspect_osim_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D(kGc5));
+         const auto m = put(d, "m.osim", t.substr(0, t.size() / 3));
+         return CaseRun{{"inspect", m}, {"myoknee inspect: error: " + m + ": line ", "not well-formed XML"}};
+       }},
+      {"inspect_osim_nan_mass",
+       [](const fs::path& d) {
+         const auto m = put(d, "m.osim", replaceFirst(readText(D(kGc5)), "<mass>11.7243187278495</mass>", "<mass>nan</mass>"));
+         return CaseRun{{"inspect", m}, {"myoknee inspect: error: " + m + ": ", "(line 45)", "mass must be a finite number"}};
+       }},
+      {"id_osim_inf_mass",
+       [](const fs::path& d) {
+         const auto m = put(d, "m.osim", replaceFirst(readText(D(kGc5)), "<mass>11.7243187278495</mass>", "<mass>inf</mass>"));
+         return CaseRun{{"id", "--model", m, "--coordinates", D(kPsQ), "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: " + m + ": ", "(line 45)", "mass must be a finite number"}};
+       }},
+      {"inspect_reserve_on_unknown_coordinate",
+       [](const fs::path& d) {
+         const auto r = put(d, "r.xml", replaceFirst(readText(D(kDmReserves)), "<coordinate>pelvis_tilt</coordinate>",
+                                                     "<coordinate>no_such_coordinate</coordinate>"));
+         return CaseRun{{"inspect", D(kDm), "--reserves", r}, {"myoknee inspect: error: " + r, "no_such_coordinate"}};
+       }},
+      {"so_reserve_on_unknown_coordinate",
+       [](const fs::path& d) {
+         const auto r = put(d, "r.xml", replaceFirst(readText(D(kDmReserves)), "<coordinate>pelvis_tilt</coordinate>",
+                                                     "<coordinate>no_such_coordinate</coordinate>"));
+         return CaseRun{{"so", "--model", D(kDm), "--coordinates", D(kDmQ), "--reserves", r, "--out", (d / "so").string()},
+                    {"myoknee so: error: " + r, "no_such_coordinate"}};
+       }},
+      // ---- meshes (io/mesh) through the contact meshes of a model
+      {"inspect_stl_cut_after_a_facet",
+       [](const fs::path& d) {
+         const auto m = dmModelWithMesh(d, "Tibial_Insert_Med.stl", "Tibial_Insert_Med.stl",
+                                        stlCutAfterFacet("dm-bouncy/model/Geometry/Tibial_Insert_Med.stl"));
+         return CaseRun{{"inspect", m}, {"Tibial_Insert_Med.stl: line ", "file ends without endsolid"}};
+       }},
+      {"contact_stl_nan_vertex",
+       [](const fs::path& d) {
+         std::string t = readText(D("dm-bouncy/model/Geometry/Tibial_Insert_Lat.stl"));
+         const auto at = t.find("vertex", t.size() / 2);
+         t.replace(at, t.find('\n', at) - at, "vertex nan 0 0");
+         const auto m = dmModelWithMesh(d, "Tibial_Insert_Lat.stl", "Tibial_Insert_Lat.stl", t);
+         return CaseRun{{"contact", "--model", m, "--coordinates", D(kDmQ), "--out", (d / "c").string()},
+                    {"myoknee contact: error: ", "Tibial_Insert_Lat.stl: line ", "three finite numbers"}};
+       }},
+      {"inspect_stl_binary_truncated",
+       [](const fs::path& d) {
+         std::string bin(84 + 50 * 10, '\0');
+         const uint32_t n = 10;
+         std::memcpy(&bin[80], &n, 4);
+         const auto m = dmModelWithMesh(d, "Femoral_Component.stl", "Femoral_Component.stl", bin.substr(0, bin.size() - 7));
+         return CaseRun{{"inspect", m}, {"Femoral_Component.stl: ", "truncated or corrupt binary STL"}};
+       }},
+      {"inspect_vtp_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D("dm-bouncy/model/Geometry/femur_l.vtp"));
+         const auto m = dmModelWithMesh(d, "Femoral_Component.stl", "femoral.vtp", t.substr(0, t.size() / 2));
+         return CaseRun{{"inspect", m}, {"femoral.vtp: line ", "not well-formed XML"}};
+       }},
+      {"inspect_obj_bad_index",
+       [](const fs::path& d) {
+         const auto m = dmModelWithMesh(d, "Femoral_Component.stl", "femoral.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+         return CaseRun{{"inspect", m}, {"femoral.obj: line 4"}};
+       }},
+      // ---- ExternalLoads (io/external_loads)
+      {"id_external_loads_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D(kPsLoads));
+         const auto x = put(d, "loads.xml", t.substr(0, t.size() / 2));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--external-loads", x, "--grf", D(kPsGrf), "--out",
+                     (d / "id.sto").string()},
+                    {"myoknee id: error: " + x + ": line ", "not well-formed XML"}};
+       }},
+      {"id_external_loads_unknown_body",
+       [](const fs::path& d) {
+         const auto x = put(d, "loads.xml", replaceFirst(readText(D(kPsLoads)), "<applied_to_body>calcn_l", "<applied_to_body>no_body"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--external-loads", x, "--grf", D(kPsGrf), "--out",
+                     (d / "id.sto").string()},
+                    {"myoknee id: error: ", "no_body"}};
+       }},
+      {"id_grf_data_truncated",
+       [](const fs::path& d) {
+         std::string t = readText(D(kPsGrf));
+         const auto g = put(d, "grf.mot", t.substr(0, t.size() - 30));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--external-loads", D(kPsLoads), "--grf", g, "--out",
+                     (d / "id.sto").string()},
+                    {"myoknee id: error: " + g + ": line ", "truncated row?"}};
+       }},
+      // ---- .trc (io/trc) and IK settings / task sets (io/ik_settings) through ik
+      {"ik_trc_zero_frames",
+       [](const fs::path& d) {
+         auto ls = lines(readText(D(kPsTrc)));
+         ls[2] = setField(ls[2], 2, "0");
+         const auto t = put(d, "m.trc", join(ls, 5));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", t, "--out", (d / "ik.mot").string()},
+                    {"myoknee ik: error: " + t + ": line ", "expected marker frames after the header"}};
+       }},
+      {"ik_trc_mm_declared_m",
+       [](const fs::path& d) {
+         auto ls = lines(readText(D(kPsTrc)));
+         ls[2] = std::regex_replace(ls[2], std::regex("\tmm\t"), "\tm\t");
+         const auto t = put(d, "m.trc", join(ls, ls.size()));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", t, "--out", (d / "ik.mot").string()},
+                    {"myoknee ik: error: " + t + ": line 3", "(Units m)", "mm written as m"}};
+       }},
+      {"ik_trc_unknown_units",
+       [](const fs::path& d) {
+         auto ls = lines(readText(D(kPsTrc)));
+         ls[2] = std::regex_replace(ls[2], std::regex("\tmm\t"), "\tinch\t");
+         const auto t = put(d, "m.trc", join(ls, ls.size()));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", t, "--out", (d / "ik.mot").string()},
+                    {"myoknee ik: error: " + t + ": line 3", "unknown Units 'inch'"}};
+       }},
+      {"ik_trc_too_few_markers",
+       [](const fs::path& d) {
+         const auto t = put(d, "m.trc", trcFirstMarkers(kPsTrc, 4));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", t, "--out", (d / "ik.mot").string()},
+                    {"myoknee ik: error: " + t + ": ", "too few markers to determine the coordinates"}};
+       }},
+      {"ik_start_after_end",
+       [](const fs::path& d) {
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", D(kPsTrc), "--start", "0.5", "--end", "0.1", "--out",
+                     (d / "ik.mot").string()},
+                    {"myoknee ik: error: --start 0.5 s is after --end 0.1 s"}};
+       }},
+      {"ik_task_unknown_coordinate",
+       [](const fs::path& d) {
+         const auto x = put(d, "tasks.xml", taskSet(kPsTrc, "<IKCoordinateTask name=\"no_such_coordinate\"><apply>true</apply>"
+                                                            "<weight>1</weight></IKCoordinateTask>\n"));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", D(kPsTrc), "--tasks", x, "--out", (d / "ik.mot").string()},
+                    {"myoknee ik: error: " + x + ": ", "(line ", "coordinate 'no_such_coordinate' does not exist"}};
+       }},
+      {"ik_setup_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D("jam-walking/reference/inputs/comak_inverse_kinematics_settings.xml"));
+         const auto x = put(d, "setup.xml", t.substr(0, t.size() / 2));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", D(kPsTrc), "--setup", x, "--out", (d / "ik.mot").string()},
+                    {"myoknee ik: error: " + x + ": line ", "not well-formed XML"}};
+       }},
+      // ---- C3D (io/c3d) through c3d-export and emg --c3d
+      {"c3d_export_truncated",
+       [](const fs::path& d) {
+         const auto c = put(d, "t.c3d", readText(D(kPsC3d)).substr(0, 300));
+         return CaseRun{{"c3d-export", c, "--out", (d / "out").string()}, {"myoknee c3d-export: error: " + c + ": byte "}};
+       }},
+      {"c3d_export_garbage_parameters",
+       [](const fs::path& d) {
+         std::string t = readText(D(kPsC3d));
+         const size_t start = 512 * (static_cast<unsigned char>(t[0]) - 1);
+         for (size_t i = start + 4; i < start + 200; ++i) t[i] = static_cast<char>(0x80 + (i * 37) % 120);
+         const auto c = put(d, "g.c3d", t);
+         return CaseRun{{"c3d-export", c, "--out", (d / "out").string()}, {"myoknee c3d-export: error: " + c + ": byte "}};
+       }},
+      {"emg_c3d_not_a_c3d",
+       [](const fs::path& d) {
+         const auto c = put(d, "n.c3d", readText(D(kPsQ)));
+         return CaseRun{{"emg", "--c3d", c, "--raw", "--map", D(kDmMap), "--out", (d / "e.sto").string()},
+                    {"myoknee emg: error: " + c + ": byte 1", "not a C3D file"}};
+       }},
+      // ---- EMG map (io/emg_map) and EMG signals
+      {"emg_assisted_map_unknown_muscle",
+       [](const fs::path& d) {
+         const auto m = put(d, "map.csv", "emg_channel,muscle\nsemimem,no_such_muscle\n");
+         return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", m, "--out",
+                     (d / "ea").string()},
+                    {"myoknee emg-assisted: error: " + m + ": line 2", "no_such_muscle"}};
+       }},
+      {"emg_map_without_comma",
+       [](const fs::path& d) {
+         const auto m = put(d, "map.csv", "emg_channel,muscle\nsemimem semimem_r\n");
+         return CaseRun{{"emg", "--emg", D(kDmEmg), "--map", m, "--envelope", "--out", (d / "e.sto").string()},
+                    {"myoknee emg: error: " + m + ": line 2"}};
+       }},
+      {"emg_raw_below_band_pass_nyquist",
+       [](const fs::path& d) {
+         return CaseRun{{"emg", "--emg", D(kDmEmg), "--map", D(kDmMap), "--raw", "--out", (d / "e.sto").string()},
+                    {"myoknee emg: error: " + D(kDmEmg) + ": raw EMG sampled at 120 Hz", "half the sampling rate"}};
+       }},
+      // ---- command-line errors (CLI11) go through exit 2 and "myoknee <sub>: error:"
+      {"id_missing_model_file",
+       [](const fs::path& d) {
+         return CaseRun{{"id", "--model", (d / "none.osim").string(), "--coordinates", D(kPsQ), "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: --model: File does not exist: " + (d / "none.osim").string()}};
+       }},
+      {"so_unknown_option",
+       [](const fs::path& d) {
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", D(kPsQ), "--frobnicate", "--out", (d / "so").string()},
+                    {"myoknee so: error: ", "--frobnicate"}};
+       }},
+      {"unknown_subcommand",
+       [](const fs::path&) { return CaseRun{{"frobnicate"}, {"myoknee: error: "}}; }},
+      {"passive_flexion_max_iterations_negative",
+       [](const fs::path& d) {
+         return CaseRun{{"passive-flexion", "--model", D(kDm), "--max-iterations", "-1", "--out", (d / "pf").string()},
+                    {"myoknee passive-flexion: error: --max-iterations: expected a number > 0, got '-1'"}};
+       }},
+      // ---- flags that were ignored or unchecked
+      {"id_grf_without_external_loads",
+       [](const fs::path& d) {
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--grf", D(kPsGrf), "--out", (d / "id.sto").string()},
+                    {"myoknee id: error: --grf " + D(kPsGrf), "--external-loads, which was not given"}};
+       }},
+      {"emg_assisted_alpha_negative",
+       [](const fs::path& d) {
+         return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", D(kDmMap), "--alpha",
+                     "-1", "--out", (d / "ea").string()},
+                    {"myoknee emg-assisted: error: --alpha: expected a number >= 0, got '-1'"}};
+       }},
+      {"emg_assisted_delay_negative",
+       [](const fs::path& d) {
+         return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", D(kDmMap), "--delay",
+                     "-1", "--out", (d / "ea").string()},
+                    {"myoknee emg-assisted: error: --delay: expected a number >= 0, got '-1'"}};
+       }},
+      {"emg_assisted_gamma_in_hybrid_mode",
+       [](const fs::path& d) {
+         return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", D(kDmMap), "--mode",
+                     "hybrid", "--gamma", "3", "--out", (d / "ea").string()},
+                    {"myoknee emg-assisted: error: --gamma", "hybrid mode"}};
+       }},
+      // ---- outputs
+      {"demo_out_under_a_file",
+       [](const fs::path& d) {
+         const auto f = put(d, "a-file", "x");
+         return CaseRun{{"demo", "--out", f + "/demo"}, {"myoknee demo: error: " + f + "/demo: ", "is not a folder"}};
+       }},
+      {"score_missing_column",
+       [](const fs::path& d) {
+         return CaseRun{{"score", "--estimate", D(kPsQ), "--reference", D(kPsQ), "--columns", "no_such_column", "--out",
+                     (d / "s.csv").string()},
+                    {"myoknee score: error: " + D(kPsQ) + ": missing column 'no_such_column'"}};
+       }},
+  };
+  return all;
+}
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) out.insert(fs::relative(e.path(), dir).string());
+  return out;
+}
+
+class BadInput : public ::testing::TestWithParam<size_t> {};
+
+TEST_P(BadInput, ExitsWithTheMessageAndWritesNothing) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  const Case& c = cases()[GetParam()];
+  const fs::path dir = tempDir(std::string("bad_input_") + c.name);
+  const CaseRun run = c.make(dir);
+  const std::set<std::string> before = listing(dir);
+  const auto r = runCliVector(dir, run.args);
+  EXPECT_EQ(r.exitCode, run.exitCode) << r.output;
+  for (const auto& piece : run.pieces) EXPECT_NE(r.output.find(piece), std::string::npos) << "'" << piece << "' not in:\n" << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  for (char ch : r.output) ASSERT_TRUE(ch == '\n' || ch == '\t' || static_cast<unsigned char>(ch) >= 0x20) << "control byte in:\n" << r.output;
+  EXPECT_EQ(listing(dir), before) << "the run left files behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::Range<size_t>(0, cases().size()),
+                         [](const ::testing::TestParamInfo<size_t>& info) { return std::string(cases()[info.param].name); });
+
+TEST(BadInput, CatalogueHasAtLeastFortyCases) { EXPECT_GE(cases().size(), 40u); }
+
+}  // namespace
