@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <functional>
@@ -574,6 +575,30 @@ TEST_P(BadInput, ExitsWithTheMessageAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::Range<size_t>(0, cases().size()),
                          [](const ::testing::TestParamInfo<size_t>& info) { return std::string(cases()[info.param].name); });
 
-TEST(BadInput, CatalogueHasAtLeastFortyCases) { EXPECT_GE(cases().size(), 40u); }
+TEST(BadInputCatalogue, HasAtLeastFortyCases) { EXPECT_GE(cases().size(), 40u); }
+
+}  // namespace
+
+namespace {
+
+// A frame with every marker missing is a warning, not a marker error of 0: its marker errors are
+// NaN, it counts as not converged (exit 1), and the log names its time.
+TEST(BadInputIk, AFrameWithoutMarkersIsNamedAndItsErrorsAreNaN) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const fs::path dir = tempDir("bad_input_ik_frame_without_markers");
+  auto ls = lines(readText(D(kPsTrc)));
+  // The second frame (line 8): frame number and time kept, every coordinate field emptied.
+  const size_t fields = static_cast<size_t>(std::count(ls[7].begin(), ls[7].end(), '\t')) + 1;
+  const size_t second = ls[7].find('\t', ls[7].find('\t') + 1);
+  const std::string row = ls[7].substr(0, second) + std::string(fields - 2, '\t');
+  ls[7] = row;
+  const auto t = put(dir, "gap.trc", join(ls, ls.size()));
+  const auto r = runCliVector(dir, {"ik", "--model", D(kGc5), "--markers", t, "--start", "0", "--end", "0.06", "--out",
+                                    (dir / "ik.mot").string()});
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("t = 0.0080 s: no tracked marker present in " + t), std::string::npos) << r.output;
+  const std::string errors = readText(dir / "ik_ik_marker_errors.sto");
+  EXPECT_NE(errors.find("\n0.008\tNaN\tNaN\tNaN\n"), std::string::npos) << errors;
+}
 
 }  // namespace

@@ -15,7 +15,7 @@
 
 namespace fs = std::filesystem;
 using myoknee::test::dataPath;
-using myoknee::test::quoted;
+namespace mt = myoknee::test;
 using myoknee::test::readText;
 using myoknee::test::RunResult;
 using myoknee::test::runCliVector;
@@ -33,10 +33,10 @@ std::map<std::string, std::string> contents(const fs::path& dir) {
 /// `myoknee <args>` with the file size limited to `kib` KiB and SIGXFSZ ignored, so that writing
 /// past the limit fails as a full disk does (EFBIG), and the command's exit code.
 RunResult runWithFileSizeLimit(const fs::path& dir, int kib, const std::vector<std::string>& args) {
-  std::string command = "trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; exec " + quoted(MYOKNEE_CLI);
-  for (const auto& a : args) command += " " + quoted(a);
+  std::string command = "trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; exec " + mt::quoted(MYOKNEE_CLI);
+  for (const auto& a : args) command += " " + mt::quoted(a);
   const fs::path log = dir / "limited-output.txt";
-  const std::string shell = "bash -c " + quoted(command) + " > " + quoted(log.string()) + " 2>&1";
+  const std::string shell = "bash -c " + mt::quoted(command) + " > " + mt::quoted(log.string()) + " 2>&1";
   const int status = std::system(shell.c_str());
   RunResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
