@@ -192,6 +192,9 @@ void OutputSet::commit() {
     std::error_code ec;
     fs::remove(journal, ec);
   }
+  std::error_code ec;
+  for (const auto& d : stagingFolders_) fs::remove_all(d, ec);
+  stagingFolders_.clear();
   committed_ = true;
 }
 
