@@ -44,6 +44,12 @@ Command addComak(CLI::App& app);
 Command addStats(CLI::App& app);
 Command addReport(CLI::App& app);
 
+/// CLI11 checks of a number option with plain messages (CLI11's own ranges print the limits of a
+/// double): "expected a number > 0" / "expected a number ≥ 0" / "expected a finite number".
+CLI::Validator positiveNumber();
+CLI::Validator nonNegativeNumber();
+CLI::Validator finiteNumber();
+
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
 void checkOutputPath(const std::string& path, bool overwrite);
