@@ -35,8 +35,12 @@ TEST(CliPassiveFlexion, DMShortSweepWritesKinematicsForcesStatusAndSplines) {
   EXPECT_EQ(c.labels.size(), 24u);
   const auto fn = io::readFunctionSet((out / "dm_secondary_coordinate_functions.xml").string());
   ASSERT_EQ(fn.size(), 11u);
+  // Named as COMAK names them (coordinate paths); readers take the path or the bare name.
+  EXPECT_EQ(fn.front().name, "/jointset/knee_r/knee_add_r");
   const io::NamedFunction* tilt = io::findFunction(fn, "pf_tilt_r");
   ASSERT_NE(tilt, nullptr);
+  EXPECT_EQ(tilt->name, "/jointset/pf_r/pf_tilt_r");
+  EXPECT_EQ(io::findFunction(fn, "/jointset/pf_r/pf_tilt_r"), tilt);
   EXPECT_EQ(tilt->function.x.size(), 3u);
 
   const RunResult again = runCli(dir, {"passive-flexion", "--model", model, "--out", out.string(), "--start", "20", "--end",

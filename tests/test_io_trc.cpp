@@ -79,6 +79,27 @@ TEST(ReadTrc, DmOvergroundWithTrailingTabs) {
   EXPECT_FALSE(t.xyz.hasNaN());
 }
 
+TEST(ReadTrc, DmWritesGapsAsZerosAndTheyCanBeMadeGaps) {
+  MYOKNEE_REQUIRE_DATA("dm/trials/DM_ngait_og1_new.trc");
+  MarkerTable t = readTrc(dataPath("dm/trials/DM_ngait_og1_new.trc"));
+  // The medial knee and ankle, shoulder front/back and a few others are (-0, 0, 0) in every
+  // frame (calibration markers removed for walking), as is the lab origin marker Oglobal.
+  const auto zeros = myoknee::io::zeroSamples(t);
+  int allFrames = 0, total = 0;
+  bool knee = false;
+  for (const auto& [name, n] : zeros) {
+    allFrames += n == 381;
+    total += n;
+    knee = knee || (name == "R_Knee_Medial" && n == 381);
+  }
+  EXPECT_TRUE(knee);
+  EXPECT_GE(allFrames, 10);
+  EXPECT_EQ(myoknee::io::zeroSamplesToGaps(t), total);
+  EXPECT_TRUE(std::isnan(t.position(0, t.marker("R_Knee_Medial")).x()));
+  EXPECT_FALSE(std::isnan(t.position(0, t.marker("Sternum")).x()));
+  EXPECT_TRUE(myoknee::io::zeroSamples(t).empty());
+}
+
 TEST(ReadTrc, PsGapsAreNaN) {
   MYOKNEE_REQUIRE_DATA("ps/trc/PS_ngait_og_ss1.trc");
   const MarkerTable t = readTrc(dataPath("ps/trc/PS_ngait_og_ss1.trc"));

@@ -1,4 +1,6 @@
-// myoknee ik: inverse kinematics of a marker trial, written as OpenSim writes it.
+// myoknee ik: inverse kinematics of a marker trial, written as OpenSim writes it; with secondary
+// functions (or a COMAKInverseKinematicsTool setup), COMAK's IK: each secondary knee coordinate
+// coupled to knee flexion.
 #include "commands.h"
 
 #include "myoknee/error.h"
@@ -21,8 +23,9 @@ namespace {
 
 struct IkOptions {
   std::string model, markers, markerSet, setup, tasks, out;
+  std::string secondaryFunctions, secondaryCoupled;
   std::optional<double> start, end;
-  bool overwrite = false;
+  bool overwrite = false, zeroIsGap = false;
 };
 
 void requireFile(const std::string& path, const char* what) {
@@ -39,12 +42,39 @@ std::string markerErrorPath(const std::string& out) {
 }
 
 int runIk(const IkOptions& o) {
-  requireFile(o.model, "model");
-  requireFile(o.markers, "marker file");
   std::optional<io::IKSettings> setup;
   if (!o.setup.empty()) {
     requireFile(o.setup, "IK setup");
     setup = io::readIKSettings(o.setup);
+    for (const auto& n : setup->notes) spdlog::warn("note: {}", n);
+    if (!setup->performInverseKinematics)
+      throw InputError(inputMessage(o.setup, "perform_inverse_kinematics", "true (the setup asks for no inverse kinematics, "
+                                                                           "which is all `myoknee ik` does)"));
+  }
+  // Flags override the setup's files.
+  const std::string modelFile = !o.model.empty() ? o.model : setup ? setup->modelPath : "";
+  const std::string markerFile = !o.markers.empty() ? o.markers : setup ? setup->markerPath : "";
+  const std::string out = !o.out.empty() ? o.out : setup ? setup->outputMotionPath : "";
+  if (modelFile.empty()) throw InputError(inputMessage("--model", "", "a model (.osim): give --model or a setup with model_file"));
+  if (markerFile.empty()) throw InputError(inputMessage("--markers", "", "a marker file (.trc): give --markers or a setup with marker_file"));
+  if (out.empty()) throw InputError(inputMessage("--out", "", "an output motion: give --out or a setup with output_motion_file"));
+  requireFile(modelFile, "model");
+  requireFile(markerFile, "marker file");
+  // Secondary coordinates coupled to flexion (COMAK IK): the flags, else the COMAK setup's.
+  std::string functionFile = o.secondaryFunctions, coupled = o.secondaryCoupled;
+  std::vector<std::string> secondary;
+  if (setup && setup->tool == "COMAKInverseKinematicsTool") {
+    if (functionFile.empty()) functionFile = setup->secondaryConstraintFunctionPath;
+    if (coupled.empty()) coupled = setup->secondaryCoupledCoordinate;
+    secondary = setup->secondaryCoordinates;
+  }
+  if (!functionFile.empty()) {
+    requireFile(functionFile, "secondary coordinate functions");
+    if (coupled.empty())
+      throw InputError(inputMessage(functionFile, "", "the coordinate the secondary coordinates follow: give --secondary-coupled-coordinate "
+                                                      "(e.g. knee_flex_r)"));
+  } else if (!o.secondaryCoupled.empty()) {
+    throw InputError(inputMessage("--secondary-coupled-coordinate", "", "--secondary-functions FILE (the functions of that coordinate)"));
   }
   std::optional<io::IKTaskSet> tasks;
   if (!o.tasks.empty()) {
@@ -53,18 +83,39 @@ int runIk(const IkOptions& o) {
   } else if (setup) {
     tasks = setup->tasks;
   }
-  const std::string errorsOut = markerErrorPath(o.out);
-  checkOutputPath(o.out, o.overwrite);
-  checkOutputPath(errorsOut, o.overwrite);
+  // COMAK names the marker errors <results_prefix>_ik_marker_errors.sto in its results directory.
+  const bool reportErrors = !setup || setup->reportErrors;
+  const std::string errorsOut =
+      o.out.empty() && setup && !setup->resultsPrefix.empty()
+          ? (std::filesystem::path(out).parent_path() / (setup->resultsPrefix + "_ik_marker_errors.sto")).string()
+          : markerErrorPath(out);
+  checkOutputPath(out, o.overwrite);
+  if (reportErrors) checkOutputPath(errorsOut, o.overwrite);
 
-  model::ModelSpec spec = io::readOsim(o.model);
+  model::ModelSpec spec = io::readOsim(modelFile);
   if (!o.markerSet.empty()) {
     requireFile(o.markerSet, "marker set");
     io::readMarkerSet(o.markerSet, spec);
   }
+  const size_t couplersBefore = spec.couplers.size();
+  if (!functionFile.empty()) io::addSecondaryCouplers(functionFile, coupled, spec, secondary);
   auto model = model::compile(spec, model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
-  const io::MarkerTable markers = io::readTrc(o.markers);
+  if (spec.couplers.size() > couplersBefore)
+    spdlog::info("{} secondary coordinates coupled to {} through the functions of {}", spec.couplers.size() - couplersBefore,
+                 coupled, functionFile);
+  io::MarkerTable markers = io::readTrc(markerFile);
+  if (o.zeroIsGap) {
+    spdlog::info("{} marker samples at exactly (0, 0, 0) treated as gaps (--zero-is-gap)", io::zeroSamplesToGaps(markers));
+  } else {
+    // A marker at exactly the lab origin is almost always a gap written as zeros: say so.
+    std::string list;
+    for (const auto& [name, n] : io::zeroSamples(markers))
+      if (model->findMarker(name)) list += fmt::format("{}{} ({} frames)", list.empty() ? "" : ", ", name, n);
+    if (!list.empty())
+      spdlog::warn("{}: model markers at exactly (0, 0, 0), tracked as positions: {}; if the file writes gaps as zeros, give --zero-is-gap",
+                   markerFile, list);
+  }
   std::optional<io::Table> coordinateFile;
   if (setup && !setup->coordinatePath.empty()) coordinateFile = io::readSto(setup->coordinatePath);
   const mechanics::IKProblem problem =
@@ -75,7 +126,7 @@ int runIk(const IkOptions& o) {
   if (o.start) start = *o.start;
   if (o.end) end = *o.end;
   spdlog::info("model {}: {} coordinates, {} markers; {} markers tracked from {}", model->name(), model->numCoordinates(),
-               model->numMarkers(), problem.markers.size(), o.markers);
+               model->numMarkers(), problem.markers.size(), markerFile);
   spdlog::info("solving {:.4f}–{:.4f} s", start, end);
 
   const mechanics::IKResult res = mechanics::runInverseKinematics(*model, markers, problem, start, end);
@@ -87,8 +138,8 @@ int runIk(const IkOptions& o) {
                   st.converged ? "converged" : "NOT converged", st.iterations, st.cost, 1e3 * res.markerErrors.data(r, 1));
     if (!st.converged) badTimes.push_back(res.coordinates.time[r]);
   }
-  io::writeSto(res.coordinates, o.out);
-  io::writeSto(res.markerErrors, errorsOut);
+  io::writeSto(res.coordinates, out);
+  if (reportErrors) io::writeSto(res.markerErrors, errorsOut);
 
   spdlog::info("{} frames: marker RMS mean {:.2f} mm, max {:.2f} mm; largest marker error {:.2f} mm", n,
                1e3 * res.markerErrors.data.col(1).mean(), 1e3 * res.markerErrors.data.col(1).maxCoeff(),
@@ -100,7 +151,8 @@ int runIk(const IkOptions& o) {
   } else {
     spdlog::info("all frames converged");
   }
-  spdlog::info("wrote {} and {}", o.out, errorsOut);
+  if (reportErrors) spdlog::info("wrote {} and {}", out, errorsOut);
+  else spdlog::info("wrote {} (report_errors is false: no marker errors file)", out);
   return badTimes.empty() ? 0 : 1;
 }
 
@@ -110,14 +162,23 @@ Command addInverseKinematics(CLI::App& app) {
   auto o = std::make_shared<IkOptions>();
   Command c;
   c.app = app.add_subcommand("ik", "Inverse kinematics of a .trc trial (OpenSim InverseKinematicsTool semantics)");
-  c.app->add_option("--model", o->model, "OpenSim model (.osim)")->required();
-  c.app->add_option("--markers", o->markers, "marker trajectories (.trc)")->required();
+  c.app->add_option("--model", o->model, "OpenSim model (.osim); default: the setup's model_file");
+  c.app->add_option("--markers", o->markers, "marker trajectories (.trc); default: the setup's marker_file");
   c.app->add_option("--marker-set", o->markerSet, "MarkerSet .xml replacing the model's markers");
-  c.app->add_option("--setup", o->setup, "InverseKinematicsTool setup .xml (tasks, time range, coordinate file)");
+  c.app->add_option("--setup", o->setup, "InverseKinematicsTool or COMAKInverseKinematicsTool setup .xml (files, tasks, time range, "
+                                         "secondary functions; settings not applied are named on stderr)");
+  c.app->add_option("--secondary-functions", o->secondaryFunctions,
+                    "FunctionSet .xml of secondary coordinates as functions of --secondary-coupled-coordinate (passive-flexion's "
+                    "or COMAK's secondary_coordinate_constraint_functions.xml; names as coordinate paths or names): COMAK IK");
+  c.app->add_option("--secondary-coupled-coordinate", o->secondaryCoupled,
+                    "the independent coordinate of those functions (e.g. knee_flex_r or /jointset/knee_r/knee_flex_r)");
   c.app->add_option("--tasks", o->tasks, "IKTaskSet .xml (overrides the setup's tasks); default: all markers, weight 1");
   c.app->add_option("--start", o->start, "start time, s (default: setup or first frame)");
   c.app->add_option("--end", o->end, "end time, s (default: setup or last frame)");
-  c.app->add_option("--out", o->out, "output motion (.mot); marker errors go to <stem>_ik_marker_errors.sto beside it (a trailing _ik of the stem is not repeated)")->required();
+  c.app->add_option("--out", o->out, "output motion (.mot); marker errors go to <stem>_ik_marker_errors.sto beside it (a trailing _ik of the stem is not repeated); "
+                    "default: the setup's output_motion_file (COMAK: in results_directory, errors as <results_prefix>_ik_marker_errors.sto)");
+  c.app->add_flag("--zero-is-gap", o->zeroIsGap, "a marker sample at exactly (0, 0, 0) is a gap (files that write gaps as zeros, "
+                                                 "e.g. the Grand Challenge trials)");
   c.app->add_flag("--overwrite", o->overwrite, "replace existing outputs");
   c.run = [o] { return runIk(*o); };
   return c;

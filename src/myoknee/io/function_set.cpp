@@ -33,7 +33,8 @@ std::vector<NamedFunction> readFunctionSet(const std::string& path) {
   detail::loadXml(path, f);
   const pugi::xml_node set = findElement(f.doc, "FunctionSet");
   if (!set) throw InputError(inputMessage(path, "document", "a FunctionSet element"));
-  const pugi::xml_node objects = set.child("objects");
+  pugi::xml_node objects = set.child("objects");
+  if (!objects) objects = set;
   std::vector<NamedFunction> out;
   for (pugi::xml_node el : objects.children()) {
     if (el.type() != pugi::node_element) continue;
@@ -77,6 +78,14 @@ void writeFunctionSet(const std::string& path, const std::string& setName, const
                << fmt::format("\t<FunctionSet name=\"{}\">\n\t\t<objects>\n", setName) << body
                << "\t\t</objects>\n\t\t<groups />\n\t</FunctionSet>\n</OpenSimDocument>\n";
   out.commit();
+}
+
+std::string coordinatePath(const std::string& joint, const std::string& coordinate) {
+  return "/jointset/" + joint + "/" + coordinate;
+}
+
+bool namesCoordinate(const std::string& functionName, const std::string& joint, const std::string& coordinate) {
+  return functionName == coordinate || functionName == coordinatePath(joint, coordinate);
 }
 
 const NamedFunction* findFunction(const std::vector<NamedFunction>& functions, const std::string& name) {

@@ -27,6 +27,14 @@ std::vector<NamedFunction> readFunctionSet(const std::string& path);
 /// kind.
 void writeFunctionSet(const std::string& path, const std::string& setName, const std::vector<NamedFunction>& functions);
 
+/// The name under which COMAK (and `myoknee passive-flexion`) writes a coordinate's function:
+/// its component path, /jointset/<joint>/<coordinate>.
+std::string coordinatePath(const std::string& joint, const std::string& coordinate);
+
+/// True when a function named `functionName` belongs to coordinate `coordinate` of `joint`:
+/// the bare coordinate name or its path /jointset/<joint>/<coordinate> (readers accept both).
+bool namesCoordinate(const std::string& functionName, const std::string& joint, const std::string& coordinate);
+
 /// The function whose name, or last path segment, equals `name`; nullptr if none.
 const NamedFunction* findFunction(const std::vector<NamedFunction>& functions, const std::string& name);
 

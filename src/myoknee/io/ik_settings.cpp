@@ -2,6 +2,7 @@
 #include "myoknee/io/ik_settings.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/function_set.h"
 #include "myoknee/io/osim_xml.h"
 
 #include <fmt/format.h>
@@ -114,73 +115,129 @@ IKSettings readIKSettings(const std::string& path) {
   s.file = path;
   s.tool = tool.name();
   s.name = detail::nameOf(tool);
+  const bool comak = s.tool == "COMAKInverseKinematicsTool";
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  s.modelFile = fileProperty(tool, "model_file");
-  s.markerFile = fileProperty(tool, "marker_file");
-  s.coordinateFile = fileProperty(tool, "coordinate_file");
-  s.outputMotionFile = fileProperty(tool, "output_motion_file");
-  s.resultsDirectory = fileProperty(tool, "results_directory");
+  const auto note = [&](pugi::xml_node c, const std::string& why) {
+    s.notes.push_back(fmt::format("{}: {}", detail::where(f, c), why));
+  };
+  const auto boolean = [&](pugi::xml_node c) { return detail::childBool(f, c.parent(), c.name(), true); };
+  // The secondary-constraint simulation's settings: COMAK runs a forward simulation to make the
+  // functions; myoknee makes them with `passive-flexion` (a quasi-static sweep) instead.
+  const auto simulationOnly = [&](pugi::xml_node c, const char* flag) {
+    note(c, fmt::format("{} applies to COMAK's secondary constraint simulation, which myoknee does not run "
+                        "(make the functions with `myoknee passive-flexion`{}); not applied",
+                        c.name(), flag));
+  };
+
+  // Every element is applied, named in `notes` as not applied (with the reason), or an error.
+  for (pugi::xml_node c : tool.children()) {
+    if (c.type() != pugi::node_element) continue;
+    const std::string n = c.name();
+    if (n == "model_file") s.modelFile = fileProperty(tool, "model_file");
+    else if (n == "marker_file") s.markerFile = fileProperty(tool, "marker_file");
+    else if (n == "coordinate_file") s.coordinateFile = fileProperty(tool, "coordinate_file");
+    else if (n == "output_motion_file") s.outputMotionFile = fileProperty(tool, "output_motion_file");
+    else if (n == "results_directory") s.resultsDirectory = fileProperty(tool, "results_directory");
+    else if (n == "time_range") {
+      const std::vector<double> v = detail::numbers(f, c);
+      if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || v[1] < v[0])
+        detail::fail(f, c, "expected two finite times, start ≤ end, found '" + detail::text(c) + "'");
+      s.timeRange = std::array<double, 2>{v[0], v[1]};
+    } else if (n == "accuracy" || n == "ik_accuracy") {
+      // InverseKinematicsTool names them accuracy / constraint_weight; COMAK prefixes ik_.
+      s.accuracy = detail::childNumber(f, tool, n.c_str(), s.accuracy);
+      if (!(s.accuracy > 0) || !std::isfinite(s.accuracy)) detail::fail(f, c, "expected a positive accuracy");
+      note(c, fmt::format("{} {:g} is not applied: every frame is solved to myoknee's own tolerance (1e-10 on the step and the "
+                          "relative cost change), which is tighter", n, s.accuracy));
+    } else if (n == "constraint_weight" || n == "ik_constraint_weight") {
+      s.constraintWeight = detail::childNumber(f, tool, n.c_str(), s.constraintWeight);
+      if (!(s.constraintWeight > 0)) detail::fail(f, c, "expected a positive constraint weight (or Inf)");
+      if (std::isfinite(s.constraintWeight))
+        note(c, fmt::format("{} {:g} is not applied: couplers and locks are always enforced exactly (as with Inf)", n,
+                            s.constraintWeight));
+    } else if (n == "report_errors") s.reportErrors = boolean(c);
+    else if (n == "report_marker_locations") {
+      if (boolean(c)) note(c, "report_marker_locations is not supported: model marker locations are not written");
+    } else if (n == "IKTaskSet") s.tasks = readTaskSetElement(f, c);
+    else if (comak && n == "results_prefix") s.resultsPrefix = detail::text(c);
+    else if (comak && n == "secondary_coordinates") {
+      for (const auto& p : detail::childWords(tool, "secondary_coordinates")) s.secondaryCoordinates.push_back(detail::lastPathComponent(p));
+    } else if (comak && n == "secondary_coupled_coordinate")
+      s.secondaryCoupledCoordinate = detail::lastPathComponent(detail::text(c));
+    else if (comak && n == "secondary_constraint_function_file")
+      s.secondaryConstraintFunctionFile = fileProperty(tool, "secondary_constraint_function_file");
+    else if (comak && n == "perform_inverse_kinematics") s.performInverseKinematics = boolean(c);
+    else if (comak && n == "perform_secondary_constraint_sim") {
+      if (boolean(c))
+        note(c, "perform_secondary_constraint_sim is not applied: myoknee does not run COMAK's forward simulation; the "
+                "functions are read from secondary_constraint_function_file (or --secondary-functions), e.g. as written by "
+                "`myoknee passive-flexion`");
+    } else if (comak && n == "secondary_coupled_coordinate_start_value") simulationOnly(c, " --start");
+    else if (comak && n == "secondary_coupled_coordinate_stop_value") simulationOnly(c, " --end");
+    else if (comak && n == "constraint_function_num_interpolation_points") simulationOnly(c, " --step");
+    else if (comak && (n == "secondary_constraint_sim_settle_threshold" || n == "secondary_constraint_sim_sweep_time" ||
+                       n == "secondary_constraint_sim_integrator_accuracy" || n == "secondary_constraint_sim_internal_step_limit" ||
+                       n == "print_secondary_constraint_sim_results"))
+      simulationOnly(c, "");
+    else if (comak && n == "constrained_model_file") {
+      if (!fileProperty(tool, "constrained_model_file").empty())
+        note(c, "constrained_model_file is not written: myoknee does not write .osim models (the couplers are added in memory)");
+    } else if (n == "use_visualizer" || n == "verbose")
+      note(c, n + " is not used (progress goes to the log)");
+    else
+      detail::fail(f, c, fmt::format("unknown element of {} (myoknee applies or names every setting it knows)", s.tool));
+  }
   s.modelPath = resolve(dir, s.modelFile);
   s.markerPath = resolve(dir, s.markerFile);
   s.coordinatePath = resolve(dir, s.coordinateFile);
   s.resultsDirectoryPath = resolve(dir, s.resultsDirectory);
-  const bool comak = s.tool == "COMAKInverseKinematicsTool";
   s.outputMotionPath = resolve(comak && !s.resultsDirectory.empty() ? std::filesystem::path(s.resultsDirectoryPath) : dir,
                                s.outputMotionFile);
-
-  if (pugi::xml_node tr = tool.child("time_range")) {
-    const std::vector<double> v = detail::numbers(f, tr);
-    if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || v[1] < v[0])
-      detail::fail(f, tr, "expected two finite times, start ≤ end, found '" + detail::text(tr) + "'");
-    s.timeRange = std::array<double, 2>{v[0], v[1]};
-  }
-  // InverseKinematicsTool names them accuracy / constraint_weight; COMAK prefixes ik_.
-  for (const char* name : {"accuracy", "ik_accuracy"})
-    if (pugi::xml_node a = tool.child(name)) {
-      s.accuracy = detail::childNumber(f, tool, name, s.accuracy);
-      if (!(s.accuracy > 0) || !std::isfinite(s.accuracy)) detail::fail(f, a, "expected a positive accuracy");
-    }
-  for (const char* name : {"constraint_weight", "ik_constraint_weight"})
-    if (pugi::xml_node w = tool.child(name)) {
-      s.constraintWeight = detail::childNumber(f, tool, name, s.constraintWeight);
-      if (!(s.constraintWeight > 0)) detail::fail(f, w, "expected a positive constraint weight (or Inf)");
-    }
-  s.reportErrors = detail::childBool(f, tool, "report_errors", true);
-
-  if (pugi::xml_node set = findDescendant(tool, "IKTaskSet")) s.tasks = readTaskSetElement(f, set);
-
-  if (comak) {
-    for (const auto& p : detail::childWords(tool, "secondary_coordinates")) s.secondaryCoordinates.push_back(detail::lastPathComponent(p));
-    s.secondaryCoupledCoordinate = detail::lastPathComponent(detail::childText(tool, "secondary_coupled_coordinate"));
-    s.secondaryConstraintFunctionFile = fileProperty(tool, "secondary_constraint_function_file");
-    s.secondaryConstraintFunctionPath = resolve(dir, s.secondaryConstraintFunctionFile);
-  }
+  s.secondaryConstraintFunctionPath = resolve(dir, s.secondaryConstraintFunctionFile);
   return s;
 }
 
-void addSecondaryCouplers(const std::string& functionFile, const std::string& independentCoordinate, model::ModelSpec& spec) {
-  XmlFile f;
-  detail::loadXml(functionFile, f);
-  pugi::xml_node set = findDescendant(f.doc.document_element(), "FunctionSet");
-  if (!set) throw InputError(inputMessage(functionFile, "", "no <FunctionSet> element"));
-  pugi::xml_node objects = set.child("objects");
-  if (!objects) objects = set;
-  auto hasCoordinate = [&](const std::string& n) {
-    return std::any_of(spec.coordinates.begin(), spec.coordinates.end(), [&](const model::CoordinateSpec& c) { return c.name == n; });
+void addSecondaryCouplers(const std::string& functionFile, const std::string& independentCoordinate, model::ModelSpec& spec,
+                          const std::vector<std::string>& coordinates) {
+  const std::vector<NamedFunction> functions = readFunctionSet(functionFile);
+  const auto findCoordinate = [&](const std::string& n) -> const model::CoordinateSpec* {
+    for (const model::CoordinateSpec& c : spec.coordinates)
+      if (c.name == n) return &c;
+    return nullptr;
   };
-  if (!hasCoordinate(independentCoordinate))
+  const std::string independent = detail::lastPathComponent(independentCoordinate);
+  if (!findCoordinate(independent))
     throw InputError(inputMessage(functionFile, "", fmt::format("independent coordinate '{}' is not in model '{}'", independentCoordinate, spec.name)));
-  for (pugi::xml_node fn : objects.children()) {
-    if (fn.type() != pugi::node_element) continue;
-    const std::string dependent = detail::lastPathComponent(detail::nameOf(fn));
-    if (!hasCoordinate(dependent))
-      detail::fail(f, fn, fmt::format("function names coordinate '{}', which is not in model '{}'", dependent, spec.name));
-    model::CouplerConstraintSpec c;
-    c.name = dependent + "_function";
-    c.independentCoordinates = {independentCoordinate};
-    c.dependentCoordinate = dependent;
-    c.function = detail::parseFunction(f, fn);
-    spec.couplers.push_back(std::move(c));
+  const auto add = [&](const NamedFunction& fn, const model::CoordinateSpec& c) {
+    if (c.name == independent)
+      throw InputError(inputMessage(functionFile, fn.name, fmt::format("coordinate '{}' cannot be coupled to itself", c.name)));
+    model::CouplerConstraintSpec k;
+    k.name = c.name + "_function";
+    k.independentCoordinates = {independent};
+    k.dependentCoordinate = c.name;
+    k.function = fn.function;
+    spec.couplers.push_back(std::move(k));
+  };
+  if (coordinates.empty()) {
+    for (const NamedFunction& fn : functions) {
+      const model::CoordinateSpec* c = findCoordinate(detail::lastPathComponent(fn.name));
+      if (!c || !namesCoordinate(fn.name, c->joint, c->name))
+        throw InputError(inputMessage(functionFile, fn.name, fmt::format("the function names a coordinate that is not in model '{}' "
+                                                                         "(expected a coordinate name or /jointset/<joint>/<coordinate>)", spec.name)));
+      add(fn, *c);
+    }
+    return;
+  }
+  for (const std::string& name : coordinates) {
+    const model::CoordinateSpec* c = findCoordinate(detail::lastPathComponent(name));
+    if (!c) throw InputError(inputMessage(functionFile, name, fmt::format("secondary coordinate '{}' is not in model '{}'", name, spec.name)));
+    const NamedFunction* fn = nullptr;
+    for (const NamedFunction& g : functions)
+      if (namesCoordinate(g.name, c->joint, c->name)) fn = &g;
+    if (!fn)
+      throw InputError(inputMessage(functionFile, "FunctionSet", fmt::format("no function for secondary coordinate '{}' (named {} or {})",
+                                                                             c->name, c->name, coordinatePath(c->joint, c->name))));
+    add(*fn, *c);
   }
 }
 

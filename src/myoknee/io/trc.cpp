@@ -217,4 +217,25 @@ void writeTrc(const MarkerTable& m, const std::string& path, const std::string& 
   f.commit();
 }
 
+std::vector<std::pair<std::string, int>> zeroSamples(const MarkerTable& t) {
+  std::vector<std::pair<std::string, int>> out;
+  for (size_t m = 0; m < t.markers.size(); ++m) {
+    int n = 0;
+    for (Eigen::Index f = 0; f < t.xyz.rows(); ++f) n += t.xyz.block<1, 3>(f, 3 * static_cast<Eigen::Index>(m)).isZero(0.0);
+    if (n > 0) out.emplace_back(t.markers[m], n);
+  }
+  return out;
+}
+
+int zeroSamplesToGaps(MarkerTable& t) {
+  int n = 0;
+  for (Eigen::Index f = 0; f < t.xyz.rows(); ++f)
+    for (Eigen::Index m = 0; 3 * m < t.xyz.cols(); ++m)
+      if (t.xyz.block<1, 3>(f, 3 * m).isZero(0.0)) {
+        t.xyz.block<1, 3>(f, 3 * m).setConstant(std::numeric_limits<double>::quiet_NaN());
+        ++n;
+      }
+  return n;
+}
+
 }  // namespace myoknee::io

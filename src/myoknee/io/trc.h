@@ -23,6 +23,14 @@ struct MarkerTable {
   }
 };
 
+/// Per marker, the number of samples at exactly (0, 0, 0): how some exporters (the Grand Challenge
+/// trials among them) write gaps. Empty when there are none.
+std::vector<std::pair<std::string, int>> zeroSamples(const MarkerTable& t);
+
+/// Turns every sample at exactly (0, 0, 0) into a gap (NaN); returns how many samples changed.
+/// Only for files that write gaps so: a marker really at the lab origin becomes a gap too.
+int zeroSamplesToGaps(MarkerTable& t);
+
 /// Reads a .trc. Throws InputError for unknown units, truncated rows, missing header lines.
 /// Empty fields and rows shorter than the marker count are gaps: a marker with any coordinate
 /// missing is NaN in all three. Also rejected (with the line): NumMarkers or NumFrames that

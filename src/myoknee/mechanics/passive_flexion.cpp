@@ -148,7 +148,8 @@ std::vector<io::NamedFunction> fitSecondaryFunctions(const Model& model, const P
   std::vector<io::NamedFunction> out;
   for (size_t j = 0; j < r.secondary.size(); ++j) {
     io::NamedFunction nf;
-    nf.name = model.coordinate(r.secondary[j]).name;
+    const model::Coordinate& c = model.coordinate(r.secondary[j]);
+    nf.name = io::coordinatePath(c.joint, c.name);  // COMAK's name for it, read back by name or path
     nf.function.kind = model::FunctionSpec::Kind::SimmSpline;
     for (size_t i = 0; i < r.steps.size(); ++i) {
       if (!r.steps[i].report.converged()) continue;

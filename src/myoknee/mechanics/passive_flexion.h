@@ -60,7 +60,8 @@ io::Table contactForceTable(const Model& model, const PassiveFlexionResult& r);
 io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r);
 
 /// Per secondary coordinate a SimmSpline of the converged steps, x = flexion [rad], y = the
-/// coordinate [rad or m], named by the coordinate.
+/// coordinate [rad or m], named by the coordinate's path /jointset/<joint>/<coordinate> (as COMAK
+/// names them; io::addSecondaryCouplers and io::findFunction read paths and bare names).
 std::vector<io::NamedFunction> fitSecondaryFunctions(const Model& model, const PassiveFlexionResult& r);
 
 }  // namespace myoknee::mechanics
