@@ -105,14 +105,16 @@ TEST(CliDmGait, PassiveFlexionComakIkComakOnNgaitOg1Stance) {
                   conv.data(i, conv.requireColumn("status")), conv.data(i, conv.requireColumn("iterations")),
                   conv.data(i, conv.requireColumn("max_udot_error")));
 
-  // 4. Joint mechanics: tibiofemoral (total, medial region 4, lateral region 5) and patellofemoral.
+  // 4. Joint mechanics: tibiofemoral (total, medial, lateral) and patellofemoral. DM's
+  //    tibia_implant frame is turned by about π about y from the tibia (orientation −3.089 0.004
+  //    −3.072, body-fixed x-y-z), so its +z points medially: region 5 (+z) is medial, 4 (−z) lateral.
   const io::Table c = io::readSto((out / "og1_contact.sto").string(), true);
   const std::string tf = findLabel(c, "knee_contact.", ".total.contact_force_x");
   const std::string tfMesh = tf.substr(0, tf.size() - std::string("_x").size());
   const std::string pfLabel = findLabel(c, "pf_contact.", ".total.contact_force_x");
   const Eigen::VectorXd tfTotal = magnitude(c, tfMesh) / bodyWeight;
   const std::string regional = tfMesh.substr(0, tfMesh.find(".total.")) + ".regional.contact_force";
-  const Eigen::VectorXd medial = magnitude(c, regional + "_4") / bodyWeight, lateral = magnitude(c, regional + "_5") / bodyWeight;
+  const Eigen::VectorXd medial = magnitude(c, regional + "_5") / bodyWeight, lateral = magnitude(c, regional + "_4") / bodyWeight;
   const Eigen::VectorXd pfTotal = magnitude(c, pfLabel.substr(0, pfLabel.size() - 2)) / bodyWeight;
   // First and second peaks: the largest value in the first and the second half of stance.
   const Eigen::Index half = tfTotal.size() / 2;
@@ -150,7 +152,7 @@ TEST(CliDmGait, PassiveFlexionComakIkComakOnNgaitOg1Stance) {
   EXPECT_LT(reserve, 1e-4);
   EXPECT_NEAR(first, 2.480, 0.02);
   EXPECT_NEAR(second, 2.523, 0.02);
-  EXPECT_NEAR(medial.maxCoeff(), 1.259, 0.02);
-  EXPECT_NEAR(lateral.maxCoeff(), 1.629, 0.02);
+  EXPECT_NEAR(medial.maxCoeff(), 1.629, 0.02);
+  EXPECT_NEAR(lateral.maxCoeff(), 1.259, 0.02);
   EXPECT_NEAR(pfTotal.maxCoeff(), 1.042, 0.02);
 }

@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -46,7 +47,7 @@ int runIk(const IkOptions& o) {
   if (!o.setup.empty()) {
     requireFile(o.setup, "IK setup");
     setup = io::readIKSettings(o.setup);
-    for (const auto& n : setup->notes) spdlog::warn("note: {}", n);
+    for (const auto& n : setup->notes) fmt::print(stderr, "myoknee ik: note: {}\n", n);  // settings read but not applied
     if (!setup->performInverseKinematics)
       throw InputError(inputMessage(o.setup, "perform_inverse_kinematics", "true (the setup asks for no inverse kinematics, "
                                                                            "which is all `myoknee ik` does)"));

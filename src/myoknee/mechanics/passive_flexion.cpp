@@ -120,7 +120,8 @@ io::Table contactForceTable(const Model& model, const PassiveFlexionResult& r) {
   }
   t.data = r.contactForces;
   t.comments = {"time = step index; N, N·m; on the casting body, in the casting mesh frame, moments about its origin; "
-                "regions 4 (−z, medial on a right knee) and 5 (+z, lateral)"};
+                "regions 4 (−z) and 5 (+z) of the casting mesh frame: medial and lateral of a right knee when that frame is "
+                "aligned with the tibia's (DM's tibia_implant is turned by π about y: there 5 is medial)"};
   return t;
 }
 
