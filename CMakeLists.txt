@@ -30,13 +30,15 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(nlohmann_json REQUIRED CONFIG)
 # Embree 3 (libembree-dev): the BVH of the contact meshes; private to the library.
 find_package(embree 3 REQUIRED CONFIG)
+# oneTBB (libtbb-dev): the study runs trials × variants in parallel (study/study_runner.cpp).
+find_package(TBB REQUIRED CONFIG)
 
 # The library: one concept per file under src/myoknee/<area>/.
 file(GLOB_RECURSE MYOKNEE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee/*.cpp)
 add_library(myoknee ${MYOKNEE_SOURCES})
 target_include_directories(myoknee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(myoknee PUBLIC SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen
-                      PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog PkgConfig::IPOPT embree)
+                      PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog PkgConfig::IPOPT embree TBB::tbb)
 target_compile_options(myoknee PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # Simbody's headers use std::iterator, deprecated in C++17.
 target_compile_options(myoknee PUBLIC -Wno-deprecated-declarations)

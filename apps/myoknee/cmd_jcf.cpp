@@ -30,44 +30,6 @@ struct JcfArgs {
   bool bodyWeightFromModel = false, overwrite = false;
 };
 
-bool endsWith(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-/// The knee contact table of every knee joint (name holds "knee") from reactions in the child frame.
-io::Table kneeContactTable(const model::Model& model, const mechanics::JointReactionTrialResult& r,
-                           const mechanics::KneeCompartmentGeometry& base, double bodyWeight) {
-  io::Table t;
-  t.name = "Knee Contact Forces";
-  t.time = r.loads.time;
-  std::vector<std::pair<size_t, mechanics::KneeCompartmentGeometry>> knees;
-  for (size_t j = 0; j < r.joints.size(); ++j) {
-    const std::string& child = model.body(r.joints[j].child).name;
-    mechanics::KneeCompartmentGeometry g = base;
-    if (endsWith(child, "_l")) g.side = mechanics::KneeSide::Left;
-    else if (endsWith(child, "_r")) g.side = mechanics::KneeSide::Right;
-    else throw InputError(fmt::format("joint '{}': cannot tell the side of its child body '{}' (expected a name ending _l or _r)",
-                                      r.joints[j].name, child));
-    knees.emplace_back(j, g);
-    for (const char* unit : {"", "_BW"})
-      for (const char* c : {"F_total", "F_compressive", "F_medial", "F_lateral"})
-        t.labels.push_back(fmt::format("{}_{}{}", r.joints[j].name, c, unit));
-  }
-  t.data.resize(r.loads.rows(), static_cast<Eigen::Index>(t.labels.size()));
-  for (Eigen::Index f = 0; f < r.loads.rows(); ++f)
-    for (size_t k = 0; k < knees.size(); ++k) {
-      const Eigen::Index base9 = static_cast<Eigen::Index>(9 * knees[k].first);
-      const SimTK::Vec3 force(r.loads.data(f, base9), r.loads.data(f, base9 + 1), r.loads.data(f, base9 + 2));
-      const SimTK::Vec3 moment(r.loads.data(f, base9 + 3), r.loads.data(f, base9 + 4), r.loads.data(f, base9 + 5));
-      const auto c = mechanics::calcKneeCompartmentForces(force, moment, knees[k].second);
-      const double v[4] = {c.total, c.compressive, c.medial, c.lateral};
-      for (int i = 0; i < 4; ++i) {
-        t.data(f, static_cast<Eigen::Index>(8 * k + i)) = v[i];
-        t.data(f, static_cast<Eigen::Index>(8 * k + 4 + i)) = v[i] / bodyWeight;
-      }
-    }
-  return t;
-}
 
 int runJcf(const JcfArgs& a) {
   namespace fs = std::filesystem;
@@ -129,7 +91,7 @@ int runJcf(const JcfArgs& a) {
   mechanics::KneeCompartmentGeometry g;
   g.medialDistance = a.medialDistance;
   g.lateralDistance = a.lateralDistance;
-  io::Table contact = kneeContactTable(*model, kneesOnly, g, bodyWeight);
+  io::Table contact = mechanics::kneeContactTable(*model, kneesOnly, g, bodyWeight);
 
   const double worst = *std::max_element(r.maxResidual.begin(), r.maxResidual.end());
   io::Table reaction = r.loads;

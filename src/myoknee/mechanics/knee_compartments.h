@@ -16,6 +16,9 @@
 // through the condyles' geometry and the ligaments). Total = |f|, the magnitude that eTibia reports.
 #pragma once
 
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/joint_reaction.h"
+
 #include <Simbody.h>
 
 namespace myoknee::mechanics {
@@ -40,5 +43,12 @@ struct KneeContactForces {
 /// The split above, from the reaction on the tibia at the knee centre in the tibia frame.
 KneeContactForces calcKneeCompartmentForces(const SimTK::Vec3& force_T, const SimTK::Vec3& moment_T,
                                             const KneeCompartmentGeometry& geometry);
+
+/// The knee contact table of every joint in `reactions` (loads on the child, in the child frame):
+/// per joint <joint>_F_{total,compressive,medial,lateral} in N, then the same with _BW (divided by
+/// `bodyWeight` [N]); the side of each knee from its child body's name (_l or _r; `base` gives the
+/// distances). Throws InputError for a child body whose side cannot be told.
+io::Table kneeContactTable(const Model& model, const JointReactionTrialResult& reactions, const KneeCompartmentGeometry& base,
+                           double bodyWeight);
 
 }  // namespace myoknee::mechanics

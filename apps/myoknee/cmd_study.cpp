@@ -1,0 +1,181 @@
+// myoknee study: every trial × model variant of a study file, scored, in parallel, resumable.
+// myoknee run: one trial × one variant from files given as flags (the same glue, study/trial_run.h).
+#include "commands.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/study_file.h"
+#include "myoknee/study/study_runner.h"
+#include "myoknee/study/trial_run.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+namespace myoknee::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StudyArgs {
+  std::string file, out, root;
+  int jobs = 0;
+  bool resume = false;
+};
+
+int runStudyCommand(const StudyArgs& a) {
+  const study::StudySpec spec = io::readStudyFile(a.file, a.root);
+  const auto tasks = study::studyTasks(spec, a.out);
+  const auto parent = fs::absolute(a.out).parent_path();
+  if (!fs::exists(parent)) throw InputError(inputMessage(a.out, "", "output folder " + parent.string() + " does not exist"));
+  spdlog::info("study {}: {} subjects, {} variants, {} runs → {}", spec.name.empty() ? a.file : spec.name, spec.subjects.size(),
+               spec.variants.size(), tasks.size(), a.out);
+  study::StudyRunOptions o;
+  o.out = a.out;
+  o.jobs = a.jobs;
+  o.resume = a.resume;
+  o.progress = [](const study::StudyProgress& p) {
+    const auto& r = *p.last;
+    const auto level = r.status == "ok" ? spdlog::level::info : spdlog::level::warn;
+    spdlog::log(level, "[{}/{}] {}/{}/{}: {}{} ({:.1f} s); {:.0f} s elapsed, about {:.0f} s left", p.done, p.total, r.subject, r.trial,
+                r.variant, r.status, r.message.empty() ? "" : " — " + r.message, p.lastSeconds, p.elapsed, p.remaining);
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const study::StudySummary s = study::runStudy(spec, o);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("{} runs in {:.1f} s ({} resumed from earlier): {} ok, {} with unconverged frames, {} failed; wrote {}/scores.csv and "
+               "{}/runs.csv",
+               s.runs, secs, s.skipped, s.ok, s.unconverged, s.failed, a.out, a.out);
+  // Failed runs of this invocation or of an earlier one: the table says.
+  int bad = 0;
+  for (const auto& t : tasks) {
+    const auto r = study::readTrialResult(t.folder);
+    if (r.status != "ok") ++bad;
+  }
+  return bad == 0 ? 0 : 1;
+}
+
+struct RunArgs {
+  std::string model, coordinates, externalLoads, grf, emg, map, reserves, solver = "so", kneeJoint, reference, alignment = "percent",
+                                                                     out, variantName;
+  std::string subjectName = "subject", trialName;
+  std::vector<std::string> tracked, momentCoordinates, tibiofemoralContact;
+  int c3dFrameAtZero = -1;
+  double bodyWeight = 0, lowpass = 6, emgWeight = 0, delay = 0.015, step = 0;
+  std::optional<double> start, end;
+  bool overwrite = false, volumeWeighted = false;
+};
+
+int runRunCommand(const RunArgs& a) {
+  if (fs::exists(a.out) && !a.overwrite) throw InputError(inputMessage(a.out, "", "output exists; pass --overwrite to replace it"));
+  checkOutputPath(fs::absolute(a.out).string(), true);
+  study::SubjectSpec sub;
+  sub.name = a.subjectName;
+  sub.tibiofemoralContact = a.tibiofemoralContact;
+  sub.model = a.model;
+  sub.reserves = a.reserves;
+  sub.emgMap = a.map;
+  if (!(a.bodyWeight > 0)) throw InputError(fmt::format("--body-weight {}: expected a positive force in N", a.bodyWeight));
+  sub.bodyWeight = a.bodyWeight;
+  sub.kneeJoint = a.kneeJoint;
+  sub.momentCoordinates = a.momentCoordinates;
+  study::TrialSpec t;
+  t.name = a.trialName.empty() ? fs::path(a.coordinates).stem().string() : a.trialName;
+  t.coordinates = a.coordinates;
+  t.externalLoads = a.externalLoads;
+  t.grf = a.grf;
+  t.emg = a.emg;
+  t.c3dFrameAtZero = a.c3dFrameAtZero;
+  if (fs::path(a.emg).extension() == ".c3d" && a.c3dFrameAtZero < 0)
+    throw InputError("--emg .c3d needs --c3d-frame-at-zero (the c3d frame at t = 0 of the coordinates)");
+  if (!a.emg.empty() && a.map.empty()) throw InputError("--emg needs --emg-map");
+  if (a.start) t.start = *a.start;
+  if (a.end) t.end = *a.end;
+  if (!a.reference.empty()) {
+    t.hasContactReference = true;
+    t.contactReference.file = a.reference;
+    if (a.alignment != "percent" && a.alignment != "time") throw InputError("--alignment: expected percent or time");
+    t.contactReference.alignment = a.alignment;
+  }
+  study::VariantSpec v;
+  v.name = a.variantName.empty() ? a.solver : a.variantName;
+  if (a.solver == "so") v.solver = study::Solver::StaticOptimization;
+  else if (a.solver == "emg-assisted") v.solver = study::Solver::EmgAssisted;
+  else if (a.solver == "comak") v.solver = study::Solver::Comak;
+  else throw InputError(fmt::format("--solver {}: expected so, emg-assisted or comak", a.solver));
+  v.lowpass = a.lowpass;
+  v.coordinates = a.tracked;
+  v.emgWeight = a.emgWeight;
+  v.electromechanicalDelay = a.delay;
+  v.comakStep = a.step;
+  v.volumeWeighted = a.volumeWeighted;
+  if (v.usesEmg() && a.emg.empty()) throw InputError(fmt::format("--solver {} with EMG needs --emg and --emg-map", a.solver));
+  const auto t0 = std::chrono::steady_clock::now();
+  const study::TrialRunResult r = study::runTrialVariant(sub, t, v);
+  for (const auto& w : r.warnings) spdlog::warn("{}", w);
+  study::writeTrialResult(r, a.out);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("{}: {} frames, {} not converged; {} scores; wrote {} in {:.1f} s", v.name, r.frames, r.unconverged, r.scores.size(), a.out,
+               secs);
+  return r.unconverged == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Command addStudy(CLI::App& app) {
+  auto a = std::make_shared<StudyArgs>();
+  Command c;
+  c.app = app.add_subcommand("study", "Run every trial × model variant of a study file, scored into one tidy table (scores.csv)");
+  auto* cmd = c.app;
+  cmd->add_option("study", a->file, "Study file (.xml; docs/file-formats.md)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", a->out, "Output folder: scores.csv, runs.csv, <subject>/<trial>/<variant>/")->required();
+  cmd->add_option("--jobs", a->jobs, "Runs in parallel (default: the machine's cores)");
+  cmd->add_flag("--resume", a->resume, "Continue a study in --out: keep the committed result folders, run the rest");
+  cmd->add_option("--root", a->root, "Folder the study's relative data paths are resolved against (replaces its root attribute)");
+  c.run = [a] { return runStudyCommand(*a); };
+  return c;
+}
+
+Command addRun(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  Command c;
+  c.app = app.add_subcommand("run", "One trial × one model variant: solver, joint reaction / contact, scores, in one result folder");
+  auto* cmd = c.app;
+  cmd->add_option("--model", a->model, "OpenSim model (.osim)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--coordinates", a->coordinates, "Coordinates (.mot/.sto)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--external-loads", a->externalLoads, "ExternalLoads .xml")->check(CLI::ExistingFile);
+  cmd->add_option("--grf", a->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
+  cmd->add_option("--reserves", a->reserves, "Reserve actuators (ForceSet .xml) added to the model")->check(CLI::ExistingFile);
+  cmd->add_option("--emg", a->emg, "EMG: envelopes .sto (normalised) or raw analog channels of a .c3d")->check(CLI::ExistingFile);
+  cmd->add_option("--emg-map", a->map, "EMG channel → muscle map .csv (emg_channel,muscle)")->check(CLI::ExistingFile);
+  cmd->add_option("--c3d-frame-at-zero", a->c3dFrameAtZero, "c3d frame at t = 0 of the coordinates (a .c3d --emg)");
+  cmd->add_option("--solver", a->solver, "so, emg-assisted or comak")->capture_default_str();
+  cmd->add_option("--variant-name", a->variantName, "Name of the variant in scores.csv (default: the solver)");
+  cmd->add_option("--tracked", a->tracked, "EMG-assisted tracked / COMAK primary coordinates (default: the solver's)");
+  cmd->add_option("--emg-weight", a->emgWeight, "COMAK: β of (a − e)² (> 0: EMG-assisted COMAK)");
+  cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s)")->capture_default_str();
+  cmd->add_option("--step", a->step, "COMAK: time between frames (s; default every coordinate row)");
+  cmd->add_flag("--volume-weighted", a->volumeWeighted, "SO: Σ(Fmax·l0/mean)a²");
+  cmd->add_option("--lowpass", a->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
+  cmd->add_option("--start", a->start, "First time (s; default the coordinates' first)");
+  cmd->add_option("--end", a->end, "Last time (s; default the coordinates' last)");
+  cmd->add_option("--body-weight", a->bodyWeight, "Body weight in N (rmse_bw, _BW columns)")->required();
+  cmd->add_option("--knee-joint", a->kneeJoint, "Knee joint whose contact force is scored (e.g. walker_knee_l)")->required();
+  cmd->add_option("--tibiofemoral-contact", a->tibiofemoralContact, "COMAK: the knee's contact force(s): one, or medial and lateral");
+  cmd->add_option("--subject", a->subjectName, "Subject name in scores.csv")->capture_default_str();
+  cmd->add_option("--trial", a->trialName, "Trial name in scores.csv (default: the coordinates' file name)");
+  cmd->add_option("--moment-coordinates", a->momentCoordinates, "Coordinates whose moments are scored (default: the solver's)");
+  cmd->add_option("--contact-reference", a->reference, "In vivo contact force (.sto: F_total, F_medial, F_lateral)")->check(CLI::ExistingFile);
+  cmd->add_option("--alignment", a->alignment, "Alignment of the reference: percent or time")->capture_default_str();
+  cmd->add_option("--out", a->out, "Result folder (committed as a unit)")->required();
+  cmd->add_flag("--overwrite", a->overwrite, "Replace an existing result folder");
+  c.run = [a] { return runRunCommand(*a); };
+  return c;
+}
+
+}  // namespace myoknee::cli

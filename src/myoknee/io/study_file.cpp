@@ -1,0 +1,217 @@
+#include "myoknee/io/study_file.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/osim_xml.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace myoknee::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using detail::fail;
+using detail::XmlFile;
+
+struct Reader {
+  XmlFile f;
+  fs::path root, folder;
+
+  /// Checks that every attribute of `e` is one of `allowed`.
+  void only(pugi::xml_node e, std::initializer_list<const char*> allowed) {
+    for (auto a : e.attributes()) {
+      bool ok = false;
+      for (const char* n : allowed) ok = ok || std::string(a.name()) == n;
+      if (!ok) {
+        std::string list;
+        for (const char* n : allowed) list += std::string(list.empty() ? "" : ", ") + n;
+        fail(f, e, fmt::format("unknown attribute '{}' (expected one of: {})", a.name(), list));
+      }
+    }
+  }
+  std::string required(pugi::xml_node e, const char* name) {
+    const std::string v = e.attribute(name).as_string();
+    if (v.empty()) fail(f, e, fmt::format("needs a non-empty '{}' attribute", name));
+    return v;
+  }
+  std::string file(pugi::xml_node e, const char* name, bool mustHave) {
+    const std::string v = e.attribute(name).as_string();
+    if (v.empty()) {
+      if (mustHave) fail(f, e, fmt::format("needs a non-empty '{}' attribute (a file)", name));
+      return "";
+    }
+    const bool local = v.rfind("./", 0) == 0 || v.rfind("../", 0) == 0;
+    const fs::path p = fs::path(v).is_absolute() ? fs::path(v) : (local ? folder : root) / v;
+    const std::string s = p.lexically_normal().string();
+    if (!fs::exists(s)) fail(f, e, fmt::format("{}=\"{}\": file {} does not exist", name, v, s));
+    return s;
+  }
+  double number(pugi::xml_node e, const char* name, double fallback) {
+    const auto a = e.attribute(name);
+    if (!a) return fallback;
+    double v = 0;
+    if (!detail::parseScalar(a.as_string(), v) || !std::isfinite(v)) fail(f, e, fmt::format("{}=\"{}\": expected a number", name, a.as_string()));
+    return v;
+  }
+  bool flag(pugi::xml_node e, const char* name, bool fallback) {
+    const auto a = e.attribute(name);
+    if (!a) return fallback;
+    const std::string v = a.as_string();
+    if (v == "true") return true;
+    if (v == "false") return false;
+    fail(f, e, fmt::format("{}=\"{}\": expected true or false", name, v));
+  }
+  static std::vector<std::string> words(pugi::xml_node e, const char* name) {
+    std::istringstream in(e.attribute(name).as_string());
+    std::vector<std::string> out;
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
+  }
+};
+
+study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
+  r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
+             "secondary_driver", "emg_weight", "electromechanical_delay", "step"});
+  study::VariantSpec v;
+  v.name = r.required(e, "name");
+  const std::string solver = r.required(e, "solver");
+  if (solver == "static_optimization") v.solver = study::Solver::StaticOptimization;
+  else if (solver == "emg_assisted") v.solver = study::Solver::EmgAssisted;
+  else if (solver == "comak") v.solver = study::Solver::Comak;
+  else fail(r.f, e, fmt::format("solver=\"{}\": expected static_optimization, emg_assisted or comak", solver));
+  for (auto a : e.attributes()) v.settings[a.name()] = a.as_string();
+  v.model = e.attribute("model").as_string();
+  v.lowpass = r.number(e, "lowpass", v.lowpass);
+  v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == study::Solver::Comak);
+  v.convention = e.attribute("convention") ? e.attribute("convention").as_string() : v.convention;
+  if (v.convention != "opensim33" && v.convention != "tendon") fail(r.f, e, "convention: expected opensim33 or tendon");
+  v.coordinates = Reader::words(e, "coordinates");
+  v.secondaryCoordinates = Reader::words(e, "secondary_coordinates");
+  v.secondaryDriver = e.attribute("secondary_driver").as_string();
+  if (v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
+    fail(r.f, e, "secondary_coordinates and secondary_driver go together");
+  v.emgWeight = r.number(e, "emg_weight", 0);
+  if (v.emgWeight < 0) fail(r.f, e, "emg_weight: expected a weight ≥ 0");
+  v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
+  v.comakStep = r.number(e, "step", 0);
+  if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
+  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step")))
+    fail(r.f, e, "emg_weight and step are settings of solver=\"comak\"");
+  return v;
+}
+
+study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
+  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end"});
+  study::TrialSpec t;
+  t.name = r.required(e, "name");
+  t.coordinates = r.file(e, "coordinates", true);
+  t.externalLoads = r.file(e, "external_loads", false);
+  t.grf = r.file(e, "grf", false);
+  if (!t.grf.empty() && t.externalLoads.empty()) fail(r.f, e, "grf needs external_loads (the ExternalLoads .xml it is the data of)");
+  t.emg = r.file(e, "emg", false);
+  const bool c3d = fs::path(t.emg).extension() == ".c3d";
+  t.c3dFrameAtZero = static_cast<int>(r.number(e, "c3d_frame_at_zero", -1));
+  if (c3d && t.c3dFrameAtZero < 0) fail(r.f, e, "a .c3d emg needs c3d_frame_at_zero (the c3d frame at t = 0 of the coordinates)");
+  if (!c3d && e.attribute("c3d_frame_at_zero")) fail(r.f, e, "c3d_frame_at_zero applies to a .c3d emg only");
+  t.start = r.number(e, "start", t.start);
+  t.end = r.number(e, "end", t.end);
+  if (t.start >= t.end) fail(r.f, e, "start must be before end");
+  for (auto c : e.children()) {
+    if (c.type() != pugi::node_element) continue;
+    if (std::string(c.name()) != "ContactReference") fail(r.f, c, fmt::format("unknown element <{}> (expected <ContactReference>)", c.name()));
+    if (t.hasContactReference) fail(r.f, c, "a trial has at most one <ContactReference>");
+    r.only(c, {"file", "alignment", "total", "medial", "lateral"});
+    t.hasContactReference = true;
+    t.contactReference.file = r.file(c, "file", true);
+    if (c.attribute("alignment")) t.contactReference.alignment = c.attribute("alignment").as_string();
+    if (t.contactReference.alignment != "percent" && t.contactReference.alignment != "time")
+      fail(r.f, c, "alignment: expected percent or time");
+    if (c.attribute("total")) t.contactReference.total = c.attribute("total").as_string();
+    if (c.attribute("medial")) t.contactReference.medial = c.attribute("medial").as_string();
+    if (c.attribute("lateral")) t.contactReference.lateral = c.attribute("lateral").as_string();
+  }
+  return t;
+}
+
+}  // namespace
+
+study::StudySpec readStudyFile(const std::string& path, const std::string& rootOverride) {
+  Reader r;
+  detail::loadXml(path, r.f);
+  const pugi::xml_node s = r.f.doc.child("Study");
+  if (!s) throw InputError(inputMessage(path, "", "a <Study> root element"));
+  r.only(s, {"name", "root"});
+  r.folder = fs::absolute(fs::path(path)).parent_path();
+  r.root = rootOverride.empty() ? r.folder / s.attribute("root").as_string() : fs::absolute(rootOverride);
+  r.root = r.root.lexically_normal();
+  if (!fs::is_directory(r.root)) fail(r.f, s, fmt::format("root folder {} does not exist", r.root.string()));
+  study::StudySpec out;
+  out.name = s.attribute("name").as_string();
+  out.source = path;
+  out.root = r.root.string();
+  std::set<std::string> variantNames, subjectNames;
+  for (auto v : s.children("Variant")) {
+    out.variants.push_back(readVariant(r, v));
+    if (!variantNames.insert(out.variants.back().name).second) fail(r.f, v, "a second variant of this name");
+  }
+  for (auto e : s.children()) {
+    if (e.type() != pugi::node_element) continue;
+    const std::string n = e.name();
+    if (n == "Variant") continue;
+    if (n != "Subject") fail(r.f, e, fmt::format("unknown element <{}> (expected <Variant> or <Subject>)", n));
+    r.only(e, {"name", "model", "reserves", "emg_map", "body_weight", "knee_joint", "moment_coordinates", "variants",
+               "calibration_trials", "tibiofemoral_contact"});
+    study::SubjectSpec sub;
+    sub.name = r.required(e, "name");
+    if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
+    sub.model = r.file(e, "model", true);
+    sub.reserves = r.file(e, "reserves", false);
+    sub.emgMap = r.file(e, "emg_map", false);
+    sub.bodyWeight = r.number(e, "body_weight", 0);
+    if (!(sub.bodyWeight > 0)) fail(r.f, e, "needs body_weight, a positive force in N");
+    sub.kneeJoint = r.required(e, "knee_joint");
+    sub.momentCoordinates = Reader::words(e, "moment_coordinates");
+    sub.tibiofemoralContact = Reader::words(e, "tibiofemoral_contact");
+    if (sub.tibiofemoralContact.size() > 2) fail(r.f, e, "tibiofemoral_contact: one contact force, or two (medial lateral)");
+    sub.variants = Reader::words(e, "variants");
+    sub.calibrationTrials = Reader::words(e, "calibration_trials");
+    if (sub.variants.empty())
+      for (const auto& v : out.variants) sub.variants.push_back(v.name);
+    std::set<std::string> trialNames;
+    for (auto c : e.children()) {
+      if (c.type() != pugi::node_element) continue;
+      const std::string cn = c.name();
+      if (cn == "Model") {
+        r.only(c, {"name", "file"});
+        const std::string mn = r.required(c, "name");
+        if (!sub.models.emplace(mn, r.file(c, "file", true)).second) fail(r.f, c, "a second model of this name");
+      } else if (cn == "Trial") {
+        sub.trials.push_back(readTrial(r, c));
+        if (!trialNames.insert(sub.trials.back().name).second) fail(r.f, c, "a second trial of this name");
+        if (sub.trials.back().emg.empty() == false && sub.emgMap.empty()) fail(r.f, c, "EMG needs the subject's emg_map");
+      } else {
+        fail(r.f, c, fmt::format("unknown element <{}> (expected <Model> or <Trial>)", cn));
+      }
+    }
+    for (const auto& v : sub.variants) {
+      if (!variantNames.count(v)) fail(r.f, e, fmt::format("variants: no <Variant name=\"{}\">", v));
+      const auto& spec = out.variant(v);
+      if (!spec.model.empty() && !sub.models.count(spec.model))
+        fail(r.f, e, fmt::format("variant {} runs on model '{}', which this subject has no <Model> of", v, spec.model));
+      if (spec.usesEmg())
+        for (const auto& t : sub.trials)
+          if (t.emg.empty()) fail(r.f, e, fmt::format("variant {} needs EMG, which trial {} has none of", v, t.name));
+    }
+    out.subjects.push_back(std::move(sub));
+  }
+  if (out.subjects.empty()) fail(r.f, s, "no <Subject>");
+  return out;
+}
+
+}  // namespace myoknee::io

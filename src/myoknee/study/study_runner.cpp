@@ -1,0 +1,125 @@
+#include "myoknee/study/study_runner.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/atomic_file.h"
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+namespace myoknee::study {
+
+namespace fs = std::filesystem;
+
+std::vector<StudyTask> studyTasks(const StudySpec& spec, const std::string& out) {
+  std::vector<StudyTask> tasks;
+  for (size_t s = 0; s < spec.subjects.size(); ++s)
+    for (size_t t = 0; t < spec.subjects[s].trials.size(); ++t)
+      for (const auto& v : spec.subjects[s].variants)
+        tasks.push_back({s, t, v, (fs::path(out) / spec.subjects[s].name / spec.subjects[s].trials[t].name / v).string()});
+  return tasks;
+}
+
+namespace {
+
+void removeStaleTemporaries(const std::vector<StudyTask>& tasks) {
+  std::error_code ec;
+  for (const auto& t : tasks) {
+    const fs::path dir = fs::path(t.folder).parent_path();
+    if (!fs::is_directory(dir)) continue;
+    const std::string stem = fs::path(t.folder).filename().string() + ".tmp-";
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().rfind(stem, 0) == 0) fs::remove_all(e.path(), ec);
+  }
+}
+
+}  // namespace
+
+StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
+  const auto tasks = studyTasks(spec, options.out);
+  if (!options.resume) {
+    if (fs::exists(fs::path(options.out) / "scores.csv"))
+      throw InputError(inputMessage(options.out, "", "a folder without study results (pass --resume to continue it)"));
+    for (const auto& t : tasks)
+      if (fs::exists(t.folder)) throw InputError(inputMessage(t.folder, "", "no result folder yet (pass --resume to continue the study)"));
+  }
+  removeStaleTemporaries(tasks);
+  std::vector<size_t> todo;
+  StudySummary sum;
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    if (options.resume && fs::exists(fs::path(tasks[i].folder) / "run.txt")) ++sum.skipped;
+    else todo.push_back(i);
+  }
+  for (const auto& t : tasks) fs::create_directories(fs::path(t.folder).parent_path());
+
+  const int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::mutex m;
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyProgress progress;
+  progress.total = static_cast<int>(todo.size());
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, todo.size(), 1),
+        [&](const tbb::blocked_range<size_t>& range) {
+          for (size_t k = range.begin(); k != range.end(); ++k) {
+            const StudyTask& task = tasks[todo[k]];
+            const SubjectSpec& subject = spec.subjects[task.subject];
+            const auto r0 = std::chrono::steady_clock::now();
+            const TrialRunResult r = runTrialVariantCatching(subject, subject.trials[task.trial], spec.variant(task.variant));
+            writeTrialResult(r, task.folder);
+            const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+            std::lock_guard<std::mutex> lock(m);
+            ++progress.done;
+            ++sum.runs;
+            if (r.status == "ok") ++sum.ok;
+            else if (r.status == "unconverged") ++sum.unconverged;
+            else ++sum.failed;
+            progress.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const int left = progress.total - progress.done;
+            progress.remaining = progress.elapsed / progress.done * left;
+            progress.last = &r;
+            progress.lastSeconds = secs;
+            if (options.progress) options.progress(progress);
+            progress.last = nullptr;
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  writeStudyTables(spec, options.out);
+  return sum;
+}
+
+void writeStudyTables(const StudySpec& spec, const std::string& out) {
+  const auto tasks = studyTasks(spec, out);
+  std::vector<ScoreRow> rows;
+  std::string runs = "subject,trial,variant,status,frames,unconverged,message\n";
+  for (const auto& t : tasks) {
+    if (!fs::exists(fs::path(t.folder) / "run.txt"))
+      throw InputError(inputMessage(t.folder, "", "a committed result folder (run the study, or --resume it)"));
+    const TrialRunResult r = readTrialResult(t.folder);
+    rows.insert(rows.end(), r.scores.begin(), r.scores.end());
+    std::string msg = r.message;
+    for (auto& c : msg)
+      if (c == '"') c = '\'';
+    runs += fmt::format("{},{},{},{},{},{},\"{}\"\n", spec.subjects[t.subject].name, spec.subjects[t.subject].trials[t.trial].name,
+                        t.variant, r.status, r.frames, r.unconverged, msg);
+  }
+  {
+    io::AtomicFile f((fs::path(out) / "runs.csv").string());
+    f.stream() << runs;
+    f.commit();
+  }
+  io::AtomicFile f((fs::path(out) / "scores.csv").string());
+  f.stream() << scoreRowsToCsv(rows);
+  f.commit();
+}
+
+}  // namespace myoknee::study

@@ -1,0 +1,53 @@
+// The batch: every trial × variant of a study, in parallel on the machine's cores (TBB), each
+// result folder <out>/<subject>/<trial>/<variant>/ committed as a unit (study/trial_run.h), a failed
+// run recorded (run.txt, runs.csv) without stopping the others, and the study tables written from
+// the committed folders in the study's order — so a run resumed after a kill (--resume skips the
+// committed folders) writes the same tables as an uninterrupted one.
+#pragma once
+
+#include "myoknee/study/study_spec.h"
+#include "myoknee/study/trial_run.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace myoknee::study {
+
+struct StudyTask {
+  size_t subject = 0, trial = 0;
+  std::string variant;
+  std::string folder;  ///< <out>/<subject>/<trial>/<variant>
+};
+
+/// The study's runs in order: subjects, their trials, their variants (as in the study file).
+std::vector<StudyTask> studyTasks(const StudySpec& spec, const std::string& out);
+
+struct StudyProgress {
+  int done = 0, total = 0;       ///< of the runs this invocation does (resumed ones excluded)
+  double elapsed = 0, remaining = 0;  ///< [s]; remaining estimated from the mean time per run and the jobs
+  const TrialRunResult* last = nullptr;
+  double lastSeconds = 0;
+};
+
+struct StudyRunOptions {
+  std::string out;
+  int jobs = 0;         ///< parallel runs (0: the machine's cores)
+  bool resume = false;  ///< keep committed result folders, run the rest
+  std::function<void(const StudyProgress&)> progress;  ///< called after each run (serialised)
+};
+
+struct StudySummary {
+  int runs = 0, skipped = 0, ok = 0, unconverged = 0, failed = 0;
+};
+
+/// Runs the study. Without `resume` the output must not hold results yet (InputError). Stale
+/// temporary folders of a killed run are removed. Ends by writing the study tables.
+StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options);
+
+/// <out>/scores.csv (every committed run's rows, in task order) and <out>/runs.csv
+/// (subject,trial,variant,status,frames,unconverged,message), atomically. Throws InputError when a
+/// run's folder is missing.
+void writeStudyTables(const StudySpec& spec, const std::string& out);
+
+}  // namespace myoknee::study

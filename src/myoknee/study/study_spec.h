@@ -1,0 +1,90 @@
+// A study: subjects (model, EMG map, body weight, calibration trials), their trials (files, the
+// in vivo reference and its alignment) and the model variants to run on them, each a named set of
+// settings (docs/file-formats.md, "Study file"). Plain structs, filled by io::readStudyFile; every
+// path is absolute (resolved against the study's root when read).
+#pragma once
+
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace myoknee::study {
+
+/// The solver a variant runs.
+enum class Solver {
+  StaticOptimization,  ///< solve/static_optimization.h (the 1-DoF SO of the seed)
+  EmgAssisted,         ///< solve/emg_assisted.h (CEINMS's EMG-assisted, uncalibrated unless the model is)
+  Comak,               ///< solve/comak.h (12-DoF; emg_weight > 0: EMG-assisted COMAK)
+};
+const char* toString(Solver s);
+
+/// One model variant: a named set of settings. Every setting is kept as written (`settings`, for
+/// reports) and read into the typed fields below by the reader, which rejects unknown names.
+struct VariantSpec {
+  std::string name;
+  Solver solver = Solver::StaticOptimization;
+  /// Which of the subject's models it runs on: "" = the subject's default model, else the name of
+  /// one of its <model name=…> (e.g. a calibrated model, when calibration writes one).
+  std::string model;
+  double lowpass = 6;                           ///< coordinates' low-pass [Hz] (negative: none)
+  bool volumeWeighted = false;                  ///< SO: Σ(Fmax·l0/mean)a² (COMAK: its own V̂, default on)
+  std::string convention = "opensim33";         ///< SO muscle force per activation: opensim33 | tendon
+  std::vector<std::string> coordinates;         ///< EMG-assisted tracked / COMAK primary coordinates (empty: the solver's default)
+  std::vector<std::string> secondaryCoordinates;  ///< EMG-assisted: prescribed, folded onto secondaryDriver
+  std::string secondaryDriver;
+  double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
+  double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
+  double comakStep = 0;                         ///< COMAK: time between frames [s] (0: every coordinate row)
+  std::map<std::string, std::string> settings;  ///< every attribute as written
+  bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
+};
+
+/// The in vivo knee contact force of a trial (e.g. eTibia) and how it is aligned to the estimate.
+struct ContactReferenceSpec {
+  std::string file;
+  std::string alignment = "percent";  ///< percent (0 % = first frame, 100 % = last) or time
+  std::string total = "F_total", medial = "F_medial", lateral = "F_lateral";  ///< its columns ("" = absent)
+};
+
+struct TrialSpec {
+  std::string name;
+  std::string coordinates;                 ///< .mot/.sto
+  std::string externalLoads, grf;          ///< ExternalLoads .xml and (optional) its data file
+  /// EMG: a .sto of envelopes (normalised, one column per channel) or a .c3d (raw analog
+  /// channels, processed by signal::calcExcitations); "" = none.
+  std::string emg;
+  /// .c3d EMG only: the c3d frame at t = 0 of the coordinates (e.g. the trc's OrigDataStartFrame).
+  int c3dFrameAtZero = -1;
+  double start = -std::numeric_limits<double>::infinity();  ///< window (default: the coordinates' range)
+  double end = std::numeric_limits<double>::infinity();
+  bool hasContactReference = false;
+  ContactReferenceSpec contactReference;
+};
+
+struct SubjectSpec {
+  std::string name;
+  std::string model;                          ///< the default model (.osim)
+  std::map<std::string, std::string> models;  ///< other models by name (e.g. calibrated)
+  std::string reserves;                       ///< optional ForceSet .xml of reserve actuators
+  std::string emgMap;                         ///< EMG channel → muscle map (.csv)
+  double bodyWeight = 0;                      ///< [N]
+  std::string kneeJoint;                      ///< the knee whose contact force is scored (e.g. walker_knee_l)
+  /// COMAK: the knee's contact force(s) in the model: one (regions split it) or two (medial, lateral).
+  std::vector<std::string> tibiofemoralContact;
+  std::vector<std::string> momentCoordinates; ///< coordinates whose moments are scored (empty: the solver's)
+  std::vector<std::string> variants;          ///< variants run on this subject (empty: all)
+  std::vector<std::string> calibrationTrials; ///< for calibrated variants (names of files; not run here)
+  std::vector<TrialSpec> trials;
+};
+
+struct StudySpec {
+  std::string name;
+  std::string source;  ///< the study file
+  std::string root;    ///< folder relative paths were resolved against
+  std::vector<VariantSpec> variants;
+  std::vector<SubjectSpec> subjects;
+  const VariantSpec& variant(const std::string& name) const;
+};
+
+}  // namespace myoknee::study

@@ -1,0 +1,451 @@
+#include "myoknee/study/trial_run.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/atomic_file.h"
+#include "myoknee/io/c3d.h"
+#include "myoknee/io/c3d_export.h"
+#include "myoknee/io/emg_map.h"
+#include "myoknee/io/external_loads.h"
+#include "myoknee/io/opensim_labels.h"
+#include "myoknee/io/osim.h"
+#include "myoknee/mechanics/external_loads.h"
+#include "myoknee/mechanics/joint_mechanics.h"
+#include "myoknee/mechanics/joint_reaction.h"
+#include "myoknee/mechanics/knee_compartments.h"
+#include "myoknee/model/model.h"
+#include "myoknee/signal/emg.h"
+#include "myoknee/solve/comak.h"
+#include "myoknee/solve/emg_assisted.h"
+#include "myoknee/solve/static_optimization.h"
+#include "myoknee/study/neural_scores.h"
+#include "myoknee/study/score.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+namespace myoknee::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+io::Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
+  io::Table t;
+  t.name = name;
+  t.labels = labels;
+  t.time = time;
+  t.data = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(time.size()), static_cast<Eigen::Index>(labels.size()));
+  return t;
+}
+
+/// Per-muscle excitations of the trial (time + one column per mapped muscle).
+io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model) {
+  const io::EmgMap map = io::readEmgMap(subject.emgMap);
+  if (fs::path(trial.emg).extension() == ".c3d") {
+    const io::C3dFile c3d = io::readC3d(trial.emg);
+    io::Table raw = io::c3dAnalogTable(c3d, map.channels());
+    const double shift = -(trial.c3dFrameAtZero - c3d.firstFrame) / c3d.frameRate;
+    for (double& t : raw.time) t += shift;
+    std::vector<std::string> names;
+    for (const auto& m : model.muscles()) names.push_back(m.name);
+    return signal::calcExcitations(raw, {}, map, names, nullptr, signal::EmgSettings{}).excitations;
+  }
+  return emgPerMuscle(io::readSto(trial.emg), map);
+}
+
+/// The excitations at (t − delay) for every frame time t, linear, the first/last sample held outside.
+io::Table emgAtFrames(const io::Table& ex, const std::vector<double>& frames, double delay) {
+  io::Table out = makeTable(fmt::format("EMG excitations at the frames, delayed by {} s", delay), ex.labels, frames);
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const double t = frames[f] - delay;
+    const auto it = std::lower_bound(ex.time.begin(), ex.time.end(), t);
+    Eigen::Index hi = std::min<Eigen::Index>(it - ex.time.begin(), ex.rows() - 1), lo = std::max<Eigen::Index>(hi - 1, 0);
+    double w = 0;
+    if (t <= ex.time.front()) lo = hi = 0;
+    else if (t >= ex.time.back()) lo = hi = ex.rows() - 1;
+    else w = (t - ex.time[lo]) / (ex.time[hi] - ex.time[lo]);
+    out.data.row(static_cast<Eigen::Index>(f)) = (1 - w) * ex.data.row(lo) + w * ex.data.row(hi);
+  }
+  return out;
+}
+
+struct Quantity {
+  std::string name;  ///< excitation | moment | contact_force
+  std::vector<std::pair<std::string, std::string>> columns;  ///< estimate, reference labels
+  std::vector<std::string> items;
+  ScoreSettings settings;
+  bool peaks = false;
+  double bodyWeight = 0;
+};
+
+/// Scores one quantity into rows, and its aligned estimate/reference series as a table.
+void scoreQuantity(const Quantity& q, const io::Table& estimate, const io::Table& reference, TrialRunResult& out) {
+  if (q.columns.empty()) return;
+  const auto scores = scoreColumns(estimate, reference, q.columns, q.settings);
+  auto add = [&](const std::string& item, const char* window, const char* metric, double v) {
+    out.scores.push_back({out.subject, out.trial, out.variant, q.name, item, window, metric, v});
+  };
+  for (size_t i = 0; i < scores.size(); ++i) {
+    const auto& s = scores[i];
+    std::vector<std::pair<const char*, const PeakScore*>> windows{{"whole", &s.whole}};
+    if (q.peaks) windows.push_back({"first_peak", &s.peaks.at(0)}), windows.push_back({"second_peak", &s.peaks.at(1)});
+    for (const auto& [w, p] : windows) {
+      add(q.items[i], w, "rmse", p->fit.rmse);
+      if (q.bodyWeight > 0) add(q.items[i], w, "rmse_bw", p->fit.rmse / q.bodyWeight);
+      add(q.items[i], w, "r2", p->fit.r2);
+      if (q.peaks) {
+        add(q.items[i], w, "peak_error", p->errorAtPeak);
+        add(q.items[i], w, "peak_estimate", p->estimateAtPeak);
+        add(q.items[i], w, "peak_reference", p->referencePeak);
+      }
+    }
+  }
+  // The aligned series, as the scores saw them.
+  io::Table series;
+  series.name = q.name + ": estimate and reference on the aligned samples";
+  for (size_t i = 0; i < q.columns.size(); ++i) {
+    const auto& [e, r] = q.columns[i];
+    const int ec = estimate.requireColumn(e), rc = reference.requireColumn(r);
+    const AlignedSeries a = q.settings.alignment == Alignment::Time
+                                ? alignInTime(estimate.time, estimate.data.col(ec), reference.time, reference.data.col(rc))
+                                : alignInPercent(estimate.time, estimate.data.col(ec), reference.time, reference.data.col(rc),
+                                                 q.settings.percentPoints);
+    if (i == 0) {
+      series.time = a.time;
+      series.timeLabel = q.settings.alignment == Alignment::Time ? "time" : "percent";
+      series.data.resize(static_cast<Eigen::Index>(a.time.size()), static_cast<Eigen::Index>(2 * q.columns.size()));
+    }
+    series.labels.push_back(q.items[i] + "_estimate");
+    series.labels.push_back(q.items[i] + "_reference");
+    series.data.col(static_cast<Eigen::Index>(2 * i)) = a.estimate;
+    series.data.col(static_cast<Eigen::Index>(2 * i + 1)) = a.reference;
+  }
+  series.comments.push_back(q.settings.alignment == Alignment::Time
+                                ? "aligned in time: the estimate interpolated linearly at the reference times"
+                                : "aligned in percent: both resampled linearly onto 101 points (0 % first frame, 100 % last)");
+  out.tables.emplace_back(q.name + ".sto", std::move(series));
+}
+
+std::string itemOfMomentLabel(const std::string& l) {
+  for (const char* s : {"_moment", "_force"}) {
+    const std::string tail = s;
+    if (l.size() > tail.size() && l.compare(l.size() - tail.size(), tail.size(), tail) == 0) return l.substr(0, l.size() - tail.size());
+  }
+  return l;
+}
+
+/// Moment columns to score: the subject's coordinates (their ID labels) or every column of `estimate`.
+Quantity momentQuantity(const SubjectSpec& subject, const model::Model& model, const io::Table& estimate) {
+  Quantity q;
+  q.name = "moment";
+  std::vector<std::string> labels;
+  if (subject.momentCoordinates.empty()) labels = estimate.labels;
+  for (const auto& c : subject.momentCoordinates) {
+    bool found = false;
+    for (const auto& mc : model.coordinates())
+      if (mc.name == c) labels.push_back(io::generalizedForceLabel(c, mc.motionType)), found = true;
+    if (!found) throw InputError(inputMessage(model.name(), "moment_coordinates", "a coordinate of the model (got '" + c + "')"));
+  }
+  for (const auto& l : labels)
+    if (estimate.column(l) >= 0) q.columns.emplace_back(l, l), q.items.push_back(itemOfMomentLabel(l));
+  return q;
+}
+
+io::Table convergenceTable(const std::vector<double>& time, const std::vector<int>& status, const std::vector<int>& iterations,
+                           const std::string& codes) {
+  io::Table t = makeTable("convergence", {"converged", "status", "iterations"}, time);
+  for (size_t f = 0; f < time.size(); ++f)
+    t.data.row(static_cast<Eigen::Index>(f)) << (status[f] == 0 ? 1 : 0), status[f], iterations[f];
+  t.comments.push_back("status: " + codes);
+  return t;
+}
+
+/// The knee contact (total, medial, lateral [N]) from a joint reaction on the subject's knee.
+io::Table contactFromReaction(const model::Model& model, const SubjectSpec& subject, const io::Table& coordinates,
+                              const mechanics::ExternalLoadSet* loads, const io::Table& forces, double lowpass,
+                              TrialRunResult& out) {
+  mechanics::JointReactionTrialSettings js;
+  js.trial.lowpassCutoff = lowpass;
+  js.joints = {subject.kneeJoint};
+  const auto r = mechanics::runJointReactionTrial(model, coordinates, loads, forces, js);
+  for (const auto& a : r.actuatorsNotGiven) out.warnings.push_back(fmt::format("joint reaction: actuator {} has no force: taken as 0", a));
+  const io::Table k = mechanics::kneeContactTable(model, r, {}, subject.bodyWeight);
+  out.tables.emplace_back("knee_contact_forces.sto", k);
+  io::Table c = makeTable("knee contact force", {"total", "medial", "lateral"}, k.time);
+  c.data.col(0) = k.data.col(k.requireColumn(subject.kneeJoint + "_F_total"));
+  c.data.col(1) = k.data.col(k.requireColumn(subject.kneeJoint + "_F_medial"));
+  c.data.col(2) = k.data.col(k.requireColumn(subject.kneeJoint + "_F_lateral"));
+  return c;
+}
+
+/// COMAK's tibiofemoral contact from the joint mechanics' contact table. `pairs`: one contact force
+/// (total |F|; medial and lateral the tibial regions 4 and 5 of a right knee, 5 and 4 of a left one)
+/// or two (medial, lateral; total = |F_medial| + |F_lateral|, as they are reported in their own mesh frames).
+io::Table contactFromMechanics(const io::Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint) {
+  auto prefixOf = [&](const std::string& pair) {
+    for (const auto& l : contact.labels) {
+      const auto p = l.find(".total.contact_force_x");
+      if (p != std::string::npos && l.rfind(pair + ".", 0) == 0) return l.substr(0, p);
+    }
+    throw InputError(inputMessage(contact.source, "", "the contact force '" + pair + "' of tibiofemoral_contact in the model"));
+  };
+  auto norm = [&](const std::string& column, Eigen::Index row) {
+    double s = 0;
+    for (const char* x : {"x", "y", "z"}) {
+      const double v = contact.data(row, contact.requireColumn(column + x));
+      s += v * v;
+    }
+    return std::sqrt(s);
+  };
+  io::Table c = makeTable("knee contact force (articular contact)", {"total", "medial", "lateral"}, contact.time);
+  if (pairs.size() == 1) {
+    const std::string p = prefixOf(pairs[0]);
+    const bool left = kneeJoint.size() > 2 && kneeJoint.compare(kneeJoint.size() - 2, 2, "_l") == 0;
+    for (Eigen::Index f = 0; f < contact.rows(); ++f) {
+      c.data(f, 0) = norm(p + ".total.contact_force_", f);
+      c.data(f, 1) = norm(p + (left ? ".regional.contact_force_5_" : ".regional.contact_force_4_"), f);
+      c.data(f, 2) = norm(p + (left ? ".regional.contact_force_4_" : ".regional.contact_force_5_"), f);
+    }
+  } else {
+    const std::string m = prefixOf(pairs.at(0)), l = prefixOf(pairs.at(1));
+    for (Eigen::Index f = 0; f < contact.rows(); ++f) {
+      c.data(f, 1) = norm(m + ".total.contact_force_", f);
+      c.data(f, 2) = norm(l + ".total.contact_force_", f);
+      c.data(f, 0) = c.data(f, 1) + c.data(f, 2);
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant) {
+  TrialRunResult out;
+  out.subject = subject.name;
+  out.trial = trial.name;
+  out.variant = variant.name;
+  const std::string modelFile = variant.model.empty() ? subject.model : subject.models.at(variant.model);
+  model::ModelSpec spec = io::readOsim(modelFile);
+  if (!subject.reserves.empty()) io::readActuatorForceSet(subject.reserves, spec);
+  const bool comak = variant.solver == Solver::Comak;
+  const auto model = model::compile(spec, comak ? model::CompileOptions{} : model::CompileOptions::withoutContact());
+  for (const auto& w : model->warnings()) out.warnings.push_back(w);
+  const io::Table q = io::readSto(trial.coordinates);
+  std::unique_ptr<mechanics::ExternalLoadSet> loads;
+  if (!trial.externalLoads.empty()) {
+    const io::ExternalLoads ext = io::readExternalLoads(trial.externalLoads, trial.grf.empty() ? std::nullopt : std::optional<std::string>(trial.grf));
+    for (const auto& w : ext.warnings) out.warnings.push_back(w);
+    loads = std::make_unique<mechanics::ExternalLoadSet>(*model, ext);
+  }
+  std::optional<io::Table> excitations;
+  if (!trial.emg.empty()) excitations = trialExcitations(subject, trial, *model);
+  const double start = std::isfinite(trial.start) ? trial.start : q.time.front();
+  const double end = std::isfinite(trial.end) ? trial.end : q.time.back();
+
+  io::Table excitationEstimate, contact;
+  std::optional<Quantity> moments;
+  io::Table momentEstimate, momentReference;
+  std::vector<double> frameTime;
+  std::vector<int> status, iterations;
+  std::string codes;
+  if (variant.solver == Solver::StaticOptimization) {
+    solve::StaticOptimizationSettings s;
+    s.trial.lowpassCutoff = variant.lowpass;
+    s.trial.startTime = start;
+    s.trial.endTime = end;
+    s.convention = variant.convention == "tendon" ? solve::MuscleForceConvention::TendonForce
+                                                  : solve::MuscleForceConvention::FibreForceOpenSim33;
+    s.volumeWeighted = variant.volumeWeighted;
+    const auto r = solve::runStaticOptimizationTrial(*model, q, loads.get(), s);
+    for (const auto& f : r.frames) {
+      frameTime.push_back(f.time);
+      status.push_back(static_cast<int>(f.status));
+      iterations.push_back(f.iterations);
+    }
+    codes = "0 optimal, 1 infeasible, 2 hessian not positive definite, 3 iteration limit";
+    excitationEstimate = r.activation;
+    momentEstimate = r.muscleMoment;
+    momentReference = r.momentTarget;
+    out.tables.emplace_back("solution_activations.sto", r.activation);
+    out.tables.emplace_back("solution_forces.sto", r.force);
+    contact = contactFromReaction(*model, subject, q, loads.get(), r.force, variant.lowpass, out);
+  } else if (variant.solver == Solver::EmgAssisted) {
+    solve::EmgAssistedSettings s;
+    s.coordinates = variant.coordinates;
+    s.secondaryCoordinates = variant.secondaryCoordinates;
+    s.secondaryDriver = variant.secondaryDriver;
+    s.trial.lowpassCutoff = variant.lowpass;
+    s.trial.startTime = start;
+    s.trial.endTime = end;
+    s.trial.electromechanicalDelay = variant.electromechanicalDelay;
+    const auto r = solve::runEmgAssistedTrial(*model, q, loads.get(), *excitations, s);
+    for (const auto& w : r.warnings) out.warnings.push_back(w);
+    for (const auto& f : r.frames) {
+      frameTime.push_back(f.time);
+      status.push_back(static_cast<int>(f.report.status));
+      iterations.push_back(f.report.iterations);
+    }
+    codes = "0 converged, 1 iteration limit, 2 line search failed, 3 QP failed";
+    excitationEstimate = r.excitation;
+    momentEstimate = r.torque;
+    momentReference = r.inverseDynamics;
+    // Joint reaction takes every muscle: those not solved carry no force.
+    std::vector<std::string> names;
+    for (const auto& m : model->muscles()) names.push_back(m.name);
+    io::Table forces = makeTable("EMG-assisted muscle forces (muscles not solved: 0)", names, r.force.time);
+    for (size_t c = 0; c < r.muscles.size(); ++c)
+      forces.data.col(forces.requireColumn(r.muscles[c])) = r.force.data.col(static_cast<Eigen::Index>(c));
+    out.tables.emplace_back("solution_excitations.sto", r.excitation);
+    out.tables.emplace_back("solution_activations.sto", r.activation);
+    out.tables.emplace_back("solution_forces.sto", forces);
+    contact = contactFromReaction(*model, subject, q, loads.get(), forces, variant.lowpass, out);
+  } else {
+    mechanics::TrialSettings ts;
+    ts.lowpassCutoff = variant.lowpass;
+    ts.startTime = start;
+    ts.endTime = end;
+    if (variant.comakStep > 0)
+      for (double t = start; t <= end + 1e-9; t += variant.comakStep) ts.times.push_back(std::min(t, end));
+    ts.inverseDynamics = ts.musclePaths = false;
+    ts.electromechanicalDelay = variant.electromechanicalDelay;
+    const bool withEmg = variant.emgWeight > 0;
+    const mechanics::Trial tr = mechanics::prepareTrial(*model, q, loads.get(), withEmg ? &*excitations : nullptr, ts);
+    for (const auto& w : tr.warnings) out.warnings.push_back(w);
+    solve::ComakSettings s;
+    s.primary = variant.coordinates;
+    s.emgWeight = variant.emgWeight;
+    s.volumeWeighted = variant.volumeWeighted;
+    const auto r = solve::solveComak(*model, tr, s);
+    for (const auto& w : r.warnings) out.warnings.push_back(w);
+    for (const auto& f : r.frames) {
+      frameTime.push_back(f.time);
+      status.push_back(static_cast<int>(f.status));
+      iterations.push_back(f.iterations);
+    }
+    codes = "0 converged, 1 iteration limit, 2 QP failed, 3 line search failed";
+    std::vector<std::string> names;
+    for (int j : r.muscles) names.push_back(model->muscles()[static_cast<size_t>(j)].name);
+    for (int k : r.reserves) names.push_back(model->actuators()[static_cast<size_t>(k)].name);
+    io::Table act = makeTable("COMAK activations", names, r.time), force = makeTable("COMAK forces", names, r.time);
+    act.data = r.activation;
+    force.data = r.force;
+    excitationEstimate = act;
+    out.tables.emplace_back("solution_activations.sto", act);
+    out.tables.emplace_back("solution_forces.sto", force);
+    const mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, r.time, r.q, r.qdot);
+    out.tables.emplace_back("joint_mechanics_contact.sto", jm.contact);
+    if (subject.tibiofemoralContact.empty())
+      throw InputError("subject " + subject.name + ": a COMAK variant needs tibiofemoral_contact (the contact force(s) of the knee)");
+    contact = contactFromMechanics(jm.contact, subject.tibiofemoralContact, subject.kneeJoint);
+  }
+  out.frames = static_cast<int>(frameTime.size());
+  for (int s : status) out.unconverged += s != 0;
+  out.tables.emplace_back("convergence.sto", convergenceTable(frameTime, status, iterations, codes));
+  contact.comments.push_back(fmt::format("body weight {} N", subject.bodyWeight));
+  out.tables.emplace_back("contact_force_estimate.sto", contact);
+
+  // Scores.
+  if (excitations) {
+    const io::Table ref = emgAtFrames(*excitations, frameTime, variant.electromechanicalDelay);
+    Quantity e;
+    e.name = "excitation";
+    for (const auto& m : ref.labels)
+      if (excitationEstimate.column(m) >= 0) e.columns.emplace_back(m, m), e.items.push_back(m);
+    io::Table est = excitationEstimate;
+    est.time = frameTime;  // the solver's frames, the same rows
+    scoreQuantity(e, est, ref, out);
+  }
+  if (momentEstimate.rows() > 0) scoreQuantity(momentQuantity(subject, *model, momentEstimate), momentEstimate, momentReference, out);
+  if (trial.hasContactReference) {
+    const auto& cr = trial.contactReference;
+    const io::Table ref = io::readSto(cr.file);
+    Quantity c;
+    c.name = "contact_force";
+    c.peaks = true;
+    c.bodyWeight = subject.bodyWeight;
+    c.settings.alignment = cr.alignment == "time" ? Alignment::Time : Alignment::Percent;
+    c.settings.peakWindows = {{0, 50}, {50, 100}};
+    const std::pair<const char*, std::string> items[] = {{"total", cr.total}, {"medial", cr.medial}, {"lateral", cr.lateral}};
+    for (const auto& [item, col] : items)
+      if (!col.empty()) c.columns.emplace_back(item, col), c.items.push_back(item);
+    scoreQuantity(c, contact, ref, out);
+  }
+  out.status = out.unconverged == 0 ? "ok" : "unconverged";
+  if (out.unconverged > 0) out.message = fmt::format("{} of {} frames not converged (convergence.sto)", out.unconverged, out.frames);
+  return out;
+}
+
+TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant) {
+  try {
+    return runTrialVariant(subject, trial, variant);
+  } catch (const std::exception& e) {
+    TrialRunResult r;
+    r.subject = subject.name;
+    r.trial = trial.name;
+    r.variant = variant.name;
+    r.status = "failed";
+    r.message = dynamic_cast<const InputError*>(&e) ? std::string("input error: ") + e.what() : std::string("internal error: ") + e.what();
+    for (auto& c : r.message)
+      if (c == '\n' || c == '\t') c = ' ';
+    return r;
+  }
+}
+
+void writeTrialResult(const TrialRunResult& result, const std::string& folder) {
+  const fs::path final(folder);
+  const fs::path tmp = final.string() + ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  try {
+    for (const auto& [name, table] : result.tables) io::writeSto(table, (tmp / name).string());
+    {
+      io::AtomicFile f((tmp / "scores.csv").string());
+      f.stream() << scoreRowsToCsv(result.scores);
+      f.commit();
+    }
+    {
+      io::AtomicFile f((tmp / "log.txt").string());
+      for (const auto& w : result.warnings) f.stream() << w << "\n";
+      f.commit();
+    }
+    {
+      io::AtomicFile f((tmp / "run.txt").string());
+      f.stream() << "status=" << result.status << "\nframes=" << result.frames << "\nunconverged=" << result.unconverged
+                 << "\nmessage=" << result.message << "\n";
+      f.commit();
+    }
+    fs::remove_all(final, ec);
+    fs::rename(tmp, final);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+TrialRunResult readTrialResult(const std::string& folder) {
+  TrialRunResult r;
+  const fs::path p(folder);
+  std::ifstream in(p / "run.txt");
+  if (!in) throw InputError(inputMessage((p / "run.txt").string(), "", "the run summary of a committed result folder"));
+  for (std::string line; std::getline(in, line);) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string k = line.substr(0, eq), v = line.substr(eq + 1);
+    if (k == "status") r.status = v;
+    else if (k == "frames") r.frames = std::stoi(v);
+    else if (k == "unconverged") r.unconverged = std::stoi(v);
+    else if (k == "message") r.message = v;
+  }
+  r.scores = readScoreCsv((p / "scores.csv").string());
+  return r;
+}
+
+}  // namespace myoknee::study

@@ -1,0 +1,193 @@
+// The study runner: the study file, one trial × variant against `myoknee so` + `jcf`, and the
+// batch (parallel, a failed run recorded, SIGKILL + --resume gives the same table).
+#include "cli_runner.h"
+#include "figures.h"
+#include "shared_data.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/study_file.h"
+#include "myoknee/study/study_runner.h"
+#include "myoknee/study/trial_run.h"
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+namespace myoknee {
+namespace {
+
+namespace fs = std::filesystem;
+using test::dataPath;
+
+std::string psTrial(const std::string& t, int frameAtZero, const std::string& window, bool reference) {
+  std::string s = "    <Trial name=\"" + t + "\" coordinates=\"ps/ik/PS_ngait_og_" + t + "_kinematics.mot\" external_loads=\"ps/grf/PS_ngait_og_" + t +
+                  "_External_Forces.xml\" grf=\"ps/grf/PS_ngait_og_" + t + "_kinetics.mot\" emg=\"ps/c3d/PS_ngait_og_" + t +
+                  ".c3d\" c3d_frame_at_zero=\"" + std::to_string(frameAtZero) + "\" " + window;
+  if (!reference) return s + "/>\n";
+  return s + ">\n      <ContactReference file=\"ps/etibia/PS_ngait_og_" + t + "_etibia.sto\"/>\n    </Trial>\n";
+}
+
+std::string psStudy(const std::string& trials, const std::string& variants, const std::string& root) {
+  return "<Study name=\"test\" root=\"" + root + "\">\n"
+         "  <Variant name=\"so_1dof\" solver=\"static_optimization\"/>\n"
+         "  <Variant name=\"emg_assisted_1dof\" solver=\"emg_assisted\" coordinates=\"hip_flexion_l knee_angle_l ankle_angle_l\"/>\n"
+         "  <Subject name=\"ps\" model=\"ps/models/GC5.osim\" emg_map=\"" + std::string(MYOKNEE_SOURCE_DIR) +
+         "/examples/ps_emg_map.csv\" body_weight=\"735.75\" knee_joint=\"walker_knee_l\" moment_coordinates=\"hip_flexion_l knee_angle_l "
+         "ankle_angle_l\" variants=\"" + variants + "\">\n" + trials + "  </Subject>\n</Study>\n";
+}
+
+double score(const std::vector<study::ScoreRow>& rows, const std::string& quantity, const std::string& item, const std::string& window,
+             const std::string& metric) {
+  for (const auto& r : rows)
+    if (r.quantity == quantity && r.item == item && r.window == window && r.metric == metric) return r.value;
+  ADD_FAILURE() << "no row " << quantity << "/" << item << "/" << window << "/" << metric;
+  return std::nan("");
+}
+
+TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss1_etibia.sto");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  const study::StudySpec s = io::readStudyFile(std::string(MYOKNEE_SOURCE_DIR) + "/examples/study.xml", test::sharedDataDir().string());
+  ASSERT_EQ(s.subjects.size(), 2u);
+  EXPECT_EQ(s.variants.size(), 4u);
+  EXPECT_EQ(s.subjects[0].trials.size(), 5u);
+  EXPECT_TRUE(s.subjects[0].trials[0].hasContactReference);
+  EXPECT_FALSE(s.subjects[0].trials[2].hasContactReference);
+  EXPECT_EQ(s.subjects[0].trials[1].c3dFrameAtZero, 513);
+  EXPECT_EQ(s.subjects[1].variants, (std::vector<std::string>{"comak_12dof", "emg_assisted_comak_12dof"}));
+  EXPECT_EQ(study::studyTasks(s, "out").size(), 12u);
+
+  const fs::path dir = test::tempDir("study-file-errors");
+  const std::string root = test::sharedDataDir().string();
+  auto bad = [&](const std::string& text, const std::vector<std::string>& pieces) {
+    test::writeText(dir / "s.xml", text);
+    test::expectInputError([&] { io::readStudyFile((dir / "s.xml").string()); }, pieces);
+  };
+  const std::string good = psStudy(psTrial("ss1", 618, "", true), "so_1dof", root);
+  test::writeText(dir / "good.xml", good);
+  EXPECT_EQ(io::readStudyFile((dir / "good.xml").string()).subjects.at(0).trials.size(), 1u);
+  std::string unknown = good;
+  unknown.replace(unknown.find("solver=\"static_optimization\""), 6, "solvr");
+  bad(unknown, {"s.xml", "line 2", "unknown attribute 'solvr'"});
+  std::string noVariant = good;
+  noVariant.replace(noVariant.find("variants=\"so_1dof\""), 18, "variants=\"so_12dof\"");
+  bad(noVariant, {"s.xml", "no <Variant name=\"so_12dof\">"});
+  std::string noFile = good;
+  noFile.replace(noFile.find("PS_ngait_og_ss1_kinematics"), 26, "PS_ngait_og_ss2_kinematics");
+  bad(noFile, {"s.xml", "line 5", "PS_ngait_og_ss2_kinematics.mot does not exist"});
+  std::string noFrame = good;
+  noFrame.replace(noFrame.find("c3d_frame_at_zero=\"618\""), 23, "");
+  bad(noFrame, {"s.xml", "needs c3d_frame_at_zero"});
+}
+
+// The study's SO 1-DoF contact force equals `myoknee so` + `jcf` against eTibia (validation.md:
+// 0.309 / 0.485 BW total RMSE, JointReaction.PsOwnStaticOptimizationKneeWithin5PercentAndContactVsETibia).
+TEST(Study, PsSoContactForceEqualsSoPlusJcf) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
+  const fs::path dir = test::tempDir("study-ps-so");
+  test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, "", true) + psTrial("ss3", 513, "", true), "so_1dof", test::sharedDataDir().string()));
+  const study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
+  const double expected[2][3] = {{0.309, 0.301, 0.341}, {0.485, 0.410, 0.275}};  // total, medial, lateral (validation.md)
+  for (int t = 0; t < 2; ++t) {
+    const auto r = study::runTrialVariant(s.subjects[0], s.subjects[0].trials[t], s.variants[0]);
+    EXPECT_EQ(r.status, "ok");
+    EXPECT_EQ(r.unconverged, 0);
+    const std::string name = s.subjects[0].trials[t].name;
+    const char* items[3] = {"total", "medial", "lateral"};
+    for (int k = 0; k < 3; ++k) {
+      const double bw = score(r.scores, "contact_force", items[k], "whole", "rmse_bw");
+      std::printf("%s SO 1-DoF %s contact RMSE %.4f BW (so + jcf: %.3f), R² %.4f; first peak error %.1f N, second %.1f N\n",
+                  name.c_str(), items[k], bw, expected[t][k], score(r.scores, "contact_force", items[k], "whole", "r2"),
+                  score(r.scores, "contact_force", items[k], "first_peak", "peak_error"),
+                  score(r.scores, "contact_force", items[k], "second_peak", "peak_error"));
+      MYOKNEE_FIGURE(name + "_" + items[k] + "_rmse_bw", bw);
+      EXPECT_NEAR(bw, expected[t][k], 0.0015) << name << " " << items[k];  // the figure's rounding + the percent resampling of |F|
+    }
+    MYOKNEE_FIGURE(name + "_knee_angle_l_moment_rmse", score(r.scores, "moment", "knee_angle_l", "whole", "rmse"));
+    MYOKNEE_FIGURE(name + "_vasmed_l_excitation_r2", score(r.scores, "excitation", "vasmed_l", "whole", "r2"));
+    // The muscles meet the knee moment but for the reserves. share.
+    EXPECT_LT(score(r.scores, "moment", "knee_angle_l", "whole", "rmse"), 0.1);  // 0.049 / 0.036 N·m
+  }
+}
+
+pid_t spawnCli(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::vector<char*> argv{const_cast<char*>(MYOKNEE_CLI)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(MYOKNEE_CLI, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// A short study (SO and EMG-assisted on three ps trials, one of which fails): run through, then
+// killed with SIGKILL after its first committed run and resumed; the tables are the same, and the
+// failure is one row of runs.csv without stopping the others.
+TEST(CliStudy, FailedRunIsReportedAndResumeAfterSigkillGivesTheSameTables) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
+  const fs::path dir = test::tempDir("cli-study-resume");
+  const std::string window = "start=\"0.1\" end=\"0.4\"";
+  // ss9 fails: its window lies outside its coordinates.
+  const std::string trials = psTrial("ss1", 618, window, true) + psTrial("ss8", 378, window, false) +
+                             psTrial("ss9", 505, "start=\"5\" end=\"6\"", false);
+  test::writeText(dir / "s.xml", psStudy(trials, "so_1dof emg_assisted_1dof", test::sharedDataDir().string()));
+  const std::string study = (dir / "s.xml").string();
+
+  const test::RunResult a = test::runCli(dir, {"study", study, "--out", (dir / "a").string(), "--jobs", "2"});
+  EXPECT_EQ(a.exitCode, 1) << a.output;  // a failed run
+  EXPECT_NE(a.output.find("[6/6]"), std::string::npos) << a.output;
+  EXPECT_NE(a.output.find("left"), std::string::npos) << a.output;
+  const std::string runs = test::readText(dir / "a" / "runs.csv");
+  EXPECT_NE(runs.find("ps,ss9,so_1dof,failed,0,0,\""), std::string::npos) << runs;
+  EXPECT_NE(runs.find("ps,ss9,emg_assisted_1dof,failed,0,0,\""), std::string::npos) << runs;
+  EXPECT_NE(runs.find("ps,ss1,so_1dof,ok,"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("ps,ss8,emg_assisted_1dof,"), std::string::npos) << runs;
+  const std::string scoresA = test::readText(dir / "a" / "scores.csv");
+  ASSERT_EQ(scoresA.rfind("subject,trial,variant,quantity,item,window,metric,value\n", 0), 0u);
+  EXPECT_NE(scoresA.find("ps,ss1,emg_assisted_1dof,contact_force,total,first_peak,peak_error,"), std::string::npos);
+  EXPECT_NE(scoresA.find("ps,ss8,so_1dof,excitation,vasmed_l,whole,r2,"), std::string::npos);
+  for (const char* f : {"contact_force.sto", "excitation.sto", "moment.sto", "convergence.sto", "knee_contact_forces.sto", "run.txt"})
+    EXPECT_TRUE(fs::exists(dir / "a" / "ps" / "ss1" / "so_1dof" / f)) << f;
+  // A second run into the same folder without --resume is refused.
+  const test::RunResult again = test::runCli(dir, {"study", study, "--out", (dir / "a").string()});
+  EXPECT_EQ(again.exitCode, 2) << again.output;
+  EXPECT_NE(again.output.find("--resume"), std::string::npos) << again.output;
+
+  // Killed after its first committed run (one job: the others are still to come).
+  const fs::path b = dir / "b";
+  const pid_t pid = spawnCli({"study", study, "--out", b.string(), "--jobs", "1"}, dir / "b.log");
+  const fs::path first = b / "ps" / "ss1" / "so_1dof" / "run.txt";
+  int status = 0;
+  bool exited = false;
+  for (int i = 0; i < 6000 && !fs::exists(first); ++i) {
+    if (waitpid(pid, &status, WNOHANG) == pid) { exited = true; break; }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(exited) << test::readText(dir / "b.log");
+  ::kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(b / "scores.csv"));  // killed mid-run
+  EXPECT_FALSE(fs::exists(b / "ps" / "ss9" / "emg_assisted_1dof"));
+  const test::RunResult resumed = test::runCli(dir, {"study", study, "--out", b.string(), "--resume", "--jobs", "2"});
+  EXPECT_EQ(resumed.exitCode, 1) << resumed.output;
+  EXPECT_EQ(test::readText(b / "scores.csv"), scoresA);
+  EXPECT_EQ(test::readText(b / "runs.csv"), runs);
+  for (const auto& e : fs::recursive_directory_iterator(b)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+}  // namespace
+}  // namespace myoknee
