@@ -41,6 +41,8 @@ Command addEmgAssisted(CLI::App& app);
 Command addContact(CLI::App& app);
 Command addPassiveFlexion(CLI::App& app);
 Command addComak(CLI::App& app);
+Command addStudy(CLI::App& app);
+Command addRun(CLI::App& app);
 Command addStats(CLI::App& app);
 Command addReport(CLI::App& app);
 
