@@ -44,7 +44,7 @@ std::string psStudy(const std::string& trials, const std::string& variants, cons
          "ankle_angle_l\" variants=\"" + variants + "\">\n" + trials + "  </Subject>\n</Study>\n";
 }
 
-double score(const std::vector<study::ScoreRow>& rows, const std::string& quantity, const std::string& item, const std::string& window,
+double score(const std::vector<io::ScoreRow>& rows, const std::string& quantity, const std::string& item, const std::string& window,
              const std::string& metric) {
   for (const auto& r : rows)
     if (r.quantity == quantity && r.item == item && r.window == window && r.metric == metric) return r.value;
@@ -159,8 +159,24 @@ TEST(CliStudy, FailedRunIsReportedAndResumeAfterSigkillGivesTheSameTables) {
   ASSERT_EQ(scoresA.rfind("subject,trial,variant,quantity,item,window,metric,value\n", 0), 0u);
   EXPECT_NE(scoresA.find("ps,ss1,emg_assisted_1dof,contact_force,total,first_peak,peak_error,"), std::string::npos);
   EXPECT_NE(scoresA.find("ps,ss8,so_1dof,excitation,vasmed_l,whole,r2,"), std::string::npos);
-  for (const char* f : {"contact_force.sto", "excitation.sto", "moment.sto", "convergence.sto", "knee_contact_forces.sto", "run.txt"})
+  for (const char* f : {"contact_force_estimate.sto", "contact_force_reference.sto", "excitation_estimate.sto", "excitation_reference.sto",
+                        "moment_estimate.sto", "moment_reference.sto", "contact_force_solution.sto", "convergence.sto", "knee_contact_forces.sto", "run.txt"})
     EXPECT_TRUE(fs::exists(dir / "a" / "ps" / "ss1" / "so_1dof" / f)) << f;
+  // The report reads the study's folder as the runner wrote it: series, scores, convergence.
+  const test::RunResult rep = test::runCli(dir, {"report", (dir / "a").string(), "--out", (dir / "a-report.html").string()});
+  ASSERT_EQ(rep.exitCode, 0) << rep.output;
+  const std::string html = test::readText(dir / "a-report.html");
+  const auto count = [&](const std::string& what) {
+    size_t n = 0;
+    for (size_t at = html.find(what); at != std::string::npos; at = html.find(what, at + 1)) ++n;
+    return n;
+  };
+  std::printf("report of the study: %zu SVG figures, %zu polylines\n", count("<svg"), count("<polyline"));
+  // ss1 has its in vivo reference: contact force (3 items), moments (3) and excitations (16 muscles
+  // with EMG) of two variants; ss8 without in vivo adds moments and excitations.
+  EXPECT_EQ(rep.output.find("left out"), std::string::npos) << rep.output;
+  EXPECT_GE(count("<svg"), 20u);
+  EXPECT_NE(html.find("contact_force"), std::string::npos);
   // A second run into the same folder without --resume is refused.
   const test::RunResult again = test::runCli(dir, {"study", study, "--out", (dir / "a").string()});
   EXPECT_EQ(again.exitCode, 2) << again.output;

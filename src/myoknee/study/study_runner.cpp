@@ -99,7 +99,7 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
 
 void writeStudyTables(const StudySpec& spec, const std::string& out) {
   const auto tasks = studyTasks(spec, out);
-  std::vector<ScoreRow> rows;
+  std::vector<io::ScoreRow> rows;
   std::string runs = "subject,trial,variant,status,frames,unconverged,message\n";
   for (const auto& t : tasks) {
     if (!fs::exists(fs::path(t.folder) / "run.txt"))
@@ -117,9 +117,7 @@ void writeStudyTables(const StudySpec& spec, const std::string& out) {
     f.stream() << runs;
     f.commit();
   }
-  io::AtomicFile f((fs::path(out) / "scores.csv").string());
-  f.stream() << scoreRowsToCsv(rows);
-  f.commit();
+  io::writeScoreTable(io::ScoreTable{rows, ""}, (fs::path(out) / "scores.csv").string());
 }
 
 }  // namespace myoknee::study

@@ -83,6 +83,7 @@ struct Quantity {
   ScoreSettings settings;
   bool peaks = false;
   double bodyWeight = 0;
+  std::string units;  ///< of the series, as the report labels its axes
 };
 
 /// Scores one quantity into rows, and its aligned estimate/reference series as a table.
@@ -107,9 +108,11 @@ void scoreQuantity(const Quantity& q, const io::Table& estimate, const io::Table
       }
     }
   }
-  // The aligned series, as the scores saw them.
-  io::Table series;
-  series.name = q.name + ": estimate and reference on the aligned samples";
+  // The aligned series, as the scores saw them: <quantity>_estimate.sto and _reference.sto, one
+  // column per item on the same samples (the layout report/study_folder.h reads).
+  io::Table est, ref;
+  est.name = q.name + " estimate on the aligned samples";
+  ref.name = q.name + " reference on the aligned samples";
   for (size_t i = 0; i < q.columns.size(); ++i) {
     const auto& [e, r] = q.columns[i];
     const int ec = estimate.requireColumn(e), rc = reference.requireColumn(r);
@@ -117,20 +120,25 @@ void scoreQuantity(const Quantity& q, const io::Table& estimate, const io::Table
                                 ? alignInTime(estimate.time, estimate.data.col(ec), reference.time, reference.data.col(rc))
                                 : alignInPercent(estimate.time, estimate.data.col(ec), reference.time, reference.data.col(rc),
                                                  q.settings.percentPoints);
-    if (i == 0) {
-      series.time = a.time;
-      series.timeLabel = q.settings.alignment == Alignment::Time ? "time" : "percent";
-      series.data.resize(static_cast<Eigen::Index>(a.time.size()), static_cast<Eigen::Index>(2 * q.columns.size()));
-    }
-    series.labels.push_back(q.items[i] + "_estimate");
-    series.labels.push_back(q.items[i] + "_reference");
-    series.data.col(static_cast<Eigen::Index>(2 * i)) = a.estimate;
-    series.data.col(static_cast<Eigen::Index>(2 * i + 1)) = a.reference;
+    if (i == 0)
+      for (io::Table* t : {&est, &ref}) {
+        t->time = a.time;
+        t->timeLabel = q.settings.alignment == Alignment::Time ? "time" : "percent";
+        t->data.resize(static_cast<Eigen::Index>(a.time.size()), static_cast<Eigen::Index>(q.columns.size()));
+      }
+    est.labels.push_back(q.items[i]);
+    ref.labels.push_back(q.items[i]);
+    est.data.col(static_cast<Eigen::Index>(i)) = a.estimate;
+    ref.data.col(static_cast<Eigen::Index>(i)) = a.reference;
   }
-  series.comments.push_back(q.settings.alignment == Alignment::Time
-                                ? "aligned in time: the estimate interpolated linearly at the reference times"
-                                : "aligned in percent: both resampled linearly onto 101 points (0 % first frame, 100 % last)");
-  out.tables.emplace_back(q.name + ".sto", std::move(series));
+  for (io::Table* t : {&est, &ref}) {
+    t->header["units"] = q.units;
+    t->comments.push_back(q.settings.alignment == Alignment::Time
+                              ? "aligned in time: the estimate interpolated linearly at the reference times"
+                              : "aligned in percent: both resampled linearly onto 101 points (0 % first frame, 100 % last)");
+  }
+  out.tables.emplace_back(q.name + "_estimate.sto", std::move(est));
+  out.tables.emplace_back(q.name + "_reference.sto", std::move(ref));
 }
 
 std::string itemOfMomentLabel(const std::string& l) {
@@ -145,6 +153,7 @@ std::string itemOfMomentLabel(const std::string& l) {
 Quantity momentQuantity(const SubjectSpec& subject, const model::Model& model, const io::Table& estimate) {
   Quantity q;
   q.name = "moment";
+  q.units = "N·m or N";
   std::vector<std::string> labels;
   if (subject.momentCoordinates.empty()) labels = estimate.labels;
   for (const auto& c : subject.momentCoordinates) {
@@ -349,13 +358,14 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   for (int s : status) out.unconverged += s != 0;
   out.tables.emplace_back("convergence.sto", convergenceTable(frameTime, status, iterations, codes));
   contact.comments.push_back(fmt::format("body weight {} N", subject.bodyWeight));
-  out.tables.emplace_back("contact_force_estimate.sto", contact);
+  out.tables.emplace_back("contact_force_solution.sto", contact);
 
   // Scores.
   if (excitations) {
     const io::Table ref = emgAtFrames(*excitations, frameTime, variant.electromechanicalDelay);
     Quantity e;
     e.name = "excitation";
+    e.units = "normalised";
     for (const auto& m : ref.labels)
       if (excitationEstimate.column(m) >= 0) e.columns.emplace_back(m, m), e.items.push_back(m);
     io::Table est = excitationEstimate;
@@ -368,6 +378,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     const io::Table ref = io::readSto(cr.file);
     Quantity c;
     c.name = "contact_force";
+    c.units = "N";
     c.peaks = true;
     c.bodyWeight = subject.bodyWeight;
     c.settings.alignment = cr.alignment == "time" ? Alignment::Time : Alignment::Percent;
@@ -406,11 +417,7 @@ void writeTrialResult(const TrialRunResult& result, const std::string& folder) {
   fs::create_directories(tmp);
   try {
     for (const auto& [name, table] : result.tables) io::writeSto(table, (tmp / name).string());
-    {
-      io::AtomicFile f((tmp / "scores.csv").string());
-      f.stream() << scoreRowsToCsv(result.scores);
-      f.commit();
-    }
+    io::writeScoreTable(io::ScoreTable{result.scores, ""}, (tmp / "scores.csv").string());
     {
       io::AtomicFile f((tmp / "log.txt").string());
       for (const auto& w : result.warnings) f.stream() << w << "\n";
@@ -444,7 +451,7 @@ TrialRunResult readTrialResult(const std::string& folder) {
     else if (k == "unconverged") r.unconverged = std::stoi(v);
     else if (k == "message") r.message = v;
   }
-  r.scores = readScoreCsv((p / "scores.csv").string());
+  r.scores = io::readScoreTable((p / "scores.csv").string()).rows;
   return r;
 }
 

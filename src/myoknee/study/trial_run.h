@@ -15,7 +15,7 @@
 #pragma once
 
 #include "myoknee/io/table.h"
-#include "myoknee/study/score_table.h"
+#include "myoknee/io/score_table.h"
 #include "myoknee/study/study_spec.h"
 
 #include <string>
@@ -31,7 +31,7 @@ struct TrialRunResult {
   std::string status = "failed";
   std::string message;
   int frames = 0, unconverged = 0;
-  std::vector<ScoreRow> scores;
+  std::vector<io::ScoreRow> scores;
   std::vector<std::pair<std::string, io::Table>> tables;  ///< file name in the result folder → table
   std::vector<std::string> warnings;
 };
