@@ -10,7 +10,8 @@
 namespace myoknee::calibrate {
 
 SimulatedAnnealingResult simulatedAnnealing(const Objective& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
-                                            const Eigen::VectorXd& upper, const SimulatedAnnealingSettings& s) {
+                                            const Eigen::VectorXd& upper, const SimulatedAnnealingSettings& s,
+                                            const StageObserver& onStage) {
   const Eigen::Index n = x0.size();
   assert(lower.size() == n && upper.size() == n);
   for (Eigen::Index k = 0; k < n; ++k) assert(lower[k] < upper[k]);
@@ -59,6 +60,7 @@ SimulatedAnnealingResult simulatedAnnealing(const Objective& f, const Eigen::Vec
       }
     }
     ++r.stages;
+    if (onStage) onStage(r);
     // Termination: the stage's final value agrees with the last noEpsilon ones and with the best.
     std::rotate(latest.rbegin(), latest.rbegin() + 1, latest.rend());
     latest[0] = fx;

@@ -44,10 +44,13 @@ struct SimulatedAnnealingResult {
 };
 
 using Objective = std::function<double(const Eigen::VectorXd&)>;
+/// Called after each temperature stage with the result so far (best x, f, evaluations, stages).
+using StageObserver = std::function<void(const SimulatedAnnealingResult&)>;
 
 /// Minimises f over lower ≤ x ≤ upper from x0 (clamped into the bounds). Every lower_k < upper_k
 /// is required (asserted).
 SimulatedAnnealingResult simulatedAnnealing(const Objective& f, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
-                                            const Eigen::VectorXd& upper, const SimulatedAnnealingSettings& settings);
+                                            const Eigen::VectorXd& upper, const SimulatedAnnealingSettings& settings,
+                                            const StageObserver& onStage = {});
 
 }  // namespace myoknee::calibrate

@@ -97,6 +97,8 @@ Table readCeinmsTable(const std::string& path) {
         continue;
       }
       if (f[0] == "endheader") continue;
+      if (f[0] != "time" && f[0] != "Time" && lines.lineNumber() == 1 && declaredColumns < 0 && declaredRows < 0)
+        continue;  // a name line before the header ("CEINMS output" in CEINMS's own .sto files)
       if (f[0] != "time" && f[0] != "Time")
         throw InputError(inputMessage(path, where, "expected the label row starting with 'time'"));
       if (declaredColumns >= 0 && static_cast<long>(f.size()) != declaredColumns)

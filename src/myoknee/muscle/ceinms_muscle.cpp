@@ -9,6 +9,52 @@
 
 namespace myoknee::muscle {
 
+void fmmSpline(const double* x, const double* y, std::size_t n, double* b, double* c, double* d) {
+  for (std::size_t i = 0; i < n; ++i) b[i] = c[i] = d[i] = 0;
+  if (n == 2) {
+    b[0] = b[1] = (y[1] - y[0]) / (x[1] - x[0]);
+    return;
+  }
+  // Forsythe, Malcolm & Moler (1977) SPLINE: tridiagonal system with b = diagonal, d = off-diagonal,
+  // c = right-hand side, then the coefficients of y_i + b_i·dx + c_i·dx² + d_i·dx³.
+  const std::size_t m = n - 1;
+  d[0] = x[1] - x[0];
+  c[1] = (y[1] - y[0]) / d[0];
+  for (std::size_t i = 1; i < m; ++i) {
+    d[i] = x[i + 1] - x[i];
+    b[i] = 2 * (d[i - 1] + d[i]);
+    c[i + 1] = (y[i + 1] - y[i]) / d[i];
+    c[i] = c[i + 1] - c[i];
+  }
+  b[0] = -d[0];
+  b[m] = -d[m - 1];
+  c[0] = c[m] = 0;
+  if (n > 3) {  // end third derivatives from third divided differences
+    c[0] = c[2] / (x[3] - x[1]) - c[1] / (x[2] - x[0]);
+    c[m] = c[m - 1] / (x[m] - x[m - 2]) - c[m - 2] / (x[m - 1] - x[m - 3]);
+    c[0] = c[0] * d[0] * d[0] / (x[3] - x[0]);
+    c[m] = -c[m] * d[m - 1] * d[m - 1] / (x[m] - x[m - 3]);
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    const double t = d[i - 1] / b[i - 1];
+    b[i] -= t * d[i - 1];
+    c[i] -= t * c[i - 1];
+  }
+  c[m] /= b[m];
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t i = m - 1 - j;
+    c[i] = (c[i] - d[i] * c[i + 1]) / b[i];
+  }
+  b[m] = (y[m] - y[m - 1]) / d[m - 1] + d[m - 1] * (c[m - 1] + 2 * c[m]);
+  for (std::size_t i = 0; i < m; ++i) {
+    b[i] = (y[i + 1] - y[i]) / d[i] - d[i] * (c[i + 1] + 2 * c[i]);
+    d[i] = (c[i + 1] - c[i]) / d[i];
+    c[i] *= 3;
+  }
+  c[m] *= 3;
+  d[m] = d[m - 1];
+}
+
 CeinmsCurve::CeinmsCurve(std::vector<double> x, std::vector<double> y) : x_(std::move(x)), y_(std::move(y)) {
   const std::size_t n = x_.size();
   if (n < 2 || y_.size() != n)
@@ -18,48 +64,7 @@ CeinmsCurve::CeinmsCurve(std::vector<double> x, std::vector<double> y) : x_(std:
   b_.assign(n, 0.0);
   c_.assign(n, 0.0);
   d_.assign(n, 0.0);
-  if (n == 2) {
-    b_[0] = b_[1] = (y_[1] - y_[0]) / (x_[1] - x_[0]);
-    return;
-  }
-  // Forsythe, Malcolm & Moler (1977) SPLINE: tridiagonal system with b = diagonal, d = off-diagonal,
-  // c = right-hand side, then the coefficients of y_i + b_i·dx + c_i·dx² + d_i·dx³.
-  const std::size_t m = n - 1;
-  d_[0] = x_[1] - x_[0];
-  c_[1] = (y_[1] - y_[0]) / d_[0];
-  for (std::size_t i = 1; i < m; ++i) {
-    d_[i] = x_[i + 1] - x_[i];
-    b_[i] = 2 * (d_[i - 1] + d_[i]);
-    c_[i + 1] = (y_[i + 1] - y_[i]) / d_[i];
-    c_[i] = c_[i + 1] - c_[i];
-  }
-  b_[0] = -d_[0];
-  b_[m] = -d_[m - 1];
-  c_[0] = c_[m] = 0;
-  if (n > 3) {  // end third derivatives from third divided differences
-    c_[0] = c_[2] / (x_[3] - x_[1]) - c_[1] / (x_[2] - x_[0]);
-    c_[m] = c_[m - 1] / (x_[m] - x_[m - 2]) - c_[m - 2] / (x_[m - 1] - x_[m - 3]);
-    c_[0] = c_[0] * d_[0] * d_[0] / (x_[3] - x_[0]);
-    c_[m] = -c_[m] * d_[m - 1] * d_[m - 1] / (x_[m] - x_[m - 3]);
-  }
-  for (std::size_t i = 1; i < n; ++i) {
-    const double t = d_[i - 1] / b_[i - 1];
-    b_[i] -= t * d_[i - 1];
-    c_[i] -= t * c_[i - 1];
-  }
-  c_[m] /= b_[m];
-  for (std::size_t j = 0; j < m; ++j) {
-    const std::size_t i = m - 1 - j;
-    c_[i] = (c_[i] - d_[i] * c_[i + 1]) / b_[i];
-  }
-  b_[m] = (y_[m] - y_[m - 1]) / d_[m - 1] + d_[m - 1] * (c_[m - 1] + 2 * c_[m]);
-  for (std::size_t i = 0; i < m; ++i) {
-    b_[i] = (y_[i + 1] - y_[i]) / d_[i] - d_[i] * (c_[i + 1] + 2 * c_[i]);
-    d_[i] = (c_[i + 1] - c_[i]) / d_[i];
-    c_[i] *= 3;
-  }
-  c_[m] *= 3;
-  d_[m] = d_[m - 1];
+  fmmSpline(x_.data(), y_.data(), n, b_.data(), c_.data(), d_.data());
 }
 
 std::size_t CeinmsCurve::segment(double x) const {

@@ -8,9 +8,15 @@
 
 #include "myoknee/model/muscle_parameters.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace myoknee::muscle {
+
+/// The coefficients of the FMM cubic spline through (x[i], y[i]), i < n (x strictly increasing,
+/// n ≥ 2, unchecked): on [x_i, x_i+1] the spline is y_i + b_i·dx + c_i·dx² + d_i·dx³. Writes into the
+/// caller's arrays of n values; no allocation (CeinmsCurve and the offline fibre velocity use it).
+void fmmSpline(const double* x, const double* y, std::size_t n, double* b, double* c, double* d);
 
 /// Cubic spline through (x[i], y[i]) with the FMM end conditions (third derivatives at the ends
 /// from third divided differences; needs ≥ 4 points for that, 3 points give a natural-type end,

@@ -1,0 +1,223 @@
+#include "myoknee/calibrate/calibration.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "myoknee/error.h"
+
+namespace myoknee::calibrate {
+
+const char* mtuParameterName(MtuParameterKind k) {
+  switch (k) {
+    case MtuParameterKind::c1: return "c1";
+    case MtuParameterKind::c2: return "c2";
+    case MtuParameterKind::shapeFactor: return "shapeFactor";
+    case MtuParameterKind::optimalFibreLength: return "optimalFibreLength";
+    case MtuParameterKind::tendonSlackLength: return "tendonSlackLength";
+    case MtuParameterKind::strengthCoefficient: return "strengthCoefficient";
+  }
+  return "";
+}
+
+double getMtuParameter(const CalibratedMtu& m, MtuParameterKind k) {
+  switch (k) {
+    case MtuParameterKind::c1: return m.p.c1;
+    case MtuParameterKind::c2: return m.p.c2;
+    case MtuParameterKind::shapeFactor: return m.p.shapeFactor;
+    case MtuParameterKind::optimalFibreLength: return m.p.mtu.optimalFibreLength;
+    case MtuParameterKind::tendonSlackLength: return m.p.mtu.tendonSlackLength;
+    case MtuParameterKind::strengthCoefficient: return m.p.mtu.strengthCoefficient;
+  }
+  return 0;
+}
+
+void setMtuParameter(CalibratedMtu& m, MtuParameterKind k, double v) {
+  switch (k) {
+    case MtuParameterKind::c1: m.p.c1 = v; break;
+    case MtuParameterKind::c2: m.p.c2 = v; break;
+    case MtuParameterKind::shapeFactor: m.p.shapeFactor = v; break;
+    case MtuParameterKind::optimalFibreLength: m.p.mtu.optimalFibreLength = v; break;
+    case MtuParameterKind::tendonSlackLength: m.p.mtu.tendonSlackLength = v; break;
+    case MtuParameterKind::strengthCoefficient: m.p.mtu.strengthCoefficient = v; break;
+  }
+}
+
+Eigen::VectorXd startCoordinates(const CalibrationProblem& problem) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(problem.parameters.size()));
+  for (std::size_t i = 0; i < problem.parameters.size(); ++i) {
+    const auto& p = problem.parameters[i];
+    // A group's value is read from its first member (CEINMS).
+    x[static_cast<Eigen::Index>(i)] = p.relative ? 1.0 : getMtuParameter(problem.start[static_cast<std::size_t>(p.muscles.front())], p.kind);
+  }
+  return x;
+}
+
+void applyCoordinates(const CalibrationProblem& problem, const Eigen::VectorXd& x, std::vector<CalibratedMtu>& mtus) {
+  mtus = problem.start;
+  for (std::size_t i = 0; i < problem.parameters.size(); ++i) {
+    const auto& p = problem.parameters[i];
+    const double v = x[static_cast<Eigen::Index>(i)];
+    for (int j : p.muscles) {
+      auto& m = mtus[static_cast<std::size_t>(j)];
+      setMtuParameter(m, p.kind, p.relative ? v * getMtuParameter(problem.start[static_cast<std::size_t>(j)], p.kind) : v);
+    }
+  }
+}
+
+namespace {
+bool sameSimulation(const OpenLoopMtuParameters& a, const OpenLoopMtuParameters& b) {
+  return a.c1 == b.c1 && a.c2 == b.c2 && a.shapeFactor == b.shapeFactor &&
+         a.mtu.optimalFibreLength == b.mtu.optimalFibreLength && a.mtu.tendonSlackLength == b.mtu.tendonSlackLength &&
+         a.mtu.pennationAngleAtOptimal == b.mtu.pennationAngleAtOptimal &&
+         a.mtu.maxIsometricForce == b.mtu.maxIsometricForce &&
+         a.mtu.maxContractionVelocity == b.mtu.maxContractionVelocity && a.mtu.damping == b.mtu.damping &&
+         a.mtu.percentageChange == b.mtu.percentageChange;
+}
+}  // namespace
+
+CalibrationObjective::CalibrationObjective(const CalibrationProblem& problem, bool caching)
+    : problem_(problem), caching_(caching) {
+  const std::size_t nm = problem.start.size();
+  const auto nd = static_cast<Eigen::Index>(problem.dofs.size());
+  if (problem.trials.empty()) throw InputError("calibration: no trials");
+  if (!problem.contact.empty() && problem.contact.size() != problem.trials.size())
+    throw InputError("calibration: the contact-force maps must be one per trial");
+  cached_.resize(nm);
+  valid_.assign(nm, 0);
+  long longest = 0;
+  for (std::size_t t = 0; t < problem.trials.size(); ++t) {
+    const OpenLoopTrial& tr = problem.trials[t];
+    const long nf = tr.frames();
+    if (nf < 2) throw InputError(inputMessage(tr.name, "", "a calibration trial needs at least 2 frames"));
+    longest = std::max(longest, nf);
+    unitForce_.emplace_back(Eigen::MatrixXd::Zero(nf, static_cast<Eigen::Index>(nm)));
+    penalty_.emplace_back(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nm)));
+    moments_.emplace_back(Eigen::MatrixXd::Zero(nf, nd));
+    Eigen::VectorXd var(nd);
+    std::vector<std::vector<int>> dm(static_cast<std::size_t>(nd));
+    for (Eigen::Index k = 0; k < nd; ++k) {
+      const Eigen::VectorXd col = tr.idMoment.col(k);
+      const double mean = col.mean();
+      var[k] = (col.array() - mean).square().sum() / static_cast<double>(nf - 1);
+      if (!(var[k] > 0) || !std::isfinite(var[k]))
+        throw InputError(inputMessage(tr.name, "DoF " + problem.dofs[static_cast<std::size_t>(k)],
+                                      "the inverse-dynamics moment is constant over the trial (variance 0), so the "
+                                      "variance-normalised torque error is undefined; leave this DoF out of the step"));
+      for (std::size_t j = 0; j < nm; ++j)
+        if (tr.momentArm[static_cast<std::size_t>(k)].col(static_cast<Eigen::Index>(j)).cwiseAbs().maxCoeff() > 0)
+          dm[static_cast<std::size_t>(k)].push_back(static_cast<int>(j));
+    }
+    variance_.push_back(var);
+    dofMuscles_.push_back(std::move(dm));
+  }
+  ws_.reserve(longest);
+}
+
+double CalibrationObjective::operator()(const Eigen::VectorXd& x) {
+  applyCoordinates(problem_, x, mtus_);
+  return compute(mtus_, nullptr);
+}
+
+CalibrationTerms CalibrationObjective::evaluate(const std::vector<CalibratedMtu>& mtus) {
+  CalibrationTerms t;
+  compute(mtus, &t);
+  return t;
+}
+
+double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, CalibrationTerms* terms) {
+  const std::size_t nm = mtus.size();
+  const std::size_t nt = problem_.trials.size();
+  const auto nd = static_cast<Eigen::Index>(problem_.dofs.size());
+  for (std::size_t j = 0; j < nm; ++j) {
+    if (caching_ && valid_[j] && sameSimulation(cached_[j], mtus[j].p)) continue;
+    for (std::size_t t = 0; t < nt; ++t) {
+      OpenLoopMtuOutput out;
+      out.unitForce = unitForce_[t].col(static_cast<Eigen::Index>(j)).data();
+      penalty_[t][static_cast<Eigen::Index>(j)] =
+          simulateOpenLoopMtu(problem_.curves, mtus[j].p, problem_.trials[t], static_cast<long>(j), ws_, out);
+      ++simulations_;
+    }
+    cached_[j] = mtus[j].p;
+    valid_[j] = 1;
+  }
+  if (terms) {
+    terms->rmse.assign(nt, Eigen::VectorXd::Zero(nd));
+    terms->peakMedial.assign(nt, 0.0);
+    terms->peakLateral.assign(nt, 0.0);
+  }
+  double torqueTerm = 0, penaltyTerm = 0, contactTerm = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const OpenLoopTrial& tr = problem_.trials[t];
+    const Eigen::Index nf = tr.frames();
+    const double P = penalty_[t].sum();
+    double trialTorque = 0;
+    for (Eigen::Index k = 0; k < nd; ++k) {
+      auto tau = moments_[t].col(k);
+      tau.setZero();
+      const Eigen::MatrixXd& r = tr.momentArm[static_cast<std::size_t>(k)];
+      for (int j : dofMuscles_[t][static_cast<std::size_t>(k)])
+        tau += (mtus[static_cast<std::size_t>(j)].p.mtu.strengthCoefficient) * r.col(j).cwiseProduct(unitForce_[t].col(j));
+      const double sse = (tr.idMoment.col(k) - tau).squaredNorm();
+      if (terms) terms->rmse[t][k] = std::sqrt(sse / static_cast<double>(nf));
+      if (problem_.form == CalibrationObjectiveForm::ceinms) {
+        torqueTerm += sse / variance_[t][k] / static_cast<double>(nf);
+        penaltyTerm += P / static_cast<double>(nf);
+      } else {
+        trialTorque += sse / static_cast<double>(nf);
+      }
+    }
+    if (problem_.form == CalibrationObjectiveForm::seed) torqueTerm += trialTorque / static_cast<double>(nd) / static_cast<double>(nt);
+    if (!problem_.contact.empty()) {
+      const ContactForceMap& c = problem_.contact[t];
+      double peakMed = -1e300, peakLat = -1e300;
+      for (Eigen::Index f = 0; f < nf; ++f) {
+        double med = c.medialOffset[f], lat = c.lateralOffset[f];
+        for (std::size_t j = 0; j < nm; ++j) {
+          const double F = mtus[j].p.mtu.strengthCoefficient * unitForce_[t](f, static_cast<Eigen::Index>(j));
+          med += c.medialGain(f, static_cast<Eigen::Index>(j)) * F;
+          lat += c.lateralGain(f, static_cast<Eigen::Index>(j)) * F;
+        }
+        peakMed = std::max(peakMed, med);
+        peakLat = std::max(peakLat, lat);
+      }
+      const double scale = problem_.form == CalibrationObjectiveForm::seed ? 1.0 / static_cast<double>(nt) : 1.0;
+      contactTerm += scale * (problem_.medialWeight * peakMed + problem_.lateralWeight * peakLat);
+      if (terms) terms->peakMedial[t] = peakMed, terms->peakLateral[t] = peakLat;
+    }
+  }
+  const double f = torqueTerm + penaltyTerm + contactTerm;
+  if (terms) {
+    terms->objective = f;
+    terms->torqueTerm = torqueTerm;
+    terms->penaltyTerm = penaltyTerm;
+    terms->contactTerm = contactTerm;
+  }
+  return f;
+}
+
+CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAnnealingSettings& settings,
+                            const CalibrationProgress& progress) {
+  const auto n = static_cast<Eigen::Index>(problem.parameters.size());
+  Eigen::VectorXd lower(n), upper(n);
+  for (Eigen::Index i = 0; i < n; ++i) lower[i] = problem.parameters[static_cast<std::size_t>(i)].lower, upper[i] = problem.parameters[static_cast<std::size_t>(i)].upper;
+  CalibrationObjective objective(problem, true);
+  CalibrationResult r;
+  r.before = objective.evaluate(problem.start);
+  const auto t0 = std::chrono::steady_clock::now();
+  r.sa = simulatedAnnealing([&](const Eigen::VectorXd& x) { return objective(x); }, startCoordinates(problem), lower, upper,
+                            settings, [&](const SimulatedAnnealingResult& s) {
+                              r.history.emplace_back(s.evaluations, s.f);
+                              if (progress) progress(s.stages, s.evaluations, s.f);
+                            });
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  applyCoordinates(problem, r.sa.x, r.calibrated);
+  r.after = objective.evaluate(r.calibrated);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double tol = 1e-3 * (upper[i] - lower[i]);  // within 0.1 % of the range
+    if (r.sa.x[i] <= lower[i] + tol || r.sa.x[i] >= upper[i] - tol) r.atBounds.push_back(problem.parameters[static_cast<std::size_t>(i)].label);
+  }
+  return r;
+}
+
+}  // namespace myoknee::calibrate

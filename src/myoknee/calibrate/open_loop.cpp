@@ -1,0 +1,55 @@
+#include "myoknee/calibrate/open_loop.h"
+
+#include "myoknee/muscle/activation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace myoknee::calibrate {
+
+void OpenLoopWorkspace::reserve(long frames) {
+  const auto n = static_cast<std::size_t>(std::max(frames, 2L));
+  if (b.size() < n) b.resize(n), c.resize(n), d.resize(n), fibreLength.resize(n);
+}
+
+double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
+                           long j, OpenLoopWorkspace& ws, const OpenLoopMtuOutput& out) {
+  const long nf = trial.frames();
+  ws.reserve(nf);
+  const muscle::ActivationFilter filter = muscle::makeActivationFilter(p.c1, p.c2, "activation");
+  muscle::NeuralState state;
+  double* lm = ws.fibreLength.data();
+  // Activation: the filter steps on every EMG sample up to the first frame's sample; after that on
+  // every sample (framePacedActivation false) or once per frame on the frame's sample (true, as
+  // CEINMS's offline/calibration path does). The shape is applied at the frames. a is kept in unitForce until the forces are computed.
+  double* a = out.unitForce;
+  long sample = 0;
+  for (long k = 0; k < nf; ++k) {
+    const long target = trial.frameSample[static_cast<std::size_t>(k)];
+    double u = 0;
+    if (k > 0 && trial.framePacedActivation) {
+      u = muscle::stepNeural(filter, state, trial.excitation(target, j));  // one step per frame (CEINMS offline)
+      sample = target + 1;
+    } else {
+      for (; sample <= target; ++sample) u = muscle::stepNeural(filter, state, trial.excitation(sample, j));
+    }
+    a[k] = muscle::exponentialActivation(u, p.shapeFactor);
+    if (out.activation) out.activation[k] = a[k];
+    lm[k] = muscle::ceinmsStiffFibreLength(p.mtu, trial.lmt(k, j));
+  }
+  if (out.fibreLength) std::copy(lm, lm + nf, out.fibreLength);
+  // Offline fibre velocity: the spline through the whole trace; its derivative at knot k is b[k].
+  if (nf >= 2) muscle::fmmSpline(trial.frameTime.data(), lm, static_cast<std::size_t>(nf), ws.b.data(), ws.c.data(), ws.d.data());
+  else ws.b[0] = 0;
+  muscle::CeinmsMtuParameters unit = p.mtu;
+  unit.strengthCoefficient = 1;
+  double penalty = 0;
+  for (long k = 0; k < nf; ++k) {
+    const double vm = ws.b[static_cast<std::size_t>(k)];
+    out.unitForce[k] = muscle::ceinmsFibreForce(curves, unit, a[k], lm[k], vm).force;
+    penalty += fibreLengthPenalty(lm[k] / p.mtu.optimalFibreLength);
+  }
+  return penalty;
+}
+
+}  // namespace myoknee::calibrate

@@ -1,0 +1,74 @@
+// CEINMS's open-loop EMG-driven simulation of a trial as its calibration runs it (../shared/specs/
+// ceinms.md §2, §3, §5): per MTU, excitation (EMG through the excitation generator, clamped to
+// [0, 1]) → Lloyd–Besier filter run once per EMG sample → exponential shape → stiff-tendon fibre
+// length at each kinematic frame → offline fibre velocity (the derivative of the FMM cubic spline
+// through the whole trial's fibre-length trace, at the frames) → MTU force; the fibre-length
+// penalty 100·(lm/l0 − 1)² where |lm/l0 − 1| > 0.5. The joint moments are τ_k = Σ_i r_ik·F_i over
+// the MTUs of DoF k.
+//
+// One MTU is simulated at a time (simulateOpenLoopMtu), on its own parameters only: that is what
+// makes the calibration's caching possible (an SA step changes one parameter, so only the MTUs it
+// touches are re-simulated). The force is returned per unit strength coefficient (F/s), because s
+// only scales it. Per-call work uses the caller's OpenLoopWorkspace; nothing is allocated.
+#pragma once
+
+#include "myoknee/muscle/ceinms_muscle.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace myoknee::calibrate {
+
+/// One trial prepared for the open-loop simulation (everything that does not depend on the
+/// calibrated parameters). Muscles are in the calibration's order; DoFs in its DoF order.
+struct OpenLoopTrial {
+  std::string name;
+  std::vector<double> frameTime;        ///< kinematic (lmt) frames [s]
+  Eigen::MatrixXd lmt;                  ///< frames × muscles [m]
+  std::vector<Eigen::MatrixXd> momentArm;  ///< per DoF: frames × muscles [m] (0 where the MTU is not in the DoF)
+  Eigen::MatrixXd idMoment;             ///< frames × DoFs, the inverse-dynamics (external) moments [N·m]
+  Eigen::MatrixXd excitation;           ///< EMG samples × muscles: the generator's output, unclamped
+  std::vector<long> frameSample;        ///< per frame, the EMG sample paired with it (t_emg + d ≥ t_frame)
+  std::vector<char> hasExcitation;      ///< per muscle: 0 when the generator gives it no input
+  /// After the first frame, step the activation filter once per frame on the frame's EMG sample
+  /// (CEINMS's offline and calibration path, ceinms.md §1: closest to its outputs of the stepping
+  /// rules tried, docs/validation.md) instead of on every EMG sample.
+  bool framePacedActivation = true;
+
+  long frames() const { return static_cast<long>(frameTime.size()); }
+  long samples() const { return static_cast<long>(excitation.rows()); }
+};
+
+/// The parameters one MTU's open-loop simulation depends on.
+struct OpenLoopMtuParameters {
+  muscle::CeinmsMtuParameters mtu;  ///< strengthCoefficient is ignored here (forces are per unit s)
+  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;
+};
+
+/// Buffers for one simulation (sized by reserve() for the longest trial).
+struct OpenLoopWorkspace {
+  std::vector<double> b, c, d, fibreLength;
+  void reserve(long frames);
+};
+
+/// Results of one MTU over a trial, written into the caller's arrays of trial.frames() values.
+struct OpenLoopMtuOutput {
+  double* activation = nullptr;   ///< may be null
+  double* fibreLength = nullptr;  ///< may be null
+  double* unitForce = nullptr;    ///< F/s [N], required
+};
+
+/// Simulates MTU `muscle` of `trial` with parameters `p`; returns its penalty summed over frames.
+/// Throws InputError when C1, C2 are outside (−1, 1) (the filter would be unstable).
+double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
+                           long muscle, OpenLoopWorkspace& ws, const OpenLoopMtuOutput& out);
+
+/// The fibre-length penalty of one frame: 100·(l̃ − 1)² when |l̃ − 1| > 0.5 (l̃ = lm/l0), else 0.
+inline double fibreLengthPenalty(double normFibreLength) {
+  const double e = normFibreLength - 1;
+  return (e > 0.5 || e < -0.5) ? 100 * e * e : 0.0;
+}
+
+}  // namespace myoknee::calibrate

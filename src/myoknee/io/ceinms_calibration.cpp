@@ -1,0 +1,204 @@
+#include "myoknee/io/ceinms_calibration.h"
+
+#include <pugixml.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "myoknee/error.h"
+#include "myoknee/io/atomic_file.h"
+#include "myoknee/io/text_scan.h"
+
+namespace myoknee::io {
+namespace {
+
+struct Doc {
+  std::string file;
+  std::filesystem::path folder;
+  pugi::xml_document doc;
+  explicit Doc(const std::string& path) : file(path), folder(std::filesystem::path(path).parent_path()) {
+    const auto r = doc.load_file(path.c_str());
+    if (!r) throw InputError(inputMessage(path, "", std::string("cannot read the XML: ") + r.description()));
+  }
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw InputError(inputMessage(file, where, what));
+  }
+  pugi::xml_node root(const char* name) const {
+    const pugi::xml_node r = doc.child(name);
+    if (!r) fail("", std::string("expected a <") + name + "> root element");
+    return r;
+  }
+  std::string text(pugi::xml_node parent, const char* name, bool required = true) const {
+    const std::string s(text::trim(parent.child_value(name)));
+    if (s.empty() && required) fail(std::string("<") + parent.name() + ">", std::string("missing <") + name + ">");
+    return s;
+  }
+  std::string path(pugi::xml_node parent, const char* name) const {
+    const std::filesystem::path p(text(parent, name));
+    return (p.is_absolute() ? p : folder / p).lexically_normal().string();
+  }
+  std::string resolve(const std::string& s) const {
+    const std::filesystem::path p(s);
+    return (p.is_absolute() ? p : folder / p).lexically_normal().string();
+  }
+  double number(pugi::xml_node parent, const char* name, double fallback) const {
+    const pugi::xml_node n = parent.child(name);
+    if (!n) return fallback;
+    double v = 0;
+    const std::string_view s = text::trim(n.child_value());
+    if (text::parseDouble(s, v) != text::NumberStatus::ok || !std::isfinite(v))
+      fail(std::string("<") + name + ">", "expected a finite number, found " + text::inQuotes(s));
+    return v;
+  }
+};
+
+std::vector<std::string> words(const char* s) {
+  std::vector<std::string> w;
+  std::istringstream in(s);
+  for (std::string t; in >> t;) w.push_back(t);
+  return w;
+}
+
+}  // namespace
+
+CeinmsCalibrationSetup readCeinmsCalibrationSetup(const std::string& path) {
+  Doc d(path);
+  const pugi::xml_node r = d.root("ceinmsCalibration");
+  CeinmsCalibrationSetup s;
+  s.subjectFile = d.path(r, "subjectFile");
+  s.excitationGeneratorFile = d.path(r, "excitationGeneratorFile");
+  s.calibrationFile = d.path(r, "calibrationFile");
+  s.outputSubjectFile = d.path(r, "outputSubjectFile");
+  return s;
+}
+
+CeinmsCalibrationSettings readCeinmsCalibrationSettings(const std::string& path) {
+  Doc d(path);
+  const pugi::xml_node r = d.root("calibration");
+  CeinmsCalibrationSettings s;
+  const pugi::xml_node sa = r.child("algorithm").child("simulatedAnnealing");
+  if (!sa) d.fail("<calibration>", "missing <algorithm><simulatedAnnealing> (the only algorithm supported)");
+  s.noEpsilon = static_cast<int>(d.number(sa, "noEpsilon", s.noEpsilon));
+  s.rt = d.number(sa, "rt", s.rt);
+  s.T = d.number(sa, "T", s.T);
+  s.NS = static_cast<int>(d.number(sa, "NS", s.NS));
+  s.NT = static_cast<int>(d.number(sa, "NT", s.NT));
+  s.epsilon = d.number(sa, "epsilon", s.epsilon);
+  s.maxNoEval = static_cast<long>(d.number(sa, "maxNoEval", static_cast<double>(s.maxNoEval)));
+  if (s.NS < 1 || s.NT < 1 || s.noEpsilon < 1 || !(s.rt > 0 && s.rt < 1) || !(s.T > 0) || s.maxNoEval < 1)
+    d.fail("<simulatedAnnealing>", "expected NS, NT, noEpsilon, maxNoEval >= 1, 0 < rt < 1 and T > 0");
+  if (const pugi::xml_node m = r.child("NMSmodel")) {
+    if (m.child("type") && !m.child("type").child("openLoop"))
+      d.fail("<NMSmodel><type>", "only <openLoop/> calibration is supported (CEINMS calibrates open-loop)");
+    if (const pugi::xml_node t = m.child("tendon")) {
+      if (!t.child("stiff")) d.fail("<NMSmodel><tendon>", "only the <stiff/> tendon is supported for calibration yet");
+    }
+    if (const pugi::xml_node a = m.child("activation"))
+      if (!a.child("exponential")) d.fail("<NMSmodel><activation>", "only <exponential/> activation is supported for calibration yet");
+  }
+  static const std::set<std::string> known = {"c1", "c2", "shapeFactor", "optimalFibreLength", "tendonSlackLength",
+                                              "strengthCoefficient"};
+  for (pugi::xml_node st : r.child("calibrationSteps").children("step")) {
+    CeinmsCalibrationStep step;
+    step.dofs = words(st.child_value("dofs"));
+    if (step.dofs.empty()) d.fail("<step>", "missing <dofs>");
+    const pugi::xml_node obj = st.child("objectiveFunction");
+    if (obj && !obj.child("minimizeTorqueError"))
+      d.fail("<step><objectiveFunction>", "only <minimizeTorqueError/> is supported");
+    for (pugi::xml_node p : st.child("parameterSet").children("parameter")) {
+      CeinmsCalibrationParameter cp;
+      cp.name = d.text(p, "name");
+      const std::string where = "<parameter> " + cp.name;
+      if (!known.count(cp.name))
+        d.fail(where, "unsupported parameter (expected one of c1, c2, shapeFactor, optimalFibreLength, tendonSlackLength, "
+                      "strengthCoefficient)");
+      if (p.child("global")) {
+        cp.assignment = CeinmsCalibrationParameter::Assignment::global;
+      } else if (const pugi::xml_node sg = p.child("single")) {
+        cp.assignment = CeinmsCalibrationParameter::Assignment::single;
+        const auto list = words(sg.child_value());
+        if (!list.empty()) cp.groups.push_back(list);
+      } else if (const pugi::xml_node mg = p.child("muscleGroups")) {
+        cp.assignment = CeinmsCalibrationParameter::Assignment::muscleGroups;
+        for (pugi::xml_node m : mg.children("muscles")) cp.groups.push_back(words(m.child_value()));
+        if (cp.groups.empty()) d.fail(where, "<muscleGroups> lists no <muscles>");
+        for (const auto& g : cp.groups)
+          if (g.empty()) d.fail(where, "an empty <muscles> group");
+      } else {
+        d.fail(where, "expected <global/>, <single/> or <muscleGroups>");
+      }
+      pugi::xml_node range;
+      if ((range = p.child("absolute"))) cp.relative = false;
+      else if ((range = p.child("relativeToSubjectValue"))) cp.relative = true;
+      else d.fail(where, "expected <absolute> or <relativeToSubjectValue>");
+      std::vector<double> v;
+      std::istringstream in(range.child_value("range"));
+      for (double x; in >> x;) v.push_back(x);
+      if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !(v[0] < v[1]))
+        d.fail(where + " <range>", "expected two finite numbers, lower < upper");
+      cp.lower = v[0];
+      cp.upper = v[1];
+      step.parameters.push_back(std::move(cp));
+    }
+    if (step.parameters.empty()) d.fail("<step>", "empty <parameterSet>");
+    s.steps.push_back(std::move(step));
+  }
+  if (s.steps.empty()) d.fail("<calibration>", "no <calibrationSteps><step>");
+  for (const auto& t : words(r.child_value("trialSet"))) s.trialFiles.push_back(d.resolve(t));
+  if (s.trialFiles.empty()) d.fail("<calibration>", "empty <trialSet>");
+  return s;
+}
+
+CeinmsInputData readCeinmsInputData(const std::string& path) {
+  Doc d(path);
+  const pugi::xml_node r = d.root("inputData");
+  CeinmsInputData in;
+  in.lmtFile = d.path(r, "muscleTendonLengthFile");
+  in.excitationsFile = d.path(r, "excitationsFile");
+  in.externalTorquesFile = d.path(r, "externalTorquesFile");
+  for (pugi::xml_node m : r.child("momentArmsFiles").children("momentArmsFile")) {
+    const std::string dof = m.attribute("dofName").value();
+    if (dof.empty()) d.fail("<momentArmsFile>", "missing the dofName attribute");
+    in.momentArmsFiles.emplace_back(dof, d.resolve(std::string(text::trim(m.child_value()))));
+  }
+  if (in.momentArmsFiles.empty()) d.fail("<inputData>", "no <momentArmsFiles><momentArmsFile>");
+  return in;
+}
+
+void writeCalibratedCeinmsSubject(const std::string& inputSubjectFile, const std::vector<CeinmsCalibratedMtu>& mtus,
+                                  const std::string& calibrationFile, const std::string& outputPath) {
+  Doc d(inputSubjectFile);
+  pugi::xml_node root = d.root("subject");
+  auto setNumber = [](pugi::xml_node mtu, const char* name, double v) {
+    pugi::xml_node n = mtu.child(name);
+    if (!n) n = mtu.append_child(name);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    n.text().set(buf);
+  };
+  for (const auto& m : mtus) {
+    pugi::xml_node node;
+    for (pugi::xml_node n : root.child("mtuSet").children("mtu"))
+      if (text::trim(n.child_value("name")) == m.name) node = n;
+    if (!node) d.fail("<mtuSet>", "no MTU named '" + m.name + "'");
+    setNumber(node, "c1", m.c1);
+    setNumber(node, "c2", m.c2);
+    setNumber(node, "shapeFactor", m.shapeFactor);
+    setNumber(node, "optimalFibreLength", m.optimalFibreLength);
+    setNumber(node, "tendonSlackLength", m.tendonSlackLength);
+    setNumber(node, "strengthCoefficient", m.strengthCoefficient);
+  }
+  root.remove_child("calibrationInfo");
+  pugi::xml_node info = root.append_child("calibrationInfo").append_child("calibrated");
+  info.append_child("startSubjectFile").text().set(inputSubjectFile.c_str());
+  info.append_child("calibrationSequence").text().set(calibrationFile.c_str());
+  AtomicFile out(outputPath);
+  d.doc.save(out.stream(), "  ");
+  if (!out.stream()) throw InputError(inputMessage(outputPath, "", "cannot write the file"));
+  out.commit();
+}
+
+}  // namespace myoknee::io

@@ -1,0 +1,69 @@
+// CEINMS's calibration files (CEINMS HEAD's calibration.xsd; ../shared/specs/ceinms.md §5, §8):
+// the calibration setup (<ceinmsCalibration>: subjectFile, excitationGeneratorFile,
+// calibrationFile, outputSubjectFile), the calibration XML (<calibration>: simulatedAnnealing,
+// NMSmodel, calibrationSteps with dofs, objective and parameterSet, trialSet), the trials'
+// inputData XMLs (lmt, moment-arm, excitation and external-torque files), and the writer of a
+// calibrated subject XML. Paths inside a file are resolved against that file's folder, as CEINMS
+// resolves them. Unknown or unsupported settings are errors naming the element.
+#pragma once
+
+#include "myoknee/io/ceinms.h"
+
+#include <string>
+#include <vector>
+
+namespace myoknee::io {
+
+struct CeinmsCalibrationSetup {
+  std::string subjectFile, excitationGeneratorFile, calibrationFile, outputSubjectFile;  ///< resolved paths
+};
+
+CeinmsCalibrationSetup readCeinmsCalibrationSetup(const std::string& path);
+
+/// One <parameter> of a step's parameterSet.
+struct CeinmsCalibrationParameter {
+  std::string name;  ///< c1 | c2 | shapeFactor | optimalFibreLength | tendonSlackLength | strengthCoefficient
+  enum class Assignment { global, single, muscleGroups } assignment = Assignment::single;
+  std::vector<std::vector<std::string>> groups;  ///< muscleGroups: the <muscles> lists; single: an optional explicit list (one group)
+  bool relative = false;  ///< relativeToSubjectValue (else absolute)
+  double lower = 0, upper = 0;
+};
+
+struct CeinmsCalibrationStep {
+  std::vector<std::string> dofs;
+  std::vector<CeinmsCalibrationParameter> parameters;
+};
+
+struct CeinmsCalibrationSettings {
+  // simulatedAnnealing (CEINMS's defaults where an element is absent)
+  int noEpsilon = 4, NS = 15, NT = 5;
+  double rt = 0.3, T = 20, epsilon = 1e-3;
+  long maxNoEval = 200000;
+  bool stiffTendon = true;  ///< NMSmodel/tendon: stiff (equilibriumElastic is not supported yet: an error)
+  std::vector<CeinmsCalibrationStep> steps;
+  std::vector<std::string> trialFiles;  ///< inputData XMLs, resolved
+};
+
+CeinmsCalibrationSettings readCeinmsCalibrationSettings(const std::string& path);
+
+/// A trial's <inputData>: resolved paths; momentArms as (dof, file).
+struct CeinmsInputData {
+  std::string lmtFile, excitationsFile, externalTorquesFile;
+  std::vector<std::pair<std::string, std::string>> momentArmsFiles;
+};
+
+CeinmsInputData readCeinmsInputData(const std::string& path);
+
+/// The calibrated values of one MTU, written over the subject's.
+struct CeinmsCalibratedMtu {
+  std::string name;
+  double c1 = 0, c2 = 0, shapeFactor = 0, optimalFibreLength = 0, tendonSlackLength = 0, strengthCoefficient = 1;
+};
+
+/// Writes `inputSubjectFile` with each listed MTU's values replaced and a <calibrationInfo>
+/// naming the start subject and the calibration file, to `outputPath` atomically. Throws
+/// InputError when an MTU is not in the subject.
+void writeCalibratedCeinmsSubject(const std::string& inputSubjectFile, const std::vector<CeinmsCalibratedMtu>& mtus,
+                                  const std::string& calibrationFile, const std::string& outputPath);
+
+}  // namespace myoknee::io

@@ -1,0 +1,237 @@
+// Muscle–tendon calibration: the open-loop simulation and objective against CEINMS's own
+// calibration run (shared/data/ceinms/reference-calibration), caching on/off, a reduced SA run,
+// and bad input (a DoF with constant ID moment, an EMG channel with no signal, ranges).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include "figures.h"
+#include "shared_data.h"
+#include "myoknee/calibrate/calibration.h"
+#include "myoknee/calibrate/ceinms_problem.h"
+#include "myoknee/error.h"
+#include "myoknee/io/ceinms.h"
+#include "myoknee/io/ceinms_calibration.h"
+
+using namespace myoknee;
+using namespace myoknee::calibrate;
+
+namespace {
+
+const char* kRef = "ceinms/reference-calibration";
+
+struct RefProblem {
+  io::CeinmsCalibrationSettings settings;
+  CalibrationProblem problem;
+  std::vector<std::string> warnings;
+};
+
+RefProblem loadReference() {
+  RefProblem r;
+  const auto setup = io::readCeinmsCalibrationSetup(test::dataPath(std::string(kRef) + "/ceinmsCalibrationSetup.xml"));
+  const auto subject = io::readCeinmsSubject(setup.subjectFile);
+  const auto map = io::readCeinmsExcitationMap(setup.excitationGeneratorFile);
+  r.settings = io::readCeinmsCalibrationSettings(setup.calibrationFile);
+  r.problem = makeCeinmsCalibrationProblem(subject, map, r.settings.steps.front(), r.settings.trialFiles, r.warnings);
+  return r;
+}
+
+}  // namespace
+
+// Our open-loop moments at the uncalibrated subject against CEINMS's OLoffline Torques.sto, and
+// the MinTorqueError objective there (README: 2319.844, recomputed from CEINMS's own outputs).
+TEST(Calibration, UncalibratedObjectiveMatchesCeinms) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/ceinmsCalibrationSetup.xml");
+  RefProblem r = loadReference();
+  ASSERT_EQ(r.problem.parameters.size(), 147u);
+  ASSERT_EQ(r.problem.start.size(), 34u);
+  CalibrationObjective objective(r.problem);
+  const CalibrationTerms terms = objective.evaluate(r.problem.start);
+  std::printf("uncalibrated objective %.6f (torque %.6f, penalty %.6f)\n", terms.objective, terms.torqueTerm, terms.penaltyTerm);
+  MYOKNEE_FIGURE("objective", terms.objective);
+  MYOKNEE_FIGURE("torque_term", terms.torqueTerm);
+  MYOKNEE_FIGURE("penalty_term", terms.penaltyTerm);
+  EXPECT_NEAR(terms.objective, 2319.844, 0.03);   // 2319.822: 1e-5 relative (README: 2319.844)
+  EXPECT_NEAR(terms.penaltyTerm, 2310.49, 0.005);  // 2310.4929 (README: 2310.49)
+  EXPECT_NEAR(terms.torqueTerm, 9.351, 0.03);      // 9.329 (README: 9.351)
+  bool warned = false;
+  for (const auto& w : r.warnings) warned = warned || w.find("c1: 34 of 34 starting values lie outside") != std::string::npos;
+  EXPECT_TRUE(warned) << "the subject's c1 values lie outside the calibration range";
+  for (std::size_t t = 0; t < r.problem.trials.size(); ++t) {
+    const auto& trial = r.problem.trials[t];
+    const std::string name = trial.name.substr(trial.name.find("__") + 1);  // inputData__Running1_ → _Running1_
+    const io::Table ref = io::readCeinmsTable(test::dataPath(std::string(kRef) + "/results/uncal/" + name + "/OLoffline/Torques.sto"));
+    ASSERT_EQ(ref.rows(), trial.frames());
+    for (std::size_t k = 0; k < r.problem.dofs.size(); ++k) {
+      const int c = ref.requireColumn(r.problem.dofs[k]);
+      double maxErr = 0, peak = 0;
+      for (long f = 0; f < trial.frames(); ++f) {
+        maxErr = std::max(maxErr, std::abs(objective.moments()[t](f, static_cast<Eigen::Index>(k)) - ref.data(f, c)));
+        peak = std::max(peak, std::abs(ref.data(f, c)));
+      }
+      std::printf("%s %s: largest |τ − τ_CEINMS| %.3g N·m (peak |τ| %.4g), RMSE vs ID %.4f\n", name.c_str(),
+                  r.problem.dofs[k].c_str(), maxErr, peak, terms.rmse[t][static_cast<Eigen::Index>(k)]);
+      MYOKNEE_FIGURE(name + "_" + r.problem.dofs[k] + "_rmse", terms.rmse[t][static_cast<Eigen::Index>(k)]);
+      MYOKNEE_FIGURE(name + "_" + r.problem.dofs[k] + "_max_diff_ceinms", maxErr);
+      EXPECT_LT(maxErr, 14.0);  // largest: 13.6 N·m (Running1 knee); see validation.md
+    }
+  }
+}
+
+// Caching: a sequence of one-coordinate changes (as SA makes them, with reverts) gives exactly
+// the objective of a full recomputation, with far fewer MTU simulations.
+TEST(Calibration, CachingOnAndOffGiveTheIdenticalObjective) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/ceinmsCalibrationSetup.xml");
+  RefProblem r = loadReference();
+  const auto& P = r.problem;
+  CalibrationObjective cached(P, true), full(P, false);
+  Eigen::VectorXd x = startCoordinates(P);
+  for (std::size_t i = 0; i < P.parameters.size(); ++i)
+    x[static_cast<Eigen::Index>(i)] = std::clamp(x[static_cast<Eigen::Index>(i)], P.parameters[i].lower, P.parameters[i].upper);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  int identical = 0;
+  const int steps = 300;
+  for (int s = 0; s < steps; ++s) {
+    Eigen::VectorXd y = x;
+    const auto k = static_cast<Eigen::Index>(rng() % P.parameters.size());
+    const auto& q = P.parameters[static_cast<std::size_t>(k)];
+    y[k] = q.lower + u(rng) * (q.upper - q.lower);
+    const double a = cached(y), b = full(y);
+    identical += a == b;
+    if (u(rng) < 0.5) x = y;  // accepted; otherwise the next step reverts it
+  }
+  EXPECT_EQ(identical, steps);
+  std::printf("MTU-trial simulations: cached %ld, full %ld\n", cached.simulations(), full.simulations());
+  EXPECT_LT(cached.simulations() * 10, full.simulations());
+}
+
+// The objective equals a direct computation from the MTU forces and moment arms.
+TEST(Calibration, ObjectiveEqualsDirectComputation) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/ceinmsCalibrationSetup.xml");
+  RefProblem r = loadReference();
+  const auto& P = r.problem;
+  CalibrationObjective objective(P);
+  const double f = objective.evaluate(P.start).objective;
+  double direct = 0;
+  OpenLoopWorkspace ws;
+  for (const auto& trial : P.trials) {
+    const long nf = trial.frames();
+    Eigen::MatrixXd F(nf, static_cast<Eigen::Index>(P.start.size()));
+    double penalty = 0;
+    for (std::size_t j = 0; j < P.start.size(); ++j) {
+      OpenLoopMtuOutput out;
+      out.unitForce = F.col(static_cast<Eigen::Index>(j)).data();
+      penalty += simulateOpenLoopMtu(P.curves, P.start[j].p, trial, static_cast<long>(j), ws, out);
+      F.col(static_cast<Eigen::Index>(j)) *= P.start[j].p.mtu.strengthCoefficient;
+    }
+    for (std::size_t k = 0; k < P.dofs.size(); ++k) {
+      const Eigen::VectorXd tau = trial.momentArm[k].cwiseProduct(F).rowwise().sum();
+      const Eigen::VectorXd id = trial.idMoment.col(static_cast<Eigen::Index>(k));
+      const double var = (id.array() - id.mean()).square().sum() / static_cast<double>(nf - 1);
+      direct += ((id - tau).squaredNorm() / var + penalty) / static_cast<double>(nf);
+    }
+  }
+  std::printf("objective %.12g, direct %.12g\n", f, direct);
+  EXPECT_NEAR(f, direct, 1e-10 * direct);
+}
+
+// A reduced SA run (2 temperature stages of NS = 2, NT = 1, fixed seed) lowers the objective and
+// is reproducible.
+TEST(Calibration, ReducedAnnealingRunIsReproducibleAndLowersTheObjective) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/ceinmsCalibrationSetup.xml");
+  RefProblem r = loadReference();
+  SimulatedAnnealingSettings s = ceinmsAnnealingSettings(r.settings, 1);
+  s.NS = 2;
+  s.NT = 1;
+  s.maxNoEval = 2 * 2 * 147;
+  const CalibrationResult a = calibrate::calibrate(r.problem, s);
+  const CalibrationResult b = calibrate::calibrate(r.problem, s);
+  std::printf("reduced run: %ld evaluations, objective %.4f -> %.4f, %zu coordinates at a bound\n", a.sa.evaluations,
+              a.before.objective, a.after.objective, a.atBounds.size());
+  MYOKNEE_FIGURE("reduced_objective", a.after.objective);
+  EXPECT_EQ(a.sa.x, b.sa.x);
+  EXPECT_EQ(a.after.objective, b.after.objective);
+  EXPECT_EQ(a.after.objective, a.sa.f);
+  EXPECT_LT(a.after.objective, 860);  // 851.22 after 589 evaluations (from 2319.82)
+  for (std::size_t i = 0; i < r.problem.parameters.size(); ++i) {
+    EXPECT_GE(a.sa.x[static_cast<Eigen::Index>(i)], r.problem.parameters[i].lower);
+    EXPECT_LE(a.sa.x[static_cast<Eigen::Index>(i)], r.problem.parameters[i].upper);
+  }
+}
+
+namespace {
+// One MTU, one DoF, 40 frames at 100 Hz, EMG at the frames.
+CalibrationProblem tinyProblem() {
+  CalibrationProblem p;
+  p.curves = muscle::CeinmsCurves::defaults();
+  CalibratedMtu m;
+  m.name = "m";
+  m.p.mtu.maxIsometricForce = 1000;
+  m.p.mtu.optimalFibreLength = 0.1;
+  m.p.mtu.tendonSlackLength = 0.2;
+  m.p.c1 = m.p.c2 = -0.5;
+  m.p.shapeFactor = -1;
+  p.start.push_back(m);
+  p.dofs = {"q"};
+  OpenLoopTrial t;
+  t.name = "tiny";
+  const int nf = 40;
+  t.lmt.resize(nf, 1);
+  t.excitation.resize(nf, 1);
+  t.idMoment.resize(nf, 1);
+  Eigen::MatrixXd r(nf, 1);
+  for (int f = 0; f < nf; ++f) {
+    t.frameTime.push_back(0.01 * f);
+    t.frameSample.push_back(f);
+    t.lmt(f, 0) = 0.3 + 0.01 * std::sin(0.2 * f);
+    t.excitation(f, 0) = 0.3 + 0.2 * std::sin(0.3 * f);
+    t.idMoment(f, 0) = 20 + 10 * std::sin(0.3 * f);
+    r(f, 0) = 0.04;
+  }
+  t.momentArm.push_back(r);
+  t.hasExcitation = {1};
+  p.trials.push_back(t);
+  CalibrationParameter q;
+  q.kind = MtuParameterKind::strengthCoefficient;
+  q.muscles = {0};
+  q.lower = 0.5;
+  q.upper = 2.5;
+  q.label = "strengthCoefficient m";
+  p.parameters.push_back(q);
+  return p;
+}
+}  // namespace
+
+TEST(Calibration, ConstantIdMomentIsAClearError) {
+  CalibrationProblem p = tinyProblem();
+  p.trials[0].idMoment.setConstant(5);
+  test::expectInputError([&] { CalibrationObjective o(p); }, {"tiny", "DoF q", "variance 0"});
+}
+
+TEST(Calibration, EmgWithoutSignalGivesAFiniteObjective) {
+  CalibrationProblem p = tinyProblem();
+  p.trials[0].excitation.setZero();
+  CalibrationObjective o(p);
+  const CalibrationTerms t = o.evaluate(p.start);
+  EXPECT_TRUE(std::isfinite(t.objective));
+  EXPECT_GT(t.objective, 0);
+}
+
+// A start outside the range is searched from the bound; a coordinate ending at a bound is named.
+TEST(Calibration, ParametersAtBoundsAreReported) {
+  CalibrationProblem p = tinyProblem();
+  p.start[0].p.mtu.strengthCoefficient = 10;  // the ID moment needs ≈ 20 N·m; 10·1000·0.04 is far above
+  p.parameters[0].upper = 0.6;                  // strength ≤ 0.6 cannot reach it: the optimum is the upper bound
+  SimulatedAnnealingSettings s;
+  s.maxNoEval = 200;
+  const CalibrationResult r = calibrate::calibrate(p, s);
+  EXPECT_LE(r.sa.x[0], 0.6);
+  ASSERT_EQ(r.atBounds.size(), 1u);
+  EXPECT_EQ(r.atBounds[0], "strengthCoefficient m");
+  EXPECT_TRUE(std::isfinite(r.after.objective));
+}
