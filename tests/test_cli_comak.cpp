@@ -2,11 +2,13 @@
 // exit codes, and the bad inputs that must stop it before anything is written.
 #include "cli_runner.h"
 #include "shared_data.h"
+#include "vtp_reader.h"
 
 #include "myoknee/io/table.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -33,7 +35,8 @@ TEST(CliComak, DmBouncyWithComakSettingsWritesComakFilesAndTheJointMechanics) {
   const fs::path dir = tempDir("cli-comak");
   const fs::path out = dir / "out";
   std::vector<std::string> args = baseArgs(out);
-  args.insert(args.end(), {"--end", "0.05"});
+  args.insert(args.end(), {"--end", "0.05", "--frame-pose", "/bodyset/tibia_proximal_r:/bodyset/femur_distal_r", "--vtp",
+                           "--vtp-frame", "/bodyset/tibia_proximal_r"});
   const RunResult r = runCliVector(dir, args);
   ASSERT_EQ(r.exitCode, 0) << r.output;
   // Every settings element is accounted for: the ones that do not apply are named with a reason.
@@ -54,6 +57,24 @@ TEST(CliComak, DmBouncyWithComakSettingsWritesComakFilesAndTheJointMechanics) {
   EXPECT_GE(contact.column("tf_contact_Med.tibia_cartilage_Med.total.contact_force_y"), 0);
   EXPECT_GT(contact.data.col(contact.requireColumn("tf_contact_Med.tibia_cartilage_Med.total.contact_force_y")).cwiseAbs().maxCoeff(), 200);
   EXPECT_TRUE(fs::exists(out / "walking_ligaments.sto"));
+  // The tibia's pose in the femur at the solution, and maps posed in the tibia: its cartilage
+  // stays put while the femoral cartilage moves over it.
+  const myoknee::io::Table poses = myoknee::io::readSto((out / "walking_frame_poses.sto").string());
+  ASSERT_EQ(poses.rows(), 6);
+  EXPECT_EQ(poses.labels.front(), "tibia_proximal_r_in_femur_distal_r.tx");
+  const std::string pvd = readText(out / "walking_contact.pvd");
+  EXPECT_EQ(std::count(pvd.begin(), pvd.end(), '\n') - 5, 4 * 6) << pvd.substr(0, 400);
+  auto points = [&](const std::string& mesh, int frame) {
+    return decodeVtp(readText(out / "vtp" / ("walking_contact_" + mesh + "_" + std::to_string(frame) + ".vtp"))).arrays.at("Points");
+  };
+  double tibiaMoves = 0, femurMoves = 0;
+  const std::vector<double> t0 = points("tibia_cartilage_Med", 0), t5 = points("tibia_cartilage_Med", 5),
+                            f0 = points("femur_cartilage", 0), f5 = points("femur_cartilage", 5);
+  for (size_t i = 0; i < t0.size(); ++i) tibiaMoves = std::max(tibiaMoves, std::abs(t5[i] - t0[i]));
+  for (size_t i = 0; i < f0.size(); ++i) femurMoves = std::max(femurMoves, std::abs(f5[i] - f0[i]));
+  std::printf("maps in the tibia frame over 0.05 s: tibial cartilage moves %.2g m, femoral cartilage %.2g m\n", tibiaMoves, femurMoves);
+  EXPECT_LT(tibiaMoves, 1e-7);
+  EXPECT_GT(femurMoves, 1e-3);
   // No silent overwrite.
   const RunResult again = runCliVector(dir, args);
   EXPECT_EQ(again.exitCode, 2) << again.output;

@@ -1,32 +1,46 @@
-// Pressure maps: the .vtp reads back as the same mesh (io::readMesh), carries its CellData, and
-// a wrong-sized array is refused before anything is written; the .pvd lists the series.
+// Pressure maps: the binary .vtp decodes (tests/vtp_reader.h, independent of the writer) to the
+// same points, triangles and CellData; a wrong-sized array is refused before anything is
+// written; the .pvd lists the series with its parts.
 #include "myoknee/io/contact_vtp.h"
-
-#include "myoknee/io/mesh.h"
 
 #include "cli_runner.h"
 #include "shared_data.h"
+#include "vtp_reader.h"
 
 #include <gtest/gtest.h>
 
 using namespace myoknee;
 
-TEST(ContactVtp, RoundTripsTheMeshAndWritesCellData) {
+TEST(ContactVtp, BinaryArraysDecodeToTheMeshAndCellData) {
   const auto dir = test::tempDir("contact-vtp");
-  const std::vector<Eigen::Vector3d> v{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.5}};
-  const std::vector<std::array<int, 3>> t{{0, 1, 2}, {1, 3, 2}};
-  const std::vector<double> pressure{0, 2.5e6}, depth{0, 1e-3};
+  const std::vector<Eigen::Vector3d> v{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.5}, {-0.125, 2.5e-3, 7}};
+  const std::vector<std::array<int, 3>> t{{0, 1, 2}, {1, 3, 2}, {2, 3, 4}};
+  const std::vector<double> pressure{0, 2.5e6, 1.25e5}, depth{0, 1e-3, 2e-4};
   const std::string path = (dir / "map.vtp").string();
   io::writeContactVtp(path, v, t, {{"pressure", &pressure}, {"proximity", &depth}});
-  const model::TriangleMesh m = io::readMesh(path);
-  ASSERT_EQ(m.vertices.size(), 4u);
-  ASSERT_EQ(m.triangles.size(), 2u);
-  EXPECT_EQ(m.triangles[1], (std::array<int, 3>{1, 3, 2}));
-  EXPECT_DOUBLE_EQ(m.vertices[3].z(), 0.5);
-  const std::string text = test::readText(path);
-  EXPECT_NE(text.find("<CellData Scalars=\"pressure\">"), std::string::npos);
-  EXPECT_NE(text.find("2500000"), std::string::npos);
-  EXPECT_NE(text.find("Name=\"proximity\""), std::string::npos);
+  const test::VtpArrays a = test::decodeVtp(test::readText(path));
+  EXPECT_EQ(a.numberOfPoints, 5);
+  EXPECT_EQ(a.numberOfPolys, 3);
+  ASSERT_EQ(a.arrays.at("Points").size(), 15u);
+  for (size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(a.arrays.at("Points")[3 * i + k], static_cast<float>(v[i][k]));
+  ASSERT_EQ(a.arrays.at("connectivity").size(), 9u);
+  for (size_t i = 0; i < t.size(); ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.arrays.at("connectivity")[3 * i + k], t[i][k]);
+  EXPECT_EQ(a.arrays.at("offsets"), (std::vector<double>{3, 6, 9}));
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_FLOAT_EQ(a.arrays.at("pressure")[i], static_cast<float>(pressure[i]));
+    EXPECT_FLOAT_EQ(a.arrays.at("proximity")[i], static_cast<float>(depth[i]));
+  }
+  EXPECT_NE(a.head.find("<CellData Scalars=\"pressure\">"), std::string::npos);
+  // A second map through one writer reuses its buffers and is as complete as the first.
+  io::ContactVtpWriter writer;
+  writer.write(path, v, t, {{"pressure", &pressure}});
+  writer.write((dir / "map2.vtp").string(), v, {t[0]}, {});
+  const test::VtpArrays b = test::decodeVtp(test::readText(dir / "map2.vtp"));
+  EXPECT_EQ(b.numberOfPolys, 1);
+  EXPECT_EQ(b.arrays.at("offsets"), (std::vector<double>{3}));
+  EXPECT_EQ(b.arrays.count("pressure"), 0u);
 }
 
 TEST(ContactVtp, RefusesAnArrayOfTheWrongSize) {
@@ -39,10 +53,11 @@ TEST(ContactVtp, RefusesAnArrayOfTheWrongSize) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.vtp"));
 }
 
-TEST(ContactVtp, PvdListsTheSeries) {
+TEST(ContactVtp, PvdListsTheSeriesWithParts) {
   const auto dir = test::tempDir("contact-pvd");
-  io::writePvd((dir / "s.pvd").string(), {{0.0, "vtp/a_0.vtp"}, {0.01, "vtp/a_1.vtp"}});
+  io::writePvd((dir / "s.pvd").string(), {{0.0, 0, "vtp/a_0.vtp"}, {0.0, 1, "vtp/b_0.vtp"}, {0.01, 0, "vtp/a_1.vtp"}});
   const std::string text = test::readText(dir / "s.pvd");
   EXPECT_NE(text.find("type=\"Collection\""), std::string::npos);
+  EXPECT_NE(text.find("<DataSet timestep=\"0\" group=\"\" part=\"1\" file=\"vtp/b_0.vtp\"/>"), std::string::npos);
   EXPECT_NE(text.find("<DataSet timestep=\"0.01\" group=\"\" part=\"0\" file=\"vtp/a_1.vtp\"/>"), std::string::npos);
 }

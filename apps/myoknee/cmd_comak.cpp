@@ -7,6 +7,7 @@
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_mechanics.h"
+#include "myoknee/mechanics/pressure_maps.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/function.h"
 #include "myoknee/solve/comak.h"
@@ -27,12 +28,12 @@ namespace {
 
 struct ComakArgs {
   std::string settings, model, coordinates, externalLoads, grf, reserves, out, prefix;
-  std::string emg, map, muscleForce;
-  std::vector<std::string> primary, secondary;
+  std::string emg, map, muscleForce, vtpFrame = "ground";
+  std::vector<std::string> primary, secondary, framePoses;
   std::optional<double> start, end, step, lowpass, contactEnergyWeight, reserveWeight, udotTolerance, emgWeight;
   std::optional<int> maxIterations;
   double delay = 0;
-  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false;
+  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false;
 };
 
 /// The settings file's values, then the flags over them.
@@ -211,6 +212,21 @@ int runComak(const ComakArgs& a) {
   if (!r.reserves.empty()) io::readActuatorForceSet(r.reserves, spec);
   const auto model = model::compile(spec);
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  mechanics::JointMechanicsSettings js;
+  const model::FrameTable frameTable(*model);
+  for (const auto& w : frameTable.warnings()) spdlog::debug("{}", w);
+  for (const auto& fp : a.framePoses) js.framePoses.push_back(mechanics::parseFramePose(frameTable, fp, "--frame-pose"));
+  if (!js.framePoses.empty()) {
+    files.push_back((dir / (r.prefix + "_frame_poses.sto")).string());
+    if (fs::exists(dir)) checkOutputPath(files.back(), a.overwrite);
+  }
+  std::optional<mechanics::PressureMapSeries> maps;
+  if (a.vtp) {
+    if (model->contacts().empty()) throw InputError(inputMessage(r.model, "ForceSet", "--vtp: the model has no active contact force"));
+    maps.emplace(*model, r.out, r.prefix, frameTable.require(a.vtpFrame, "--vtp-frame"));
+    if (fs::exists(dir))
+      for (const auto& p : maps->paths(0)) checkOutputPath(p, a.overwrite);
+  }
   const io::Table q = io::readSto(r.coordinates);
   const auto loads = readExternalLoadSet(*model, r.externalLoads, a.grf);
   std::optional<io::Table> emg;
@@ -240,9 +256,15 @@ int runComak(const ComakArgs& a) {
   for (const auto& w : res.warnings) spdlog::warn("{}", w);
 
   // Outputs: COMAK's files, then the joint mechanics at the solution.
-  mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, res.time, res.q, res.qdot);
-  io::Table outs[] = {convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), valuesTable(*model, res),
-                      statesTable(*model, res), jm.contact, jm.ligaments};
+  fs::create_directories(maps ? dir / "vtp" : dir);
+  if (maps)
+    for (const auto& p : maps->paths(static_cast<int>(res.time.size()))) checkOutputPath(p, a.overwrite);
+  mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, res.time, res.q, res.qdot, js, [&](int f, const model::Data& data) {
+    if (maps) maps->write(f, res.time[static_cast<size_t>(f)], data);
+  });
+  std::vector<io::Table> outs{convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), valuesTable(*model, res),
+                              statesTable(*model, res), jm.contact, jm.ligaments};
+  if (!js.framePoses.empty()) outs.push_back(jm.framePoses);
   const std::string how = fmt::format("myoknee comak: model {}, coordinates {}, external loads {}, {}; {} of {} frames not converged",
                                       r.model, r.coordinates, r.externalLoads.empty() ? "none" : r.externalLoads,
                                       a.settings.empty() ? "settings from flags" : "settings " + a.settings, res.unconverged(),
@@ -252,6 +274,7 @@ int runComak(const ComakArgs& a) {
     outs[i].comments.insert(outs[i].comments.begin(), how);
     io::writeSto(outs[i], files[i]);
   }
+  if (maps) maps->finish();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (res.unconverged() > 0)
     spdlog::warn("{} of {} frames did not converge (listed above and in {})", res.unconverged(), res.frames.size(), files[0]);
@@ -290,6 +313,13 @@ Command addComak(CLI::App& app) {
   cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s; default 0)");
   cmd->add_option("--max-iterations", a->maxIterations, "Iterations per frame (default 25)");
   cmd->add_option("--udot-tolerance", a->udotTolerance, "Converged when every ü error is below this (rad/s² or m/s²; default 1)");
+  cmd->add_option("--frame-pose", a->framePoses,
+                  "CHILD_FRAME:PARENT_FRAME (repeatable): write the child's pose in the parent (translations, body-fixed x-y-z "
+                  "angles) to <prefix>_frame_poses.sto");
+  cmd->add_flag("--vtp", a->vtp,
+                "Also write pressure maps at the solution: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh "
+                "posed in --vtp-frame) and <prefix>_contact.pvd");
+  cmd->add_option("--vtp-frame", a->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
   cmd->add_flag("--no-settle", a->noSettle, "Do not settle the secondary coordinates at the first frame");
   cmd->add_flag("--no-line-search", a->noLineSearch, "Full steps, as COMAK takes them (no globalisation)");
   cmd->add_flag("--overwrite", a->overwrite, "Replace existing output files");

@@ -4,11 +4,11 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
-#include "myoknee/io/contact_vtp.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/mechanics/pressure_maps.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/tissue/contact_stage.h"
 
@@ -18,6 +18,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace myoknee::cli {
 
@@ -25,15 +26,11 @@ namespace {
 
 struct ContactArgs {
   std::string model, coordinates, out, prefix;
+  std::vector<std::string> framePoses;
+  std::string vtpFrame = "ground";
   double lowpass = -1;
   bool overwrite = false, vtp = false, quasiStatic = false;
 };
-
-std::string fileSafe(std::string s) {
-  for (char& ch : s)
-    if (ch == ' ' || ch == '/' || ch == '\\') ch = '_';
-  return s;
-}
 
 int runContact(const ContactArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -63,46 +60,32 @@ int runContact(const ContactArgs& a) {
     kin = mechanics::prepareTrial(*model, qt, nullptr, nullptr, ts);
   }
   const Eigen::Index nf = kin.frames();
+  mechanics::JointMechanicsSettings js;
+  js.ligamentDamping = !quasiStatic;
+  const model::FrameTable frameTable(*model);
+  for (const auto& w : frameTable.warnings()) spdlog::debug("{}", w);
+  for (const auto& fp : a.framePoses) js.framePoses.push_back(mechanics::parseFramePose(frameTable, fp, "--frame-pose"));
 
   // Every output path, checked before anything is written.
   const std::string prefix = a.prefix.empty() ? model->name() : a.prefix;
   const std::filesystem::path dir(a.out);
   const std::string contactFile = (dir / (prefix + "_contact.sto")).string();
   const std::string ligamentFile = (dir / (prefix + "_ligaments.sto")).string();
+  const std::string poseFile = (dir / (prefix + "_frame_poses.sto")).string();
   std::vector<std::string> outputs{contactFile, ligamentFile};
-  auto vtpName = [&](size_t k, Eigen::Index f) {
-    const model::Contact& c = model->contacts()[k];
-    return fmt::format("vtp/{}_contact_{}_{}_{}.vtp", prefix, fileSafe(c.parameters.name),
-                       fileSafe(model->contactMeshes()[c.castingMesh].mesh.name), f);
-  };
-  auto pvdName = [&](size_t k) {
-    const model::Contact& c = model->contacts()[k];
-    return fmt::format("{}_contact_{}_{}.pvd", prefix, fileSafe(c.parameters.name),
-                       fileSafe(model->contactMeshes()[c.castingMesh].mesh.name));
-  };
-  if (a.vtp)
-    for (size_t k = 0; k < model->contacts().size(); ++k) {
-      outputs.push_back((dir / pvdName(k)).string());
-      for (Eigen::Index f = 0; f < nf; ++f) outputs.push_back((dir / vtpName(k, f)).string());
-    }
+  if (!js.framePoses.empty()) outputs.push_back(poseFile);
+  std::optional<mechanics::PressureMapSeries> maps;
+  if (a.vtp) {
+    maps.emplace(*model, a.out, prefix, frameTable.require(a.vtpFrame, "--vtp-frame"));
+    for (auto& p : maps->paths(static_cast<int>(nf))) outputs.push_back(std::move(p));
+  }
   std::filesystem::create_directories(a.vtp ? dir / "vtp" : dir);
   for (const auto& p : outputs) checkOutputPath(p, a.overwrite);
 
   // Contact and ligaments at every frame; pressure maps as the frames go.
-  std::vector<std::vector<std::pair<double, std::string>>> series(model->contacts().size());
-  mechanics::JointMechanicsSettings js;
-  js.ligamentDamping = !quasiStatic;
-  mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(
-      *model, kin.time, kin.q, kin.qdot, js, [&](int f, const model::Data& data) {
-        if (!a.vtp) return;
-        for (size_t k = 0; k < model->contacts().size(); ++k) {
-          const model::ContactMesh& m = model->contactMeshes()[static_cast<size_t>(model->contacts()[k].castingMesh)].mesh;
-          const tissue::ContactPairState& s = data.contacts[k];
-          io::writeContactVtp((dir / vtpName(k, f)).string(), m.vertices, m.triangles,
-                              {{"pressure", &s.pressure}, {"proximity", &s.depth}, {"potential_energy", &s.energy}});
-          series[k].emplace_back(kin.time[static_cast<size_t>(f)], vtpName(k, f));
-        }
-      });
+  mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, kin.time, kin.q, kin.qdot, js, [&](int f, const model::Data& data) {
+    if (maps) maps->write(f, kin.time[static_cast<size_t>(f)], data);
+  });
   io::Table& contact = jm.contact;
   io::Table& ligaments = jm.ligaments;
   contact.name = "Contact forces (myoknee contact)";
@@ -116,8 +99,11 @@ int runContact(const ContactArgs& a) {
                                                           a.lowpass >= 0 ? fmt::format(" low-passed at {} Hz", a.lowpass) : std::string())};
   io::writeSto(contact, contactFile);
   io::writeSto(ligaments, ligamentFile);
-  if (a.vtp)
-    for (size_t k = 0; k < model->contacts().size(); ++k) io::writePvd((dir / pvdName(k)).string(), series[k]);
+  if (!js.framePoses.empty()) {
+    jm.framePoses.comments.insert(jm.framePoses.comments.begin(), note);
+    io::writeSto(jm.framePoses, poseFile);
+  }
+  if (maps) maps->finish();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} ({} frames, {} contact pairs, max |F| {:.1f} N) and {} ({} ligaments){} in {:.2f} s", contactFile,
                nf, model->contacts().size(), maxForce, ligamentFile, model->ligaments().size(),
@@ -139,8 +125,14 @@ Command addContact(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--prefix", args->prefix, "File name prefix; default: the model name");
   cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz before the speeds (OpenSim's filter); negative: none");
+  cmd->add_option("--frame-pose", args->framePoses,
+                  "CHILD_FRAME:PARENT_FRAME (repeatable): write the child's pose in the parent (translations, body-fixed x-y-z "
+                  "angles) to <prefix>_frame_poses.sto");
   cmd->add_flag("--quasi-static", args->quasiStatic, "Zero speeds: no ligament damping");
-  cmd->add_flag("--vtp", args->vtp, "Also write pressure maps: vtp/<prefix>_contact_<force>_<mesh>_<frame>.vtp and a .pvd per pair");
+  cmd->add_flag("--vtp", args->vtp,
+                "Also write pressure maps: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh posed in --vtp-frame) "
+                "and <prefix>_contact.pvd");
+  cmd->add_option("--vtp-frame", args->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args] { return runContact(*args); };
   return c;

@@ -1,9 +1,14 @@
 #include "myoknee/mechanics/joint_mechanics.h"
 
+#include "myoknee/error.h"
+#include "myoknee/mechanics/frame_pose.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/tissue/contact_stage.h"
+#include "myoknee/units.h"
+
+#include <fmt/format.h>
 
 #include <iterator>
 #include <string>
@@ -50,9 +55,19 @@ void contactRow(const model::Model& model, const model::Data& data, std::vector<
   }
 }
 
+std::string leaf(const std::string& name) { return name.substr(name.find_last_of('/') + 1); }
+
 constexpr const char* kLigamentColumns[] = {"force_total", "force_spring", "force_damping", "length", "lengthening_speed", "strain"};
 
 }  // namespace
+
+FramePoseRequest parseFramePose(const model::FrameTable& frames, const std::string& childColonParent, const std::string& context) {
+  const auto colon = childColonParent.find(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == childColonParent.size())
+    throw InputError(inputMessage(context, childColonParent, "expected CHILD_FRAME:PARENT_FRAME, e.g. "
+                                                             "/bodyset/tibia_r/tibia_implant:/bodyset/femur_r/femur_implant"));
+  return {frames.require(childColonParent.substr(0, colon), context), frames.require(childColonParent.substr(colon + 1), context)};
+}
 
 JointMechanicsTables calcJointMechanics(const model::Model& model, const std::vector<double>& time, const Eigen::MatrixXd& q,
                                         const Eigen::MatrixXd& qdot, const JointMechanicsSettings& settings,
@@ -65,6 +80,13 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
   for (const auto& l : model.ligaments())
     for (const char* m : kLigamentColumns) out.ligaments.labels.push_back(l.name + "." + m);
   out.ligaments.data.resize(nf, static_cast<Eigen::Index>(out.ligaments.labels.size()));
+  out.framePoses.name = "Frame poses";
+  out.framePoses.time = time;
+  out.framePoses.inDegrees = true;
+  for (const FramePoseRequest& p : settings.framePoses)
+    for (const char* k : {"tx", "ty", "tz", "rx", "ry", "rz"})
+      out.framePoses.labels.push_back(fmt::format("{}_in_{}.{}", leaf(p.child.name), leaf(p.parent.name), k));
+  out.framePoses.data.resize(nf, static_cast<Eigen::Index>(out.framePoses.labels.size()));
   model::Data data(model);
   std::vector<double> row;
   for (Eigen::Index f = 0; f < nf; ++f) {
@@ -90,10 +112,19 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
       out.ligaments.data(f, c0 + 4) = data.pathState.lengtheningSpeed;
       out.ligaments.data(f, c0 + 5) = lf.strain;
     }
+    for (size_t p = 0; p < settings.framePoses.size(); ++p) {
+      auto pose = poseTranslationAndXyzAngles(calcFramePose(model, data, settings.framePoses[p].child, settings.framePoses[p].parent));
+      pose.tail<3>() *= kRadToDeg;
+      out.framePoses.data.block<1, 6>(f, static_cast<Eigen::Index>(6 * p)) = pose.transpose();
+    }
     if (hook) hook(static_cast<int>(f), data);
   }
   out.contact.comments = {"units: N, N·m, m, m², Pa; in each casting mesh frame, moments about its origin; regions "
                           "0..5 = −x, +x, −y, +y, −z (medial, right knee), +z (lateral); centres NaN without contact"};
+  out.framePoses.comments = {"units: m (tx, ty, tz: the child frame's origin in the parent frame, expressed in it), degrees (rx, ry, rz: "
+                             "body-fixed x-y-z angles of the child's axes in the parent's, OpenSim's orientation convention)"};
+  for (const FramePoseRequest& p : settings.framePoses)
+    out.framePoses.comments.push_back(fmt::format("{} in {}", p.child.name, p.parent.name));
   return out;
 }
 

@@ -1,11 +1,13 @@
 // Joint mechanics at given kinematics, as OpenSim JAM's JointMechanicsTool and ForceReporter report
 // them: per frame, every contact pair's total and regional resultants (force, moment, centres of
 // pressure and proximity, area, mean and max pressure and proximity, in the casting mesh frame)
-// and every ligament's forces, length, speed and strain, with JAM's column labels.
+// and every ligament's forces, length, speed and strain, with JAM's column labels; and the poses of
+// chosen frames relative to others (translations and body-fixed x-y-z angles).
 #pragma once
 
 #include "myoknee/io/table.h"
 #include "myoknee/model/data.h"
+#include "myoknee/model/frame_table.h"
 
 #include <Eigen/Core>
 
@@ -14,9 +16,18 @@
 
 namespace myoknee::mechanics {
 
+/// The pose of `child` in `parent` (e.g. /bodyset/tibia_r/tibia_implant in /bodyset/femur_r/femur_implant).
+struct FramePoseRequest {
+  model::Frame child, parent;
+};
+
 struct JointMechanicsSettings {
   bool ligamentDamping = true;  ///< lengthening speeds (from q̇) drive the ligament damping; false: quasi-static
+  std::vector<FramePoseRequest> framePoses;
 };
+
+/// Resolves CHILD:PARENT frame names in `frames` (`context` names the asker in errors).
+FramePoseRequest parseFramePose(const model::FrameTable& frames, const std::string& childColonParent, const std::string& context);
 
 struct JointMechanicsTables {
   /// `<force>.<casting mesh>.num_contacting_triangles`, `.total.<metric>`, `.regional.<metric>_<0..5>`
@@ -25,6 +36,9 @@ struct JointMechanicsTables {
   io::Table contact;
   /// `<ligament>.force_total`, `.force_spring`, `.force_damping`, `.length`, `.lengthening_speed`, `.strain`.
   io::Table ligaments;
+  /// Per request `<child>_in_<parent>.tx|ty|tz` [m] (C's origin in P, expressed in P) and `.rx|ry|rz`
+  /// [degrees] (body-fixed x-y-z angles of R_PC), names the frames' last path elements; inDegrees.
+  io::Table framePoses;
   double maxContactForce = 0;  ///< largest |total force| of any pair [N]
 };
 

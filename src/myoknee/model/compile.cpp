@@ -3,6 +3,7 @@
 #include "myoknee/error.h"
 #include "myoknee/model/custom_joint_mobilizer.h"
 #include "myoknee/model/compile_contact.h"
+#include "myoknee/model/frame_resolver.h"
 #include "myoknee/model/model.h"
 
 #include <fmt/format.h>
@@ -21,44 +22,6 @@ using SimTK::Transform;
 using SVec3 = SimTK::Vec3;
 
 SVec3 toSimTK(const model::Vec3& v) { return SVec3(v[0], v[1], v[2]); }
-
-/// OpenSim's orientation convention: body-fixed x-y-z rotation sequence.
-Rotation bodyFixedXYZ(const model::Vec3& a) {
-  return Rotation(SimTK::BodyRotationSequence, a[0], SimTK::XAxis, a[1], SimTK::YAxis, a[2], SimTK::ZAxis);
-}
-
-/// Where a named frame sits: on which body, and its pose in that body (X_BF).
-struct ResolvedFrame {
-  std::string body;
-  Transform X_BF;
-};
-
-class FrameResolver {
- public:
-  FrameResolver(const ModelSpec& spec) : spec_(spec) {
-    bodies_.insert("ground");
-    for (const auto& b : spec.bodies) bodies_.insert(b.name);
-    for (const auto& f : spec.frames) frames_[f.name] = &f;
-  }
-
-  ResolvedFrame resolve(const std::string& name, const std::string& context, int depth = 0) const {
-    if (bodies_.count(name)) return {name, Transform()};
-    auto it = frames_.find(name);
-    if (it == frames_.end())
-      throw InputError(inputMessage(spec_.file, context, fmt::format("unknown frame or body '{}'", name)));
-    if (depth > 64)
-      throw InputError(inputMessage(spec_.file, context, fmt::format("frame '{}' is part of a cycle of frames", name)));
-    const FrameSpec& f = *it->second;
-    ResolvedFrame parent = resolve(f.parent, context, depth + 1);
-    Transform X_PF(bodyFixedXYZ(f.orientation), toSimTK(f.translation));
-    return {parent.body, parent.X_BF * X_PF};
-  }
-
- private:
-  const ModelSpec& spec_;
-  std::set<std::string> bodies_;
-  std::map<std::string, const FrameSpec*> frames_;
-};
 
 /// OpenSim makes the three rotation (and the three translation) axes independent: axes that no
 /// coordinate drives are replaced by directions orthogonal to the driven ones. Only the driven
