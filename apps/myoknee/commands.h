@@ -41,6 +41,7 @@ Command addEmgAssisted(CLI::App& app);
 Command addContact(CLI::App& app);
 Command addPassiveFlexion(CLI::App& app);
 Command addComak(CLI::App& app);
+Command addCalibrate(CLI::App& app);
 
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.

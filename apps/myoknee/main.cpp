@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands{addInspect(app), addInverseKinematics(app), addInverseDynamics(app), addDemo(app),
                                 addEmg(app), addC3dExport(app), addMuscles(app), addStaticOptimization(app),
                                 addJointContactForce(app), addScore(app), addEmgAssisted(app), addContact(app),
-                                addPassiveFlexion(app),      addComak(app)};
+                                addPassiveFlexion(app),      addComak(app),  addCalibrate(app)};
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%l] %v");
