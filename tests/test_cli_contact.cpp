@@ -105,8 +105,8 @@ TEST(CliContact, P1Lenhart2015AtBouncyIKWritesForcesLigamentsAndMaps) {
   MYOKNEE_FIGURE("map_bytes_per_frame", static_cast<double>(bytes) / static_cast<double>(n));
   MYOKNEE_FIGURE("worst_point_m", worstPoint);
   MYOKNEE_FIGURE("worst_pressure_relative", worstPressure);
-  EXPECT_LT(worstPoint, 1e-6);  // Float32 points, ~1 m from the origin
-  EXPECT_LT(worstPose, 1e-12);  // the table's 17 significant digits
+  EXPECT_LT(worstPoint, 1e-7);  // Float32 points, ~1 m from the origin (3.0e-8 achieved)
+  EXPECT_LT(worstPose, 2e-15);  // the table's 17 significant digits (3.7e-16 achieved)
   EXPECT_LT(worstPressure, 1e-7);  // Float32 pressures
   // A second run does not overwrite without --overwrite.
   const RunResult again = runCli(dir, {"contact", "--model", model, "--coordinates", q, "--out", out.string(), "--prefix", "p1"});

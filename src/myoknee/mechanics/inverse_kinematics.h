@@ -106,6 +106,9 @@ MarkerErrors calcMarkerErrors(const Model& model, const Data& data, const IKProb
 /// data.markers_G.
 double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const io::MarkerTable& markers, Eigen::Index frame);
 
+/// True when marker `column` of `frame` has finite x, y, z (OpenSim writes a missing marker as NaN).
+bool markerPresent(const io::MarkerTable& markers, Eigen::Index frame, int column);
+
 /// Frames [first, last] of `markers` whose times are closest to start and end (OpenSim's rule).
 /// Throws InputError when the range lies outside the data.
 std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end);

@@ -116,153 +116,217 @@ BodyId Model::requireBody(const std::string& name, const std::string& context) c
   throw InputError(inputMessage(context, "", fmt::format("body '{}' does not exist in model '{}'", name, name_)));
 }
 
-std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions& options) {
-  auto model = std::unique_ptr<Model>(new Model());
-  Model& m = *model;
-  m.name_ = spec.name;
-  m.spec_ = spec;
-  m.gravity_ = toSimTK(spec.gravity);
-  m.system_ = std::make_unique<SimTK::MultibodySystem>();
-  m.matter_ = std::make_unique<SimTK::SimbodyMatterSubsystem>(*m.system_);
-  m.forces_ = std::make_unique<SimTK::GeneralForceSubsystem>(*m.system_);
-  SimTK::SimbodyMatterSubsystem& matter = *m.matter_;
+namespace detail {
+
+/// compile()'s stages, in the order compile() runs them. Each validates its part of the spec and
+/// fills its part of the Model; the look-ups they share (frames, specs by name, the built
+/// mobilizers, wrap objects by name) live here for the duration of one compile().
+class ModelCompiler {
+ public:
+  ModelCompiler(const ModelSpec& spec, const CompileOptions& options)
+      : spec_(spec), options_(options), model_(new Model()), m_(*model_), frames_(spec) {}
+
+  /// The Simbody system, ground and the spec's bodies (not yet mobilized).
+  void addBodies();
+  /// The joints as mobilizers, in tree order from ground.
+  void addMobilizers();
+  /// Realizes the system's topology into the default state.
+  void realizeDefaultState();
+  /// The coordinates in joint order with their q indices, at their default values.
+  void addCoordinates();
+  void addCouplers();
+  void addMarkers();
+  void addWrapObjects();
+  void addLigaments();
+  void addMuscles();
+  /// Contact meshes on their bodies, and the pairs (compile_contact.cpp), when options ask for them.
+  void addContacts();
+  void addSprings();
+  void addActuators();
+  std::unique_ptr<const Model> finish() { return std::move(model_); }
+
+ private:
+  /// A joint whose parent and child frames are resolved, waiting for its parent body's mobilizer.
+  struct PendingJoint {
+    const JointSpec* joint;
+    ResolvedFrame parent, child;
+  };
+  std::vector<PendingJoint> resolveJoints() const;
+  SimTK::MobilizedBody addMobilizer(const PendingJoint& p);
+  SimTK::MobilizedBody addCustomJoint(const JointSpec& j, const std::string& where, SimTK::MobilizedBody& parent,
+                                      const Transform& X_PF, const SimTK::Body::Rigid& body, const Transform& X_BM);
+  GeometryPath compilePath(const PathSpec& ps, const std::string& where) const;
+  PathPoint compilePathPoint(const PathPointSpec& pt, const std::string& where) const;
+  BodyId bodyId(const ResolvedFrame& f) const { return BodyId{m_.bodyIndex_.at(f.body)}; }
+  static std::string jointWhere(const JointSpec& j) {
+    return j.source.xmlPath.empty() ? fmt::format("joint '{}'", j.name) : j.source.xmlPath;
+  }
+
+  const ModelSpec& spec_;
+  const CompileOptions& options_;
+  std::unique_ptr<Model> model_;
+  Model& m_;
+  FrameResolver frames_;
+  std::map<std::string, const BodySpec*> bodySpecs_;
+  std::map<std::string, const CoordinateSpec*> coordinateSpecs_;  ///< each owned by one joint
+  std::map<std::string, SimTK::MobilizedBody> built_;              ///< body name → its mobilized body
+  std::vector<std::pair<const JointSpec*, SimTK::MobilizedBody>> jointMobods_;  ///< in tree order
+  std::map<std::string, int> wrapIndex_;
+};
+
+void ModelCompiler::addBodies() {
+  m_.name_ = spec_.name;
+  m_.spec_ = spec_;
+  m_.gravity_ = toSimTK(spec_.gravity);
+  m_.system_ = std::make_unique<SimTK::MultibodySystem>();
+  m_.matter_ = std::make_unique<SimTK::SimbodyMatterSubsystem>(*m_.system_);
+  m_.forces_ = std::make_unique<SimTK::GeneralForceSubsystem>(*m_.system_);
 
   // Bodies: ground first, then the spec's bodies in order.
-  std::map<std::string, const BodySpec*> bodySpecs;
-  m.bodies_.push_back(Body{"ground", SimTK::GroundIndex, 0.0, SVec3(0)});
-  m.bodyIndex_["ground"] = 0;
-  for (const auto& b : spec.bodies) {
-    if (m.bodyIndex_.count(b.name))
-      throw InputError(inputMessage(spec.file, b.source.xmlPath, fmt::format("duplicate body name '{}'", b.name)));
-    m.bodyIndex_[b.name] = static_cast<int>(m.bodies_.size());
-    m.bodies_.push_back(Body{b.name, SimTK::MobilizedBodyIndex(), b.mass, toSimTK(b.massCenter)});
-    bodySpecs[b.name] = &b;
+  m_.bodies_.push_back(Body{"ground", SimTK::GroundIndex, 0.0, SVec3(0)});
+  m_.bodyIndex_["ground"] = 0;
+  for (const auto& b : spec_.bodies) {
+    if (m_.bodyIndex_.count(b.name))
+      throw InputError(inputMessage(spec_.file, b.source.xmlPath, fmt::format("duplicate body name '{}'", b.name)));
+    m_.bodyIndex_[b.name] = static_cast<int>(m_.bodies_.size());
+    m_.bodies_.push_back(Body{b.name, SimTK::MobilizedBodyIndex(), b.mass, toSimTK(b.massCenter)});
+    bodySpecs_[b.name] = &b;
   }
+}
 
-  // Coordinates by name, each owned by one joint.
-  std::map<std::string, const CoordinateSpec*> coordSpecs;
-  for (const auto& c : spec.coordinates) {
-    if (coordSpecs.count(c.name))
-      throw InputError(inputMessage(spec.file, "", fmt::format("duplicate coordinate name '{}'", c.name)));
-    coordSpecs[c.name] = &c;
-  }
-
-  FrameResolver frames(spec);
-  std::map<std::string, SimTK::MobilizedBody> built;  // body name → its mobilized body
-  built["ground"] = matter.Ground();
+std::vector<ModelCompiler::PendingJoint> ModelCompiler::resolveJoints() const {
   std::map<std::string, std::string> parentJointOf;
-
-  // Joints in tree order: a joint is built once its parent body exists.
-  struct Pending { const JointSpec* joint; ResolvedFrame parent, child; };
-  std::vector<Pending> pending;
-  for (const auto& j : spec.joints) {
-    const std::string where = j.source.xmlPath.empty() ? fmt::format("joint '{}'", j.name) : j.source.xmlPath;
-    Pending p{&j, frames.resolve(j.parentFrame, where), frames.resolve(j.childFrame, where)};
+  std::vector<PendingJoint> pending;
+  for (const auto& j : spec_.joints) {
+    const std::string where = jointWhere(j);
+    PendingJoint p{&j, frames_.resolve(j.parentFrame, where), frames_.resolve(j.childFrame, where)};
     if (p.child.body == "ground")
-      throw InputError(inputMessage(spec.file, where, "ground cannot be the child of a joint"));
+      throw InputError(inputMessage(spec_.file, where, "ground cannot be the child of a joint"));
     if (parentJointOf.count(p.child.body))
-      throw InputError(inputMessage(spec.file, where,
+      throw InputError(inputMessage(spec_.file, where,
           fmt::format("body '{}' already has parent joint '{}'; closed loops are not supported", p.child.body, parentJointOf[p.child.body])));
     parentJointOf[p.child.body] = j.name;
     pending.push_back(p);
   }
-  std::vector<std::pair<const JointSpec*, SimTK::MobilizedBody>> jointMobods;
+  return pending;
+}
+
+void ModelCompiler::addMobilizers() {
+  // Coordinates by name, each owned by one joint.
+  for (const auto& c : spec_.coordinates) {
+    if (coordinateSpecs_.count(c.name))
+      throw InputError(inputMessage(spec_.file, "", fmt::format("duplicate coordinate name '{}'", c.name)));
+    coordinateSpecs_[c.name] = &c;
+  }
+  built_["ground"] = m_.matter_->Ground();
+
+  // Joints in tree order: a joint is built once its parent body exists.
+  std::vector<PendingJoint> pending = resolveJoints();
   while (!pending.empty()) {
     bool progress = false;
     for (auto it = pending.begin(); it != pending.end();) {
-      if (!built.count(it->parent.body)) { ++it; continue; }
-      const JointSpec& j = *it->joint;
-      const std::string where = j.source.xmlPath.empty() ? fmt::format("joint '{}'", j.name) : j.source.xmlPath;
-      const BodySpec& bs = *bodySpecs.at(it->child.body);
-      const bool physical = physicalInertia(bs);
-      if (!physical)
-        m.warnings_.push_back(fmt::format("body '{}': inertia {} {} {} {} {} {} is not physically possible; replaced, as OpenSim 4 does, by a sphere with moments |(Ixx, Iyy, Izz)|/sqrt(3)",
-                                          bs.name, bs.inertia[0], bs.inertia[1], bs.inertia[2], bs.inertia[3], bs.inertia[4], bs.inertia[5]));
-      SimTK::Body::Rigid body(massPropertiesAboutOrigin(bs, physical));
-      SimTK::MobilizedBody& parent = built.at(it->parent.body);
-      const Transform& X_PF = it->parent.X_BF;
-      const Transform& X_BM = it->child.X_BF;
-
-      // Each coordinate of the joint must exist and belong to it.
-      for (const auto& cn : j.coordinates) {
-        auto cs = coordSpecs.find(cn);
-        if (cs == coordSpecs.end())
-          throw InputError(inputMessage(spec.file, where, fmt::format("joint coordinate '{}' has no Coordinate definition", cn)));
-      }
-
-      SimTK::MobilizedBody mobod;
-      switch (j.type) {
-        case JointType::Weld:
-          if (!j.coordinates.empty()) throw InputError(inputMessage(spec.file, where, "a WeldJoint has no coordinates"));
-          mobod = SimTK::MobilizedBody::Weld(parent, X_PF, body, X_BM);
-          break;
-        case JointType::Pin:
-          if (j.coordinates.size() != 1) throw InputError(inputMessage(spec.file, where, "a PinJoint needs exactly one coordinate"));
-          mobod = SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM);
-          break;
-        case JointType::Custom: {
-          CustomJointAxes axes;
-          std::array<SVec3, 3> rot, trans;
-          std::array<bool, 3> rotDriven{}, transDriven{};
-          for (int a = 0; a < 6; ++a) {
-            const TransformAxisSpec& ax = j.axes[a];
-            if (ax.coordinates.size() > 1)
-              throw InputError(inputMessage(spec.file, where,
-                  fmt::format("TransformAxis {} depends on {} coordinates; only functions of one coordinate are supported", a + 1, ax.coordinates.size())));
-            for (const auto& cn : ax.coordinates) {
-              auto pos = std::find(j.coordinates.begin(), j.coordinates.end(), cn);
-              if (pos == j.coordinates.end())
-                throw InputError(inputMessage(spec.file, where, fmt::format("TransformAxis {} uses coordinate '{}', which is not one of the joint's coordinates", a + 1, cn)));
-              axes.coordinate[a] = static_cast<int>(pos - j.coordinates.begin());
-            }
-            try {
-              axes.function[a] = std::make_shared<Function1D>(ax.function);
-            } catch (const InputError& e) {
-              throw InputError(inputMessage(spec.file, where, fmt::format("TransformAxis {}: {}", a + 1, e.what())));
-            }
-            const bool driven = axes.coordinate[a] >= 0 || ax.function.kind != FunctionSpec::Kind::Constant || ax.function.value != 0.0;
-            (a < 3 ? rot[a] : trans[a - 3]) = toSimTK(ax.axis);
-            (a < 3 ? rotDriven[a] : transDriven[a - 3]) = driven;
-          }
-          rot = independentAxes(rot, rotDriven);
-          trans = independentAxes(trans, transDriven);
-          for (int a = 0; a < 3; ++a) {
-            axes.axis[a] = SimTK::UnitVec3(rot[a]);
-            axes.axis[a + 3] = SimTK::UnitVec3(trans[a]);
-          }
-          mobod = addCustomJointMobilizer(*m.matter_, parent, X_PF, body, X_BM, static_cast<int>(j.coordinates.size()), axes,
-                                          options.customJointBias);
-          break;
-        }
-      }
-      built[it->child.body] = mobod;
-      m.bodies_[m.bodyIndex_.at(it->child.body)].mobod = mobod.getMobilizedBodyIndex();
-      jointMobods.emplace_back(&j, mobod);
+      if (!built_.count(it->parent.body)) { ++it; continue; }
+      const SimTK::MobilizedBody mobod = addMobilizer(*it);
+      built_[it->child.body] = mobod;
+      m_.bodies_[m_.bodyIndex_.at(it->child.body)].mobod = mobod.getMobilizedBodyIndex();
+      jointMobods_.emplace_back(it->joint, mobod);
       it = pending.erase(it);
       progress = true;
     }
     if (!progress) {
       std::string names;
       for (const auto& p : pending) names += (names.empty() ? "" : ", ") + p.joint->name;
-      throw InputError(inputMessage(spec.file, "JointSet",
+      throw InputError(inputMessage(spec_.file, "JointSet",
           fmt::format("joints not connected to ground (their parent bodies have no path to ground): {}", names)));
     }
   }
-  for (const auto& b : m.bodies_)
+  for (const auto& b : m_.bodies_)
     if (!b.mobod.isValid())
-      throw InputError(inputMessage(spec.file, fmt::format("body '{}'", b.name), "has no joint connecting it to the model"));
+      throw InputError(inputMessage(spec_.file, fmt::format("body '{}'", b.name), "has no joint connecting it to the model"));
+}
 
-  m.defaultState_ = m.system_->realizeTopology();
-  m.system_->realizeModel(m.defaultState_);
+SimTK::MobilizedBody ModelCompiler::addMobilizer(const PendingJoint& p) {
+  const JointSpec& j = *p.joint;
+  const std::string where = jointWhere(j);
+  const BodySpec& bs = *bodySpecs_.at(p.child.body);
+  const bool physical = physicalInertia(bs);
+  if (!physical)
+    m_.warnings_.push_back(fmt::format("body '{}': inertia {} {} {} {} {} {} is not physically possible; replaced, as OpenSim 4 does, by a sphere with moments |(Ixx, Iyy, Izz)|/sqrt(3)",
+                                       bs.name, bs.inertia[0], bs.inertia[1], bs.inertia[2], bs.inertia[3], bs.inertia[4], bs.inertia[5]));
+  SimTK::Body::Rigid body(massPropertiesAboutOrigin(bs, physical));
+  SimTK::MobilizedBody& parent = built_.at(p.parent.body);
+  const Transform& X_PF = p.parent.X_BF;
+  const Transform& X_BM = p.child.X_BF;
+
+  // Each coordinate of the joint must exist and belong to it.
+  for (const auto& cn : j.coordinates) {
+    auto cs = coordinateSpecs_.find(cn);
+    if (cs == coordinateSpecs_.end())
+      throw InputError(inputMessage(spec_.file, where, fmt::format("joint coordinate '{}' has no Coordinate definition", cn)));
+  }
+
+  switch (j.type) {
+    case JointType::Weld:
+      if (!j.coordinates.empty()) throw InputError(inputMessage(spec_.file, where, "a WeldJoint has no coordinates"));
+      return SimTK::MobilizedBody::Weld(parent, X_PF, body, X_BM);
+    case JointType::Pin:
+      if (j.coordinates.size() != 1) throw InputError(inputMessage(spec_.file, where, "a PinJoint needs exactly one coordinate"));
+      return SimTK::MobilizedBody::Pin(parent, X_PF, body, X_BM);
+    case JointType::Custom:
+      return addCustomJoint(j, where, parent, X_PF, body, X_BM);
+  }
+  return SimTK::MobilizedBody();
+}
+
+SimTK::MobilizedBody ModelCompiler::addCustomJoint(const JointSpec& j, const std::string& where, SimTK::MobilizedBody& parent,
+                                                   const Transform& X_PF, const SimTK::Body::Rigid& body, const Transform& X_BM) {
+  CustomJointAxes axes;
+  std::array<SVec3, 3> rot, trans;
+  std::array<bool, 3> rotDriven{}, transDriven{};
+  for (int a = 0; a < 6; ++a) {
+    const TransformAxisSpec& ax = j.axes[a];
+    if (ax.coordinates.size() > 1)
+      throw InputError(inputMessage(spec_.file, where,
+          fmt::format("TransformAxis {} depends on {} coordinates; only functions of one coordinate are supported", a + 1, ax.coordinates.size())));
+    for (const auto& cn : ax.coordinates) {
+      auto pos = std::find(j.coordinates.begin(), j.coordinates.end(), cn);
+      if (pos == j.coordinates.end())
+        throw InputError(inputMessage(spec_.file, where, fmt::format("TransformAxis {} uses coordinate '{}', which is not one of the joint's coordinates", a + 1, cn)));
+      axes.coordinate[a] = static_cast<int>(pos - j.coordinates.begin());
+    }
+    try {
+      axes.function[a] = std::make_shared<Function1D>(ax.function);
+    } catch (const InputError& e) {
+      throw InputError(inputMessage(spec_.file, where, fmt::format("TransformAxis {}: {}", a + 1, e.what())));
+    }
+    const bool driven = axes.coordinate[a] >= 0 || ax.function.kind != FunctionSpec::Kind::Constant || ax.function.value != 0.0;
+    (a < 3 ? rot[a] : trans[a - 3]) = toSimTK(ax.axis);
+    (a < 3 ? rotDriven[a] : transDriven[a - 3]) = driven;
+  }
+  rot = independentAxes(rot, rotDriven);
+  trans = independentAxes(trans, transDriven);
+  for (int a = 0; a < 3; ++a) {
+    axes.axis[a] = SimTK::UnitVec3(rot[a]);
+    axes.axis[a + 3] = SimTK::UnitVec3(trans[a]);
+  }
+  return addCustomJointMobilizer(*m_.matter_, parent, X_PF, body, X_BM, static_cast<int>(j.coordinates.size()), axes,
+                                 options_.customJointBias);
+}
+
+void ModelCompiler::realizeDefaultState() {
+  m_.defaultState_ = m_.system_->realizeTopology();
+  m_.system_->realizeModel(m_.defaultState_);
   // Every mobilizer used here has q̇ = u, so a coordinate's q index is also its u index.
-  if (m.defaultState_.getNQ() != m.defaultState_.getNU())
+  if (m_.defaultState_.getNQ() != m_.defaultState_.getNU())
     throw std::logic_error("compile: a mobilizer with nq != nu was created");
+}
 
+void ModelCompiler::addCoordinates() {
   // Coordinates in joint order, each with its index into the State's q.
-  for (const auto& [j, mobod] : jointMobods) {
-    const SimTK::QIndex q0 = mobod.getFirstQIndex(m.defaultState_);
+  for (const auto& [j, mobod] : jointMobods_) {
+    const SimTK::QIndex q0 = mobod.getFirstQIndex(m_.defaultState_);
     for (size_t k = 0; k < j->coordinates.size(); ++k) {
-      const CoordinateSpec& cs = *coordSpecs.at(j->coordinates[k]);
+      const CoordinateSpec& cs = *coordinateSpecs_.at(j->coordinates[k]);
       Coordinate c;
       c.name = cs.name;
       c.joint = j->name;
@@ -274,52 +338,57 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
       c.clamped = cs.clamped;
       c.locked = cs.locked;
       c.prescribed = cs.prescribed;
-      m.coordinateIndex_[c.name] = static_cast<int>(m.coordinates_.size());
-      m.coordinates_.push_back(c);
+      m_.coordinateIndex_[c.name] = static_cast<int>(m_.coordinates_.size());
+      m_.coordinates_.push_back(c);
     }
   }
-  for (const auto& cs : spec.coordinates)
-    if (!m.coordinateIndex_.count(cs.name))
-      throw InputError(inputMessage(spec.file, fmt::format("coordinate '{}'", cs.name), "is not used by any joint"));
+  for (const auto& cs : spec_.coordinates)
+    if (!m_.coordinateIndex_.count(cs.name))
+      throw InputError(inputMessage(spec_.file, fmt::format("coordinate '{}'", cs.name), "is not used by any joint"));
 
-  for (const auto& q0 : m.coordinates_) m.defaultState_.updQ()[q0.q] = q0.defaultValue;
+  for (const auto& q0 : m_.coordinates_) m_.defaultState_.updQ()[q0.q] = q0.defaultValue;
+}
 
+void ModelCompiler::addCouplers() {
   // Coupler constraints: dependent = scale · f(independent).
-  for (const auto& cc : spec.couplers) {
+  for (const auto& cc : spec_.couplers) {
     if (!cc.enabled) continue;
     const std::string where = fmt::format("CoordinateCouplerConstraint '{}'", cc.name);
     if (cc.independentCoordinates.size() != 1)
-      throw InputError(inputMessage(spec.file, where, "only one independent coordinate is supported"));
+      throw InputError(inputMessage(spec_.file, where, "only one independent coordinate is supported"));
     Coupler c;
     c.name = cc.name;
-    c.independent = m.requireCoordinate(cc.independentCoordinates[0], spec.file + ": " + where);
-    c.dependent = m.requireCoordinate(cc.dependentCoordinate, spec.file + ": " + where);
+    c.independent = m_.requireCoordinate(cc.independentCoordinates[0], spec_.file + ": " + where);
+    c.dependent = m_.requireCoordinate(cc.dependentCoordinate, spec_.file + ": " + where);
     c.function = std::make_shared<Function1D>(cc.function);
     c.scale = cc.scaleFactor;
-    m.coordinates_[c.dependent.value].dependent = true;
-    m.couplers_.push_back(c);
+    m_.coordinates_[c.dependent.value].dependent = true;
+    m_.couplers_.push_back(c);
   }
+}
 
+void ModelCompiler::addMarkers() {
   // Markers on their bodies.
-  for (const auto& ms : spec.markers) {
-    const ResolvedFrame f = frames.resolve(ms.frame, fmt::format("marker '{}'", ms.name));
-    Marker mk{ms.name, BodyId{m.bodyIndex_.at(f.body)}, f.X_BF * toSimTK(ms.location), ms.fixed};
-    m.markerIndex_[mk.name] = static_cast<int>(m.markers_.size());
-    m.markers_.push_back(mk);
+  for (const auto& ms : spec_.markers) {
+    const ResolvedFrame f = frames_.resolve(ms.frame, fmt::format("marker '{}'", ms.name));
+    Marker mk{ms.name, bodyId(f), f.X_BF * toSimTK(ms.location), ms.fixed};
+    m_.markerIndex_[mk.name] = static_cast<int>(m_.markers_.size());
+    m_.markers_.push_back(mk);
   }
+}
 
+void ModelCompiler::addWrapObjects() {
   // Wrap objects on their bodies: X_BW from the frame, translation and xyz_body_rotation.
-  std::map<std::string, int> wrapIndex;
-  for (const auto& ws : spec.wrapObjects) {
+  for (const auto& ws : spec_.wrapObjects) {
     const std::string where = fmt::format("wrap object '{}'", ws.name);
-    const ResolvedFrame f = frames.resolve(ws.frame, where);
+    const ResolvedFrame f = frames_.resolve(ws.frame, where);
     WrapObject w;
     w.name = ws.name;
-    w.body = BodyId{m.bodyIndex_.at(f.body)};
+    w.body = bodyId(f);
     w.X_BW = f.X_BF * Transform(bodyFixedXYZ(ws.xyzBodyRotation), toSimTK(ws.translation));
     w.active = ws.active;
     if (!parseQuadrant(ws.quadrant, w.quadrant))
-      throw InputError(inputMessage(spec.file, where, fmt::format("quadrant '{}': expected all, x, y, z with an optional + or -", ws.quadrant)));
+      throw InputError(inputMessage(spec_.file, where, fmt::format("quadrant '{}': expected all, x, y, z with an optional + or -", ws.quadrant)));
     switch (ws.kind) {
       case WrapObjectSpec::Kind::Ellipsoid: w.kind = WrapObject::Kind::Ellipsoid; w.radii = toSimTK(ws.dimensions); break;
       case WrapObjectSpec::Kind::Cylinder: w.kind = WrapObject::Kind::Cylinder; w.radii = SVec3(ws.radius); w.length = ws.length; break;
@@ -328,77 +397,85 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
     }
     const bool torus = w.kind == WrapObject::Kind::Torus;
     if (torus ? !(ws.innerRadius > 0 && ws.outerRadius > ws.innerRadius) : !(w.radii[0] > 0 && w.radii[1] > 0 && w.radii[2] > 0))
-      throw InputError(inputMessage(spec.file, where, torus ? "a torus needs 0 < inner_radius < outer_radius" : "radius / dimensions must be > 0"));
-    if (wrapIndex.count(ws.name))
-      throw InputError(inputMessage(spec.file, where, "duplicate wrap object name"));
-    wrapIndex[ws.name] = static_cast<int>(m.wrapObjects_.size());
-    m.wrapObjects_.push_back(w);
+      throw InputError(inputMessage(spec_.file, where, torus ? "a torus needs 0 < inner_radius < outer_radius" : "radius / dimensions must be > 0"));
+    if (wrapIndex_.count(ws.name))
+      throw InputError(inputMessage(spec_.file, where, "duplicate wrap object name"));
+    wrapIndex_[ws.name] = static_cast<int>(m_.wrapObjects_.size());
+    m_.wrapObjects_.push_back(w);
   }
+}
 
+PathPoint ModelCompiler::compilePathPoint(const PathPointSpec& pt, const std::string& where) const {
+  const std::string pwhere = where + " path point '" + pt.name + "'";
+  const ResolvedFrame f = frames_.resolve(pt.frame, pwhere);
+  PathPoint p;
+  p.body = bodyId(f);
+  p.p_B = f.X_BF * toSimTK(pt.location);
+  if (pt.kind == PathPointSpec::Kind::Conditional) {
+    p.coordinate = m_.requireCoordinate(pt.coordinate, spec_.file + ": " + where + " ConditionalPathPoint '" + pt.name + "'");
+    p.rangeMin = pt.rangeMin;
+    p.rangeMax = pt.rangeMax;
+  }
+  if (pt.kind == PathPointSpec::Kind::Moving) {
+    p.X_BF = f.X_BF;
+    p.p_F = toSimTK(pt.location);
+    const std::optional<FunctionSpec>* fns[3] = {&pt.xLocation, &pt.yLocation, &pt.zLocation};
+    const std::string* cs[3] = {&pt.xCoordinate, &pt.yCoordinate, &pt.zCoordinate};
+    for (int k = 0; k < 3; ++k) {
+      if (!fns[k]->has_value()) continue;
+      p.locationCoordinate[k] = m_.requireCoordinate(*cs[k], spec_.file + ": " + pwhere);
+      try {
+        p.location[k] = std::make_shared<Function1D>(**fns[k]);
+      } catch (const InputError& e) {
+        throw InputError(inputMessage(spec_.file, pwhere, e.what()));
+      }
+    }
+    if (p.moving()) p.p_B = pointLocationAt(p, m_);
+  }
+  return p;
+}
+
+GeometryPath ModelCompiler::compilePath(const PathSpec& ps, const std::string& where) const {
   // Geometry paths: points resolved to bodies, moving-point functions compiled, wraps resolved.
-  auto compilePath = [&](const PathSpec& ps, const std::string& where) {
-    GeometryPath path;
-    for (const auto& pt : ps.points) {
-      const std::string pwhere = where + " path point '" + pt.name + "'";
-      const ResolvedFrame f = frames.resolve(pt.frame, pwhere);
-      PathPoint p;
-      p.body = BodyId{m.bodyIndex_.at(f.body)};
-      p.p_B = f.X_BF * toSimTK(pt.location);
-      if (pt.kind == PathPointSpec::Kind::Conditional) {
-        p.coordinate = m.requireCoordinate(pt.coordinate, spec.file + ": " + where + " ConditionalPathPoint '" + pt.name + "'");
-        p.rangeMin = pt.rangeMin;
-        p.rangeMax = pt.rangeMax;
-      }
-      if (pt.kind == PathPointSpec::Kind::Moving) {
-        p.X_BF = f.X_BF;
-        p.p_F = toSimTK(pt.location);
-        const std::optional<FunctionSpec>* fns[3] = {&pt.xLocation, &pt.yLocation, &pt.zLocation};
-        const std::string* cs[3] = {&pt.xCoordinate, &pt.yCoordinate, &pt.zCoordinate};
-        for (int k = 0; k < 3; ++k) {
-          if (!fns[k]->has_value()) continue;
-          p.locationCoordinate[k] = m.requireCoordinate(*cs[k], spec.file + ": " + pwhere);
-          try {
-            p.location[k] = std::make_shared<Function1D>(**fns[k]);
-          } catch (const InputError& e) {
-            throw InputError(inputMessage(spec.file, pwhere, e.what()));
-          }
-        }
-        if (p.moving()) p.p_B = pointLocationAt(p, m);
-      }
-      path.points.push_back(p);
-    }
-    if (path.points.size() < 2)
-      throw InputError(inputMessage(spec.file, where, "a path needs at least two path points"));
-    const int n = static_cast<int>(path.points.size());
-    for (const auto& pw : ps.wraps) {
-      auto it = wrapIndex.find(pw.wrapObject);
-      if (it == wrapIndex.end())
-        throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap refers to unknown wrap object '{}'", pw.wrapObject)));
-      PathWrap w;
-      w.object = it->second;
-      w.method = pw.method;
-      if (!parseEllipsoidMethod(pw.method, w.ellipsoidMethod))
-        throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap method '{}' is not hybrid, midpoint or axial", pw.method)));
-      w.rangeBegin = pw.rangeBegin < 1 ? 0 : pw.rangeBegin - 1;
-      w.rangeEnd = pw.rangeEnd < 1 ? n - 1 : pw.rangeEnd - 1;
-      if (w.rangeBegin >= n || w.rangeEnd >= n)
-        throw InputError(inputMessage(spec.file, where, fmt::format("PathWrap range {} {} is outside the path's {} points", pw.rangeBegin, pw.rangeEnd, n)));
-      path.wraps.push_back(w);
-    }
-    return path;
-  };
-  for (const auto& ls : spec.ligaments) {
+  GeometryPath path;
+  for (const auto& pt : ps.points) path.points.push_back(compilePathPoint(pt, where));
+  if (path.points.size() < 2)
+    throw InputError(inputMessage(spec_.file, where, "a path needs at least two path points"));
+  const int n = static_cast<int>(path.points.size());
+  for (const auto& pw : ps.wraps) {
+    auto it = wrapIndex_.find(pw.wrapObject);
+    if (it == wrapIndex_.end())
+      throw InputError(inputMessage(spec_.file, where, fmt::format("PathWrap refers to unknown wrap object '{}'", pw.wrapObject)));
+    PathWrap w;
+    w.object = it->second;
+    w.method = pw.method;
+    if (!parseEllipsoidMethod(pw.method, w.ellipsoidMethod))
+      throw InputError(inputMessage(spec_.file, where, fmt::format("PathWrap method '{}' is not hybrid, midpoint or axial", pw.method)));
+    w.rangeBegin = pw.rangeBegin < 1 ? 0 : pw.rangeBegin - 1;
+    w.rangeEnd = pw.rangeEnd < 1 ? n - 1 : pw.rangeEnd - 1;
+    if (w.rangeBegin >= n || w.rangeEnd >= n)
+      throw InputError(inputMessage(spec_.file, where, fmt::format("PathWrap range {} {} is outside the path's {} points", pw.rangeBegin, pw.rangeEnd, n)));
+    path.wraps.push_back(w);
+  }
+  return path;
+}
+
+void ModelCompiler::addLigaments() {
+  for (const auto& ls : spec_.ligaments) {
     if (!ls.appliesForce) continue;
     const std::string where = ls.source.xmlPath.empty() ? "Blankevoort1991Ligament '" + ls.name + "'" : ls.source.xmlPath;
     if (!(ls.slackLength > 0) || !(ls.linearStiffness >= 0))
-      throw InputError(inputMessage(spec.file, where, "slack_length must be > 0 and linear_stiffness >= 0"));
+      throw InputError(inputMessage(spec_.file, where, "slack_length must be > 0 and linear_stiffness >= 0"));
     Ligament l;
     l.name = ls.name;
     l.parameters = BlankevoortParameters{ls.linearStiffness, ls.slackLength, ls.transitionStrain, ls.dampingCoefficient};
     l.path = compilePath(ls.path, where);
-    m.ligaments_.push_back(std::move(l));
+    m_.ligaments_.push_back(std::move(l));
   }
-  for (const auto& ms : spec.muscles) {
+}
+
+void ModelCompiler::addMuscles() {
+  for (const auto& ms : spec_.muscles) {
     const std::string where = ms.source.xmlPath.empty() ? "muscle '" + ms.name + "'" : ms.source.xmlPath;
     Muscle mu;
     mu.name = ms.name;
@@ -407,32 +484,56 @@ std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions
     mu.curveParameters = ms.curveParameters;
     mu.appliesForce = ms.appliesForce;
     mu.path = compilePath(ms.path, where);
-    m.muscles_.push_back(std::move(mu));
+    m_.muscles_.push_back(std::move(mu));
   }
+}
 
-  // Contact meshes on their bodies, and the pairs (compile_contact.cpp).
-  if (options.contact)
-    detail::compileContacts(
-        spec,
-        [&](const std::string& frame, const std::string& where) {
-          const ResolvedFrame f = frames.resolve(frame, where);
-          return std::make_pair(BodyId{m.bodyIndex_.at(f.body)}, f.X_BF);
-        },
-        m.contactMeshes_, m.contacts_);
+void ModelCompiler::addContacts() {
+  if (!options_.contact) return;
+  detail::compileContacts(
+      spec_,
+      [&](const std::string& frame, const std::string& where) {
+        const ResolvedFrame f = frames_.resolve(frame, where);
+        return std::make_pair(bodyId(f), f.X_BF);
+      },
+      m_.contactMeshes_, m_.contacts_);
+}
 
-  for (const auto& s : spec.springs) {
+void ModelCompiler::addSprings() {
+  for (const auto& s : spec_.springs) {
     if (!s.appliesForce) continue;
-    m.springs_.push_back(Spring{s.name, m.requireCoordinate(s.coordinate, spec.file + ": SpringGeneralizedForce '" + s.name + "'"),
-                                s.stiffness, s.restLength, s.viscosity});
+    m_.springs_.push_back(Spring{s.name, m_.requireCoordinate(s.coordinate, spec_.file + ": SpringGeneralizedForce '" + s.name + "'"),
+                                 s.stiffness, s.restLength, s.viscosity});
   }
-  for (const auto& a : spec.actuators) {
+}
+
+void ModelCompiler::addActuators() {
+  for (const auto& a : spec_.actuators) {
     if (!a.appliesForce) continue;
     const double inf = std::numeric_limits<double>::infinity();
-    m.actuators_.push_back(CoordinateActuator{
-        a.name, m.requireCoordinate(a.coordinate, spec.file + ": CoordinateActuator '" + a.name + "'"), a.optimalForce,
+    m_.actuators_.push_back(CoordinateActuator{
+        a.name, m_.requireCoordinate(a.coordinate, spec_.file + ": CoordinateActuator '" + a.name + "'"), a.optimalForce,
         a.minControl <= -1e9 ? -inf : a.minControl, a.maxControl >= 1e9 ? inf : a.maxControl});
   }
-  return model;
+}
+
+}  // namespace detail
+
+std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions& options) {
+  detail::ModelCompiler c(spec, options);
+  c.addBodies();
+  c.addMobilizers();
+  c.realizeDefaultState();
+  c.addCoordinates();
+  c.addCouplers();
+  c.addMarkers();
+  c.addWrapObjects();
+  c.addLigaments();
+  c.addMuscles();
+  c.addContacts();
+  c.addSprings();
+  c.addActuators();
+  return c.finish();
 }
 
 }  // namespace myoknee::model

@@ -110,6 +110,9 @@ struct CompileOptions {
 
 class Model;
 std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions& options = {});
+namespace detail {
+class ModelCompiler;  // compile()'s stages (compile.cpp)
+}
 
 /// A muscle's path and the MuscleSpec parameters the muscle stages need (SI units).
 struct Muscle {
@@ -169,7 +172,7 @@ class Model {
   const SimTK::State& defaultState() const { return defaultState_; }
 
  private:
-  friend std::unique_ptr<const Model> compile(const ModelSpec& spec, const CompileOptions& options);
+  friend class detail::ModelCompiler;
 
   std::string name_;
   ModelSpec spec_;

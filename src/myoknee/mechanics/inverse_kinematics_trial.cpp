@@ -1,0 +1,109 @@
+// Inverse kinematics over a trial: the frame range, the per-frame solves warm-started from the
+// previous frame, and OpenSim's marker-error table (declared in inverse_kinematics.h).
+#include "myoknee/mechanics/inverse_kinematics.h"
+
+#include "myoknee/error.h"
+#include "myoknee/mechanics/kinematics.h"
+#include "myoknee/units.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace myoknee::mechanics {
+
+std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end) {
+  const auto& t = markers.time;
+  if (t.empty()) throw InputError(inputMessage(markers.source, "", "the marker file has no frames"));
+  const double half = t.size() > 1 ? 0.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
+  if (!(start <= end) || start < t.front() - half - 1e-9 || end > t.back() + half + 1e-9)
+    throw InputError(inputMessage(markers.source, "",
+        fmt::format("time range {}–{} s is not within the marker data ({}–{} s)", start, end, t.front(), t.back())));
+  auto nearest = [&](double time) {
+    const auto it = std::lower_bound(t.begin(), t.end(), time);
+    if (it == t.begin()) return Eigen::Index(0);
+    if (it == t.end()) return static_cast<Eigen::Index>(t.size() - 1);
+    const Eigen::Index i = it - t.begin();
+    return (t[i] - time < time - t[i - 1]) ? i : i - 1;
+  };
+  return {nearest(start), nearest(end)};
+}
+
+namespace {
+
+io::Table makeErrorTable() {
+  io::Table e;
+  e.name = "Model Marker Errors from IK";
+  e.labels = {"total_squared_error", "marker_error_RMS", "marker_error_max"};
+  e.inDegrees = false;
+  return e;
+}
+
+}  // namespace
+
+IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+                              double start, double end) {
+  const auto [first, last] = frameRange(markers, start, end);
+  const Eigen::Index n = last - first + 1;
+  const int nc = model.numCoordinates();
+  IKResult res;
+  res.coordinates.name = "Coordinates";
+  res.coordinates.inDegrees = true;
+  res.coordinates.comments = {"Units are S.I. units (second, meters, Newtons, ...)", "Angles are in degrees."};
+  for (const auto& c : model.coordinates()) res.coordinates.labels.push_back(c.name);
+  res.coordinates.data.resize(n, nc);
+  res.markerErrors = makeErrorTable();
+  res.markerErrors.data.resize(n, 3);
+  res.status.resize(static_cast<size_t>(n));
+
+  Data data(model);
+  IKWorkspace ws(model, problem);
+  IKProblem firstProblem = problem;
+  firstProblem.maxIterations = std::max(problem.maxIterations, 2000);  // the first frame starts from the default pose
+  for (Eigen::Index f = first; f <= last; ++f) {
+    const Eigen::Index row = f - first;
+    res.status[row] = solveIKFrame(model, data, f == first ? firstProblem : problem, ws, markers, f);
+    const MarkerErrors e = calcMarkerErrors(model, data, problem, markers, f);
+    res.coordinates.time.push_back(markers.time[f]);
+    res.markerErrors.time.push_back(markers.time[f]);
+    for (int i = 0; i < nc; ++i)
+      res.coordinates.data(row, i) = data.q[i] / (model.coordinates()[i].motionType == model::MotionType::Rotational ? kDegToRad : 1.0);
+    res.markerErrors.data.row(row) << e.totalSquared, e.rms, e.max;
+    bool any = false;
+    for (const auto& m : problem.markers) any = any || markerPresent(markers, f, m.column);
+    if (!any) {  // nothing measured: not a marker error of 0
+      res.status[row].noMarkers = true;
+      res.status[row].converged = false;
+      res.markerErrors.data.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  return res;
+}
+
+io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+                               const io::Table& coordinates) {
+  io::Table e = makeErrorTable();
+  e.data.resize(coordinates.rows(), 3);
+  Data data(model);
+  const Eigen::MatrixXd Q = coordinatesFromTable(model, coordinates);
+  const auto& t = markers.time;
+  const double half = t.size() > 1 ? 0.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1e-9;
+  for (Eigen::Index r = 0; r < coordinates.rows(); ++r) {
+    const double time = coordinates.time[r];
+    const auto it = std::lower_bound(t.begin(), t.end(), time - half);
+    if (it == t.end() || std::abs(*it - time) > half)
+      throw InputError(inputMessage(coordinates.source, "", fmt::format("time {} s has no frame in marker file {}", time, markers.source)));
+    const Eigen::Index f = it - t.begin();
+    data.q = Q.row(r).transpose();
+    calcPositionKinematics(model, data);
+    calcMarkerPositions(model, data);
+    const MarkerErrors m = calcMarkerErrors(model, data, problem, markers, f);
+    e.time.push_back(time);
+    e.data.row(r) << m.totalSquared, m.rms, m.max;
+  }
+  return e;
+}
+
+}  // namespace myoknee::mechanics
