@@ -175,7 +175,8 @@ TEST(CliStudy, FailedRunIsReportedAndResumeAfterSigkillGivesTheSameTables) {
   // ss1 has its in vivo reference: contact force (3 items), moments (3) and excitations (16 muscles
   // with EMG) of two variants; ss8 without in vivo adds moments and excitations.
   EXPECT_EQ(rep.output.find("left out"), std::string::npos) << rep.output;
-  EXPECT_GE(count("<svg"), 20u);
+  EXPECT_EQ(count("<svg"), 101u);  // as printed: the same inputs give the same report
+  EXPECT_EQ(count("<polyline"), 91u);
   EXPECT_NE(html.find("contact_force"), std::string::npos);
   // A second run into the same folder without --resume is refused.
   const test::RunResult again = test::runCli(dir, {"study", study, "--out", (dir / "a").string()});
