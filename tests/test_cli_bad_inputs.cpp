@@ -527,6 +527,12 @@ const std::vector<Case>& cases() {
                      "-1", "--out", (d / "ea").string()},
                     {"myoknee emg-assisted: error: --delay: expected a number >= 0, got '-1'"}};
        }},
+      {"comak_delay_negative",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", D(kDmMap), "--delay",
+                     "-1", "--out", (d / "comak").string()},
+                    {"myoknee comak: error: --delay: expected a number >= 0, got '-1'"}};
+       }},
       {"emg_assisted_gamma_in_hybrid_mode",
        [](const fs::path& d) {
          return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", D(kDmMap), "--mode",

@@ -310,7 +310,7 @@ Command addComak(CLI::App& app) {
   cmd->add_option("--emg", a->emg, "EMG envelopes .sto (normalised, 0..1) for EMG-assisted COMAK")->check(CLI::ExistingFile);
   cmd->add_option("--map", a->map, "EMG channel → muscle map .csv (emg_channel,muscle)")->check(CLI::ExistingFile);
   cmd->add_option("--emg-weight", a->emgWeight, "β, weight of (a − e_EMG)² (default 1 with --emg)");
-  cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s; default 0)");
+  cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s; default 0)")->check(nonNegativeNumber());
   cmd->add_option("--max-iterations", a->maxIterations, "Iterations per frame (default 25)");
   cmd->add_option("--udot-tolerance", a->udotTolerance, "Converged when every ü error is below this (rad/s² or m/s²; default 1)");
   cmd->add_option("--frame-pose", a->framePoses,
