@@ -132,14 +132,7 @@ Resolved resolve(const ComakArgs& a) {
   return r;
 }
 
-io::Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
-  io::Table t;
-  t.name = name;
-  t.labels = labels;
-  t.time = time;
-  t.data = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(time.size()), static_cast<Eigen::Index>(labels.size()));
-  return t;
-}
+using io::makeTable;
 
 /// COMAK's convergence file, with the errors split by kind.
 io::Table convergenceTable(const solve::ComakResult& r) {

@@ -11,6 +11,15 @@
 
 namespace myoknee::io {
 
+Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
+  Table t;
+  t.name = name;
+  t.labels = labels;
+  t.time = time;
+  t.data = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(time.size()), static_cast<Eigen::Index>(labels.size()));
+  return t;
+}
+
 namespace {
 
 using text::lineRef;

@@ -29,6 +29,9 @@ struct Table {
   Eigen::Index rows() const { return static_cast<Eigen::Index>(time.size()); }
 };
 
+/// A table of zeros named `name`: one row per time, one column per label.
+Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time);
+
 /// Reads an OpenSim .sto/.mot file: the version=1 header (name line first) or version=3
 /// (starts with key=value lines, no name line), ending with `endheader`, then a label row and
 /// whitespace-separated numbers. Throws InputError (file, line, what was expected) for a missing

@@ -14,14 +14,7 @@ namespace myoknee::solve {
 
 namespace {
 
-io::Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
-  io::Table t;
-  t.name = name;
-  t.labels = labels;
-  t.time = time;
-  t.data = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(time.size()), static_cast<Eigen::Index>(labels.size()));
-  return t;
-}
+using io::makeTable;
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;

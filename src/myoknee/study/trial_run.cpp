@@ -36,14 +36,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-io::Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
-  io::Table t;
-  t.name = name;
-  t.labels = labels;
-  t.time = time;
-  t.data = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(time.size()), static_cast<Eigen::Index>(labels.size()));
-  return t;
-}
+using io::makeTable;
 
 /// Per-muscle excitations of the trial (time + one column per mapped muscle).
 io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model) {
