@@ -7,12 +7,13 @@
 <Study name="gc5-ps-and-gc6-dm-bouncy" root="../../shared/data">
   <Variant name="so_1dof" solver="static_optimization"/>
   <Variant name="emg_assisted_1dof" solver="emg_assisted" coordinates="hip_flexion_l knee_angle_l ankle_angle_l"/>
+  <Variant name="emg_assisted_1dof_calibrated" solver="emg_assisted" calibrated="true" coordinates="hip_flexion_l knee_angle_l ankle_angle_l"/>
   <Variant name="comak_12dof" solver="comak" step="0.01"/>
   <Variant name="emg_assisted_comak_12dof" solver="comak" step="0.01" emg_weight="1" electromechanical_delay="0"/>
 
   <Subject name="ps" model="ps/models/GC5.osim" emg_map="./ps_emg_map.csv" body_weight="735.75"
            knee_joint="walker_knee_l" moment_coordinates="hip_flexion_l knee_angle_l ankle_angle_l"
-           variants="so_1dof emg_assisted_1dof">
+           variants="so_1dof emg_assisted_1dof emg_assisted_1dof_calibrated" calibration_trials="ss1 ss3">
     <Trial name="ss1" coordinates="ps/ik/PS_ngait_og_ss1_kinematics.mot"
            external_loads="ps/grf/PS_ngait_og_ss1_External_Forces.xml" grf="ps/grf/PS_ngait_og_ss1_kinetics.mot"
            emg="ps/c3d/PS_ngait_og_ss1.c3d" c3d_frame_at_zero="618">

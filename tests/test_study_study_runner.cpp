@@ -2,6 +2,7 @@
 // batch (parallel, a failed run recorded, SIGKILL + --resume gives the same table).
 #include "cli_runner.h"
 #include "figures.h"
+#include "score_rows.h"
 #include "shared_data.h"
 
 #include "myoknee/error.h"
@@ -44,26 +45,22 @@ std::string psStudy(const std::string& trials, const std::string& variants, cons
          "ankle_angle_l\" variants=\"" + variants + "\">\n" + trials + "  </Subject>\n</Study>\n";
 }
 
-double score(const std::vector<io::ScoreRow>& rows, const std::string& quantity, const std::string& item, const std::string& window,
-             const std::string& metric) {
-  for (const auto& r : rows)
-    if (r.quantity == quantity && r.item == item && r.window == window && r.metric == metric) return r.value;
-  ADD_FAILURE() << "no row " << quantity << "/" << item << "/" << window << "/" << metric;
-  return std::nan("");
-}
+using test::score;
 
 TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss1_etibia.sto");
   MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
   const study::StudySpec s = io::readStudyFile(std::string(MYOKNEE_SOURCE_DIR) + "/examples/study.xml", test::sharedDataDir().string());
   ASSERT_EQ(s.subjects.size(), 2u);
-  EXPECT_EQ(s.variants.size(), 4u);
+  EXPECT_EQ(s.variants.size(), 5u);
   EXPECT_EQ(s.subjects[0].trials.size(), 5u);
   EXPECT_TRUE(s.subjects[0].trials[0].hasContactReference);
   EXPECT_FALSE(s.subjects[0].trials[2].hasContactReference);
   EXPECT_EQ(s.subjects[0].trials[1].c3dFrameAtZero, 513);
   EXPECT_EQ(s.subjects[1].variants, (std::vector<std::string>{"comak_12dof", "emg_assisted_comak_12dof"}));
-  EXPECT_EQ(study::studyTasks(s, "out").size(), 12u);
+  EXPECT_EQ(study::studyTasks(s, "out").size(), 17u);
+  EXPECT_TRUE(s.variant("emg_assisted_1dof_calibrated").calibrated);
+  EXPECT_EQ(s.subjects[0].calibrationTrials, (std::vector<std::string>{"ss1", "ss3"}));
 
   const fs::path dir = test::tempDir("study-file-errors");
   const std::string root = test::sharedDataDir().string();

@@ -1,7 +1,11 @@
-// myoknee calibrate: muscle–tendon calibration from CEINMS users' files (a CEINMScalibrate setup
-// XML: subject, excitation generator, calibration XML with its trials), as CEINMS calibrates
-// (open-loop, stiff tendon, MinTorqueError, simulated annealing). Progress per temperature stage;
-// writes the calibrated subject XML and a text report atomically; nothing on bad input.
+// myoknee calibrate: muscle–tendon calibration, by simulated annealing, on either route:
+//   --setup: CEINMS users' files (a CEINMScalibrate setup XML: subject, excitation generator,
+//     calibration XML with its trials), as CEINMS calibrates (open-loop, stiff tendon,
+//     MinTorqueError); writes the calibrated subject XML and a text report.
+//   --study/--subject: a study file's subject (OpenSim model, its calibration_trials with IK, GRF
+//     and EMG), the seed's objective with the knee contact-force terms (study/subject_calibration.h);
+//     writes a folder: calibrated_subject.xml, calibrated.osim, calibration_report.txt.
+// Progress per temperature stage; outputs written atomically; nothing on bad input.
 #include "commands.h"
 
 #include "myoknee/calibrate/calibration.h"
@@ -9,23 +13,67 @@
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/ceinms_calibration.h"
+#include "myoknee/io/study_file.h"
+#include "myoknee/study/subject_calibration.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <memory>
 
 namespace myoknee::cli {
 namespace {
 
 struct CalibrateArgs {
-  std::string setup, out, report;
+  std::string setup, out, report, study, subject, variant, root;
   long maxEvaluations = 0;
   std::uint64_t seed = 1;
   bool overwrite = false;
 };
 
+int runStudyCalibration(const CalibrateArgs& a) {
+  if (a.out.empty()) throw InputError("--study needs --out (the calibration folder to write)");
+  if (!a.report.empty()) throw InputError("--report applies to --setup (the --study route writes calibration_report.txt in --out)");
+  if (std::filesystem::exists(a.out) && !a.overwrite) throw InputError(inputMessage(a.out, "", "output exists; pass --overwrite to replace it"));
+  checkOutputPath(std::filesystem::absolute(a.out).string(), true);
+  const study::StudySpec spec = io::readStudyFile(a.study, a.root);
+  const study::SubjectSpec* subject = nullptr;
+  for (const auto& s : spec.subjects)
+    if (s.name == a.subject) subject = &s;
+  if (!subject) throw InputError(inputMessage(a.study, "--subject", "the name of one of its <Subject>s (got '" + a.subject + "')"));
+  const study::VariantSpec* variant = nullptr;
+  for (const auto& v : spec.variants)
+    if (a.variant.empty() ? v.calibrated && std::find(subject->variants.begin(), subject->variants.end(), v.name) != subject->variants.end()
+                          : v.name == a.variant)
+      variant = variant ? variant : &v;
+  if (!variant)
+    throw InputError(inputMessage(a.study, "--variant", a.variant.empty() ? "a calibrated variant of subject " + a.subject + " (or name one with --variant)"
+                                                                          : "the name of one of its <Variant>s (got '" + a.variant + "')"));
+  if (variant->solver != study::Solver::EmgAssisted)
+    throw InputError(inputMessage(a.study, "--variant", "an emg_assisted variant (its settings drive the calibration)"));
+  study::SubjectCalibrationSettings cs;
+  cs.seed = a.seed;
+  cs.maxEvaluations = a.maxEvaluations;
+  cs.progress = [](int stage, long evaluations, double f) {
+    fmt::print(stderr, "stage {}: {} evaluations, objective {:.6g}\n", stage, evaluations, f);
+  };
+  const study::SubjectCalibration c = study::calibrateSubject(*subject, *variant, cs);
+  for (const auto& w : c.warnings) spdlog::warn("{}", w);
+  study::writeSubjectCalibration(c, *subject, a.out);
+  spdlog::info("objective {:.6f} -> {:.6f} ({} evaluations, {:.1f} s); wrote {}/calibrated_subject.xml, calibrated.osim, calibration_report.txt",
+               c.result.before.objective, c.result.after.objective, c.result.sa.evaluations, c.result.seconds, a.out);
+  return 0;
+}
+
 int runCalibrate(const CalibrateArgs& a) {
+  if (a.setup.empty() == a.study.empty()) throw InputError("give either --setup (CEINMS files) or --study with --subject");
+  if (!a.study.empty()) {
+    if (a.subject.empty()) throw InputError("--study needs --subject");
+    return runStudyCalibration(a);
+  }
+  if (!a.subject.empty() || !a.variant.empty() || !a.root.empty()) throw InputError("--subject, --variant and --root apply to --study");
   const auto setup = io::readCeinmsCalibrationSetup(a.setup);
   const std::string out = a.out.empty() ? setup.outputSubjectFile : a.out;
   const std::string report = a.report.empty() ? out + ".report.txt" : a.report;
@@ -48,24 +96,7 @@ int runCalibrate(const CalibrateArgs& a) {
   for (const auto& m : r.calibrated)
     mtus.push_back({m.name, m.p.c1, m.p.c2, m.p.shapeFactor, m.p.mtu.optimalFibreLength, m.p.mtu.tendonSlackLength,
                     m.p.mtu.strengthCoefficient});
-  std::string text = fmt::format("# myoknee calibrate {} (seed {})\nobjective {:.6f} -> {:.6f}; {} evaluations, {} stages, {}; {:.2f} s\n",
-                                 a.setup, a.seed, r.before.objective, r.after.objective, r.sa.evaluations, r.sa.stages,
-                                 r.sa.converged ? "converged" : "evaluation budget spent", r.seconds);
-  text += "# objective over evaluations (after each stage)\n";
-  for (const auto& [e, f] : r.history) text += fmt::format("{}\t{:.6f}\n", e, f);
-  text += "# moment RMSE per trial and DoF [N m]: before\tafter\n";
-  for (std::size_t t = 0; t < problem.trials.size(); ++t)
-    for (std::size_t k = 0; k < problem.dofs.size(); ++k)
-      text += fmt::format("{}\t{}\t{:.4f}\t{:.4f}\n", problem.trials[t].name, problem.dofs[k], r.before.rmse[t][static_cast<Eigen::Index>(k)],
-                          r.after.rmse[t][static_cast<Eigen::Index>(k)]);
-  text += "# parameter\tbefore\tafter\n";
-  for (std::size_t i = 0; i < problem.parameters.size(); ++i) {
-    const auto& q = problem.parameters[i];
-    const auto& j = static_cast<std::size_t>(q.muscles.front());
-    text += fmt::format("{}\t{:.6g}\t{:.6g}\n", q.label, calibrate::getMtuParameter(problem.start[j], q.kind),
-                        calibrate::getMtuParameter(r.calibrated[j], q.kind));
-  }
-  text += fmt::format("# {} coordinates end within 0.1 % of a bound\n", r.atBounds.size());
+  const std::string text = calibrate::calibrationReport(fmt::format("myoknee calibrate {} (seed {})", a.setup, a.seed), problem, r);
   io::AtomicFile rep(report);
   rep.stream() << text;
   io::writeCalibratedCeinmsSubject(setup.subjectFile, mtus, setup.calibrationFile, out);
@@ -79,10 +110,15 @@ int runCalibrate(const CalibrateArgs& a) {
 Command addCalibrate(CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
   Command c;
-  c.app = app.add_subcommand("calibrate", "Muscle–tendon calibration from a CEINMS calibration setup XML (CEINMScalibrate's)");
+  c.app = app.add_subcommand("calibrate", "Muscle–tendon calibration: from a CEINMS calibration setup XML, or a study subject's OpenSim model and trials");
   auto* cmd = c.app;
-  cmd->add_option("--setup", args->setup, "CEINMS calibration setup (.xml: subjectFile, excitationGeneratorFile, calibrationFile, outputSubjectFile)")->required();
-  cmd->add_option("--out", args->out, "calibrated subject XML (default: the setup's outputSubjectFile)");
+  cmd->add_option("--setup", args->setup, "CEINMS calibration setup (.xml: subjectFile, excitationGeneratorFile, calibrationFile, outputSubjectFile)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--study", args->study, "study file (.xml) whose --subject is calibrated on its calibration_trials")->check(CLI::ExistingFile);
+  cmd->add_option("--subject", args->subject, "--study: the subject to calibrate");
+  cmd->add_option("--variant", args->variant, "--study: the EMG-assisted variant whose settings are used (default: the subject's calibrated one)");
+  cmd->add_option("--root", args->root, "--study: folder its relative data paths are resolved against");
+  cmd->add_option("--out", args->out, "--setup: calibrated subject XML (default: the setup's outputSubjectFile); --study: the folder to write");
   cmd->add_option("--report", args->report, "calibration report (default: <out>.report.txt)");
   cmd->add_option("--max-evaluations", args->maxEvaluations, "evaluation budget (default: the calibration XML's maxNoEval)");
   cmd->add_option("--seed", args->seed, "random seed of the simulated annealing (default 1)");

@@ -3,6 +3,7 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/ceinms.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/study_runner.h"
 #include "myoknee/study/trial_run.h"
@@ -45,6 +46,9 @@ int runStudyCommand(const StudyArgs& a) {
     spdlog::log(level, "[{}/{}] {}/{}/{}: {}{} ({:.1f} s); {:.0f} s elapsed, about {:.0f} s left", p.done, p.total, r.subject, r.trial,
                 r.variant, r.status, r.message.empty() ? "" : " — " + r.message, p.lastSeconds, p.elapsed, p.remaining);
   };
+  o.calibrationProgress = [](const std::string& subject, int stage, long evaluations, double f) {
+    spdlog::info("calibrating {}: stage {}, {} evaluations, objective {:.6g}", subject, stage, evaluations, f);
+  };
   const auto t0 = std::chrono::steady_clock::now();
   const study::StudySummary s = study::runStudy(spec, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -62,7 +66,7 @@ int runStudyCommand(const StudyArgs& a) {
 
 struct RunArgs {
   std::string model, coordinates, externalLoads, grf, emg, map, reserves, solver = "so", kneeJoint, reference, alignment = "percent",
-                                                                     out, variantName;
+                                                                     out, variantName, calibratedSubject;
   std::string subjectName = "subject", trialName;
   std::vector<std::string> tracked, momentCoordinates, tibiofemoralContact;
   int c3dFrameAtZero = -1;
@@ -115,8 +119,14 @@ int runRunCommand(const RunArgs& a) {
   v.comakStep = a.step;
   v.volumeWeighted = a.volumeWeighted;
   if (v.usesEmg() && a.emg.empty()) throw InputError(fmt::format("--solver {} with EMG needs --emg and --emg-map", a.solver));
+  std::vector<io::CeinmsMtuSpec> calibrated;
+  if (!a.calibratedSubject.empty()) {
+    if (v.solver != study::Solver::EmgAssisted) throw InputError("--calibrated-subject applies to --solver emg-assisted");
+    v.calibrated = true;
+    calibrated = io::readCeinmsSubject(a.calibratedSubject).mtus;
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  const study::TrialRunResult r = study::runTrialVariant(sub, t, v);
+  const study::TrialRunResult r = study::runTrialVariant(sub, t, v, v.calibrated ? &calibrated : nullptr);
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
   study::writeTrialResult(r, a.out);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -155,6 +165,9 @@ Command addRun(CLI::App& app) {
   cmd->add_option("--emg-map", a->map, "EMG channel → muscle map .csv (emg_channel,muscle)")->check(CLI::ExistingFile);
   cmd->add_option("--c3d-frame-at-zero", a->c3dFrameAtZero, "c3d frame at t = 0 of the coordinates (a .c3d --emg)");
   cmd->add_option("--solver", a->solver, "so, emg-assisted or comak")->capture_default_str();
+  cmd->add_option("--calibrated-subject", a->calibratedSubject,
+                  "EMG-assisted on calibrated muscles: a CEINMS subject XML (myoknee calibrate's calibrated_subject.xml, or CEINMS's)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--variant-name", a->variantName, "Name of the variant in scores.csv (default: the solver)");
   cmd->add_option("--tracked", a->tracked, "EMG-assisted tracked / COMAK primary coordinates (default: the solver's)");
   cmd->add_option("--emg-weight", a->emgWeight, "COMAK: β of (a − e)² (> 0: EMG-assisted COMAK)");

@@ -6,6 +6,8 @@
 
 #include "myoknee/error.h"
 
+#include <fmt/format.h>
+
 namespace myoknee::calibrate {
 
 const char* mtuParameterName(MtuParameterKind k) {
@@ -218,6 +220,34 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
     if (r.sa.x[i] <= lower[i] + tol || r.sa.x[i] >= upper[i] - tol) r.atBounds.push_back(problem.parameters[static_cast<std::size_t>(i)].label);
   }
   return r;
+}
+
+std::string calibrationReport(const std::string& title, const CalibrationProblem& problem, const CalibrationResult& r) {
+  std::string text = fmt::format("# {}\nobjective {:.6f} -> {:.6f}; {} evaluations, {} stages, {}; {:.2f} s\n", title,
+                                 r.before.objective, r.after.objective, r.sa.evaluations, r.sa.stages,
+                                 r.sa.converged ? "converged" : "evaluation budget spent", r.seconds);
+  text += "# objective over evaluations (after each stage)\n";
+  for (const auto& [e, f] : r.history) text += fmt::format("{}\t{:.6f}\n", e, f);
+  text += "# moment RMSE per trial and DoF [N m]: before\tafter\n";
+  for (std::size_t t = 0; t < problem.trials.size(); ++t)
+    for (std::size_t k = 0; k < problem.dofs.size(); ++k)
+      text += fmt::format("{}\t{}\t{:.4f}\t{:.4f}\n", problem.trials[t].name, problem.dofs[k], r.before.rmse[t][static_cast<Eigen::Index>(k)],
+                          r.after.rmse[t][static_cast<Eigen::Index>(k)]);
+  if (!problem.contact.empty()) {
+    text += "# tibiofemoral contact-force peaks per trial [N]: medial before\tafter\tlateral before\tafter\n";
+    for (std::size_t t = 0; t < problem.trials.size(); ++t)
+      text += fmt::format("{}\t{:.1f}\t{:.1f}\t{:.1f}\t{:.1f}\n", problem.trials[t].name, r.before.peakMedial[t], r.after.peakMedial[t],
+                          r.before.peakLateral[t], r.after.peakLateral[t]);
+  }
+  text += "# parameter\tbefore\tafter\n";
+  for (std::size_t i = 0; i < problem.parameters.size(); ++i) {
+    const auto& q = problem.parameters[i];
+    const auto j = static_cast<std::size_t>(q.muscles.front());
+    text += fmt::format("{}\t{:.6g}\t{:.6g}\n", q.label, getMtuParameter(problem.start[j], q.kind), getMtuParameter(r.calibrated[j], q.kind));
+  }
+  text += fmt::format("# {} coordinates end within 0.1 % of a bound\n", r.atBounds.size());
+  for (const auto& b : r.atBounds) text += b + "\n";
+  return text;
 }
 
 }  // namespace myoknee::calibrate

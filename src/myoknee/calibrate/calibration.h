@@ -72,7 +72,10 @@ struct CalibrationProblem {
   std::vector<ContactForceMap> contact;       ///< empty, or one per trial
   std::vector<CalibrationParameter> parameters;
   CalibrationObjectiveForm form = CalibrationObjectiveForm::ceinms;
-  double medialWeight = 1e-3, lateralWeight = 1e-3;  ///< φ, ϕ [1/N] (seed Eq. 1; see docs/validation.md)
+  /// φ, ϕ [1/N] (seed Eq. 1, "set to 10^3 to scale the JCF to an order of magnitude comparable with
+  /// joint moments"): 0.05 makes φ·(a 2000 N peak) ≈ 100, the size of the calibrated moment term
+  /// (mean squared error, (N·m)²) on ps; docs/validation.md, "Calibration on an OpenSim model".
+  double medialWeight = 0.05, lateralWeight = 0.05;
 };
 
 /// The SA coordinates at the problem's starting values (relative parameters: 1) and the bounds.
@@ -132,5 +135,11 @@ using CalibrationProgress = std::function<void(int, long, double)>;
 /// Runs the SA from the starting values (clamped into the ranges) and reports before/after.
 CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAnnealingSettings& settings,
                             const CalibrationProgress& progress = {});
+
+/// The calibration report as text (`title` first): objective before → after, evaluations and
+/// time, the objective after each stage, moment RMSE per trial and DoF before/after, the medial and
+/// lateral contact-force peaks per trial before/after (with a contact map), each parameter's value
+/// before/after, and the coordinates that ended at a bound.
+std::string calibrationReport(const std::string& title, const CalibrationProblem& problem, const CalibrationResult& r);
 
 }  // namespace myoknee::calibrate

@@ -138,44 +138,15 @@ OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io
   return t;
 }
 
-CalibrationProblem makeCeinmsCalibrationProblem(const io::CeinmsSubject& subject, const io::CeinmsExcitationMap& map,
-                                                const io::CeinmsCalibrationStep& step,
-                                                const std::vector<std::string>& trialFiles,
-                                                std::vector<std::string>& warnings) {
-  CalibrationProblem p;
-  p.curves = ceinmsSubjectCurves(subject);
-  p.dofs = step.dofs;
-  std::vector<std::string> muscles;
-  for (const auto& m : subject.mtus) {
-    bool used = false;
-    for (const auto& d : step.dofs) {
-      const auto& set = findDof(subject, d).mtuNames;
-      used = used || std::find(set.begin(), set.end(), m.name) != set.end();
-    }
-    if (!used) continue;
-    muscles.push_back(m.name);
-    CalibratedMtu c;
-    c.name = m.name;
-    c.p.mtu.maxIsometricForce = m.maxIsometricForce;
-    c.p.mtu.optimalFibreLength = m.optimalFibreLength;
-    c.p.mtu.tendonSlackLength = m.tendonSlackLength;
-    c.p.mtu.pennationAngleAtOptimal = m.pennationAngle;
-    c.p.mtu.maxContractionVelocity = m.maxContractionVelocity;
-    c.p.mtu.strengthCoefficient = m.strengthCoefficient;
-    c.p.mtu.damping = m.damping >= 0 ? m.damping : subject.damping;
-    c.p.mtu.percentageChange = subject.percentageChange;
-    c.p.c1 = m.c1;
-    c.p.c2 = m.c2;
-    c.p.shapeFactor = m.shapeFactor;
-    p.start.push_back(c);
-  }
+void addCalibrationParameters(CalibrationProblem& p, const std::vector<std::string>& muscles,
+                              const std::vector<io::CeinmsCalibrationParameter>& parameters, std::vector<std::string>& warnings) {
   auto index = [&](const std::string& name, const std::string& where) {
     const auto it = std::find(muscles.begin(), muscles.end(), name);
     if (it == muscles.end())
       throw InputError(inputMessage("calibration", where, "MTU '" + name + "' is not an MTU of the step's DoFs"));
     return static_cast<int>(it - muscles.begin());
   };
-  for (const auto& cp : step.parameters) {
+  for (const auto& cp : parameters) {
     MtuParameterKind kind = MtuParameterKind::c1;
     for (auto k : {MtuParameterKind::c1, MtuParameterKind::c2, MtuParameterKind::shapeFactor,
                    MtuParameterKind::optimalFibreLength, MtuParameterKind::tendonSlackLength,
@@ -226,6 +197,40 @@ CalibrationProblem makeCeinmsCalibrationProblem(const io::CeinmsSubject& subject
                          "]); the search starts at the nearest bound");
     }
   }
+}
+
+CalibrationProblem makeCeinmsCalibrationProblem(const io::CeinmsSubject& subject, const io::CeinmsExcitationMap& map,
+                                                const io::CeinmsCalibrationStep& step,
+                                                const std::vector<std::string>& trialFiles,
+                                                std::vector<std::string>& warnings) {
+  CalibrationProblem p;
+  p.curves = ceinmsSubjectCurves(subject);
+  p.dofs = step.dofs;
+  std::vector<std::string> muscles;
+  for (const auto& m : subject.mtus) {
+    bool used = false;
+    for (const auto& d : step.dofs) {
+      const auto& set = findDof(subject, d).mtuNames;
+      used = used || std::find(set.begin(), set.end(), m.name) != set.end();
+    }
+    if (!used) continue;
+    muscles.push_back(m.name);
+    CalibratedMtu c;
+    c.name = m.name;
+    c.p.mtu.maxIsometricForce = m.maxIsometricForce;
+    c.p.mtu.optimalFibreLength = m.optimalFibreLength;
+    c.p.mtu.tendonSlackLength = m.tendonSlackLength;
+    c.p.mtu.pennationAngleAtOptimal = m.pennationAngle;
+    c.p.mtu.maxContractionVelocity = m.maxContractionVelocity;
+    c.p.mtu.strengthCoefficient = m.strengthCoefficient;
+    c.p.mtu.damping = m.damping >= 0 ? m.damping : subject.damping;
+    c.p.mtu.percentageChange = subject.percentageChange;
+    c.p.c1 = m.c1;
+    c.p.c2 = m.c2;
+    c.p.shapeFactor = m.shapeFactor;
+    p.start.push_back(c);
+  }
+  addCalibrationParameters(p, muscles, step.parameters, warnings);
   for (const auto& file : trialFiles) {
     const io::CeinmsInputData in = io::readCeinmsInputData(file);
     p.trials.push_back(makeCeinmsOpenLoopTrial(subject, map, muscles, step.dofs,

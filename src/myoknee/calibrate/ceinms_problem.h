@@ -27,6 +27,13 @@ OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io
                                       const std::string& name, const io::CeinmsInputData& input,
                                       std::vector<std::string>& warnings);
 
+/// Appends to p.parameters the coordinates of `parameters` (CEINMS's <parameterSet>: global, single,
+/// muscleGroups; absolute or relative ranges) over `muscles` (p.start's names, in order). Warns about
+/// starting values outside their ranges (the search starts at the bound). Throws InputError for a
+/// listed MTU that is not in `muscles`.
+void addCalibrationParameters(CalibrationProblem& p, const std::vector<std::string>& muscles,
+                              const std::vector<io::CeinmsCalibrationParameter>& parameters, std::vector<std::string>& warnings);
+
 /// The problem of one calibration step: the MTUs of the step's DoFs (subject order), its
 /// parameters as coordinates (global, single, muscleGroups; absolute or relative ranges), the
 /// trials. Warns about starting values outside their ranges (the search starts at the bound).

@@ -27,7 +27,13 @@ double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtu
   for (long k = 0; k < nf; ++k) {
     const long target = trial.frameSample[static_cast<std::size_t>(k)];
     double u = 0;
-    if (k > 0 && trial.framePacedActivation) {
+    if (k == 0 && trial.steadyStart) {
+      const double e0 = std::clamp(trial.excitation(target, j), 0.0, 1.0);
+      state = {e0, e0, e0, e0, 3};
+      u = muscle::neuralActivation(filter, state, e0);
+      muscle::pushNeural(state, u, e0);
+      sample = target + 1;
+    } else if (k > 0 && trial.framePacedActivation) {
       u = muscle::stepNeural(filter, state, trial.excitation(target, j));  // one step per frame (CEINMS offline)
       sample = target + 1;
     } else {

@@ -36,6 +36,9 @@ struct OpenLoopTrial {
   /// (CEINMS's offline and calibration path, ceinms.md §1: closest to its outputs of the stepping
   /// rules tried, docs/validation.md) instead of on every EMG sample.
   bool framePacedActivation = true;
+  /// Start the filter at rest at the first frame's excitation (u = e, as the EMG-assisted solver
+  /// starts its first frame, solve/emg_assisted.h) instead of from zero (CEINMS).
+  bool steadyStart = false;
 
   long frames() const { return static_cast<long>(frameTime.size()); }
   long samples() const { return static_cast<long>(excitation.rows()); }

@@ -44,4 +44,21 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+void writeFolderAtomically(const std::string& folder, const std::function<void(const std::filesystem::path& tmp)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path final(folder);
+  const fs::path tmp = final.string() + ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  try {
+    write(tmp);
+    fs::remove_all(final, ec);
+    fs::rename(tmp, final);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
 }  // namespace myoknee::io

@@ -1,7 +1,9 @@
 // Writing output files safely: to a temporary name, renamed into place on commit().
 #pragma once
 
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 namespace myoknee::io {
@@ -23,5 +25,10 @@ class AtomicFile {
   std::ofstream out_;
   bool committed_ = false;
 };
+
+/// A folder written as a unit: `write` fills the temporary sibling "<folder>.tmp-<pid>", which is
+/// then renamed to <folder> (an existing <folder> is replaced; missing parents are created). If
+/// `write` throws, the temporary folder is removed and the exception passes on.
+void writeFolderAtomically(const std::string& folder, const std::function<void(const std::filesystem::path& tmp)>& write);
 
 }  // namespace myoknee::io

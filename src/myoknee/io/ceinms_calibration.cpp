@@ -201,4 +201,63 @@ void writeCalibratedCeinmsSubject(const std::string& inputSubjectFile, const std
   out.commit();
 }
 
+void writeCeinmsSubject(const CeinmsSubject& subject, const std::string& calibrationInfo, const std::string& outputPath) {
+  pugi::xml_document doc;
+  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "UTF-8";
+  pugi::xml_node root = doc.append_child("subject");
+  auto number = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  auto list = [&](const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += (s.empty() ? "" : " ") + number(x);
+    return s;
+  };
+  pugi::xml_node def = root.append_child("mtuDefault");
+  def.append_child("emDelay").text().set(number(subject.emDelay).c_str());
+  def.append_child("percentageChange").text().set(number(subject.percentageChange).c_str());
+  def.append_child("damping").text().set(number(subject.damping).c_str());
+  for (const auto& c : subject.curves) {
+    pugi::xml_node n = def.append_child("curve");
+    n.append_child("name").text().set(c.name.c_str());
+    n.append_child("xPoints").text().set(list(c.x).c_str());
+    n.append_child("yPoints").text().set(list(c.y).c_str());
+  }
+  pugi::xml_node set = root.append_child("mtuSet");
+  for (const auto& m : subject.mtus) {
+    pugi::xml_node n = set.append_child("mtu");
+    n.append_child("name").text().set(m.name.c_str());
+    const std::pair<const char*, double> values[] = {{"c1", m.c1}, {"c2", m.c2}, {"shapeFactor", m.shapeFactor},
+                                                     {"optimalFibreLength", m.optimalFibreLength}, {"pennationAngle", m.pennationAngle},
+                                                     {"tendonSlackLength", m.tendonSlackLength}, {"maxIsometricForce", m.maxIsometricForce},
+                                                     {"strengthCoefficient", m.strengthCoefficient},
+                                                     {"maxContractionVelocity", m.maxContractionVelocity}};
+    for (const auto& [name, v] : values) {
+      pugi::xml_node e = n.append_child(name);
+      e.text().set(number(v).c_str());
+      if (std::string(name) == "pennationAngle") e.append_attribute("unit") = "rad";
+    }
+    if (m.damping >= 0) n.append_child("damping").text().set(number(m.damping).c_str());
+    if (m.emDelay >= 0) n.append_child("emDelay").text().set(number(m.emDelay).c_str());
+  }
+  pugi::xml_node dofs = root.append_child("dofSet");
+  for (const auto& d : subject.dofs) {
+    pugi::xml_node n = dofs.append_child("dof");
+    n.append_child("name").text().set(d.name.c_str());
+    std::string names;
+    for (const auto& m : d.mtuNames) names += (names.empty() ? "" : " ") + m;
+    n.append_child("mtuNameSet").text().set(names.c_str());
+  }
+  if (!calibrationInfo.empty())
+    root.append_child("calibrationInfo").append_child("calibrated").append_child("calibrationSequence").text().set(calibrationInfo.c_str());
+  AtomicFile out(outputPath);
+  doc.save(out.stream(), "  ");
+  if (!out.stream()) throw InputError(inputMessage(outputPath, "", "cannot write the file"));
+  out.commit();
+}
+
 }  // namespace myoknee::io

@@ -66,4 +66,9 @@ struct CeinmsCalibratedMtu {
 void writeCalibratedCeinmsSubject(const std::string& inputSubjectFile, const std::vector<CeinmsCalibratedMtu>& mtus,
                                   const std::string& calibrationFile, const std::string& outputPath);
 
+/// Writes a complete subject XML (mtuDefault with its curves, mtuSet, dofSet; pennation angles in
+/// radians, unit="rad") atomically, as readCeinmsSubject reads it back and CEINMS reads it. A
+/// <calibrationInfo> names `calibrationInfo` when not empty.
+void writeCeinmsSubject(const CeinmsSubject& subject, const std::string& calibrationInfo, const std::string& outputPath);
+
 }  // namespace myoknee::io

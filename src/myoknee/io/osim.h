@@ -4,6 +4,7 @@
 #include "myoknee/model/spec.h"
 
 #include <string>
+#include <vector>
 
 namespace myoknee::io {
 
@@ -20,5 +21,18 @@ void readMarkerSet(const std::string& path, model::ModelSpec& spec);
 
 /// Reads a ForceSet .xml of CoordinateActuators (reserve actuators) and appends them.
 void readActuatorForceSet(const std::string& path, model::ModelSpec& spec);
+
+/// The Hill parameters of one muscle, written over the model's.
+struct OsimMuscleValues {
+  std::string name;
+  double maxIsometricForce = 0, optimalFiberLength = 0, tendonSlackLength = 0;  ///< [N, m, m]
+};
+
+/// Writes `inputOsim` with each listed muscle's max_isometric_force, optimal_fiber_length and
+/// tendon_slack_length replaced (every other element as it was; `note` as a comment at the top),
+/// to `outputPath` atomically: e.g. a calibrated model for OpenSim. Throws InputError naming the
+/// file when a muscle is not in the model or lacks one of the three elements.
+void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<OsimMuscleValues>& muscles,
+                               const std::string& note, const std::string& outputPath);
 
 }  // namespace myoknee::io

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -77,7 +78,7 @@ struct Reader {
 
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
-             "secondary_driver", "emg_weight", "electromechanical_delay", "step"});
+             "secondary_driver", "emg_weight", "electromechanical_delay", "step", "calibrated"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -103,6 +104,8 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
   if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step")))
     fail(r.f, e, "emg_weight and step are settings of solver=\"comak\"");
+  v.calibrated = r.flag(e, "calibrated", false);
+  if (v.calibrated && v.solver != study::Solver::EmgAssisted) fail(r.f, e, "calibrated is a setting of solver=\"emg_assisted\"");
   return v;
 }
 
@@ -166,7 +169,8 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     if (n == "Variant") continue;
     if (n != "Subject") fail(r.f, e, fmt::format("unknown element <{}> (expected <Variant> or <Subject>)", n));
     r.only(e, {"name", "model", "reserves", "emg_map", "body_weight", "knee_joint", "moment_coordinates", "variants",
-               "calibration_trials", "tibiofemoral_contact"});
+               "calibration_trials", "calibration_dofs", "calibration_evaluations", "calibration_contact_weights",
+               "tibiofemoral_contact"});
     study::SubjectSpec sub;
     sub.name = r.required(e, "name");
     if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
@@ -181,6 +185,22 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     if (sub.tibiofemoralContact.size() > 2) fail(r.f, e, "tibiofemoral_contact: one contact force, or two (medial lateral)");
     sub.variants = Reader::words(e, "variants");
     sub.calibrationTrials = Reader::words(e, "calibration_trials");
+    sub.calibrationDofs = Reader::words(e, "calibration_dofs");
+    sub.calibrationEvaluations = static_cast<long>(r.number(e, "calibration_evaluations", 0));
+    if (sub.calibrationEvaluations < 0) fail(r.f, e, "calibration_evaluations: expected a count ≥ 0 (0: CEINMS's budget)");
+    if (e.attribute("calibration_contact_weights")) {
+      const auto w = Reader::words(e, "calibration_contact_weights");
+      char* end = nullptr;
+      std::vector<double> v;
+      for (const auto& x : w) {
+        v.push_back(std::strtod(x.c_str(), &end));
+        if (*end != '\0' || !(v.back() >= 0) || !std::isfinite(v.back())) v.clear();
+      }
+      if (w.size() != 2 || v.size() != 2)
+        fail(r.f, e, "calibration_contact_weights: expected two weights ≥ 0 in 1/N (medial lateral), e.g. \"0.001 0.001\"");
+      sub.calibrationMedialWeight = v[0];
+      sub.calibrationLateralWeight = v[1];
+    }
     if (sub.variants.empty())
       for (const auto& v : out.variants) sub.variants.push_back(v.name);
     std::set<std::string> trialNames;
@@ -207,7 +227,13 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
       if (spec.usesEmg())
         for (const auto& t : sub.trials)
           if (t.emg.empty()) fail(r.f, e, fmt::format("variant {} needs EMG, which trial {} has none of", v, t.name));
+      if (spec.calibrated && sub.calibrationTrials.empty())
+        fail(r.f, e, fmt::format("variant {} is calibrated: the subject needs calibration_trials", v));
+      if (spec.calibrated && sub.calibrationDofs.empty() && sub.momentCoordinates.empty())
+        fail(r.f, e, fmt::format("variant {} is calibrated: the subject needs calibration_dofs or moment_coordinates", v));
     }
+    for (const auto& ct : sub.calibrationTrials)
+      if (!trialNames.count(ct)) fail(r.f, e, fmt::format("calibration_trials: no <Trial name=\"{}\"> in this subject", ct));
     out.subjects.push_back(std::move(sub));
   }
   if (out.subjects.empty()) fail(r.f, s, "no <Subject>");

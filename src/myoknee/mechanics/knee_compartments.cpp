@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/mechanics/joint_reaction.h"
+#include "myoknee/mechanics/kinematics.h"
 #include "myoknee/model/model.h"
 
 #include <fmt/format.h>
@@ -30,6 +31,61 @@ bool endsWith(const std::string& s, const std::string& tail) {
 }
 }  // namespace
 
+KneeCompartmentGeometry kneeGeometryOf(const Model& model, const ReactionJoint& joint, const KneeCompartmentGeometry& base) {
+  const std::string& child = model.body(joint.child).name;
+  KneeCompartmentGeometry g = base;
+  if (endsWith(child, "_l")) g.side = KneeSide::Left;
+  else if (endsWith(child, "_r")) g.side = KneeSide::Right;
+  else throw InputError(fmt::format("joint '{}': cannot tell the side of its child body '{}' (expected a name ending _l or _r)",
+                                    joint.name, child));
+  return g;
+}
+
+KneeCompartmentMap calcKneeCompartmentMap(const Model& model, const Trial& trial, const std::string& kneeJoint,
+                                          const KneeCompartmentGeometry& base, const InverseDynamicsOptions& options) {
+  const std::vector<ReactionJoint> joints = findReactionJoints(model, {kneeJoint}, model.spec().file);
+  const KneeCompartmentGeometry g = kneeGeometryOf(model, joints.front(), base);
+  const Eigen::Index nf = trial.frames(), nm = static_cast<Eigen::Index>(model.muscles().size());
+  KneeCompartmentMap map;
+  map.medialOffset.resize(nf);
+  map.lateralOffset.resize(nf);
+  map.medialGain.resize(nf, nm);
+  map.lateralGain.resize(nf, nm);
+  model::Data data(model);
+  JointReactionWorkspace ws(model);
+  std::vector<JointReaction> out(1);
+  std::vector<BodyLoad> loads;
+  Eigen::VectorXd tension = Eigen::VectorXd::Zero(nm);
+  const AppliedActuation actuation{&tension, nullptr};
+  constexpr double kUnit = 1000;  // N: a tension of gait size, so the differences keep their digits
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    data.q = trial.q.row(f).transpose();
+    data.qdot = trial.qdot.row(f).transpose();
+    data.qddot = trial.qddot.row(f).transpose();
+    loads.clear();
+    if (trial.loads) {
+      calcPositionKinematics(model, data);
+      trial.loads->calcLoads(model, data, trial.time[static_cast<size_t>(f)], loads);
+    }
+    auto split = [&]() {
+      calcJointReactions(model, data, loads, actuation, options, joints, ReactionFrame::Child, ws, out);
+      return calcKneeCompartmentForces(out[0].force, out[0].moment, g);
+    };
+    tension.setZero();
+    const KneeContactForces zero = split();
+    map.medialOffset[f] = zero.medial;
+    map.lateralOffset[f] = zero.lateral;
+    for (Eigen::Index j = 0; j < nm; ++j) {
+      tension[j] = kUnit;
+      const KneeContactForces c = split();
+      tension[j] = 0;
+      map.medialGain(f, j) = (c.medial - zero.medial) / kUnit;
+      map.lateralGain(f, j) = (c.lateral - zero.lateral) / kUnit;
+    }
+  }
+  return map;
+}
+
 io::Table kneeContactTable(const Model& model, const JointReactionTrialResult& r, const KneeCompartmentGeometry& base,
                            double bodyWeight) {
   io::Table t;
@@ -37,13 +93,7 @@ io::Table kneeContactTable(const Model& model, const JointReactionTrialResult& r
   t.time = r.loads.time;
   std::vector<std::pair<size_t, KneeCompartmentGeometry>> knees;
   for (size_t j = 0; j < r.joints.size(); ++j) {
-    const std::string& child = model.body(r.joints[j].child).name;
-    KneeCompartmentGeometry g = base;
-    if (endsWith(child, "_l")) g.side = KneeSide::Left;
-    else if (endsWith(child, "_r")) g.side = KneeSide::Right;
-    else throw InputError(fmt::format("joint '{}': cannot tell the side of its child body '{}' (expected a name ending _l or _r)",
-                                      r.joints[j].name, child));
-    knees.emplace_back(j, g);
+    knees.emplace_back(j, kneeGeometryOf(model, r.joints[j], base));
     for (const char* unit : {"", "_BW"})
       for (const char* c : {"F_total", "F_compressive", "F_medial", "F_lateral"})
         t.labels.push_back(fmt::format("{}_{}{}", r.joints[j].name, c, unit));

@@ -18,6 +18,9 @@
 
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_reaction.h"
+#include "myoknee/mechanics/trial.h"
+
+#include <Eigen/Core>
 
 #include <Simbody.h>
 
@@ -50,5 +53,25 @@ KneeContactForces calcKneeCompartmentForces(const SimTK::Vec3& force_T, const Si
 /// distances). Throws InputError for a child body whose side cannot be told.
 io::Table kneeContactTable(const Model& model, const JointReactionTrialResult& reactions, const KneeCompartmentGeometry& base,
                            double bodyWeight);
+
+/// The knee's geometry for `joint`: `base` with the side from the child body's name (_l or _r).
+/// Throws InputError for a child body whose side cannot be told.
+KneeCompartmentGeometry kneeGeometryOf(const Model& model, const ReactionJoint& joint, const KneeCompartmentGeometry& base);
+
+/// The medial and lateral force of one knee at every frame of a prepared trial as a linear map of
+/// the muscle path tensions T (model order): F(f) = offset(f) + gain.row(f)·T. Exact, not a
+/// linearisation: at fixed q, q̇, q̈ the reaction is affine in the applied path tensions
+/// (joint_reaction.h: gravity, external loads, springs and ligaments are the offset), and the split
+/// is linear in the reaction's −f_y and m_x. Built from one reaction pass per frame without muscle
+/// force and one per muscle with a unit tension. The total |f| is not linear and not mapped.
+struct KneeCompartmentMap {
+  Eigen::VectorXd medialOffset, lateralOffset;  ///< frames [N]
+  Eigen::MatrixXd medialGain, lateralGain;      ///< frames × model muscles [N/N]
+};
+
+/// The map of `kneeJoint` over the trial's frames (its q, q̇, q̈ and external loads). Throws
+/// InputError for an unknown joint.
+KneeCompartmentMap calcKneeCompartmentMap(const Model& model, const Trial& trial, const std::string& kneeJoint,
+                                          const KneeCompartmentGeometry& base, const InverseDynamicsOptions& options = {});
 
 }  // namespace myoknee::mechanics

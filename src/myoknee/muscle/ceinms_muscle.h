@@ -29,6 +29,8 @@ class CeinmsCurve {
   double value(double x) const;
   double derivative(double x) const;
   bool empty() const { return x_.empty(); }
+  const std::vector<double>& x() const { return x_; }  ///< the points, as given
+  const std::vector<double>& y() const { return y_; }
 
  private:
   std::size_t segment(double x) const;

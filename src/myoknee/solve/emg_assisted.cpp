@@ -199,6 +199,18 @@ std::vector<EmgAssistedMuscle> makeEmgAssistedMuscles(const model::Model& model,
       m.mtu = muscle::ceinmsParametersFromOsim(mu);
       m.filter = muscle::makeActivationFilter(s.c1, s.c2, "activation filter");
       m.shapeFactor = s.shapeFactor;
+      for (const io::CeinmsMtuSpec& c : s.subjectMtus) {
+        if (c.name != name) continue;
+        m.mtu.maxIsometricForce = c.maxIsometricForce;
+        m.mtu.optimalFibreLength = c.optimalFibreLength;
+        m.mtu.tendonSlackLength = c.tendonSlackLength;
+        m.mtu.pennationAngleAtOptimal = c.pennationAngle;
+        m.mtu.maxContractionVelocity = c.maxContractionVelocity;
+        m.mtu.strengthCoefficient = c.strengthCoefficient;
+        if (c.damping >= 0) m.mtu.damping = c.damping;
+        m.filter = muscle::makeActivationFilter(c.c1, c.c2, ("activation filter of " + name).c_str());
+        m.shapeFactor = c.shapeFactor;
+      }
       out.push_back(m);
     }
   return out;

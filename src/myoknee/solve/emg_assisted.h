@@ -17,6 +17,7 @@
 // optimisation-like term α·torque error + β·Σe²).
 #pragma once
 
+#include "myoknee/io/ceinms.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/model.h"
@@ -47,6 +48,10 @@ struct EmgAssistedSettings {
   /// folded), so muscles that act through a secondary body (the vasti on the patella) count.
   std::vector<std::string> secondaryCoordinates;
   std::string secondaryDriver;
+  /// Muscles whose values replace the model's conversion and the c1, c2, A above, by name: a
+  /// calibrated subject (io::readCeinmsSubject of what `myoknee calibrate` or CEINMS writes). Its
+  /// F0, l0, lts, φ0, vmax, strength coefficient, c1, c2, A (and damping when given) are used.
+  std::vector<io::CeinmsMtuSpec> subjectMtus;
 };
 
 struct EmgAssistedFrameRecord {

@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/study/subject_calibration.h"
 
 #include <fmt/format.h>
 #include <tbb/global_control.h>
@@ -10,6 +11,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -58,6 +60,31 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
   }
   for (const auto& t : tasks) fs::create_directories(fs::path(t.folder).parent_path());
 
+  // Subjects with a calibrated variant still to run: calibrated first (or read back on --resume).
+  std::map<size_t, std::vector<io::CeinmsMtuSpec>> calibrated;
+  std::map<size_t, std::string> calibrationFailed;
+  for (size_t i : todo) {
+    const StudyTask& task = tasks[i];
+    const VariantSpec& v = spec.variant(task.variant);
+    if (!v.calibrated || calibrated.count(task.subject) || calibrationFailed.count(task.subject)) continue;
+    const SubjectSpec& subject = spec.subjects[task.subject];
+    const std::string folder = (fs::path(options.out) / subject.name / "calibration").string();
+    try {
+      if (options.resume && fs::exists(fs::path(folder) / "calibrated_subject.xml")) {
+        calibrated[task.subject] = readSubjectCalibration(folder);
+        continue;
+      }
+      SubjectCalibrationSettings cs;
+      if (options.calibrationProgress)
+        cs.progress = [&](int stage, long evaluations, double f) { options.calibrationProgress(subject.name, stage, evaluations, f); };
+      const SubjectCalibration c = calibrateSubject(subject, v, cs);
+      writeSubjectCalibration(c, subject, folder);
+      calibrated[task.subject] = c.calibrated.mtus;
+    } catch (const std::exception& e) {
+      calibrationFailed[task.subject] = std::string("calibration failed: ") + e.what();
+    }
+  }
+
   const int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::mutex m;
   const auto t0 = std::chrono::steady_clock::now();
@@ -73,7 +100,17 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
             const StudyTask& task = tasks[todo[k]];
             const SubjectSpec& subject = spec.subjects[task.subject];
             const auto r0 = std::chrono::steady_clock::now();
-            const TrialRunResult r = runTrialVariantCatching(subject, subject.trials[task.trial], spec.variant(task.variant));
+            const VariantSpec& variant = spec.variant(task.variant);
+            TrialRunResult r;
+            if (variant.calibrated && calibrationFailed.count(task.subject)) {
+              r.subject = subject.name, r.trial = subject.trials[task.trial].name, r.variant = variant.name;
+              r.message = calibrationFailed.at(task.subject);
+              for (auto& c : r.message)
+                if (c == '\n' || c == '\t') c = ' ';
+            } else {
+              r = runTrialVariantCatching(subject, subject.trials[task.trial], variant,
+                                          variant.calibrated ? &calibrated.at(task.subject) : nullptr);
+            }
             writeTrialResult(r, task.folder);
             const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
             std::lock_guard<std::mutex> lock(m);

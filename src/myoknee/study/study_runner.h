@@ -35,13 +35,17 @@ struct StudyRunOptions {
   int jobs = 0;         ///< parallel runs (0: the machine's cores)
   bool resume = false;  ///< keep committed result folders, run the rest
   std::function<void(const StudyProgress&)> progress;  ///< called after each run (serialised)
+  /// Called after each temperature stage of a subject's calibration: (subject, stage, evaluations, objective).
+  std::function<void(const std::string&, int, long, double)> calibrationProgress;
 };
 
 struct StudySummary {
   int runs = 0, skipped = 0, ok = 0, unconverged = 0, failed = 0;
 };
 
-/// Runs the study. Without `resume` the output must not hold results yet (InputError). Stale
+/// Runs the study. A subject with a calibrated variant is calibrated first, once, into
+/// <out>/<subject>/calibration/ (study/subject_calibration.h; read back with `resume`); if that
+/// fails, its calibrated runs are recorded as failed with the reason. Without `resume` the output must not hold results yet (InputError). Stale
 /// temporary folders of a killed run are removed. Ends by writing the study tables.
 StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options);
 

@@ -36,6 +36,9 @@ struct VariantSpec {
   double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
   double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
   double comakStep = 0;                         ///< COMAK: time between frames [s] (0: every coordinate row)
+  /// EMG-assisted on the subject's calibrated muscles (study/subject_calibration.h: calibrated once
+  /// per subject on its calibration trials, before its runs).
+  bool calibrated = false;
   std::map<std::string, std::string> settings;  ///< every attribute as written
   bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
 };
@@ -74,7 +77,11 @@ struct SubjectSpec {
   std::vector<std::string> tibiofemoralContact;
   std::vector<std::string> momentCoordinates; ///< coordinates whose moments are scored (empty: the solver's)
   std::vector<std::string> variants;          ///< variants run on this subject (empty: all)
-  std::vector<std::string> calibrationTrials; ///< for calibrated variants (names of files; not run here)
+  std::vector<std::string> calibrationTrials; ///< for calibrated variants: names of its trials
+  std::vector<std::string> calibrationDofs;   ///< calibrated coordinates (empty: momentCoordinates)
+  long calibrationEvaluations = 0;            ///< SA evaluation budget (0: CEINMS's 200000)
+  /// φ, ϕ of the seed's Eq. 1 [1/N]: weights of the peak medial and lateral contact force.
+  double calibrationMedialWeight = 0.05, calibrationLateralWeight = 0.05;
   std::vector<TrialSpec> trials;
 };
 

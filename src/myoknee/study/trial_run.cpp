@@ -28,7 +28,6 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 namespace myoknee::study {
 
@@ -37,21 +36,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using io::makeTable;
-
-/// Per-muscle excitations of the trial (time + one column per mapped muscle).
-io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model) {
-  const io::EmgMap map = io::readEmgMap(subject.emgMap);
-  if (fs::path(trial.emg).extension() == ".c3d") {
-    const io::C3dFile c3d = io::readC3d(trial.emg);
-    io::Table raw = io::c3dAnalogTable(c3d, map.channels());
-    const double shift = -(trial.c3dFrameAtZero - c3d.firstFrame) / c3d.frameRate;
-    for (double& t : raw.time) t += shift;
-    std::vector<std::string> names;
-    for (const auto& m : model.muscles()) names.push_back(m.name);
-    return signal::calcExcitations(raw, {}, map, names, nullptr, signal::EmgSettings{}).excitations;
-  }
-  return emgPerMuscle(io::readSto(trial.emg), map);
-}
 
 /// The excitations at (t − delay) for every frame time t, linear, the first/last sample held outside.
 io::Table emgAtFrames(const io::Table& ex, const std::vector<double>& frames, double delay) {
@@ -228,7 +212,30 @@ io::Table contactFromMechanics(const io::Table& contact, const std::vector<std::
 
 }  // namespace
 
-TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant) {
+io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model) {
+  const io::EmgMap map = io::readEmgMap(subject.emgMap);
+  if (fs::path(trial.emg).extension() == ".c3d") {
+    const io::C3dFile c3d = io::readC3d(trial.emg);
+    io::Table raw = io::c3dAnalogTable(c3d, map.channels());
+    const double shift = -(trial.c3dFrameAtZero - c3d.firstFrame) / c3d.frameRate;
+    for (double& t : raw.time) t += shift;
+    std::vector<std::string> names;
+    for (const auto& m : model.muscles()) names.push_back(m.name);
+    return signal::calcExcitations(raw, {}, map, names, nullptr, signal::EmgSettings{}).excitations;
+  }
+  return emgPerMuscle(io::readSto(trial.emg), map);
+}
+
+std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
+                                                       std::vector<std::string>& warnings) {
+  if (trial.externalLoads.empty()) return nullptr;
+  const io::ExternalLoads ext = io::readExternalLoads(trial.externalLoads, trial.grf.empty() ? std::nullopt : std::optional<std::string>(trial.grf));
+  for (const auto& w : ext.warnings) warnings.push_back(w);
+  return std::make_unique<mechanics::ExternalLoadSet>(model, ext);
+}
+
+TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
+                               const std::vector<io::CeinmsMtuSpec>* calibrated) {
   TrialRunResult out;
   out.subject = subject.name;
   out.trial = trial.name;
@@ -240,12 +247,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   const auto model = model::compile(spec, comak ? model::CompileOptions{} : model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) out.warnings.push_back(w);
   const io::Table q = io::readSto(trial.coordinates);
-  std::unique_ptr<mechanics::ExternalLoadSet> loads;
-  if (!trial.externalLoads.empty()) {
-    const io::ExternalLoads ext = io::readExternalLoads(trial.externalLoads, trial.grf.empty() ? std::nullopt : std::optional<std::string>(trial.grf));
-    for (const auto& w : ext.warnings) out.warnings.push_back(w);
-    loads = std::make_unique<mechanics::ExternalLoadSet>(*model, ext);
-  }
+  const std::unique_ptr<mechanics::ExternalLoadSet> loads = trialLoads(trial, *model, out.warnings);
   std::optional<io::Table> excitations;
   if (!trial.emg.empty()) excitations = trialExcitations(subject, trial, *model);
   const double start = std::isfinite(trial.start) ? trial.start : q.time.front();
@@ -287,6 +289,10 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.trial.startTime = start;
     s.trial.endTime = end;
     s.trial.electromechanicalDelay = variant.electromechanicalDelay;
+    if (variant.calibrated) {
+      if (!calibrated) throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibration (myoknee study calibrates it)");
+      s.subjectMtus = *calibrated;
+    }
     const auto r = solve::runEmgAssistedTrial(*model, q, loads.get(), *excitations, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
     for (const auto& f : r.frames) {
@@ -386,9 +392,10 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   return out;
 }
 
-TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant) {
+TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
+                                       const std::vector<io::CeinmsMtuSpec>* calibrated) {
   try {
-    return runTrialVariant(subject, trial, variant);
+    return runTrialVariant(subject, trial, variant, calibrated);
   } catch (const std::exception& e) {
     TrialRunResult r;
     r.subject = subject.name;
@@ -403,12 +410,7 @@ TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSp
 }
 
 void writeTrialResult(const TrialRunResult& result, const std::string& folder) {
-  const fs::path final(folder);
-  const fs::path tmp = final.string() + ".tmp-" + std::to_string(::getpid());
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp);
-  try {
+  io::writeFolderAtomically(folder, [&](const fs::path& tmp) {
     for (const auto& [name, table] : result.tables) io::writeSto(table, (tmp / name).string());
     io::writeScoreTable(io::ScoreTable{result.scores, ""}, (tmp / "scores.csv").string());
     {
@@ -416,18 +418,11 @@ void writeTrialResult(const TrialRunResult& result, const std::string& folder) {
       for (const auto& w : result.warnings) f.stream() << w << "\n";
       f.commit();
     }
-    {
-      io::AtomicFile f((tmp / "run.txt").string());
-      f.stream() << "status=" << result.status << "\nframes=" << result.frames << "\nunconverged=" << result.unconverged
-                 << "\nmessage=" << result.message << "\n";
-      f.commit();
-    }
-    fs::remove_all(final, ec);
-    fs::rename(tmp, final);
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+    io::AtomicFile f((tmp / "run.txt").string());
+    f.stream() << "status=" << result.status << "\nframes=" << result.frames << "\nunconverged=" << result.unconverged
+               << "\nmessage=" << result.message << "\n";
+    f.commit();
+  });
 }
 
 TrialRunResult readTrialResult(const std::string& folder) {

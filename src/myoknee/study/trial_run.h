@@ -14,10 +14,13 @@
 // Nothing is written here: writeTrialResult commits a result folder as a unit.
 #pragma once
 
+#include "myoknee/io/ceinms.h"
 #include "myoknee/io/table.h"
 #include "myoknee/io/score_table.h"
+#include "myoknee/mechanics/external_loads.h"
 #include "myoknee/study/study_spec.h"
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,11 +39,23 @@ struct TrialRunResult {
   std::vector<std::string> warnings;
 };
 
-/// Runs `variant` on `trial` of `subject`. Throws InputError for bad input (nothing is returned).
-TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant);
+/// The trial's per-muscle EMG excitations (time + one column per mapped muscle of `model`): raw
+/// .c3d analog channels through signal::calcExcitations, or an envelope .sto, through the subject's map.
+io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model);
+
+/// The trial's external loads (null without an ExternalLoads file); their warnings appended.
+std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
+                                                       std::vector<std::string>& warnings);
+
+/// Runs `variant` on `trial` of `subject`. A calibrated variant takes the subject's calibrated
+/// muscles (`calibrated`, study/subject_calibration.h; InputError when null). Throws InputError for
+/// bad input (nothing is returned).
+TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
+                               const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr);
 
 /// runTrialVariant, with an error (InputError or another exception) turned into a "failed" result.
-TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant);
+TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
+                                       const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr);
 
 /// Writes the result folder <folder>: the tables (.sto), scores.csv (this run's rows), run.txt
 /// (status, frames, unconverged, message) and log.txt (warnings), first into a temporary sibling
