@@ -23,15 +23,13 @@ namespace myoknee::study {
 
 namespace fs = std::filesystem;
 
-SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpec& variant, const SubjectCalibrationSettings& settings) {
-  SubjectCalibration out;
-  out.subject = subject.name;
-  out.variant = variant.name;
+calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& subject, const VariantSpec& variant,
+                                                            std::vector<std::string>& warnings) {
   if (subject.calibrationTrials.empty())
     throw InputError("subject " + subject.name + ": calibration needs calibration_trials (names of its trials)");
   const std::string modelFile = variant.model.empty() ? subject.model : subject.models.at(variant.model);
   const auto model = model::compile(io::readOsim(modelFile), model::CompileOptions::withoutContact());
-  for (const auto& w : model->warnings()) out.warnings.push_back(w);
+  for (const auto& w : model->warnings()) warnings.push_back(w);
   calibrate::ModelCalibrationSettings ms;
   ms.dofs = subject.calibrationDofs.empty() ? subject.momentCoordinates : subject.calibrationDofs;
   ms.medialWeight = subject.calibrationMedialWeight;
@@ -51,7 +49,7 @@ SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpe
     if (!spec) throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
     if (spec->emg.empty()) throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
     const io::Table q = io::readSto(spec->coordinates);
-    loads.push_back(trialLoads(*spec, *model, out.warnings));
+    loads.push_back(trialLoads(*spec, *model, warnings));
     const io::Table ex = trialExcitations(subject, *spec, *model);
     mechanics::TrialSettings ts;
     ts.lowpassCutoff = variant.lowpass;
@@ -60,7 +58,7 @@ SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpe
     ts.electromechanicalDelay = variant.electromechanicalDelay;
     prepared.push_back(mechanics::prepareTrial(*model, q, loads.back().get(), &ex, ts));
     const mechanics::Trial& tr = prepared.back();
-    for (const auto& w : tr.warnings) out.warnings.push_back(name + ": " + w);
+    for (const auto& w : tr.warnings) warnings.push_back(name + ": " + w);
 
     solve::EmgAssistedSettings hs;
     hs.mode = solve::EmgAssistedMode::Hybrid;
@@ -69,7 +67,7 @@ SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpe
     hs.secondaryDriver = variant.secondaryDriver;
     const solve::EmgAssistedResult hybrid = solve::solveEmgAssisted(*model, tr, hs);
     if (const int n = hybrid.unconverged(); n > 0)
-      out.warnings.push_back(fmt::format("{}: the hybrid solution that synthesises the muscles without EMG left {} of {} frames unconverged",
+      warnings.push_back(fmt::format("{}: the hybrid solution that synthesises the muscles without EMG left {} of {} frames unconverged",
                                          name, n, tr.frames()));
     calibrate::ModelCalibrationTrial ct;
     ct.name = name;
@@ -86,7 +84,16 @@ SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpe
     trials.push_back(std::move(ct));
   }
 
-  out.problem = calibrate::makeModelCalibrationProblem(*model, trials, ms, out.warnings);
+  return calibrate::makeModelCalibrationProblem(*model, trials, ms, warnings);
+}
+
+SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpec& variant, const SubjectCalibrationSettings& settings) {
+  SubjectCalibration out;
+  out.subject = subject.name;
+  out.variant = variant.name;
+  out.problem = makeSubjectCalibrationProblem(subject, variant, out.warnings);
+  const std::string modelFile = variant.model.empty() ? subject.model : subject.models.at(variant.model);
+  const double kSpans = calibrate::ModelCalibrationSettings{}.momentArmThreshold;  // [m] a muscle spans a DoF above this
   calibrate::SimulatedAnnealingSettings sa;
   sa.seed = settings.seed;
   if (settings.maxEvaluations > 0) sa.maxNoEval = settings.maxEvaluations;
@@ -122,7 +129,7 @@ SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpe
     d.name = p.dofs[k];
     for (size_t j = 0; j < p.start.size(); ++j) {
       bool spans = false;
-      for (const auto& t : p.trials) spans = spans || t.momentArm[k].col(static_cast<Eigen::Index>(j)).cwiseAbs().maxCoeff() > ms.momentArmThreshold;
+      for (const auto& t : p.trials) spans = spans || t.momentArm[k].col(static_cast<Eigen::Index>(j)).cwiseAbs().maxCoeff() > kSpans;
       if (spans) d.mtuNames.push_back(p.start[j].name);
     }
     out.calibrated.dofs.push_back(std::move(d));

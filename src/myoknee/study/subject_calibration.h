@@ -40,6 +40,11 @@ struct SubjectCalibration {
   std::string report;                           ///< the text of calibration_report.txt
 };
 
+/// The calibration problem of `subject` (everything above up to the SA; self-contained: its trials
+/// are copies). Throws InputError for bad input.
+calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& subject, const VariantSpec& variant,
+                                                            std::vector<std::string>& warnings);
+
 /// Calibrates `subject` on its calibration trials with the settings of `variant` (an EMG-assisted
 /// variant: tracked coordinates, low-pass, delay). Throws InputError for bad input.
 SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpec& variant, const SubjectCalibrationSettings& settings);
