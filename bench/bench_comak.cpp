@@ -1,5 +1,5 @@
 // COMAK over the dm-bouncy trial (P1_lenhart2015, DM_bouncy1, 0–0.8 s every 0.01 s: 81 frames;
-// the seed authors' settings), plain and EMG-assisted: time per frame (the whole trial, settle
+// the seed authors' settings), plain, EMG-assisted and plain with activation dynamics: time per frame (the whole trial, settle
 // included, divided by the frames), iterations per frame, full evaluations (contact with its
 // stiffness, ligaments, muscles, inverse dynamics) per iteration, heap allocations per frame.
 // The seed authors' implementation takes 8.5 s a frame plain and 6.6 s EMG-assisted on this kind
@@ -60,7 +60,7 @@ Setup* load() {
   return &s;
 }
 
-void run(benchmark::State& state, bool emgAssisted) {
+void run(benchmark::State& state, bool emgAssisted, bool activationDynamics = false) {
   Setup* s = load();
   if (!s) {
     state.SkipWithError("shared data not found");
@@ -70,6 +70,7 @@ void run(benchmark::State& state, bool emgAssisted) {
   settings.muscleForce = solve::ComakMuscleForce::RigidTendon;
   settings.contactEnergyWeight = 1;
   if (emgAssisted) settings.emgWeight = 1;
+  settings.activationDynamics.enabled = activationDynamics;
   const mechanics::Trial& trial = emgAssisted ? s->emg : s->plain;
   long allocs = 0, frames = 0, iterations = 0, evaluations = 0, unconverged = 0;
   for (auto _ : state) {
@@ -90,10 +91,12 @@ void run(benchmark::State& state, bool emgAssisted) {
 
 void BM_ComakDmBouncy(benchmark::State& state) { run(state, false); }
 void BM_ComakDmBouncyEmgAssisted(benchmark::State& state) { run(state, true); }
+void BM_ComakDmBouncyActivationDynamics(benchmark::State& state) { run(state, false, true); }
 
 }  // namespace
 
 BENCHMARK(BM_ComakDmBouncy)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
 BENCHMARK(BM_ComakDmBouncyEmgAssisted)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
+BENCHMARK(BM_ComakDmBouncyActivationDynamics)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
 
 BENCHMARK_MAIN();

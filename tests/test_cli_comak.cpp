@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -79,6 +80,52 @@ TEST(CliComak, DmBouncyWithComakSettingsWritesComakFilesAndTheJointMechanics) {
   const RunResult again = runCliVector(dir, args);
   EXPECT_EQ(again.exitCode, 2) << again.output;
   EXPECT_NE(again.output.find("--overwrite"), std::string::npos);
+}
+
+TEST(CliComak, ActivationDynamicsWritesExcitationsAndActivationsSeparately) {
+  MYOKNEE_REQUIRE_DATA(kD + "reference-comak/inputs/comak_settings.xml");
+  const fs::path dir = tempDir("cli-comak-dynamics");
+  const fs::path out = dir / "out";
+  std::vector<std::string> args = baseArgs(out);
+  args.insert(args.end(), {"--end", "0.05", "--activation-dynamics", "--c1", "-0.6", "--c2", "-0.4", "--shape-factor", "-1.5"});
+  const RunResult r = runCliVector(dir, args);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("activation dynamics C1 -0.6, C2 -0.4, shape factor -1.5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("frame 6/6 t = 0.050 s: converged"), std::string::npos) << r.output;
+  const myoknee::io::Table u = myoknee::io::readSto((out / "walking_excitations.sto").string());
+  const myoknee::io::Table a = myoknee::io::readSto((out / "walking_activations.sto").string());
+  ASSERT_EQ(u.labels.size(), 44u);  // the muscles only; the reserves' controls are in the activations file
+  ASSERT_EQ(a.labels.size(), 44u + 16u);
+  ASSERT_EQ(u.rows(), 6);
+  // The activations are the filter (C1 −0.6, C2 −0.4: α = 0.24, β1 = −1, β2 = 0.24) and the shape
+  // (A = −1.5) over the excitations, from rest at the first frame.
+  const double alpha = 0.24, beta1 = -1.0, beta2 = 0.24, A = -1.5;
+  double worst = 0, differs = 0;
+  for (size_t j = 0; j < u.labels.size(); ++j) {
+    const Eigen::Index ca = a.requireColumn(u.labels[j]);
+    double n1 = u.data(0, static_cast<Eigen::Index>(j)), n2 = n1;
+    for (Eigen::Index f = 0; f < u.rows(); ++f) {
+      const double n = f == 0 ? n1 : alpha * u.data(f, static_cast<Eigen::Index>(j)) - beta1 * n1 - beta2 * n2;
+      if (f > 0) n2 = n1, n1 = n;
+      const double expected = std::expm1(A * n) / std::expm1(A);
+      worst = std::max(worst, std::abs(expected - a.data(f, ca)));
+      differs = std::max(differs, std::abs(a.data(f, ca) - u.data(f, static_cast<Eigen::Index>(j))));
+    }
+  }
+  std::printf("activations against the filter over the written excitations: worst %.3g (.sto precision); largest |a − u| %.3f\n", worst,
+              differs);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(differs, 0.01);
+  // A filter coefficient outside (−1, 1), or filter flags without the option: exit 2, nothing written.
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--activation-dynamics", "--c1", "1.2"},
+                                                std::vector<std::string>{"--c2", "-0.3"}}) {
+    std::vector<std::string> bad = baseArgs(dir / "bad");
+    bad.insert(bad.end(), extra.begin(), extra.end());
+    const RunResult b = runCliVector(dir, bad);
+    EXPECT_EQ(b.exitCode, 2) << b.output;
+    EXPECT_NE(b.output.find(extra.size() == 3 ? "-1 < C1, C2 < 1" : "need --activation-dynamics"), std::string::npos) << b.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
 }
 
 TEST(CliComak, AFrameThatCannotConvergeIsReportedAndTheExitCodeSaysSo) {

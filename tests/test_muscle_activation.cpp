@@ -69,6 +69,19 @@ TEST(Activation, ExponentialShapeAnchors) {
   EXPECT_NEAR(exponentialActivation(0.3, 1e-9), 0.3, 1e-12);
 }
 
+TEST(Activation, ExponentialShapeSlopeIsItsDerivative) {
+  // Against central differences of the shape itself (the slope COMAK linearises with).
+  double worst = 0;
+  for (double A : {-2.999, -1.0, -0.001, 0.0, 0.1, 1.5})
+    for (double u : {0.0, 0.05, 0.3, 0.7, 1.0}) {
+      const double h = 1e-6;
+      const double fd = (exponentialActivation(u + h, A) - exponentialActivation(u - h, A)) / (2 * h);
+      worst = std::max(worst, std::abs(exponentialActivationSlope(u, A) - fd));
+    }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_EQ(exponentialActivationSlope(0.4, 1e-9), 1.0);
+}
+
 TEST(Activation, PiecewiseShapeAnchorsAndC1Join) {
   for (double A : {0.01, 0.05, 0.12}) {
     const PiecewiseShape s = makePiecewiseShape(A);

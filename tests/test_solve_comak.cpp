@@ -6,6 +6,7 @@
 #include "myoknee/mechanics/equilibrium_residual.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/tissue/contact_stage.h"
@@ -306,6 +307,124 @@ TEST(Comak, EmgAssistedOnDmBouncyFollowsTheEmgAndMovesThePeaks) {
     MYOKNEE_FIGURE(name + "_second_peak_change_percent", 100 * (p2 / q2 - 1));
     EXPECT_NEAR(100 * (p1 / q1 - 1), achieved.at(name).first, 2.0) << name;
     EXPECT_NEAR(100 * (p2 / q2 - 1), achieved.at(name).second, 2.0) << name;
+  }
+}
+
+// Activation dynamics inside COMAK (the seed's excitation → activation): the unknowns are the
+// excitations u, the force comes from a = shape(α·u − β1·n(t−1) − β2·n(t−2)) (CEINMS's defaults
+// C1 = C2 = −0.5, A = −1), linearised per SQP iteration. Every frame converges at COMAK's tolerance;
+// the written activations are the filter run over the written excitations (the kernel of
+// muscle/activation.h, independently stepped here); they lag the excitations by the filter's
+// delay (DC group delay Σ p/(1 − p) = 2 samples for two poles at z = 0.5: 20 ms at 100 Hz).
+// With the option off every figure above is unchanged (the off path is the plain COMAK's).
+TEST(Comak, ActivationDynamicsOnDmBouncyConvergesAndActivationsLagExcitations) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/reference-comak/joint-mechanics/walking_ForceReporter_forces.sto");
+  const DmBouncy& d = *plainComak().first;
+  const solve::ComakResult& plain = plainComak().second;
+  solve::ComakSettings s = referenceSettings();
+  s.activationDynamics.enabled = true;
+  const solve::ComakResult r = solve::solveComak(*d.model, d.trial, s);
+  int iterations = 0;
+  double worstPrimary = 0, worstSecondary = 0;
+  for (const auto& f : r.frames) {
+    iterations += f.iterations;
+    worstPrimary = std::max(worstPrimary, f.maxPrimaryUdotError);
+    worstSecondary = std::max(worstSecondary, f.maxSecondaryUdotError);
+    if (!f.converged())
+      std::printf("  t %.2f %s after %d iterations: ü error primary %.3g secondary %.3g, last step %.3g\n", f.time, solve::toString(f.status),
+                  f.iterations, f.maxPrimaryUdotError, f.maxSecondaryUdotError, f.lastStep);
+  }
+  const double meanIterations = static_cast<double>(iterations) / static_cast<double>(r.frames.size());
+  std::printf("activation dynamics: %zu frames, %d unconverged, %.2f iterations a frame; worst ü error primary %.3g, secondary %.3g\n",
+              r.frames.size(), r.unconverged(), meanIterations, worstPrimary, worstSecondary);
+  MYOKNEE_FIGURE("unconverged", r.unconverged());
+  MYOKNEE_FIGURE("mean_iterations", meanIterations);
+  MYOKNEE_FIGURE("worst_primary_udot_error", worstPrimary);
+  MYOKNEE_FIGURE("worst_secondary_udot_error", worstSecondary);
+  EXPECT_EQ(r.unconverged(), 0);
+  EXPECT_LT(std::max(worstPrimary, worstSecondary), 1.0);
+  EXPECT_LT(meanIterations, 3.2);  // 2.89 achieved (plain: 3.94)
+  ASSERT_EQ(r.excitation.rows(), r.activation.rows());
+  ASSERT_EQ(r.excitation.cols(), static_cast<Eigen::Index>(r.muscles.size()));
+
+  // The activations are the filter and shape run over the excitations (the first frame at rest).
+  muscle::ActivationFilter filter = muscle::makeActivationFilter(-0.5, -0.5);
+  filter.clampExcitation = false;
+  double worstFilter = 0;
+  for (Eigen::Index j = 0; j < r.excitation.cols(); ++j) {
+    muscle::NeuralState st;
+    for (Eigen::Index f = 0; f < r.excitation.rows(); ++f) {
+      const double u = r.excitation(f, j);
+      double n = u;
+      if (f == 0) st = {u, u, u, u, 3};
+      else n = muscle::stepNeural(filter, st, u);
+      worstFilter = std::max(worstFilter, std::abs(muscle::exponentialActivation(n, -1) - r.activation(f, j)));
+    }
+  }
+  std::printf("activations against the filter stepped over the excitations: worst %.3g\n", worstFilter);
+  MYOKNEE_FIGURE("filter_worst_difference", worstFilter);
+  EXPECT_LT(worstFilter, 1e-12);
+
+  // The lag: the centroid delay, Σ t·w(t)/Σ w(t) of the neural activation n (w = n − min n) minus
+  // that of the excitation. For a muscle at rest at both ends of the trial it equals the filter's
+  // DC group delay, Σ p/(1 − p)·Δt = 20 ms for the two poles at z = 0.5 (a linear filter of unit DC
+  // gain delays a signal's centroid by exactly that); the activation a = shape(n) is delayed about
+  // as much. Muscles active at an end (bflh, semiten at the first frames) bias it and are listed.
+  std::vector<double> restDelays;
+  double worstDifference = 0;
+  for (const std::string name : {"vasmed_r", "vaslat_r", "vasint_r", "recfem_r", "bflh_r", "bfsh_r", "semimem_r", "semiten_r",
+                                 "gasmed_r", "gaslat_r", "soleus_r", "tibant_r"}) {
+    Eigen::Index j = -1;
+    for (size_t m = 0; m < r.muscles.size(); ++m)
+      if (d.model->muscles()[static_cast<size_t>(r.muscles[m])].name == name) j = static_cast<Eigen::Index>(m);
+    ASSERT_GE(j, 0) << name;
+    const Eigen::VectorXd u = r.excitation.col(j), a = r.activation.col(j);
+    const Eigen::Index nf = u.size();
+    Eigen::VectorXd n(nf);
+    muscle::NeuralState st;
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      if (f == 0) n[f] = u[f], st = {u[f], u[f], u[f], u[f], 3};
+      else n[f] = muscle::stepNeural(filter, st, u[f]);
+    }
+    worstDifference = std::max(worstDifference, (a - u).cwiseAbs().maxCoeff());
+    const auto centroid = [&](const Eigen::VectorXd& x) {
+      double sw = 0, stw = 0;
+      for (Eigen::Index f = 0; f < nf; ++f) sw += x[f] - x.minCoeff(), stw += d.trial.time[static_cast<size_t>(f)] * (x[f] - x.minCoeff());
+      return stw / sw;
+    };
+    const double delayN = 1e3 * (centroid(n) - centroid(u)), delayA = 1e3 * (centroid(a) - centroid(u));
+    const bool atRest = u.head(3).maxCoeff() < s.defaultLowerBound + 0.005 && u.tail(3).maxCoeff() < s.defaultLowerBound + 0.005;
+    std::printf("  %-10s excitation peak %.2f, activation peak %.2f; centroid delay of n %.1f ms, of a %.1f ms%s\n", name.c_str(), u.maxCoeff(),
+                a.maxCoeff(), delayN, delayA, atRest ? " (at rest at both ends)" : "");
+    if (atRest) restDelays.push_back(delayN);
+  }
+  double meanDelay = 0, worstDelay = 0;
+  for (double x : restDelays) meanDelay += x / static_cast<double>(restDelays.size()), worstDelay = std::max(worstDelay, std::abs(x - 20));
+  std::printf("  %zu main muscles at rest at both ends: mean centroid delay %.2f ms (worst |delay − 20 ms| %.2f); largest |a − u| %.2f\n",
+              restDelays.size(), meanDelay, worstDelay, worstDifference);
+  MYOKNEE_FIGURE("muscles_at_rest_at_both_ends", static_cast<double>(restDelays.size()));
+  MYOKNEE_FIGURE("mean_centroid_delay_ms", meanDelay);
+  MYOKNEE_FIGURE("worst_centroid_delay_error_ms", worstDelay);
+  MYOKNEE_FIGURE("largest_activation_minus_excitation", worstDifference);
+  EXPECT_EQ(restDelays.size(), 4u);  // the three vasti and rectus femoris
+  EXPECT_NEAR(meanDelay, 19.73, 0.2);
+  EXPECT_LT(worstDelay, 1.2);        // 1.08 achieved (rectus femoris, not quite at rest at the end)
+
+  // Contact-force peaks with activation dynamics, against plain COMAK and the reference.
+  const std::vector<PairComparison> on = compareContact(d, r), off = compareContact(d, plain);
+  for (size_t k = 0; k < on.size(); ++k) {
+    const double change = 100 * (on[k].peakOurs / off[k].peakOurs - 1);
+    std::printf("  %-15s peak %.0f N (plain %.0f N, %+.1f %%; reference %.0f N, %+.1f %%); R² against the reference %.3f\n", on[k].name.c_str(),
+                on[k].peakOurs, off[k].peakOurs, change, on[k].peakTheirs, 100 * on[k].peakError(), on[k].r2);
+    MYOKNEE_FIGURE(on[k].name + "_peak_N", on[k].peakOurs);
+    MYOKNEE_FIGURE(on[k].name + "_peak_change_percent", change);
+    MYOKNEE_FIGURE(on[k].name + "_peak_error_percent", 100 * on[k].peakError());
+    MYOKNEE_FIGURE(on[k].name + "_r2", on[k].r2);
+    // Achieved: lateral +5.1 %, medial +0.0 %, patellofemoral +3.4 % against plain COMAK; R² 0.81, 0.79, 0.987.
+    const double achieved = on[k].name == "tf_contact_Lat" ? 5.1 : on[k].name == "tf_contact_Med" ? 0.0 : 3.4;
+    EXPECT_NEAR(change, achieved, 1.0) << on[k].name;
+    EXPECT_GT(on[k].r2, on[k].name == "pf_contact" ? 0.98 : 0.75) << on[k].name;
   }
 }
 

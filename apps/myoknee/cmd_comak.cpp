@@ -32,6 +32,8 @@ struct ComakArgs {
   std::string emg, map, muscleForce, vtpFrame = "ground";
   std::vector<std::string> primary, secondary, framePoses;
   std::optional<double> start, end, step, lowpass, contactEnergyWeight, reserveWeight, udotTolerance, emgWeight;
+  std::optional<double> c1, c2, shapeFactor;
+  bool activationDynamics = false;
   std::optional<int> maxIterations;
   double delay = 0;
   bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false;
@@ -122,6 +124,14 @@ Resolved resolve(const ComakArgs& a) {
   if (a.noLineSearch) r.solver.lineSearch = false;
   if (!a.emg.empty()) r.solver.emgWeight = a.emgWeight.value_or(1.0);
   if (a.emg.empty() != a.map.empty()) throw InputError("--emg and --map go together");
+  solve::ComakActivationDynamics& ad = r.solver.activationDynamics;
+  ad.enabled = a.activationDynamics;
+  if (!ad.enabled && (a.c1 || a.c2 || a.shapeFactor)) throw InputError("--c1, --c2 and --shape-factor need --activation-dynamics");
+  if (a.c1) ad.c1 = *a.c1;
+  if (a.c2) ad.c2 = *a.c2;
+  if (a.shapeFactor) ad.shapeFactor = *a.shapeFactor;
+  if (ad.enabled && (!(ad.c1 > -1 && ad.c1 < 1) || !(ad.c2 > -1 && ad.c2 < 1)))
+    throw InputError(fmt::format("--c1 {} / --c2 {}: the activation filter needs -1 < C1, C2 < 1", ad.c1, ad.c2));
   for (const auto& [value, what] : {std::pair{&r.model, "--model (or model_file in --settings)"},
                                     {&r.coordinates, "--coordinates (or coordinates_file in --settings)"},
                                     {&r.out, "--out (or results_directory in --settings)"}})
@@ -158,6 +168,17 @@ io::Table actuatorTable(const model::Model& model, const solve::ComakResult& r, 
   for (int k : r.reserves) labels.push_back("/forceset/" + model.actuators()[static_cast<size_t>(k)].name);
   io::Table t = makeTable(forces ? "COMAK Actuator Forces" : "COMAK Actuator Activations", labels, r.time);
   t.data = forces ? r.force : r.activation;
+  return t;
+}
+
+/// The muscles' excitations (activation dynamics on): the unknowns, before the filter and shape.
+io::Table excitationTable(const model::Model& model, const solve::ComakResult& r) {
+  std::vector<std::string> labels;
+  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name);
+  io::Table t = makeTable("COMAK Muscle Excitations", labels, r.time);
+  t.data = r.excitation;
+  t.comments = {"excitations u; the activations file holds a = shape(alpha*u - beta1*n(t-1) - beta2*n(t-2)) "
+                "(Lloyd-Besier filter one step a frame, exponential shape)"};
   return t;
 }
 
@@ -215,6 +236,11 @@ int runComak(const ComakArgs& a) {
     files.push_back((dir / (r.prefix + "_frame_poses.sto")).string());
     outputs.add(files.back());
   }
+  const bool dynamics = r.solver.activationDynamics.enabled;
+  if (dynamics) {
+    files.push_back((dir / (r.prefix + "_excitations.sto")).string());
+    outputs.add(files.back());
+  }
   std::optional<mechanics::PressureMapSeries> maps;
   if (a.vtp) {
     if (model->contacts().empty()) throw InputError(inputMessage(r.model, "ForceSet", "--vtp: the model has no active contact force"));
@@ -237,9 +263,12 @@ int runComak(const ComakArgs& a) {
   ts.electromechanicalDelay = a.delay;
   const mechanics::Trial trial = mechanics::prepareTrial(*model, q, loads.get(), emg ? &*emg : nullptr, ts);
   for (const auto& w : trial.warnings) spdlog::warn("{}", w);
-  spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s, {} frames; muscle force {}", emg ? " (EMG-assisted)" : "", model->name(),
+  spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s, {} frames; muscle force {}{}", emg ? " (EMG-assisted)" : "", model->name(),
                trial.time.front(), trial.time.back(), trial.frames(),
-               r.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax");
+               r.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax",
+               dynamics ? fmt::format("; activation dynamics C1 {}, C2 {}, shape factor {}", r.solver.activationDynamics.c1,
+                                      r.solver.activationDynamics.c2, r.solver.activationDynamics.shapeFactor)
+                        : std::string());
 
   const solve::ComakResult res = solve::solveComak(*model, trial, r.solver, [](const solve::ComakFrameReport& f, int i, int n) {
     const auto log = f.converged() ? spdlog::level::info : spdlog::level::warn;
@@ -258,6 +287,7 @@ int runComak(const ComakArgs& a) {
   std::vector<io::Table> outs{convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), valuesTable(*model, res),
                               statesTable(*model, res), jm.contact, jm.ligaments};
   if (!js.framePoses.empty()) outs.push_back(jm.framePoses);
+  if (dynamics) outs.push_back(excitationTable(*model, res));
   const std::string how = fmt::format("myoknee comak: model {}, coordinates {}, external loads {}, {}; {} of {} frames not converged",
                                       r.model, r.coordinates, r.externalLoads.empty() ? "none" : r.externalLoads,
                                       a.settings.empty() ? "settings from flags" : "settings " + a.settings, res.unconverged(),
@@ -304,6 +334,12 @@ Command addComak(CLI::App& app) {
   cmd->add_option("--map", a->map, "EMG channel → muscle map .csv (emg_channel,muscle)")->check(CLI::ExistingFile);
   cmd->add_option("--emg-weight", a->emgWeight, "β, weight of (a − e_EMG)² (default 1 with --emg)");
   cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s; default 0)")->check(nonNegativeNumber());
+  cmd->add_flag("--activation-dynamics", a->activationDynamics,
+                "Optimise excitations; activations follow by the Lloyd–Besier filter (one step a frame) and the exponential "
+                "shape; also writes <prefix>_excitations.sto");
+  cmd->add_option("--c1", a->c1, "Activation filter C1 (default -0.5; -1 < C1 < 1)");
+  cmd->add_option("--c2", a->c2, "Activation filter C2 (default -0.5; -1 < C2 < 1)");
+  cmd->add_option("--shape-factor", a->shapeFactor, "Exponential activation shape A (default -1; 0: linear)");
   cmd->add_option("--max-iterations", a->maxIterations, "Iterations per frame (default 25)");
   cmd->add_option("--udot-tolerance", a->udotTolerance, "Converged when every ü error is below this (rad/s² or m/s²; default 1)");
   cmd->add_option("--frame-pose", a->framePoses,

@@ -49,6 +49,11 @@ double exponentialActivation(double u, double A) {
   return std::expm1(A * u) / std::expm1(A);
 }
 
+double exponentialActivationSlope(double u, double A) {
+  if (std::abs(A) < 1e-6) return 1.0;
+  return A * std::exp(A * u) / std::expm1(A);
+}
+
 PiecewiseShape makePiecewiseShape(double A) {
   const double cos45 = std::sqrt(0.5);
   if (!(A > 0) || !(A < 0.3085 / cos45))

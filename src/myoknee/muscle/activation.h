@@ -45,6 +45,9 @@ double stepNeural(const ActivationFilter& f, NeuralState& state, double e);
 /// (CEINMS calibrates A in (−3, 0); any A is accepted here). For |A| < 1e-6 the linear limit a = u.
 double exponentialActivation(double u, double shapeFactor);
 
+/// da/du of the exponential shape: A·e^{A·u}/(e^{A} − 1); 1 for |A| < 1e-6 (the linear limit).
+double exponentialActivationSlope(double u, double shapeFactor);
+
 /// Piecewise shape (Manal & Buchanan 2003), precomputed from A ∈ (0, 0.12]:
 ///   X0 = 0.3085 − A·cos45°, Y0 = 0.3085 + A·cos45°, linear part a = m·u + c for u ≥ X0 with
 ///   m = (1 − Y0)/(1 − X0), c = Y0 − m·X0; log part a = p·ln(b·u + 1) for u < X0 with

@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/path.h"
 
 #include <Eigen/Eigenvalues>
@@ -135,6 +136,8 @@ Problem buildProblem(const model::Model& model, const mechanics::Trial& trial, c
     p.reserves.push_back(static_cast<int>(a));
     p.reserveRow.push_back(static_cast<int>(it - p.rows.begin()));
   }
+  if (s.activationDynamics.enabled)
+    (void)muscle::makeActivationFilter(s.activationDynamics.c1, s.activationDynamics.c2, "COMAK activation dynamics");
   if (s.emgWeight > 0 && trial.emg.size() == 0)
     throw InputError(inputMessage("COMAK settings", "EMG weight", "EMG in the trial (an excitation table) when the EMG weight is > 0"));
   return p;
@@ -165,6 +168,13 @@ class FrameSolver {
     z_ = zTrial_ = step_ = Eigen::VectorXd::Zero(n);
     xBase_ = xEval_ = Eigen::VectorXd::Zero(p.ns());
     lower_ = upper_ = weight_ = desired_ = emg_ = Eigen::VectorXd::Zero(p.nm());
+    dynamics_ = s.activationDynamics.enabled;
+    if (dynamics_) {
+      filter_ = muscle::makeActivationFilter(s.activationDynamics.c1, s.activationDynamics.c2, "COMAK activation dynamics");
+      filter_.clampExcitation = false;  // the bounds hold u; a clamp would break the linearity in u
+      neural_.assign(static_cast<size_t>(p.nm()), muscle::NeuralState{});
+    }
+    history_ = activation_ = Eigen::VectorXd::Zero(p.nm());
     if (s.muscleForce == ComakMuscleForce::RigidTendon) {
       loads_.activation = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
       loads_.passiveMuscleForce = s.passiveMuscleForce;
@@ -191,9 +201,19 @@ class FrameSolver {
   /// Per optimised muscle at the last evaluation: force per unit activation and passive force [N].
   const Eigen::VectorXd& perActivation() const { return perActivation_; }
   const Eigen::VectorXd& passive() const { return passive_; }
+  /// Per optimised muscle: the activation of the last frame's solution (its excitation through the
+  /// activation dynamics, or the unknown itself without them).
+  const Eigen::VectorXd& activation() const { return activation_; }
 
  private:
   void setFrameCost(const mechanics::Trial& trial, int f);
+  /// Activation of optimised muscle j for excitation u at this frame, and da/du (dynamics only).
+  double activationOf(int j, double u) const {
+    return muscle::exponentialActivation(gain_ * u + history_[j], s_.activationDynamics.shapeFactor);
+  }
+  double activationSlope(int j, double u) const {
+    return gain_ * muscle::exponentialActivationSlope(gain_ * u + history_[j], s_.activationDynamics.shapeFactor);
+  }
   void evaluate(model::Data& data, const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::VectorXd& R, double& energy,
                 ComakFrameReport& rep);
   void calcMuscleColumns(model::Data& data);
@@ -218,6 +238,13 @@ class FrameSolver {
   Eigen::VectorXd r_, R_, rTrial_, RTrial_, udot_, armAll_, perActivation_, passive_, z_, zTrial_, step_, xBase_, xEval_;
   Eigen::VectorXd lower_, upper_, weight_, desired_, emg_;
   Eigen::MatrixXd J_, Am_, Mff_, hessQ_;
+  // Activation dynamics: the filter, each muscle's state (previous frames' n and u), this frame's
+  // history term h and gain (α, or 1 at the first frame: the filter at rest).
+  bool dynamics_ = false;
+  muscle::ActivationFilter filter_;
+  std::vector<muscle::NeuralState> neural_;
+  Eigen::VectorXd history_, activation_;
+  double gain_ = 1;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
   SimTK::Matrix M_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
@@ -266,10 +293,11 @@ void FrameSolver::evaluate(model::Data& data, const Eigen::VectorXd& z, Eigen::V
   }
   for (int j = 0; j < p_.nm(); ++j) {
     const int mj = p_.muscles[static_cast<size_t>(j)];
+    const double a = dynamics_ ? activationOf(j, z[j]) : z[j];
     if (s_.muscleForce == ComakMuscleForce::MaxIsometric)
-      loads_.tension[mj] = z[j] * model_.muscles()[static_cast<size_t>(mj)].parameters.maxIsometricForce;
+      loads_.tension[mj] = a * model_.muscles()[static_cast<size_t>(mj)].parameters.maxIsometricForce;
     else
-      loads_.activation[mj] = z[j];
+      loads_.activation[mj] = a;
   }
   mechanics::calcEquilibriumResidual(model_, data, loads_, options_, ws_, r, true);
   R = r;
@@ -332,13 +360,20 @@ void FrameSolver::buildQP(const Eigen::VectorXd& act) {
     qp_p_.g[nm + nr + i] = -s_.contactEnergyWeight * ws_.contactGeneralizedForce[u];
   }
   // Constraints: A_m a + O c + J Δq = A_m a_k − r_k.
-  qp_p_.A.leftCols(nm) = Am_;
+  // With activation dynamics the unknowns are u: A_u = A_m·diag(da/du) at u_k, and
+  // R ≈ r_k + A_u (u − u_k) + O c + J Δq.
+  if (dynamics_) {
+    for (int j = 0; j < nm; ++j) qp_p_.A.col(j) = Am_.col(j) * activationSlope(j, act[j]);
+  } else {
+    qp_p_.A.leftCols(nm) = Am_;
+  }
   qp_p_.A.middleCols(nm, nr).setZero();
   for (int k = 0; k < nr; ++k)
     qp_p_.A(p_.reserveRow[static_cast<size_t>(k)], nm + k) =
         model_.actuators()[static_cast<size_t>(p_.reserves[static_cast<size_t>(k)])].optimalForce;
   qp_p_.A.rightCols(ns) = J_;
-  qp_p_.b.noalias() = Am_ * act.head(nm);
+  if (dynamics_) qp_p_.b.noalias() = qp_p_.A.leftCols(nm) * act.head(nm);
+  else qp_p_.b.noalias() = Am_ * act.head(nm);
   qp_p_.b -= r_;
   // Bounds: activations, reserve controls (COMAK's ±1000 within the actuator's own), Δq in the
   // trust region and the coordinate range.
@@ -409,6 +444,11 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
   setFrameCost(trial, f);
   const int nm = p_.nm(), nr = p_.nr(), ns = p_.ns(), off = nm + nr;
   for (int j = 0; j < nm; ++j) act[j] = std::clamp(act[j], lower_[j], upper_[j]);
+  // This frame's filter step: n = gain·u + h (the first frame: at rest, n = u).
+  if (dynamics_) {
+    gain_ = f == 0 ? 1.0 : filter_.alpha;
+    for (int j = 0; j < nm; ++j) history_[j] = f == 0 ? 0.0 : muscle::neuralActivation(filter_, neural_[static_cast<size_t>(j)], 0.0);
+  }
 
   // The iterate: z = (a, c, 0) about xBase = x.
   xBase_ = x;
@@ -482,6 +522,18 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
   rep.objective = cost(z_) + s_.contactEnergyWeight * energy;
   x = xBase_;
   act = z_.head(off);
+  // The solution's activations; with dynamics, its neural activations become the history.
+  for (int j = 0; j < nm; ++j) {
+    if (!dynamics_) {
+      activation_[j] = act[j];
+      continue;
+    }
+    const double n = gain_ * act[j] + history_[j];
+    activation_[j] = muscle::exponentialActivation(n, s_.activationDynamics.shapeFactor);
+    muscle::NeuralState& st = neural_[static_cast<size_t>(j)];
+    if (f == 0) st = {n, n, act[j], act[j], 3};
+    else muscle::pushNeural(st, n, act[j]);
+  }
   return rep;
 }
 
@@ -503,6 +555,7 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
   const int nf = trial.frames(), nm = p.nm(), nr = p.nr(), ns = p.ns();
   out.activation = Eigen::MatrixXd::Zero(nf, nm + nr);
   out.force = Eigen::MatrixXd::Zero(nf, nm + nr);
+  if (settings.activationDynamics.enabled) out.excitation = Eigen::MatrixXd::Zero(nf, nm);
   out.frames.resize(static_cast<size_t>(nf));
 
   model::Data data(model);
@@ -550,8 +603,10 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
       out.qdot(f, c) = (x[i] - xPrevious[i]) / dt;
     }
     for (int j = 0; j < nm; ++j) {
-      out.activation(f, j) = act[j];
-      out.force(f, j) = act[j] * solver.perActivation()[j] + solver.passive()[j];
+      const double a = solver.activation()[j];
+      out.activation(f, j) = a;
+      out.force(f, j) = a * solver.perActivation()[j] + solver.passive()[j];
+      if (out.excitation.size() > 0) out.excitation(f, j) = act[j];
     }
     for (int k = 0; k < nr; ++k) {
       out.activation(f, nm + k) = act[nm + k];

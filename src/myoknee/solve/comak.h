@@ -39,6 +39,16 @@
 // udotTolerance on every row and the last step moved no secondary coordinate by more than
 // stepTolerance. Every frame is reported (status, iterations, worst errors); nothing unconverged
 // is passed off as converged.
+//
+// With activation dynamics (ComakActivationDynamics::enabled) the muscle unknowns are excitations
+// u, and the activation that produces force at the frame is CEINMS's (muscle/activation.h): the
+// Lloyd–Besier filter stepped once from the previous frames' neural activations,
+// n = α·u + h, h = −β1·n(t−1) − β2·n(t−2), then the exponential shape a = (e^{A·n} − 1)/(e^{A} − 1).
+// n is linear in u; the shape is linearised at each SQP iterate, so the muscle columns of the QP
+// become r_m·F_m·da/du. The cost, the bounds, the desired values and the EMG tracking then apply to
+// u (the seed's Eq. 2c is on excitations). The first frame starts the filter at rest (n = u, as
+// the EMG-assisted solution does); each frame's solution becomes the next frame's history. The
+// filter is per sample, so C1 and C2 are tied to the frame interval (0.01 s on dm-bouncy).
 #pragma once
 
 #include "myoknee/mechanics/equilibrium_residual.h"
@@ -70,6 +80,13 @@ struct ComakSecondaryCoordinate {
   double maxChange = 0.05;  ///< trust region of Δq per iteration [rad or m] (COMAK's max_change)
 };
 
+/// Activation dynamics between the excitations (the unknowns) and the activations (the force).
+struct ComakActivationDynamics {
+  bool enabled = false;
+  double c1 = -0.5, c2 = -0.5;  ///< filter coefficients, −1 < C1, C2 < 1 (CEINMS's initial guess)
+  double shapeFactor = -1;      ///< A of the exponential shape (CEINMS range (−3, 0)); 0: a = n
+};
+
 struct ComakSettings {
   std::vector<std::string> primary;                  ///< names; empty: hip_flex/add/rot_r, knee_flex_r, ankle_flex_r
   std::vector<ComakSecondaryCoordinate> secondary;   ///< empty: the knee_r / pf_r coordinates but knee_flex_r, COMAK's max_change
@@ -88,7 +105,8 @@ struct ComakSettings {
   double stepTolerance = 1e-4;     ///< [rad or m] largest secondary change of the last step at convergence
   bool lineSearch = true;          ///< false: full steps, as COMAK takes them
   int maxBacktracks = 10;
-  double initialActivation = 0.02;  ///< first frame's start (COMAK)
+  double initialActivation = 0.02;  ///< first frame's start (COMAK); an excitation with activation dynamics
+  ComakActivationDynamics activationDynamics;
   /// Settle the secondary coordinates at the first frame (static equilibrium with muscle forces
   /// settleActivation·Fmax, no external loads, speeds zero), as COMAK's settle simulation.
   bool settle = true;
@@ -135,6 +153,7 @@ struct ComakResult {
   Eigen::MatrixXd q, qdot;     ///< frames × model coordinates: the trial's, secondary replaced by the solution
   Eigen::MatrixXd activation;  ///< frames × (muscles, reserves): a, then c
   Eigen::MatrixXd force;       ///< frames × (muscles, reserves): tension [N], o·c [N·m or N]
+  Eigen::MatrixXd excitation;  ///< frames × muscles: u, with activation dynamics (else empty)
   std::vector<ComakFrameReport> frames;
   mechanics::EquilibriumReport settle;  ///< the settle at the first frame (when asked)
   std::vector<std::string> warnings;
@@ -147,7 +166,8 @@ using ComakProgress = std::function<void(const ComakFrameReport&, int frame, int
 /// Runs COMAK over every frame of `trial` (its q, q̇, q̈; inverse dynamics and paths are not needed).
 /// Throws InputError for unknown or misclassified coordinates (a secondary or primary coordinate that
 /// is locked, coupler-dependent or listed twice), a muscle parameter naming no muscle, a model
-/// without the default secondary coordinates when none are given, or EMG weight without EMG.
+/// without the default secondary coordinates when none are given, EMG weight without EMG, or
+/// activation filter coefficients outside (−1, 1).
 ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial, const ComakSettings& settings,
                        const ComakProgress& progress = {});
 
