@@ -49,13 +49,15 @@ find_package(nlohmann_json REQUIRED CONFIG)
 find_package(embree 3 REQUIRED CONFIG)
 # oneTBB (libtbb-dev): the study runs trials × variants in parallel (study/study_runner.cpp).
 find_package(TBB REQUIRED CONFIG)
+# zlib (zlib1g-dev): the compressed .vtp pressure maps (io/contact_vtp.cpp; the tests inflate them).
+find_package(ZLIB REQUIRED)
 
 # The library: one concept per file under src/myoknee/<area>/.
 file(GLOB_RECURSE MYOKNEE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee/*.cpp)
 add_library(myoknee ${MYOKNEE_SOURCES})
 target_include_directories(myoknee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(myoknee PUBLIC SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen
-                      PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog PkgConfig::IPOPT embree TBB::tbb)
+                      PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog PkgConfig::IPOPT embree TBB::tbb ZLIB::ZLIB)
 target_compile_options(myoknee PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # Simbody's headers use std::iterator, deprecated in C++17.
 target_compile_options(myoknee PUBLIC -Wno-deprecated-declarations)
@@ -73,7 +75,7 @@ if(MYOKNEE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE MYOKNEE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(myoknee_tests ${MYOKNEE_TEST_SOURCES})
-  target_link_libraries(myoknee_tests PRIVATE myoknee GTest::gtest GTest::gtest_main pugixml::pugixml fmt::fmt)
+  target_link_libraries(myoknee_tests PRIVATE myoknee GTest::gtest GTest::gtest_main pugixml::pugixml fmt::fmt ZLIB::ZLIB)
   target_compile_definitions(myoknee_tests PRIVATE
     MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     MYOKNEE_FIGURES_DIR="${CMAKE_CURRENT_BINARY_DIR}/figures"

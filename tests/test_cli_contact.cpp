@@ -69,7 +69,12 @@ TEST(CliContact, P1Lenhart2015AtBouncyIKWritesForcesLigamentsAndMaps) {
   const std::string pvd = readText(out / "p1_contact.pvd");
   EXPECT_EQ(std::count(pvd.begin(), pvd.end(), '\n') - 5, 4 * n) << pvd.substr(0, 400);
   double worstPoint = 0, worstPose = 0, worstPressure = 0;
-  std::uintmax_t bytes = 0;
+  // The same maps raw (--vtp-uncompressed): the same arrays, and the size without compression.
+  const fs::path outRaw = dir / "out-raw";
+  const RunResult raw = runCli(dir, {"contact", "--model", model, "--coordinates", q, "--out", outRaw.string(), "--vtp", "--prefix", "p1",
+                                     "--vtp-uncompressed"});
+  ASSERT_EQ(raw.exitCode, 0) << raw.output;
+  std::uintmax_t bytes = 0, rawBytes = 0;
   for (Eigen::Index f = 0; f < n; ++f) {
     d.q = qs.row(f).transpose();
     mechanics::calcPositionKinematics(*m, d);
@@ -82,6 +87,12 @@ TEST(CliContact, P1Lenhart2015AtBouncyIKWritesForcesLigamentsAndMaps) {
       EXPECT_NE(pvd.find("file=\"vtp/" + file.filename().string() + "\""), std::string::npos) << file;
       bytes += fs::file_size(file);
       const test::VtpArrays a = test::decodeVtp(readText(file));
+      EXPECT_TRUE(a.compressed) << file;  // vtkZLibDataCompressor by default
+      const fs::path rawFile = outRaw / "vtp" / file.filename();
+      rawBytes += fs::file_size(rawFile);
+      const test::VtpArrays b = test::decodeVtp(readText(rawFile));
+      EXPECT_FALSE(b.compressed) << rawFile;
+      EXPECT_EQ(a.arrays, b.arrays) << file;
       ASSERT_EQ(a.numberOfPoints, static_cast<long>(cm.mesh.vertices.size())) << file;
       ASSERT_EQ(a.numberOfPolys, cm.mesh.numTriangles()) << file;
       const SimTK::Transform X_GM = mechanics::getBodyTransform(*m, d, cm.body) * cm.X_BM;
@@ -100,9 +111,12 @@ TEST(CliContact, P1Lenhart2015AtBouncyIKWritesForcesLigamentsAndMaps) {
       }
     }
   }
-  std::printf("P1 contact maps: %ju bytes for %d frames × 4 meshes; points within %.2g m of the library's pose; "
-              "frame poses within %.2g (m, rad); pressures within %.2g relative\n", bytes, static_cast<int>(n), worstPoint, worstPose, worstPressure);
+  std::printf("P1 contact maps: %ju bytes compressed (%ju raw) for %d frames × 4 meshes; points within %.2g m of the library's pose; "
+              "frame poses within %.2g (m, rad); pressures within %.2g relative\n", bytes, rawBytes, static_cast<int>(n), worstPoint, worstPose,
+              worstPressure);
   MYOKNEE_FIGURE("map_bytes_per_frame", static_cast<double>(bytes) / static_cast<double>(n));
+  MYOKNEE_FIGURE("raw_map_bytes_per_frame", static_cast<double>(rawBytes) / static_cast<double>(n));
+  EXPECT_LT(static_cast<double>(bytes), 0.5 * static_cast<double>(rawBytes));  // 0.43 achieved
   MYOKNEE_FIGURE("worst_point_m", worstPoint);
   MYOKNEE_FIGURE("worst_pressure_relative", worstPressure);
   EXPECT_LT(worstPoint, 1e-7);  // Float32 points, ~1 m from the origin (3.0e-8 achieved)

@@ -1,6 +1,7 @@
-// Pressure maps: the binary .vtp decodes (tests/vtp_reader.h, independent of the writer) to the
-// same points, triangles and CellData; a wrong-sized array is refused before anything is
-// written; the .pvd lists the series with its parts.
+// Pressure maps: the binary .vtp, compressed (vtkZLibDataCompressor, the default) or raw, decodes
+// (tests/vtp_reader.h, independent of the writer: zlib's uncompress) to the same points, triangles
+// and CellData; a wrong-sized array is refused before anything is written; the .pvd lists the
+// series with its parts.
 #include "myoknee/io/contact_vtp.h"
 
 #include "cli_runner.h"
@@ -8,6 +9,8 @@
 #include "vtp_reader.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 using namespace myoknee;
 
@@ -41,6 +44,45 @@ TEST(ContactVtp, BinaryArraysDecodeToTheMeshAndCellData) {
   EXPECT_EQ(b.numberOfPolys, 1);
   EXPECT_EQ(b.arrays.at("offsets"), (std::vector<double>{3}));
   EXPECT_EQ(b.arrays.count("pressure"), 0u);
+}
+
+// A mesh large enough for several compression blocks (32768 bytes each, the last one partial):
+// the compressed and the raw file decode to identical arrays, equal to the input in Float32.
+TEST(ContactVtp, CompressedAndRawDecodeToTheSameArrays) {
+  const auto dir = test::tempDir("contact-vtp-zlib");
+  const int n = 120;  // (n + 1)² vertices, 2n² triangles: the points take 175,692 bytes (6 blocks)
+  std::vector<Eigen::Vector3d> v;
+  std::vector<std::array<int, 3>> t;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) v.emplace_back(0.001 * i, 0.001 * j, 1e-4 * std::sin(0.1 * i) * std::cos(0.07 * j));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = i * (n + 1) + j;
+      t.push_back({a, a + 1, a + n + 1});
+      t.push_back({a + 1, a + n + 2, a + n + 1});
+    }
+  std::vector<double> pressure(t.size()), depth(t.size(), 0.0);
+  for (size_t k = 0; k < t.size(); ++k) pressure[k] = k % 7 == 0 ? 0.0 : 1e6 * std::exp(-1e-4 * static_cast<double>(k));
+  const std::string zPath = (dir / "z.vtp").string(), rPath = (dir / "r.vtp").string();
+  io::writeContactVtp(zPath, v, t, {{"pressure", &pressure}, {"proximity", &depth}});
+  io::writeContactVtp(rPath, v, t, {{"pressure", &pressure}, {"proximity", &depth}}, io::VtpCompression::None);
+  const std::string zText = test::readText(zPath), rText = test::readText(rPath);
+  const test::VtpArrays z = test::decodeVtp(zText), r = test::decodeVtp(rText);
+  EXPECT_TRUE(z.compressed);
+  EXPECT_FALSE(r.compressed);
+  EXPECT_NE(z.head.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+  EXPECT_EQ(r.head.find("compressor"), std::string::npos);
+  ASSERT_EQ(z.arrays.size(), 5u);
+  for (const auto& [name, values] : r.arrays) EXPECT_EQ(z.arrays.at(name), values) << name;
+  ASSERT_EQ(z.arrays.at("Points").size(), 3 * v.size());
+  for (size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(z.arrays.at("Points")[3 * i + k], static_cast<float>(v[i][k]));
+  for (size_t k = 0; k < t.size(); ++k) ASSERT_EQ(z.arrays.at("pressure")[k], static_cast<float>(pressure[k]));
+  EXPECT_EQ(z.rawBytes, r.rawBytes);
+  std::printf("appended arrays: %llu bytes raw, %llu compressed (files %zu and %zu bytes)\n",
+              static_cast<unsigned long long>(r.compressedBytes), static_cast<unsigned long long>(z.compressedBytes), rText.size(),
+              zText.size());
+  EXPECT_LT(zText.size(), rText.size() / 2);
 }
 
 TEST(ContactVtp, RefusesAnArrayOfTheWrongSize) {

@@ -36,7 +36,7 @@ struct ComakArgs {
   bool activationDynamics = false;
   std::optional<int> maxIterations;
   double delay = 0;
-  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false;
+  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false, vtpUncompressed = false;
 };
 
 /// The settings file's values, then the flags over them.
@@ -244,7 +244,8 @@ int runComak(const ComakArgs& a) {
   std::optional<mechanics::PressureMapSeries> maps;
   if (a.vtp) {
     if (model->contacts().empty()) throw InputError(inputMessage(r.model, "ForceSet", "--vtp: the model has no active contact force"));
-    maps.emplace(*model, r.out, r.prefix, frameTable.require(a.vtpFrame, "--vtp-frame"));
+    maps.emplace(*model, r.out, r.prefix, frameTable.require(a.vtpFrame, "--vtp-frame"),
+                 a.vtpUncompressed ? io::VtpCompression::None : io::VtpCompression::ZLib);
     maps->stageInto(outputs);
   }
   const io::Table q = io::readSto(r.coordinates);
@@ -349,6 +350,7 @@ Command addComak(CLI::App& app) {
                 "Also write pressure maps at the solution: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh "
                 "posed in --vtp-frame) and <prefix>_contact.pvd");
   cmd->add_option("--vtp-frame", a->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
+  cmd->add_flag("--vtp-uncompressed", a->vtpUncompressed, "Write the maps' arrays raw (default: zlib, vtkZLibDataCompressor)");
   cmd->add_flag("--no-settle", a->noSettle, "Do not settle the secondary coordinates at the first frame");
   cmd->add_flag("--no-line-search", a->noLineSearch, "Full steps, as COMAK takes them (no globalisation)");
   cmd->add_flag("--overwrite", a->overwrite, "Replace existing output files");

@@ -30,7 +30,7 @@ struct ContactArgs {
   std::vector<std::string> framePoses;
   std::string vtpFrame = "ground";
   double lowpass = -1;
-  bool overwrite = false, vtp = false, quasiStatic = false;
+  bool overwrite = false, vtp = false, quasiStatic = false, vtpUncompressed = false;
 };
 
 int runContact(const ContactArgs& a) {
@@ -77,7 +77,8 @@ int runContact(const ContactArgs& a) {
   if (!js.framePoses.empty()) outputs.push_back(poseFile);
   std::optional<mechanics::PressureMapSeries> maps;
   if (a.vtp) {
-    maps.emplace(*model, a.out, prefix, frameTable.require(a.vtpFrame, "--vtp-frame"));
+    maps.emplace(*model, a.out, prefix, frameTable.require(a.vtpFrame, "--vtp-frame"),
+                 a.vtpUncompressed ? io::VtpCompression::None : io::VtpCompression::ZLib);
     for (auto& p : maps->paths(static_cast<int>(nf))) outputs.push_back(std::move(p));
   }
   io::OutputSet outputSet(a.overwrite);
@@ -137,6 +138,7 @@ Command addContact(CLI::App& app) {
                 "Also write pressure maps: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh posed in --vtp-frame) "
                 "and <prefix>_contact.pvd");
   cmd->add_option("--vtp-frame", args->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
+  cmd->add_flag("--vtp-uncompressed", args->vtpUncompressed, "Write the maps' arrays raw (default: zlib, vtkZLibDataCompressor)");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args] { return runContact(*args); };
   return c;

@@ -21,8 +21,9 @@ Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
 
 }  // namespace
 
-PressureMapSeries::PressureMapSeries(const model::Model& model, std::string dir, std::string prefix, model::Frame outputFrame)
-    : model_(model), dir_(std::move(dir)), prefix_(std::move(prefix)), outputFrame_(outputFrame) {
+PressureMapSeries::PressureMapSeries(const model::Model& model, std::string dir, std::string prefix, model::Frame outputFrame,
+                                     io::VtpCompression compression)
+    : model_(model), dir_(std::move(dir)), prefix_(std::move(prefix)), outputFrame_(outputFrame), writer_(compression) {
   const auto& meshes = model.contactMeshes();
   std::vector<int> usedBy(meshes.size(), 0);
   for (const auto& c : model.contacts()) {

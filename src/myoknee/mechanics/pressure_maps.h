@@ -16,8 +16,10 @@ namespace myoknee::mechanics {
 
 class PressureMapSeries {
  public:
-  /// Files go to `dir`/vtp/<prefix>_contact_<mesh>_<frame>.vtp and `dir`/<prefix>_contact.pvd.
-  PressureMapSeries(const model::Model& model, std::string dir, std::string prefix, model::Frame outputFrame);
+  /// Files go to `dir`/vtp/<prefix>_contact_<mesh>_<frame>.vtp (zlib-compressed by default) and
+  /// `dir`/<prefix>_contact.pvd.
+  PressureMapSeries(const model::Model& model, std::string dir, std::string prefix, model::Frame outputFrame,
+                    io::VtpCompression compression = io::VtpCompression::ZLib);
 
   /// Every path write() and finish() will write for `frames` frames (to check before writing).
   std::vector<std::string> paths(int frames) const;
