@@ -533,6 +533,21 @@ const std::vector<Case>& cases() {
                      "-1", "--out", (d / "comak").string()},
                     {"myoknee comak: error: --delay: expected a number >= 0, got '-1'"}};
        }},
+      {"comak_joint_mechanics_settings_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D("dm-bouncy/reference-comak/inputs/joint_mechanics_settings.xml"));
+         const auto x = put(d, "jm.xml", t.substr(0, t.size() / 2));
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--joint-mechanics-settings", x, "--out", (d / "comak").string()},
+                    {"myoknee comak: error: " + x + ": line ", "not well-formed XML"}};
+       }},
+      {"comak_joint_mechanics_settings_output_list",
+       [](const fs::path& d) {
+         std::string t = readText(D("dm-bouncy/reference-comak/inputs/joint_mechanics_settings.xml"));
+         t.replace(t.find("<contact_outputs>all<"), 21, "<contact_outputs>total_contact_force<");
+         const auto x = put(d, "jm.xml", t);
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--joint-mechanics-settings", x, "--out", (d / "comak").string()},
+                    {"myoknee comak: error: " + x + ": ", "contact_outputs (line ", "'all' or 'none'"}};
+       }},
       {"emg_assisted_gamma_in_hybrid_mode",
        [](const fs::path& d) {
          return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", D(kDmMap), "--mode",

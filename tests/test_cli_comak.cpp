@@ -128,6 +128,64 @@ TEST(CliComak, ActivationDynamicsWritesExcitationsAndActivationsSeparately) {
   }
 }
 
+// JAM's JointMechanicsTool settings drive the joint-mechanics outputs: the seed authors' file with
+// its lists edited to two ligaments and one contact pair, and its maps switched on.
+TEST(CliComak, JointMechanicsSettingsSelectTheTablesAndTheMaps) {
+  MYOKNEE_REQUIRE_DATA(kD + "reference-comak/inputs/joint_mechanics_settings.xml");
+  const fs::path dir = tempDir("cli-comak-jm");
+  std::string text = readText(dataPath(kD + "reference-comak/inputs/joint_mechanics_settings.xml"));
+  const auto set = [&](const std::string& element, const std::string& value) {
+    const size_t at = text.find("<" + element + ">"), end = text.find("</" + element + ">");
+    ASSERT_NE(at, std::string::npos) << element;
+    text.replace(at + element.size() + 2, end - at - element.size() - 2, value);
+  };
+  set("contacts", "/forceset/tf_contact_Med");
+  set("ligaments", "/forceset/MCLd1 /forceset/PT1");
+  set("ligament_outputs", "all");
+  set("write_vtp_files", "true");
+  writeText(dir / "jm.xml", text);
+  const fs::path out = dir / "out";
+  std::vector<std::string> args = baseArgs(out);
+  args.insert(args.end(), {"--end", "0.02", "--joint-mechanics-settings", (dir / "jm.xml").string()});
+  const RunResult r = runCliVector(dir, args);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("input_states_file is not read"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("normalize_to_cycle is not applied"), std::string::npos) << r.output;
+  const myoknee::io::Table contact = myoknee::io::readSto((out / "walking_contact.sto").string(), true);
+  for (const auto& l : contact.labels) EXPECT_EQ(l.rfind("tf_contact_Med.", 0), 0u) << l;
+  EXPECT_GT(contact.labels.size(), 50u);
+  const myoknee::io::Table ligaments = myoknee::io::readSto((out / "walking_ligaments.sto").string());
+  ASSERT_EQ(ligaments.labels.size(), 12u);  // 2 ligaments × 6 outputs
+  EXPECT_EQ(ligaments.labels.front(), "MCLd1.force_total");
+  // The maps, posed in output_position_frame (/bodyset/tibia_proximal_r): the tibial cartilage stays put.
+  const auto points = [&](int frame) {
+    return decodeVtp(readText(out / "vtp" / ("walking_contact_tibia_cartilage_Med_" + std::to_string(frame) + ".vtp"))).arrays.at("Points");
+  };
+  const std::vector<double> p0 = points(0), p2 = points(2);
+  double moves = 0;
+  for (size_t i = 0; i < p0.size(); ++i) moves = std::max(moves, std::abs(p2[i] - p0[i]));
+  EXPECT_LT(moves, 1e-7);
+  EXPECT_TRUE(fs::exists(out / "walking_contact.pvd"));
+
+  // Bad settings stop the run before anything is written: an unknown element, a ligament the model lacks.
+  std::string unknown = text;
+  unknown.replace(unknown.find("<contacts>"), 0, "<contactz>all</contactz>\n");
+  writeText(dir / "unknown.xml", unknown);
+  std::string noLigament = text;
+  noLigament.replace(noLigament.find("/forceset/PT1"), 13, "/forceset/ACLx");
+  writeText(dir / "noligament.xml", noLigament);
+  for (const auto& [file, pieces] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"unknown.xml", {"unknown.xml", "contactz", "line", "unknown element of JointMechanicsTool"}},
+           {"noligament.xml", {"noligament.xml", "ligaments", "ACLx"}}}) {
+    std::vector<std::string> bad = baseArgs(dir / "bad");
+    bad.insert(bad.end(), {"--end", "0.02", "--joint-mechanics-settings", (dir / file).string()});
+    const RunResult b = runCliVector(dir, bad);
+    EXPECT_EQ(b.exitCode, 2) << b.output;
+    for (const auto& piece : pieces) EXPECT_NE(b.output.find(piece), std::string::npos) << piece << "\n" << b.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
+}
+
 TEST(CliComak, AFrameThatCannotConvergeIsReportedAndTheExitCodeSaysSo) {
   MYOKNEE_REQUIRE_DATA(kD + "model/P1_lenhart2015.osim");
   // No reserves and a primary coordinate no muscle spans (lumbar_ext): the moments cannot be met.

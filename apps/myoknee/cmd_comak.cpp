@@ -4,6 +4,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/comak_settings.h"
+#include "myoknee/io/joint_mechanics_settings.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
@@ -17,6 +18,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -29,7 +31,7 @@ namespace {
 
 struct ComakArgs {
   std::string settings, model, coordinates, externalLoads, grf, reserves, out, prefix;
-  std::string emg, map, muscleForce, vtpFrame = "ground";
+  std::string emg, map, muscleForce, vtpFrame, jointMechanicsSettings;
   std::vector<std::string> primary, secondary, framePoses;
   std::optional<double> start, end, step, lowpass, contactEnergyWeight, reserveWeight, udotTolerance, emgWeight;
   std::optional<double> c1, c2, shapeFactor;
@@ -144,6 +146,31 @@ Resolved resolve(const ComakArgs& a) {
 
 using io::makeTable;
 
+/// The columns of `t` whose label starts with one of `names` followed by '.' (the component's outputs).
+io::Table selectComponents(const io::Table& t, const std::vector<std::string>& names) {
+  io::Table out = t;
+  out.labels.clear();
+  std::vector<Eigen::Index> keep;
+  for (size_t c = 0; c < t.labels.size(); ++c)
+    for (const auto& n : names)
+      if (t.labels[c].rfind(n + ".", 0) == 0) {
+        keep.push_back(static_cast<Eigen::Index>(c));
+        out.labels.push_back(t.labels[c]);
+        break;
+      }
+  out.data.resize(t.rows(), static_cast<Eigen::Index>(keep.size()));
+  for (size_t k = 0; k < keep.size(); ++k) out.data.col(static_cast<Eigen::Index>(k)) = t.data.col(keep[k]);
+  return out;
+}
+
+/// Each selected name must be a component of the model (`what`: contact pairs or ligaments).
+void requireComponents(const io::ComponentSelection& sel, const std::vector<std::string>& model, const std::string& file,
+                       const char* element, const char* what) {
+  for (const auto& n : sel.names)
+    if (std::find(model.begin(), model.end(), n) == model.end())
+      throw InputError(inputMessage(file, element, fmt::format("the name of one of the model's {} (found '{}')", what, n)));
+}
+
 /// COMAK's convergence file, with the errors split by kind.
 io::Table convergenceTable(const solve::ComakResult& r) {
   io::Table t = makeTable("COMAK Convergence",
@@ -216,7 +243,18 @@ int runComak(const ComakArgs& a) {
   const Resolved r = resolve(a);
   namespace fs = std::filesystem;
   const fs::path dir(r.out);
-  const std::vector<std::string> kinds{"convergence", "activations", "force", "values", "states", "contact", "ligaments"};
+  // JointMechanicsTool settings: which pairs and ligaments are written, the maps and their frame.
+  std::optional<io::JointMechanicsToolSettings> jms;
+  if (!a.jointMechanicsSettings.empty()) {
+    jms = io::readJointMechanicsSettings(a.jointMechanicsSettings);
+    for (const auto& n : jms->notes) spdlog::info("{}", n);
+  }
+  const bool writeContact = !jms || !jms->contacts.none(), writeLigaments = !jms || !jms->ligaments.none();
+  const bool vtp = a.vtp || (jms && jms->writeVtpFiles);
+  const std::string vtpFrame = !a.vtpFrame.empty() ? a.vtpFrame : jms ? jms->outputFrame : std::string("ground");
+  std::vector<std::string> kinds{"convergence", "activations", "force", "values", "states"};
+  if (writeContact) kinds.push_back("contact");
+  if (writeLigaments) kinds.push_back("ligaments");
   std::vector<std::string> files;
   for (const auto& k : kinds) files.push_back((dir / (r.prefix + "_" + k + ".sto")).string());
   io::OutputSet outputs(a.overwrite);
@@ -228,6 +266,13 @@ int runComak(const ComakArgs& a) {
   if (!r.reserves.empty()) io::readActuatorForceSet(r.reserves, spec);
   const auto model = model::compile(spec);
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  if (jms) {
+    std::vector<std::string> pairs, ligaments;
+    for (const auto& c : model->contacts()) pairs.push_back(c.parameters.name);
+    for (const auto& l : model->ligaments()) ligaments.push_back(l.name);
+    requireComponents(jms->contacts, pairs, a.jointMechanicsSettings, "contacts", "articular contact forces");
+    requireComponents(jms->ligaments, ligaments, a.jointMechanicsSettings, "ligaments", "ligaments");
+  }
   mechanics::JointMechanicsSettings js;
   const model::FrameTable frameTable(*model);
   for (const auto& w : frameTable.warnings()) spdlog::debug("{}", w);
@@ -242,9 +287,9 @@ int runComak(const ComakArgs& a) {
     outputs.add(files.back());
   }
   std::optional<mechanics::PressureMapSeries> maps;
-  if (a.vtp) {
+  if (vtp) {
     if (model->contacts().empty()) throw InputError(inputMessage(r.model, "ForceSet", "--vtp: the model has no active contact force"));
-    maps.emplace(*model, r.out, r.prefix, frameTable.require(a.vtpFrame, "--vtp-frame"),
+    maps.emplace(*model, r.out, r.prefix, frameTable.require(vtpFrame, a.vtpFrame.empty() && jms ? "output_position_frame" : "--vtp-frame"),
                  a.vtpUncompressed ? io::VtpCompression::None : io::VtpCompression::ZLib);
     maps->stageInto(outputs);
   }
@@ -286,7 +331,9 @@ int runComak(const ComakArgs& a) {
     if (maps) maps->write(f, res.time[static_cast<size_t>(f)], data);
   });
   std::vector<io::Table> outs{convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), valuesTable(*model, res),
-                              statesTable(*model, res), jm.contact, jm.ligaments};
+                              statesTable(*model, res)};
+  if (writeContact) outs.push_back(jms && !jms->contacts.all ? selectComponents(jm.contact, jms->contacts.names) : jm.contact);
+  if (writeLigaments) outs.push_back(jms && !jms->ligaments.all ? selectComponents(jm.ligaments, jms->ligaments.names) : jm.ligaments);
   if (!js.framePoses.empty()) outs.push_back(jm.framePoses);
   if (dynamics) outs.push_back(excitationTable(*model, res));
   const std::string how = fmt::format("myoknee comak: model {}, coordinates {}, external loads {}, {}; {} of {} frames not converged",
@@ -350,6 +397,10 @@ Command addComak(CLI::App& app) {
                 "Also write pressure maps at the solution: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh "
                 "posed in --vtp-frame) and <prefix>_contact.pvd");
   cmd->add_option("--vtp-frame", a->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
+  cmd->add_option("--joint-mechanics-settings", a->jointMechanicsSettings,
+                  "OpenSim JAM JointMechanicsTool settings .xml: its contacts and ligaments select the tables' components, "
+                  "write_vtp_files and output_position_frame the maps (flags override); settings that do not apply are listed")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--vtp-uncompressed", a->vtpUncompressed, "Write the maps' arrays raw (default: zlib, vtkZLibDataCompressor)");
   cmd->add_flag("--no-settle", a->noSettle, "Do not settle the secondary coordinates at the first frame");
   cmd->add_flag("--no-line-search", a->noLineSearch, "Full steps, as COMAK takes them (no globalisation)");
