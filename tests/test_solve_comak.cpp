@@ -428,6 +428,104 @@ TEST(Comak, ActivationDynamicsOnDmBouncyConvergesAndActivationsLagExcitations) {
   }
 }
 
+// EMG-assisted COMAK with activation dynamics (the seed's formulation: the EMG envelopes track the
+// excitations, the force follows the activation): every frame converges; the excitations follow
+// the EMG at least as closely as the EMG-assisted activations without dynamics do, and the
+// activations are the excitations' filtered lag.
+TEST(Comak, EmgAssistedWithActivationDynamicsTracksTheEmgWithTheExcitations) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  const DmBouncy& plainD = *plainComak().first;
+  const solve::ComakResult& plain = plainComak().second;
+  const io::Table envelopes = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"));
+  const io::EmgMap map = io::readEmgMap(test::dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"));
+  io::Table emg;
+  emg.source = envelopes.source;
+  emg.time = envelopes.time;
+  for (const auto& e : map.entries) {
+    emg.labels.push_back(e.muscle);
+    emg.data.conservativeResize(envelopes.rows(), static_cast<Eigen::Index>(emg.labels.size()));
+    emg.data.col(emg.data.cols() - 1) = envelopes.data.col(envelopes.requireColumn(e.channel));
+  }
+  DmBouncy d = loadDmBouncy(&emg);
+  solve::ComakSettings s = referenceSettings();
+  s.emgWeight = 1;
+  const solve::ComakResult without = solve::solveComak(*d.model, d.trial, s);
+  s.activationDynamics.enabled = true;
+  const solve::ComakResult r = solve::solveComak(*d.model, d.trial, s);
+  int iterations = 0;
+  double worst = 0;
+  for (const auto& f : r.frames) {
+    iterations += f.iterations;
+    worst = std::max({worst, f.maxPrimaryUdotError, f.maxSecondaryUdotError});
+    if (!f.converged())
+      std::printf("  t %.2f %s after %d iterations: ü error primary %.3g secondary %.3g\n", f.time, solve::toString(f.status), f.iterations,
+                  f.maxPrimaryUdotError, f.maxSecondaryUdotError);
+  }
+  const double meanIterations = static_cast<double>(iterations) / static_cast<double>(r.frames.size());
+  std::printf("EMG-assisted COMAK with activation dynamics: %d of %zu frames unconverged, %.2f iterations a frame, worst ü error %.3g\n",
+              r.unconverged(), r.frames.size(), meanIterations, worst);
+  MYOKNEE_FIGURE("unconverged", r.unconverged());
+  MYOKNEE_FIGURE("mean_iterations", meanIterations);
+  MYOKNEE_FIGURE("worst_udot_error", worst);
+  EXPECT_EQ(r.unconverged(), 0);
+  EXPECT_EQ(without.unconverged(), 0);
+  EXPECT_LT(worst, 1.0);
+
+  // Against the EMG, per mapped muscle: the excitations and activations with dynamics, the
+  // activations without.
+  const auto pearson = [](const Eigen::VectorXd& x, const Eigen::VectorXd& e) {
+    const Eigen::ArrayXd dx = x.array() - x.mean(), de = e.array() - e.mean();
+    return (dx * de).sum() / std::sqrt(dx.square().sum() * de.square().sum());
+  };
+  double rmseU = 0, rmseA = 0, rmseWithout = 0, rU = 0, rA = 0, rWithout = 0;
+  int n = 0;
+  for (size_t m = 0; m < r.muscles.size(); ++m) {
+    const int mj = r.muscles[m];
+    if (!d.trial.hasEmg[static_cast<size_t>(mj)]) continue;
+    const Eigen::Index j = static_cast<Eigen::Index>(m);
+    const Eigen::VectorXd e = d.trial.emg.col(mj), u = r.excitation.col(j), a = r.activation.col(j), w = without.activation.col(j);
+    rmseU += rms(u, e), rmseA += rms(a, e), rmseWithout += rms(w, e);
+    rU += pearson(u, e), rA += pearson(a, e), rWithout += pearson(w, e);
+    ++n;
+  }
+  rmseU /= n, rmseA /= n, rmseWithout /= n, rU /= n, rA /= n, rWithout /= n;
+  std::printf("  mean over %d muscles with EMG: excitations RMSE %.3f, r %.2f; activations RMSE %.3f, r %.2f; without dynamics RMSE %.3f, r %.2f\n",
+              n, rmseU, rU, rmseA, rA, rmseWithout, rWithout);
+  MYOKNEE_FIGURE("excitation_mean_rmse", rmseU);
+  MYOKNEE_FIGURE("excitation_mean_pearson_r", rU);
+  MYOKNEE_FIGURE("activation_mean_rmse", rmseA);
+  MYOKNEE_FIGURE("activation_mean_pearson_r", rA);
+  MYOKNEE_FIGURE("without_dynamics_mean_rmse", rmseWithout);
+  MYOKNEE_FIGURE("without_dynamics_mean_pearson_r", rWithout);
+  EXPECT_EQ(n, 23);
+  EXPECT_NEAR(rmseU, 0.089, 0.003);
+  EXPECT_NEAR(rU, 0.60, 0.02);
+  EXPECT_NEAR(rmseWithout, 0.098, 0.003);  // the EMG-assisted test's figure
+  EXPECT_LT(rmseU, rmseWithout);
+  EXPECT_GT(rU, rWithout);
+
+  // Tibiofemoral peaks (first and second half) against plain COMAK, as for EMG-assisted COMAK.
+  std::vector<double> times;
+  for (int i = 0; i <= 100; ++i) times.push_back(0.008 * i);
+  const Eigen::VectorXd lat = contactForceAt(d, r, 0, times), med = contactForceAt(d, r, 1, times);
+  const Eigen::VectorXd lat0 = contactForceAt(plainD, plain, 0, times), med0 = contactForceAt(plainD, plain, 1, times);
+  const std::map<std::string, std::pair<Eigen::VectorXd, Eigen::VectorXd>> series{
+      {"lateral", {lat, lat0}}, {"medial", {med, med0}}, {"total", {lat + med, lat0 + med0}}};
+  for (const auto& [name, v] : series) {
+    const auto [p1, p2] = peaks(v.first);
+    const auto [q1, q2] = peaks(v.second);
+    std::printf("  %-8s first peak %.0f N (plain %.0f, %+.1f %%), second %.0f N (plain %.0f, %+.1f %%)\n", name.c_str(), p1, q1,
+                100 * (p1 / q1 - 1), p2, q2, 100 * (p2 / q2 - 1));
+    MYOKNEE_FIGURE(name + "_first_peak_N", p1);
+    MYOKNEE_FIGURE(name + "_first_peak_change_percent", 100 * (p1 / q1 - 1));
+    MYOKNEE_FIGURE(name + "_second_peak_change_percent", 100 * (p2 / q2 - 1));
+    // Achieved (%), asserted to ±2 points.
+    const std::map<std::string, std::pair<double, double>> achieved{{"lateral", {30.8, 18.6}}, {"medial", {1.4, 37.9}}, {"total", {6.0, 27.8}}};
+    EXPECT_NEAR(100 * (p1 / q1 - 1), achieved.at(name).first, 2.0) << name;
+    EXPECT_NEAR(100 * (p2 / q2 - 1), achieved.at(name).second, 2.0) << name;
+  }
+}
+
 // The linearisation each COMAK iteration's QP stands on, checked against full evaluations of the
 // residual R (the equations of motion on the primary + secondary rows, as the solver builds them:
 // mechanics::calcEquilibriumResidual, speeds q̇_s = Δq/Δt, the trial's loads) at a stance frame of
