@@ -208,3 +208,70 @@ TEST(CliStudy, FailedRunIsReportedAndResumeAfterSigkillGivesTheSameTables) {
 
 }  // namespace
 }  // namespace myoknee
+
+namespace myoknee {
+
+// A COMAK variant with activation dynamics: the study file reads it (and refuses its settings on
+// other solvers), and the run writes and scores the excitations, from which the activations follow.
+TEST(Study, ComakWithActivationDynamicsScoresTheExcitations) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  const fs::path dir = test::tempDir("study-comak-dynamics");
+  std::string text = test::readText(std::string(MYOKNEE_SOURCE_DIR) + "/examples/study.xml");
+  text.replace(text.find("electromechanical_delay=\"0\"/>"), 29,
+               "electromechanical_delay=\"0\" activation_dynamics=\"true\" c1=\"-0.6\" c2=\"-0.4\" shape_factor=\"-1.5\"/>");
+  for (size_t at; (at = text.find("\"./")) != std::string::npos;) text.replace(at + 1, 1, std::string(MYOKNEE_SOURCE_DIR) + "/examples");
+  test::writeText(dir / "study.xml", text);
+  const study::StudySpec s = io::readStudyFile((dir / "study.xml").string(), test::sharedDataDir().string());
+  const study::SubjectSpec& dm = s.subjects.at(1);
+  const study::VariantSpec* v = nullptr;
+  for (const auto& x : s.variants)
+    if (x.name == "emg_assisted_comak_12dof") v = &x;
+  ASSERT_NE(v, nullptr);
+  EXPECT_TRUE(v->activationDynamics);
+  EXPECT_DOUBLE_EQ(v->c1, -0.6);
+  EXPECT_DOUBLE_EQ(v->shapeFactor, -1.5);
+  // Its settings belong to COMAK, and c1/c2/shape_factor to activation_dynamics="true".
+  std::string onSo = text;
+  onSo.replace(onSo.find("solver=\"static_optimization\""), 28, "solver=\"static_optimization\" activation_dynamics=\"true\"");
+  test::writeText(dir / "so.xml", onSo);
+  test::expectInputError([&] { io::readStudyFile((dir / "so.xml").string(), test::sharedDataDir().string()); },
+                         {"so.xml", "activation_dynamics are settings of solver=\"comak\""});
+  std::string loneC1 = text;
+  loneC1.replace(loneC1.find("activation_dynamics=\"true\" "), 27, "");
+  test::writeText(dir / "c1.xml", loneC1);
+  test::expectInputError([&] { io::readStudyFile((dir / "c1.xml").string(), test::sharedDataDir().string()); },
+                         {"c1.xml", "c1, c2 and shape_factor are settings of activation_dynamics=\"true\""});
+
+  // The run: bouncy1's first 0.1 s (11 frames).
+  study::TrialSpec trial = dm.trials.at(0);
+  trial.end = 0.1;
+  const study::TrialRunResult r = study::runTrialVariant(dm, trial, *v);
+  ASSERT_EQ(r.status, "ok") << r.message;
+  const io::Table* u = nullptr;
+  const io::Table* a = nullptr;
+  for (const auto& [name, t] : r.tables) {
+    if (name == "solution_excitations.sto") u = &t;
+    if (name == "solution_activations.sto") a = &t;
+  }
+  ASSERT_NE(u, nullptr);
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(u->rows(), 11);
+  // The activations are the filter (C1 −0.6, C2 −0.4: α 0.24, β1 −1, β2 0.24) and shape (A −1.5) of the excitations.
+  double worst = 0;
+  for (size_t j = 0; j < u->labels.size(); ++j) {
+    const Eigen::Index ca = a->requireColumn(u->labels[j]), cu = static_cast<Eigen::Index>(j);
+    double n1 = u->data(0, cu), n2 = n1;
+    for (Eigen::Index f = 0; f < u->rows(); ++f) {
+      const double n = f == 0 ? n1 : 0.24 * u->data(f, cu) + n1 - 0.24 * n2;
+      if (f > 0) n2 = n1, n1 = n;
+      worst = std::max(worst, std::abs(std::expm1(-1.5 * n) / std::expm1(-1.5) - a->data(f, ca)));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  // The excitation scores are the excitations' (not the activations') against the EMG.
+  int excitationRows = 0;
+  for (const auto& row : r.scores) excitationRows += row.quantity == "excitation" ? 1 : 0;
+  EXPECT_GT(excitationRows, 0);
+}
+
+}  // namespace myoknee

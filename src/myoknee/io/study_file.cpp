@@ -77,7 +77,7 @@ struct Reader {
 
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
-             "secondary_driver", "emg_weight", "electromechanical_delay", "step"});
+             "secondary_driver", "emg_weight", "electromechanical_delay", "step", "activation_dynamics", "c1", "c2", "shape_factor"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -101,8 +101,15 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
   v.comakStep = r.number(e, "step", 0);
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
-  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step")))
-    fail(r.f, e, "emg_weight and step are settings of solver=\"comak\"");
+  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics")))
+    fail(r.f, e, "emg_weight, step and activation_dynamics are settings of solver=\"comak\"");
+  v.activationDynamics = r.flag(e, "activation_dynamics", false);
+  if (!v.activationDynamics && (e.attribute("c1") || e.attribute("c2") || e.attribute("shape_factor")))
+    fail(r.f, e, "c1, c2 and shape_factor are settings of activation_dynamics=\"true\"");
+  v.c1 = r.number(e, "c1", v.c1);
+  v.c2 = r.number(e, "c2", v.c2);
+  v.shapeFactor = r.number(e, "shape_factor", v.shapeFactor);
+  if (!(v.c1 > -1 && v.c1 < 1) || !(v.c2 > -1 && v.c2 < 1)) fail(r.f, e, "c1, c2: expected -1 < c1, c2 < 1");
   return v;
 }
 

@@ -36,6 +36,8 @@ struct VariantSpec {
   double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
   double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
   double comakStep = 0;                         ///< COMAK: time between frames [s] (0: every coordinate row)
+  bool activationDynamics = false;              ///< COMAK: excitations → activations by CEINMS's filter and shape
+  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;  ///< COMAK activation dynamics (CEINMS's defaults)
   std::map<std::string, std::string> settings;  ///< every attribute as written
   bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
 };

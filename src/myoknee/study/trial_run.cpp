@@ -324,6 +324,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.primary = variant.coordinates;
     s.emgWeight = variant.emgWeight;
     s.volumeWeighted = variant.volumeWeighted;
+    s.activationDynamics = {variant.activationDynamics, variant.c1, variant.c2, variant.shapeFactor};
     const auto r = solve::solveComak(*model, tr, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
     for (const auto& f : r.frames) {
@@ -339,6 +340,13 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     act.data = r.activation;
     force.data = r.force;
     excitationEstimate = act;
+    if (variant.activationDynamics) {
+      // The excitations are the unknowns, scored against the EMG; the activations follow by the filter.
+      std::vector<std::string> muscles(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(r.muscles.size()));
+      excitationEstimate = makeTable("COMAK excitations", muscles, r.time);
+      excitationEstimate.data = r.excitation;
+      out.tables.emplace_back("solution_excitations.sto", excitationEstimate);
+    }
     out.tables.emplace_back("solution_activations.sto", act);
     out.tables.emplace_back("solution_forces.sto", force);
     const mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, r.time, r.q, r.qdot);
