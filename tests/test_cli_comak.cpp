@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -79,6 +80,110 @@ TEST(CliComak, DmBouncyWithComakSettingsWritesComakFilesAndTheJointMechanics) {
   const RunResult again = runCliVector(dir, args);
   EXPECT_EQ(again.exitCode, 2) << again.output;
   EXPECT_NE(again.output.find("--overwrite"), std::string::npos);
+}
+
+TEST(CliComak, ActivationDynamicsWritesExcitationsAndActivationsSeparately) {
+  MYOKNEE_REQUIRE_DATA(kD + "reference-comak/inputs/comak_settings.xml");
+  const fs::path dir = tempDir("cli-comak-dynamics");
+  const fs::path out = dir / "out";
+  std::vector<std::string> args = baseArgs(out);
+  args.insert(args.end(), {"--end", "0.05", "--activation-dynamics", "--c1", "-0.6", "--c2", "-0.4", "--shape-factor", "-1.5"});
+  const RunResult r = runCliVector(dir, args);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("activation dynamics C1 -0.6, C2 -0.4, shape factor -1.5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("frame 6/6 t = 0.050 s: converged"), std::string::npos) << r.output;
+  const myoknee::io::Table u = myoknee::io::readSto((out / "walking_excitations.sto").string());
+  const myoknee::io::Table a = myoknee::io::readSto((out / "walking_activations.sto").string());
+  ASSERT_EQ(u.labels.size(), 44u);  // the muscles only; the reserves' controls are in the activations file
+  ASSERT_EQ(a.labels.size(), 44u + 16u);
+  ASSERT_EQ(u.rows(), 6);
+  // The activations are the filter (C1 −0.6, C2 −0.4: α = 0.24, β1 = −1, β2 = 0.24) and the shape
+  // (A = −1.5) over the excitations, from rest at the first frame.
+  const double alpha = 0.24, beta1 = -1.0, beta2 = 0.24, A = -1.5;
+  double worst = 0, differs = 0;
+  for (size_t j = 0; j < u.labels.size(); ++j) {
+    const Eigen::Index ca = a.requireColumn(u.labels[j]);
+    double n1 = u.data(0, static_cast<Eigen::Index>(j)), n2 = n1;
+    for (Eigen::Index f = 0; f < u.rows(); ++f) {
+      const double n = f == 0 ? n1 : alpha * u.data(f, static_cast<Eigen::Index>(j)) - beta1 * n1 - beta2 * n2;
+      if (f > 0) n2 = n1, n1 = n;
+      const double expected = std::expm1(A * n) / std::expm1(A);
+      worst = std::max(worst, std::abs(expected - a.data(f, ca)));
+      differs = std::max(differs, std::abs(a.data(f, ca) - u.data(f, static_cast<Eigen::Index>(j))));
+    }
+  }
+  std::printf("activations against the filter over the written excitations: worst %.3g (.sto precision); largest |a − u| %.3f\n", worst,
+              differs);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(differs, 0.01);
+  // A filter coefficient outside (−1, 1), or filter flags without the option: exit 2, nothing written.
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--activation-dynamics", "--c1", "1.2"},
+                                                std::vector<std::string>{"--c2", "-0.3"}}) {
+    std::vector<std::string> bad = baseArgs(dir / "bad");
+    bad.insert(bad.end(), extra.begin(), extra.end());
+    const RunResult b = runCliVector(dir, bad);
+    EXPECT_EQ(b.exitCode, 2) << b.output;
+    EXPECT_NE(b.output.find(extra.size() == 3 ? "-1 < C1, C2 < 1" : "need --activation-dynamics"), std::string::npos) << b.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
+}
+
+// JAM's JointMechanicsTool settings drive the joint-mechanics outputs: the seed authors' file with
+// its lists edited to two ligaments and one contact pair, and its maps switched on.
+TEST(CliComak, JointMechanicsSettingsSelectTheTablesAndTheMaps) {
+  MYOKNEE_REQUIRE_DATA(kD + "reference-comak/inputs/joint_mechanics_settings.xml");
+  const fs::path dir = tempDir("cli-comak-jm");
+  std::string text = readText(dataPath(kD + "reference-comak/inputs/joint_mechanics_settings.xml"));
+  const auto set = [&](const std::string& element, const std::string& value) {
+    const size_t at = text.find("<" + element + ">"), end = text.find("</" + element + ">");
+    ASSERT_NE(at, std::string::npos) << element;
+    text.replace(at + element.size() + 2, end - at - element.size() - 2, value);
+  };
+  set("contacts", "/forceset/tf_contact_Med");
+  set("ligaments", "/forceset/MCLd1 /forceset/PT1");
+  set("ligament_outputs", "all");
+  set("write_vtp_files", "true");
+  writeText(dir / "jm.xml", text);
+  const fs::path out = dir / "out";
+  std::vector<std::string> args = baseArgs(out);
+  args.insert(args.end(), {"--end", "0.02", "--joint-mechanics-settings", (dir / "jm.xml").string()});
+  const RunResult r = runCliVector(dir, args);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("input_states_file is not read"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("normalize_to_cycle is not applied"), std::string::npos) << r.output;
+  const myoknee::io::Table contact = myoknee::io::readSto((out / "walking_contact.sto").string(), true);
+  for (const auto& l : contact.labels) EXPECT_EQ(l.rfind("tf_contact_Med.", 0), 0u) << l;
+  EXPECT_GT(contact.labels.size(), 50u);
+  const myoknee::io::Table ligaments = myoknee::io::readSto((out / "walking_ligaments.sto").string());
+  ASSERT_EQ(ligaments.labels.size(), 12u);  // 2 ligaments × 6 outputs
+  EXPECT_EQ(ligaments.labels.front(), "MCLd1.force_total");
+  // The maps, posed in output_position_frame (/bodyset/tibia_proximal_r): the tibial cartilage stays put.
+  const auto points = [&](int frame) {
+    return decodeVtp(readText(out / "vtp" / ("walking_contact_tibia_cartilage_Med_" + std::to_string(frame) + ".vtp"))).arrays.at("Points");
+  };
+  const std::vector<double> p0 = points(0), p2 = points(2);
+  double moves = 0;
+  for (size_t i = 0; i < p0.size(); ++i) moves = std::max(moves, std::abs(p2[i] - p0[i]));
+  EXPECT_LT(moves, 1e-7);
+  EXPECT_TRUE(fs::exists(out / "walking_contact.pvd"));
+
+  // Bad settings stop the run before anything is written: an unknown element, a ligament the model lacks.
+  std::string unknown = text;
+  unknown.replace(unknown.find("<contacts>"), 0, "<contactz>all</contactz>\n");
+  writeText(dir / "unknown.xml", unknown);
+  std::string noLigament = text;
+  noLigament.replace(noLigament.find("/forceset/PT1"), 13, "/forceset/ACLx");
+  writeText(dir / "noligament.xml", noLigament);
+  for (const auto& [file, pieces] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"unknown.xml", {"unknown.xml", "contactz", "line", "unknown element of JointMechanicsTool"}},
+           {"noligament.xml", {"noligament.xml", "ligaments", "ACLx"}}}) {
+    std::vector<std::string> bad = baseArgs(dir / "bad");
+    bad.insert(bad.end(), {"--end", "0.02", "--joint-mechanics-settings", (dir / file).string()});
+    const RunResult b = runCliVector(dir, bad);
+    EXPECT_EQ(b.exitCode, 2) << b.output;
+    for (const auto& piece : pieces) EXPECT_NE(b.output.find(piece), std::string::npos) << piece << "\n" << b.output;
+    EXPECT_FALSE(fs::exists(dir / "bad"));
+  }
 }
 
 TEST(CliComak, AFrameThatCannotConvergeIsReportedAndTheExitCodeSaysSo) {

@@ -6,6 +6,7 @@
 #include "myoknee/mechanics/equilibrium_residual.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/tissue/contact_stage.h"
@@ -304,6 +305,222 @@ TEST(Comak, EmgAssistedOnDmBouncyFollowsTheEmgAndMovesThePeaks) {
     MYOKNEE_FIGURE(name + "_first_peak_N", p1);
     MYOKNEE_FIGURE(name + "_first_peak_change_percent", 100 * (p1 / q1 - 1));
     MYOKNEE_FIGURE(name + "_second_peak_change_percent", 100 * (p2 / q2 - 1));
+    EXPECT_NEAR(100 * (p1 / q1 - 1), achieved.at(name).first, 2.0) << name;
+    EXPECT_NEAR(100 * (p2 / q2 - 1), achieved.at(name).second, 2.0) << name;
+  }
+}
+
+// Activation dynamics inside COMAK (the seed's excitation → activation): the unknowns are the
+// excitations u, the force comes from a = shape(α·u − β1·n(t−1) − β2·n(t−2)) (CEINMS's defaults
+// C1 = C2 = −0.5, A = −1), linearised per SQP iteration. Every frame converges at COMAK's tolerance;
+// the written activations are the filter run over the written excitations (the kernel of
+// muscle/activation.h, independently stepped here); they lag the excitations by the filter's
+// delay (DC group delay Σ p/(1 − p) = 2 samples for two poles at z = 0.5: 20 ms at 100 Hz).
+// With the option off every figure above is unchanged (the off path is the plain COMAK's).
+TEST(Comak, ActivationDynamicsOnDmBouncyConvergesAndActivationsLagExcitations) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/reference-comak/joint-mechanics/walking_ForceReporter_forces.sto");
+  const DmBouncy& d = *plainComak().first;
+  const solve::ComakResult& plain = plainComak().second;
+  solve::ComakSettings s = referenceSettings();
+  s.activationDynamics.enabled = true;
+  const solve::ComakResult r = solve::solveComak(*d.model, d.trial, s);
+  int iterations = 0;
+  double worstPrimary = 0, worstSecondary = 0;
+  for (const auto& f : r.frames) {
+    iterations += f.iterations;
+    worstPrimary = std::max(worstPrimary, f.maxPrimaryUdotError);
+    worstSecondary = std::max(worstSecondary, f.maxSecondaryUdotError);
+    if (!f.converged())
+      std::printf("  t %.2f %s after %d iterations: ü error primary %.3g secondary %.3g, last step %.3g\n", f.time, solve::toString(f.status),
+                  f.iterations, f.maxPrimaryUdotError, f.maxSecondaryUdotError, f.lastStep);
+  }
+  const double meanIterations = static_cast<double>(iterations) / static_cast<double>(r.frames.size());
+  std::printf("activation dynamics: %zu frames, %d unconverged, %.2f iterations a frame; worst ü error primary %.3g, secondary %.3g\n",
+              r.frames.size(), r.unconverged(), meanIterations, worstPrimary, worstSecondary);
+  MYOKNEE_FIGURE("unconverged", r.unconverged());
+  MYOKNEE_FIGURE("mean_iterations", meanIterations);
+  MYOKNEE_FIGURE("worst_primary_udot_error", worstPrimary);
+  MYOKNEE_FIGURE("worst_secondary_udot_error", worstSecondary);
+  EXPECT_EQ(r.unconverged(), 0);
+  EXPECT_LT(std::max(worstPrimary, worstSecondary), 1.0);
+  EXPECT_LT(meanIterations, 3.2);  // 2.89 achieved (plain: 3.94)
+  ASSERT_EQ(r.excitation.rows(), r.activation.rows());
+  ASSERT_EQ(r.excitation.cols(), static_cast<Eigen::Index>(r.muscles.size()));
+
+  // The activations are the filter and shape run over the excitations (the first frame at rest).
+  muscle::ActivationFilter filter = muscle::makeActivationFilter(-0.5, -0.5);
+  filter.clampExcitation = false;
+  double worstFilter = 0;
+  for (Eigen::Index j = 0; j < r.excitation.cols(); ++j) {
+    muscle::NeuralState st;
+    for (Eigen::Index f = 0; f < r.excitation.rows(); ++f) {
+      const double u = r.excitation(f, j);
+      double n = u;
+      if (f == 0) st = {u, u, u, u, 3};
+      else n = muscle::stepNeural(filter, st, u);
+      worstFilter = std::max(worstFilter, std::abs(muscle::exponentialActivation(n, -1) - r.activation(f, j)));
+    }
+  }
+  std::printf("activations against the filter stepped over the excitations: worst %.3g\n", worstFilter);
+  MYOKNEE_FIGURE("filter_worst_difference", worstFilter);
+  EXPECT_LT(worstFilter, 1e-12);
+
+  // The lag: the centroid delay, Σ t·w(t)/Σ w(t) of the neural activation n (w = n − min n) minus
+  // that of the excitation. For a muscle at rest at both ends of the trial it equals the filter's
+  // DC group delay, Σ p/(1 − p)·Δt = 20 ms for the two poles at z = 0.5 (a linear filter of unit DC
+  // gain delays a signal's centroid by exactly that); the activation a = shape(n) is delayed about
+  // as much. Muscles active at an end (bflh, semiten at the first frames) bias it and are listed.
+  std::vector<double> restDelays;
+  double worstDifference = 0;
+  for (const std::string name : {"vasmed_r", "vaslat_r", "vasint_r", "recfem_r", "bflh_r", "bfsh_r", "semimem_r", "semiten_r",
+                                 "gasmed_r", "gaslat_r", "soleus_r", "tibant_r"}) {
+    Eigen::Index j = -1;
+    for (size_t m = 0; m < r.muscles.size(); ++m)
+      if (d.model->muscles()[static_cast<size_t>(r.muscles[m])].name == name) j = static_cast<Eigen::Index>(m);
+    ASSERT_GE(j, 0) << name;
+    const Eigen::VectorXd u = r.excitation.col(j), a = r.activation.col(j);
+    const Eigen::Index nf = u.size();
+    Eigen::VectorXd n(nf);
+    muscle::NeuralState st;
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      if (f == 0) n[f] = u[f], st = {u[f], u[f], u[f], u[f], 3};
+      else n[f] = muscle::stepNeural(filter, st, u[f]);
+    }
+    worstDifference = std::max(worstDifference, (a - u).cwiseAbs().maxCoeff());
+    const auto centroid = [&](const Eigen::VectorXd& x) {
+      double sw = 0, stw = 0;
+      for (Eigen::Index f = 0; f < nf; ++f) sw += x[f] - x.minCoeff(), stw += d.trial.time[static_cast<size_t>(f)] * (x[f] - x.minCoeff());
+      return stw / sw;
+    };
+    const double delayN = 1e3 * (centroid(n) - centroid(u)), delayA = 1e3 * (centroid(a) - centroid(u));
+    const bool atRest = u.head(3).maxCoeff() < s.defaultLowerBound + 0.005 && u.tail(3).maxCoeff() < s.defaultLowerBound + 0.005;
+    std::printf("  %-10s excitation peak %.2f, activation peak %.2f; centroid delay of n %.1f ms, of a %.1f ms%s\n", name.c_str(), u.maxCoeff(),
+                a.maxCoeff(), delayN, delayA, atRest ? " (at rest at both ends)" : "");
+    if (atRest) restDelays.push_back(delayN);
+  }
+  double meanDelay = 0, worstDelay = 0;
+  for (double x : restDelays) meanDelay += x / static_cast<double>(restDelays.size()), worstDelay = std::max(worstDelay, std::abs(x - 20));
+  std::printf("  %zu main muscles at rest at both ends: mean centroid delay %.2f ms (worst |delay − 20 ms| %.2f); largest |a − u| %.2f\n",
+              restDelays.size(), meanDelay, worstDelay, worstDifference);
+  MYOKNEE_FIGURE("muscles_at_rest_at_both_ends", static_cast<double>(restDelays.size()));
+  MYOKNEE_FIGURE("mean_centroid_delay_ms", meanDelay);
+  MYOKNEE_FIGURE("worst_centroid_delay_error_ms", worstDelay);
+  MYOKNEE_FIGURE("largest_activation_minus_excitation", worstDifference);
+  EXPECT_EQ(restDelays.size(), 4u);  // the three vasti and rectus femoris
+  EXPECT_NEAR(meanDelay, 19.73, 0.2);
+  EXPECT_LT(worstDelay, 1.2);        // 1.08 achieved (rectus femoris, not quite at rest at the end)
+
+  // Contact-force peaks with activation dynamics, against plain COMAK and the reference.
+  const std::vector<PairComparison> on = compareContact(d, r), off = compareContact(d, plain);
+  for (size_t k = 0; k < on.size(); ++k) {
+    const double change = 100 * (on[k].peakOurs / off[k].peakOurs - 1);
+    std::printf("  %-15s peak %.0f N (plain %.0f N, %+.1f %%; reference %.0f N, %+.1f %%); R² against the reference %.3f\n", on[k].name.c_str(),
+                on[k].peakOurs, off[k].peakOurs, change, on[k].peakTheirs, 100 * on[k].peakError(), on[k].r2);
+    MYOKNEE_FIGURE(on[k].name + "_peak_N", on[k].peakOurs);
+    MYOKNEE_FIGURE(on[k].name + "_peak_change_percent", change);
+    MYOKNEE_FIGURE(on[k].name + "_peak_error_percent", 100 * on[k].peakError());
+    MYOKNEE_FIGURE(on[k].name + "_r2", on[k].r2);
+    // Achieved: lateral +5.1 %, medial +0.0 %, patellofemoral +3.4 % against plain COMAK; R² 0.81, 0.79, 0.987.
+    const double achieved = on[k].name == "tf_contact_Lat" ? 5.1 : on[k].name == "tf_contact_Med" ? 0.0 : 3.4;
+    EXPECT_NEAR(change, achieved, 1.0) << on[k].name;
+    EXPECT_GT(on[k].r2, on[k].name == "pf_contact" ? 0.98 : 0.75) << on[k].name;
+  }
+}
+
+// EMG-assisted COMAK with activation dynamics (the seed's formulation: the EMG envelopes track the
+// excitations, the force follows the activation): every frame converges; the excitations follow
+// the EMG at least as closely as the EMG-assisted activations without dynamics do, and the
+// activations are the excitations' filtered lag.
+TEST(Comak, EmgAssistedWithActivationDynamicsTracksTheEmgWithTheExcitations) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  const DmBouncy& plainD = *plainComak().first;
+  const solve::ComakResult& plain = plainComak().second;
+  const io::Table envelopes = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"));
+  const io::EmgMap map = io::readEmgMap(test::dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"));
+  io::Table emg;
+  emg.source = envelopes.source;
+  emg.time = envelopes.time;
+  for (const auto& e : map.entries) {
+    emg.labels.push_back(e.muscle);
+    emg.data.conservativeResize(envelopes.rows(), static_cast<Eigen::Index>(emg.labels.size()));
+    emg.data.col(emg.data.cols() - 1) = envelopes.data.col(envelopes.requireColumn(e.channel));
+  }
+  DmBouncy d = loadDmBouncy(&emg);
+  solve::ComakSettings s = referenceSettings();
+  s.emgWeight = 1;
+  const solve::ComakResult without = solve::solveComak(*d.model, d.trial, s);
+  s.activationDynamics.enabled = true;
+  const solve::ComakResult r = solve::solveComak(*d.model, d.trial, s);
+  int iterations = 0;
+  double worst = 0;
+  for (const auto& f : r.frames) {
+    iterations += f.iterations;
+    worst = std::max({worst, f.maxPrimaryUdotError, f.maxSecondaryUdotError});
+    if (!f.converged())
+      std::printf("  t %.2f %s after %d iterations: ü error primary %.3g secondary %.3g\n", f.time, solve::toString(f.status), f.iterations,
+                  f.maxPrimaryUdotError, f.maxSecondaryUdotError);
+  }
+  const double meanIterations = static_cast<double>(iterations) / static_cast<double>(r.frames.size());
+  std::printf("EMG-assisted COMAK with activation dynamics: %d of %zu frames unconverged, %.2f iterations a frame, worst ü error %.3g\n",
+              r.unconverged(), r.frames.size(), meanIterations, worst);
+  MYOKNEE_FIGURE("unconverged", r.unconverged());
+  MYOKNEE_FIGURE("mean_iterations", meanIterations);
+  MYOKNEE_FIGURE("worst_udot_error", worst);
+  EXPECT_EQ(r.unconverged(), 0);
+  EXPECT_EQ(without.unconverged(), 0);
+  EXPECT_LT(worst, 1.0);
+
+  // Against the EMG, per mapped muscle: the excitations and activations with dynamics, the
+  // activations without.
+  const auto pearson = [](const Eigen::VectorXd& x, const Eigen::VectorXd& e) {
+    const Eigen::ArrayXd dx = x.array() - x.mean(), de = e.array() - e.mean();
+    return (dx * de).sum() / std::sqrt(dx.square().sum() * de.square().sum());
+  };
+  double rmseU = 0, rmseA = 0, rmseWithout = 0, rU = 0, rA = 0, rWithout = 0;
+  int n = 0;
+  for (size_t m = 0; m < r.muscles.size(); ++m) {
+    const int mj = r.muscles[m];
+    if (!d.trial.hasEmg[static_cast<size_t>(mj)]) continue;
+    const Eigen::Index j = static_cast<Eigen::Index>(m);
+    const Eigen::VectorXd e = d.trial.emg.col(mj), u = r.excitation.col(j), a = r.activation.col(j), w = without.activation.col(j);
+    rmseU += rms(u, e), rmseA += rms(a, e), rmseWithout += rms(w, e);
+    rU += pearson(u, e), rA += pearson(a, e), rWithout += pearson(w, e);
+    ++n;
+  }
+  rmseU /= n, rmseA /= n, rmseWithout /= n, rU /= n, rA /= n, rWithout /= n;
+  std::printf("  mean over %d muscles with EMG: excitations RMSE %.3f, r %.2f; activations RMSE %.3f, r %.2f; without dynamics RMSE %.3f, r %.2f\n",
+              n, rmseU, rU, rmseA, rA, rmseWithout, rWithout);
+  MYOKNEE_FIGURE("excitation_mean_rmse", rmseU);
+  MYOKNEE_FIGURE("excitation_mean_pearson_r", rU);
+  MYOKNEE_FIGURE("activation_mean_rmse", rmseA);
+  MYOKNEE_FIGURE("activation_mean_pearson_r", rA);
+  MYOKNEE_FIGURE("without_dynamics_mean_rmse", rmseWithout);
+  MYOKNEE_FIGURE("without_dynamics_mean_pearson_r", rWithout);
+  EXPECT_EQ(n, 23);
+  EXPECT_NEAR(rmseU, 0.089, 0.003);
+  EXPECT_NEAR(rU, 0.60, 0.02);
+  EXPECT_NEAR(rmseWithout, 0.098, 0.003);  // the EMG-assisted test's figure
+  EXPECT_LT(rmseU, rmseWithout);
+  EXPECT_GT(rU, rWithout);
+
+  // Tibiofemoral peaks (first and second half) against plain COMAK, as for EMG-assisted COMAK.
+  std::vector<double> times;
+  for (int i = 0; i <= 100; ++i) times.push_back(0.008 * i);
+  const Eigen::VectorXd lat = contactForceAt(d, r, 0, times), med = contactForceAt(d, r, 1, times);
+  const Eigen::VectorXd lat0 = contactForceAt(plainD, plain, 0, times), med0 = contactForceAt(plainD, plain, 1, times);
+  const std::map<std::string, std::pair<Eigen::VectorXd, Eigen::VectorXd>> series{
+      {"lateral", {lat, lat0}}, {"medial", {med, med0}}, {"total", {lat + med, lat0 + med0}}};
+  for (const auto& [name, v] : series) {
+    const auto [p1, p2] = peaks(v.first);
+    const auto [q1, q2] = peaks(v.second);
+    std::printf("  %-8s first peak %.0f N (plain %.0f, %+.1f %%), second %.0f N (plain %.0f, %+.1f %%)\n", name.c_str(), p1, q1,
+                100 * (p1 / q1 - 1), p2, q2, 100 * (p2 / q2 - 1));
+    MYOKNEE_FIGURE(name + "_first_peak_N", p1);
+    MYOKNEE_FIGURE(name + "_first_peak_change_percent", 100 * (p1 / q1 - 1));
+    MYOKNEE_FIGURE(name + "_second_peak_change_percent", 100 * (p2 / q2 - 1));
+    // Achieved (%), asserted to ±2 points.
+    const std::map<std::string, std::pair<double, double>> achieved{{"lateral", {30.8, 18.6}}, {"medial", {1.4, 37.9}}, {"total", {6.0, 27.8}}};
     EXPECT_NEAR(100 * (p1 / q1 - 1), achieved.at(name).first, 2.0) << name;
     EXPECT_NEAR(100 * (p2 / q2 - 1), achieved.at(name).second, 2.0) << name;
   }

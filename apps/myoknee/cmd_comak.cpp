@@ -4,6 +4,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/comak_settings.h"
+#include "myoknee/io/joint_mechanics_settings.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
@@ -17,6 +18,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -29,12 +31,14 @@ namespace {
 
 struct ComakArgs {
   std::string settings, model, coordinates, externalLoads, grf, reserves, out, prefix;
-  std::string emg, map, muscleForce, vtpFrame = "ground";
+  std::string emg, map, muscleForce, vtpFrame, jointMechanicsSettings;
   std::vector<std::string> primary, secondary, framePoses;
   std::optional<double> start, end, step, lowpass, contactEnergyWeight, reserveWeight, udotTolerance, emgWeight;
+  std::optional<double> c1, c2, shapeFactor;
+  bool activationDynamics = false;
   std::optional<int> maxIterations;
   double delay = 0;
-  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false;
+  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false, vtpUncompressed = false;
 };
 
 /// The settings file's values, then the flags over them.
@@ -122,6 +126,14 @@ Resolved resolve(const ComakArgs& a) {
   if (a.noLineSearch) r.solver.lineSearch = false;
   if (!a.emg.empty()) r.solver.emgWeight = a.emgWeight.value_or(1.0);
   if (a.emg.empty() != a.map.empty()) throw InputError("--emg and --map go together");
+  solve::ComakActivationDynamics& ad = r.solver.activationDynamics;
+  ad.enabled = a.activationDynamics;
+  if (!ad.enabled && (a.c1 || a.c2 || a.shapeFactor)) throw InputError("--c1, --c2 and --shape-factor need --activation-dynamics");
+  if (a.c1) ad.c1 = *a.c1;
+  if (a.c2) ad.c2 = *a.c2;
+  if (a.shapeFactor) ad.shapeFactor = *a.shapeFactor;
+  if (ad.enabled && (!(ad.c1 > -1 && ad.c1 < 1) || !(ad.c2 > -1 && ad.c2 < 1)))
+    throw InputError(fmt::format("--c1 {} / --c2 {}: the activation filter needs -1 < C1, C2 < 1", ad.c1, ad.c2));
   for (const auto& [value, what] : {std::pair{&r.model, "--model (or model_file in --settings)"},
                                     {&r.coordinates, "--coordinates (or coordinates_file in --settings)"},
                                     {&r.out, "--out (or results_directory in --settings)"}})
@@ -133,6 +145,31 @@ Resolved resolve(const ComakArgs& a) {
 }
 
 using io::makeTable;
+
+/// The columns of `t` whose label starts with one of `names` followed by '.' (the component's outputs).
+io::Table selectComponents(const io::Table& t, const std::vector<std::string>& names) {
+  io::Table out = t;
+  out.labels.clear();
+  std::vector<Eigen::Index> keep;
+  for (size_t c = 0; c < t.labels.size(); ++c)
+    for (const auto& n : names)
+      if (t.labels[c].rfind(n + ".", 0) == 0) {
+        keep.push_back(static_cast<Eigen::Index>(c));
+        out.labels.push_back(t.labels[c]);
+        break;
+      }
+  out.data.resize(t.rows(), static_cast<Eigen::Index>(keep.size()));
+  for (size_t k = 0; k < keep.size(); ++k) out.data.col(static_cast<Eigen::Index>(k)) = t.data.col(keep[k]);
+  return out;
+}
+
+/// Each selected name must be a component of the model (`what`: contact pairs or ligaments).
+void requireComponents(const io::ComponentSelection& sel, const std::vector<std::string>& model, const std::string& file,
+                       const char* element, const char* what) {
+  for (const auto& n : sel.names)
+    if (std::find(model.begin(), model.end(), n) == model.end())
+      throw InputError(inputMessage(file, element, fmt::format("the name of one of the model's {} (found '{}')", what, n)));
+}
 
 /// COMAK's convergence file, with the errors split by kind.
 io::Table convergenceTable(const solve::ComakResult& r) {
@@ -158,6 +195,17 @@ io::Table actuatorTable(const model::Model& model, const solve::ComakResult& r, 
   for (int k : r.reserves) labels.push_back("/forceset/" + model.actuators()[static_cast<size_t>(k)].name);
   io::Table t = makeTable(forces ? "COMAK Actuator Forces" : "COMAK Actuator Activations", labels, r.time);
   t.data = forces ? r.force : r.activation;
+  return t;
+}
+
+/// The muscles' excitations (activation dynamics on): the unknowns, before the filter and shape.
+io::Table excitationTable(const model::Model& model, const solve::ComakResult& r) {
+  std::vector<std::string> labels;
+  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name);
+  io::Table t = makeTable("COMAK Muscle Excitations", labels, r.time);
+  t.data = r.excitation;
+  t.comments = {"excitations u; the activations file holds a = shape(alpha*u - beta1*n(t-1) - beta2*n(t-2)) "
+                "(Lloyd-Besier filter one step a frame, exponential shape)"};
   return t;
 }
 
@@ -195,7 +243,18 @@ int runComak(const ComakArgs& a) {
   const Resolved r = resolve(a);
   namespace fs = std::filesystem;
   const fs::path dir(r.out);
-  const std::vector<std::string> kinds{"convergence", "activations", "force", "values", "states", "contact", "ligaments"};
+  // JointMechanicsTool settings: which pairs and ligaments are written, the maps and their frame.
+  std::optional<io::JointMechanicsToolSettings> jms;
+  if (!a.jointMechanicsSettings.empty()) {
+    jms = io::readJointMechanicsSettings(a.jointMechanicsSettings);
+    for (const auto& n : jms->notes) spdlog::info("{}", n);
+  }
+  const bool writeContact = !jms || !jms->contacts.none(), writeLigaments = !jms || !jms->ligaments.none();
+  const bool vtp = a.vtp || (jms && jms->writeVtpFiles);
+  const std::string vtpFrame = !a.vtpFrame.empty() ? a.vtpFrame : jms ? jms->outputFrame : std::string("ground");
+  std::vector<std::string> kinds{"convergence", "activations", "force", "values", "states"};
+  if (writeContact) kinds.push_back("contact");
+  if (writeLigaments) kinds.push_back("ligaments");
   std::vector<std::string> files;
   for (const auto& k : kinds) files.push_back((dir / (r.prefix + "_" + k + ".sto")).string());
   io::OutputSet outputs(a.overwrite);
@@ -207,6 +266,13 @@ int runComak(const ComakArgs& a) {
   if (!r.reserves.empty()) io::readActuatorForceSet(r.reserves, spec);
   const auto model = model::compile(spec);
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  if (jms) {
+    std::vector<std::string> pairs, ligaments;
+    for (const auto& c : model->contacts()) pairs.push_back(c.parameters.name);
+    for (const auto& l : model->ligaments()) ligaments.push_back(l.name);
+    requireComponents(jms->contacts, pairs, a.jointMechanicsSettings, "contacts", "articular contact forces");
+    requireComponents(jms->ligaments, ligaments, a.jointMechanicsSettings, "ligaments", "ligaments");
+  }
   mechanics::JointMechanicsSettings js;
   const model::FrameTable frameTable(*model);
   for (const auto& w : frameTable.warnings()) spdlog::debug("{}", w);
@@ -215,10 +281,16 @@ int runComak(const ComakArgs& a) {
     files.push_back((dir / (r.prefix + "_frame_poses.sto")).string());
     outputs.add(files.back());
   }
+  const bool dynamics = r.solver.activationDynamics.enabled;
+  if (dynamics) {
+    files.push_back((dir / (r.prefix + "_excitations.sto")).string());
+    outputs.add(files.back());
+  }
   std::optional<mechanics::PressureMapSeries> maps;
-  if (a.vtp) {
+  if (vtp) {
     if (model->contacts().empty()) throw InputError(inputMessage(r.model, "ForceSet", "--vtp: the model has no active contact force"));
-    maps.emplace(*model, r.out, r.prefix, frameTable.require(a.vtpFrame, "--vtp-frame"));
+    maps.emplace(*model, r.out, r.prefix, frameTable.require(vtpFrame, a.vtpFrame.empty() && jms ? "output_position_frame" : "--vtp-frame"),
+                 a.vtpUncompressed ? io::VtpCompression::None : io::VtpCompression::ZLib);
     maps->stageInto(outputs);
   }
   const io::Table q = io::readSto(r.coordinates);
@@ -237,9 +309,12 @@ int runComak(const ComakArgs& a) {
   ts.electromechanicalDelay = a.delay;
   const mechanics::Trial trial = mechanics::prepareTrial(*model, q, loads.get(), emg ? &*emg : nullptr, ts);
   for (const auto& w : trial.warnings) spdlog::warn("{}", w);
-  spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s, {} frames; muscle force {}", emg ? " (EMG-assisted)" : "", model->name(),
+  spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s, {} frames; muscle force {}{}", emg ? " (EMG-assisted)" : "", model->name(),
                trial.time.front(), trial.time.back(), trial.frames(),
-               r.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax");
+               r.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax",
+               dynamics ? fmt::format("; activation dynamics C1 {}, C2 {}, shape factor {}", r.solver.activationDynamics.c1,
+                                      r.solver.activationDynamics.c2, r.solver.activationDynamics.shapeFactor)
+                        : std::string());
 
   const solve::ComakResult res = solve::solveComak(*model, trial, r.solver, [](const solve::ComakFrameReport& f, int i, int n) {
     const auto log = f.converged() ? spdlog::level::info : spdlog::level::warn;
@@ -256,8 +331,11 @@ int runComak(const ComakArgs& a) {
     if (maps) maps->write(f, res.time[static_cast<size_t>(f)], data);
   });
   std::vector<io::Table> outs{convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), valuesTable(*model, res),
-                              statesTable(*model, res), jm.contact, jm.ligaments};
+                              statesTable(*model, res)};
+  if (writeContact) outs.push_back(jms && !jms->contacts.all ? selectComponents(jm.contact, jms->contacts.names) : jm.contact);
+  if (writeLigaments) outs.push_back(jms && !jms->ligaments.all ? selectComponents(jm.ligaments, jms->ligaments.names) : jm.ligaments);
   if (!js.framePoses.empty()) outs.push_back(jm.framePoses);
+  if (dynamics) outs.push_back(excitationTable(*model, res));
   const std::string how = fmt::format("myoknee comak: model {}, coordinates {}, external loads {}, {}; {} of {} frames not converged",
                                       r.model, r.coordinates, r.externalLoads.empty() ? "none" : r.externalLoads,
                                       a.settings.empty() ? "settings from flags" : "settings " + a.settings, res.unconverged(),
@@ -304,6 +382,12 @@ Command addComak(CLI::App& app) {
   cmd->add_option("--map", a->map, "EMG channel → muscle map .csv (emg_channel,muscle)")->check(CLI::ExistingFile);
   cmd->add_option("--emg-weight", a->emgWeight, "β, weight of (a − e_EMG)² (default 1 with --emg)");
   cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s; default 0)")->check(nonNegativeNumber());
+  cmd->add_flag("--activation-dynamics", a->activationDynamics,
+                "Optimise excitations; activations follow by the Lloyd–Besier filter (one step a frame) and the exponential "
+                "shape; also writes <prefix>_excitations.sto");
+  cmd->add_option("--c1", a->c1, "Activation filter C1 (default -0.5; -1 < C1 < 1)");
+  cmd->add_option("--c2", a->c2, "Activation filter C2 (default -0.5; -1 < C2 < 1)");
+  cmd->add_option("--shape-factor", a->shapeFactor, "Exponential activation shape A (default -1; 0: linear)");
   cmd->add_option("--max-iterations", a->maxIterations, "Iterations per frame (default 25)");
   cmd->add_option("--udot-tolerance", a->udotTolerance, "Converged when every ü error is below this (rad/s² or m/s²; default 1)");
   cmd->add_option("--frame-pose", a->framePoses,
@@ -313,6 +397,11 @@ Command addComak(CLI::App& app) {
                 "Also write pressure maps at the solution: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh "
                 "posed in --vtp-frame) and <prefix>_contact.pvd");
   cmd->add_option("--vtp-frame", a->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
+  cmd->add_option("--joint-mechanics-settings", a->jointMechanicsSettings,
+                  "OpenSim JAM JointMechanicsTool settings .xml: its contacts and ligaments select the tables' components, "
+                  "write_vtp_files and output_position_frame the maps (flags override); settings that do not apply are listed")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--vtp-uncompressed", a->vtpUncompressed, "Write the maps' arrays raw (default: zlib, vtkZLibDataCompressor)");
   cmd->add_flag("--no-settle", a->noSettle, "Do not settle the secondary coordinates at the first frame");
   cmd->add_flag("--no-line-search", a->noLineSearch, "Full steps, as COMAK takes them (no globalisation)");
   cmd->add_flag("--overwrite", a->overwrite, "Replace existing output files");

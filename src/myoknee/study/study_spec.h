@@ -39,6 +39,8 @@ struct VariantSpec {
   /// EMG-assisted on the subject's calibrated muscles (study/subject_calibration.h: calibrated once
   /// per subject on its calibration trials, before its runs).
   bool calibrated = false;
+  bool activationDynamics = false;              ///< COMAK: excitations → activations by CEINMS's filter and shape
+  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;  ///< COMAK activation dynamics (CEINMS's defaults)
   std::map<std::string, std::string> settings;  ///< every attribute as written
   bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
 };
