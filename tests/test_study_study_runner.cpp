@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -201,6 +202,45 @@ TEST(CliStudy, FailedRunIsReportedAndResumeAfterSigkillGivesTheSameTables) {
   EXPECT_EQ(test::readText(b / "scores.csv"), scoresA);
   EXPECT_EQ(test::readText(b / "runs.csv"), runs);
   for (const auto& e : fs::recursive_directory_iterator(b)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// Two shards (as two processes or two mpirun ranks would run them) into one folder give the tables
+// of one unsharded run: the shard that finishes last writes them; --merge writes them again.
+TEST(CliStudy, TwoShardsGiveTheTablesOfOneRun) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
+  const fs::path dir = test::tempDir("cli-study-shards");
+  const std::string window = "start=\"0.1\" end=\"0.3\"";
+  test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, window, true) + psTrial("ss3", 513, window, true), "so_1dof emg_assisted_1dof",
+                                         test::sharedDataDir().string()));
+  const std::string study = (dir / "s.xml").string();
+  const test::RunResult one = test::runCli(dir, {"study", study, "--out", (dir / "one").string()});
+  // Exit 1: ss1's EMG-assisted run leaves a frame unconverged in this window (it is task 1, shard 1's).
+  ASSERT_EQ(one.exitCode, 1) << one.output;
+
+  const std::string out = (dir / "sharded").string();
+  const test::RunResult s0 = test::runCli(dir, {"study", study, "--out", out, "--shard", "0/2"});
+  ASSERT_EQ(s0.exitCode, 0) << s0.output;
+  EXPECT_NE(s0.output.find("written by the last shard"), std::string::npos) << s0.output;
+  EXPECT_FALSE(fs::exists(dir / "sharded" / "scores.csv"));
+  EXPECT_TRUE(fs::exists(dir / "sharded" / "ps" / "ss1" / "so_1dof" / "run.txt"));       // tasks 0 and 2
+  EXPECT_FALSE(fs::exists(dir / "sharded" / "ps" / "ss1" / "emg_assisted_1dof"));        // task 1: the other shard's
+  // The second shard as mpirun would start it (Open MPI's rank and size in the environment).
+  ::setenv("OMPI_COMM_WORLD_RANK", "1", 1);
+  ::setenv("OMPI_COMM_WORLD_SIZE", "2", 1);
+  const test::RunResult s1 = test::runCli(dir, {"study", study, "--out", out});
+  ::unsetenv("OMPI_COMM_WORLD_RANK");
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  ASSERT_EQ(s1.exitCode, 1) << s1.output;
+  EXPECT_NE(s1.output.find("shard 1/2"), std::string::npos) << s1.output;
+  EXPECT_EQ(test::readText(dir / "sharded" / "scores.csv"), test::readText(dir / "one" / "scores.csv"));
+  EXPECT_EQ(test::readText(dir / "sharded" / "runs.csv"), test::readText(dir / "one" / "runs.csv"));
+  fs::remove(dir / "sharded" / "scores.csv");
+  const test::RunResult merged = test::runCli(dir, {"study", study, "--out", out, "--merge"});
+  ASSERT_EQ(merged.exitCode, 1) << merged.output;  // a run not ok, as in the unsharded study
+  EXPECT_EQ(test::readText(dir / "sharded" / "scores.csv"), test::readText(dir / "one" / "scores.csv"));
+  const test::RunResult bad = test::runCli(dir, {"study", study, "--out", (dir / "x").string(), "--shard", "2/2"});
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--shard '2/2': expected i/n with 0 ≤ i < n"), std::string::npos) << bad.output;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // myoknee emg-assisted: CEINMS's EMG-assisted (or hybrid) neural solution of a trial.
 #include "commands.h"
 
+#include "myoknee/io/ceinms.h"
+
 #include "myoknee/error.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
@@ -26,7 +28,7 @@ namespace {
 struct EmgAssistedArgs {
   std::string model, coordinates, externalLoads, grf, emg, map, out, mode = "assisted";
   std::vector<std::string> track, secondary;
-  std::string driver;
+  std::string driver, calibratedSubject;
   double alpha = 1, beta = 5, gamma = 10, delay = 0.015, lowpass = 6;
   std::optional<double> start, end;
   bool overwrite = false, gammaGiven = false;
@@ -59,6 +61,7 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   s.coordinates = a.track;
   s.secondaryCoordinates = a.secondary;
   s.secondaryDriver = a.driver;
+  if (!a.calibratedSubject.empty()) s.subjectMtus = io::readCeinmsSubject(a.calibratedSubject).mtus;
   if (a.secondary.empty() != a.driver.empty())
     throw InputError("--secondary-coordinates and --secondary-driver go together");
   s.trial.lowpassCutoff = a.lowpass;
@@ -127,6 +130,9 @@ Command addEmgAssisted(CLI::App& app) {
                   "Prescribed coordinates that move with --secondary-driver (e.g. the 11 secondary knee coordinates): their "
                   "motion, fitted as a cubic of the driver, is folded into its moment arms and moment");
   cmd->add_option("--secondary-driver", args->driver, "The tracked coordinate the secondary ones follow (e.g. knee_flex_r)");
+  cmd->add_option("--calibrated-subject", args->calibratedSubject,
+                  "Calibrated muscles: a CEINMS subject XML (myoknee calibrate's calibrated_subject.xml, or CEINMS's); by muscle name")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--mode", args->mode, "assisted (EMG muscles adjusted, others synthesised) or hybrid (EMG muscles fixed)")
       ->capture_default_str();
   cmd->add_option("--alpha", args->alpha, "Weight of Σ(τ_ID − τ)² [1/(N·m)²]")->capture_default_str()->check(nonNegativeNumber());

@@ -12,10 +12,13 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 namespace myoknee::cli {
 
@@ -24,14 +27,40 @@ namespace {
 namespace fs = std::filesystem;
 
 struct StudyArgs {
-  std::string file, out, root;
+  std::string file, out, root, shard;
   int jobs = 0;
-  bool resume = false;
+  bool resume = false, merge = false;
 };
+
+/// "--shard i/n", or under mpirun the process's rank and size (Open MPI's OMPI_COMM_WORLD_RANK/SIZE,
+/// MPICH's PMI_RANK/PMI_SIZE), else 0/1.
+std::pair<int, int> studyShard(const std::string& flag) {
+  auto parse = [](const std::string& text, const std::string& what) {
+    int i = -1, n = 0;
+    char slash = 0, extra = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &i, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || i < 0 || i >= n)
+      throw InputError(fmt::format("{} '{}': expected i/n with 0 ≤ i < n (e.g. 0/4)", what, text));
+    return std::pair<int, int>{i, n};
+  };
+  if (!flag.empty()) return parse(flag, "--shard");
+  for (const auto& [rank, size] : {std::pair<const char*, const char*>{"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"}, {"PMI_RANK", "PMI_SIZE"}})
+    if (const char* r = std::getenv(rank))
+      if (const char* n = std::getenv(size)) return parse(std::string(r) + "/" + n, std::string("MPI rank/size (") + rank + ")");
+  return {0, 1};
+}
 
 int runStudyCommand(const StudyArgs& a) {
   const study::StudySpec spec = io::readStudyFile(a.file, a.root);
   const auto tasks = study::studyTasks(spec, a.out);
+  if (a.merge) {
+    if (a.resume || !a.shard.empty()) throw InputError("--merge writes the tables of a finished study; it takes neither --resume nor --shard");
+    study::writeStudyTables(spec, a.out);
+    int bad = 0;
+    for (const auto& t : tasks) bad += study::readTrialResult(t.folder).status != "ok";
+    spdlog::info("merged {} runs ({} not ok) into {}/scores.csv and {}/runs.csv", tasks.size(), bad, a.out, a.out);
+    return bad == 0 ? 0 : 1;
+  }
+  const auto [shard, shards] = studyShard(a.shard);
   const auto parent = fs::absolute(a.out).parent_path();
   if (!fs::exists(parent)) throw InputError(inputMessage(a.out, "", "output folder " + parent.string() + " does not exist"));
   spdlog::info("study {}: {} subjects, {} variants, {} runs → {}", spec.name.empty() ? a.file : spec.name, spec.subjects.size(),
@@ -40,6 +69,9 @@ int runStudyCommand(const StudyArgs& a) {
   o.out = a.out;
   o.jobs = a.jobs;
   o.resume = a.resume;
+  o.shard = shard;
+  o.shards = shards;
+  if (shards > 1) spdlog::info("shard {}/{}: runs {} of every {} in study order", shard, shards, shard, shards);
   o.progress = [](const study::StudyProgress& p) {
     const auto& r = *p.last;
     const auto level = r.status == "ok" ? spdlog::level::info : spdlog::level::warn;
@@ -52,13 +84,15 @@ int runStudyCommand(const StudyArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const study::StudySummary s = study::runStudy(spec, o);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  spdlog::info("{} runs in {:.1f} s ({} resumed from earlier): {} ok, {} with unconverged frames, {} failed; wrote {}/scores.csv and "
-               "{}/runs.csv",
-               s.runs, secs, s.skipped, s.ok, s.unconverged, s.failed, a.out, a.out);
-  // Failed runs of this invocation or of an earlier one: the table says.
+  spdlog::info("{} runs in {:.1f} s ({} resumed from earlier): {} ok, {} with unconverged frames, {} failed", s.runs, secs, s.skipped, s.ok,
+               s.unconverged, s.failed);
+  if (s.tablesWritten) spdlog::info("wrote {}/scores.csv and {}/runs.csv", a.out, a.out);
+  else spdlog::info("shard {}/{} done; the study tables are written by the last shard to finish (or myoknee study --merge)", shard, shards);
+  // Failed runs of this invocation or of an earlier one (this shard's): the table says.
   int bad = 0;
-  for (const auto& t : tasks) {
-    const auto r = study::readTrialResult(t.folder);
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    if (static_cast<int>(i % static_cast<size_t>(shards)) != shard) continue;
+    const auto r = study::readTrialResult(tasks[i].folder);
     if (r.status != "ok") ++bad;
   }
   return bad == 0 ? 0 : 1;
@@ -147,6 +181,9 @@ Command addStudy(CLI::App& app) {
   cmd->add_option("--jobs", a->jobs, "Runs in parallel (default: the machine's cores)");
   cmd->add_flag("--resume", a->resume, "Continue a study in --out: keep the committed result folders, run the rest");
   cmd->add_option("--root", a->root, "Folder the study's relative data paths are resolved against (replaces its root attribute)");
+  cmd->add_option("--shard", a->shard,
+                  "i/n: run the runs with index % n == i (several processes or machines sharing --out; under mpirun the rank/size by default)");
+  cmd->add_flag("--merge", a->merge, "Write scores.csv and runs.csv from the committed result folders (after sharded runs)");
   c.run = [a] { return runStudyCommand(*a); };
   return c;
 }

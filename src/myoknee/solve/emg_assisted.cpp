@@ -222,6 +222,13 @@ EmgAssistedResult solveEmgAssisted(const model::Model& model, const mechanics::T
     throw std::logic_error("solveEmgAssisted: the trial needs inverse dynamics and muscle paths");
   EmgAssistedResult out;
   out.warnings = trial.warnings;
+  std::string unknown;
+  for (const io::CeinmsMtuSpec& c : settings.subjectMtus) {
+    bool found = false;
+    for (const model::Muscle& mu : model.muscles()) found = found || mu.name == c.name;
+    if (!found) unknown += (unknown.empty() ? "" : ", ") + c.name;
+  }
+  if (!unknown.empty()) out.warnings.push_back("calibrated subject: muscles that are not in the model, ignored: " + unknown);
   const std::vector<model::CoordinateId> tracked = trackedCoordinates(model, trial, settings, out.warnings);
   const int nd = static_cast<int>(tracked.size());
   Eigen::MatrixXd tauId;

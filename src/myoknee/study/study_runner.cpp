@@ -44,9 +44,14 @@ void removeStaleTemporaries(const std::vector<StudyTask>& tasks) {
 }  // namespace
 
 StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
-  const auto tasks = studyTasks(spec, options.out);
+  if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
+    throw InputError(fmt::format("shard {}/{}: expected 0 ≤ shard < shards", options.shard, options.shards));
+  const auto all = studyTasks(spec, options.out);
+  std::vector<StudyTask> tasks;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(options.shards)) == options.shard) tasks.push_back(all[i]);
   if (!options.resume) {
-    if (fs::exists(fs::path(options.out) / "scores.csv"))
+    if (options.shards == 1 && fs::exists(fs::path(options.out) / "scores.csv"))
       throw InputError(inputMessage(options.out, "", "a folder without study results (pass --resume to continue it)"));
     for (const auto& t : tasks)
       if (fs::exists(t.folder)) throw InputError(inputMessage(t.folder, "", "no result folder yet (pass --resume to continue the study)"));
@@ -69,6 +74,11 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
     if (!v.calibrated || calibrated.count(task.subject) || calibrationFailed.count(task.subject)) continue;
     const SubjectSpec& subject = spec.subjects[task.subject];
     const std::string folder = (fs::path(options.out) / subject.name / "calibration").string();
+    if (options.shards == 1 && fs::is_directory(fs::path(folder).parent_path())) {  // a killed run's temporary (other shards may be writing theirs)
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(fs::path(folder).parent_path()))
+        if (e.path().filename().string().rfind("calibration.tmp-", 0) == 0) fs::remove_all(e.path(), ec);
+    }
     try {
       if (options.resume && fs::exists(fs::path(folder) / "calibrated_subject.xml")) {
         calibrated[task.subject] = readSubjectCalibration(folder);
@@ -130,7 +140,10 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
         },
         tbb::simple_partitioner());
   });
-  writeStudyTables(spec, options.out);
+  bool complete = true;
+  for (const auto& t : all) complete = complete && fs::exists(fs::path(t.folder) / "run.txt");
+  if (complete) writeStudyTables(spec, options.out);
+  sum.tablesWritten = complete;
   return sum;
 }
 

@@ -34,6 +34,10 @@ struct StudyRunOptions {
   std::string out;
   int jobs = 0;         ///< parallel runs (0: the machine's cores)
   bool resume = false;  ///< keep committed result folders, run the rest
+  /// This process runs the tasks with index % shards == shard (task order of studyTasks), so
+  /// several processes — on one machine or, over a shared folder, on several (mpirun) — share a
+  /// study. Each calibrates the subjects its calibrated runs need (same seed: the same result).
+  int shard = 0, shards = 1;
   std::function<void(const StudyProgress&)> progress;  ///< called after each run (serialised)
   /// Called after each temperature stage of a subject's calibration: (subject, stage, evaluations, objective).
   std::function<void(const std::string&, int, long, double)> calibrationProgress;
@@ -41,12 +45,14 @@ struct StudyRunOptions {
 
 struct StudySummary {
   int runs = 0, skipped = 0, ok = 0, unconverged = 0, failed = 0;
+  bool tablesWritten = false;  ///< false: other shards' runs are not committed yet
 };
 
 /// Runs the study. A subject with a calibrated variant is calibrated first, once, into
 /// <out>/<subject>/calibration/ (study/subject_calibration.h; read back with `resume`); if that
 /// fails, its calibrated runs are recorded as failed with the reason. Without `resume` the output must not hold results yet (InputError). Stale
-/// temporary folders of a killed run are removed. Ends by writing the study tables.
+/// temporary folders of a killed run are removed. Ends by writing the study tables when every run
+/// of the study is committed (with shards: the shard that finishes last writes them; or `--merge`).
 StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options);
 
 /// <out>/scores.csv (every committed run's rows, in task order) and <out>/runs.csv
