@@ -116,6 +116,23 @@ TEST(CliComak, ActivationDynamicsWritesExcitationsAndActivationsSeparately) {
               differs);
   EXPECT_LT(worst, 1e-6);
   EXPECT_GT(differs, 0.01);
+  // The same from the settings file (myoknee's use_activation_dynamics element), the shape from a flag.
+  {
+    std::string text = readText(dataPath(kD + "reference-comak/inputs/comak_settings.xml"));
+    text.replace(text.find("<max_iterations>"), 0,
+                 "<use_activation_dynamics>true</use_activation_dynamics>\n<activation_c1>-0.6</activation_c1>\n"
+                 "<activation_c2>-0.4</activation_c2>\n");
+    writeText(dir / "settings.xml", text);
+    std::vector<std::string> fromFile = baseArgs(dir / "out-settings");
+    fromFile[2] = (dir / "settings.xml").string();
+    fromFile.insert(fromFile.end(), {"--end", "0.05", "--shape-factor", "-1.5"});
+    const RunResult s = runCliVector(dir, fromFile);
+    ASSERT_EQ(s.exitCode, 0) << s.output;
+    EXPECT_NE(s.output.find("activation dynamics C1 -0.6, C2 -0.4, shape factor -1.5"), std::string::npos) << s.output;
+    // The same excitations as with the flags (the headers differ only by the settings file named).
+    const auto rows = [](const std::string& t) { return t.substr(t.find("endheader")); };
+    EXPECT_EQ(rows(readText(dir / "out-settings" / "walking_excitations.sto")), rows(readText(out / "walking_excitations.sto")));
+  }
   // A filter coefficient outside (−1, 1), or filter flags without the option: exit 2, nothing written.
   for (const std::vector<std::string>& extra : {std::vector<std::string>{"--activation-dynamics", "--c1", "1.2"},
                                                 std::vector<std::string>{"--c2", "-0.3"}}) {

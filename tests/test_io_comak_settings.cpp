@@ -46,6 +46,22 @@ TEST(ComakSettings, ReadsCostFunctionParametersAsFunctions) {
   EXPECT_TRUE(damping);
 }
 
+TEST(ComakSettings, ReadsMyokneesActivationDynamicsElements) {
+  const auto dir = test::tempDir("comak-settings-dynamics");
+  test::writeText(dir / "ad.xml", "<OpenSimDocument><COMAKTool>\n<use_activation_dynamics>true</use_activation_dynamics>\n"
+                                  "<activation_c1>-0.6</activation_c1><activation_shape_factor>-2</activation_shape_factor>\n</COMAKTool></OpenSimDocument>");
+  const io::ComakToolSettings s = io::readComakSettings((dir / "ad.xml").string());
+  EXPECT_TRUE(s.useActivationDynamics);
+  EXPECT_EQ(s.activationC1, -0.6);
+  EXPECT_FALSE(s.activationC2.has_value());
+  EXPECT_EQ(s.activationShapeFactor, -2.0);
+  test::writeText(dir / "c1.xml", "<OpenSimDocument><COMAKTool>\n<use_activation_dynamics>true</use_activation_dynamics>\n"
+                                  "<activation_c1>1.5</activation_c1>\n</COMAKTool></OpenSimDocument>");
+  test::expectInputError([&] { io::readComakSettings((dir / "c1.xml").string()); }, {"c1.xml", "activation_c1", "line 3", "(-1, 1)"});
+  test::writeText(dir / "off.xml", "<OpenSimDocument><COMAKTool><activation_c2>-0.3</activation_c2></COMAKTool></OpenSimDocument>");
+  test::expectInputError([&] { io::readComakSettings((dir / "off.xml").string()); }, {"off.xml", "use_activation_dynamics"});
+}
+
 TEST(ComakSettings, UnknownElementsWrongExponentAndDoubleClassesAreErrors) {
   const auto dir = test::tempDir("comak-settings");
   test::writeText(dir / "unknown.xml", "<OpenSimDocument><COMAKTool>\n<max_iterations>5</max_iterations>\n<foo>1</foo>\n</COMAKTool></OpenSimDocument>");

@@ -81,6 +81,10 @@ Resolved resolve(const ComakArgs& a) {
     for (const auto& p : s.costParameters)
       r.solver.muscleParameters.push_back(
           {p.actuator, function(p.weight), function(p.desiredActivation), function(p.lowerBound), function(p.upperBound)});
+    r.solver.activationDynamics.enabled = s.useActivationDynamics;
+    if (s.activationC1) r.solver.activationDynamics.c1 = *s.activationC1;
+    if (s.activationC2) r.solver.activationDynamics.c2 = *s.activationC2;
+    if (s.activationShapeFactor) r.solver.activationDynamics.shapeFactor = *s.activationShapeFactor;
     if (s.isEmgAssisted && a.emg.empty())
       throw InputError(inputMessage(a.settings, "is_emg_assisted", "--emg and --map with the EMG envelopes (the settings file names none)"));
   }
@@ -127,8 +131,9 @@ Resolved resolve(const ComakArgs& a) {
   if (!a.emg.empty()) r.solver.emgWeight = a.emgWeight.value_or(1.0);
   if (a.emg.empty() != a.map.empty()) throw InputError("--emg and --map go together");
   solve::ComakActivationDynamics& ad = r.solver.activationDynamics;
-  ad.enabled = a.activationDynamics;
-  if (!ad.enabled && (a.c1 || a.c2 || a.shapeFactor)) throw InputError("--c1, --c2 and --shape-factor need --activation-dynamics");
+  ad.enabled = ad.enabled || a.activationDynamics;
+  if (!ad.enabled && (a.c1 || a.c2 || a.shapeFactor))
+    throw InputError("--c1, --c2 and --shape-factor need --activation-dynamics (or use_activation_dynamics in --settings)");
   if (a.c1) ad.c1 = *a.c1;
   if (a.c2) ad.c2 = *a.c2;
   if (a.shapeFactor) ad.shapeFactor = *a.shapeFactor;

@@ -161,6 +161,12 @@ ComakToolSettings readComakSettings(const std::string& path) {
     else if (n == "non_muscle_actuator_weight") s.nonMuscleActuatorWeight = number(f, c);
     else if (n == "use_muscle_physiology") s.useMusclePhysiology = boolean(f, c);
     else if (n == "is_emg_assisted") s.isEmgAssisted = boolean(f, c);
+    else if (n == "use_activation_dynamics") s.useActivationDynamics = boolean(f, c);
+    else if (n == "activation_c1" || n == "activation_c2") {
+      const double v = number(f, c);
+      if (!(v > -1 && v < 1)) detail::fail(f, c, "an activation filter coefficient in (-1, 1)");
+      (n == "activation_c1" ? s.activationC1 : s.activationC2) = v;
+    } else if (n == "activation_shape_factor") s.activationShapeFactor = number(f, c);
     else if (n == "emg_file") {
       if (!fileProperty(c).empty()) note(c, "emg_file is not read (the Esrafilian fork declares it and never reads it): give --emg and --map");
     } else if (n == "settle_accuracy" || n == "settle_internal_step_limit")
@@ -197,6 +203,9 @@ ComakToolSettings readComakSettings(const std::string& path) {
   for (const auto& c : s.prescribed) claim(c, "prescribed");
   for (const auto& c : s.primary) claim(c, "primary");
   for (const auto& c : s.secondary) claim(c.coordinate, "secondary");
+  if (!s.useActivationDynamics && (s.activationC1 || s.activationC2 || s.activationShapeFactor))
+    throw InputError(inputMessage(path, "COMAKTool", "activation_c1, activation_c2 and activation_shape_factor need "
+                                                     "<use_activation_dynamics>true</use_activation_dynamics>"));
 
   s.modelPath = resolve(dir, s.modelFile);
   s.coordinatesPath = resolve(dir, s.coordinatesFile);

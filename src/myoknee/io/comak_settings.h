@@ -45,6 +45,11 @@ struct ComakToolSettings {
   double nonMuscleActuatorWeight = 1000;
   bool useMusclePhysiology = false;
   bool isEmgAssisted = false;
+  /// myoknee's extension (JAM's JointMechanicsTool names it use_activation_dynamics): excitations as
+  /// the unknowns, activations by CEINMS's filter (activation_c1, activation_c2) and shape
+  /// (activation_shape_factor); absent values keep the defaults.
+  bool useActivationDynamics = false;
+  std::optional<double> activationC1, activationC2, activationShapeFactor;
   std::vector<ComakCostParameter> costParameters;
   /// Settings that were read but do not apply to myoknee's solver, each with the reason.
   std::vector<std::string> notes;

@@ -444,7 +444,8 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
   setFrameCost(trial, f);
   const int nm = p_.nm(), nr = p_.nr(), ns = p_.ns(), off = nm + nr;
   for (int j = 0; j < nm; ++j) act[j] = std::clamp(act[j], lower_[j], upper_[j]);
-  // This frame's filter step: n = gain·u + h (the first frame: at rest, n = u).
+  // This frame's filter step: n = gain·u + h, gain = α and h = −β1·n(t−1) − β2·n(t−2) (the kernel
+  // at zero excitation); the first frame starts at rest, n = u.
   if (dynamics_) {
     gain_ = f == 0 ? 1.0 : filter_.alpha;
     for (int j = 0; j < nm; ++j) history_[j] = f == 0 ? 0.0 : muscle::neuralActivation(filter_, neural_[static_cast<size_t>(j)], 0.0);
