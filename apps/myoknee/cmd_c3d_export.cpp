@@ -1,5 +1,6 @@
 // myoknee c3d-export: a .c3d to <stem>.trc (markers), <stem>_grf.mot (force plates, OpenSim
-// column names) and <stem>_analog.sto or <stem>_emg.sto (analog channels).
+// column names), <stem>_external_loads.xml (each loaded plate applied to the foot whose markers
+// are nearer its centre of pressure, or as given) and <stem>_analog.sto or <stem>_emg.sto.
 #include "commands.h"
 
 #include "myoknee/error.h"
@@ -20,7 +21,8 @@ namespace {
 
 struct C3dExportArgs {
   std::string input, out, rotate = "none", unloaded = "centre";
-  std::vector<std::string> emgChannels;
+  std::vector<std::string> emgChannels, plateFeet;
+  std::string leftFoot = "calcn_l", rightFoot = "calcn_r";
   double fzThreshold = 10.0;
   bool negate = false, overwrite = false;
 };
@@ -41,9 +43,25 @@ int runC3dExport(const C3dExportArgs& a) {
   const std::string trc = (dir / (stem + ".trc")).string();
   const std::string grf = (dir / (stem + "_grf.mot")).string();
   const std::string analog = (dir / (stem + (a.emgChannels.empty() ? "_analog.sto" : "_emg.sto"))).string();
+  const std::string loadsXml = (dir / (stem + "_external_loads.xml")).string();
   io::OutputSet outputs(a.overwrite);
   outputs.folder(a.out);
-  for (const auto& p : {trc, grf, analog}) outputs.add(p);
+  for (const auto& p : {trc, grf, analog, loadsXml}) outputs.add(p);
+  // --plate-feet N=left|right|none: overrides of the assignment.
+  std::vector<std::pair<int, std::string>> given;
+  for (const auto& g : a.plateFeet) {
+    const auto eq = g.find('=');
+    int plate = 0;
+    const std::string side = eq == std::string::npos ? "" : g.substr(eq + 1);
+    try {
+      plate = eq == std::string::npos ? 0 : std::stoi(g.substr(0, eq));
+    } catch (const std::exception&) {
+      plate = 0;
+    }
+    if (plate < 1 || (side != "left" && side != "right" && side != "none"))
+      throw InputError(fmt::format("--plate-feet '{}': expected N=left, N=right or N=none (N the plate, from 1)", g));
+    given.emplace_back(plate, side);
+  }
 
   // Read and convert everything before writing anything, so bad input leaves no output.
   const io::C3dFile f = io::readC3d(a.input);
@@ -55,10 +73,25 @@ int runC3dExport(const C3dExportArgs& a) {
   io::Table channels = io::c3dAnalogTable(f, a.emgChannels);
   channels.name = stem + (a.emgChannels.empty() ? "_analog" : "_emg");
 
+  std::vector<io::PlateFootAssignment> feet = io::assignPlatesToFeet(f, plates, a.fzThreshold);
+  for (const auto& [plate, side] : given) {
+    if (plate > static_cast<int>(feet.size()))
+      throw InputError(fmt::format("--plate-feet {}={}: the file has {} force plates", plate, side, feet.size()));
+    auto& p = feet[static_cast<size_t>(plate - 1)];
+    p.side = side == "none" ? "" : side;
+    p.note = "as given by --plate-feet";
+  }
+
   io::writeTrc(markers, outputs.stage(trc), "mm");
   const bool writeGrf = !plates.empty();
-  if (writeGrf) io::writeSto(forces, outputs.stage(grf));
-  else outputs.skip(grf);
+  if (writeGrf) {
+    io::writeSto(forces, outputs.stage(grf));
+    io::writeExternalLoads(io::externalLoadsForPlates(feet, a.leftFoot, a.rightFoot), outputs.stage(loadsXml),
+                           fs::path(grf).filename().string());
+  } else {
+    outputs.skip(grf);
+    outputs.skip(loadsXml);
+  }
   const bool writeAnalog = !channels.labels.empty();
   if (writeAnalog) io::writeSto(channels, outputs.stage(analog));
   else outputs.skip(analog);
@@ -68,7 +101,12 @@ int runC3dExport(const C3dExportArgs& a) {
                            a.input, f.firstFrame, f.lastFrame, f.numFrames(), f.pointRate, f.pointLabels.size(), f.pointUnits,
                            f.analogLabels.size(), f.analogRate, f.plates.size(), f.events.size());
   for (const auto& e : f.events) std::cout << fmt::format("  event {} {} at {:.4f} s (c3d time: frame 1 at 0 s)\n", e.context, e.label, e.time);
-  std::cout << fmt::format("wrote {}{}{} (t = 0 at c3d frame {})\n", trc, writeGrf ? ", " + grf : std::string(),
+  for (const auto& p : feet)
+    std::cout << fmt::format("  plate {}: {}{}\n", p.plate,
+                             p.side.empty() ? std::string("not applied") : fmt::format("{} foot ({})", p.side, p.side == "left" ? a.leftFoot : a.rightFoot),
+                             p.note.empty() ? fmt::format(" — COP {:.3f} m from its markers (median), {} loaded frames", p.medianDistance, p.loadedFrames)
+                                            : " — " + p.note);
+  std::cout << fmt::format("wrote {}{}{} (t = 0 at c3d frame {})\n", trc, writeGrf ? ", " + grf + ", " + loadsXml : std::string(),
                            writeAnalog ? ", " + analog : std::string(), f.firstFrame);
   return 0;
 }
@@ -87,6 +125,9 @@ Command addC3dExport(CLI::App& app) {
   cmd->add_option("--emg-channels", args->emgChannels, "Analog channels to export (by label) to <stem>_emg.sto; default: all to <stem>_analog.sto");
   cmd->add_option("--fz-threshold", args->fzThreshold, "Vertical force (N) below which the COP is not computed");
   cmd->add_option("--cop-unloaded", args->unloaded, "COP below the threshold: centre (of the plate), zero or nan");
+  cmd->add_option("--left-foot-body", args->leftFoot, "Left foot body of the ExternalLoads (default calcn_l)");
+  cmd->add_option("--right-foot-body", args->rightFoot, "Right foot body of the ExternalLoads (default calcn_r)");
+  cmd->add_option("--plate-feet", args->plateFeet, "Plate → foot, overriding the COP/foot-marker assignment: N=left, N=right or N=none");
   cmd->add_flag("--negate-forces", args->negate, "The plate channels hold the load on the plate, not on the subject (non-Nexus files)");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args] { return runC3dExport(*args); };

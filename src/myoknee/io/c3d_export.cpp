@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -109,6 +111,112 @@ Table c3dAnalogTable(const C3dFile& f, const std::vector<std::string>& labels) {
   for (int c : cols) units += (units.empty() ? "" : " ") + (f.analogUnits[c].empty() ? std::string("?") : f.analogUnits[c]);
   t.comments.push_back("units (ANALOG:UNITS, per column): " + units);
   return t;
+}
+
+std::vector<std::string> footMarkers(const C3dFile& file, char side) {
+  std::vector<std::string> out;
+  for (const auto& label : file.pointLabels) {
+    if (label.size() < 3 || std::toupper(static_cast<unsigned char>(label[0])) != std::toupper(static_cast<unsigned char>(side))) continue;
+    // A side prefix: L/R then a separator or a capital (LHeel, L_TOE, l.mt5), not a word (Lumbar).
+    const char next = label[1];
+    if (!(next == '_' || next == '.' || next == '-' || std::isupper(static_cast<unsigned char>(next)))) continue;
+    std::string lower;
+    for (char c : label.substr(1)) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* part : {"heel", "hee", "toe", "foot", "mt", "met", "cal", "hallux"})
+      if (lower.find(part) != std::string::npos) {
+        out.push_back(label);
+        break;
+      }
+  }
+  return out;
+}
+
+std::vector<PlateFootAssignment> assignPlatesToFeet(const C3dFile& file, const std::vector<ForcePlateLoads>& plates, double threshold) {
+  const double toMetres = c3dUnitsToMetres(file);
+  const std::vector<std::string> left = footMarkers(file, 'L'), right = footMarkers(file, 'R');
+  auto indices = [&](const std::vector<std::string>& names) {
+    std::vector<int> idx;
+    for (const auto& n : names) idx.push_back(static_cast<int>(std::find(file.pointLabels.begin(), file.pointLabels.end(), n) - file.pointLabels.begin()));
+    return idx;
+  };
+  const std::vector<int> li = indices(left), ri = indices(right);
+  // The centroid of a foot's markers at frame f (lab, m); false when none is valid.
+  auto centroid = [&](const std::vector<int>& idx, Eigen::Index f, Eigen::Vector3d& c) {
+    c.setZero();
+    int n = 0;
+    for (int m : idx) {
+      const Eigen::Vector3d p = file.points.block<1, 3>(f, 3 * m).transpose();
+      if (p.allFinite()) c += p, ++n;
+    }
+    if (n == 0) return false;
+    c *= toMetres / n;
+    return true;
+  };
+  std::vector<PlateFootAssignment> out;
+  for (size_t k = 0; k < plates.size(); ++k) {
+    const ForcePlateLoads& pl = plates[k];
+    PlateFootAssignment a;
+    a.plate = static_cast<int>(k) + 1;
+    if (left.empty() || right.empty()) {
+      a.note = "no foot markers of both sides (labels L…/R… naming heel, toe, foot, mt, cal)";
+      out.push_back(a);
+      continue;
+    }
+    const Eigen::Vector3d normal = pl.R_LP.col(2);
+    int nearLeft = 0, nearRight = 0;
+    std::vector<double> dLeft, dRight;
+    for (Eigen::Index f = 0; f < file.points.rows(); ++f) {
+      const Eigen::Index sample = f * std::max(1, file.analogPerFrame);
+      if (sample >= pl.force.rows() || !(pl.force.row(sample).norm() > threshold) || !pl.cop.row(sample).allFinite()) continue;
+      Eigen::Vector3d cl, cr;
+      if (!centroid(li, f, cl) || !centroid(ri, f, cr)) continue;
+      const Eigen::Vector3d cop = pl.cop.row(sample).transpose() * toMetres;
+      auto inPlane = [&](const Eigen::Vector3d& c) {
+        const Eigen::Vector3d d = c - cop;
+        return (d - d.dot(normal) * normal).norm();
+      };
+      const double l = inPlane(cl), r = inPlane(cr);
+      ++a.loadedFrames;
+      if (l < r) ++nearLeft, dLeft.push_back(l);
+      else ++nearRight, dRight.push_back(r);
+    }
+    if (a.loadedFrames == 0) {
+      a.note = fmt::format("never above {} N with both feet's markers visible", threshold);
+      out.push_back(a);
+      continue;
+    }
+    const bool isLeft = nearLeft >= nearRight;
+    a.side = isLeft ? "left" : "right";
+    a.framesNearerOther = isLeft ? nearRight : nearLeft;
+    std::vector<double>& d = isLeft ? dLeft : dRight;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    a.medianDistance = d[d.size() / 2];
+    if (a.framesNearerOther > a.loadedFrames / 5)
+      a.note = fmt::format("both feet: {} of {} loaded frames nearer the other foot; assigned to the {} foot for most of them", a.framesNearerOther,
+                           a.loadedFrames, a.side);
+    else if (a.medianDistance > 0.25)
+      a.note = fmt::format("the COP lies {:.2f} m (median) from the {} foot's markers", a.medianDistance, a.side);
+    out.push_back(a);
+  }
+  return out;
+}
+
+ExternalLoads externalLoadsForPlates(const std::vector<PlateFootAssignment>& plates, const std::string& leftBody,
+                                     const std::string& rightBody) {
+  ExternalLoads e;
+  e.name = "ExternalLoads";
+  e.version = 40000;
+  for (const auto& p : plates) {
+    ExternalForceSpec f;
+    f.name = fmt::format("FP{}", p.plate);
+    f.appliedToBody = p.side == "left" ? leftBody : p.side == "right" ? rightBody : "ground";
+    f.enabled = !p.side.empty();
+    f.forceIdentifier = fmt::format("{}_ground_force_v", p.plate);
+    f.pointIdentifier = fmt::format("{}_ground_force_p", p.plate);
+    f.torqueIdentifier = fmt::format("{}_ground_torque_", p.plate);
+    e.forces.push_back(f);
+  }
+  return e;
 }
 
 }  // namespace myoknee::io

@@ -4,6 +4,7 @@
 
 #include "myoknee/io/c3d.h"
 #include "myoknee/io/c3d_force_plates.h"
+#include "myoknee/io/external_loads.h"
 #include "myoknee/io/table.h"
 #include "myoknee/io/trc.h"
 
@@ -36,5 +37,28 @@ Table c3dGrfTable(const C3dFile& file, const std::vector<ForcePlateLoads>& plate
 /// Analog channels by label (all channels if `labels` is empty), scaled values (e.g. V), one row
 /// per analog sample, t = 0 at the first frame. Throws InputError naming a missing label.
 Table c3dAnalogTable(const C3dFile& file, const std::vector<std::string>& labels);
+
+/// Which foot loads a plate, from its centre of pressure and the foot markers.
+struct PlateFootAssignment {
+  int plate = 0;              ///< 1-based, as the GRF columns
+  std::string side;           ///< "left", "right", or "" (never loaded above the threshold, or no foot markers)
+  int loadedFrames = 0;       ///< point frames with |F| above the threshold
+  int framesNearerOther = 0;  ///< of those, frames whose COP was nearer the other foot
+  double medianDistance = 0;  ///< m: in the plate plane, COP to the assigned foot's marker centroid
+  std::string note;           ///< why the plate is unassigned, or a doubt (both feet, far from the foot)
+};
+
+/// Foot markers: labels starting with L or R (a side prefix: "LHeel", "R_TOE", "l.mt5") that name
+/// a part of the foot (heel, hee, toe, foot, mt, met, cal, hallux).
+std::vector<std::string> footMarkers(const C3dFile& file, char side);
+
+/// For each plate: over the point frames where it carries more than `threshold` N, the side whose
+/// foot-marker centroid is nearer the COP (distance in the plate plane), by majority of frames.
+std::vector<PlateFootAssignment> assignPlatesToFeet(const C3dFile& file, const std::vector<ForcePlateLoads>& plates, double threshold);
+
+/// An ExternalLoads for c3dGrfTable's columns: each assigned plate applied to `leftBody` or
+/// `rightBody` (force and point in ground, torque the free moment), an unassigned one disabled.
+ExternalLoads externalLoadsForPlates(const std::vector<PlateFootAssignment>& plates, const std::string& leftBody,
+                                     const std::string& rightBody);
 
 }  // namespace myoknee::io
