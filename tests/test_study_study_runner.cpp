@@ -243,6 +243,34 @@ TEST(CliStudy, TwoShardsGiveTheTablesOfOneRun) {
   EXPECT_NE(bad.output.find("--shard '2/2': expected i/n with 0 ≤ i < n"), std::string::npos) << bad.output;
 }
 
+// The window from the .c3d's gait events: ps ss1 (left knee) starts at its Left Foot Strike (the
+// coordinates' first frame, c3d frame 618) and ends at the Left Foot Off (stance) or the next Left
+// Foot Strike (cycle), as the c3d-export summary lists them (5.8583 s and 6.2333 s in c3d time).
+TEST(Study, WindowFromTheC3dGaitEvents) {
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  const fs::path dir = test::tempDir("study-window");
+  test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, "window=\"stance\"", false), "so_1dof", test::sharedDataDir().string()));
+  study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
+  const study::SubjectSpec& ps = s.subjects.at(0);
+  const io::Table q = io::readSto(ps.trials[0].coordinates);
+  const auto [start, end] = study::trialWindow(ps, ps.trials[0], q);
+  std::printf("ss1 stance %.4f–%.4f s, coordinates %.4f–%.4f s\n", start, end, q.time.front(), q.time.back());
+  EXPECT_NEAR(start, 0.0, 1e-3);
+  EXPECT_NEAR(end, 5.8583 - 617.0 / 120, 1e-3);
+  study::TrialSpec cycle = ps.trials[0];
+  cycle.window = "cycle";
+  const auto [c0, c1] = study::trialWindow(ps, cycle, q);
+  EXPECT_NEAR(c0, 0.0, 1e-3);
+  EXPECT_NEAR(c1, std::min(6.2333 - 617.0 / 120, q.time.back()), 1e-3);
+  const auto r = study::runTrialVariant(ps, ps.trials[0], s.variants[0]);
+  EXPECT_EQ(r.status, "ok") << r.message;
+  EXPECT_EQ(r.frames, 87);  // 0–0.7167 s at 120 Hz
+  std::string bad = test::readText(dir / "s.xml");
+  bad.replace(bad.find("window=\"stance\""), 15, "window=\"swing\" ");
+  test::writeText(dir / "bad.xml", bad);
+  test::expectInputError([&] { io::readStudyFile((dir / "bad.xml").string()); }, {"bad.xml", "window=\"swing\": expected stance or cycle"});
+}
+
 }  // namespace
 }  // namespace myoknee
 

@@ -100,7 +100,7 @@ int runStudyCommand(const StudyArgs& a) {
 
 struct RunArgs {
   std::string model, coordinates, externalLoads, grf, emg, map, reserves, solver = "so", kneeJoint, reference, alignment = "percent",
-                                                                     out, variantName, calibratedSubject;
+                                                                     out, variantName, calibratedSubject, window;
   std::string subjectName = "subject", trialName;
   std::vector<std::string> tracked, momentCoordinates, tibiofemoralContact;
   int c3dFrameAtZero = -1;
@@ -134,6 +134,12 @@ int runRunCommand(const RunArgs& a) {
   if (!a.emg.empty() && a.map.empty()) throw InputError("--emg needs --emg-map");
   if (a.start) t.start = *a.start;
   if (a.end) t.end = *a.end;
+  if (!a.window.empty()) {
+    if (a.window != "stance" && a.window != "cycle") throw InputError(fmt::format("--window '{}': expected stance or cycle", a.window));
+    if (fs::path(a.emg).extension() != ".c3d") throw InputError("--window takes the gait events of a .c3d --emg");
+    if (a.start || a.end) throw InputError("--window and --start/--end exclude each other");
+    t.window = a.window;
+  }
   if (!a.reference.empty()) {
     t.hasContactReference = true;
     t.contactReference.file = a.reference;
@@ -212,6 +218,7 @@ Command addRun(CLI::App& app) {
   cmd->add_option("--step", a->step, "COMAK: time between frames (s; default every coordinate row)");
   cmd->add_flag("--volume-weighted", a->volumeWeighted, "SO: Σ(Fmax·l0/mean)a²");
   cmd->add_option("--lowpass", a->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
+  cmd->add_option("--window", a->window, "stance or cycle: the window from the .c3d --emg's gait events (side of --knee-joint)");
   cmd->add_option("--start", a->start, "First time (s; default the coordinates' first)");
   cmd->add_option("--end", a->end, "Last time (s; default the coordinates' last)");
   cmd->add_option("--body-weight", a->bodyWeight, "Body weight in N (rmse_bw, _BW columns)")->required();

@@ -118,7 +118,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
 }
 
 study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
-  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end"});
+  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window"});
   study::TrialSpec t;
   t.name = r.required(e, "name");
   t.coordinates = r.file(e, "coordinates", true);
@@ -133,6 +133,11 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
   t.start = r.number(e, "start", t.start);
   t.end = r.number(e, "end", t.end);
   if (t.start >= t.end) fail(r.f, e, "start must be before end");
+  t.window = e.attribute("window").as_string();
+  if (!t.window.empty() && t.window != "stance" && t.window != "cycle")
+    fail(r.f, e, fmt::format("window=\"{}\": expected stance or cycle (from the .c3d's gait events)", t.window));
+  if (!t.window.empty() && !c3d) fail(r.f, e, "window takes the gait events of a .c3d emg");
+  if (!t.window.empty() && (e.attribute("start") || e.attribute("end"))) fail(r.f, e, "window and start/end exclude each other");
   for (auto c : e.children()) {
     if (c.type() != pugi::node_element) continue;
     if (std::string(c.name()) != "ContactReference") fail(r.f, c, fmt::format("unknown element <{}> (expected <ContactReference>)", c.name()));

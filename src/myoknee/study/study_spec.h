@@ -61,6 +61,9 @@ struct TrialSpec {
   std::string emg;
   /// .c3d EMG only: the c3d frame at t = 0 of the coordinates (e.g. the trc's OrigDataStartFrame).
   int c3dFrameAtZero = -1;
+  /// The window from the .c3d's gait events (the emg .c3d; side of the subject's knee_joint):
+  /// "stance" (foot strike to foot off) or "cycle" (foot strike to the next); "" = start/end.
+  std::string window;
   double start = -std::numeric_limits<double>::infinity();  ///< window (default: the coordinates' range)
   double end = std::numeric_limits<double>::infinity();
   bool hasContactReference = false;

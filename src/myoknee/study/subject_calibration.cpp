@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <tuple>
 
 namespace myoknee::study {
 
@@ -53,8 +54,7 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
     const io::Table ex = trialExcitations(subject, *spec, *model);
     mechanics::TrialSettings ts;
     ts.lowpassCutoff = variant.lowpass;
-    ts.startTime = std::isfinite(spec->start) ? spec->start : q.time.front();
-    ts.endTime = std::isfinite(spec->end) ? spec->end : q.time.back();
+    std::tie(ts.startTime, ts.endTime) = trialWindow(subject, *spec, q);
     ts.electromechanicalDelay = variant.electromechanicalDelay;
     prepared.push_back(mechanics::prepareTrial(*model, q, loads.back().get(), &ex, ts));
     const mechanics::Trial& tr = prepared.back();

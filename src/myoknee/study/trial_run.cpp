@@ -26,6 +26,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -226,6 +227,39 @@ io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, c
   return emgPerMuscle(io::readSto(trial.emg), map);
 }
 
+std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpec& trial, const io::Table& q) {
+  if (trial.window.empty())
+    return {std::isfinite(trial.start) ? trial.start : q.time.front(), std::isfinite(trial.end) ? trial.end : q.time.back()};
+  const bool left = subject.kneeJoint.size() > 2 && subject.kneeJoint.compare(subject.kneeJoint.size() - 2, 2, "_l") == 0;
+  const std::string side = left ? "Left" : "Right";
+  const io::C3dFile c3d = io::readC3d(trial.emg);
+  const double shift = (trial.c3dFrameAtZero - 1) / c3d.pointRate;  // c3d event time: frame 1 at 0 s
+  const double slack = 1.5 / c3d.pointRate;
+  std::vector<double> strikes, offs;
+  for (const auto& e : c3d.events) {
+    if (e.context != side) continue;
+    const double t = e.time - shift;
+    if (e.label == "Foot Strike") strikes.push_back(t);
+    else if (e.label == "Foot Off") offs.push_back(t);
+  }
+  std::sort(strikes.begin(), strikes.end());
+  std::sort(offs.begin(), offs.end());
+  auto firstAfter = [](const std::vector<double>& v, double t) {
+    for (double x : v)
+      if (x > t) return x;
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  const double start = firstAfter(strikes, q.time.front() - slack);
+  const double end = firstAfter(trial.window == "stance" ? offs : strikes, start);
+  if (!std::isfinite(start) || !std::isfinite(end))
+    throw InputError(inputMessage(trial.emg, "EVENT", fmt::format("a {} Foot Strike and its next {} {} within the coordinates (window {})", side, side,
+                                                                  trial.window == "stance" ? "Foot Off" : "Foot Strike", trial.window)));
+  if (end > q.time.back() + slack)
+    throw InputError(inputMessage(trial.emg, "EVENT", fmt::format("window {} {:.4f}–{:.4f} s within the coordinates' {:.4f}–{:.4f} s", trial.window,
+                                                                  start, end, q.time.front(), q.time.back())));
+  return {std::max(start, q.time.front()), std::min(end, q.time.back())};
+}
+
 std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
                                                        std::vector<std::string>& warnings) {
   if (trial.externalLoads.empty()) return nullptr;
@@ -250,8 +284,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   const std::unique_ptr<mechanics::ExternalLoadSet> loads = trialLoads(trial, *model, out.warnings);
   std::optional<io::Table> excitations;
   if (!trial.emg.empty()) excitations = trialExcitations(subject, trial, *model);
-  const double start = std::isfinite(trial.start) ? trial.start : q.time.front();
-  const double end = std::isfinite(trial.end) ? trial.end : q.time.back();
+  const auto [start, end] = trialWindow(subject, trial, q);
 
   io::Table excitationEstimate, contact;
   std::optional<Quantity> moments;

@@ -43,6 +43,13 @@ struct TrialRunResult {
 /// .c3d analog channels through signal::calcExcitations, or an envelope .sto, through the subject's map.
 io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model);
 
+/// The analysed window [s, in the coordinates' time]: start/end as given, else from the .c3d's gait
+/// events (window stance | cycle: the first foot strike of the side of the subject's knee_joint at
+/// or after the coordinates' start, to that foot's next foot off | foot strike; event times mapped
+/// with c3d_frame_at_zero), else the coordinates' range. Throws InputError naming the .c3d when the
+/// events are missing or lie outside the coordinates.
+std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpec& trial, const io::Table& coordinates);
+
 /// The trial's external loads (null without an ExternalLoads file); their warnings appended.
 std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
                                                        std::vector<std::string>& warnings);
