@@ -93,9 +93,11 @@ StudyShape writeStudy(const fs::path& dir) {
         for (const auto& item : items) cols.emplace_back(item, item);
         const auto sc = myoknee::study::scoreColumns(est, ref, cols, ss);
         for (const auto& c : sc) {
+          // Named copies: a lambda cannot capture structured bindings before C++20 (clang rejects it).
+          const std::string subj = subject, tri = trial, quantity = q;
           auto add = [&](const std::string& window, const std::string& metric, double value) {
-            if (kVariants[v] == "so_12dof" && subject == "s2" && trial == "t2" && c.estimate == "vasmed_l") value = std::nan("");
-            scores.rows.push_back({subject, trial, kVariants[v], q, c.estimate, window, metric, value, 0});
+            if (kVariants[v] == "so_12dof" && subj == "s2" && tri == "t2" && c.estimate == "vasmed_l") value = std::nan("");
+            scores.rows.push_back({subj, tri, kVariants[v], quantity, c.estimate, window, metric, value, 0});
           };
           add("whole", q == "contact_force" ? "rmse_bw" : "rmse", c.whole.fit.rmse);
           add("whole", "r2", c.whole.fit.r2);

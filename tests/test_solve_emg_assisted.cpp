@@ -171,10 +171,11 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
     // settings: T 20, rt 0.3, NS 15, NT 5, ε 1e-3) on the same frame and history, SA started
     // from the EMG (muscles with EMG) and 0.1 (the others).
     int checked = 0;
+    const bool isSs1 = trial == "ss1";  // a lambda cannot capture the structured binding before C++20 (clang)
     const solve::EmgAssistedObserver sa = [&](int frame, const solve::EmgAssistedFrameInput& in,
                                               const solve::EmgAssistedFrameSolver& solver, const Eigen::VectorXd& e,
                                               const solve::EmgAssistedFrameReport& rep) {
-      if (trial != "ss1" || (frame != 15 && frame != 60 && frame != 110)) return;
+      if (!isSs1 || (frame != 15 && frame != 60 && frame != 110)) return;
       const Eigen::Index n = e.size();
       solve::EmgAssistedEvaluation ev(static_cast<int>(n), static_cast<int>(in.tauId.size()));
       const calibrate::Objective f = [&](const Eigen::VectorXd& x) {
