@@ -40,7 +40,7 @@ struct ContactMeshSummary {
 };
 
 /// One articular contact force between two contact meshes.
-struct ContactSummary {
+struct ContactPairSummary {
   std::string name, targetMesh, castingMesh;
   std::string formulation;  ///< "linear" or "nonlinear" elastic foundation
   bool appliesForce = true;
@@ -69,7 +69,7 @@ struct ModelSummary {
   int ligaments = 0, ligamentsDisabled = 0;
   std::vector<ContactMeshSummary> contactMeshes;
   int contactMeshesMissing = 0;
-  std::vector<ContactSummary> contacts;
+  std::vector<ContactPairSummary> contacts;
   int springs = 0, actuators = 0, markers = 0;
   std::map<std::string, int> wrapObjectsByType;  ///< "WrapEllipsoid", "WrapCylinder", ...
   int wrapObjects = 0;
