@@ -110,7 +110,7 @@ TEST(JointReaction, StaticLegCarriesTheWeightAndTheLoadBelowIt) {
   }
   // Re-expressed in the child: the same vector.
   mechanics::calcJointReactions(*model, data, {load}, {}, {}, joints, mechanics::ReactionFrame::Child, ws, out);
-  const SimTK::Rotation& R_GT = mechanics::getBodyTransform(*model, data, tibia).R();
+  const SimTK::Rotation R_GT = mechanics::getBodyTransform(*model, data, tibia).R();
   EXPECT_NEAR(((R_GT * out[0].force) + force).norm(), 0, 1e-9);
 }
 
