@@ -54,6 +54,18 @@ double scalar(const C3dFile& f, const std::string& g, const std::string& n, doub
   return p && p->type != -1 && !p->bytes.empty() ? p->number(0) : fallback;
 }
 
+// A count or index parameter (stored as bytes, int16 or float): `fallback` when absent. A value
+// that is not a finite number in [lo, hi] is an error naming the parameter (a float of 1e28 cast to
+// int is undefined behaviour). Counts above 32767 are stored as negative int16: hi 65535 with
+// `wrap` adds 65536 to a negative value.
+int integer(const C3dFile& f, const std::string& g, const std::string& n, int fallback, double lo, double hi, bool wrap = false) {
+  const double v = scalar(f, g, n, fallback);
+  if (!(v >= lo && v <= hi))
+    throw InputError(inputMessage(f.source, g + ":" + n, fmt::format("expected an integer from {} to {}, found {:g}", lo, hi, v)));
+  const int i = static_cast<int>(v);
+  return wrap && i < 0 ? i + 65536 : i;
+}
+
 // A 32-bit frame number stored as two unsigned 16-bit words, low word first (TRIAL group).
 int trialField(const C3dParameter* p) {
   if (!p || p->type != 2 || p->bytes.size() < 4) return -1;
@@ -75,7 +87,7 @@ void readHeaderEvents(const Bytes& b, C3dFile& f) {
 }
 
 void readEvents(C3dFile& f) {
-  const int used = static_cast<int>(scalar(f, "EVENT", "USED", 0));
+  const int used = integer(f, "EVENT", "USED", 0, -32768, 65535, true);
   if (used <= 0) return;
   const auto times = numbers(f, "EVENT", "TIMES");
   const auto labels = strings(f, "EVENT", "LABELS");
@@ -94,7 +106,7 @@ void readEvents(C3dFile& f) {
 }
 
 void readForcePlates(C3dFile& f) {
-  const int used = static_cast<int>(scalar(f, "FORCE_PLATFORM", "USED", 0));
+  const int used = integer(f, "FORCE_PLATFORM", "USED", 0, -32768, 65535, true);
   if (used <= 0) return;
   const std::string& src = f.source;
   const auto types = numbers(f, "FORCE_PLATFORM", "TYPE");
@@ -108,17 +120,18 @@ void readForcePlates(C3dFile& f) {
   const int perPlate = channel->dims.empty() ? 6 : channel->dims[0];
   for (int p = 0; p < used; ++p) {
     C3dForcePlate plate;
+    if (!(types[p] >= 1 && types[p] <= 4))
+      throw InputError(inputMessage(src, fmt::format("FORCE_PLATFORM:TYPE({})", p + 1), fmt::format("type {} is not supported (1–4)", types[p])));
     plate.type = static_cast<int>(types[p]);
     const int nch = plate.type == 3 ? 8 : 6;
-    if (plate.type < 1 || plate.type > 4)
-      throw InputError(inputMessage(src, fmt::format("FORCE_PLATFORM:TYPE({})", p + 1), fmt::format("type {} is not supported (1–4)", plate.type)));
     if (perPlate < nch || ch.size() < static_cast<std::size_t>(perPlate) * (p + 1))
       throw InputError(inputMessage(src, "FORCE_PLATFORM:CHANNEL", fmt::format("plate {} of type {} needs {} channels", p + 1, plate.type, nch)));
     for (int c = 0; c < nch; ++c) {
-      const int k = static_cast<int>(ch[perPlate * p + c]) - 1;
-      if (k < 0 || k >= f.analog.cols())
+      const double v = ch[perPlate * p + c];
+      if (!(v >= 1 && v <= static_cast<double>(f.analog.cols())))
         throw InputError(inputMessage(src, fmt::format("FORCE_PLATFORM:CHANNEL({},{})", c + 1, p + 1),
-                                      fmt::format("channel {} is not among the {} analog channels", k + 1, f.analog.cols())));
+                                      fmt::format("channel {} is not among the {} analog channels", v, f.analog.cols())));
+      const int k = static_cast<int>(v) - 1;
       plate.channels.push_back(k);
     }
     for (int c = 0; c < 4; ++c)
@@ -195,8 +208,7 @@ C3dFile readC3d(const std::string& path) {
   if (frames < 0) throw InputError(inputMessage(path, "header words 4–5", fmt::format("last frame {} before first frame {}", f.lastFrame, f.firstFrame)));
 
   // Point labels and units.
-  int nPoints = static_cast<int>(scalar(f, "POINT", "USED", headerPoints));
-  if (nPoints < 0) nPoints += 65536;
+  const int nPoints = integer(f, "POINT", "USED", headerPoints, -32768, 65535, true);
   if (nPoints != headerPoints)
     throw InputError(inputMessage(path, "POINT:USED", fmt::format("{} points but the header says {}", nPoints, headerPoints)));
   f.pointLabels = strings(f, "POINT", "LABELS");
@@ -206,7 +218,7 @@ C3dFile readC3d(const std::string& path) {
   if (const C3dParameter* u = f.find("POINT", "UNITS"); u && u->type == -1 && !u->strings().empty()) f.pointUnits = u->strings()[0];
 
   // Analog channels: count, per-frame samples, scaling (raw − OFFSET) · SCALE · GEN_SCALE.
-  const int nAnalog = static_cast<int>(scalar(f, "ANALOG", "USED", 0));
+  const int nAnalog = integer(f, "ANALOG", "USED", 0, -32768, 65535, true);
   if (nAnalog > 0 && analogWords % nAnalog != 0)
     throw InputError(inputMessage(path, "ANALOG:USED", fmt::format("{} analog values per frame (header word 3) is not a multiple of {} channels", analogWords, nAnalog)));
   if (nAnalog == 0 && analogWords != 0)
@@ -233,7 +245,7 @@ C3dFile readC3d(const std::string& path) {
     for (auto& o : offsets) if (o < 0) o += 65536;
 
   // Data section.
-  if (f.dataStartBlock < 1) f.dataStartBlock = static_cast<int>(scalar(f, "POINT", "DATA_START", 0));
+  if (f.dataStartBlock < 1) f.dataStartBlock = integer(f, "POINT", "DATA_START", 0, -32768, 65535, true);
   if (f.dataStartBlock < 1) throw InputError(inputMessage(path, "header word 9", "data start block is 0"));
   const std::size_t word = f.floatData ? 4 : 2;
   const std::size_t perFrame = (4 * static_cast<std::size_t>(nPoints) + static_cast<std::size_t>(analogWords)) * word;
@@ -255,6 +267,11 @@ C3dFile readC3d(const std::string& path) {
     for (int i = 0; i < nPoints; ++i) {
       // Residual word: as an int16, negative = invalid; high byte cameras, low byte residual / |scale|.
       const double w = value(4 * i + 3);
+      // Float data store the word's integer value as a float: anything else is a corrupt file.
+      if (!(w >= -65536 && w <= 65536))
+        throw InputError(inputMessage(path, fmt::format("byte {}", dstart + perFrame * r + word * (4 * i + 3)),
+                                      fmt::format("frame {}, point {}: residual word {:g} is not a 16-bit value (corrupt data section?)",
+                                                  f.firstFrame + r, f.pointLabels[i], w)));
       const int iw = static_cast<std::int16_t>(static_cast<int>(w) & 0xFFFF);
       const bool valid = iw >= 0;
       const double s = f.floatData ? 1.0 : pscale;

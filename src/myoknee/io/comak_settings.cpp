@@ -151,7 +151,7 @@ ComakToolSettings readComakSettings(const std::string& path) {
       forObjects(f, c, "COMAKCostFunctionParameter", [&](pugi::xml_node o) { s.costParameters.push_back(readCostParameter(f, o)); });
     else if (n == "settle_secondary_coordinates_at_start") s.settle = boolean(f, c);
     else if (n == "settle_threshold") s.settleThreshold = number(f, c);
-    else if (n == "max_iterations") s.maxIterations = static_cast<int>(number(f, c));
+    else if (n == "max_iterations") s.maxIterations = detail::wholeNumber(f, c, number(f, c));
     else if (n == "udot_tolerance") s.udotTolerance = number(f, c);
     else if (n == "activation_exponent") {
       s.activationExponent = number(f, c);

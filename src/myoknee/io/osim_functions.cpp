@@ -90,9 +90,12 @@ FunctionSpec parseFunction(const XmlFile& f, pugi::xml_node el) {
     if (fn.x.size() < 2) fail(f, el, "GCVSpline needs at least 2 knots");
     // OpenSim writes half_order (degree = 2*half_order - 1); accept an explicit degree too.
     if (el.child("degree"))
-      fn.degree = static_cast<int>(childNumber(f, el, "degree", 5));
-    else if (el.child("half_order"))
-      fn.degree = 2 * static_cast<int>(childNumber(f, el, "half_order", 3)) - 1;
+      fn.degree = wholeNumber(f, el.child("degree"), childNumber(f, el, "degree", 5));
+    else if (el.child("half_order")) {
+      const int half = wholeNumber(f, el.child("half_order"), childNumber(f, el, "half_order", 3));
+      if (half < 1 || half > 4) fail(f, el.child("half_order"), "GCVSpline half_order must be 1 to 4, found " + std::to_string(half));
+      fn.degree = 2 * half - 1;
+    }
     if (fn.degree != 1 && fn.degree != 3 && fn.degree != 5 && fn.degree != 7)
       fail(f, el, "GCVSpline degree must be 1, 3, 5 or 7, found " + std::to_string(fn.degree));
   } else if (type == "MultiplierFunction") {

@@ -109,8 +109,8 @@ model::PathSpec readGeometryPath(OsimContext& ctx, pugi::xml_node gp, const std:
     if (const pugi::xml_node r = node.child("range")) {
       const auto v = numbers(ctx.xml, r);
       if (v.size() != 2) fail(ctx.xml, r, "range needs 2 numbers");
-      w.rangeBegin = static_cast<int>(v[0]);
-      w.rangeEnd = static_cast<int>(v[1]);
+      w.rangeBegin = wholeNumber(ctx.xml, r, v[0]);
+      w.rangeEnd = wholeNumber(ctx.xml, r, v[1]);
     }
     path.wraps.push_back(std::move(w));
   }

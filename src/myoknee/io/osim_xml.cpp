@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <limits>
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
@@ -115,6 +117,12 @@ double childNumber(const XmlFile& f, pugi::xml_node node, const char* name, doub
   if (v.empty()) return fallback;
   if (v.size() != 1) fail(f, c, "expected one number, found " + std::to_string(v.size()));
   return v[0];
+}
+
+int wholeNumber(const XmlFile& f, pugi::xml_node node, double v) {
+  if (!(v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max() && std::floor(v) == v))
+    fail(f, node, "expected a whole number, found " + text(node));
+  return static_cast<int>(v);
 }
 
 model::Vec3 childVec3(const XmlFile& f, pugi::xml_node node, const char* name, const model::Vec3& fallback) {

@@ -54,6 +54,10 @@ std::vector<double> numbers(const XmlFile& f, pugi::xml_node node);
 /// Child `name` as one number, or `fallback` when the child is absent or empty.
 double childNumber(const XmlFile& f, pugi::xml_node node, const char* name, double fallback);
 
+/// `v`, read from `node`, as an int: a value that is not a whole number in int's range fails naming
+/// the node (a cast of 1e300 to int is undefined behaviour).
+int wholeNumber(const XmlFile& f, pugi::xml_node node, double v);
+
 /// Child `name` as three numbers, or `fallback` when absent or empty.
 model::Vec3 childVec3(const XmlFile& f, pugi::xml_node node, const char* name, const model::Vec3& fallback);
 

@@ -116,7 +116,10 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
   if (!t.grf.empty() && t.externalLoads.empty()) fail(r.f, e, "grf needs external_loads (the ExternalLoads .xml it is the data of)");
   t.emg = r.file(e, "emg", false);
   const bool c3d = fs::path(t.emg).extension() == ".c3d";
-  t.c3dFrameAtZero = static_cast<int>(r.number(e, "c3d_frame_at_zero", -1));
+  const double frameAtZero = r.number(e, "c3d_frame_at_zero", -1);
+  if (!(frameAtZero >= -1 && frameAtZero <= 1e9 && std::floor(frameAtZero) == frameAtZero))
+    fail(r.f, e, fmt::format("c3d_frame_at_zero=\"{}\": expected a whole number of frames", frameAtZero));
+  t.c3dFrameAtZero = static_cast<int>(frameAtZero);
   if (c3d && t.c3dFrameAtZero < 0) fail(r.f, e, "a .c3d emg needs c3d_frame_at_zero (the c3d frame at t = 0 of the coordinates)");
   if (!c3d && e.attribute("c3d_frame_at_zero")) fail(r.f, e, "c3d_frame_at_zero applies to a .c3d emg only");
   t.start = r.number(e, "start", t.start);
