@@ -49,6 +49,11 @@ const std::string kDmReserves = "dm-bouncy/model/lenhart2015_reserve_actuators.x
 const std::string kDmQ = "dm-bouncy/trial/DM_bouncy1_1_IK.mot";
 const std::string kDmEmg = "dm-bouncy/trial/DM_bouncy1_1_emg.sto";
 const std::string kDmMap = "dm-bouncy/trial/emg_to_muscle_map.csv";
+const std::string kDmComakSettings = "dm-bouncy/reference-comak/inputs/comak_settings.xml";
+const std::string kJamModel = "jam-walking/model/lenhart2015.osim";
+const std::string kJamTrc = "jam-walking/motion/overground_17.trc";
+const std::string kJamFunctions = "jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml";
+const std::string kCeinms = "ceinms/reference-calibration/";
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -194,6 +199,15 @@ std::string trcFirstMarkers(const std::string& rel, int keep) {
   ls[4] = cut(ls[4], 2 + 3 * keep);
   for (size_t i = 5; i < ls.size(); ++i) ls[i] = cut(ls[i], 2 + 3 * keep);
   return join(ls, ls.size());
+}
+
+/// A CEINMS calibration setup naming `subject` and `out`, with the reference excitation generator
+/// and calibration XML of the shared data.
+std::string calibrationSetup(const std::string& subject, const std::string& out) {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ceinmsCalibration>\n  <subjectFile>" + subject +
+         "</subjectFile>\n  <excitationGeneratorFile>" + D(kCeinms + "excitationGenerator.xml") +
+         "</excitationGeneratorFile>\n  <calibrationFile>" + D(kCeinms + "calibration.xml") +
+         "</calibrationFile>\n  <outputSubjectFile>" + out + "</outputSubjectFile>\n</ceinmsCalibration>\n";
 }
 
 std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -538,6 +552,70 @@ const std::vector<Case>& cases() {
          return CaseRun{{"emg-assisted", "--model", D(kDm), "--coordinates", D(kDmQ), "--emg", D(kDmEmg), "--map", D(kDmMap), "--mode",
                      "hybrid", "--gamma", "3", "--out", (d / "ea").string()},
                     {"myoknee emg-assisted: error: --gamma", "hybrid mode"}};
+       }},
+      // ---- FunctionSet (io/function_set) through ik --secondary-functions
+      {"ik_secondary_functions_x_y_mismatch",
+       [](const fs::path& d) {
+         // The knee_tx_r spline (line 13) loses the last of its 20 y values.
+         const std::string t = readText(D(kJamFunctions));
+         const auto tx = t.find("<SimmSpline name=\"/jointset/knee_r/knee_tx_r\">");
+         const auto yEnd = t.find("</y>", tx);
+         const auto lastY = t.rfind(' ', yEnd);
+         const auto f = put(d, "functions.xml", t.substr(0, lastY) + t.substr(yEnd));
+         return CaseRun{{"ik", "--model", D(kJamModel), "--markers", D(kJamTrc), "--secondary-functions", f,
+                         "--secondary-coupled-coordinate", "knee_flex_r", "--out", (d / "ik.mot").string()},
+                        {"myoknee ik: error: " + f + ": ", "SimmSpline[@name='/jointset/knee_r/knee_tx_r'] (line 13)", "x has 20 values but y has 19"}};
+       }},
+      {"ik_secondary_functions_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D(kJamFunctions));
+         const auto f = put(d, "functions.xml", t.substr(0, t.size() / 2));
+         return CaseRun{{"ik", "--model", D(kJamModel), "--markers", D(kJamTrc), "--secondary-functions", f,
+                         "--secondary-coupled-coordinate", "knee_flex_r", "--out", (d / "ik.mot").string()},
+                        {"myoknee ik: error: " + f + ": line ", "not well-formed XML"}};
+       }},
+      // ---- CEINMS subject and calibration setup (io/ceinms, io/ceinms_calibration) through calibrate
+      {"calibrate_subject_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D(kCeinms + "uncalibratedSubject.xml"));
+         const auto s = put(d, "subject.xml", t.substr(0, t.size() / 2));
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": line ", "not well-formed XML"}};
+       }},
+      {"calibrate_subject_missing",
+       [](const fs::path& d) {
+         const std::string s = (d / "no-such-subject.xml").string();
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x},
+                        {"myoknee calibrate: error: " + s + ": file not found (subjectFile in " + x + ")"}};
+       }},
+      {"calibrate_subject_bad_number",
+       [](const fs::path& d) {
+         const std::string t = readText(D(kCeinms + "uncalibratedSubject.xml"));
+         const auto s = put(d, "subject.xml", replaceFirst(t, "<damping>0.1</damping>", "<damping>0,1</damping>"));
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": <damping>", "expected a finite number, found '0,1'"}};
+       }},
+      {"calibrate_setup_truncated",
+       [](const fs::path& d) {
+         const std::string t = calibrationSetup(D(kCeinms + "uncalibratedSubject.xml"), (d / "calibrated.xml").string());
+         const auto x = put(d, "setup.xml", t.substr(0, t.find("<calibrationFile>")));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + x + ": line 5", "not well-formed XML"}};
+       }},
+      // ---- COMAK settings (io/comak_settings) through comak --settings
+      {"comak_settings_unknown_element",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<COMAKTool>\n",
+                                                              "<COMAKTool>\n<frobnicate>1</frobnicate>\n"));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + x + ": ", "/COMAKTool/frobnicate (line 4)", "unknown element of COMAKTool"}};
+       }},
+      {"comak_settings_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D(kDmComakSettings));
+         const auto x = put(d, "settings.xml", t.substr(0, t.size() / 2));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + x + ": line ", "not well-formed XML"}};
        }},
       // ---- outputs
       {"demo_out_under_a_file",

@@ -13,7 +13,9 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <memory>
+#include <utility>
 
 namespace myoknee::cli {
 namespace {
@@ -31,6 +33,10 @@ int runCalibrate(const CalibrateArgs& a) {
   const std::string report = a.report.empty() ? out + ".report.txt" : a.report;
   checkOutputPath(out, a.overwrite);
   checkOutputPath(report, a.overwrite);
+  for (const auto& [file, element] : {std::pair{&setup.subjectFile, "subjectFile"}, {&setup.excitationGeneratorFile, "excitationGeneratorFile"},
+                                      {&setup.calibrationFile, "calibrationFile"}})
+    if (!std::filesystem::is_regular_file(*file))
+      throw InputError(inputMessage(*file, "", fmt::format("file not found ({} in {})", element, a.setup)));
   const auto subject = io::readCeinmsSubject(setup.subjectFile);
   const auto map = io::readCeinmsExcitationMap(setup.excitationGeneratorFile);
   const auto settings = io::readCeinmsCalibrationSettings(setup.calibrationFile);

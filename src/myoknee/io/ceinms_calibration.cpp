@@ -2,6 +2,7 @@
 
 #include <pugixml.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,8 +21,12 @@ struct Doc {
   std::filesystem::path folder;
   pugi::xml_document doc;
   explicit Doc(const std::string& path) : file(path), folder(std::filesystem::path(path).parent_path()) {
-    const auto r = doc.load_file(path.c_str());
-    if (!r) throw InputError(inputMessage(path, "", std::string("cannot read the XML: ") + r.description()));
+    // Read whole first, so that a parse error is reported by line (as the other readers do).
+    const std::string bytes = text::readFile(path);
+    const auto r = doc.load_buffer(bytes.data(), bytes.size());
+    if (!r)
+      throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, r.offset)),
+                                    std::string("not well-formed XML: ") + r.description()));
   }
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
     throw InputError(inputMessage(file, where, what));
@@ -43,6 +48,13 @@ struct Doc {
   std::string resolve(const std::string& s) const {
     const std::filesystem::path p(s);
     return (p.is_absolute() ? p : folder / p).lexically_normal().string();
+  }
+  /// A count: a whole number from 0 to 1e15 (a cast of 1e300 is undefined behaviour).
+  long count(pugi::xml_node parent, const char* name, long fallback) const {
+    const double v = number(parent, name, static_cast<double>(fallback));
+    if (!(v >= 0 && v <= 1e15 && std::floor(v) == v))
+      fail(std::string("<") + name + ">", "expected a whole number from 0 to 1e15, found " + text::inQuotes(text::trim(parent.child_value(name))));
+    return static_cast<long>(v);
   }
   double number(pugi::xml_node parent, const char* name, double fallback) const {
     const pugi::xml_node n = parent.child(name);
@@ -81,13 +93,13 @@ CeinmsCalibrationSettings readCeinmsCalibrationSettings(const std::string& path)
   CeinmsCalibrationSettings s;
   const pugi::xml_node sa = r.child("algorithm").child("simulatedAnnealing");
   if (!sa) d.fail("<calibration>", "missing <algorithm><simulatedAnnealing> (the only algorithm supported)");
-  s.noEpsilon = static_cast<int>(d.number(sa, "noEpsilon", s.noEpsilon));
+  s.noEpsilon = static_cast<int>(std::min(d.count(sa, "noEpsilon", s.noEpsilon), 1000000000L));
   s.rt = d.number(sa, "rt", s.rt);
   s.T = d.number(sa, "T", s.T);
-  s.NS = static_cast<int>(d.number(sa, "NS", s.NS));
-  s.NT = static_cast<int>(d.number(sa, "NT", s.NT));
+  s.NS = static_cast<int>(std::min(d.count(sa, "NS", s.NS), 1000000000L));
+  s.NT = static_cast<int>(std::min(d.count(sa, "NT", s.NT), 1000000000L));
   s.epsilon = d.number(sa, "epsilon", s.epsilon);
-  s.maxNoEval = static_cast<long>(d.number(sa, "maxNoEval", static_cast<double>(s.maxNoEval)));
+  s.maxNoEval = d.count(sa, "maxNoEval", s.maxNoEval);
   if (s.NS < 1 || s.NT < 1 || s.noEpsilon < 1 || !(s.rt > 0 && s.rt < 1) || !(s.T > 0) || s.maxNoEval < 1)
     d.fail("<simulatedAnnealing>", "expected NS, NT, noEpsilon, maxNoEval >= 1, 0 < rt < 1 and T > 0");
   if (const pugi::xml_node m = r.child("NMSmodel")) {
