@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <utility>
 
 namespace myoknee::cli {
 namespace {
@@ -79,6 +80,10 @@ int runCalibrate(const CalibrateArgs& a) {
   const std::string report = a.report.empty() ? out + ".report.txt" : a.report;
   checkOutputPath(out, a.overwrite);
   checkOutputPath(report, a.overwrite);
+  for (const auto& [file, element] : {std::pair{&setup.subjectFile, "subjectFile"}, {&setup.excitationGeneratorFile, "excitationGeneratorFile"},
+                                      {&setup.calibrationFile, "calibrationFile"}})
+    if (!std::filesystem::is_regular_file(*file))
+      throw InputError(inputMessage(*file, "", fmt::format("file not found ({} in {})", element, a.setup)));
   const auto subject = io::readCeinmsSubject(setup.subjectFile);
   const auto map = io::readCeinmsExcitationMap(setup.excitationGeneratorFile);
   const auto settings = io::readCeinmsCalibrationSettings(setup.calibrationFile);
