@@ -271,6 +271,34 @@ TEST(Study, WindowFromTheC3dGaitEvents) {
   test::expectInputError([&] { io::readStudyFile((dir / "bad.xml").string()); }, {"bad.xml", "window=\"swing\": expected stance or cycle"});
 }
 
+// The same study under `mpirun -n 2` (Open MPI, scripts/setup): the ranks split the runs and the
+// tables equal a single process's. Without mpirun the test skips (under CI it fails: setup installs it).
+TEST(CliStudy, MpirunTwoRanksGiveTheTablesOfOneProcess) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) {
+    if (std::getenv("CI")) FAIL() << "mpirun not found (scripts/setup installs openmpi-bin)";
+    GTEST_SKIP() << "mpirun not found (Debian: openmpi-bin)";
+  }
+  const fs::path dir = test::tempDir("cli-study-mpirun");
+  const std::string window = "start=\"0.1\" end=\"0.3\"";
+  test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, window, true) + psTrial("ss3", 513, window, true), "so_1dof emg_assisted_1dof",
+                                         test::sharedDataDir().string()));
+  const std::string study = (dir / "s.xml").string();
+  const test::RunResult one = test::runCli(dir, {"study", study, "--out", (dir / "one").string(), "--jobs", "1"});
+  ASSERT_EQ(one.exitCode, 1) << one.output;  // ss1's EMG-assisted run leaves a frame unconverged in this window
+  // Open MPI refuses root without these (CI machines run as root); --oversubscribe: 2 ranks on any machine.
+  const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -n 2 --oversubscribe " +
+                              test::quoted(MYOKNEE_CLI) + " study " + test::quoted(study) + " --out " + test::quoted((dir / "mpi").string()) +
+                              " --jobs 1 > " + test::quoted((dir / "mpi.log").string()) + " 2>&1";
+  const int status = std::system(command.c_str());
+  const std::string log = test::readText(dir / "mpi.log");
+  EXPECT_NE(status, 0) << log;  // the rank with the unconverged run exits 1, and mpirun with it
+  EXPECT_NE(log.find("shard 0/2"), std::string::npos) << log;
+  EXPECT_NE(log.find("shard 1/2"), std::string::npos) << log;
+  EXPECT_EQ(test::readText(dir / "mpi" / "scores.csv"), test::readText(dir / "one" / "scores.csv")) << log;
+  EXPECT_EQ(test::readText(dir / "mpi" / "runs.csv"), test::readText(dir / "one" / "runs.csv")) << log;
+}
+
 }  // namespace
 }  // namespace myoknee
 
