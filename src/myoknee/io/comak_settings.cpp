@@ -16,29 +16,6 @@ namespace {
 
 using detail::XmlFile;
 
-std::string fileProperty(pugi::xml_node node) {
-  const std::string s = detail::text(node);
-  return s == "Unassigned" ? std::string() : s;
-}
-
-std::string resolve(const std::filesystem::path& dir, const std::string& file) {
-  if (file.empty()) return file;
-  const std::filesystem::path p(file);
-  return (p.is_absolute() ? p : dir / p).lexically_normal().string();
-}
-
-double number(const XmlFile& f, pugi::xml_node node) {
-  const std::vector<double> v = detail::numbers(f, node);
-  if (v.size() != 1) detail::fail(f, node, "expected one number, found '" + detail::text(node) + "'");
-  return v[0];
-}
-
-bool boolean(const XmlFile& f, pugi::xml_node node) {
-  double v = 0;
-  if (!detail::parseScalar(detail::text(node), v)) detail::fail(f, node, "expected true or false, found '" + detail::text(node) + "'");
-  return v != 0;
-}
-
 std::vector<std::string> coordinateNames(pugi::xml_node node) {
   std::vector<std::string> out;
   for (const std::string& w : detail::childWords(node.parent(), node.name())) out.push_back(detail::lastPathComponent(w));
@@ -67,7 +44,7 @@ ComakSecondarySetting readSecondary(const XmlFile& f, pugi::xml_node node, std::
     if (c.type() != pugi::node_element) continue;
     const std::string n = c.name();
     if (n == "coordinate") s.coordinate = detail::lastPathComponent(detail::text(c));
-    else if (n == "max_change") s.maxChange = number(f, c);
+    else if (n == "max_change") s.maxChange = detail::oneNumber(f, c);
     else if (n == "comak_damping") notes.push_back(fmt::format("{}: comak_damping (OpenSim JAM 2020) is not applied: the model's own damping "
                                                                 "(SpringGeneralizedForce viscosity, ligament damping) acts through q̇ = Δq/Δt",
                                                                 detail::where(f, c)));
@@ -88,7 +65,7 @@ ComakCostParameter readCostParameter(const XmlFile& f, pugi::xml_node node) {
     if (n == "actuator") {
       p.actuator = detail::lastPathComponent(detail::text(c));
     } else if (n == "emg_gamma_weight") {
-      p.emgGammaWeight = number(f, c);
+      p.emgGammaWeight = detail::oneNumber(f, c);
     } else if (detail::isFunctionType(n)) {
       std::optional<model::FunctionSpec>* slot = property == "weight"                    ? &p.weight
                                                  : property == "desired_activation"      ? &p.desiredActivation
@@ -132,43 +109,43 @@ ComakToolSettings readComakSettings(const std::string& path) {
   for (pugi::xml_node c : tool.children()) {
     if (c.type() != pugi::node_element) continue;
     const std::string n = c.name();
-    if (n == "model_file") s.modelFile = fileProperty(c);
-    else if (n == "coordinates_file") s.coordinatesFile = fileProperty(c);
-    else if (n == "external_loads_file") s.externalLoadsFile = fileProperty(c);
-    else if (n == "force_set_file") s.forceSetFile = fileProperty(c);
-    else if (n == "results_directory") s.resultsDirectory = fileProperty(c);
+    if (n == "model_file") s.modelFile = detail::fileText(c);
+    else if (n == "coordinates_file") s.coordinatesFile = detail::fileText(c);
+    else if (n == "external_loads_file") s.externalLoadsFile = detail::fileText(c);
+    else if (n == "force_set_file") s.forceSetFile = detail::fileText(c);
+    else if (n == "results_directory") s.resultsDirectory = detail::fileText(c);
     else if (n == "results_prefix") s.resultsPrefix = detail::text(c);
-    else if (n == "replace_force_set") s.replaceForceSet = boolean(f, c);
-    else if (n == "start_time") s.startTime = number(f, c);
-    else if (n == "stop_time") s.stopTime = number(f, c);
-    else if (n == "time_step") s.timeStep = number(f, c);
-    else if (n == "lowpass_filter_frequency") s.lowpassCutoff = number(f, c);
+    else if (n == "replace_force_set") s.replaceForceSet = detail::boolValue(f, c);
+    else if (n == "start_time") s.startTime = detail::oneNumber(f, c);
+    else if (n == "stop_time") s.stopTime = detail::oneNumber(f, c);
+    else if (n == "time_step") s.timeStep = detail::oneNumber(f, c);
+    else if (n == "lowpass_filter_frequency") s.lowpassCutoff = detail::oneNumber(f, c);
     else if (n == "prescribed_coordinates") s.prescribed = coordinateNames(c);
     else if (n == "primary_coordinates") s.primary = coordinateNames(c);
     else if (n == "COMAKSecondaryCoordinateSet")
       forObjects(f, c, "COMAKSecondaryCoordinate", [&](pugi::xml_node o) { s.secondary.push_back(readSecondary(f, o, s.notes)); });
     else if (n == "COMAKCostFunctionParameterSet")
       forObjects(f, c, "COMAKCostFunctionParameter", [&](pugi::xml_node o) { s.costParameters.push_back(readCostParameter(f, o)); });
-    else if (n == "settle_secondary_coordinates_at_start") s.settle = boolean(f, c);
-    else if (n == "settle_threshold") s.settleThreshold = number(f, c);
-    else if (n == "max_iterations") s.maxIterations = detail::wholeNumber(f, c, number(f, c));
-    else if (n == "udot_tolerance") s.udotTolerance = number(f, c);
+    else if (n == "settle_secondary_coordinates_at_start") s.settle = detail::boolValue(f, c);
+    else if (n == "settle_threshold") s.settleThreshold = detail::oneNumber(f, c);
+    else if (n == "max_iterations") s.maxIterations = detail::wholeNumber(f, c, detail::oneNumber(f, c));
+    else if (n == "udot_tolerance") s.udotTolerance = detail::oneNumber(f, c);
     else if (n == "activation_exponent") {
-      s.activationExponent = number(f, c);
+      s.activationExponent = detail::oneNumber(f, c);
       if (s.activationExponent != 2)
         detail::fail(f, c, "activation_exponent 2 (myoknee solves each frame as a quadratic program; other exponents are not supported)");
-    } else if (n == "contact_energy_weight") s.contactEnergyWeight = number(f, c);
-    else if (n == "non_muscle_actuator_weight") s.nonMuscleActuatorWeight = number(f, c);
-    else if (n == "use_muscle_physiology") s.useMusclePhysiology = boolean(f, c);
-    else if (n == "is_emg_assisted") s.isEmgAssisted = boolean(f, c);
-    else if (n == "use_activation_dynamics") s.useActivationDynamics = boolean(f, c);
+    } else if (n == "contact_energy_weight") s.contactEnergyWeight = detail::oneNumber(f, c);
+    else if (n == "non_muscle_actuator_weight") s.nonMuscleActuatorWeight = detail::oneNumber(f, c);
+    else if (n == "use_muscle_physiology") s.useMusclePhysiology = detail::boolValue(f, c);
+    else if (n == "is_emg_assisted") s.isEmgAssisted = detail::boolValue(f, c);
+    else if (n == "use_activation_dynamics") s.useActivationDynamics = detail::boolValue(f, c);
     else if (n == "activation_c1" || n == "activation_c2") {
-      const double v = number(f, c);
+      const double v = detail::oneNumber(f, c);
       if (!(v > -1 && v < 1)) detail::fail(f, c, "an activation filter coefficient in (-1, 1)");
       (n == "activation_c1" ? s.activationC1 : s.activationC2) = v;
-    } else if (n == "activation_shape_factor") s.activationShapeFactor = number(f, c);
+    } else if (n == "activation_shape_factor") s.activationShapeFactor = detail::oneNumber(f, c);
     else if (n == "emg_file") {
-      if (!fileProperty(c).empty()) note(c, "emg_file is not read (the Esrafilian fork declares it and never reads it): give --emg and --map");
+      if (!detail::fileText(c).empty()) note(c, "emg_file is not read (the Esrafilian fork declares it and never reads it): give --emg and --map");
     } else if (n == "settle_accuracy" || n == "settle_internal_step_limit")
       note(c, n + " does not apply: the settle is a static equilibrium solve (Newton with the analytic contact stiffness), not a forward simulation");
     else if (n == "print_settle_sim_results" || n == "settle_sim_results_directory" || n == "settle_sim_results_prefix")
@@ -207,11 +184,11 @@ ComakToolSettings readComakSettings(const std::string& path) {
     throw InputError(inputMessage(path, "COMAKTool", "activation_c1, activation_c2 and activation_shape_factor need "
                                                      "<use_activation_dynamics>true</use_activation_dynamics>"));
 
-  s.modelPath = resolve(dir, s.modelFile);
-  s.coordinatesPath = resolve(dir, s.coordinatesFile);
-  s.externalLoadsPath = resolve(dir, s.externalLoadsFile);
-  s.forceSetPath = resolve(dir, s.forceSetFile);
-  s.resultsDirectoryPath = resolve(dir, s.resultsDirectory);
+  s.modelPath = detail::resolvePath(dir, s.modelFile);
+  s.coordinatesPath = detail::resolvePath(dir, s.coordinatesFile);
+  s.externalLoadsPath = detail::resolvePath(dir, s.externalLoadsFile);
+  s.forceSetPath = detail::resolvePath(dir, s.forceSetFile);
+  s.resultsDirectoryPath = detail::resolvePath(dir, s.resultsDirectory);
   return s;
 }
 

@@ -16,20 +16,6 @@ namespace {
 
 using detail::XmlFile;
 
-/// A file property: "" when absent, empty or OpenSim's "Unassigned".
-std::string fileProperty(pugi::xml_node node, const char* name) {
-  std::string s = detail::childText(node, name);
-  return s == "Unassigned" ? std::string() : s;
-}
-
-/// A file name resolved relative to `dir` (absolute names and "" unchanged).
-std::string resolve(const std::filesystem::path& dir, const std::string& file) {
-  if (file.empty()) return file;
-  std::filesystem::path p(file);
-  if (p.is_absolute()) return p.lexically_normal().string();
-  return (dir / p).lexically_normal().string();
-}
-
 /// First element named `name` at or below `node` (depth-first, document order).
 pugi::xml_node findDescendant(pugi::xml_node node, const char* name) {
   if (std::string(node.name()) == name) return node;
@@ -52,7 +38,7 @@ IKTaskSet parseTaskSet(const XmlFile& f, pugi::xml_node set);
 IKTaskSet readTaskSetElement(const XmlFile& f, pugi::xml_node set) {
   const std::string ref = set.attribute("file").as_string();
   if (ref.empty() || ref == "Unassigned") return parseTaskSet(f, set);
-  const std::string path = resolve(std::filesystem::path(f.path).parent_path(), ref);
+  const std::string path = detail::resolvePath(std::filesystem::path(f.path).parent_path(), ref);
   return readIKTaskSet(path);
 }
 
@@ -135,11 +121,11 @@ IKSettings readIKSettings(const std::string& path) {
   for (pugi::xml_node c : tool.children()) {
     if (c.type() != pugi::node_element) continue;
     const std::string n = c.name();
-    if (n == "model_file") s.modelFile = fileProperty(tool, "model_file");
-    else if (n == "marker_file") s.markerFile = fileProperty(tool, "marker_file");
-    else if (n == "coordinate_file") s.coordinateFile = fileProperty(tool, "coordinate_file");
-    else if (n == "output_motion_file") s.outputMotionFile = fileProperty(tool, "output_motion_file");
-    else if (n == "results_directory") s.resultsDirectory = fileProperty(tool, "results_directory");
+    if (n == "model_file") s.modelFile = detail::fileText(tool.child("model_file"));
+    else if (n == "marker_file") s.markerFile = detail::fileText(tool.child("marker_file"));
+    else if (n == "coordinate_file") s.coordinateFile = detail::fileText(tool.child("coordinate_file"));
+    else if (n == "output_motion_file") s.outputMotionFile = detail::fileText(tool.child("output_motion_file"));
+    else if (n == "results_directory") s.resultsDirectory = detail::fileText(tool.child("results_directory"));
     else if (n == "time_range") {
       const std::vector<double> v = detail::numbers(f, c);
       if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || v[1] < v[0])
@@ -167,7 +153,7 @@ IKSettings readIKSettings(const std::string& path) {
     } else if (comak && n == "secondary_coupled_coordinate")
       s.secondaryCoupledCoordinate = detail::lastPathComponent(detail::text(c));
     else if (comak && n == "secondary_constraint_function_file")
-      s.secondaryConstraintFunctionFile = fileProperty(tool, "secondary_constraint_function_file");
+      s.secondaryConstraintFunctionFile = detail::fileText(tool.child("secondary_constraint_function_file"));
     else if (comak && n == "perform_inverse_kinematics") s.performInverseKinematics = boolean(c);
     else if (comak && n == "perform_secondary_constraint_sim") {
       if (boolean(c))
@@ -182,20 +168,20 @@ IKSettings readIKSettings(const std::string& path) {
                        n == "print_secondary_constraint_sim_results"))
       simulationOnly(c, "");
     else if (comak && n == "constrained_model_file") {
-      if (!fileProperty(tool, "constrained_model_file").empty())
+      if (!detail::fileText(tool.child("constrained_model_file")).empty())
         note(c, "constrained_model_file is not written: myoknee does not write .osim models (the couplers are added in memory)");
     } else if (n == "use_visualizer" || n == "verbose")
       note(c, n + " is not used (progress goes to the log)");
     else
       detail::fail(f, c, fmt::format("unknown element of {} (myoknee applies or names every setting it knows)", s.tool));
   }
-  s.modelPath = resolve(dir, s.modelFile);
-  s.markerPath = resolve(dir, s.markerFile);
-  s.coordinatePath = resolve(dir, s.coordinateFile);
-  s.resultsDirectoryPath = resolve(dir, s.resultsDirectory);
-  s.outputMotionPath = resolve(comak && !s.resultsDirectory.empty() ? std::filesystem::path(s.resultsDirectoryPath) : dir,
+  s.modelPath = detail::resolvePath(dir, s.modelFile);
+  s.markerPath = detail::resolvePath(dir, s.markerFile);
+  s.coordinatePath = detail::resolvePath(dir, s.coordinateFile);
+  s.resultsDirectoryPath = detail::resolvePath(dir, s.resultsDirectory);
+  s.outputMotionPath = detail::resolvePath(comak && !s.resultsDirectory.empty() ? std::filesystem::path(s.resultsDirectoryPath) : dir,
                                s.outputMotionFile);
-  s.secondaryConstraintFunctionPath = resolve(dir, s.secondaryConstraintFunctionFile);
+  s.secondaryConstraintFunctionPath = detail::resolvePath(dir, s.secondaryConstraintFunctionFile);
   return s;
 }
 

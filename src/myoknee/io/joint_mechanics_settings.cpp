@@ -13,32 +13,6 @@ namespace {
 
 using detail::XmlFile;
 
-std::string fileProperty(pugi::xml_node node) {
-  const std::string s = detail::text(node);
-  return s == "Unassigned" ? std::string() : s;
-}
-
-std::string resolve(const std::filesystem::path& dir, const std::string& file) {
-  if (file.empty()) return file;
-  const std::filesystem::path p(file);
-  return (p.is_absolute() ? p : dir / p).lexically_normal().string();
-}
-
-double number(const XmlFile& f, pugi::xml_node node) {
-  const std::vector<double> v = detail::numbers(f, node);
-  if (v.size() != 1) detail::fail(f, node, "expected one number, found '" + detail::text(node) + "'");
-  return v[0];
-}
-
-bool boolean(const XmlFile& f, pugi::xml_node node) {
-  const std::string t = detail::text(node);
-  if (t == "true") return true;
-  if (t == "false") return false;
-  double v = 0;
-  if (!detail::parseScalar(t, v)) detail::fail(f, node, "expected true or false, found '" + t + "'");
-  return v != 0;
-}
-
 /// 'all', 'none' or a list of component paths (their last path elements kept).
 ComponentSelection selection(pugi::xml_node node) {
   const std::vector<std::string> words = detail::childWords(node.parent(), node.name());
@@ -79,29 +53,29 @@ JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
     if (c.type() != pugi::node_element) continue;
     const std::string n = c.name();
     if (n == "model_file") {
-      s.modelFile = fileProperty(c);
+      s.modelFile = detail::fileText(c);
       if (!s.modelFile.empty()) note(c, "model_file is not read: the joint mechanics are evaluated on the model this run uses");
     } else if (n == "states_file" || n == "input_states_file") {
-      s.statesFile = fileProperty(c);
+      s.statesFile = detail::fileText(c);
       if (!s.statesFile.empty()) note(c, n + " is not read: the joint mechanics are evaluated at this run's own solution");
     } else if (n == "results_directory") {
-      s.resultsDirectory = fileProperty(c);
+      s.resultsDirectory = detail::fileText(c);
       note(c, "results_directory does not apply: the joint-mechanics files go with the run's other outputs (--out)");
     } else if (n == "results_file_basename") {
       s.resultsBasename = detail::text(c);
       note(c, "results_file_basename does not apply: the files are named with the run's prefix (--prefix)");
     } else if (n == "start_time" || n == "stop_time" || n == "resample_step_size") {
-      (n == "start_time" ? s.startTime : n == "stop_time" ? s.stopTime : s.resampleStepSize) = number(f, c);
+      (n == "start_time" ? s.startTime : n == "stop_time" ? s.stopTime : s.resampleStepSize) = detail::oneNumber(f, c);
       note(c, n + " does not apply: the joint mechanics are reported at every frame of the run");
     } else if (n == "normalize_to_cycle") {
-      s.normalizeToCycle = boolean(f, c);
+      s.normalizeToCycle = detail::boolValue(f, c);
       if (s.normalizeToCycle)
         note(c, "normalize_to_cycle is not applied: the tables are written at the run's frames (myoknee score --align percent resamples to 101 points)");
     } else if (n == "lowpass_filter_frequency") {
-      s.lowpassCutoff = number(f, c);
+      s.lowpassCutoff = detail::oneNumber(f, c);
       if (s.lowpassCutoff > 0) note(c, "lowpass_filter_frequency is not applied to the solution (the run's coordinates are filtered once, --lowpass)");
     } else if (n == "print_processed_kinematics") {
-      if (boolean(f, c)) note(c, "print_processed_kinematics: the processed kinematics are the run's <prefix>_values.sto");
+      if (detail::boolValue(f, c)) note(c, "print_processed_kinematics: the processed kinematics are the run's <prefix>_values.sto");
     } else if (n == "use_muscle_physiology") {
       note(c, "use_muscle_physiology does not apply: contact, ligaments and poses do not depend on the muscle model "
               "(COMAK's muscle forces are in <prefix>_force.sto)");
@@ -132,23 +106,23 @@ JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
       orientationFrame = detail::text(c);
       orientationNode = c;
     } else if (n == "write_vtp_files") {
-      s.writeVtpFiles = boolean(f, c);
+      s.writeVtpFiles = detail::boolValue(f, c);
     } else if (n == "vtp_file_format") {
       const std::string v = detail::text(c);
       if (v != "binary" && v != "ascii") detail::fail(f, c, "binary or ascii, found '" + v + "'");
       if (v == "ascii") note(c, "vtp_file_format ascii: the maps are written binary (zlib-compressed), which ParaView reads alike");
     } else if (n == "write_h5_file") {
-      if (boolean(f, c)) note(c, "write_h5_file: no HDF5 file is written (myoknee has no HDF5 writer); the .sto tables hold the same data");
+      if (detail::boolValue(f, c)) note(c, "write_h5_file: no HDF5 file is written (myoknee has no HDF5 writer); the .sto tables hold the same data");
     } else if (n == "h5_states_data" || n == "h5_kinematics_data") {
-      (void)boolean(f, c);
+      (void)detail::boolValue(f, c);
     } else if (n == "write_transforms_file") {
-      if (boolean(f, c))
+      if (detail::boolValue(f, c))
         note(c, "write_transforms_file: body transforms are not written; --frame-pose CHILD:PARENT writes the pose of any frame in another");
     } else if (n == "output_transforms_file_type") {
       const std::string v = detail::text(c);
       if (v != "sto" && v != "csv") detail::fail(f, c, "sto or csv, found '" + v + "'");
     } else if (n == "use_visualizer") {
-      if (boolean(f, c)) note(c, "use_visualizer is not used");
+      if (detail::boolValue(f, c)) note(c, "use_visualizer is not used");
     } else if (n == "AnalysisSet") {
       for (pugi::xml_node o : c.child("objects").children()) {
         if (o.type() != pugi::node_element) continue;
@@ -170,9 +144,9 @@ JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
   if (!positionFrame.empty()) s.outputFrame = positionFrame;
   if (!s.allContactOutputs) s.contacts = ComponentSelection{false, {}};
   if (!s.allLigamentOutputs) s.ligaments = ComponentSelection{false, {}};
-  s.modelPath = resolve(dir, s.modelFile);
-  s.statesPath = resolve(dir, s.statesFile);
-  s.resultsDirectoryPath = resolve(dir, s.resultsDirectory);
+  s.modelPath = detail::resolvePath(dir, s.modelFile);
+  s.statesPath = detail::resolvePath(dir, s.statesFile);
+  s.resultsDirectoryPath = detail::resolvePath(dir, s.resultsDirectory);
   return s;
 }
 

@@ -139,6 +139,29 @@ static std::string lower(std::string s) {
   return s;
 }
 
+std::string fileText(pugi::xml_node node) {
+  const std::string s = text(node);
+  return s == "Unassigned" ? std::string() : s;
+}
+
+std::string resolvePath(const std::filesystem::path& dir, const std::string& file) {
+  if (file.empty()) return file;
+  const std::filesystem::path p(file);
+  return (p.is_absolute() ? p : dir / p).lexically_normal().string();
+}
+
+double oneNumber(const XmlFile& f, pugi::xml_node node) {
+  const std::vector<double> v = numbers(f, node);
+  if (v.size() != 1) fail(f, node, "expected one number, found '" + text(node) + "'");
+  return v[0];
+}
+
+bool boolValue(const XmlFile& f, pugi::xml_node node) {
+  double v = 0;
+  if (!parseScalar(text(node), v)) fail(f, node, "expected true or false, found '" + text(node) + "'");
+  return v != 0;
+}
+
 bool childBool(const XmlFile& f, pugi::xml_node node, const char* name, bool fallback) {
   const pugi::xml_node c = node.child(name);
   if (!c) return fallback;

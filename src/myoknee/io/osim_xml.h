@@ -61,6 +61,18 @@ int wholeNumber(const XmlFile& f, pugi::xml_node node, double v);
 /// Child `name` as three numbers, or `fallback` when absent or empty.
 model::Vec3 childVec3(const XmlFile& f, pugi::xml_node node, const char* name, const model::Vec3& fallback);
 
+/// A file property's text: "" when empty or OpenSim's "Unassigned".
+std::string fileText(pugi::xml_node node);
+
+/// A file name resolved relative to `dir` (absolute names normalised, "" unchanged).
+std::string resolvePath(const std::filesystem::path& dir, const std::string& file);
+
+/// The element's text as exactly one number; fails naming the element otherwise.
+double oneNumber(const XmlFile& f, pugi::xml_node node);
+
+/// The element's text as a boolean (true/false, case-insensitive, or a number: non-zero is true).
+bool boolValue(const XmlFile& f, pugi::xml_node node);
+
 /// Child `name` as a boolean ("true"/"false", case-insensitive; 1/0), or `fallback` when absent.
 bool childBool(const XmlFile& f, pugi::xml_node node, const char* name, bool fallback);
 
