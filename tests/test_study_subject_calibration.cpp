@@ -69,7 +69,7 @@ TEST(KneeCompartmentMap, PsSs1EqualsTheJointReactionSplitAtRandomTensions) {
   std::printf("ps ss1, %ld frames, %ld muscles at random tensions 0–800 N: compartment forces up to %.0f N, map error %.2e N\n",
               static_cast<long>(forces.rows()), static_cast<long>(forces.data.cols()), largest, worst);
   MYOKNEE_FIGURE("map_error_N", worst);
-  EXPECT_LT(worst, 1e-7 * largest);
+  EXPECT_LT(worst, 1e-9);  // N: round-off (1e-11 achieved) of forces up to 5 kN
 }
 
 // ps calibrated on ss1 + ss3 (the seed's objective with φ = ϕ = 0.05 /N), then each trial's

@@ -111,16 +111,11 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
             const SubjectSpec& subject = spec.subjects[task.subject];
             const auto r0 = std::chrono::steady_clock::now();
             const VariantSpec& variant = spec.variant(task.variant);
-            TrialRunResult r;
-            if (variant.calibrated && calibrationFailed.count(task.subject)) {
-              r.subject = subject.name, r.trial = subject.trials[task.trial].name, r.variant = variant.name;
-              r.message = calibrationFailed.at(task.subject);
-              for (auto& c : r.message)
-                if (c == '\n' || c == '\t') c = ' ';
-            } else {
-              r = runTrialVariantCatching(subject, subject.trials[task.trial], variant,
-                                          variant.calibrated ? &calibrated.at(task.subject) : nullptr);
-            }
+            const TrialRunResult r =
+                variant.calibrated && calibrationFailed.count(task.subject)
+                    ? failedTrialRun(subject, subject.trials[task.trial], variant, calibrationFailed.at(task.subject))
+                    : runTrialVariantCatching(subject, subject.trials[task.trial], variant,
+                                              variant.calibrated ? &calibrated.at(task.subject) : nullptr);
             writeTrialResult(r, task.folder);
             const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
             std::lock_guard<std::mutex> lock(m);

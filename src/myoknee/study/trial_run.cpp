@@ -433,20 +433,25 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   return out;
 }
 
+TrialRunResult failedTrialRun(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant, std::string message) {
+  TrialRunResult r;
+  r.subject = subject.name;
+  r.trial = trial.name;
+  r.variant = variant.name;
+  r.status = "failed";
+  for (auto& c : message)
+    if (c == '\n' || c == '\t') c = ' ';
+  r.message = std::move(message);
+  return r;
+}
+
 TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
                                        const std::vector<io::CeinmsMtuSpec>* calibrated) {
   try {
     return runTrialVariant(subject, trial, variant, calibrated);
   } catch (const std::exception& e) {
-    TrialRunResult r;
-    r.subject = subject.name;
-    r.trial = trial.name;
-    r.variant = variant.name;
-    r.status = "failed";
-    r.message = dynamic_cast<const InputError*>(&e) ? std::string("input error: ") + e.what() : std::string("internal error: ") + e.what();
-    for (auto& c : r.message)
-      if (c == '\n' || c == '\t') c = ' ';
-    return r;
+    return failedTrialRun(subject, trial, variant,
+                          dynamic_cast<const InputError*>(&e) ? std::string("input error: ") + e.what() : std::string("internal error: ") + e.what());
   }
 }
 

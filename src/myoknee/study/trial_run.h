@@ -60,6 +60,9 @@ std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, c
 TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
                                const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr);
 
+/// A "failed" result of the run with `message` on one line (run.txt's message= field).
+TrialRunResult failedTrialRun(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant, std::string message);
+
 /// runTrialVariant, with an error (InputError or another exception) turned into a "failed" result.
 TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
                                        const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr);
