@@ -9,6 +9,7 @@
 #include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/study/neural_scores.h"
 #include "myoknee/tissue/contact_stage.h"
 #include "myoknee/units.h"
 
@@ -234,16 +235,8 @@ TEST(Comak, EmgAssistedOnDmBouncyFollowsTheEmgAndMovesThePeaks) {
   // The EMG envelopes through the upstream driver's map (15 channels → 23 muscles).
   const DmBouncy& plainD = *plainComak().first;
   const solve::ComakResult& plain = plainComak().second;
-  const io::Table envelopes = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"));
   const io::EmgMap map = io::readEmgMap(test::dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"));
-  io::Table emg;
-  emg.source = envelopes.source;
-  emg.time = envelopes.time;
-  for (const auto& e : map.entries) {
-    emg.labels.push_back(e.muscle);
-    emg.data.conservativeResize(envelopes.rows(), static_cast<Eigen::Index>(emg.labels.size()));
-    emg.data.col(emg.data.cols() - 1) = envelopes.data.col(envelopes.requireColumn(e.channel));
-  }
+  const io::Table emg = study::emgPerMuscle(io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto")), map);
   DmBouncy d = loadDmBouncy(&emg);
   solve::ComakSettings s = referenceSettings();
   s.emgWeight = 1;
@@ -436,16 +429,8 @@ TEST(Comak, EmgAssistedWithActivationDynamicsTracksTheEmgWithTheExcitations) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
   const DmBouncy& plainD = *plainComak().first;
   const solve::ComakResult& plain = plainComak().second;
-  const io::Table envelopes = io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto"));
   const io::EmgMap map = io::readEmgMap(test::dataPath("dm-bouncy/trial/emg_to_muscle_map.csv"));
-  io::Table emg;
-  emg.source = envelopes.source;
-  emg.time = envelopes.time;
-  for (const auto& e : map.entries) {
-    emg.labels.push_back(e.muscle);
-    emg.data.conservativeResize(envelopes.rows(), static_cast<Eigen::Index>(emg.labels.size()));
-    emg.data.col(emg.data.cols() - 1) = envelopes.data.col(envelopes.requireColumn(e.channel));
-  }
+  const io::Table emg = study::emgPerMuscle(io::readSto(test::dataPath("dm-bouncy/trial/DM_bouncy1_1_emg.sto")), map);
   DmBouncy d = loadDmBouncy(&emg);
   solve::ComakSettings s = referenceSettings();
   s.emgWeight = 1;
