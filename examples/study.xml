@@ -10,6 +10,8 @@
   <Variant name="emg_assisted_1dof_calibrated" solver="emg_assisted" calibrated="true" coordinates="hip_flexion_l knee_angle_l ankle_angle_l"/>
   <Variant name="comak_12dof" solver="comak" step="0.01"/>
   <Variant name="emg_assisted_comak_12dof" solver="comak" step="0.01" emg_weight="1" electromechanical_delay="0"/>
+  <Variant name="emg_assisted_comak_12dof_calibrated" solver="comak" step="0.01" emg_weight="1" electromechanical_delay="0"
+           calibrated="true" activation_dynamics="true" muscle_force="rigid_tendon"/>
 
   <Subject name="ps" model="ps/models/GC5.osim" emg_map="./ps_emg_map.csv" body_weight="735.75"
            knee_joint="walker_knee_l" moment_coordinates="hip_flexion_l knee_angle_l ankle_angle_l"
@@ -38,7 +40,8 @@
   <Subject name="dm" model="dm-bouncy/model/P1_lenhart2015.osim" reserves="dm-bouncy/model/lenhart2015_reserve_actuators.xml"
            emg_map="dm-bouncy/trial/emg_to_muscle_map.csv" body_weight="686.5" knee_joint="knee_r"
            tibiofemoral_contact="tf_contact_Med tf_contact_Lat"
-           variants="comak_12dof emg_assisted_comak_12dof">
+           variants="comak_12dof emg_assisted_comak_12dof emg_assisted_comak_12dof_calibrated" calibration_trials="bouncy1"
+           calibration_dofs="hip_flex_r hip_add_r hip_rot_r knee_flex_r ankle_flex_r">
     <Trial name="bouncy1" coordinates="dm-bouncy/trial/DM_bouncy1_1_IK.mot"
            external_loads="dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml" emg="dm-bouncy/trial/DM_bouncy1_1_emg.sto"
            start="0" end="0.8"/>

@@ -66,7 +66,7 @@ TEST(CliCalibrate, StudyBadInputExitsTwoAndWritesNothing) {
       {{"calibrate", "--study", kStudy, "--setup", kStudy, "--subject", "ps", "--out", out}, {"either --setup", "or --study"}},
       {{"calibrate", "--study", kStudy, "--root", root, "--out", out}, {"--study needs --subject"}},
       {{"calibrate", "--study", kStudy, "--root", root, "--subject", "ps", "--variant", "so_1dof", "--out", out},
-       {"study.xml", "an emg_assisted variant"}},
+       {"study.xml", "an emg_assisted or comak variant"}},
       {{"calibrate", "--study", (dir / "nocal.xml").string(), "--root", root, "--subject", "ps", "--variant", "emg_assisted_1dof", "--out", out},
        {"subject ps", "calibration_trials"}},
   };

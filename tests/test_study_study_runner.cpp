@@ -53,13 +53,17 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
   const study::StudySpec s = io::readStudyFile(std::string(MYOKNEE_SOURCE_DIR) + "/examples/study.xml", test::sharedDataDir().string());
   ASSERT_EQ(s.subjects.size(), 2u);
-  EXPECT_EQ(s.variants.size(), 5u);
+  EXPECT_EQ(s.variants.size(), 6u);
   EXPECT_EQ(s.subjects[0].trials.size(), 5u);
   EXPECT_TRUE(s.subjects[0].trials[0].hasContactReference);
   EXPECT_FALSE(s.subjects[0].trials[2].hasContactReference);
   EXPECT_EQ(s.subjects[0].trials[1].c3dFrameAtZero, 513);
-  EXPECT_EQ(s.subjects[1].variants, (std::vector<std::string>{"comak_12dof", "emg_assisted_comak_12dof"}));
-  EXPECT_EQ(study::studyTasks(s, "out").size(), 17u);
+  EXPECT_EQ(s.subjects[1].variants,
+            (std::vector<std::string>{"comak_12dof", "emg_assisted_comak_12dof", "emg_assisted_comak_12dof_calibrated"}));
+  EXPECT_EQ(study::studyTasks(s, "out").size(), 18u);
+  EXPECT_TRUE(s.variant("emg_assisted_comak_12dof_calibrated").calibrated);
+  EXPECT_EQ(s.variant("emg_assisted_comak_12dof_calibrated").muscleForce, "rigid_tendon");
+  EXPECT_EQ(s.subjects[1].calibrationIterations, 3);
   EXPECT_TRUE(s.variant("emg_assisted_1dof_calibrated").calibrated);
   EXPECT_EQ(s.subjects[0].calibrationTrials, (std::vector<std::string>{"ss1", "ss3"}));
 
@@ -328,7 +332,7 @@ TEST(Study, ComakWithActivationDynamicsScoresTheExcitations) {
   onSo.replace(onSo.find("solver=\"static_optimization\""), 28, "solver=\"static_optimization\" activation_dynamics=\"true\"");
   test::writeText(dir / "so.xml", onSo);
   test::expectInputError([&] { io::readStudyFile((dir / "so.xml").string(), test::sharedDataDir().string()); },
-                         {"so.xml", "activation_dynamics are settings of solver=\"comak\""});
+                         {"so.xml", "passive_muscle_force are settings of solver=\"comak\""});
   std::string loneC1 = text;
   loneC1.replace(loneC1.find("activation_dynamics=\"true\" "), 27, "");
   test::writeText(dir / "c1.xml", loneC1);

@@ -172,3 +172,87 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
 
 }  // namespace
 }  // namespace myoknee
+
+namespace myoknee {
+namespace {
+
+/// Peak of a column of a run's table [N].
+double peakOf(const study::TrialRunResult& r, const std::string& table, const std::string& column) {
+  for (const auto& [name, t] : r.tables)
+    if (name == table) return t.data.col(t.requireColumn(column)).cwiseAbs().maxCoeff();
+  ADD_FAILURE() << "no table " << table;
+  return std::nan("");
+}
+
+/// Mean over the EMG-mapped muscles of an excitation score.
+double meanExcitationScore(const study::TrialRunResult& r, const std::string& metric) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& row : r.scores)
+    if (row.quantity == "excitation" && row.window == "whole" && row.metric == metric && std::isfinite(row.value)) sum += row.value, ++n;
+  return n ? sum / n : std::nan("");
+}
+
+// dm-bouncy (P1_lenhart2015, 12-DoF knee): the calibration iterated with COMAK's secondary
+// kinematics (the seed's Fig. 1), then the calibrated EMG-assisted COMAK beside the uncalibrated one.
+TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedComak) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  const study::StudySpec s = exampleStudy();
+  const study::SubjectSpec& dm = s.subjects.at(1);
+  const study::VariantSpec& cal = s.variant("emg_assisted_comak_12dof_calibrated");
+  const study::SubjectCalibration c = study::calibrateSubject(dm, cal, {});
+  std::printf("calibration loop: %zu iterations, %s; %zu parameters, %zu muscles\n", c.iterations.size(),
+              c.converged ? "converged" : "NOT converged", c.problem.parameters.size(), c.problem.start.size());
+  for (const auto& it : c.iterations) {
+    std::printf("  iteration %d: objective %.1f -> %.3f (%ld evaluations); change from the previous: values %.4f (%s), forces %.4f (%s); "
+                "COMAK %d of %d frames unconverged\n",
+                it.iteration, it.objectiveStart, it.objectiveEnd, it.evaluations, it.parameterChange, it.parameterChanged.c_str(),
+                it.forceChange, it.forceChanged.c_str(), it.comakUnconverged, it.comakFrames);
+    MYOKNEE_FIGURE("iteration" + std::to_string(it.iteration) + "_objective_after", it.objectiveEnd);
+    if (it.iteration > 1) {
+      MYOKNEE_FIGURE("iteration" + std::to_string(it.iteration) + "_parameter_change", it.parameterChange);
+      MYOKNEE_FIGURE("iteration" + std::to_string(it.iteration) + "_force_change", it.forceChange);
+    }
+  }
+  MYOKNEE_FIGURE("iterations", static_cast<double>(c.iterations.size()));
+  for (size_t k = 0; k < c.problem.dofs.size(); ++k)
+    std::printf("  %s moment RMSE %.2f -> %.2f N m\n", c.problem.dofs[k].c_str(), c.result.before.rmse[0][static_cast<Eigen::Index>(k)],
+                c.result.after.rmse[0][static_cast<Eigen::Index>(k)]);
+  // What this loop achieves today (docs/validation.md): the moments fit, but it does not meet the
+  // seed's 5 % — parameters that barely change the objective wander across their ranges.
+  ASSERT_EQ(c.iterations.size(), 3u);
+  EXPECT_FALSE(c.converged);
+  EXPECT_NE(c.report.find("NOT converged after 3 iterations"), std::string::npos);
+  EXPECT_NEAR(c.iterations[0].objectiveStart, 1057.2, 0.5);
+  EXPECT_NEAR(c.iterations[0].objectiveEnd, 125.69, 0.5);
+  EXPECT_NEAR(c.iterations[2].objectiveEnd, 129.96, 0.5);
+  for (const auto& it : c.iterations) EXPECT_LE(it.comakUnconverged, 1) << "iteration " << it.iteration;
+  EXPECT_NEAR(c.result.after.rmse[0][3], 5.44, 0.05);  // knee_flex_r [N m], from 18.2
+  EXPECT_NEAR(c.result.after.rmse[0][4], 9.54, 0.05);  // ankle_flex_r, from 62.9
+
+  // The calibrated run beside the uncalibrated EMG-assisted COMAK of the same settings (activation
+  // dynamics, rigid tendon) and the study's uncalibrated one (a·F0, no activation dynamics).
+  const study::TrialSpec& trial = dm.trials.at(0);
+  study::VariantSpec same = cal;
+  same.name = "emg_assisted_comak_12dof_same_settings_uncalibrated";
+  same.calibrated = false;
+  const auto calibrated = study::runTrialVariant(dm, trial, cal, &c.calibrated.mtus);
+  const auto uncalibratedSame = study::runTrialVariant(dm, trial, same);
+  const auto uncalibrated = study::runTrialVariant(dm, trial, s.variant("emg_assisted_comak_12dof"));
+  EXPECT_LE(calibrated.unconverged, 1);
+  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.115, 0.003);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1389, 5);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 883, 5);
+  for (const auto* r : {&calibrated, &uncalibratedSame, &uncalibrated}) {
+    const double med = peakOf(*r, "contact_force_solution.sto", "medial"), lat = peakOf(*r, "contact_force_solution.sto", "lateral");
+    std::printf("%s: %d of %d frames unconverged; EMG RMSE %.3f, R² %.3f (mean over mapped muscles); peak medial %.0f N, lateral %.0f N\n",
+                r->variant.c_str(), r->unconverged, r->frames, meanExcitationScore(*r, "rmse"), meanExcitationScore(*r, "r2"), med, lat);
+    MYOKNEE_FIGURE(r->variant + "_emg_rmse", meanExcitationScore(*r, "rmse"));
+    MYOKNEE_FIGURE(r->variant + "_peak_medial_N", med);
+    MYOKNEE_FIGURE(r->variant + "_peak_lateral_N", lat);
+    MYOKNEE_FIGURE(r->variant + "_unconverged", r->unconverged);
+  }
+}
+
+}  // namespace
+}  // namespace myoknee

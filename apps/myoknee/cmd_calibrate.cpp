@@ -52,19 +52,30 @@ int runStudyCalibration(const CalibrateArgs& a) {
   if (!variant)
     throw InputError(inputMessage(a.study, "--variant", a.variant.empty() ? "a calibrated variant of subject " + a.subject + " (or name one with --variant)"
                                                                           : "the name of one of its <Variant>s (got '" + a.variant + "')"));
-  if (variant->solver != study::Solver::EmgAssisted)
-    throw InputError(inputMessage(a.study, "--variant", "an emg_assisted variant (its settings drive the calibration)"));
+  if (variant->solver == study::Solver::StaticOptimization)
+    throw InputError(inputMessage(a.study, "--variant", "an emg_assisted or comak variant (its settings drive the calibration)"));
   study::SubjectCalibrationSettings cs;
   cs.seed = a.seed;
   cs.maxEvaluations = a.maxEvaluations;
   cs.progress = [](int stage, long evaluations, double f) {
     fmt::print(stderr, "stage {}: {} evaluations, objective {:.6g}\n", stage, evaluations, f);
   };
+  cs.iterationProgress = [](const study::KneeCalibrationIteration& it) {
+    fmt::print(stderr, "calibration iteration {} with the 12-DoF knee: objective {:.6g} -> {:.6g}; change from the previous: "
+                       "calibrated values {:.3g} ({}), muscle forces {:.3g} ({}); COMAK {} of {} frames unconverged\n",
+               it.iteration, it.objectiveStart, it.objectiveEnd, it.parameterChange, it.parameterChanged.empty() ? "-" : it.parameterChanged,
+               it.forceChange, it.forceChanged.empty() ? "-" : it.forceChanged, it.comakUnconverged, it.comakFrames);
+  };
   const study::SubjectCalibration c = study::calibrateSubject(*subject, *variant, cs);
   for (const auto& w : c.warnings) spdlog::warn("{}", w);
   study::writeSubjectCalibration(c, *subject, a.out);
   spdlog::info("objective {:.6f} -> {:.6f} ({} evaluations, {:.1f} s); wrote {}/calibrated_subject.xml, calibrated.osim, calibration_report.txt",
                c.result.before.objective, c.result.after.objective, c.result.sa.evaluations, c.result.seconds, a.out);
+  if (!c.converged) {
+    spdlog::error("the calibration loop with the 12-DoF knee did not converge in {} iterations (calibration_report.txt): exit code 1",
+                  c.iterations.size());
+    return 1;
+  }
   return 0;
 }
 

@@ -214,17 +214,6 @@ io::Table excitationTable(const model::Model& model, const solve::ComakResult& r
   return t;
 }
 
-/// Coordinates as COMAK's _values.sto (bare names, degrees for rotational ones).
-io::Table valuesTable(const model::Model& model, const solve::ComakResult& r) {
-  std::vector<std::string> labels;
-  for (const auto& c : model.coordinates()) labels.push_back(c.name);
-  io::Table t = makeTable("COMAK Model Values", labels, r.time);
-  t.inDegrees = true;
-  for (int c = 0; c < model.numCoordinates(); ++c)
-    t.data.col(c) = r.q.col(c) * (model.coordinates()[static_cast<size_t>(c)].motionType == model::MotionType::Rotational ? kRadToDeg : 1.0);
-  return t;
-}
-
 /// COMAK's _states.sto: /jointset/<joint>/<coordinate>/value and /speed (radians), then activations.
 io::Table statesTable(const model::Model& model, const solve::ComakResult& r) {
   std::vector<std::string> labels;
@@ -335,7 +324,7 @@ int runComak(const ComakArgs& a) {
   mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, res.time, res.q, res.qdot, js, [&](int f, const model::Data& data) {
     if (maps) maps->write(f, res.time[static_cast<size_t>(f)], data);
   });
-  std::vector<io::Table> outs{convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), valuesTable(*model, res),
+  std::vector<io::Table> outs{convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), solve::comakValuesTable(*model, res),
                               statesTable(*model, res)};
   if (writeContact) outs.push_back(jms && !jms->contacts.all ? selectComponents(jm.contact, jms->contacts.names) : jm.contact);
   if (writeLigaments) outs.push_back(jms && !jms->ligaments.all ? selectComponents(jm.ligaments, jms->ligaments.names) : jm.ligaments);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "myoknee/error.h"
 
@@ -199,7 +200,7 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
 }
 
 CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAnnealingSettings& settings,
-                            const CalibrationProgress& progress) {
+                            const CalibrationProgress& progress, const Eigen::VectorXd* from) {
   const auto n = static_cast<Eigen::Index>(problem.parameters.size());
   Eigen::VectorXd lower(n), upper(n);
   for (Eigen::Index i = 0; i < n; ++i) lower[i] = problem.parameters[static_cast<std::size_t>(i)].lower, upper[i] = problem.parameters[static_cast<std::size_t>(i)].upper;
@@ -207,7 +208,9 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
   CalibrationResult r;
   r.before = objective.evaluate(problem.start);
   const auto t0 = std::chrono::steady_clock::now();
-  r.sa = simulatedAnnealing([&](const Eigen::VectorXd& x) { return objective(x); }, startCoordinates(problem), lower, upper,
+  if (from && from->size() != n) throw std::invalid_argument("calibrate: starting coordinates of another problem");
+  const Eigen::VectorXd x0 = from ? from->cwiseMax(lower).cwiseMin(upper) : startCoordinates(problem);
+  r.sa = simulatedAnnealing([&](const Eigen::VectorXd& x) { return objective(x); }, x0, lower, upper,
                             settings, [&](const SimulatedAnnealingResult& s) {
                               r.history.emplace_back(s.evaluations, s.f);
                               if (progress) progress(s.stages, s.evaluations, s.f);

@@ -132,9 +132,11 @@ struct CalibrationResult {
 /// Progress after each temperature stage: (stage, evaluations, best objective).
 using CalibrationProgress = std::function<void(int, long, double)>;
 
-/// Runs the SA from the starting values (clamped into the ranges) and reports before/after.
+/// Runs the SA from the starting values (clamped into the ranges), or from SA coordinates `from`
+/// (e.g. a previous calibration of the same parameters; clamped), and reports before/after (before:
+/// at the starting values).
 CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAnnealingSettings& settings,
-                            const CalibrationProgress& progress = {});
+                            const CalibrationProgress& progress = {}, const Eigen::VectorXd* from = nullptr);
 
 /// The calibration report as text (`title` first): objective before → after, evaluations and
 /// time, the objective after each stage, moment RMSE per trial and DoF before/after, the medial and

@@ -6,7 +6,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace myoknee::calibrate {
 
@@ -60,6 +62,33 @@ CalibrationProblem makeModelCalibrationProblem(const model::Model& model, const 
         throw InputError(inputMessage(file, "calibration dofs", "a free coordinate (neither locked nor coupled): " + settings.dofs[k]));
   }
 
+  // Per trial and DoF: the moment arms (frames × model muscles) and ID moments, the secondary
+  // coordinates folded onto their driver.
+  const Eigen::Index nmAll = static_cast<Eigen::Index>(model.muscles().size());
+  std::vector<std::vector<Eigen::MatrixXd>> arms(trials.size());
+  std::vector<Eigen::MatrixXd> idMoments(trials.size());
+  for (std::size_t t = 0; t < trials.size(); ++t) {
+    const mechanics::Trial& tr = *trials[t].trial;
+    idMoments[t].resize(tr.frames(), static_cast<Eigen::Index>(dofs.size()));
+    std::optional<mechanics::SecondaryFold> fold;
+    if (!settings.secondaryCoordinates.empty()) {
+      fold = mechanics::fitSecondaryFold(model, tr, settings.secondaryCoordinates, settings.secondaryDriver, "calibration");
+      if (std::find(dofs.begin(), dofs.end(), fold->driver) == dofs.end())
+        throw InputError(inputMessage(file, "calibration", "the secondary driver " + settings.secondaryDriver + " among the calibrated dofs"));
+    }
+    for (std::size_t k = 0; k < dofs.size(); ++k) {
+      const Eigen::Index kk = static_cast<Eigen::Index>(k);
+      if (fold && fold->driver == dofs[k]) {
+        arms[t].push_back(mechanics::foldedMomentArm(tr, *fold));
+        idMoments[t].col(kk) = mechanics::foldedGeneralizedForce(tr, *fold);
+        continue;
+      }
+      const int col = tr.paths.coordinateColumn[static_cast<std::size_t>(dofs[k].value)];
+      arms[t].push_back(col < 0 ? Eigen::MatrixXd::Zero(tr.frames(), nmAll) : tr.paths.momentArm[static_cast<std::size_t>(col)]);
+      idMoments[t].col(kk) = tr.freeGeneralizedForce.col(tr.freeRow[static_cast<std::size_t>(dofs[k].value)]);
+    }
+  }
+
   // Muscles spanning a calibrated DoF in some trial, and their mean moment arms (for the groups).
   const auto& modelMuscles = model.muscles();
   std::vector<int> used;
@@ -68,10 +97,10 @@ CalibrationProblem makeModelCalibrationProblem(const model::Model& model, const 
     Eigen::VectorXd mean = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.size()));
     bool spans = false;
     long frames = 0;
-    for (const auto& t : trials)
-      for (int f = 0; f < t.trial->frames(); ++f, ++frames)
+    for (std::size_t t = 0; t < trials.size(); ++t)
+      for (int f = 0; f < trials[t].trial->frames(); ++f, ++frames)
         for (std::size_t k = 0; k < dofs.size(); ++k) {
-          const double r = t.trial->momentArm(f, dofs[k], static_cast<int>(j));
+          const double r = arms[t][k](f, static_cast<Eigen::Index>(j));
           mean[static_cast<Eigen::Index>(k)] += r;
           spans = spans || std::abs(r) > settings.momentArmThreshold;
         }
@@ -100,7 +129,8 @@ CalibrationProblem makeModelCalibrationProblem(const model::Model& model, const 
   // Trials.
   const Eigen::Index nm = static_cast<Eigen::Index>(used.size()), nd = static_cast<Eigen::Index>(dofs.size());
   std::vector<char> anyExcitation(used.size(), 0);
-  for (const auto& t : trials) {
+  for (std::size_t ti = 0; ti < trials.size(); ++ti) {
+    const ModelCalibrationTrial& t = trials[ti];
     const mechanics::Trial& tr = *t.trial;
     const Eigen::Index nf = tr.frames();
     OpenLoopTrial o;
@@ -114,11 +144,8 @@ CalibrationProblem makeModelCalibrationProblem(const model::Model& model, const 
     o.hasExcitation.assign(used.size(), 0);
     o.framePacedActivation = true;
     o.steadyStart = true;
-    for (Eigen::Index f = 0; f < nf; ++f) {
-      o.frameSample[static_cast<std::size_t>(f)] = static_cast<long>(f);
-      for (Eigen::Index k = 0; k < nd; ++k)
-        o.idMoment(f, k) = tr.freeGeneralizedForce(f, tr.freeRow[static_cast<std::size_t>(dofs[static_cast<std::size_t>(k)].value)]);
-    }
+    for (Eigen::Index f = 0; f < nf; ++f) o.frameSample[static_cast<std::size_t>(f)] = static_cast<long>(f);
+    o.idMoment = idMoments[ti];
     for (Eigen::Index i = 0; i < nm; ++i) {
       const int j = used[static_cast<std::size_t>(i)];
       const bool emg = tr.hasEmg[static_cast<std::size_t>(j)] != 0;
@@ -128,7 +155,7 @@ CalibrationProblem makeModelCalibrationProblem(const model::Model& model, const 
       for (Eigen::Index f = 0; f < nf; ++f) {
         o.lmt(f, i) = tr.paths.length(f, j);
         for (Eigen::Index k = 0; k < nd; ++k)
-          o.momentArm[static_cast<std::size_t>(k)](f, i) = tr.momentArm(static_cast<int>(f), dofs[static_cast<std::size_t>(k)], j);
+          o.momentArm[static_cast<std::size_t>(k)](f, i) = arms[ti][static_cast<std::size_t>(k)](f, j);
         o.excitation(f, i) = emg ? tr.emg(f, j) : synth ? t.synthesised(f, j) : 0.0;
       }
     }

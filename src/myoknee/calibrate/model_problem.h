@@ -43,6 +43,11 @@ struct ModelCalibrationSettings {
   double momentArmThreshold = 1e-4;               ///< [m] a muscle spans a DoF above this at some frame
   CalibrationObjectiveForm form = CalibrationObjectiveForm::seed;
   double medialWeight = 0.05, lateralWeight = 0.05;  ///< φ, ϕ [1/N] (calibration.h)
+  /// A 12-DoF knee: its secondary coordinates (prescribed by the trial's kinematics, e.g. COMAK's)
+  /// folded onto secondaryDriver, one of the dofs (mechanics::SecondaryFold): the driver's moment
+  /// arms and ID moment include the coupled motion, so the vasti count through the patella.
+  std::vector<std::string> secondaryCoordinates;
+  std::string secondaryDriver;
 };
 
 /// The seed's parameter set over `muscles` with functional `groups` (lists of muscle names):

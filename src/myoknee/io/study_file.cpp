@@ -79,7 +79,7 @@ struct Reader {
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "step", "activation_dynamics", "c1", "c2", "shape_factor",
-             "calibrated"});
+             "calibrated", "muscle_force", "passive_muscle_force"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -103,8 +103,14 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
   v.comakStep = r.number(e, "step", 0);
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
-  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics")))
-    fail(r.f, e, "emg_weight, step and activation_dynamics are settings of solver=\"comak\"");
+  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics") ||
+                                           e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
+    fail(r.f, e, "emg_weight, step, activation_dynamics, muscle_force and passive_muscle_force are settings of solver=\"comak\"");
+  if (e.attribute("muscle_force")) v.muscleForce = e.attribute("muscle_force").as_string();
+  if (v.muscleForce != "max_isometric" && v.muscleForce != "rigid_tendon")
+    fail(r.f, e, fmt::format("muscle_force=\"{}\": expected max_isometric or rigid_tendon", v.muscleForce));
+  v.passiveMuscleForce = r.flag(e, "passive_muscle_force", false);
+  if (v.passiveMuscleForce && v.muscleForce != "rigid_tendon") fail(r.f, e, "passive_muscle_force needs muscle_force=\"rigid_tendon\"");
   v.activationDynamics = r.flag(e, "activation_dynamics", false);
   if (!v.activationDynamics && (e.attribute("c1") || e.attribute("c2") || e.attribute("shape_factor")))
     fail(r.f, e, "c1, c2 and shape_factor are settings of activation_dynamics=\"true\"");
@@ -113,7 +119,8 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.shapeFactor = r.number(e, "shape_factor", v.shapeFactor);
   if (!(v.c1 > -1 && v.c1 < 1) || !(v.c2 > -1 && v.c2 < 1)) fail(r.f, e, "c1, c2: expected -1 < c1, c2 < 1");
   v.calibrated = r.flag(e, "calibrated", false);
-  if (v.calibrated && v.solver != study::Solver::EmgAssisted) fail(r.f, e, "calibrated is a setting of solver=\"emg_assisted\"");
+  if (v.calibrated && v.solver == study::Solver::StaticOptimization)
+    fail(r.f, e, "calibrated is a setting of solver=\"emg_assisted\" or \"comak\"");
   return v;
 }
 
@@ -186,7 +193,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     if (n != "Subject") fail(r.f, e, fmt::format("unknown element <{}> (expected <Variant> or <Subject>)", n));
     r.only(e, {"name", "model", "reserves", "emg_map", "body_weight", "knee_joint", "moment_coordinates", "variants",
                "calibration_trials", "calibration_dofs", "calibration_evaluations", "calibration_contact_weights",
-               "tibiofemoral_contact"});
+               "calibration_iterations", "calibration_tolerance", "tibiofemoral_contact"});
     study::SubjectSpec sub;
     sub.name = r.required(e, "name");
     if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
@@ -204,6 +211,12 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     sub.calibrationDofs = Reader::words(e, "calibration_dofs");
     sub.calibrationEvaluations = static_cast<long>(r.number(e, "calibration_evaluations", 0));
     if (sub.calibrationEvaluations < 0) fail(r.f, e, "calibration_evaluations: expected a count ≥ 0 (0: CEINMS's budget)");
+    const double iterations = r.number(e, "calibration_iterations", sub.calibrationIterations);
+    if (!(iterations >= 1 && iterations <= 100 && std::floor(iterations) == iterations))
+      fail(r.f, e, "calibration_iterations: expected a whole number from 1 to 100");
+    sub.calibrationIterations = static_cast<int>(iterations);
+    sub.calibrationTolerance = r.number(e, "calibration_tolerance", sub.calibrationTolerance);
+    if (!(sub.calibrationTolerance > 0)) fail(r.f, e, "calibration_tolerance: expected a relative change > 0, e.g. 0.05");
     if (e.attribute("calibration_contact_weights")) {
       const auto w = Reader::words(e, "calibration_contact_weights");
       char* end = nullptr;

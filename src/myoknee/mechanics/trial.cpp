@@ -6,6 +6,8 @@
 #include "myoknee/muscle/activation.h"
 #include "myoknee/signal/opensim_filter.h"
 
+#include <Eigen/QR>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -135,6 +137,52 @@ void setTrialEmg(const model::Model& model, const io::Table& ex, double delay, T
 double Trial::momentArm(int frame, model::CoordinateId c, int muscle) const {
   const int col = paths.coordinateColumn.empty() ? -1 : paths.coordinateColumn[static_cast<size_t>(c.value)];
   return col < 0 ? 0.0 : paths.momentArm[static_cast<size_t>(col)](frame, muscle);
+}
+
+SecondaryFold fitSecondaryFold(const model::Model& model, const Trial& trial, const std::vector<std::string>& secondary,
+                               const std::string& driver, const std::string& where) {
+  SecondaryFold fold;
+  const auto d = model.findCoordinate(driver);
+  if (!d) throw InputError(inputMessage(where, "secondary driver " + driver, "a coordinate of model " + model.name()));
+  fold.driver = *d;
+  const Eigen::Index frames = trial.frames();
+  const Eigen::VectorXd q = trial.q.col(d->value);
+  Eigen::MatrixXd V(frames, 4);
+  V.col(0).setOnes();
+  V.col(1) = q;
+  V.col(2) = q.array().square();
+  V.col(3) = q.array().cube();
+  const auto qr = V.colPivHouseholderQr();
+  fold.slope.resize(frames, static_cast<Eigen::Index>(secondary.size()));
+  for (size_t k = 0; k < secondary.size(); ++k) {
+    const auto sc = model.findCoordinate(secondary[k]);
+    if (!sc) throw InputError(inputMessage(where, "secondary coordinate " + secondary[k], "a coordinate of model " + model.name()));
+    if (*sc == *d) throw InputError(inputMessage(where, "secondary coordinate " + secondary[k], "a coordinate other than the driver"));
+    fold.secondary.push_back(*sc);
+    const Eigen::VectorXd qs = trial.q.col(sc->value);
+    const Eigen::VectorXd c = qr.solve(qs);
+    fold.fitRms.push_back(std::sqrt((V * c - qs).squaredNorm() / static_cast<double>(frames)));
+    fold.slope.col(static_cast<Eigen::Index>(k)) = (c[1] + 2 * c[2] * q.array() + 3 * c[3] * q.array().square()).matrix();
+  }
+  return fold;
+}
+
+Eigen::VectorXd foldedGeneralizedForce(const Trial& trial, const SecondaryFold& fold) {
+  Eigen::VectorXd tau = trial.freeGeneralizedForce.col(trial.freeRow[static_cast<size_t>(fold.driver.value)]);
+  for (size_t k = 0; k < fold.secondary.size(); ++k)
+    tau += fold.slope.col(static_cast<Eigen::Index>(k)).cwiseProduct(trial.generalizedForce.col(fold.secondary[k].value));
+  return tau;
+}
+
+Eigen::MatrixXd foldedMomentArm(const Trial& trial, const SecondaryFold& fold) {
+  const Eigen::Index nm = trial.paths.length.cols();
+  auto arm = [&](model::CoordinateId c) -> Eigen::MatrixXd {
+    const int col = trial.paths.coordinateColumn[static_cast<size_t>(c.value)];
+    return col < 0 ? Eigen::MatrixXd::Zero(trial.frames(), nm) : trial.paths.momentArm[static_cast<size_t>(col)];
+  };
+  Eigen::MatrixXd r = arm(fold.driver);
+  for (size_t k = 0; k < fold.secondary.size(); ++k) r += fold.slope.col(static_cast<Eigen::Index>(k)).asDiagonal() * arm(fold.secondary[k]);
+  return r;
 }
 
 Trial prepareTrial(const model::Model& model, const io::Table& coordinates, const ExternalLoadSet* loads,

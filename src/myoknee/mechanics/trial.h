@@ -92,6 +92,32 @@ void requireSplineRows(const io::Table& coordinates);
 /// checks and warnings of prepareTrial: for callers whose EMG is made after the trial (the demo).
 void setTrialEmg(const model::Model& model, const io::Table& excitations, double electromechanicalDelay, Trial& trial);
 
+/// Prescribed secondary coordinates that move with a driver coordinate (e.g. the 11 secondary
+/// knee coordinates of a 12-DoF knee with knee_flex_r), for the solvers that track the driver's
+/// moment without modelling the ligaments and contact (EMG-assisted, calibration). Each secondary
+/// q_s is fitted over the frames by a least-squares cubic q_s(q_driver); its slope k_s = dq_s/dq
+/// per frame folds it onto the driver by virtual work, as couplers are folded:
+///   r_driver + Σ_s k_s·r_s (moment arms),  τ_driver + Σ_s k_s·τ_s (inverse dynamics),
+/// so muscles that act through a secondary body (the vasti on the patella) count.
+struct SecondaryFold {
+  model::CoordinateId driver;
+  std::vector<model::CoordinateId> secondary;
+  Eigen::MatrixXd slope;       ///< frames × secondary: k_s
+  std::vector<double> fitRms;  ///< per secondary: RMS of its cubic fit [rad or m]
+};
+
+/// The fold of `secondary` onto `driver` over the trial's frames. Throws InputError (`where` names
+/// the setting) for a name that is not a coordinate of the model, or a driver listed as secondary.
+SecondaryFold fitSecondaryFold(const model::Model& model, const Trial& trial, const std::vector<std::string>& secondary,
+                               const std::string& driver, const std::string& where);
+
+/// The driver's inverse-dynamics generalized force with the fold: frames (needs inverse dynamics;
+/// the driver must be free).
+Eigen::VectorXd foldedGeneralizedForce(const Trial& trial, const SecondaryFold& fold);
+
+/// The moment arms about the driver with the fold: frames × model muscles (needs the paths).
+Eigen::MatrixXd foldedMomentArm(const Trial& trial, const SecondaryFold& fold);
+
 /// The rows of `trial.generalizedForce` as OpenSim's InverseDynamicsTool writes them: version=1
 /// table "Inverse Dynamics Generalized Forces", one column per coordinate named by
 /// io::generalizedForceLabel.

@@ -4,6 +4,7 @@
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/path.h"
+#include "myoknee/units.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -43,6 +44,8 @@ struct Problem {
   Eigen::VectorXd maxChange;   ///< per secondary coordinate
   Eigen::VectorXd lowerQ, upperQ;  ///< the secondary coordinates' ranges
   std::vector<const ComakMuscleParameters*> parameters;  ///< per optimised muscle (null: defaults)
+  std::vector<muscle::ActivationFilter> filters;  ///< per optimised muscle (activation dynamics)
+  Eigen::VectorXd shapeFactor;                    ///< per optimised muscle (activation dynamics)
   std::vector<int> rowU;       ///< Simbody u index of each row
   int nm() const { return static_cast<int>(muscles.size()); }
   int nr() const { return static_cast<int>(reserves.size()); }
@@ -136,8 +139,22 @@ Problem buildProblem(const model::Model& model, const mechanics::Trial& trial, c
     p.reserves.push_back(static_cast<int>(a));
     p.reserveRow.push_back(static_cast<int>(it - p.rows.begin()));
   }
-  if (s.activationDynamics.enabled)
-    (void)muscle::makeActivationFilter(s.activationDynamics.c1, s.activationDynamics.c2, "COMAK activation dynamics");
+  if (s.activationDynamics.enabled) {
+    const ComakActivationDynamics& ad = s.activationDynamics;
+    p.filters.assign(p.muscles.size(), muscle::makeActivationFilter(ad.c1, ad.c2, "COMAK activation dynamics"));
+    p.shapeFactor = Eigen::VectorXd::Constant(p.nm(), ad.shapeFactor);
+    for (const ComakMuscleActivation& m : ad.muscles) {
+      int found = -1;
+      for (int j = 0; j < p.nm(); ++j)
+        if (model.muscles()[static_cast<size_t>(p.muscles[static_cast<size_t>(j)])].name == m.muscle) found = j;
+      if (found < 0)
+        throw InputError(inputMessage("COMAK settings", "activation dynamics of " + m.muscle,
+                                      "the name of a force-applying muscle of model " + model.name()));
+      p.filters[static_cast<size_t>(found)] = muscle::makeActivationFilter(m.c1, m.c2, ("COMAK activation dynamics of " + m.muscle).c_str());
+      p.shapeFactor[found] = m.shapeFactor;
+    }
+    for (auto& f : p.filters) f.clampExcitation = false;  // the bounds hold u; a clamp would break the linearity in u
+  }
   if (s.emgWeight > 0 && trial.emg.size() == 0)
     throw InputError(inputMessage("COMAK settings", "EMG weight", "EMG in the trial (an excitation table) when the EMG weight is > 0"));
   return p;
@@ -169,12 +186,8 @@ class FrameSolver {
     xBase_ = xEval_ = Eigen::VectorXd::Zero(p.ns());
     lower_ = upper_ = weight_ = desired_ = emg_ = Eigen::VectorXd::Zero(p.nm());
     dynamics_ = s.activationDynamics.enabled;
-    if (dynamics_) {
-      filter_ = muscle::makeActivationFilter(s.activationDynamics.c1, s.activationDynamics.c2, "COMAK activation dynamics");
-      filter_.clampExcitation = false;  // the bounds hold u; a clamp would break the linearity in u
-      neural_.assign(static_cast<size_t>(p.nm()), muscle::NeuralState{});
-    }
-    history_ = activation_ = Eigen::VectorXd::Zero(p.nm());
+    if (dynamics_) neural_.assign(static_cast<size_t>(p.nm()), muscle::NeuralState{});
+    history_ = activation_ = gain_ = Eigen::VectorXd::Zero(p.nm());
     if (s.muscleForce == ComakMuscleForce::RigidTendon) {
       loads_.activation = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
       loads_.passiveMuscleForce = s.passiveMuscleForce;
@@ -209,10 +222,10 @@ class FrameSolver {
   void setFrameCost(const mechanics::Trial& trial, int f);
   /// Activation of optimised muscle j for excitation u at this frame, and da/du (dynamics only).
   double activationOf(int j, double u) const {
-    return muscle::exponentialActivation(gain_ * u + history_[j], s_.activationDynamics.shapeFactor);
+    return muscle::exponentialActivation(gain_[j] * u + history_[j], p_.shapeFactor[j]);
   }
   double activationSlope(int j, double u) const {
-    return gain_ * muscle::exponentialActivationSlope(gain_ * u + history_[j], s_.activationDynamics.shapeFactor);
+    return gain_[j] * muscle::exponentialActivationSlope(gain_[j] * u + history_[j], p_.shapeFactor[j]);
   }
   void evaluate(model::Data& data, const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::VectorXd& R, double& energy,
                 ComakFrameReport& rep);
@@ -238,13 +251,12 @@ class FrameSolver {
   Eigen::VectorXd r_, R_, rTrial_, RTrial_, udot_, armAll_, perActivation_, passive_, z_, zTrial_, step_, xBase_, xEval_;
   Eigen::VectorXd lower_, upper_, weight_, desired_, emg_;
   Eigen::MatrixXd J_, Am_, Mff_, hessQ_;
-  // Activation dynamics: the filter, each muscle's state (previous frames' n and u), this frame's
-  // history term h and gain (α, or 1 at the first frame: the filter at rest).
+  // Activation dynamics (each muscle's filter and shape in the problem): each muscle's state
+  // (previous frames' n and u), this frame's history term h and gain (α, or 1 at the first frame:
+  // the filter at rest).
   bool dynamics_ = false;
-  muscle::ActivationFilter filter_;
   std::vector<muscle::NeuralState> neural_;
-  Eigen::VectorXd history_, activation_;
-  double gain_ = 1;
+  Eigen::VectorXd history_, activation_, gain_;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
   SimTK::Matrix M_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
@@ -447,8 +459,11 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
   // This frame's filter step: n = gain·u + h, gain = α and h = −β1·n(t−1) − β2·n(t−2) (the kernel
   // at zero excitation); the first frame starts at rest, n = u.
   if (dynamics_) {
-    gain_ = f == 0 ? 1.0 : filter_.alpha;
-    for (int j = 0; j < nm; ++j) history_[j] = f == 0 ? 0.0 : muscle::neuralActivation(filter_, neural_[static_cast<size_t>(j)], 0.0);
+    for (int j = 0; j < nm; ++j) {
+      const muscle::ActivationFilter& filter = p_.filters[static_cast<size_t>(j)];
+      gain_[j] = f == 0 ? 1.0 : filter.alpha;
+      history_[j] = f == 0 ? 0.0 : muscle::neuralActivation(filter, neural_[static_cast<size_t>(j)], 0.0);
+    }
   }
 
   // The iterate: z = (a, c, 0) about xBase = x.
@@ -529,8 +544,8 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
       activation_[j] = act[j];
       continue;
     }
-    const double n = gain_ * act[j] + history_[j];
-    activation_[j] = muscle::exponentialActivation(n, s_.activationDynamics.shapeFactor);
+    const double n = gain_[j] * act[j] + history_[j];
+    activation_[j] = muscle::exponentialActivation(n, p_.shapeFactor[j]);
     muscle::NeuralState& st = neural_[static_cast<size_t>(j)];
     if (f == 0) st = {n, n, act[j], act[j], 3};
     else muscle::pushNeural(st, n, act[j]);
@@ -619,6 +634,23 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
     xPrevious = x;
   }
   return out;
+}
+
+std::vector<std::string> comakDefaultSecondary(const model::Model& model) {
+  std::vector<std::string> out;
+  for (const auto& d : kDefaultSecondary)
+    if (model.findCoordinate(d.name)) out.push_back(d.name);
+  return out;
+}
+
+io::Table comakValuesTable(const model::Model& model, const ComakResult& r) {
+  std::vector<std::string> labels;
+  for (const auto& c : model.coordinates()) labels.push_back(c.name);
+  io::Table t = io::makeTable("COMAK Model Values", labels, r.time);
+  t.inDegrees = true;
+  for (int c = 0; c < model.numCoordinates(); ++c)
+    t.data.col(c) = r.q.col(c) * (model.coordinates()[static_cast<size_t>(c)].motionType == model::MotionType::Rotational ? kRadToDeg : 1.0);
+  return t;
 }
 
 }  // namespace myoknee::solve

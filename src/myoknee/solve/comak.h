@@ -80,11 +80,18 @@ struct ComakSecondaryCoordinate {
   double maxChange = 0.05;  ///< trust region of Δq per iteration [rad or m] (COMAK's max_change)
 };
 
+/// One muscle's activation dynamics, replacing the common values (e.g. a calibrated subject's).
+struct ComakMuscleActivation {
+  std::string muscle;
+  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;
+};
+
 /// Activation dynamics between the excitations (the unknowns) and the activations (the force).
 struct ComakActivationDynamics {
   bool enabled = false;
   double c1 = -0.5, c2 = -0.5;  ///< filter coefficients, −1 < C1, C2 < 1 (CEINMS's initial guess)
   double shapeFactor = -1;      ///< A of the exponential shape (CEINMS range (−3, 0)); 0: a = n
+  std::vector<ComakMuscleActivation> muscles;  ///< per-muscle values by name (the others: the common ones)
 };
 
 struct ComakSettings {
@@ -167,8 +174,16 @@ using ComakProgress = std::function<void(const ComakFrameReport&, int frame, int
 /// Throws InputError for unknown or misclassified coordinates (a secondary or primary coordinate that
 /// is locked, coupler-dependent or listed twice), a muscle parameter naming no muscle, a model
 /// without the default secondary coordinates when none are given, EMG weight without EMG, or
-/// activation filter coefficients outside (−1, 1).
+/// activation filter coefficients outside (−1, 1), or a per-muscle activation naming no optimised muscle.
 ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial, const ComakSettings& settings,
                        const ComakProgress& progress = {});
+
+/// The coordinates COMAK solves for when none are given: those of knee_r and pf_r but knee_flex_r
+/// that `model` has (names; empty for a model without a 12-DoF knee).
+std::vector<std::string> comakDefaultSecondary(const model::Model& model);
+
+/// The solution's coordinates as COMAK's _values.sto: every model coordinate by its bare name,
+/// rotational ones in degrees (inDegrees=yes), at the solved frames.
+io::Table comakValuesTable(const model::Model& model, const ComakResult& result);
 
 }  // namespace myoknee::solve

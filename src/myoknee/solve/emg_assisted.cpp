@@ -4,8 +4,6 @@
 #include "myoknee/io/opensim_labels.h"
 #include "myoknee/muscle/ceinms_conversion.h"
 
-#include <Eigen/QR>
-
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -86,9 +84,7 @@ void trackedMomentsAndArms(const mechanics::Trial& trial, const std::vector<mode
   }
 }
 
-/// Folds prescribed secondary coordinates onto their driver (see EmgAssistedSettings): per
-/// secondary s a least-squares cubic q_s(q_driver) over the frames, its slope k_s per frame, then
-/// r_driver += k_s·r_s and τ_driver += k_s·τ_s.
+/// Folds prescribed secondary coordinates onto their driver (mechanics::SecondaryFold).
 void foldSecondary(const model::Model& model, const EmgAssistedSettings& s, const mechanics::Trial& trial,
                    const std::vector<model::CoordinateId>& tracked, Eigen::MatrixXd& tauId, std::vector<Eigen::MatrixXd>& arm,
                    EmgAssistedResult& out) {
@@ -97,28 +93,16 @@ void foldSecondary(const model::Model& model, const EmgAssistedSettings& s, cons
   const auto it = std::find(tracked.begin(), tracked.end(), *driver);
   if (it == tracked.end())
     throw InputError(inputMessage("", "--secondary-driver " + s.secondaryDriver, "one of the tracked coordinates"));
-  const Eigen::Index row = it - tracked.begin();
-  const Eigen::Index frames = trial.frames();
-  const Eigen::VectorXd q = trial.q.col(driver->value);
-  Eigen::MatrixXd V(frames, 4);
-  V.col(0).setOnes();
-  V.col(1) = q;
-  V.col(2) = q.array().square();
-  V.col(3) = q.array().cube();
-  const auto qr = V.colPivHouseholderQr();
   for (const std::string& name : s.secondaryCoordinates) {
     const auto sc = model.findCoordinate(name);
-    if (!sc) throw InputError(inputMessage("", "--secondary-coordinates " + name, "a coordinate of model " + model.name()));
-    if (std::find(tracked.begin(), tracked.end(), *sc) != tracked.end())
+    if (sc && std::find(tracked.begin(), tracked.end(), *sc) != tracked.end())
       throw InputError(inputMessage("", "--secondary-coordinates " + name, "a coordinate that is not tracked"));
-    const Eigen::VectorXd qs = trial.q.col(sc->value);
-    const Eigen::VectorXd c = qr.solve(qs);
-    out.secondaryFitRms.push_back(std::sqrt((V * c - qs).squaredNorm() / static_cast<double>(frames)));
-    const Eigen::VectorXd slope = (c[1] + 2 * c[2] * q.array() + 3 * c[3] * q.array().square()).matrix();
-    tauId.col(row) += slope.cwiseProduct(trial.generalizedForce.col(sc->value));
-    const int col = trial.paths.coordinateColumn[static_cast<size_t>(sc->value)];
-    if (col >= 0) arm[static_cast<size_t>(row)] += slope.asDiagonal() * trial.paths.momentArm[static_cast<size_t>(col)];
   }
+  const mechanics::SecondaryFold fold = mechanics::fitSecondaryFold(model, trial, s.secondaryCoordinates, s.secondaryDriver, "--secondary-coordinates");
+  const Eigen::Index row = it - tracked.begin();
+  tauId.col(row) = mechanics::foldedGeneralizedForce(trial, fold);
+  arm[static_cast<size_t>(row)] = mechanics::foldedMomentArm(trial, fold);
+  out.secondaryFitRms = fold.fitRms;
 }
 
 /// The solved muscles (model indices): those that apply force and span a tracked coordinate.

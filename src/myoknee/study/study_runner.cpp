@@ -65,23 +65,29 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
   }
   for (const auto& t : tasks) fs::create_directories(fs::path(t.folder).parent_path());
 
-  // Subjects with a calibrated variant still to run: calibrated first (or read back on --resume).
-  std::map<size_t, std::vector<io::CeinmsMtuSpec>> calibrated;
-  std::map<size_t, std::string> calibrationFailed;
+  // Subjects with a calibrated variant still to run: calibrated first (or read back on --resume),
+  // once per subject and kind: the 1-DoF calibration (EMG-assisted variants) in <subject>/calibration,
+  // the loop with the 12-DoF knee (COMAK variants) in <subject>/calibration_12dof.
+  using CalibrationKey = std::pair<size_t, bool>;  // subject, 12-DoF
+  auto keyOf = [&](const StudyTask& task, const VariantSpec& v) { return CalibrationKey{task.subject, v.solver == Solver::Comak}; };
+  std::map<CalibrationKey, std::vector<io::CeinmsMtuSpec>> calibrated;
+  std::map<CalibrationKey, std::string> calibrationFailed;
   for (size_t i : todo) {
     const StudyTask& task = tasks[i];
     const VariantSpec& v = spec.variant(task.variant);
-    if (!v.calibrated || calibrated.count(task.subject) || calibrationFailed.count(task.subject)) continue;
+    const CalibrationKey key = keyOf(task, v);
+    if (!v.calibrated || calibrated.count(key) || calibrationFailed.count(key)) continue;
     const SubjectSpec& subject = spec.subjects[task.subject];
-    const std::string folder = (fs::path(options.out) / subject.name / "calibration").string();
+    const std::string name = key.second ? "calibration_12dof" : "calibration";
+    const std::string folder = (fs::path(options.out) / subject.name / name).string();
     if (options.shards == 1 && fs::is_directory(fs::path(folder).parent_path())) {  // a killed run's temporary (other shards may be writing theirs)
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(fs::path(folder).parent_path()))
-        if (e.path().filename().string().rfind("calibration.tmp-", 0) == 0) fs::remove_all(e.path(), ec);
+        if (e.path().filename().string().rfind(name + ".tmp-", 0) == 0) fs::remove_all(e.path(), ec);
     }
     try {
       if (options.resume && fs::exists(fs::path(folder) / "calibrated_subject.xml")) {
-        calibrated[task.subject] = readSubjectCalibration(folder);
+        calibrated[key] = readSubjectCalibration(folder);
         continue;
       }
       SubjectCalibrationSettings cs;
@@ -89,9 +95,9 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
         cs.progress = [&](int stage, long evaluations, double f) { options.calibrationProgress(subject.name, stage, evaluations, f); };
       const SubjectCalibration c = calibrateSubject(subject, v, cs);
       writeSubjectCalibration(c, subject, folder);
-      calibrated[task.subject] = c.calibrated.mtus;
+      calibrated[key] = c.calibrated.mtus;
     } catch (const std::exception& e) {
-      calibrationFailed[task.subject] = std::string("calibration failed: ") + e.what();
+      calibrationFailed[key] = std::string("calibration failed: ") + e.what();
     }
   }
 
@@ -111,11 +117,11 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
             const SubjectSpec& subject = spec.subjects[task.subject];
             const auto r0 = std::chrono::steady_clock::now();
             const VariantSpec& variant = spec.variant(task.variant);
+            const CalibrationKey key = keyOf(task, variant);
             const TrialRunResult r =
-                variant.calibrated && calibrationFailed.count(task.subject)
-                    ? failedTrialRun(subject, subject.trials[task.trial], variant, calibrationFailed.at(task.subject))
-                    : runTrialVariantCatching(subject, subject.trials[task.trial], variant,
-                                              variant.calibrated ? &calibrated.at(task.subject) : nullptr);
+                variant.calibrated && calibrationFailed.count(key)
+                    ? failedTrialRun(subject, subject.trials[task.trial], variant, calibrationFailed.at(key))
+                    : runTrialVariantCatching(subject, subject.trials[task.trial], variant, variant.calibrated ? &calibrated.at(key) : nullptr);
             writeTrialResult(r, task.folder);
             const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
             std::lock_guard<std::mutex> lock(m);

@@ -36,11 +36,17 @@ struct VariantSpec {
   double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
   double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
   double comakStep = 0;                         ///< COMAK: time between frames [s] (0: every coordinate row)
-  /// EMG-assisted on the subject's calibrated muscles (study/subject_calibration.h: calibrated once
-  /// per subject on its calibration trials, before its runs).
+  /// On the subject's calibrated muscles (study/subject_calibration.h: calibrated once per subject
+  /// on its calibration trials, before its runs). EMG-assisted: the 1-DoF calibration; COMAK: the
+  /// calibration iterated with the 12-DoF knee's secondary kinematics (F0·s, l0, lts, and with
+  /// activation dynamics each muscle's c1, c2, A).
   bool calibrated = false;
   bool activationDynamics = false;              ///< COMAK: excitations → activations by CEINMS's filter and shape
   double c1 = -0.5, c2 = -0.5, shapeFactor = -1;  ///< COMAK activation dynamics (CEINMS's defaults)
+  /// COMAK muscle force per activation: "max_isometric" (a·F0, OpenSim JAM) or "rigid_tendon"
+  /// (a·F0·fL·fV·cos α, the seed's; passiveMuscleForce adds F0·fPE·cos α).
+  std::string muscleForce = "max_isometric";
+  bool passiveMuscleForce = false;
   std::map<std::string, std::string> settings;  ///< every attribute as written
   bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
 };
@@ -87,6 +93,10 @@ struct SubjectSpec {
   long calibrationEvaluations = 0;            ///< SA evaluation budget (0: CEINMS's 200000)
   /// φ, ϕ of the seed's Eq. 1 [1/N]: weights of the peak medial and lateral contact force.
   double calibrationMedialWeight = 0.05, calibrationLateralWeight = 0.05;
+  /// COMAK (12-DoF) calibration loop: at most this many calibrations, until every calibrated value
+  /// and muscle force changes by less than calibrationTolerance (relative) from the previous one.
+  int calibrationIterations = 3;
+  double calibrationTolerance = 0.05;
   std::vector<TrialSpec> trials;
 };
 

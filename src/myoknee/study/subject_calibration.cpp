@@ -8,11 +8,13 @@
 #include "myoknee/mechanics/knee_compartments.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/model.h"
+#include "myoknee/solve/comak.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/study/trial_run.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -25,16 +27,28 @@ namespace myoknee::study {
 namespace fs = std::filesystem;
 
 calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& subject, const VariantSpec& variant,
-                                                            std::vector<std::string>& warnings) {
+                                                            std::vector<std::string>& warnings,
+                                                            const std::map<std::string, io::Table>* kinematics) {
   if (subject.calibrationTrials.empty())
     throw InputError("subject " + subject.name + ": calibration needs calibration_trials (names of its trials)");
   const std::string modelFile = variant.model.empty() ? subject.model : subject.models.at(variant.model);
   const auto model = model::compile(io::readOsim(modelFile), model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) warnings.push_back(w);
   calibrate::ModelCalibrationSettings ms;
+  const bool knee12 = variant.solver == Solver::Comak;
   ms.dofs = subject.calibrationDofs.empty() ? subject.momentCoordinates : subject.calibrationDofs;
+  if (ms.dofs.empty() && knee12)
+    ms.dofs = variant.coordinates.empty() ? std::vector<std::string>{"hip_flex_r", "hip_add_r", "hip_rot_r", "knee_flex_r", "ankle_flex_r"}
+                                          : variant.coordinates;
   ms.medialWeight = subject.calibrationMedialWeight;
   ms.lateralWeight = subject.calibrationLateralWeight;
+  if (knee12) {
+    ms.secondaryCoordinates = variant.secondaryCoordinates.empty() ? solve::comakDefaultSecondary(*model) : variant.secondaryCoordinates;
+    ms.secondaryDriver = variant.secondaryDriver.empty() ? "knee_flex_r" : variant.secondaryDriver;
+  } else {
+    ms.secondaryCoordinates = variant.secondaryCoordinates;
+    ms.secondaryDriver = variant.secondaryDriver;
+  }
 
   // The calibration trials: the trial stage, the hybrid solution's excitations of the muscles
   // without EMG, and the knee's contact map. (Deques: the calibration trials point into them.)
@@ -49,7 +63,7 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
       if (t.name == name) spec = &t;
     if (!spec) throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
     if (spec->emg.empty()) throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
-    const io::Table q = io::readSto(spec->coordinates);
+    const io::Table q = kinematics && kinematics->count(name) ? kinematics->at(name) : io::readSto(spec->coordinates);
     loads.push_back(trialLoads(*spec, *model, warnings));
     const io::Table ex = trialExcitations(subject, *spec, *model);
     mechanics::TrialSettings ts;
@@ -62,9 +76,9 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
 
     solve::EmgAssistedSettings hs;
     hs.mode = solve::EmgAssistedMode::Hybrid;
-    hs.coordinates = variant.coordinates.empty() ? ms.dofs : variant.coordinates;
-    hs.secondaryCoordinates = variant.secondaryCoordinates;
-    hs.secondaryDriver = variant.secondaryDriver;
+    hs.coordinates = variant.coordinates.empty() || knee12 ? ms.dofs : variant.coordinates;
+    hs.secondaryCoordinates = ms.secondaryCoordinates;
+    hs.secondaryDriver = ms.secondaryDriver;
     const solve::EmgAssistedResult hybrid = solve::solveEmgAssisted(*model, tr, hs);
     if (const int n = hybrid.unconverged(); n > 0)
       warnings.push_back(fmt::format("{}: the hybrid solution that synthesises the muscles without EMG left {} of {} frames unconverged",
@@ -87,18 +101,20 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
   return calibrate::makeModelCalibrationProblem(*model, trials, ms, warnings);
 }
 
-SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpec& variant, const SubjectCalibrationSettings& settings) {
-  SubjectCalibration out;
-  out.subject = subject.name;
-  out.variant = variant.name;
-  out.problem = makeSubjectCalibrationProblem(subject, variant, out.warnings);
+namespace {
+
+/// The SA on out.problem and what follows from its result (calibrated subject, .osim values, report).
+/// `from` (with `temperature`): continue from a previous calibration's SA coordinates at that temperature.
+void runCalibration(SubjectCalibration& out, const SubjectSpec& subject, const VariantSpec& variant,
+                    const SubjectCalibrationSettings& settings, const Eigen::VectorXd* from = nullptr, double temperature = 0) {
   const std::string modelFile = variant.model.empty() ? subject.model : subject.models.at(variant.model);
   const double kSpans = calibrate::ModelCalibrationSettings{}.momentArmThreshold;  // [m] a muscle spans a DoF above this
   calibrate::SimulatedAnnealingSettings sa;
   sa.seed = settings.seed;
   if (settings.maxEvaluations > 0) sa.maxNoEval = settings.maxEvaluations;
   else if (subject.calibrationEvaluations > 0) sa.maxNoEval = subject.calibrationEvaluations;
-  out.result = calibrate::calibrate(out.problem, sa, settings.progress);
+  if (from) sa.T = temperature;
+  out.result = calibrate::calibrate(out.problem, sa, settings.progress, from);
 
   // The calibrated subject (CEINMS) and model values (OpenSim).
   const calibrate::CalibrationProblem& p = out.problem;
@@ -140,10 +156,166 @@ SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpe
       fmt::format("myoknee calibration of subject {} on {} (model {}, settings of variant {}, seed {}); {} parameters, {} muscles",
                   subject.name, trialsText, modelFile, variant.name, settings.seed, p.parameters.size(), p.start.size()),
       p, out.result);
-  if (!out.warnings.empty()) {
-    out.report += "# warnings\n";
-    for (const auto& w : out.warnings) out.report += w + "\n";
+}
+
+void appendWarnings(SubjectCalibration& out) {
+  if (out.warnings.empty()) return;
+  out.report += "# warnings\n";
+  for (const auto& w : out.warnings) out.report += w + "\n";
+}
+
+/// The COMAK runs of `variant` on the subject's calibration trials: their kinematics and forces
+/// by trial name; frames and unconverged frames added up.
+void runComakOnCalibrationTrials(const SubjectSpec& subject, const VariantSpec& variant, const std::vector<io::CeinmsMtuSpec>* mtus,
+                                 std::map<std::string, io::Table>& kinematics, std::map<std::string, io::Table>& forces,
+                                 KneeCalibrationIteration& it, std::vector<std::string>& warnings) {
+  for (const auto& name : subject.calibrationTrials) {
+    const TrialSpec* spec = nullptr;
+    for (const auto& t : subject.trials)
+      if (t.name == name) spec = &t;
+    if (!spec) throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
+    TrialRunResult r = runTrialVariant(subject, *spec, variant, mtus);
+    for (auto& [file, table] : r.tables) {
+      if (file == "solution_kinematics.sto") kinematics[name] = table;
+      if (file == "solution_forces.sto") forces[name] = table;
+    }
+    it.comakFrames += r.frames;
+    it.comakUnconverged += r.unconverged;
+    if (r.unconverged > 0)
+      warnings.push_back(fmt::format("{}: COMAK ({}) left {} of {} frames unconverged", name, variant.name, r.unconverged, r.frames));
   }
+}
+
+/// The largest change of an SA coordinate between two calibrations, as a fraction of its range
+/// (coordinates by label; one that is in only one of them counts as a change of 1).
+void parameterChange(const SubjectCalibration& now, const SubjectCalibration& before, KneeCalibrationIteration& it) {
+  std::map<std::string, double> previous;
+  for (size_t i = 0; i < before.problem.parameters.size(); ++i)
+    previous[before.problem.parameters[i].label] = before.result.sa.x[static_cast<Eigen::Index>(i)];
+  it.parameterChange = 0;
+  for (size_t i = 0; i < now.problem.parameters.size(); ++i) {
+    const calibrate::CalibrationParameter& p = now.problem.parameters[i];
+    const auto f = previous.find(p.label);
+    const double change = f == previous.end() ? 1.0 : std::abs(now.result.sa.x[static_cast<Eigen::Index>(i)] - f->second) / (p.upper - p.lower);
+    if (change > it.parameterChange) it.parameterChange = change, it.parameterChanged = p.label;
+  }
+  if (now.problem.parameters.size() != before.problem.parameters.size() && it.parameterChange < 1)
+    it.parameterChange = 1, it.parameterChanged = "the parameter set (functional groups changed)";
+}
+
+/// Whether two problems have the same SA coordinates (labels and ranges), so one can continue from the other.
+bool sameParameters(const calibrate::CalibrationProblem& a, const calibrate::CalibrationProblem& b) {
+  if (a.parameters.size() != b.parameters.size()) return false;
+  for (size_t i = 0; i < a.parameters.size(); ++i)
+    if (a.parameters[i].label != b.parameters[i].label || a.parameters[i].lower != b.parameters[i].lower ||
+        a.parameters[i].upper != b.parameters[i].upper)
+      return false;
+  return true;
+}
+
+/// The largest relative change of a muscle's COMAK force over the calibration trials:
+/// ‖F − F_previous‖ / max(‖F_previous‖, 5 % of the largest muscle's ‖F_previous‖).
+void forceChange(const std::map<std::string, io::Table>& now, const std::map<std::string, io::Table>& before,
+                 const std::vector<io::CeinmsMtuSpec>& muscles, KneeCalibrationIteration& it) {
+  std::map<std::string, double> diff, norm;
+  double largest = 0;
+  for (const auto& [trial, table] : now) {
+    const io::Table& prev = before.at(trial);
+    for (const io::CeinmsMtuSpec& m : muscles) {
+      const Eigen::Index c = table.column(m.name), cp = prev.column(m.name);
+      if (c < 0 || cp < 0) continue;
+      diff[m.name] += (table.data.col(c) - prev.data.col(cp)).squaredNorm();
+      norm[m.name] += prev.data.col(cp).squaredNorm();
+    }
+  }
+  for (const auto& [name, n] : norm) largest = std::max(largest, n);
+  it.forceChange = 0;
+  for (const auto& [name, d] : diff) {
+    const double change = std::sqrt(d / std::max({norm[name], 0.05 * 0.05 * largest, 1e-300}));
+    if (change > it.forceChange) it.forceChange = change, it.forceChanged = name;
+  }
+}
+
+std::string loopReport(const SubjectCalibration& c, const SubjectSpec& subject) {
+  std::string r = fmt::format(
+      "# calibration loop with the 12-DoF knee (tolerance {} relative, at most {} iterations): {}\n"
+      "iteration\tobjective_start\tobjective_end\tevaluations\tmax_parameter_change\tof\tmax_force_change\tof\tcomak_frames\tcomak_unconverged\n",
+      subject.calibrationTolerance, subject.calibrationIterations,
+      c.converged ? fmt::format("converged after {} iterations", c.iterations.size())
+                  : fmt::format("NOT converged after {} iterations", c.iterations.size()));
+  for (const auto& it : c.iterations)
+    r += fmt::format("{}\t{:.6g}\t{:.6g}\t{}\t{:.4g}\t{}\t{:.4g}\t{}\t{}\t{}\n", it.iteration, it.objectiveStart, it.objectiveEnd,
+                     it.evaluations, it.parameterChange, it.parameterChanged.empty() ? "-" : it.parameterChanged, it.forceChange,
+                     it.forceChanged.empty() ? "-" : it.forceChanged, it.comakFrames, it.comakUnconverged);
+  return r;
+}
+
+/// The loop with the 12-DoF knee (header).
+SubjectCalibration calibrateWithKnee(const SubjectSpec& subject, const VariantSpec& variant, const SubjectCalibrationSettings& settings) {
+  VariantSpec so = variant;
+  so.name = variant.name + " uncalibrated, static optimisation";
+  so.calibrated = so.activationDynamics = false;
+  so.emgWeight = 0;
+  std::map<std::string, io::Table> kinematics, forces, unusedForces;
+  std::vector<std::string> loopWarnings;
+  KneeCalibrationIteration first;
+  runComakOnCalibrationTrials(subject, so, nullptr, kinematics, unusedForces, first, loopWarnings);
+
+  SubjectCalibration out;
+  std::vector<KneeCalibrationIteration> iterations;
+  bool converged = false;
+  for (int k = 1; k <= subject.calibrationIterations && !converged; ++k) {
+    SubjectCalibration c;
+    c.subject = subject.name;
+    c.variant = variant.name;
+    c.problem = makeSubjectCalibrationProblem(subject, variant, c.warnings, &kinematics);
+    // After the first, each calibration continues from the previous optimum at the temperature of
+    // its last stage (the same parameters), so a change measures the new kinematics, not the SA's
+    // exploration of a flat objective from a fresh start.
+    const bool warm = k > 1 && sameParameters(c.problem, out.problem);
+    const double temperature = warm ? calibrate::SimulatedAnnealingSettings{}.T * std::pow(calibrate::SimulatedAnnealingSettings{}.rt, out.result.sa.stages - 1) : 0;
+    runCalibration(c, subject, variant, settings, warm ? &out.result.sa.x : nullptr, temperature);
+    KneeCalibrationIteration it;
+    it.iteration = k;
+    it.objectiveStart = c.result.before.objective;
+    it.objectiveEnd = c.result.after.objective;
+    it.evaluations = c.result.sa.evaluations;
+    std::map<std::string, io::Table> nextKinematics, nextForces;
+    runComakOnCalibrationTrials(subject, variant, &c.calibrated.mtus, nextKinematics, nextForces, it, loopWarnings);
+    if (k > 1) {
+      parameterChange(c, out, it);
+      forceChange(nextForces, forces, c.calibrated.mtus, it);
+      converged = it.parameterChange < subject.calibrationTolerance && it.forceChange < subject.calibrationTolerance;
+    }
+    if (settings.iterationProgress) settings.iterationProgress(it);
+    iterations.push_back(it);
+    out = std::move(c);
+    kinematics = std::move(nextKinematics);
+    forces = std::move(nextForces);
+  }
+  out.iterations = std::move(iterations);
+  out.converged = converged;
+  for (auto& w : loopWarnings) out.warnings.push_back(w);
+  if (!converged)
+    out.warnings.push_back(fmt::format("the calibration loop with the 12-DoF knee did not converge in {} iterations: the last changed a "
+                                       "calibrated value by {:.3g} ({}) and a muscle force by {:.3g} ({}), tolerance {}",
+                                       out.iterations.size(), out.iterations.back().parameterChange, out.iterations.back().parameterChanged,
+                                       out.iterations.back().forceChange, out.iterations.back().forceChanged, subject.calibrationTolerance));
+  out.report += loopReport(out, subject);
+  appendWarnings(out);
+  return out;
+}
+
+}  // namespace
+
+SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpec& variant, const SubjectCalibrationSettings& settings) {
+  if (variant.solver == Solver::Comak) return calibrateWithKnee(subject, variant, settings);
+  SubjectCalibration out;
+  out.subject = subject.name;
+  out.variant = variant.name;
+  out.problem = makeSubjectCalibrationProblem(subject, variant, out.warnings);
+  runCalibration(out, subject, variant, settings);
+  appendWarnings(out);
   return out;
 }
 

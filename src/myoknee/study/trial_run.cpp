@@ -213,6 +213,18 @@ io::Table contactFromMechanics(const io::Table& contact, const std::vector<std::
 
 }  // namespace
 
+void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, model::ModelSpec& spec) {
+  for (const io::CeinmsMtuSpec& m : calibrated) {
+    model::MuscleSpec* found = nullptr;
+    for (auto& mu : spec.muscles)
+      if (mu.name == m.name) found = &mu;
+    if (!found) throw InputError(inputMessage(spec.file, "ForceSet", "the calibrated muscle " + m.name + " (the calibration is of another model)"));
+    found->parameters.maxIsometricForce = m.maxIsometricForce * m.strengthCoefficient;
+    found->parameters.optimalFibreLength = m.optimalFibreLength;
+    found->parameters.tendonSlackLength = m.tendonSlackLength;
+  }
+}
+
 io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model) {
   const io::EmgMap map = io::readEmgMap(subject.emgMap);
   if (fs::path(trial.emg).extension() == ".c3d") {
@@ -278,6 +290,9 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   model::ModelSpec spec = io::readOsim(modelFile);
   if (!subject.reserves.empty()) io::readActuatorForceSet(subject.reserves, spec);
   const bool comak = variant.solver == Solver::Comak;
+  if (variant.calibrated && !calibrated)
+    throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibration (myoknee study calibrates it)");
+  if (comak && variant.calibrated) applyCalibratedMuscles(*calibrated, spec);
   const auto model = model::compile(spec, comak ? model::CompileOptions{} : model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) out.warnings.push_back(w);
   const io::Table q = io::readSto(trial.coordinates);
@@ -322,10 +337,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.trial.startTime = start;
     s.trial.endTime = end;
     s.trial.electromechanicalDelay = variant.electromechanicalDelay;
-    if (variant.calibrated) {
-      if (!calibrated) throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibration (myoknee study calibrates it)");
-      s.subjectMtus = *calibrated;
-    }
+    if (variant.calibrated) s.subjectMtus = *calibrated;
     const auto r = solve::runEmgAssistedTrial(*model, q, loads.get(), *excitations, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
     for (const auto& f : r.frames) {
@@ -363,7 +375,11 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.primary = variant.coordinates;
     s.emgWeight = variant.emgWeight;
     s.volumeWeighted = variant.volumeWeighted;
-    s.activationDynamics = {variant.activationDynamics, variant.c1, variant.c2, variant.shapeFactor};
+    s.activationDynamics = {variant.activationDynamics, variant.c1, variant.c2, variant.shapeFactor, {}};
+    if (variant.calibrated && variant.activationDynamics)
+      for (const io::CeinmsMtuSpec& m : *calibrated) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
+    s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
+    s.passiveMuscleForce = variant.passiveMuscleForce;
     const auto r = solve::solveComak(*model, tr, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
     for (const auto& f : r.frames) {
@@ -388,6 +404,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     }
     out.tables.emplace_back("solution_activations.sto", act);
     out.tables.emplace_back("solution_forces.sto", force);
+    out.tables.emplace_back("solution_kinematics.sto", solve::comakValuesTable(*model, r));
     const mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, r.time, r.q, r.qdot);
     out.tables.emplace_back("joint_mechanics_contact.sto", jm.contact);
     if (subject.tibiofemoralContact.empty())

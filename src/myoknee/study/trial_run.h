@@ -18,6 +18,7 @@
 #include "myoknee/io/table.h"
 #include "myoknee/io/score_table.h"
 #include "myoknee/mechanics/external_loads.h"
+#include "myoknee/model/spec.h"
 #include "myoknee/study/study_spec.h"
 
 #include <memory>
@@ -50,12 +51,17 @@ io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, c
 /// events are missing or lie outside the coordinates.
 std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpec& trial, const io::Table& coordinates);
 
+/// Sets each calibrated muscle's F0·s, l0 and lts in `spec` (a calibrated COMAK run; EMG-assisted
+/// runs take the calibrated subject whole). Throws InputError naming the model for a muscle it lacks.
+void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, model::ModelSpec& spec);
+
 /// The trial's external loads (null without an ExternalLoads file); their warnings appended.
 std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
                                                        std::vector<std::string>& warnings);
 
 /// Runs `variant` on `trial` of `subject`. A calibrated variant takes the subject's calibrated
-/// muscles (`calibrated`, study/subject_calibration.h; InputError when null). Throws InputError for
+/// muscles (`calibrated`, study/subject_calibration.h; InputError when null). COMAK's tables
+/// include solution_kinematics.sto (every coordinate, the secondary ones solved; degrees). Throws InputError for
 /// bad input (nothing is returned).
 TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
                                const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr);
