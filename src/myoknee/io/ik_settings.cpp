@@ -34,14 +34,6 @@ double weightOf(const XmlFile& f, pugi::xml_node task) {
 
 IKTaskSet parseTaskSet(const XmlFile& f, pugi::xml_node set);
 
-/// The tasks of an <IKTaskSet> element, inline or in the file its `file` attribute names.
-IKTaskSet readTaskSetElement(const XmlFile& f, pugi::xml_node set) {
-  const std::string ref = set.attribute("file").as_string();
-  if (ref.empty() || ref == "Unassigned") return parseTaskSet(f, set);
-  const std::string path = detail::resolvePath(std::filesystem::path(f.path).parent_path(), ref);
-  return readIKTaskSet(path);
-}
-
 IKTaskSet parseTaskSet(const XmlFile& f, pugi::xml_node set) {
   IKTaskSet tasks;
   pugi::xml_node objects = set.child("objects");
@@ -81,12 +73,19 @@ IKTaskSet parseTaskSet(const XmlFile& f, pugi::xml_node set) {
 
 }  // namespace
 
+IKTaskSet detail::readIKTaskSetElement(const XmlFile& f, pugi::xml_node set) {
+  const std::string ref = set.attribute("file").as_string();
+  if (ref.empty() || ref == "Unassigned") return parseTaskSet(f, set);
+  const std::string path = detail::resolvePath(std::filesystem::path(f.path).parent_path(), ref);
+  return readIKTaskSet(path);
+}
+
 IKTaskSet readIKTaskSet(const std::string& path) {
   XmlFile f;
   detail::loadXml(path, f);
   pugi::xml_node set = findDescendant(f.doc.document_element(), "IKTaskSet");
   if (!set) throw InputError(inputMessage(path, "", "no <IKTaskSet> element"));
-  return readTaskSetElement(f, set);
+  return detail::readIKTaskSetElement(f, set);
 }
 
 IKSettings readIKSettings(const std::string& path) {
@@ -146,7 +145,7 @@ IKSettings readIKSettings(const std::string& path) {
     } else if (n == "report_errors") s.reportErrors = boolean(c);
     else if (n == "report_marker_locations") {
       if (boolean(c)) note(c, "report_marker_locations is not supported: model marker locations are not written");
-    } else if (n == "IKTaskSet") s.tasks = readTaskSetElement(f, c);
+    } else if (n == "IKTaskSet") s.tasks = detail::readIKTaskSetElement(f, c);
     else if (comak && n == "results_prefix") s.resultsPrefix = detail::text(c);
     else if (comak && n == "secondary_coordinates") {
       for (const auto& p : detail::childWords(tool, "secondary_coordinates")) s.secondaryCoordinates.push_back(detail::lastPathComponent(p));

@@ -12,6 +12,10 @@
 #include <string>
 #include <vector>
 
+namespace myoknee::io {
+struct IKTaskSet;  // ik_settings.h
+}
+
 namespace myoknee::io::detail {
 
 /// A parsed XML file together with what is needed to name lines in error messages.
@@ -105,5 +109,9 @@ std::string absoluteComponentPath(const std::string& ownerPath, const std::strin
 /// Looks a mesh file up as OpenSim does: as written when absolute, else beside the model, then
 /// in <model dir>/Geometry. Returns the path found, or "" when none exists.
 std::string findMesh(const std::filesystem::path& modelDir, const std::string& file);
+
+/// The tasks of an <IKTaskSet> element, inline or in the file its `file` attribute names
+/// (ik_settings.cpp; shared by the IK and ScaleTool setup readers).
+IKTaskSet readIKTaskSetElement(const XmlFile& f, pugi::xml_node set);
 
 }  // namespace myoknee::io::detail
