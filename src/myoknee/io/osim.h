@@ -35,4 +35,20 @@ struct OsimMuscleValues {
 void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<OsimMuscleValues>& muscles,
                                const std::string& note, const std::string& outputPath);
 
+/// Writes `inputOsim` with the values of `scaled` (a scaled copy of the spec read from it, as
+/// mechanics::scaleModelSpec and placeMarkers make it) written over the model's own: body mass,
+/// centre of mass and inertia; joint and offset frame translations (3.x location_in_parent and
+/// location); CustomJoint translation functions (a MultiplierFunction is written around a function
+/// that was not one); marker locations (markers not in `scaled` are removed); path point
+/// locations; wrap object translations and sizes; muscle optimal fibre and tendon slack lengths,
+/// ligament slack lengths. Every other element stays as it was; `note` is a comment at the top.
+/// Written atomically. Throws InputError naming the file and the element when an element of
+/// `scaled` is not found in the document.
+void writeScaledOsim(const std::string& inputOsim, const model::ModelSpec& scaled, const std::string& note,
+                     const std::string& outputPath);
+
+/// Writes the <MarkerSet> of the .osim `osimPath` as a MarkerSet document (OpenSim's
+/// output_marker_file of the ScaleTool), atomically. Throws InputError when it has none.
+void writeOsimMarkerSet(const std::string& osimPath, const std::string& outputPath);
+
 }  // namespace myoknee::io

@@ -3,36 +3,27 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/osim_xml.h"
 
 #include <pugixml.hpp>
 
 #include <cstdio>
+#include <string_view>
 
 namespace myoknee::io {
+namespace {
 
-void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<OsimMuscleValues>& muscles,
-                               const std::string& note, const std::string& outputPath) {
-  pugi::xml_document doc;
+/// Loads `inputOsim` (comments kept) and returns its <OpenSimDocument>.
+pugi::xml_node loadOsimDocument(const std::string& inputOsim, pugi::xml_document& doc) {
   const pugi::xml_parse_result parsed = doc.load_file(inputOsim.c_str(), pugi::parse_default | pugi::parse_comments | pugi::parse_declaration);
   if (!parsed) throw InputError(inputMessage(inputOsim, "", std::string("a readable .osim document (") + parsed.description() + ")"));
   const pugi::xml_node root = doc.child("OpenSimDocument");
   if (!root) throw InputError(inputMessage(inputOsim, "", "an <OpenSimDocument> root element"));
-  for (const auto& m : muscles) {
-    const pugi::xml_node node = root.find_node([&](pugi::xml_node n) {
-      return n.type() == pugi::node_element && m.name == n.attribute("name").value() && n.child("max_isometric_force");
-    });
-    if (!node) throw InputError(inputMessage(inputOsim, "ForceSet", "a muscle named '" + m.name + "' with <max_isometric_force>"));
-    const std::pair<const char*, double> values[] = {{"max_isometric_force", m.maxIsometricForce},
-                                                     {"optimal_fiber_length", m.optimalFiberLength},
-                                                     {"tendon_slack_length", m.tendonSlackLength}};
-    for (const auto& [element, v] : values) {
-      pugi::xml_node e = node.child(element);
-      if (!e) throw InputError(inputMessage(inputOsim, "muscle " + m.name, std::string("a <") + element + "> element"));
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.17g", v);
-      e.text().set(buf);
-    }
-  }
+  return root;
+}
+
+/// Writes `doc` with `note` as a comment before its root, atomically.
+void saveOsimDocument(pugi::xml_document& doc, pugi::xml_node root, const std::string& note, const std::string& outputPath) {
   if (!note.empty()) {
     std::string text = " " + note + " ";
     for (std::size_t p; (p = text.find("--")) != std::string::npos;) text.replace(p, 2, "- -");  // not allowed in a comment
@@ -42,6 +33,218 @@ void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<O
   doc.save(out.stream(), "\t", pugi::format_default);
   if (!out.stream()) throw InputError(inputMessage(outputPath, "", "cannot write the file"));
   out.commit();
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string vec3(const model::Vec3& v) { return " " + number(v[0]) + " " + number(v[1]) + " " + number(v[2]); }
+
+/// The element with that name attribute whose element name passes `type` (first in document order).
+template <class TypeTest>
+pugi::xml_node findNamed(pugi::xml_node root, const std::string& name, TypeTest type) {
+  return root.find_node([&](pugi::xml_node n) { return n.type() == pugi::node_element && name == n.attribute("name").value() && type(n.name()); });
+}
+
+bool endsWith(std::string_view s, std::string_view tail) { return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail; }
+
+/// Sets the text of child `element` of `node`; the child must exist.
+void setChild(const std::string& file, pugi::xml_node node, const char* element, const std::string& value, const std::string& what) {
+  pugi::xml_node e = node.child(element);
+  if (!e) throw InputError(inputMessage(file, what, std::string("a <") + element + "> element"));
+  e.text().set(value.c_str());
+}
+
+/// Sets child `element` when the document has it (optional sizes of wrap objects).
+void setIfPresent(pugi::xml_node node, const char* element, const std::string& value) {
+  if (pugi::xml_node e = node.child(element)) e.text().set(value.c_str());
+}
+
+/// A Function element of a spec function (Constant, Linear, SimmSpline and Multiplier are written
+/// only as the Multiplier around the document's own function; see writeTranslationFunction).
+void writeTranslationFunction(const std::string& file, pugi::xml_node axisNode, const model::FunctionSpec& f, bool v4,
+                              const std::string& what) {
+  if (f.kind != model::FunctionSpec::Kind::Multiplier) return;  // unchanged
+  pugi::xml_node fn;
+  pugi::xml_node holder = axisNode.child("function");  // 3.x: <function><X/></function>
+  if (holder) {
+    for (pugi::xml_node c : holder.children())
+      if (c.type() == pugi::node_element) fn = c;
+  } else {
+    for (pugi::xml_node c : axisNode.children())
+      if (c.type() == pugi::node_element && std::string(c.attribute("name").value()) == "function") fn = c;
+  }
+  if (!fn) throw InputError(inputMessage(file, what, "a transform function to scale"));
+  if (std::string(fn.name()) == "MultiplierFunction") {
+    setChild(file, fn, "scale", number(f.scale), what);
+    return;
+  }
+  // Wrap the document's function: <MultiplierFunction><function>X</function><scale>k</scale></MultiplierFunction> (3.x),
+  // <MultiplierFunction name="function"><X name="function"/><scale>k</scale></MultiplierFunction> (4.x).
+  pugi::xml_node parent = fn.parent();
+  pugi::xml_node m = parent.insert_child_before("MultiplierFunction", fn);
+  if (v4) {
+    m.append_attribute("name") = "function";
+    m.append_copy(fn);
+  } else {
+    m.append_child("function").append_copy(fn);
+  }
+  m.append_child("scale").text().set(number(f.scale).c_str());
+  parent.remove_child(fn);
+}
+
+}  // namespace
+
+void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<OsimMuscleValues>& muscles,
+                               const std::string& note, const std::string& outputPath) {
+  pugi::xml_document doc;
+  const pugi::xml_node root = loadOsimDocument(inputOsim, doc);
+  for (const auto& m : muscles) {
+    const pugi::xml_node node = root.find_node([&](pugi::xml_node n) {
+      return n.type() == pugi::node_element && m.name == n.attribute("name").value() && n.child("max_isometric_force");
+    });
+    if (!node) throw InputError(inputMessage(inputOsim, "ForceSet", "a muscle named '" + m.name + "' with <max_isometric_force>"));
+    const std::pair<const char*, double> values[] = {{"max_isometric_force", m.maxIsometricForce},
+                                                     {"optimal_fiber_length", m.optimalFiberLength},
+                                                     {"tendon_slack_length", m.tendonSlackLength}};
+    for (const auto& [element, v] : values) setChild(inputOsim, node, element, number(v), "muscle " + m.name);
+  }
+  saveOsimDocument(doc, root, note, outputPath);
+}
+
+void writeScaledOsim(const std::string& inputOsim, const model::ModelSpec& scaled, const std::string& note,
+                     const std::string& outputPath) {
+  pugi::xml_document doc;
+  const pugi::xml_node root = loadOsimDocument(inputOsim, doc);
+  const bool v4 = root.attribute("Version").as_int() >= 40000;
+  const pugi::xml_node modelNode = root.child("Model");
+  const auto any = [](const char*) { return true; };
+  const auto isJoint = [](const char* n) { return endsWith(n, "Joint"); };
+  const auto require = [&](pugi::xml_node n, const std::string& what) {
+    if (!n) throw InputError(inputMessage(inputOsim, what, "the element of the scaled model in the document"));
+    return n;
+  };
+
+  // Bodies.
+  for (const auto& b : scaled.bodies) {
+    const std::string what = "body " + b.name;
+    const pugi::xml_node n = require(findNamed(modelNode, b.name, [](const char* t) { return std::string(t) == "Body"; }), what);
+    setChild(inputOsim, n, "mass", number(b.mass), what);
+    setChild(inputOsim, n, "mass_center", vec3(b.massCenter), what);
+    if (n.child("inertia")) {
+      std::string v;
+      for (double x : b.inertia) v += " " + number(x);
+      setChild(inputOsim, n, "inertia", v, what);
+    } else {
+      const char* names[6] = {"inertia_xx", "inertia_yy", "inertia_zz", "inertia_xy", "inertia_xz", "inertia_yz"};
+      for (int i = 0; i < 6; ++i) setChild(inputOsim, n, names[i], number(b.inertia[static_cast<size_t>(i)]), what);
+    }
+  }
+  // Frames: 3.x joint frames are the joint's location_in_parent / location; 4.x PhysicalOffsetFrames
+  // are found by their name under their owner (the joint or body named by the path's second-last part).
+  for (const auto& f : scaled.frames) {
+    const std::string what = "frame " + f.name;
+    const auto slash = f.name.rfind('/');
+    const std::string last = f.name.substr(slash + 1);
+    const std::string ownerPath = f.name.substr(0, slash == std::string::npos ? 0 : slash);
+    const std::string owner = ownerPath.substr(ownerPath.rfind('/') + 1);
+    const pugi::xml_node frame = modelNode.find_node([&](pugi::xml_node n) {
+      if (std::string(n.name()) != "PhysicalOffsetFrame" || last != n.attribute("name").value()) return false;
+      pugi::xml_node o = n.parent();
+      while (o && !o.attribute("name")) o = o.parent();
+      return o && owner == o.attribute("name").value();
+    });
+    if (frame) {
+      setChild(inputOsim, frame, "translation", vec3(f.translation), what);
+      continue;
+    }
+    const pugi::xml_node joint = require(findNamed(modelNode, owner, isJoint), what);
+    // The 3.x joint's parent-side frame hangs on its parent_body; the child-side one on the child.
+    const bool inParent = f.parent == detail::text(joint.child("parent_body"));
+    setChild(inputOsim, joint, inParent ? "location_in_parent" : "location", vec3(f.translation), what);
+  }
+  // CustomJoint translation functions.
+  for (const auto& j : scaled.joints) {
+    if (j.type != model::JointType::Custom) continue;
+    const std::string what = "joint " + j.name;
+    const pugi::xml_node joint = require(findNamed(modelNode, j.name, isJoint), what);
+    const char* axisNames[3] = {"translation1", "translation2", "translation3"};
+    for (int a = 0; a < 3; ++a) {
+      const pugi::xml_node axis = require(findNamed(joint, axisNames[a], [](const char* t) { return std::string(t) == "TransformAxis"; }),
+                                          what + " " + axisNames[a]);
+      writeTranslationFunction(inputOsim, axis, j.axes[static_cast<size_t>(3 + a)].function, v4, what + " " + axisNames[a]);
+    }
+  }
+  // Markers: locations; those not in the scaled model are removed.
+  if (pugi::xml_node set = modelNode.child("MarkerSet").child("objects")) {
+    for (pugi::xml_node n = set.first_child(); n;) {
+      const pugi::xml_node next = n.next_sibling();
+      if (n.type() == pugi::node_element && std::string(n.name()) == "Marker") {
+        const model::MarkerSpec* m = nullptr;
+        for (const auto& s : scaled.markers)
+          if (s.name == n.attribute("name").value()) m = &s;
+        if (m) setChild(inputOsim, n, "location", vec3(m->location), "marker " + m->name);
+        else set.remove_child(n);
+      }
+      n = next;
+    }
+  }
+  // Wrap objects.
+  for (const auto& w : scaled.wrapObjects) {
+    const std::string what = "wrap object " + w.name;
+    const pugi::xml_node n = require(findNamed(modelNode, w.name, [](const char* t) { return std::string_view(t).rfind("Wrap", 0) == 0; }), what);
+    setChild(inputOsim, n, "translation", vec3(w.translation), what);
+    setIfPresent(n, "radius", number(w.radius));
+    setIfPresent(n, "length", number(w.length));
+    setIfPresent(n, "dimensions", vec3(w.dimensions));
+    setIfPresent(n, "inner_radius", number(w.innerRadius));
+    setIfPresent(n, "outer_radius", number(w.outerRadius));
+  }
+  // Paths: point locations in document order, then the lengths that scale with them.
+  const pugi::xml_node forces = modelNode.child("ForceSet");
+  const auto writePath = [&](pugi::xml_node owner, const model::PathSpec& path, const std::string& what) {
+    const pugi::xml_node points = require(owner.find_node([](pugi::xml_node n) { return std::string(n.name()) == "PathPointSet"; }).child("objects"), what + " PathPointSet");
+    size_t i = 0;
+    for (pugi::xml_node p : points.children()) {
+      if (p.type() != pugi::node_element) continue;
+      if (i >= path.points.size() || path.points[i].name != p.attribute("name").value())
+        throw InputError(inputMessage(inputOsim, what, "the path points of the scaled model, in order"));
+      setChild(inputOsim, p, "location", vec3(path.points[i].location), what + " point " + path.points[i].name);
+      ++i;
+    }
+  };
+  for (const auto& m : scaled.muscles) {
+    const std::string what = "muscle " + m.name;
+    const pugi::xml_node n = require(findNamed(forces, m.name, any), what);
+    writePath(n, m.path, what);
+    setChild(inputOsim, n, "optimal_fiber_length", number(m.parameters.optimalFibreLength), what);
+    setChild(inputOsim, n, "tendon_slack_length", number(m.parameters.tendonSlackLength), what);
+  }
+  for (const auto& l : scaled.ligaments) {
+    const std::string what = "ligament " + l.name;
+    const pugi::xml_node n = require(findNamed(forces, l.name, any), what);
+    writePath(n, l.path, what);
+    setChild(inputOsim, n, "slack_length", number(l.slackLength), what);
+  }
+  saveOsimDocument(doc, root, note, outputPath);
+}
+
+void writeOsimMarkerSet(const std::string& osimPath, const std::string& outputPath) {
+  pugi::xml_document doc;
+  const pugi::xml_node root = loadOsimDocument(osimPath, doc);
+  const pugi::xml_node set = root.child("Model").child("MarkerSet");
+  if (!set) throw InputError(inputMessage(osimPath, "Model", "a <MarkerSet>"));
+  pugi::xml_document out;
+  pugi::xml_node decl = out.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "UTF-8";
+  pugi::xml_node outRoot = out.append_child("OpenSimDocument");
+  outRoot.append_attribute("Version") = root.attribute("Version").value();
+  outRoot.append_copy(set);
+  saveOsimDocument(out, outRoot, "", outputPath);
 }
 
 }  // namespace myoknee::io
