@@ -42,6 +42,7 @@ Command addContact(CLI::App& app);
 Command addPassiveFlexion(CLI::App& app);
 Command addComak(CLI::App& app);
 Command addCalibrate(CLI::App& app);
+Command addScale(CLI::App& app);
 Command addStudy(CLI::App& app);
 Command addRun(CLI::App& app);
 Command addStats(CLI::App& app);
