@@ -632,6 +632,28 @@ const std::vector<Case>& cases() {
          return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--out", (d / "comak").string()},
                         {"myoknee comak: error: " + x + ": line ", "not well-formed XML"}};
        }},
+      // ---- ScaleTool setups (io/scale_settings) through scale --setup
+      {"scale_setup_truncated",
+       [](const fs::path& d) {
+         const std::string t = readText(D("ps/models/SetupScaling.xml"));
+         const auto x = put(d, "setup.xml", t.substr(0, t.size() / 2));
+         return CaseRun{{"scale", "--setup", x, "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + x + ": line ", "not well-formed XML"}};
+       }},
+      {"scale_setup_unknown_element",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", replaceFirst(readText(D("ps/models/SetupScaling.xml")), "<ModelScaler>\n",
+                                                           "<ModelScaler>\n<frobnicate>1</frobnicate>\n"));
+         return CaseRun{{"scale", "--setup", x, "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + x + ": ", "ModelScaler/frobnicate (line 21)", "found <frobnicate>"}};
+       }},
+      {"scale_setup_coordinate_file",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", replaceFirst(readText(D("ps/models/SetupScaling.xml")), "<coordinate_file>Unassigned</coordinate_file>",
+                                                           "<coordinate_file>static.mot</coordinate_file>"));
+         return CaseRun{{"scale", "--setup", x, "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + x + ": ", "MarkerPlacer/coordinate_file (line ", "does not read one yet"}};
+       }},
       // ---- outputs
       {"demo_out_under_a_file",
        [](const fs::path& d) {

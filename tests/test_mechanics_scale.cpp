@@ -366,5 +366,39 @@ TEST(ScaleRajagopal, WrittenModelReadsBackAsScaled) {
   EXPECT_LT(worst, 1e-15);
 }
 
+TEST(ScaleRajagopal, OpenSim4DocumentsAreWrittenInTheirOwnLayout) {
+  // OpenSim 4.5's model (4.x layout: PhysicalOffsetFrames, <inertia>, MultiplierFunctions already
+  // there) scaled again by 1.1 everywhere, written and read back.
+  const std::string file = test::dataPath("ps/models/scale-opensim45/opensim45_scaled_placed.osim");
+  MYOKNEE_REQUIRE_DATA("ps/models/scale-opensim45/opensim45_scaled_placed.osim");
+  const model::ModelSpec spec = io::readOsim(file);
+  BodyScales scales;
+  scales.factors.assign(spec.bodies.size(), Vec3::Constant(1.1));
+  model::ModelSpec scaled = scaleModelSpec(spec, scales, true, 80.0);
+  const auto g = model::compile(spec, model::CompileOptions::withoutContact());
+  const auto m = model::compile(scaled, model::CompileOptions::withoutContact());
+  scaleMuscleLengths(*g, *m, scaled);
+  const std::string out = (test::tempDir("scale-write-4x") / "scaled.osim").string();
+  io::writeScaledOsim(file, scaled, "", out);
+  const model::ModelSpec back = io::readOsim(out);
+  const ModelDiffs d = compare(back, scaled);
+  EXPECT_EQ(d.markers, 47);
+  EXPECT_LT(d.mass + d.inertia + d.l0 + d.lts + d.pathPoint + d.wrap + d.marker, 1e-15);
+  double frames = 0;
+  for (size_t i = 0; i < back.frames.size(); ++i) frames = std::max(frames, (back.frames[i].translation - scaled.frames[i].translation).norm());
+  EXPECT_LT(frames, 1e-15);
+  // Every path length × 1.1 (all bodies and joint translations scale alike): so are l0 and lts.
+  for (size_t i = 0; i < spec.muscles.size(); ++i)
+    EXPECT_NEAR(back.muscles[i].parameters.optimalFibreLength / spec.muscles[i].parameters.optimalFibreLength, 1.1, 1e-12) << spec.muscles[i].name;
+  // The existing MultiplierFunctions have their scale multiplied, not a second one around them.
+  int nested = 0;
+  for (const auto& j : back.joints)
+    for (int a = 3; a < 6; ++a) {
+      const auto& f = j.axes[static_cast<size_t>(a)].function;
+      nested += f.kind == model::FunctionSpec::Kind::Multiplier && f.inner && f.inner->kind == model::FunctionSpec::Kind::Multiplier;
+    }
+  EXPECT_EQ(nested, 0);
+}
+
 }  // namespace
 }  // namespace myoknee::mechanics

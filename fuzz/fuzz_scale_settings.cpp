@@ -1,0 +1,7 @@
+// Fuzz target: io::readScaleSettings (ScaleTool setups).
+#include "fuzz_input.h"
+#include "myoknee/io/scale_settings.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return myoknee::fuzz::fuzzFile(data, size, "input.xml", [](const std::string& path) { (void)myoknee::io::readScaleSettings(path); });
+}
