@@ -135,6 +135,49 @@ TEST(Scale, MuscleLengthsFollowThePathLengthRatio) {
   EXPECT_NEAR(s.muscles[0].parameters.tendonSlackLength, 0.22, 1e-14);
 }
 
+TEST(Scale, FactorsFollowMeasurementsManualScalesAndTheirOrder) {
+  const model::ModelSpec spec = twoBodySpec();
+  const auto model = model::compile(spec, model::CompileOptions::withoutContact());
+  const auto p = calcDefaultMarkerPositions(*model);
+  const auto v = [&](int i) { return Eigen::Vector3d(p[static_cast<size_t>(i)][0], p[static_cast<size_t>(i)][1], p[static_cast<size_t>(i)][2]); };
+  // Experimental markers: T–K 1.1 times the model's distance, K–A 0.9 times, in frames 0 and 1;
+  // frame 2 (outside the time range) twice the model's.
+  io::MarkerTable t;
+  t.markers = {"T", "K", "A"};
+  t.time = {0, 0.5, 1.0};
+  t.xyz.resize(3, 9);
+  for (int r = 0; r < 3; ++r) {
+    const double a = r < 2 ? 1.1 : 2.0, b = r < 2 ? 0.9 : 2.0;
+    const Eigen::Vector3d T = v(0) + Eigen::Vector3d(0.01 * r, 0, 0), K = T + a * (v(1) - v(0)), A = K + b * (v(2) - v(1));
+    t.xyz.row(r) << T.transpose(), K.transpose(), A.transpose();
+  }
+  io::ScaleSettings s;
+  s.file = "setup.xml";
+  s.scalerTimeRange = {0, 0.5};
+  io::ScaleMeasurement thigh{"thigh", true, {{"T", "K"}}, {{"thigh", {true, true, true}}}, "thigh"};
+  io::ScaleMeasurement mean{"mean", true, {{"T", "K"}, {"K", "A"}}, {{"thigh", {true, false, false}}}, "mean"};
+  io::ScaleMeasurement shank{"shank", true, {{"K", "A"}}, {{"shank", {false, true, false}}}, "shank"};
+  s.measurements = {thigh, mean, shank};
+  s.manualScales = {{"shank", Vec3(1.2, 1.3, 1.4), true, "scale"}, {"thigh", Vec3(5, 5, 5), false, "off"}};
+  s.scalingOrder = {io::ScaleSettings::Step::Measurements, io::ScaleSettings::Step::ManualScale};
+  BodyScales b = calcBodyScales(*model, s, &t);
+  ASSERT_EQ(b.measurements.size(), 3u);
+  EXPECT_NEAR(b.measurements[0].factor, 1.1, 1e-12);
+  EXPECT_NEAR(b.measurements[1].factor, 1.0, 1e-12);  // the mean of the pairs' ratios
+  EXPECT_NEAR(b.factors[0][0], 1.0, 1e-12);           // a later measurement replaces the listed axis
+  EXPECT_NEAR(b.factors[0][1], 1.1, 1e-12);
+  EXPECT_EQ(b.factors[1], Vec3(1.2, 1.3, 1.4));       // the manual scale comes last
+  // The other order: the shank measurement replaces only Y of the manual scale.
+  s.scalingOrder = {io::ScaleSettings::Step::ManualScale, io::ScaleSettings::Step::Measurements};
+  b = calcBodyScales(*model, s, &t);
+  EXPECT_NEAR(b.factors[1][0], 1.2, 1e-12);
+  EXPECT_NEAR(b.factors[1][1], 0.9, 1e-12);
+  EXPECT_NEAR(b.factors[1][2], 1.4, 1e-12);
+  // A marker the table lacks is named with its measurement.
+  s.measurements[2].markerPairs = {{"K", "Z"}};
+  test::expectInputError([&] { calcBodyScales(*model, s, &t); }, {"setup.xml", "shank", "'Z'"});
+}
+
 TEST(Scale, MarkerAveragingSkipsMissingSamples) {
   io::MarkerTable t;
   t.markers = {"A"};
