@@ -71,8 +71,6 @@ TEST(ScaleSettings, BadInputsNameTheElementAndLine) {
   // Settings myoknee does not apply are errors, not ignored.
   expectBad("coordfile", "<MarkerPlacer><marker_file>s.trc</marker_file><coordinate_file>q.mot</coordinate_file></MarkerPlacer>",
             {"coordinate_file", "does not read one yet"});
-  expectBad("movement", "<MarkerPlacer><marker_file>s.trc</marker_file><max_marker_movement>0.01</max_marker_movement></MarkerPlacer>",
-            {"max_marker_movement", "does not check marker movement"});
   expectBad("nomarkers", "<MarkerPlacer><apply>true</apply></MarkerPlacer>", {"marker_file"});
   expectBad("placer", "", {"marker_file", "marker placement"});
 }

@@ -188,6 +188,9 @@ TEST(Scale, MarkerAveragingSkipsMissingSamples) {
   ASSERT_EQ(a.xyz.rows(), 1);
   EXPECT_DOUBLE_EQ(a.xyz(0, 0), 2.0);
   EXPECT_DOUBLE_EQ(a.xyz(0, 2), 4.0);
+  // max_marker_movement: the box of (1,2,3)–(3,4,5) has a diagonal of sqrt(12) = 3.46.
+  EXPECT_NO_THROW(averageMarkerFrames(t, 0, 0.2, 3.5));
+  test::expectInputError([&] { averageMarkerFrames(t, 0, 0.2, 3.4); }, {"marker A", "max_marker_movement 3.4 m", "3.4641"});
 }
 
 // ---- OpenSim's ScaleTool on Rajagopal2015 (ps/models) ----

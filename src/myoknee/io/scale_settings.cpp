@@ -147,10 +147,8 @@ ScaleSettings readScaleSettings(const std::string& path) {
         else if (mn == "output_motion_file") file(m, s.motionFile, s.motionPath);
         else if (mn == "output_model_file") file(m, s.placedModelFile, s.placedModelPath);
         else if (mn == "output_marker_file") file(m, s.markersFile, s.markersPath);
-        else if (mn == "max_marker_movement") {
-          if (detail::oneNumber(f, m) >= 0)
-            detail::fail(f, m, "a negative max_marker_movement (no limit): myoknee does not check marker movement yet");
-        } else unknown(m, "MarkerPlacer");
+        else if (mn == "max_marker_movement") s.maxMarkerMovement = detail::oneNumber(f, m);
+        else unknown(m, "MarkerPlacer");
       }
     } else {
       unknown(c, "ScaleTool");

@@ -60,6 +60,7 @@ struct ScaleSettings {
   std::string placerMarkerFile, placerMarkerPath;
   std::array<double, 2> placerTimeRange{-1e300, 1e300};
   std::string motionFile, motionPath, placedModelFile, placedModelPath, markersFile, markersPath;
+  double maxMarkerMovement = -1;  ///< m; ≤ 0: no limit (OpenSim checks only a positive one)
 
   /// Settings read but not applied (informational ones: height, age, notes), one line each with
   /// the element and line.
@@ -69,9 +70,8 @@ struct ScaleSettings {
 /// Reads a ScaleTool setup. Every element is applied, noted as informational, or an error:
 /// unknown elements, a scaling_order word other than measurements/manualScale, a marker pair
 /// that is not two names, axes other than X/Y/Z, scales that are not three positive numbers, a
-/// time_range that is not two increasing numbers, and settings myoknee does not support (a
-/// MarkerPlacer coordinate_file, max_marker_movement ≥ 0) throw InputError naming the file, the
-/// element and its line.
+/// time_range that is not two increasing numbers, and a setting myoknee does not support (a
+/// MarkerPlacer coordinate_file) throw InputError naming the file, the element and its line.
 ScaleSettings readScaleSettings(const std::string& path);
 
 /// Reads a ScaleSet file (OpenSim's output_scale_file): its Scale elements, in order. Throws

@@ -272,7 +272,7 @@ void scaleMuscleLengths(const model::Model& generic, const model::Model& scaled,
     scaledSpec.ligaments[i].slackLength *= ratio(generic.ligaments()[i].path, scaled.ligaments()[i].path);
 }
 
-io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start, double end) {
+io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start, double end, double maxMovement) {
   const auto [first, last] = frameRange(markers, start, end);
   io::MarkerTable out;
   out.markers = markers.markers;
@@ -282,14 +282,23 @@ io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start
   out.time = {markers.time[static_cast<size_t>(first)]};
   out.xyz.setConstant(1, markers.xyz.cols(), std::nan(""));
   for (int c = 0; c < static_cast<int>(markers.markers.size()); ++c) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
     int n = 0;
     for (Eigen::Index r = first; r <= last; ++r)
       if (markerPresent(markers, r, c)) {
-        sum += markers.position(r, c);
+        const Eigen::Vector3d p = markers.position(r, c);
+        sum += p;
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
         ++n;
       }
-    if (n > 0) out.xyz.block<1, 3>(0, 3 * c) = (sum / n).transpose();
+    if (n == 0) continue;
+    out.xyz.block<1, 3>(0, 3 * c) = (sum / n).transpose();
+    if (maxMovement > 0 && (hi - lo).norm() > maxMovement)
+      throw InputError(inputMessage(markers.source, "marker " + markers.markers[static_cast<size_t>(c)],
+                                    fmt::format("movement within max_marker_movement {} m over {}–{} s (it moves {:.6g} m)", maxMovement,
+                                                markers.time[static_cast<size_t>(first)], markers.time[static_cast<size_t>(last)],
+                                                (hi - lo).norm())));
   }
   return out;
 }
@@ -349,7 +358,8 @@ ScaleResult runScaleTool(const model::ModelSpec& generic, const io::ScaleSetting
   if (scaling) scaleMuscleLengths(*genericModel, *scaledModel, r.scaled);
   if (settings.placerApply) {
     if (!placerMarkers) throw InputError(inputMessage(settings.file, "MarkerPlacer", "a marker file for marker placement"));
-    const io::MarkerTable pose = averageMarkerFrames(*placerMarkers, settings.placerTimeRange[0], settings.placerTimeRange[1]);
+    const io::MarkerTable pose =
+        averageMarkerFrames(*placerMarkers, settings.placerTimeRange[0], settings.placerTimeRange[1], settings.maxMarkerMovement);
     r.placement = placeMarkers(*scaledModel, pose, settings.tasks, r.scaled);
   }
   for (const auto& b : generic.bodies) r.genericMass += b.mass;

@@ -62,7 +62,9 @@ void scaleMuscleLengths(const model::Model& generic, const model::Model& scaled,
 
 /// One frame of `markers` averaged over the frames closest to [start, end] (a marker's mean over
 /// the frames where it is present; NaN when it never is), as OpenSim's MarkerData::averageFrames.
-io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start, double end);
+/// With `maxMovement` > 0 (m), a marker whose positions over those frames span a box with a longer
+/// diagonal is an InputError naming it and the file (OpenSim's max_marker_movement).
+io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start, double end, double maxMovement = -1);
 
 /// The static pose and the placed markers.
 struct MarkerPlacement {
