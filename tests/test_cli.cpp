@@ -2,7 +2,9 @@
 // with its output captured to a file. Real models come from ../shared/data (skipped when
 // absent); bad inputs are written to a temporary folder.
 #include "myoknee/io/table.h"
+#include "myoknee/io/trc.h"
 #include "cli_runner.h"
+#include "opensim_readers.h"
 #include "figures.h"
 #include "shared_data.h"
 
@@ -460,6 +462,29 @@ TEST(Cli, C3dExportWritesTrcGrfAndEmg) {
   const RunResult badRotation = runCli(dir, {"c3d-export", c3d, "--out", (dir / "bad").string(), "--rotate", "x,y,q"});
   EXPECT_EQ(badRotation.exitCode, 2);
   EXPECT_FALSE(fs::exists(dir / "bad")) << "nothing is written for bad input";
+}
+
+// OpenSim 4.5's readers load what c3d-export writes: the .trc's rows whose last marker is
+// missing hold NaN, not empty fields (TRCFileAdapter refused line 84: 154 columns against 155),
+// and the analog .sto's "load cell" channel is load_cell (Storage split it into two labels).
+TEST(Cli, C3dExportFilesAreReadByOpenSimsReaders) {
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  const fs::path dir = tempDir("cli-c3d-opensim");
+  const std::string c3d = myoknee::test::dataPath("ps/c3d/PS_ngait_og_ss1.c3d");
+  const RunResult r = runCli(dir, {"c3d-export", c3d, "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string trc = (dir / "out" / "PS_ngait_og_ss1.trc").string();
+  EXPECT_EQ(myoknee::test::opensimTrcProblem(trc), "");
+  EXPECT_NE(readText(trc).find("\tNaN"), std::string::npos) << "the trial has marker gaps";
+  for (const char* f : {"PS_ngait_og_ss1_grf.mot", "PS_ngait_og_ss1_analog.sto"})
+    EXPECT_EQ(myoknee::test::opensimStorageProblem((dir / "out" / f).string()), "") << f;
+  const auto analog = myoknee::io::readSto((dir / "out" / "PS_ngait_og_ss1_analog.sto").string());
+  EXPECT_GE(analog.column("load_cell"), 0);
+  EXPECT_NE(readText(dir / "out" / "PS_ngait_og_ss1_analog.sto").find("'load cell' as load_cell"), std::string::npos);
+  // Our reader takes the NaN gaps back as gaps.
+  const auto markers = myoknee::io::readTrc(trc);
+  EXPECT_EQ(markers.markers.size(), 51u);
+  EXPECT_TRUE(markers.xyz.array().isNaN().any());
 }
 
 TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {

@@ -142,7 +142,7 @@ TEST(WriteSto, RoundTripIsBitExact) {
   Table t;
   t.name = "round trip";
   t.inDegrees = true;
-  t.labels = {"a", "b", "c", "d", "e", "f", "g", "h", "knee flex"};
+  t.labels = {"a", "b", "c", "d", "e", "f", "g", "h", "knee_flex"};
   t.header["DataType"] = "double";
   t.comments = {"free text kept"};
   t.data.resize(nRows, nCols);
@@ -212,6 +212,11 @@ TEST(WriteSto, FailureLeavesNoFile) {
   t.data.resize(1, 2);
   t.data << 1.0, std::numeric_limits<double>::infinity();
   expectInputError([&] { writeSto(t, (dir / "x.sto").string()); }, {"x.sto", "infinite", "'b'"});
+  // A label with a blank: OpenSim's Storage would split it (c3d's "load cell").
+  t.data << 1.0, 2.0;
+  t.labels = {"a", "load cell"};
+  expectInputError([&] { writeSto(t, (dir / "x.sto").string()); }, {"x.sto", "'load cell'", "blank"});
+  t.labels = {"a", "b"};
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   expectInputError([&] { writeSto(t, (dir / "no-such-dir" / "x.sto").string()); }, {"x.sto", "cannot open"});
 }

@@ -102,14 +102,29 @@ Table c3dAnalogTable(const C3dFile& f, const std::vector<std::string>& labels) {
   const Eigen::Index n = f.analog.rows();
   t.time.resize(n);
   t.data.resize(n, static_cast<Eigen::Index>(cols.size()));
+  // Column labels without blanks (OpenSim's Storage splits labels on them: "load cell" →
+  // "load_cell"); a label that becomes another's takes its channel number.
+  std::vector<std::string> renamed;
   for (std::size_t j = 0; j < cols.size(); ++j) {
-    t.labels.push_back(f.analogLabels[cols[j]]);
+    const std::string& original = f.analogLabels[cols[j]];
+    std::string label = original;
+    for (char& c : label)
+      if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+    if (label.empty()) label = "channel";
+    if (std::find(t.labels.begin(), t.labels.end(), label) != t.labels.end()) label += "_" + std::to_string(cols[j] + 1);
+    if (label != original) renamed.push_back(fmt::format("'{}' as {}", original, label));
+    t.labels.push_back(label);
     t.data.col(static_cast<Eigen::Index>(j)) = f.analog.col(cols[j]);
   }
   for (Eigen::Index s = 0; s < n; ++s) t.time[s] = static_cast<double>(s) / f.analogRate;
   std::string units;
   for (int c : cols) units += (units.empty() ? "" : " ") + (f.analogUnits[c].empty() ? std::string("?") : f.analogUnits[c]);
   t.comments.push_back("units (ANALOG:UNITS, per column): " + units);
+  if (!renamed.empty()) {
+    std::string list;
+    for (const auto& r : renamed) list += (list.empty() ? "" : ", ") + r;
+    t.comments.push_back("channels renamed without blanks: " + list);
+  }
   return t;
 }
 

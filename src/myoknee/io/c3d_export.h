@@ -35,7 +35,9 @@ MarkerTable c3dMarkerTable(const C3dFile& file, const Eigen::Matrix3d& R_OL);
 Table c3dGrfTable(const C3dFile& file, const std::vector<ForcePlateLoads>& plates, const Eigen::Matrix3d& R_OL);
 
 /// Analog channels by label (all channels if `labels` is empty), scaled values (e.g. V), one row
-/// per analog sample, t = 0 at the first frame. Throws InputError naming a missing label.
+/// per analog sample, t = 0 at the first frame. Column labels are the channel labels with blanks
+/// made '_' (OpenSim's Storage splits labels on blanks), listed in a comment when any changed.
+/// Throws InputError naming a missing label.
 Table c3dAnalogTable(const C3dFile& file, const std::vector<std::string>& labels);
 
 /// Which foot loads a plate, from its centre of pressure and the foot markers.

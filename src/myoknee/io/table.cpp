@@ -231,11 +231,15 @@ void writeSto(const Table& table, const std::string& path) {
                                                 std::to_string(table.time.size()) + " times and " +
                                                 std::to_string(table.labels.size()) + " labels"));
   auto badLabel = [](const std::string& label) {
-    return label.empty() || label.find_first_of("\t\r\n") != std::string::npos;
+    return label.empty() || label.find_first_of(" \t\r\n\v\f") != std::string::npos;
   };
-  if (badLabel(table.timeLabel)) throw InputError(inputMessage(path, "", "the time label is empty or holds a tab or line end"));
+  // OpenSim's Storage splits the label row on any blank, so a label with a space would shift
+  // every column after it (and OpenSim would refuse the file's nColumns).
+  if (badLabel(table.timeLabel)) throw InputError(inputMessage(path, "", "the time label is empty or holds a blank or line end"));
   for (const auto& label : table.labels)
-    if (badLabel(label)) throw InputError(inputMessage(path, "", "column label " + inQuotes(label) + " is empty or holds a tab or line end"));
+    if (badLabel(label))
+      throw InputError(inputMessage(path, "", "column label " + inQuotes(label) +
+                                                  " is empty or holds a blank or line end (OpenSim's Storage splits labels on blanks)"));
   for (std::size_t r = 0; r < table.time.size(); ++r)
     if (!std::isfinite(table.time[r]) || (r > 0 && !(table.time[r] > table.time[r - 1])))
       throw InputError(inputMessage(path, "", "time is not finite and strictly increasing at row " + std::to_string(r + 1)));

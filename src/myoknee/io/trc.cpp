@@ -223,9 +223,11 @@ void writeTrc(const MarkerTable& m, const std::string& path, const std::string& 
   for (Eigen::Index r = 0; r < n; ++r) {
     out += std::to_string(r + 1) + "\t";
     text::appendNumber(out, m.time[r]);
+    // A missing marker is written NaN, never an empty field: OpenSim's TRCFileAdapter drops
+    // trailing empty fields and then refuses the row's column count.
     for (int k = 0; k < 3 * nm; ++k) {
       out += "\t";
-      if (!std::isnan(m.xyz(r, k))) text::appendNumber(out, m.xyz(r, k) * scale);
+      text::appendNumber(out, m.xyz(r, k) * scale);
     }
     out += "\n";
   }
