@@ -178,3 +178,36 @@ TEST(CliIk, SecondaryFunctionFlagsAndBadSetupsStopBeforeWriting) {
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(dir / "ik_marker_errors.sto"));
 }
+
+// Issue 15.9: GC5's knee_angle_r_beta is declared rotational (an OpenSim 3.x model) but its
+// CustomJoint makes it Coupled, so OpenSim 4.5's IK writes it unconverted (0.25 beside a knee
+// angle of 14.13°) and its tools read it so. myoknee's ik writes OpenSim 4's rule and says so in
+// the header; ps/ik (OpenSim 3.x, beta in degrees) is still read its own way.
+TEST(CliIk, Gc5CoupledCoordinatesFollowOpenSim4AndPsIkIsReadAsOpenSim3) {
+  MYOKNEE_REQUIRE_DATA("ps/trc/PS_ngait_og_ss1.trc");
+  const fs::path dir = tempDir("cli-ik-gc5");
+  const std::string model = dataPath("ps/models/GC5.osim");
+  const fs::path out = dir / "ss1_ik.mot";
+  const RunResult r = runCli(dir, {"ik", "--model", model, "--markers", dataPath("ps/trc/PS_ngait_og_ss1.trc"), "--start", "0", "--end",
+                                   "0.05", "--out", out.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const io::Table q = io::readSto(out.string());
+  EXPECT_EQ(q.header.at("coordinateDegreesRule"), "OpenSim4");
+  const int knee = q.requireColumn("knee_angle_r"), beta = q.requireColumn("knee_angle_r_beta");
+  for (Eigen::Index k = 0; k < q.rows(); ++k) EXPECT_NEAR(q.data(k, beta), q.data(k, knee) * kDegToRad, 1e-9) << "row " << k;
+  const auto compiled = model::compile(io::readOsim(model), model::CompileOptions::withoutContact());
+  const model::Model& m = *compiled;
+  const int c = static_cast<int>(m.findCoordinate("knee_angle_r_beta")->value), ck = static_cast<int>(m.findCoordinate("knee_angle_r")->value);
+  EXPECT_EQ(m.coordinates()[c].motionType, model::MotionType::Rotational);
+  EXPECT_EQ(m.coordinates()[c].opensim4MotionType, model::MotionType::Coupled);
+  // Read back: beta equals the knee angle in radians, from our file as from ps/ik's.
+  const Eigen::MatrixXd ours = mechanics::coordinatesFromTable(m, q);
+  for (Eigen::Index k = 0; k < ours.rows(); ++k) EXPECT_NEAR(ours(k, c), ours(k, ck), 1e-9);
+  const io::Table ps = io::readSto(dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot"));
+  EXPECT_NEAR(ps.data(0, ps.requireColumn("knee_angle_r_beta")), 7.58380387, 1e-8);  // degrees, OpenSim 3.x
+  const Eigen::MatrixXd theirs = mechanics::coordinatesFromTable(m, ps);
+  EXPECT_NEAR(theirs(0, c), 7.58380387 * kDegToRad, 1e-9);
+  EXPECT_NEAR(theirs(0, c), theirs(0, ck), 1e-12);
+  std::printf("ik ss1 t=0: knee_angle_r %.4f deg, knee_angle_r_beta %.4f (unconverted); ps/ik %.4f deg\n", q.data(0, knee),
+              q.data(0, beta), ps.data(0, ps.requireColumn("knee_angle_r_beta")));
+}

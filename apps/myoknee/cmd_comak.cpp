@@ -3,6 +3,7 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/degrees_rule.h"
 #include "myoknee/io/comak_settings.h"
 #include "myoknee/io/joint_mechanics_settings.h"
 #include "myoknee/io/osim.h"
@@ -220,8 +221,11 @@ io::Table valuesTable(const model::Model& model, const solve::ComakResult& r) {
   for (const auto& c : model.coordinates()) labels.push_back(c.name);
   io::Table t = makeTable("COMAK Model Values", labels, r.time);
   t.inDegrees = true;
-  for (int c = 0; c < model.numCoordinates(); ++c)
-    t.data.col(c) = r.q.col(c) * (model.coordinates()[static_cast<size_t>(c)].motionType == model::MotionType::Rotational ? kRadToDeg : 1.0);
+  io::markOpenSim4DegreesRule(t);
+  for (int c = 0; c < model.numCoordinates(); ++c) {
+    const auto& mc = model.coordinates()[static_cast<size_t>(c)];
+    t.data.col(c) = r.q.col(c) * (io::inDegreesUnder(io::DegreesRule::OpenSim4, mc.motionType, mc.opensim4MotionType) ? kRadToDeg : 1.0);
+  }
   return t;
 }
 

@@ -191,7 +191,6 @@ void readSpatialTransform(OsimContext& ctx, pugi::xml_node joint, JointSpec& j) 
 void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& coords,
                        const std::vector<bool>& explicitType) {
   for (std::size_t k = 0; k < coords.size(); ++k) {
-    if (explicitType[k]) continue;
     enum class Mt { Undefined, Rotational, Translational, Coupled } mt = Mt::Undefined;
     for (int i = 0; i < 6; ++i) {
       const auto& ax = j.axes[i];
@@ -202,9 +201,13 @@ void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& c
       if (pure) mt = i < 3 ? Mt::Rotational : Mt::Translational;
       else if (mt == Mt::Undefined) mt = Mt::Coupled;
     }
-    coords[k].motionType = mt == Mt::Translational ? MotionType::Translational
-                           : mt == Mt::Coupled     ? MotionType::Coupled
-                                                   : MotionType::Rotational;
+    const MotionType derived = mt == Mt::Translational ? MotionType::Translational
+                               : mt == Mt::Coupled     ? MotionType::Coupled
+                                                       : MotionType::Rotational;
+    // OpenSim 4 ignores a 3.x model's declared motion_type; myoknee keeps it as motionType (the
+    // 3.x rule, its ID column names and reserves) and the derived one for OpenSim 4's files.
+    coords[k].opensim4MotionType = derived;
+    if (!explicitType[k]) coords[k].motionType = derived;
   }
 }
 

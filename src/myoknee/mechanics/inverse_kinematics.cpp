@@ -6,6 +6,7 @@
 #include "myoknee/units.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/degrees_rule.h"
 #include "myoknee/mechanics/kinematics.h"
 
 #include <fmt/format.h>
@@ -121,9 +122,12 @@ IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, cons
     if (fromFile) {
       if (!coordinateFile) throw InputError(inputMessage(markers.source, "", "a from_file coordinate task needs a coordinate file"));
       p.coordinateReference = *coordinateFile;
+      const io::DegreesRule rule = io::degreesRule(*coordinateFile);
       for (Eigen::Index c = 0; c < static_cast<Eigen::Index>(p.coordinateReference.labels.size()); ++c) {
         const auto id = model.findCoordinate(p.coordinateReference.labels[c]);
-        if (id && coordinateFile->inDegrees && isRotational(model.coordinate(*id))) p.coordinateReference.data.col(c) *= kDegToRad;
+        if (id && coordinateFile->inDegrees &&
+            io::inDegreesUnder(rule, model.coordinate(*id).motionType, model.coordinate(*id).opensim4MotionType))
+          p.coordinateReference.data.col(c) *= kDegToRad;
       }
       p.coordinateReference.inDegrees = false;
     }

@@ -3,6 +3,7 @@
 #include "myoknee/mechanics/inverse_kinematics.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/degrees_rule.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/units.h"
 
@@ -51,13 +52,17 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
   IKResult res;
   res.coordinates.name = "Coordinates";
   res.coordinates.inDegrees = true;
-  res.coordinates.comments = {"Units are S.I. units (second, meters, Newtons, ...)", "Angles are in degrees."};
+  res.coordinates.comments = {"Units are S.I. units (second, meters, Newtons, ...)"};
+  io::markOpenSim4DegreesRule(res.coordinates);
   for (const auto& c : model.coordinates()) res.coordinates.labels.push_back(c.name);
   res.coordinates.data.resize(n, nc);
   res.markerErrors = makeErrorTable();
   res.markerErrors.data.resize(n, 3);
   res.status.resize(static_cast<size_t>(n));
 
+  // OpenSim 4's rule: a Coupled coordinate (GC5's knee_angle_r_beta) is written unconverted.
+  std::vector<bool> inDegrees;
+  for (const auto& c : model.coordinates()) inDegrees.push_back(io::inDegreesUnder(io::DegreesRule::OpenSim4, c.motionType, c.opensim4MotionType));
   Data data(model);
   IKWorkspace ws(model, problem);
   IKProblem firstProblem = problem;
@@ -69,7 +74,7 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
     res.coordinates.time.push_back(markers.time[f]);
     res.markerErrors.time.push_back(markers.time[f]);
     for (int i = 0; i < nc; ++i)
-      res.coordinates.data(row, i) = data.q[i] / (model.coordinates()[i].motionType == model::MotionType::Rotational ? kDegToRad : 1.0);
+      res.coordinates.data(row, i) = data.q[i] / (inDegrees[static_cast<size_t>(i)] ? kDegToRad : 1.0);
     res.markerErrors.data.row(row) << e.totalSquared, e.rms, e.max;
     bool any = false;
     for (const auto& m : problem.markers) any = any || markerPresent(markers, f, m.column);

@@ -1,6 +1,7 @@
 #include "myoknee/mechanics/kinematics.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/degrees_rule.h"
 #include "myoknee/units.h"
 
 #include <fmt/format.h>
@@ -29,6 +30,7 @@ constexpr double kMaxPlausibleCoupled = 1000.0;
 
 Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table) {
   Eigen::MatrixXd q(table.rows(), model.numCoordinates());
+  const io::DegreesRule rule = io::degreesRule(table);
   for (int i = 0; i < model.numCoordinates(); ++i) {
     const auto& c = model.coordinates()[i];
     const int col = findCoordinateColumn(table, c);
@@ -39,13 +41,16 @@ Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table)
       q.col(i).setConstant(c.defaultValue);
       continue;
     }
-    const double scale = (table.inDegrees && c.motionType == model::MotionType::Rotational) ? kDegToRad : 1.0;
-    q.col(i) = table.data.col(col) * scale;
+    // Degrees by the file's rule (io/degrees_rule.h): OpenSim 4 leaves Coupled coordinates
+    // unconverted; OpenSim 3.x files (ps/ik) converted those declared rotational.
+    const bool converted = table.inDegrees && io::inDegreesUnder(rule, c.motionType, c.opensim4MotionType);
+    q.col(i) = table.data.col(col) * (converted ? kDegToRad : 1.0);
     // Plausibility: an angle beyond two turns or a translation beyond a lab's size is a unit error
     // (degrees written with inDegrees=no, mm as m) or garbage; refused, naming the column and time.
-    // Coupled coordinates are not converted from degrees (OpenSim's rule), so only garbage is caught.
-    const bool rotational = c.motionType == model::MotionType::Rotational;
-    const bool coupled = !rotational && c.motionType != model::MotionType::Translational;
+    // Unconverted coupled coordinates are of no fixed unit, so only garbage is caught.
+    const model::MotionType type = rule == io::DegreesRule::OpenSim4 ? c.opensim4MotionType : c.motionType;
+    const bool rotational = type == model::MotionType::Rotational;
+    const bool coupled = type == model::MotionType::Coupled;
     const double bound = rotational ? kMaxPlausibleAngle : coupled ? kMaxPlausibleCoupled : kMaxPlausibleTranslation;
     for (Eigen::Index r = 0; r < q.rows(); ++r) {
       const double v = q(r, i);

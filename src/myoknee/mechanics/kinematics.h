@@ -12,8 +12,9 @@ using model::Model;
 
 /// Coordinates of a trial in SI units from an OpenSim .mot/.sto: columns matched by coordinate
 /// name (also OpenSim 4 state paths "/jointset/<joint>/<coord>/value"); rotational coordinates
-/// converted from degrees when the file says inDegrees=yes (OpenSim converts Rotational
-/// coordinates only, not Coupled ones). A model coordinate missing from the file is an
+/// converted from degrees when the file says inDegrees=yes, by the file's degrees rule
+/// (io/degrees_rule.h: OpenSim 4 converts Rotational coordinates only, not Coupled ones; an
+/// OpenSim 3.x file converted those declared rotational). A model coordinate missing from the file is an
 /// InputError unless it is locked (then its default value is used). Rows: table rows; columns:
 /// model coordinate order. Plausibility errors (column, time): Rotational beyond ±720°, Translational beyond ±100 m.
 Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table);

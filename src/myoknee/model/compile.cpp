@@ -331,6 +331,7 @@ void ModelCompiler::addCoordinates() {
       c.name = cs.name;
       c.joint = j->name;
       c.motionType = cs.motionType;
+      c.opensim4MotionType = cs.opensim4MotionType.value_or(cs.motionType);
       c.q = SimTK::QIndex(q0 + static_cast<int>(k));
       c.defaultValue = cs.defaultValue;
       c.rangeMin = cs.rangeMin;

@@ -25,6 +25,9 @@ struct Coordinate {
   std::string name;
   std::string joint;
   MotionType motionType = MotionType::Rotational;
+  /// OpenSim 4's type, derived from the joint's axes (CoordinateSpec::opensim4MotionType); used
+  /// only where files follow OpenSim 4's degrees rule (io/opensim_labels.h).
+  MotionType opensim4MotionType = MotionType::Rotational;
   SimTK::QIndex q;        ///< index into the Simbody State's q (and u: u = qdot for our mobilizers)
   double defaultValue = 0;
   double rangeMin = -1e9, rangeMax = 1e9;

@@ -80,6 +80,10 @@ struct CoordinateSpec {
   std::string name;
   std::string joint;
   MotionType motionType = MotionType::Rotational;
+  /// The type OpenSim 4 gives the coordinate, derived from its joint's axes; differs from
+  /// motionType where a 3.x model declares a Coupled coordinate rotational (GC5's
+  /// knee_angle_r_beta). Unset: motionType.
+  std::optional<MotionType> opensim4MotionType;
   double defaultValue = 0.0;
   double defaultSpeed = 0.0;
   double rangeMin = -1e9, rangeMax = 1e9;
