@@ -57,6 +57,10 @@ CLI::Validator finiteNumber();
 /// nothing the user had is replaced without being asked. Throws InputError.
 void checkOutputPath(const std::string& path, bool overwrite);
 
+/// The rows of `t` with start ≤ time ≤ end (--start/--end, named by `what` in the message);
+/// throws InputError when fewer than two remain.
+io::Table rowsBetween(const io::Table& t, double start, double end, const std::string& what = "--start/--end");
+
 /// The --external-loads file (with the optional --grf data file replacing its datafile) bound to
 /// the model, its reader's warnings logged; null when `xml` is empty. Throws InputError.
 std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Model& model, const std::string& xml,

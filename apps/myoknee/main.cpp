@@ -57,6 +57,20 @@ void checkOutputPath(const std::string& path, bool overwrite) {
   io::requireWritableFolder(parent.string(), path);
 }
 
+io::Table rowsBetween(const io::Table& t, double start, double end, const std::string& what) {
+  io::Table out = t;
+  out.time.clear();
+  std::vector<Eigen::Index> keep;
+  for (std::size_t k = 0; k < t.time.size(); ++k)
+    if (t.time[k] >= start - 1e-9 && t.time[k] <= end + 1e-9) keep.push_back(static_cast<Eigen::Index>(k)), out.time.push_back(t.time[k]);
+  out.data.resize(static_cast<Eigen::Index>(keep.size()), t.data.cols());
+  for (std::size_t k = 0; k < keep.size(); ++k) out.data.row(static_cast<Eigen::Index>(k)) = t.data.row(keep[k]);
+  if (out.time.size() < 2)
+    throw InputError(inputMessage(t.source, fmt::format("{} {} … {} s", what, start, end),
+                                  fmt::format("at least two rows in the window (the file covers {} … {} s)", t.time.front(), t.time.back())));
+  return out;
+}
+
 std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Model& model, const std::string& xml,
                                                                 const std::string& grf) {
   if (xml.empty()) {

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -115,15 +116,19 @@ PeakScore calcPeak(const AlignedSeries& s, const PeakWindow& w) {
   if (in.empty()) {
     p.fit = calcFit(Eigen::VectorXd(), Eigen::VectorXd());
     p.referencePeak = p.peakTime = p.peakPercent = p.estimateAtPeak = p.errorAtPeak = kNaN;
+    p.estimatePeak = p.estimatePeakPercent = kNaN;
     return p;
   }
   Eigen::VectorXd e(static_cast<Eigen::Index>(in.size())), r(e.size());
-  Eigen::Index best = in.front();
+  Eigen::Index best = in.front(), bestEstimate = in.front();
   for (size_t k = 0; k < in.size(); ++k) {
     e[static_cast<Eigen::Index>(k)] = s.estimate[in[k]];
     r[static_cast<Eigen::Index>(k)] = s.reference[in[k]];
     if (s.reference[in[k]] > s.reference[best]) best = in[k];
+    if (s.estimate[in[k]] > s.estimate[bestEstimate]) bestEstimate = in[k];
   }
+  p.estimatePeak = s.estimate[bestEstimate];
+  p.estimatePeakPercent = s.percent[static_cast<size_t>(bestEstimate)];
   p.fit = calcFit(e, r);
   p.referencePeak = s.reference[best];
   p.peakTime = s.time[static_cast<size_t>(best)];
@@ -131,6 +136,12 @@ PeakScore calcPeak(const AlignedSeries& s, const PeakWindow& w) {
   p.estimateAtPeak = s.estimate[best];
   p.errorAtPeak = p.estimateAtPeak - p.referencePeak;
   return p;
+}
+
+bool hasPercentColumn(const io::Table& table) {
+  std::string label;
+  for (char ch : table.timeLabel) label += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return label.find("percent") != std::string::npos || label == "%" || label == "pct";
 }
 
 std::vector<ColumnScore> scoreColumns(const io::Table& estimate, const io::Table& reference,
@@ -148,10 +159,19 @@ std::vector<ColumnScore> scoreColumns(const io::Table& estimate, const io::Table
     const AlignedSeries s = settings.alignment == Alignment::Time
                                 ? alignInTime(estimate.time, e, reference.time, r)
                                 : alignInPercent(estimate.time, e, reference.time, r, settings.percentPoints);
-    if (s.time.size() < 2)
-      throw InputError(inputMessage(estimate.source.empty() ? "estimate" : estimate.source, "column '" + estLabel + "'",
-                                    fmt::format("times overlapping the reference's ({} … {} s) in at least two reference samples",
-                                                reference.time.front(), reference.time.back())));
+    if (static_cast<int>(s.time.size()) < std::max(2, settings.minSamples)) {
+      const bool percent = hasPercentColumn(reference) || hasPercentColumn(estimate);
+      throw InputError(inputMessage(
+          estimate.source.empty() ? "estimate" : estimate.source, "column '" + estLabel + "'",
+          fmt::format("times overlapping the reference's ({} … {} {}) in at least {} reference samples; {} align{}",
+                      reference.time.front(), reference.time.back(), hasPercentColumn(reference) ? "%" : "s",
+                      std::max(2, settings.minSamples), s.time.size(),
+                      percent && settings.alignment == Alignment::Time
+                          ? fmt::format(" (the {}'s first column is '{}', not time: align in percent)",
+                                        hasPercentColumn(reference) ? "reference" : "estimate",
+                                        hasPercentColumn(reference) ? reference.timeLabel : estimate.timeLabel)
+                          : std::string())));
+    }
     ColumnScore c;
     c.estimate = estLabel;
     c.reference = refLabel;
@@ -194,11 +214,11 @@ std::vector<PeakWindow> parsePeakWindows(const std::string& text, const std::str
 std::string scoresToCsv(const std::vector<ColumnScore>& scores) {
   std::string csv =
       "estimate,reference,window,samples,rmse,r2,pearson_r2,reference_peak,peak_time,peak_percent,estimate_at_peak,"
-      "error_at_peak\n";
+      "error_at_peak,estimate_peak,estimate_peak_percent\n";
   auto row = [&](const ColumnScore& c, const PeakScore& p, const std::string& window) {
-    csv += fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", c.estimate, c.reference, window,
-                       p.fit.samples, p.fit.rmse, p.fit.r2, p.fit.pearsonR2, p.referencePeak, p.peakTime, p.peakPercent,
-                       p.estimateAtPeak, p.errorAtPeak);
+    csv += fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", c.estimate, c.reference,
+                       window, p.fit.samples, p.fit.rmse, p.fit.r2, p.fit.pearsonR2, p.referencePeak, p.peakTime, p.peakPercent,
+                       p.estimateAtPeak, p.errorAtPeak, p.estimatePeak, p.estimatePeakPercent);
   };
   for (const ColumnScore& c : scores) {
     row(c, c.whole, "all");
@@ -210,12 +230,13 @@ std::string scoresToCsv(const std::vector<ColumnScore>& scores) {
 std::string scoresToText(const std::vector<ColumnScore>& scores) {
   size_t we = 8, wr = 9;
   for (const ColumnScore& c : scores) we = std::max(we, c.estimate.size()), wr = std::max(wr, c.reference.size());
-  std::string text = fmt::format("{:<{}} {:<{}} {:>8} {:>4} {:>10} {:>8} {:>8} {:>10} {:>6} {:>10} {:>10}\n", "estimate", we,
-                                 "reference", wr, "window", "n", "RMSE", "R²", "Pearson", "ref peak", "at %", "est there", "error");
+  std::string text = fmt::format("{:<{}} {:<{}} {:>8} {:>4} {:>10} {:>8} {:>8} {:>10} {:>6} {:>10} {:>10} {:>10} {:>6}\n",
+                                 "estimate", we, "reference", wr, "window", "n", "RMSE", "R²", "Pearson", "ref peak", "at %",
+                                 "est there", "error", "est peak", "at %");
   auto row = [&](const ColumnScore& c, const PeakScore& p, const std::string& window) {
-    text += fmt::format("{:<{}} {:<{}} {:>8} {:>4} {:>10.4g} {:>8.3f} {:>8.3f} {:>10.4g} {:>6.1f} {:>10.4g} {:>10.3g}\n", c.estimate,
-                        we, c.reference, wr, window, p.fit.samples, p.fit.rmse, p.fit.r2, p.fit.pearsonR2, p.referencePeak,
-                        p.peakPercent, p.estimateAtPeak, p.errorAtPeak);
+    text += fmt::format("{:<{}} {:<{}} {:>8} {:>4} {:>10.4g} {:>8.3f} {:>8.3f} {:>10.4g} {:>6.1f} {:>10.4g} {:>10.3g} {:>10.4g} {:>6.1f}\n",
+                        c.estimate, we, c.reference, wr, window, p.fit.samples, p.fit.rmse, p.fit.r2, p.fit.pearsonR2,
+                        p.referencePeak, p.peakPercent, p.estimateAtPeak, p.errorAtPeak, p.estimatePeak, p.estimatePeakPercent);
   };
   for (const ColumnScore& c : scores) {
     row(c, c.whole, "all");

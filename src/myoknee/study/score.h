@@ -55,6 +55,8 @@ struct PeakScore {
   double peakPercent = 0;         ///< … and its percent of the aligned series
   double estimateAtPeak = 0;      ///< the estimate at the same sample
   double errorAtPeak = 0;         ///< estimateAtPeak − referencePeak
+  double estimatePeak = 0;        ///< the estimate's own largest value in the window …
+  double estimatePeakPercent = 0; ///< … and its percent (a peak early or late shows here)
 };
 
 /// Two series on the same samples.
@@ -94,11 +96,17 @@ struct ScoreSettings {
   std::vector<PeakWindow> peakWindows;  ///< none: the whole window only
   double estimateScale = 1;             ///< the estimate is multiplied by this before scoring
   int percentPoints = 101;
+  int minSamples = 2;                   ///< fewer aligned samples is an InputError (`score` asks 10)
 };
 
+/// Whether a table's first column is percent rather than time (its label holds "percent", or
+/// is "%" or "pct"), as the ps eTibia files' is.
+bool hasPercentColumn(const io::Table& table);
+
 /// Scores each (estimate label, reference label) pair. Throws InputError (file, column, what was
-/// expected) for an unknown column, a NaN or infinite value in a scored column, fewer than two
-/// aligned samples (no overlap in time), or a time column that is not increasing.
+/// expected) for an unknown column, a NaN or infinite value in a scored column, fewer than
+/// settings.minSamples aligned samples (little or no overlap in time; the message says when a
+/// file's first column is percent), or a time column that is not increasing.
 std::vector<ColumnScore> scoreColumns(const io::Table& estimate, const io::Table& reference,
                                       const std::vector<std::pair<std::string, std::string>>& columns,
                                       const ScoreSettings& settings);
