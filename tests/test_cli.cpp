@@ -487,6 +487,32 @@ TEST(Cli, C3dExportFilesAreReadByOpenSimsReaders) {
   EXPECT_TRUE(markers.xyz.array().isNaN().any());
 }
 
+// Issue 15.6: one time base — the summary's events in the files' time (t = 0 at c3d frame 611,
+// the .trc's OrigDataStartFrame) with c3d's beside; an unloaded plate's samples are all zeros
+// (no plate-centre COP, no noise force).
+TEST(Cli, C3dExportOneTimeBaseAndUnloadedPlatesAreZeros) {
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  const fs::path dir = tempDir("cli-c3d-time");
+  const RunResult r = runCli(dir, {"c3d-export", myoknee::test::dataPath("ps/c3d/PS_ngait_og_ss1.c3d"), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("event Left Foot Off at 0.7750 s (c3d time 5.8583 s, frame 1 at 0 s)"), std::string::npos) << r.output;
+  EXPECT_EQ(myoknee::io::readTrc((dir / "out" / "PS_ngait_og_ss1.trc").string()).origDataStartFrame, 611);
+  const auto grf = myoknee::io::readSto((dir / "out" / "PS_ngait_og_ss1_grf.mot").string());
+  int unloaded = 0;
+  for (int p = 1; p <= 3; ++p) {
+    const int vz = grf.requireColumn(std::to_string(p) + "_ground_force_vz");
+    for (Eigen::Index k = 0; k < grf.rows(); ++k) {
+      if (std::abs(grf.data(k, vz)) >= 10) continue;
+      ++unloaded;
+      for (const char* c : {"_ground_force_vx", "_ground_force_vy", "_ground_force_vz", "_ground_force_px", "_ground_force_py",
+                            "_ground_force_pz", "_ground_torque_x", "_ground_torque_y", "_ground_torque_z"})
+        ASSERT_EQ(grf.data(k, grf.requireColumn(std::to_string(p) + c)), 0.0) << p << c << " row " << k;
+    }
+  }
+  EXPECT_GT(unloaded, 1000);
+  std::printf("ss1: %d unloaded plate samples, all zeros\n", unloaded);
+}
+
 TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
   MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
   const fs::path dir = tempDir("cli-so");

@@ -20,7 +20,7 @@ namespace myoknee::cli {
 namespace {
 
 struct C3dExportArgs {
-  std::string input, out, rotate = "none", unloaded = "centre";
+  std::string input, out, rotate = "none", unloaded = "zero";
   std::vector<std::string> emgChannels, plateFeet;
   std::string leftFoot = "calcn_l", rightFoot = "calcn_r";
   double fzThreshold = 10.0;
@@ -69,7 +69,8 @@ int runC3dExport(const C3dExportArgs& a) {
   const auto plates = io::calcForcePlateLoads(f, opt);
   io::Table forces = io::c3dGrfTable(f, plates, R);
   forces.name = stem + "_grf";
-  forces.comments.push_back(fmt::format("myoknee c3d-export {}: rotation {}, |Fz| threshold {} N", a.input, a.rotate, a.fzThreshold));
+  forces.comments.push_back(fmt::format("myoknee c3d-export {}: rotation {}, |Fz| threshold {} N (below it: {})", a.input, a.rotate,
+                                        a.fzThreshold, a.unloaded == "zero" ? "all zeros" : a.unloaded == "centre" ? "COP at the plate centre" : "COP NaN"));
   io::Table channels = io::c3dAnalogTable(f, a.emgChannels);
   channels.name = stem + (a.emgChannels.empty() ? "_analog" : "_emg");
 
@@ -100,13 +101,16 @@ int runC3dExport(const C3dExportArgs& a) {
   std::cout << fmt::format("{}: c3d frames {}–{} ({} frames, {} Hz), {} markers ({}), {} analog channels at {} Hz, {} force plates, {} events\n",
                            a.input, f.firstFrame, f.lastFrame, f.numFrames(), f.pointRate, f.pointLabels.size(), f.pointUnits,
                            f.analogLabels.size(), f.analogRate, f.plates.size(), f.events.size());
-  for (const auto& e : f.events) std::cout << fmt::format("  event {} {} at {:.4f} s (c3d time: frame 1 at 0 s)\n", e.context, e.label, e.time);
+  // Events in the files' time (t = 0 at the first frame), c3d's own time (frame 1 at 0 s) beside.
+  const double fileZero = (f.firstFrame - 1) / f.pointRate;
+  for (const auto& e : f.events)
+    std::cout << fmt::format("  event {} {} at {:.4f} s (c3d time {:.4f} s, frame 1 at 0 s)\n", e.context, e.label, e.time - fileZero, e.time);
   for (const auto& p : feet)
     std::cout << fmt::format("  plate {}: {}{}\n", p.plate,
                              p.side.empty() ? std::string("not applied") : fmt::format("{} foot ({})", p.side, p.side == "left" ? a.leftFoot : a.rightFoot),
                              p.note.empty() ? fmt::format(" — COP {:.3f} m from its markers (median), {} loaded frames", p.medianDistance, p.loadedFrames)
                                             : " — " + p.note);
-  std::cout << fmt::format("wrote {}{}{} (t = 0 at c3d frame {})\n", trc, writeGrf ? ", " + grf + ", " + loadsXml : std::string(),
+  std::cout << fmt::format("wrote {}{}{} (t = 0 at c3d frame {}, the .trc's OrigDataStartFrame)\n", trc, writeGrf ? ", " + grf + ", " + loadsXml : std::string(),
                            writeAnalog ? ", " + analog : std::string(), f.firstFrame);
   return 0;
 }
@@ -124,7 +128,7 @@ Command addC3dExport(CLI::App& app) {
                   "Lab → output axes: none, yup (x,z,-y) or three signed lab axes, e.g. --rotate=-x,z,y (the ps trc/grf frame)");
   cmd->add_option("--emg-channels", args->emgChannels, "Analog channels to export (by label) to <stem>_emg.sto; default: all to <stem>_analog.sto");
   cmd->add_option("--fz-threshold", args->fzThreshold, "Vertical force (N) below which the COP is not computed");
-  cmd->add_option("--cop-unloaded", args->unloaded, "COP below the threshold: centre (of the plate), zero or nan");
+  cmd->add_option("--cop-unloaded", args->unloaded, "Below the threshold: zero (force, COP and free moment; default), centre (COP at the plate centre, as ps/grf) or nan (COP)")->capture_default_str();
   cmd->add_option("--left-foot-body", args->leftFoot, "Left foot body of the ExternalLoads (default calcn_l)");
   cmd->add_option("--right-foot-body", args->rightFoot, "Right foot body of the ExternalLoads (default calcn_r)");
   cmd->add_option("--plate-feet", args->plateFeet, "Plate → foot, overriding the COP/foot-marker assignment: N=left, N=right or N=none");

@@ -46,6 +46,7 @@ MarkerTable c3dMarkerTable(const C3dFile& f, const Eigen::Matrix3d& R_OL) {
   m.dataRate = f.pointRate;
   m.units = "m";
   m.source = f.source;
+  m.origDataStartFrame = f.firstFrame;
   const double k = c3dUnitsToMetres(f);
   const Eigen::Index n = f.points.rows();
   const int nm = static_cast<int>(f.pointLabels.size());

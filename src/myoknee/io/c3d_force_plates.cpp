@@ -80,6 +80,8 @@ std::vector<ForcePlateLoads> calcForcePlateLoads(const C3dFile& file, const Forc
         }
         l = calcPlateSurfaceLoad(F, M, r, options.fzThreshold);
       }
+      // An unloaded sample in Zero mode is all zeros: no noise force at a COP of (0, 0, 0).
+      if (!l.loaded && options.unloaded == CopWhenUnloaded::Zero) l.force.setZero(), l.freeMoment = 0;
       L.force.row(s) = sign * (L.R_LP * l.force).transpose();
       if (l.loaded) {
         L.cop.row(s) = (L.centre + L.R_LP * Eigen::Vector3d(l.copX, l.copY, 0)).transpose();

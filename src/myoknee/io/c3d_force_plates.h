@@ -36,7 +36,8 @@ PlateSurfaceLoad calcPlateSurfaceLoad(const Eigen::Vector3d& force, const Eigen:
 Eigen::Matrix3d calcPlateRotation(const Eigen::Matrix<double, 3, 4>& corners);
 
 /// What to put in the COP where |F_z| is below the threshold: the plate's surface centre (as the
-/// upstream ps GRF files do), zeros, or NaN.
+/// upstream ps GRF files do), zeros (then force and free moment are zeroed too: an unloaded
+/// sample is all zeros, c3d-export's default), or NaN.
 enum class CopWhenUnloaded { Centre, Zero, NaN };
 
 struct ForcePlateOptions {

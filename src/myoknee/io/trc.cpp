@@ -104,6 +104,10 @@ MarkerTable readTrc(const std::string& path) {
   if (!text::parseCount(value("NumMarkers"), numMarkers))
     throw InputError(inputMessage(path, lineRef(3), "expected an integer NumMarkers, found " + inQuotes(value("NumMarkers"))));
   table.units = value("Units");
+  for (std::size_t k = 0; k < keys.size() && k < values.size(); ++k) {
+    long start = 0;
+    if (keys[k] == "OrigDataStartFrame" && text::parseCount(values[k], start)) table.origDataStartFrame = static_cast<int>(start);
+  }
   const double scale = metresPer(table.units);
   if (scale == 0.0)
     throw InputError(inputMessage(path, lineRef(3), "unknown Units " + inQuotes(table.units) + " (expected mm, cm or m)"));
@@ -214,7 +218,7 @@ void writeTrc(const MarkerTable& m, const std::string& path, const std::string& 
   std::string out;
   out += "PathFileType\t4\t(X/Y/Z)\t" + std::filesystem::path(path).filename().string() + "\n";
   out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
-  out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t1\t{}\n", rate, rate, n, nm, units, rate, n);
+  out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", rate, rate, n, nm, units, rate, m.origDataStartFrame, n);
   out += "Frame#\tTime";
   for (const auto& name : m.markers) out += "\t" + name + "\t\t";
   out += "\n\t";

@@ -16,6 +16,7 @@ struct MarkerTable {
   double dataRate = 0;    ///< Hz, from the header
   std::string units;      ///< units as written in the file (mm, m, cm)
   std::string source;
+  int origDataStartFrame = 1;  ///< capture frame of the first row (header OrigDataStartFrame; 1 when absent)
 
   int marker(const std::string& name) const;  ///< index or -1
   Eigen::Vector3d position(Eigen::Index frame, int marker) const {
@@ -42,8 +43,9 @@ MarkerTable readTrc(const std::string& path);
 
 namespace myoknee::io {
 
-/// Writes a .trc (PathFileType 4, tab-separated) in the given units ("mm" or "m"), NaN markers as
-/// empty fields, atomically. Throws InputError for other units or inconsistent sizes.
+/// Writes a .trc (PathFileType 4, tab-separated) in the given units ("mm" or "m"), missing markers
+/// as NaN (OpenSim's TRCFileAdapter refuses rows ending in empty fields), OrigDataStartFrame from
+/// the table, atomically. Throws InputError for other units or inconsistent sizes.
 void writeTrc(const MarkerTable& markers, const std::string& path, const std::string& units = "mm");
 
 }  // namespace myoknee::io
