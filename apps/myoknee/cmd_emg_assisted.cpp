@@ -29,7 +29,7 @@ struct EmgAssistedArgs {
   std::string model, coordinates, externalLoads, grf, emg, map, out, mode = "assisted";
   std::vector<std::string> track, secondary;
   std::string driver, calibratedSubject;
-  double alpha = 1, beta = 5, gamma = 10, delay = 0.015, lowpass = 6;
+  double alpha = 1, beta = 5, gamma = 10, delay = 0.015, lowpass = kDefaultLowpass;
   std::optional<double> start, end;
   bool overwrite = false, gammaGiven = false;
 };

@@ -20,7 +20,7 @@ namespace {
 
 struct IdArgs {
   std::string model, coordinates, externalLoads, grf, out;
-  double lowpass = -1;
+  double lowpass = kDefaultLowpass;
   std::optional<double> start, end;
   std::vector<std::string> exclude;
   bool overwrite = false;
@@ -69,12 +69,11 @@ int runId(const IdArgs& a) {
 
   const auto loads = excludeLoads ? nullptr : readExternalLoadSet(*model, a.externalLoads, a.grf);
 
-  spdlog::info("inverse dynamics of {} ({} coordinates) from {} over {}–{} s, low-pass {}", model->name(),
-               model->numCoordinates(), a.coordinates, s.startTime, s.endTime,
-               a.lowpass >= 0 ? fmt::format("{} Hz", a.lowpass) : std::string("none"));
+  spdlog::info("inverse dynamics of {} ({} coordinates) from {} over {}–{} s, {}", model->name(),
+               model->numCoordinates(), a.coordinates, s.startTime, s.endTime, lowpassText(a.lowpass));
   io::Table out = mechanics::runInverseDynamicsTrial(*model, q, loads.get(), s);
-  out.comments.push_back(fmt::format("myoknee id: model {}, coordinates {}, external loads {}, low-pass {} Hz",
-                                     a.model, a.coordinates, a.externalLoads.empty() ? "none" : a.externalLoads, a.lowpass));
+  out.comments.push_back(fmt::format("myoknee id: model {}, coordinates {}, external loads {}, {}",
+                                     a.model, a.coordinates, a.externalLoads.empty() ? "none" : a.externalLoads, lowpassText(a.lowpass)));
   out.comments.push_back(fmt::format("forces: gravity, external loads{}{}{}; not included: muscles",
                                      s.forces.springs ? ", SpringGeneralizedForce" : "",
                                      s.forces.ligaments ? ", Blankevoort1991Ligament (paths with their wraps)" : "",
@@ -97,7 +96,8 @@ Command addInverseDynamics(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--external-loads", args->externalLoads, "ExternalLoads .xml (OpenSim 3 or 4 format)")->check(CLI::ExistingFile);
   cmd->add_option("--grf", args->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
-  cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (OpenSim's filter); negative: none");
+  cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (OpenSim's filter); negative: none")
+      ->capture_default_str();
   cmd->add_option("--start", args->start, "First time (s); default: start of the coordinates");
   cmd->add_option("--end", args->end, "Last time (s); default: end of the coordinates");
   cmd->add_option("--exclude", args->exclude, "Forces to exclude: Muscles, Ligaments, Springs, Actuators, Contacts, All");

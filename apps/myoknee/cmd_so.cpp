@@ -21,7 +21,7 @@ namespace {
 
 struct SoArgs {
   std::string model, coordinates, externalLoads, grf, reserves, out, convention = "opensim33";
-  double lowpass = 6;
+  double lowpass = kDefaultLowpass;
   std::optional<double> start, end;
   bool overwrite = false, volumeWeighted = false, coldStart = false;
 };
@@ -82,11 +82,12 @@ int runSo(const SoArgs& a) {
       worstReserve = f.maxReserve, worstReserveName = r.force.labels[static_cast<size_t>(f.maxReserveColumn)];
   if (!worstReserveName.empty()) spdlog::info("largest reserve force {:.3g} ({})", worstReserve, worstReserveName);
   io::Table activation = r.activation, force = r.force;
-  const std::string how = fmt::format("myoknee so: model {}, coordinates {}, low-pass {} Hz, muscle force convention {}, objective {}; {} of {} frames not optimal",
-                                      a.model, a.coordinates, a.lowpass, a.convention,
+  const std::string how = fmt::format("myoknee so: model {}, coordinates {}, {}, muscle force convention {}, objective {}; {} of {} frames not optimal",
+                                      a.model, a.coordinates, lowpassText(a.lowpass), a.convention,
                                       a.volumeWeighted ? "sum (Fmax l0 / mean) a^2 + sum c^2" : "sum a^2 + sum c^2", bad, r.frames.size());
   activation.comments.push_back(how);
   force.comments.push_back(how);
+  status.comments.push_back(how);
   io::writeSto(activation, outputs.stage(activationFile));
   io::writeSto(force, outputs.stage(forceFile));
   io::writeSto(status, outputs.stage(statusFile));

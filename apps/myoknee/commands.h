@@ -53,6 +53,12 @@ CLI::Validator positiveNumber();
 CLI::Validator nonNegativeNumber();
 CLI::Validator finiteNumber();
 
+/// The --lowpass default of id, so, jcf and emg-assisted [Hz]: OpenSim's filter of the
+/// coordinates at 6 Hz, as gait analyses (and the ps data's load kinematics) use.
+inline constexpr double kDefaultLowpass = 6.0;
+/// "low-pass 6 Hz" or "no low-pass" (a negative cut-off), for every output header and log.
+std::string lowpassText(double cutoff);
+
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
 void checkOutputPath(const std::string& path, bool overwrite);

@@ -47,6 +47,11 @@ CLI::Validator finiteNumber() {
   return numberCheck("a finite number", [](double v) { return std::isfinite(v); });
 }
 
+std::string lowpassText(double cutoff) {
+  return cutoff >= 0 ? fmt::format("low-pass {:g} Hz{}", cutoff, cutoff == kDefaultLowpass ? " (the default)" : "")
+                     : std::string("no low-pass");
+}
+
 void checkOutputPath(const std::string& path, bool overwrite) {
   io::cleanStaleTemporaries(path);
   if (!overwrite && std::filesystem::exists(path))
