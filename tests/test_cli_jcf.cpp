@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <cmath>
 #include <cstdio>
 
@@ -56,7 +58,10 @@ TEST(Cli, JcfOnPsWritesReactionLoadsAndKneeContact) {
   EXPECT_EQ(runJcf(dir, forces, (dir / "out").string(), "--overwrite").exitCode, 0);
 }
 
-TEST(Cli, JcfRejectsAMissingMuscleColumnAndTimesOutsideTheCoordinates) {
+// Issue 15.2: a forces file without the muscles that were not solved (as emg-assisted writes
+// them) is taken with those muscles at 0 N and one warning naming them; times outside the
+// coordinates are refused; the body weight defaults to the model's mass × g.
+TEST(Cli, JcfTakesMissingMusclesAsZeroAndRejectsTimesOutsideTheCoordinates) {
   MYOKNEE_REQUIRE_DATA("ps/reference-opensim/PS_ngait_og_ss1_StaticOptimization_force.sto");
   const fs::path dir = tempDir("cli-jcf-bad");
   auto forces = myoknee::io::readSto(dataPath("ps/reference-opensim/PS_ngait_og_ss1_StaticOptimization_force.sto"));
@@ -72,28 +77,48 @@ TEST(Cli, JcfRejectsAMissingMuscleColumnAndTimesOutsideTheCoordinates) {
   myoknee::io::writeSto(forces, (dir / "late.sto").string());
 
   const RunResult missing = runJcf(dir, (dir / "missing.sto").string(), (dir / "a").string());
-  EXPECT_EQ(missing.exitCode, 2) << missing.output;
-  // Exactly the one muscle the file lacks is named.
-  const size_t at = missing.output.find("missing: ");
-  ASSERT_NE(at, std::string::npos) << missing.output;
-  const std::string named = missing.output.substr(at + 9, missing.output.find_first_of("\n", at) - at - 9);
-  EXPECT_EQ(named, "vasmed_l") << missing.output;
-  EXPECT_FALSE(fs::exists(dir / "a" / "JointReaction_ReactionLoads.sto"));
+  EXPECT_EQ(missing.exitCode, 0) << missing.output;
+  EXPECT_NE(missing.output.find("1 muscles have no column in " + (dir / "missing.sto").string() + " (not solved?): taken as 0 N (vasmed_l)"),
+            std::string::npos) << missing.output;
+  EXPECT_TRUE(fs::exists(dir / "a" / "JointReaction_ReactionLoads.sto"));
   const RunResult missing2 = runJcf(dir, (dir / "missing2.sto").string(), (dir / "a2").string());
-  EXPECT_EQ(missing2.exitCode, 2) << missing2.output;
-  const size_t at2 = missing2.output.find("missing: ");
-  ASSERT_NE(at2, std::string::npos) << missing2.output;
-  const std::string named2 = missing2.output.substr(at2 + 9, missing2.output.find_first_of("\n", at2) - at2 - 9);
-  EXPECT_TRUE(named2 == "recfem_l, vasmed_l" || named2 == "vasmed_l, recfem_l") << missing2.output;
-  EXPECT_FALSE(fs::exists(dir / "a2" / "JointReaction_ReactionLoads.sto"));
+  EXPECT_EQ(missing2.exitCode, 0) << missing2.output;
+  EXPECT_NE(missing2.output.find("2 muscles have no column"), std::string::npos) << missing2.output;
+  EXPECT_NE(missing2.output.find("recfem_l, vasmed_l"), std::string::npos) << missing2.output;
   const RunResult late = runJcf(dir, (dir / "late.sto").string(), (dir / "b").string());
   EXPECT_EQ(late.exitCode, 2) << late.output;
   EXPECT_NE(late.output.find("times within the coordinates"), std::string::npos) << late.output;
   EXPECT_FALSE(fs::exists(dir / "b"));
   const RunResult noWeight = runJcf(dir, dataPath("ps/reference-opensim/PS_ngait_og_ss1_StaticOptimization_force.sto"),
                                     (dir / "c").string(), "--in-frame=ground", "--lowpass=6");
-  EXPECT_EQ(noWeight.exitCode, 2) << noWeight.output;
-  EXPECT_NE(noWeight.output.find("--body-weight"), std::string::npos) << noWeight.output;
+  EXPECT_EQ(noWeight.exitCode, 0) << noWeight.output;
+  EXPECT_NE(readText(dir / "c" / "JointReaction_ReactionLoads.sto").find("body weight 735.50 N (model mass 75.00 kg × |g| 9.807 m/s², the default)"),
+            std::string::npos) << noWeight.output;
+}
+
+// --joints walker_knee_l writes that knee only (no walker_knee_r contact columns); --start/--end
+// keep the forces' rows in the window; the largest unexplained generalized force is named with
+// its coordinate.
+TEST(Cli, JcfJointsTimeRangeAndTheWorstResidualsCoordinate) {
+  MYOKNEE_REQUIRE_DATA("ps/reference-opensim/PS_ngait_og_ss1_StaticOptimization_force.sto");
+  const fs::path dir = tempDir("cli-jcf-joints");
+  const std::string forces = dataPath("ps/reference-opensim/PS_ngait_og_ss1_StaticOptimization_force.sto");
+  const RunResult r = runCli(dir, {"jcf", "--model", dataPath("ps/models/GC5.osim"), "--coordinates", dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot"),
+                                   "--forces", forces, "--external-loads", dataPath("ps/grf/PS_ngait_og_ss1_External_Forces.xml"), "--joints",
+                                   "walker_knee_l", "--start", "0.1", "--end", "0.3", "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::printf("%s", r.output.c_str());
+  const auto contact = myoknee::io::readSto((dir / "out" / "knee_contact_forces.sto").string());
+  EXPECT_GE(contact.column("walker_knee_l_F_total"), 0);
+  for (const auto& l : contact.labels) EXPECT_EQ(l.find("walker_knee_r"), std::string::npos) << l;
+  const auto loads = myoknee::io::readSto((dir / "out" / "JointReaction_ReactionLoads.sto").string());
+  EXPECT_EQ(loads.labels.size(), 9u);
+  EXPECT_GE(loads.time.front(), 0.1 - 1e-9);
+  EXPECT_LE(loads.time.back(), 0.3 + 1e-9);
+  EXPECT_EQ(loads.rows(), 24);  // the forces file's rows in 0.1–0.3 s (120 Hz)
+  const std::regex worst("largest unexplained generalized force [0-9.e+-]+ (N|N·m) on [a-z_0-9]+ at [0-9.]+ s");
+  EXPECT_TRUE(std::regex_search(r.output, worst)) << r.output;
+  EXPECT_TRUE(std::regex_search(readText(dir / "out" / "JointReaction_ReactionLoads.sto"), worst));
 }
 
 }  // namespace

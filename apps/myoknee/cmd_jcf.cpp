@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -26,11 +28,18 @@ namespace {
 struct JcfArgs {
   std::string model, coordinates, forces, externalLoads, grf, out, inFrame = "child";
   std::vector<std::string> joints;
-  double lowpass = 6, medialDistance = 0.020, lateralDistance = 0.020;
+  double lowpass = kDefaultLowpass, medialDistance = 0.020, lateralDistance = 0.020;
+  double start = -std::numeric_limits<double>::infinity(), end = std::numeric_limits<double>::infinity();
   std::optional<double> bodyWeight;
   bool bodyWeightFromModel = false, overwrite = false;
 };
 
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
 
 int runJcf(const JcfArgs& a) {
   namespace fs = std::filesystem;
@@ -40,8 +49,8 @@ int runJcf(const JcfArgs& a) {
   io::OutputSet outputs(a.overwrite);
   outputs.folder(a.out);
   for (const auto& f : {loadsFile, contactFile}) outputs.add(f);
-  if (a.bodyWeight.has_value() == a.bodyWeightFromModel)
-    throw InputError("give exactly one of --body-weight N and --body-weight-from-model");
+  if (a.bodyWeight && a.bodyWeightFromModel)
+    throw InputError("give --body-weight N or --body-weight-from-model (the default), not both");
   if (a.bodyWeight && !(*a.bodyWeight > 0)) throw InputError(fmt::format("--body-weight {}: expected a positive force in N", *a.bodyWeight));
   if (!(a.medialDistance > 0) || !(a.lateralDistance > 0))
     throw InputError("--medial-distance and --lateral-distance: expected positive distances in m");
@@ -50,7 +59,9 @@ int runJcf(const JcfArgs& a) {
   const auto model = model::compile(io::readOsim(a.model), model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
   const io::Table q = io::readSto(a.coordinates);
-  const io::Table forces = io::readSto(a.forces);
+  io::Table forces = io::readSto(a.forces);
+  if (!(a.start < a.end)) throw InputError(fmt::format("--start {} --end {}: expected start < end", a.start, a.end));
+  if (std::isfinite(a.start) || std::isfinite(a.end)) forces = rowsBetween(forces, a.start, a.end);
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);
   const double bodyWeight = a.bodyWeight.value_or(model->totalMass() * model->gravity().norm());
 
@@ -58,8 +69,13 @@ int runJcf(const JcfArgs& a) {
   s.trial.lowpassCutoff = a.lowpass;
   s.joints = a.joints;
   s.frame = mechanics::parseReactionFrame(a.inFrame);
+  s.missingMusclesAreZero = true;
   const auto r = mechanics::runJointReactionTrial(*model, q, loads.get(), forces, s);
-  for (const auto& n : r.actuatorsNotGiven) spdlog::warn("actuator '{}' has no column in {}: taken as 0", n, a.forces);
+  if (!r.actuatorsNotGiven.empty())
+    spdlog::warn("{} actuators have no column in {}: taken as 0 ({})", r.actuatorsNotGiven.size(), a.forces, joinNames(r.actuatorsNotGiven));
+  if (!r.musclesNotGiven.empty())
+    spdlog::warn("{} muscles have no column in {} (not solved?): taken as 0 N ({})", r.musclesNotGiven.size(), a.forces,
+                 joinNames(r.musclesNotGiven));
 
   // The knees, always in the child (tibia) frame.
   mechanics::JointReactionTrialSettings ks = s;
@@ -68,12 +84,16 @@ int runJcf(const JcfArgs& a) {
   for (const auto& j : model->spec().joints) {
     std::string lower = j.name;
     std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (lower.find("knee") != std::string::npos) ks.joints.push_back(j.name);
+    const bool asked = a.joints.empty() || std::find(a.joints.begin(), a.joints.end(), j.name) != a.joints.end();
+    if (lower.find("knee") != std::string::npos && asked) ks.joints.push_back(j.name);
   }
-  if (ks.joints.empty()) throw InputError(inputMessage(a.model, "", "a joint whose name holds 'knee' for the contact forces"));
+  // --joints without a knee: no contact file.
+  const bool writeContact = !ks.joints.empty();
+  if (!writeContact && a.joints.empty())
+    throw InputError(inputMessage(a.model, "", "a joint whose name holds 'knee' for the contact forces"));
   const bool sameRun = s.frame == mechanics::ReactionFrame::Child && s.joints.empty();
   mechanics::JointReactionTrialResult kneeRun;
-  if (!sameRun) kneeRun = mechanics::runJointReactionTrial(*model, q, loads.get(), forces, ks);
+  if (!sameRun && writeContact) kneeRun = mechanics::runJointReactionTrial(*model, q, loads.get(), forces, ks);
   mechanics::JointReactionTrialResult kneesOnly = sameRun ? r : kneeRun;
   if (sameRun) {  // keep only the knee joints' columns
     mechanics::JointReactionTrialResult k;
@@ -91,30 +111,45 @@ int runJcf(const JcfArgs& a) {
   mechanics::KneeCompartmentGeometry g;
   g.medialDistance = a.medialDistance;
   g.lateralDistance = a.lateralDistance;
-  io::Table contact = mechanics::kneeContactTable(*model, kneesOnly, g, bodyWeight);
+  io::Table contact;
+  if (writeContact) contact = mechanics::kneeContactTable(*model, kneesOnly, g, bodyWeight);
 
-  const double worst = *std::max_element(r.maxResidual.begin(), r.maxResidual.end());
+  // The largest unexplained generalized force, its coordinate and time.
+  const auto worstAt = std::max_element(r.maxResidual.begin(), r.maxResidual.end()) - r.maxResidual.begin();
+  const double worst = r.maxResidual[static_cast<size_t>(worstAt)];
+  const int worstCoordinate = r.maxResidualCoordinate[static_cast<size_t>(worstAt)];
+  std::string worstText = fmt::format("{:.4g}", worst);
+  if (worstCoordinate >= 0) {
+    const auto& c = model->coordinates()[static_cast<size_t>(worstCoordinate)];
+    worstText = fmt::format("{:.4g} {} on {} at {:.4f} s", worst, c.motionType == model::MotionType::Translational ? "N" : "N·m", c.name,
+                            r.loads.time[static_cast<size_t>(worstAt)]);
+  }
+  const std::string bodyWeightText =
+      fmt::format("body weight {:.2f} N ({})", bodyWeight,
+                  a.bodyWeight ? std::string("--body-weight") : fmt::format("model mass {:.2f} kg × |g| {:.4g} m/s², the default", model->totalMass(), model->gravity().norm()));
   io::Table reaction = r.loads;
   reaction.comments = {"This file contains the reaction forces and moments",
                        "applied to the specified body of a joint pair and expressed  in the specified reference frame.",
                        "Units are S.I. units (seconds, meters, Newtons, ...)",
-                       fmt::format("myoknee jcf: model {}, coordinates {} (low-pass {} Hz), forces {}; on child, in {}; kinematic "
-                                   "accelerations, largest unexplained generalized force {:.4g}",
-                                   a.model, a.coordinates, a.lowpass, a.forces, a.inFrame, worst)};
+                       fmt::format("myoknee jcf: model {}, coordinates {} ({}), forces {}; on child, in {}; kinematic "
+                                   "accelerations, largest unexplained generalized force {}; {}",
+                                   a.model, a.coordinates, lowpassText(a.lowpass), a.forces, a.inFrame, worstText, bodyWeightText)};
   contact.comments = {
       "Tibiofemoral contact force on the tibia, in the tibia frame, compressive positive; N, and body weights (_BW).",
       "F_total = |joint reaction force|; F_compressive = -fy; F_medial, F_lateral: moment balance in the frontal plane about two",
       "contact points on the tibia's mediolateral axis through the knee centre (Winby et al. 2009, J Biomech 42:2294):",
       "F_m + F_l = F_compressive, z_m F_m + z_l F_l = mx. A negative compartment force (lift-off) is written as computed, not clipped.",
       fmt::format("method=Winby2009 medial_distance={} m lateral_distance={} m body_weight={} N ({})", a.medialDistance,
-                  a.lateralDistance, bodyWeight, a.bodyWeight ? "--body-weight" : "model mass x |g|"),
-      fmt::format("myoknee jcf: model {}, coordinates {}, forces {}", a.model, a.coordinates, a.forces)};
+                  a.lateralDistance, bodyWeight, a.bodyWeight ? "--body-weight" : "model mass x |g|, the default"),
+      fmt::format("myoknee jcf: model {}, coordinates {} ({}), forces {}", a.model, a.coordinates, lowpassText(a.lowpass), a.forces)};
   io::writeSto(reaction, outputs.stage(loadsFile));
-  io::writeSto(contact, outputs.stage(contactFile));
+  if (writeContact) io::writeSto(contact, outputs.stage(contactFile));
+  else outputs.skip(contactFile);
   outputs.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  spdlog::info("wrote {} and {} ({} frames, {} joints) in {:.2f} s; largest unexplained generalized force {:.3g}", loadsFile,
-               contactFile, r.loads.rows(), r.joints.size(), secs, worst);
+  spdlog::info("wrote {}{} ({} frames, {} joints) in {:.2f} s; largest unexplained generalized force {}; {}", loadsFile,
+               writeContact ? " and " + contactFile : std::string(" (no knee among --joints: no contact forces)"), r.loads.rows(),
+               r.joints.size(), secs, worstText, bodyWeightText);
   return 0;
 }
 
@@ -137,8 +172,10 @@ Command addJointContactForce(CLI::App& app) {
   cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
   cmd->add_option("--medial-distance", args->medialDistance, "Medial contact point from the knee centre (m)")->capture_default_str();
   cmd->add_option("--lateral-distance", args->lateralDistance, "Lateral contact point from the knee centre (m)")->capture_default_str();
-  cmd->add_option("--body-weight", args->bodyWeight, "Body weight in N for the _BW columns");
-  cmd->add_flag("--body-weight-from-model", args->bodyWeightFromModel, "Body weight = model mass × |gravity|");
+  cmd->add_option("--body-weight", args->bodyWeight, "Body weight in N for the _BW columns (default: model mass × |gravity|)");
+  cmd->add_flag("--body-weight-from-model", args->bodyWeightFromModel, "Body weight = model mass × |gravity| (the default)");
+  cmd->add_option("--start", args->start, "First time of the forces to use (s)");
+  cmd->add_option("--end", args->end, "Last time of the forces to use (s)");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args] { return runJcf(*args); };
   return c;

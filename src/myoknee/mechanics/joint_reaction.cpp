@@ -107,13 +107,14 @@ void calcJointReactions(const Model& model, Data& data, const std::vector<BodyLo
   matter.calcResidualForceIgnoringConstraints(s, data.mobilityForces, data.bodyForces, data.knownUdot, data.residual);
   const auto& coords = model.coordinates();
   ws.maxResidual = 0;
+  ws.maxResidualCoordinate = -1;
   for (size_t c = 0; c < coords.size(); ++c) {
     if (coords[c].locked || coords[c].dependent) continue;
     double r = data.residual[coords[c].q];
     for (const auto& cp : model.couplers())
       if (cp.independent.value == static_cast<int>(c))
         r += data.residual[model.coordinate(cp.dependent).q] * cp.scale * cp.function->calc(data.q[static_cast<Eigen::Index>(c)], 1);
-    ws.maxResidual = std::max(ws.maxResidual, std::abs(r));
+    if (std::abs(r) > ws.maxResidual) ws.maxResidual = std::abs(r), ws.maxResidualCoordinate = static_cast<int>(c);
   }
 
   // Body accelerations, then the force balance of each body from the tips to the base
@@ -176,7 +177,10 @@ JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Tab
     muscleCol[j] = forces.column(muscles[j].name);
     if (muscleCol[j] < 0 && muscles[j].appliesForce) missing += (missing.empty() ? "" : ", ") + muscles[j].name;
   }
-  if (!missing.empty())
+  if (settings.missingMusclesAreZero) {
+    for (size_t j = 0; j < muscles.size(); ++j)
+      if (muscleCol[j] < 0 && muscles[j].appliesForce) r.musclesNotGiven.push_back(muscles[j].name);
+  } else if (!missing.empty())
     throw InputError(inputMessage(forces.source, "", fmt::format("a force column for every muscle of the model; missing: {}", missing)));
   const auto& actuators = model.actuators();
   std::vector<int> actuatorCol(actuators.size(), -1);
@@ -214,6 +218,7 @@ JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Tab
   const Eigen::Index nf = static_cast<Eigen::Index>(k.time.size());
   r.loads.data.resize(nf, static_cast<Eigen::Index>(r.loads.labels.size()));
   r.maxResidual.resize(k.time.size());
+  r.maxResidualCoordinate.resize(k.time.size());
 
   model::Data data(model);
   JointReactionWorkspace ws(model);
@@ -236,6 +241,7 @@ JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Tab
     }
     calcJointReactions(model, data, bodyLoads, actuation, settings.trial.forces, r.joints, settings.frame, ws, out);
     r.maxResidual[static_cast<size_t>(f)] = ws.maxResidual;
+    r.maxResidualCoordinate[static_cast<size_t>(f)] = ws.maxResidualCoordinate;
     for (size_t j = 0; j < out.size(); ++j)
       for (int c = 0; c < 3; ++c) {
         const Eigen::Index base = static_cast<Eigen::Index>(9 * j);

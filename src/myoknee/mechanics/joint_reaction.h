@@ -68,6 +68,7 @@ struct JointReactionWorkspace {
   std::vector<model::BodyId> bodyOfMobod;  ///< mobilized body index → model body
   std::vector<int> actuatorQ;              ///< model actuator → Simbody q index
   double maxResidual = 0;                  ///< see the header comment
+  int maxResidualCoordinate = -1;          ///< the model coordinate it is on (−1: none)
 };
 
 /// Forces a frame applies beyond the model's own (gravity, springs, ligaments, external loads).
@@ -91,12 +92,17 @@ struct JointReactionTrialSettings {
   TrialSettings trial;
   std::vector<std::string> joints;  ///< empty: all
   ReactionFrame frame = ReactionFrame::Child;
+  /// A muscle without a column applies no force (a forces file of the solved muscles only, as
+  /// emg-assisted writes it) instead of being an InputError; listed in musclesNotGiven.
+  bool missingMusclesAreZero = false;
 };
 
 struct JointReactionTrialResult {
   io::Table loads;                       ///< "Joint Reaction Loads", OpenSim's column names
   std::vector<ReactionJoint> joints;
   std::vector<double> maxResidual;       ///< per frame, N·m or N
+  std::vector<int> maxResidualCoordinate;  ///< per frame, the model coordinate of maxResidual (−1: none)
+  std::vector<std::string> musclesNotGiven;    ///< force-applying muscles without a column (with missingMusclesAreZero)
   std::vector<std::string> actuatorsNotGiven;  ///< force-applying actuators without a column (taken as 0)
 };
 
@@ -104,7 +110,7 @@ struct JointReactionTrialResult {
 /// with the actuators' names, e.g. a StaticOptimization force file; other columns ignored), with the
 /// coordinates filtered and splined as OpenSim's tools do. Column names
 /// <joint>_on_<child>_in_<frame>_{fx,fy,fz,mx,my,mz,px,py,pz}. Throws InputError when a force-
-/// applying muscle has no column or the force times lie outside the coordinates or external loads.
+/// applying muscle has no column (unless settings.missingMusclesAreZero) or the force times lie outside the coordinates or external loads.
 JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Table& coordinates,
                                                const ExternalLoadSet* loads, const io::Table& forces,
                                                const JointReactionTrialSettings& settings);
