@@ -26,13 +26,17 @@ bool isKneeSecondary(const model::Coordinate& c) {
   return (c.joint == "knee_r" || c.joint == "pf_r") && c.name != "knee_flex_r";
 }
 
-/// Whether a force-applying muscle has |r| > threshold about free coordinate c at some frame.
-bool spannedByAMuscle(const model::Model& model, const mechanics::Trial& trial, model::CoordinateId c, double threshold) {
+/// Whether a force-applying muscle (with EMG, if `withEmg`) has |r| > threshold about free
+/// coordinate c at some frame.
+bool spannedByAMuscle(const model::Model& model, const mechanics::Trial& trial, model::CoordinateId c, double threshold,
+                      bool withEmg = false) {
   const int col = trial.paths.coordinateColumn[static_cast<size_t>(c.value)];
   if (col < 0) return false;
   const Eigen::MatrixXd& r = trial.paths.momentArm[static_cast<size_t>(col)];
-  for (size_t j = 0; j < model.muscles().size(); ++j)
+  for (size_t j = 0; j < model.muscles().size(); ++j) {
+    if (withEmg && (trial.hasEmg.empty() || !trial.hasEmg[j])) continue;
     if (model.muscles()[j].appliesForce && r.col(static_cast<Eigen::Index>(j)).cwiseAbs().maxCoeff() > threshold) return true;
+  }
   return false;
 }
 
@@ -53,17 +57,24 @@ std::vector<model::CoordinateId> trackedCoordinates(const model::Model& model, c
     tracked.erase(std::unique(tracked.begin(), tracked.end()), tracked.end());
     return tracked;
   }
-  std::vector<std::string> unspanned, secondary;
+  std::vector<std::string> unspanned, noEmg, notRotational, secondary;
+  const bool anyEmg = std::any_of(trial.hasEmg.begin(), trial.hasEmg.end(), [](char e) { return e != 0; });
   for (model::CoordinateId c : trial.freeCoordinates) {
     const model::Coordinate& coord = model.coordinate(c);
     const bool folded = std::find(s.secondaryCoordinates.begin(), s.secondaryCoordinates.end(), coord.name) != s.secondaryCoordinates.end();
     if (folded) continue;
     if (!spannedByAMuscle(model, trial, c, s.momentArmThreshold)) unspanned.push_back(coord.name);
     else if (isKneeSecondary(coord)) secondary.push_back(coord.name);
+    else if (coord.motionType == model::MotionType::Translational) notRotational.push_back(coord.name);
+    else if (anyEmg && !spannedByAMuscle(model, trial, c, s.momentArmThreshold, true)) noEmg.push_back(coord.name);
     else tracked.push_back(c);
   }
   if (!unspanned.empty())
     warnings.push_back("not tracked, no muscle spans them: " + joined(unspanned));
+  if (!notRotational.empty())
+    warnings.push_back("not tracked, translations (muscles do not carry these generalized forces): " + joined(notRotational));
+  if (!noEmg.empty())
+    warnings.push_back("not tracked, no muscle with EMG spans them (a leg or joint the EMG does not cover): " + joined(noEmg));
   if (!secondary.empty())
     warnings.push_back(fmt::format(
         "not tracked, secondary knee coordinates (ligaments and contact carry their generalized forces, which this solver "

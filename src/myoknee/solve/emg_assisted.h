@@ -4,7 +4,8 @@
 //   static optimisation), the delayed EMG ẽ_j(t − d) of the muscles with EMG;
 //   per frame: solveEmgAssistedFrame (emg_assisted_frame.h), then the accepted excitations,
 //   neural activations and fibre lengths become the history of the next frame.
-// Tracked coordinates (default): the free coordinates a muscle spans, except the secondary
+// Tracked coordinates (default): the free coordinates, translations excluded, that a muscle with EMG spans
+// (the joints of the legs the EMG covers; every muscle when there is no EMG), except the secondary
 // coordinates of a 12-DoF knee (joints knee_r, pf_r other than knee_flex_r: their generalized
 // forces are carried by ligaments and contact, which this solver does not model; fold them onto
 // flexion with secondaryCoordinates/secondaryDriver, or use COMAK). Those left out are named in
