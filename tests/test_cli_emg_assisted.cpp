@@ -78,3 +78,33 @@ TEST(CliEmgAssisted, BadInputExitsTwoWithoutOutput) {
     EXPECT_FALSE(fs::exists(out / "emg_assisted_status.sto"));
   }
 }
+
+// Issue 15.3/15.4: emg's per-muscle excitations go straight into emg-assisted (no --map), and
+// by default it tracks the leg the EMG covers — its coordinates other than translations — not
+// the pelvis translations, with OpenSim's column names.
+TEST(CliEmgAssisted, TakesEmgsExcitationsAndTracksTheEmgLegByDefault) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  const auto dir = test::tempDir("cli-emg-assisted-default");
+  const std::string trial = test::dataPath("dm-bouncy/trial/"), model = test::dataPath("dm-bouncy/model/P1_lenhart2015.osim");
+  const auto ex = test::runCli(dir, {"emg", "--emg", trial + "DM_bouncy1_1_emg.sto", "--map", trial + "emg_to_muscle_map.csv", "--model", model,
+                                     "--times", trial + "DM_bouncy1_1_IK.mot", "--envelope", "--out", (dir / "excitations.sto").string()});
+  ASSERT_EQ(ex.exitCode, 0) << ex.output;
+  const auto out = dir / "out";
+  const auto r = test::runCli(dir, {"emg-assisted", "--model", model, "--coordinates", trial + "DM_bouncy1_1_IK.mot", "--external-loads",
+                                    trial + "DM_bouncy1_1_grf_Setup.xml", "--emg", (dir / "excitations.sto").string(), "--start", "0.3",
+                                    "--end", "0.33", "--out", out.string()});
+  std::printf("%s", r.output.c_str());
+  ASSERT_TRUE(r.exitCode == 0 || r.exitCode == 1) << r.output;
+  const io::Table moments = io::readSto((out / "emg_assisted_moments.sto").string());
+  EXPECT_GE(moments.column("knee_flex_r_moment"), 0);
+  EXPECT_GE(moments.column("hip_flex_r_moment"), 0);
+  for (const auto& l : moments.labels) {
+    EXPECT_EQ(l.find("pelvis_t"), std::string::npos) << l;
+    EXPECT_EQ(l.find("_l_"), std::string::npos) << l;
+  }
+  const std::string header = test::readText(out / "emg_assisted_moments.sto");
+  EXPECT_NE(header.find("map none (per-muscle columns)"), std::string::npos);
+  EXPECT_NE(header.find("low-pass 6 Hz (the default)"), std::string::npos);
+  EXPECT_NE(r.output.find("not tracked, no muscle with EMG spans them (a leg or joint the EMG does not cover): mtp_angle_r"), std::string::npos)
+      << r.output;
+}

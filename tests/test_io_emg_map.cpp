@@ -61,3 +61,30 @@ TEST(EmgMap, BadFilesNameTheLine) {
   EXPECT_NE(errorOf(writeFile(dir, "n.csv", "emg_channel,muscle\n")).find("no channel"), std::string::npos);
   EXPECT_THROW(readEmgMap((dir / "absent.csv").string()), InputError);
 }
+
+// Issue 15.3: a muscle may take several channels, weighted (CEINMS's excitation generator):
+// vasint = 0.5 vaslat + 0.5 vasmed; a channel still drives several muscles.
+TEST(EmgMap, WeightedChannelsSumIntoOneMuscle) {
+  const auto dir = tempDir("emg-map-weighted");
+  const auto map = readEmgMap(writeFile(dir, "w.csv",
+                                        "emg_channel,muscle,weight\nvaslat,vaslat_r,1\nvasmed,vasmed_r,1\n"
+                                        "vaslat,vasint_r,0.5\nvasmed,vasint_r,0.5\n"));
+  ASSERT_EQ(map.entries.size(), 4u);
+  EXPECT_EQ(map.muscles(), (std::vector<std::string>{"vaslat_r", "vasmed_r", "vasint_r"}));
+  EXPECT_EQ(map.entries[2].weight, 0.5);
+  myoknee::io::Table ch;
+  ch.time = {0, 1};
+  ch.labels = {"vasmed", "vaslat"};
+  ch.data.resize(2, 2);
+  ch.data << 0.2, 0.6, 0.4, 0.8;
+  const auto ex = myoknee::io::excitationsPerMuscle(map, ch);
+  ASSERT_EQ(ex.labels, map.muscles());
+  EXPECT_DOUBLE_EQ(ex.data(0, 2), 0.5 * 0.6 + 0.5 * 0.2);
+  EXPECT_DOUBLE_EQ(ex.data(1, 2), 0.5 * 0.8 + 0.5 * 0.4);
+  EXPECT_DOUBLE_EQ(ex.data(1, 0), 0.8);
+  // Bad weights and a channel mapped twice to one muscle name their line.
+  EXPECT_NE(errorOf(writeFile(dir, "z.csv", "emg_channel,muscle,weight\na,m,0\n")).find("z.csv: line 2"), std::string::npos);
+  EXPECT_NE(errorOf(writeFile(dir, "x.csv", "emg_channel,muscle,weight\na,m,x\n")).find("weight > 0"), std::string::npos);
+  EXPECT_NE(errorOf(writeFile(dir, "t.csv", "emg_channel,muscle,weight\na,m,1\na,m,1\n")).find("t.csv: line 3"), std::string::npos);
+  EXPECT_NE(errorOf(writeFile(dir, "u.csv", "emg_channel,muscle\na,m\nb,m\n")).find("a weight column"), std::string::npos);
+}

@@ -57,6 +57,9 @@ int runEmg(const EmgArgs& a) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     io::Table t = ext == ".c3d" ? io::c3dAnalogTable(io::readC3d(path), map.channels()) : io::readSto(path, true);
+    // Named by the file (the summary's "where", the output's name <stem>_excitations).
+    t.source = path;
+    if (ext == ".c3d") t.name = std::filesystem::path(path).stem().string();
     for (double& time : t.time) time += a.timeShift;
     return t;
   };
@@ -81,19 +84,28 @@ int runEmg(const EmgArgs& a) {
   std::string maxima;
   for (size_t c = 0; c < r.channels.size(); ++c) maxima += fmt::format("{} {} {:.9g}", c == 0 ? ":" : ",", r.channels[c], r.maxima[c]);
   out.comments.push_back("normalised by the per-channel maxima" + maxima);
-  if (!muscles.empty()) {
-    std::string without;
-    for (const auto& m : r.musclesWithoutEmg) without += " " + m;
-    out.comments.push_back(fmt::format("model {}: {} muscles without EMG:{}", a.model, r.musclesWithoutEmg.size(), without));
+  // Muscles without EMG on the sides the map covers (suffix _l/_r); the other side's only counted.
+  auto sideOf = [](const std::string& m) { return m.size() > 2 && m[m.size() - 2] == '_' ? m.back() : '\0'; };
+  std::string mappedSides;
+  for (const auto& e : map.entries)
+    if (mappedSides.find(sideOf(e.muscle)) == std::string::npos) mappedSides += sideOf(e.muscle);
+  std::vector<std::string> without;
+  size_t otherSide = 0;
+  for (const auto& m : r.musclesWithoutEmg) {
+    if (sideOf(m) == '\0' || mappedSides.find(sideOf(m)) != std::string::npos) without.push_back(m);
+    else ++otherSide;
   }
+  const std::string otherText = otherSide ? fmt::format(" (and {} muscles of the side without EMG)", otherSide) : std::string();
+  if (!muscles.empty())
+    out.comments.push_back(fmt::format("model {}: {} muscles without EMG{}: {}", a.model, without.size(), otherText, fmt::join(without, " ")));
   io::writeSto(out, a.out);
 
   std::cout << fmt::format("channels ({}), normalisation maximum and where it occurred:\n", r.channels.size());
   for (size_t c = 0; c < r.channels.size(); ++c) std::cout << fmt::format("  {:<16} {:<14.6g} {}\n", r.channels[c], r.maxima[c], r.maximumFrom[c]);
   std::cout << fmt::format("muscles with EMG: {}\n", out.labels.size());
   if (!muscles.empty()) {
-    std::cout << fmt::format("muscles without EMG: {}\n", r.musclesWithoutEmg.size());
-    for (const auto& m : r.musclesWithoutEmg) std::cout << "  " << m << "\n";
+    std::cout << fmt::format("muscles without EMG: {}{}\n", without.size(), otherText);
+    for (const auto& m : without) std::cout << "  " << m << "\n";
   }
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -89,8 +89,8 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   status.comments.push_back("status: 0 converged, 1 iteration limit, 2 line search failed, 3 QP failed; torque errors in N·m");
   const std::string how = fmt::format(
       "myoknee emg-assisted: mode {}, model {}, coordinates {}, EMG {}, map {}; alpha {} beta {} gamma {}, delay {} s, "
-      "low-pass {} Hz; tracked {}; {} of {} frames not converged",
-      a.mode, a.model, a.coordinates, a.emg, a.map, a.alpha, a.beta, a.gamma, a.delay, a.lowpass, fmt::join(r.coordinates, " "),
+      "{}; tracked {}; {} of {} frames not converged",
+      a.mode, a.model, a.coordinates, a.emg, a.map.empty() ? std::string("none (per-muscle columns)") : a.map, a.alpha, a.beta, a.gamma, a.delay, lowpassText(a.lowpass), fmt::join(r.coordinates, " "),
       r.unconverged(), r.frames.size());
   io::Table moments = r.torque;
   for (const auto& l : r.inverseDynamics.labels) moments.labels.push_back(l + "_id");
@@ -122,9 +122,11 @@ Command addEmgAssisted(CLI::App& app) {
   cmd->add_option("--coordinates", args->coordinates, "Coordinates (.mot/.sto)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--external-loads", args->externalLoads, "ExternalLoads .xml")->check(CLI::ExistingFile);
   cmd->add_option("--grf", args->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
-  cmd->add_option("--emg", args->emg, "Normalised EMG envelopes (.sto/.mot: time + one column per channel, 0..1)")
+  cmd->add_option("--emg", args->emg, "Normalised EMG envelopes (.sto/.mot: time + one column per channel, or per muscle without --map; 0..1)")
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--map", args->map, "Channel → muscle map (.csv, emg_channel,muscle)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--map", args->map,
+                  "Channel → muscle map (.csv, emg_channel,muscle); without it --emg holds per-muscle excitations (myoknee emg's output)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--coordinates-to-track", args->track, "Coordinates whose inverse-dynamics moments are tracked (default: all free)");
   cmd->add_option("--secondary-coordinates", args->secondary,
                   "Prescribed coordinates that move with --secondary-driver (e.g. the 11 secondary knee coordinates): their "

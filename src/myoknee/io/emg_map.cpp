@@ -4,6 +4,7 @@
 #include "myoknee/io/text_scan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace myoknee::io {
@@ -15,34 +16,72 @@ std::vector<std::string> EmgMap::channels() const {
   return out;
 }
 
+std::vector<std::string> EmgMap::muscles() const {
+  std::vector<std::string> out;
+  for (const EmgMapEntry& e : entries)
+    if (std::find(out.begin(), out.end(), e.muscle) == out.end()) out.push_back(e.muscle);
+  return out;
+}
+
+Table excitationsPerMuscle(const EmgMap& map, const Table& channels) {
+  Table out;
+  out.name = channels.name;
+  out.source = channels.source;
+  out.time = channels.time;
+  out.labels = map.muscles();
+  out.data = Eigen::MatrixXd::Zero(channels.rows(), static_cast<Eigen::Index>(out.labels.size()));
+  for (const EmgMapEntry& e : map.entries) {
+    const auto m = std::find(out.labels.begin(), out.labels.end(), e.muscle) - out.labels.begin();
+    out.data.col(m) += e.weight * channels.data.col(channels.requireColumn(e.channel));
+  }
+  return out;
+}
+
 EmgMap readEmgMap(const std::string& path) {
   const std::string content = text::readFile(path);
   text::LineReader reader(content);
   EmgMap map;
   map.source = path;
   std::map<std::string, int> muscleLine;
-  bool header = false;
+  bool header = false, weighted = false;
   std::string_view line;
+  std::vector<std::string> fields;
   while (reader.next(line)) {
     const std::string where = "line " + std::to_string(reader.lineNumber());
     line = text::trim(line);
     if (line.empty() || line.front() == '#') continue;
-    const auto comma = line.find(',');
-    if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos)
-      throw InputError(inputMessage(path, where, "expected two comma-separated fields: emg_channel,muscle"));
-    const std::string channel(text::trim(line.substr(0, comma)));
-    const std::string muscle(text::trim(line.substr(comma + 1)));
+    fields.clear();
+    for (std::size_t start = 0;;) {
+      const std::size_t comma = line.find(',', start);
+      fields.emplace_back(text::trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
     if (!header) {
-      if (channel != "emg_channel" || muscle != "muscle")
-        throw InputError(inputMessage(path, where, "expected the header 'emg_channel,muscle'"));
+      weighted = fields.size() == 3 && fields[2] == "weight";
+      if (fields.size() < 2 || fields.size() > 3 || fields[0] != "emg_channel" || fields[1] != "muscle" || (fields.size() == 3 && !weighted))
+        throw InputError(inputMessage(path, where, "expected the header 'emg_channel,muscle' or 'emg_channel,muscle,weight'"));
       header = true;
       continue;
     }
+    if (fields.size() != (weighted ? 3u : 2u))
+      throw InputError(inputMessage(path, where, weighted ? "expected three comma-separated fields: emg_channel,muscle,weight"
+                                                          : "expected two comma-separated fields: emg_channel,muscle"));
+    const std::string& channel = fields[0];
+    const std::string& muscle = fields[1];
     if (channel.empty() || muscle.empty()) throw InputError(inputMessage(path, where, "empty channel or muscle name"));
+    double weight = 1;
+    if (weighted && (text::parseDouble(fields[2], weight) != text::NumberStatus::ok || !std::isfinite(weight) || !(weight > 0)))
+      throw InputError(inputMessage(path, where, "expected a weight > 0, found '" + fields[2] + "'"));
     const auto [it, fresh] = muscleLine.emplace(muscle, reader.lineNumber());
-    if (!fresh)
-      throw InputError(inputMessage(path, where, "muscle '" + muscle + "' is already mapped on line " + std::to_string(it->second)));
-    map.entries.push_back({channel, muscle, reader.lineNumber()});
+    if (!fresh && !weighted)
+      throw InputError(inputMessage(path, where, "muscle '" + muscle + "' is already mapped on line " + std::to_string(it->second) +
+                                                     " (a weight column, emg_channel,muscle,weight, combines channels)"));
+    for (const EmgMapEntry& e : map.entries)
+      if (e.muscle == muscle && e.channel == channel)
+        throw InputError(inputMessage(path, where, "channel '" + channel + "' is already mapped to muscle '" + muscle + "' on line " +
+                                                       std::to_string(e.line)));
+    map.entries.push_back({channel, muscle, reader.lineNumber(), weight});
   }
   if (!header) throw InputError(inputMessage(path, "", "empty file; expected the header 'emg_channel,muscle'"));
   if (map.entries.empty()) throw InputError(inputMessage(path, "", "no channel → muscle rows"));

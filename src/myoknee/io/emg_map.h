@@ -1,7 +1,12 @@
 // The EMG-channel → muscle map: a CSV file with the header `emg_channel,muscle` and one row per
 // (channel, muscle) pair; a channel may drive several muscles (e.g. gmax → glmax1_r, glmax2_r,
-// glmax3_r). Blank lines and lines starting with '#' are ignored; fields are trimmed.
+// glmax3_r). With the header `emg_channel,muscle,weight` a muscle may also take several channels,
+// its excitation the weighted sum Σ wᵢ·channelᵢ (as CEINMS's excitation generator allows, e.g.
+// 0.5 vaslat + 0.5 vasmed for vasint). Blank lines and lines starting with '#' are ignored;
+// fields are trimmed.
 #pragma once
+
+#include "myoknee/io/table.h"
 
 #include <string>
 #include <vector>
@@ -10,7 +15,8 @@ namespace myoknee::io {
 
 struct EmgMapEntry {
   std::string channel, muscle;
-  int line = 0;  ///< line in the file, for messages
+  int line = 0;       ///< line in the file, for messages
+  double weight = 1;  ///< of the channel in the muscle's excitation
 };
 
 struct EmgMap {
@@ -19,10 +25,19 @@ struct EmgMap {
 
   /// The distinct channels in order of first appearance.
   std::vector<std::string> channels() const;
+  /// The distinct muscles in order of first appearance.
+  std::vector<std::string> muscles() const;
 };
 
+/// Per-muscle excitations from per-channel columns: one column per distinct muscle (map order),
+/// Σ weight · channel over its rows; times, name and source from `channels`. Throws InputError
+/// naming `channels.source` and a channel it lacks.
+Table excitationsPerMuscle(const EmgMap& map, const Table& channels);
+
 /// Reads the map. Throws InputError (file, line, what was expected) for a missing or wrong
-/// header, a row without exactly two non-empty fields, a muscle mapped twice, or no rows.
+/// header, a row without exactly two (three with weights) non-empty fields, a weight that is not
+/// a finite number > 0, a muscle mapped twice without a weight column (or to one channel twice),
+/// or no rows.
 EmgMap readEmgMap(const std::string& path);
 
 }  // namespace myoknee::io

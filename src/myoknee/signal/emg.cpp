@@ -169,14 +169,14 @@ EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Tab
   r.largest = norm.size() ? norm.maxCoeff() : 0.0;
   r.smallest = norm.size() ? norm.minCoeff() : 0.0;
 
-  // Step 7: one column per mapped muscle.
+  // Step 7: one column per mapped muscle (the weighted sum of its channels).
+  io::Table perChannel;
+  perChannel.time = out.time;
+  perChannel.labels = r.channels;
+  perChannel.data = std::move(norm);
+  perChannel.source = trial.source;
+  out = io::excitationsPerMuscle(map, perChannel);
   out.name = trial.name.empty() ? "excitations" : trial.name + "_excitations";
-  out.data.resize(static_cast<Eigen::Index>(out.time.size()), static_cast<Eigen::Index>(map.entries.size()));
-  for (size_t k = 0; k < map.entries.size(); ++k) {
-    const auto c = std::find(r.channels.begin(), r.channels.end(), map.entries[k].channel) - r.channels.begin();
-    out.labels.push_back(map.entries[k].muscle);
-    out.data.col(static_cast<Eigen::Index>(k)) = norm.col(c);
-  }
   return r;
 }
 

@@ -3,15 +3,8 @@
 namespace myoknee::study {
 
 io::Table emgPerMuscle(const io::Table& envelopes, const io::EmgMap& map) {
-  io::Table out;
+  io::Table out = io::excitationsPerMuscle(map, envelopes);
   out.name = envelopes.name + " per muscle";
-  out.source = envelopes.source;
-  out.time = envelopes.time;
-  out.data.resize(envelopes.rows(), static_cast<Eigen::Index>(map.entries.size()));
-  for (size_t k = 0; k < map.entries.size(); ++k) {
-    out.labels.push_back(map.entries[k].muscle);
-    out.data.col(static_cast<Eigen::Index>(k)) = envelopes.data.col(envelopes.requireColumn(map.entries[k].channel));
-  }
   return out;
 }
 
