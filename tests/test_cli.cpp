@@ -513,6 +513,24 @@ TEST(Cli, C3dExportOneTimeBaseAndUnloadedPlatesAreZeros) {
   std::printf("ss1: %d unloaded plate samples, all zeros\n", unloaded);
 }
 
+// Issue 15.11: static optimisation on a 12-DoF knee whose secondary coordinates are free warns
+// that the result is not meaningful and points to the alternatives; GC5 (1-DoF knees) does not.
+TEST(Cli, StaticOptimizationWarnsOnFreeSecondaryKneeCoordinates) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  const fs::path dir = tempDir("cli-so-12dof");
+  const std::string trial = dataPath("dm-bouncy/trial/");
+  const RunResult r = runCli(dir, {"so", "--model", dataPath("dm-bouncy/model/P1_lenhart2015.osim"), "--coordinates", trial + "DM_bouncy1_1_IK.mot",
+                                   "--external-loads", trial + "DM_bouncy1_1_grf_Setup.xml", "--start", "0.3", "--end", "0.31", "--out",
+                                   (dir / "so").string()});
+  std::printf("%s", r.output.c_str());
+  EXPECT_NE(r.output.find("static optimisation with 14 free secondary knee coordinates (pf_flex_r pf_rot_r pf_tilt_r pf_tx_r pf_ty_r "
+                          "pf_tz_r knee_add_r knee_rot_r knee_tx_r knee_ty_r knee_tz_r pf_l_r3 pf_l_tx pf_l_ty)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("is not meaningful"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("myoknee comak"), std::string::npos) << r.output;
+}
+
 TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
   MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
   const fs::path dir = tempDir("cli-so");
@@ -526,6 +544,7 @@ TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
   EXPECT_NE(status.find("max_moment_error"), std::string::npos);
   EXPECT_NE(readText(dir / "ss1_StaticOptimization_activation.sto").find("vasmed_l"), std::string::npos);
   EXPECT_NE(r.output.find("(132 frames, 0 not optimal)"), std::string::npos) << r.output;  // every frame optimal
+  EXPECT_EQ(r.output.find("free secondary knee coordinates"), std::string::npos) << r.output;  // GC5's knees are 1-DoF
   // Running again without --overwrite replaces nothing.
   const RunResult again = runCli(dir, {base[0], base[1], base[2], base[3], base[4], base[5], base[6], base[7], base[8]});
   EXPECT_EQ(again.exitCode, 2) << again.output;

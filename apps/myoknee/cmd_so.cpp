@@ -38,6 +38,13 @@ int runSo(const SoArgs& a) {
   if (!a.reserves.empty()) io::readActuatorForceSet(a.reserves, spec);
   const auto model = model::compile(spec, model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  // Issue 15.11: free secondary knee coordinates make static optimisation meaningless.
+  if (const auto secondary = solve::freeSecondaryKneeCoordinates(*model); !secondary.empty())
+    spdlog::warn("static optimisation with {} free secondary knee coordinates ({}) is not meaningful: the muscles alone must carry "
+                 "their generalized forces, which ligaments and contact carry in the knee (expect reserves there and implausible "
+                 "activations). Fold them onto flexion (emg-assisted --secondary-coordinates/--secondary-driver), lock or prescribe "
+                 "them in the model, or use `myoknee comak`",
+                 secondary.size(), fmt::format("{}", fmt::join(secondary, " ")));
   const io::Table q = io::readSto(a.coordinates);
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);
 

@@ -6,6 +6,7 @@
 #include "myoknee/muscle/rigid_tendon.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 namespace myoknee::solve {
@@ -200,6 +201,23 @@ StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, c
   mechanics::TrialSettings ts = settings.trial;
   ts.inverseDynamics = ts.musclePaths = true;
   return solveStaticOptimization(model, mechanics::prepareTrial(model, coordinates, loads, nullptr, ts), settings);
+}
+
+std::vector<std::string> freeSecondaryKneeCoordinates(const model::Model& model) {
+  std::vector<std::string> out;
+  std::vector<std::string> kneesWithFlexion;
+  for (const auto& c : model.coordinates()) {
+    if (c.locked || c.dependent || c.prescribed) continue;
+    std::string joint;
+    for (char ch : c.joint) joint += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (joint.find("pf") != std::string::npos || joint.find("patell") != std::string::npos) {
+      out.push_back(c.name);
+    } else if (joint.find("knee") != std::string::npos) {
+      if (std::find(kneesWithFlexion.begin(), kneesWithFlexion.end(), c.joint) == kneesWithFlexion.end()) kneesWithFlexion.push_back(c.joint);
+      else out.push_back(c.name);
+    }
+  }
+  return out;
 }
 
 }  // namespace myoknee::solve

@@ -85,4 +85,12 @@ StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, c
                                                     const mechanics::ExternalLoadSet* loads,
                                                     const StaticOptimizationSettings& settings);
 
+/// The free secondary coordinates of the model's knees: free (not locked, coupler-dependent or
+/// prescribed) coordinates of a joint whose name holds "pf" or "patell" (the patellofemoral
+/// joint), and of a joint whose name holds "knee" all but its first free one (flexion). Static
+/// optimisation makes muscles alone carry their generalized forces, which in a knee ligaments and
+/// contact carry: its result on such a model is not meaningful (lenhart2015 12-DoF: vasti
+/// activation 0, 791 N of knee_ty reserve).
+std::vector<std::string> freeSecondaryKneeCoordinates(const model::Model& model);
+
 }  // namespace myoknee::solve
