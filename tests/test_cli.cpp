@@ -212,6 +212,24 @@ TEST(Cli, InspectDm) {
   EXPECT_TRUE(contains(r.output, "40000"));
 }
 
+// Issue 15.10: GC5's 21 missing display meshes are one warning line, not 21; the log is on stderr.
+TEST(Cli, InspectGroupsMissingDisplayMeshesInOneLine) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const fs::path dir = tempDir("cli-inspect-meshes");
+  const RunResult r = runCli(dir, {"inspect", dataPath("ps/models/GC5.osim")});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find(": 21 display meshes not found beside the model or in its Geometry folder"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(": display mesh '"), std::string::npos) << r.output;
+  // Logs go to stderr: with stdout alone discarded, the warning of a run is still seen.
+  const std::string cmd = std::string(MYOKNEE_CLI) + " id --model " + dataPath("ps/models/GC5.osim") + " --coordinates " +
+                          dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot") + " --end 0.1 --out " + (dir / "id.sto").string() + " 2>" +
+                          (dir / "err.txt").string() + " >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string err = readText(dir / "err.txt");
+  EXPECT_NE(err.find("[info] wrote"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n') > 0, true);
+}
+
 TEST(Cli, InspectDmWithMarkersReservesAndJson) {
   MYOKNEE_REQUIRE_DATA("dm/DM.osim");
   const fs::path dir = tempDir("cli-dm-json");
@@ -545,6 +563,8 @@ TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
   EXPECT_NE(readText(dir / "ss1_StaticOptimization_activation.sto").find("vasmed_l"), std::string::npos);
   EXPECT_NE(r.output.find("(132 frames, 0 not optimal)"), std::string::npos) << r.output;  // every frame optimal
   EXPECT_EQ(r.output.find("free secondary knee coordinates"), std::string::npos) << r.output;  // GC5's knees are 1-DoF
+  EXPECT_NE(r.output.find("largest reserve force"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("largest reserve force [0-9.e+-]+ (N|N·m) \\(")) ) << r.output;
   // Running again without --overwrite replaces nothing.
   const RunResult again = runCli(dir, {base[0], base[1], base[2], base[3], base[4], base[5], base[6], base[7], base[8]});
   EXPECT_EQ(again.exitCode, 2) << again.output;

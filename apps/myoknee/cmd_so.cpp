@@ -26,6 +26,13 @@ struct SoArgs {
   bool overwrite = false, volumeWeighted = false, coldStart = false;
 };
 
+/// "N" or "N·m": the unit of an actuator's force, by its coordinate; "" for another column.
+std::string reserveUnit(const model::Model& model, const std::string& actuator) {
+  for (const auto& act : model.actuators())
+    if (act.name == actuator) return model.coordinate(act.coordinate).motionType == model::MotionType::Translational ? "N" : "N·m";
+  return "";
+}
+
 int runSo(const SoArgs& a) {
   const std::string activationFile = a.out + "_StaticOptimization_activation.sto";
   const std::string forceFile = a.out + "_StaticOptimization_force.sto";
@@ -87,7 +94,10 @@ int runSo(const SoArgs& a) {
   for (const auto& f : r.frames)
     if (f.maxReserveColumn >= 0 && f.maxReserve > worstReserve)
       worstReserve = f.maxReserve, worstReserveName = r.force.labels[static_cast<size_t>(f.maxReserveColumn)];
-  if (!worstReserveName.empty()) spdlog::info("largest reserve force {:.3g} ({})", worstReserve, worstReserveName);
+  if (!worstReserveName.empty()) {
+    const std::string unit = reserveUnit(*model, worstReserveName);
+    spdlog::info("largest reserve force {:.3g} {} ({})", worstReserve, unit, worstReserveName);
+  }
   io::Table activation = r.activation, force = r.force;
   const std::string how = fmt::format("myoknee so: model {}, coordinates {}, {}, muscle force convention {}, objective {}; {} of {} frames not optimal",
                                       a.model, a.coordinates, lowpassText(a.lowpass), a.convention,

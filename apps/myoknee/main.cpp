@@ -9,17 +9,42 @@
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/model/model.h"
 
+#include <fmt/format.h>
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <set>
 #include <vector>
 
 namespace myoknee::cli {
 
 namespace {
+
+/// The log: on stderr (results go to stdout and files), each warning once per run however many
+/// stages meet it (a model's warnings when a study compiles it per trial).
+class OncePerRunSink : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  OncePerRunSink() : out_(std::make_shared<spdlog::sinks::stderr_color_sink_mt>()) {}
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& m) override {
+    if (m.level >= spdlog::level::warn && !seen_.emplace(m.payload.data(), m.payload.size()).second) return;
+    out_->log(m);
+  }
+  void flush_() override { out_->flush(); }
+  void set_pattern_(const std::string& pattern) override { out_->set_pattern(pattern); }
+  void set_formatter_(std::unique_ptr<spdlog::formatter> f) override { out_->set_formatter(std::move(f)); }
+
+ private:
+  std::shared_ptr<spdlog::sinks::sink> out_;
+  std::set<std::string> seen_;
+};
+
 CLI::Validator numberCheck(const std::string& what, bool (*ok)(double)) {
   return CLI::Validator(
       [what, ok](std::string& text) -> std::string {
@@ -159,6 +184,7 @@ int main(int argc, char** argv) {
               << "run 'myoknee" << (sub.empty() ? "" : " " + sub) << " --help' for the options\n";
     return 2;
   }
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("myoknee", std::make_shared<OncePerRunSink>()));
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%l] %v");
 

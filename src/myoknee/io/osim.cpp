@@ -78,6 +78,30 @@ void addDisplayMesh(OsimContext& ctx, const std::string& owner, const std::strin
                                 "' not found beside the model or in its Geometry folder");
 }
 
+// Several missing display meshes become one warning (GC5 misses 21): "N display meshes not
+// found ...: file (owner), ...". One stays as it is.
+void groupMissingDisplayMeshes(const std::string& path, std::vector<std::string>& warnings) {
+  const std::string mark = ": display mesh '", tail = "' not found beside the model or in its Geometry folder";
+  std::vector<std::string> missing, kept;
+  for (const auto& w : warnings) {
+    const auto at = w.find(mark);
+    const bool isMesh = at != std::string::npos && w.rfind(path + ": ", 0) == 0 && at > path.size() + 2 && w.size() >= tail.size() && w.compare(w.size() - tail.size(), tail.size(), tail) == 0;
+    if (!isMesh) {
+      kept.push_back(w);
+      continue;
+    }
+    const std::string owner = w.substr(path.size() + 2, at - path.size() - 2);
+    const std::string file = w.substr(at + mark.size(), w.size() - tail.size() - at - mark.size());
+    missing.push_back(file + " (" + owner + ")");
+  }
+  if (missing.size() < 2) return;
+  std::string list;
+  for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+  kept.push_back(path + ": " + std::to_string(missing.size()) +
+                 " display meshes not found beside the model or in its Geometry folder (drawing only, nothing computed uses them): " + list);
+  warnings = kept;
+}
+
 // Mesh elements of <attached_geometry> and <components> of a 4.x body or frame.
 void readMeshElements(OsimContext& ctx, pugi::xml_node list, const std::string& owner,
                       std::vector<std::string>& meshFiles) {
@@ -454,6 +478,7 @@ model::ModelSpec readOsim(const std::string& path) {
     readComponents(ctx, m.child("components"), "", "model", meshes);
   }
   checkReferences(ctx);
+  groupMissingDisplayMeshes(path, spec.warnings);
   return spec;
 }
 
