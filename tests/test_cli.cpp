@@ -2,7 +2,9 @@
 // with its output captured to a file. Real models come from ../shared/data (skipped when
 // absent); bad inputs are written to a temporary folder.
 #include "myoknee/io/table.h"
+#include "myoknee/io/trc.h"
 #include "cli_runner.h"
+#include "opensim_readers.h"
 #include "figures.h"
 #include "shared_data.h"
 
@@ -208,6 +210,24 @@ TEST(Cli, InspectDm) {
     EXPECT_TRUE(contains(r.output, std::string("    ") + c + " ")) << c;
   EXPECT_TRUE(contains(r.output, "Patella.stl")) << "the missing display mesh is a warning";
   EXPECT_TRUE(contains(r.output, "40000"));
+}
+
+// Issue 15.10: GC5's 21 missing display meshes are one warning line, not 21; the log is on stderr.
+TEST(Cli, InspectGroupsMissingDisplayMeshesInOneLine) {
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  const fs::path dir = tempDir("cli-inspect-meshes");
+  const RunResult r = runCli(dir, {"inspect", dataPath("ps/models/GC5.osim")});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find(": 21 display meshes not found beside the model or in its Geometry folder"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(": display mesh '"), std::string::npos) << r.output;
+  // Logs go to stderr: with stdout alone discarded, the warning of a run is still seen.
+  const std::string cmd = std::string(MYOKNEE_CLI) + " id --model " + dataPath("ps/models/GC5.osim") + " --coordinates " +
+                          dataPath("ps/ik/PS_ngait_og_ss1_kinematics.mot") + " --end 0.1 --out " + (dir / "id.sto").string() + " 2>" +
+                          (dir / "err.txt").string() + " >/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string err = readText(dir / "err.txt");
+  EXPECT_NE(err.find("[info] wrote"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n') > 0, true);
 }
 
 TEST(Cli, InspectDmWithMarkersReservesAndJson) {
@@ -462,6 +482,73 @@ TEST(Cli, C3dExportWritesTrcGrfAndEmg) {
   EXPECT_FALSE(fs::exists(dir / "bad")) << "nothing is written for bad input";
 }
 
+// OpenSim 4.5's readers load what c3d-export writes: the .trc's rows whose last marker is
+// missing hold NaN, not empty fields (TRCFileAdapter refused line 84: 154 columns against 155),
+// and the analog .sto's "load cell" channel is load_cell (Storage split it into two labels).
+TEST(Cli, C3dExportFilesAreReadByOpenSimsReaders) {
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  const fs::path dir = tempDir("cli-c3d-opensim");
+  const std::string c3d = myoknee::test::dataPath("ps/c3d/PS_ngait_og_ss1.c3d");
+  const RunResult r = runCli(dir, {"c3d-export", c3d, "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string trc = (dir / "out" / "PS_ngait_og_ss1.trc").string();
+  EXPECT_EQ(myoknee::test::opensimTrcProblem(trc), "");
+  EXPECT_NE(readText(trc).find("\tNaN"), std::string::npos) << "the trial has marker gaps";
+  for (const char* f : {"PS_ngait_og_ss1_grf.mot", "PS_ngait_og_ss1_analog.sto"})
+    EXPECT_EQ(myoknee::test::opensimStorageProblem((dir / "out" / f).string()), "") << f;
+  const auto analog = myoknee::io::readSto((dir / "out" / "PS_ngait_og_ss1_analog.sto").string());
+  EXPECT_GE(analog.column("load_cell"), 0);
+  EXPECT_NE(readText(dir / "out" / "PS_ngait_og_ss1_analog.sto").find("'load cell' as load_cell"), std::string::npos);
+  // Our reader takes the NaN gaps back as gaps.
+  const auto markers = myoknee::io::readTrc(trc);
+  EXPECT_EQ(markers.markers.size(), 51u);
+  EXPECT_TRUE(markers.xyz.array().isNaN().any());
+}
+
+// Issue 15.6: one time base — the summary's events in the files' time (t = 0 at c3d frame 611,
+// the .trc's OrigDataStartFrame) with c3d's beside; an unloaded plate's samples are all zeros
+// (no plate-centre COP, no noise force).
+TEST(Cli, C3dExportOneTimeBaseAndUnloadedPlatesAreZeros) {
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  const fs::path dir = tempDir("cli-c3d-time");
+  const RunResult r = runCli(dir, {"c3d-export", myoknee::test::dataPath("ps/c3d/PS_ngait_og_ss1.c3d"), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("event Left Foot Off at 0.7750 s (c3d time 5.8583 s, frame 1 at 0 s)"), std::string::npos) << r.output;
+  EXPECT_EQ(myoknee::io::readTrc((dir / "out" / "PS_ngait_og_ss1.trc").string()).origDataStartFrame, 611);
+  const auto grf = myoknee::io::readSto((dir / "out" / "PS_ngait_og_ss1_grf.mot").string());
+  int unloaded = 0;
+  for (int p = 1; p <= 3; ++p) {
+    const int vz = grf.requireColumn(std::to_string(p) + "_ground_force_vz");
+    for (Eigen::Index k = 0; k < grf.rows(); ++k) {
+      if (std::abs(grf.data(k, vz)) >= 10) continue;
+      ++unloaded;
+      for (const char* c : {"_ground_force_vx", "_ground_force_vy", "_ground_force_vz", "_ground_force_px", "_ground_force_py",
+                            "_ground_force_pz", "_ground_torque_x", "_ground_torque_y", "_ground_torque_z"})
+        ASSERT_EQ(grf.data(k, grf.requireColumn(std::to_string(p) + c)), 0.0) << p << c << " row " << k;
+    }
+  }
+  EXPECT_GT(unloaded, 1000);
+  std::printf("ss1: %d unloaded plate samples, all zeros\n", unloaded);
+}
+
+// Issue 15.11: static optimisation on a 12-DoF knee whose secondary coordinates are free warns
+// that the result is not meaningful and points to the alternatives; GC5 (1-DoF knees) does not.
+TEST(Cli, StaticOptimizationWarnsOnFreeSecondaryKneeCoordinates) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/model/P1_lenhart2015.osim");
+  const fs::path dir = tempDir("cli-so-12dof");
+  const std::string trial = dataPath("dm-bouncy/trial/");
+  const RunResult r = runCli(dir, {"so", "--model", dataPath("dm-bouncy/model/P1_lenhart2015.osim"), "--coordinates", trial + "DM_bouncy1_1_IK.mot",
+                                   "--external-loads", trial + "DM_bouncy1_1_grf_Setup.xml", "--start", "0.3", "--end", "0.31", "--out",
+                                   (dir / "so").string()});
+  std::printf("%s", r.output.c_str());
+  EXPECT_NE(r.output.find("static optimisation with 14 free secondary knee coordinates (pf_flex_r pf_rot_r pf_tilt_r pf_tx_r pf_ty_r "
+                          "pf_tz_r knee_add_r knee_rot_r knee_tx_r knee_ty_r knee_tz_r pf_l_r3 pf_l_tx pf_l_ty)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("is not meaningful"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("myoknee comak"), std::string::npos) << r.output;
+}
+
 TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
   MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
   const fs::path dir = tempDir("cli-so");
@@ -475,6 +562,9 @@ TEST(Cli, StaticOptimizationOnPsWritesActivationsForcesAndStatus) {
   EXPECT_NE(status.find("max_moment_error"), std::string::npos);
   EXPECT_NE(readText(dir / "ss1_StaticOptimization_activation.sto").find("vasmed_l"), std::string::npos);
   EXPECT_NE(r.output.find("(132 frames, 0 not optimal)"), std::string::npos) << r.output;  // every frame optimal
+  EXPECT_EQ(r.output.find("free secondary knee coordinates"), std::string::npos) << r.output;  // GC5's knees are 1-DoF
+  EXPECT_NE(r.output.find("largest reserve force"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex("largest reserve force [0-9.e+-]+ (N|N·m) \\(")) ) << r.output;
   // Running again without --overwrite replaces nothing.
   const RunResult again = runCli(dir, {base[0], base[1], base[2], base[3], base[4], base[5], base[6], base[7], base[8]});
   EXPECT_EQ(again.exitCode, 2) << again.output;

@@ -3,6 +3,7 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/degrees_rule.h"
 #include "myoknee/io/comak_settings.h"
 #include "myoknee/io/joint_mechanics_settings.h"
 #include "myoknee/io/osim.h"

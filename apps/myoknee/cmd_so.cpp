@@ -21,10 +21,17 @@ namespace {
 
 struct SoArgs {
   std::string model, coordinates, externalLoads, grf, reserves, out, convention = "opensim33";
-  double lowpass = 6;
+  double lowpass = kDefaultLowpass;
   std::optional<double> start, end;
   bool overwrite = false, volumeWeighted = false, coldStart = false;
 };
+
+/// "N" or "N·m": the unit of an actuator's force, by its coordinate; "" for another column.
+std::string reserveUnit(const model::Model& model, const std::string& actuator) {
+  for (const auto& act : model.actuators())
+    if (act.name == actuator) return model.coordinate(act.coordinate).motionType == model::MotionType::Translational ? "N" : "N·m";
+  return "";
+}
 
 int runSo(const SoArgs& a) {
   const std::string activationFile = a.out + "_StaticOptimization_activation.sto";
@@ -38,6 +45,13 @@ int runSo(const SoArgs& a) {
   if (!a.reserves.empty()) io::readActuatorForceSet(a.reserves, spec);
   const auto model = model::compile(spec, model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
+  // Issue 15.11: free secondary knee coordinates make static optimisation meaningless.
+  if (const auto secondary = solve::freeSecondaryKneeCoordinates(*model); !secondary.empty())
+    spdlog::warn("static optimisation with {} free secondary knee coordinates ({}) is not meaningful: the muscles alone must carry "
+                 "their generalized forces, which ligaments and contact carry in the knee (expect reserves there and implausible "
+                 "activations). Fold them onto flexion (emg-assisted --secondary-coordinates/--secondary-driver), lock or prescribe "
+                 "them in the model, or use `myoknee comak`",
+                 secondary.size(), fmt::format("{}", fmt::join(secondary, " ")));
   const io::Table q = io::readSto(a.coordinates);
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);
 
@@ -80,13 +94,17 @@ int runSo(const SoArgs& a) {
   for (const auto& f : r.frames)
     if (f.maxReserveColumn >= 0 && f.maxReserve > worstReserve)
       worstReserve = f.maxReserve, worstReserveName = r.force.labels[static_cast<size_t>(f.maxReserveColumn)];
-  if (!worstReserveName.empty()) spdlog::info("largest reserve force {:.3g} ({})", worstReserve, worstReserveName);
+  if (!worstReserveName.empty()) {
+    const std::string unit = reserveUnit(*model, worstReserveName);
+    spdlog::info("largest reserve force {:.3g} {} ({})", worstReserve, unit, worstReserveName);
+  }
   io::Table activation = r.activation, force = r.force;
-  const std::string how = fmt::format("myoknee so: model {}, coordinates {}, low-pass {} Hz, muscle force convention {}, objective {}; {} of {} frames not optimal",
-                                      a.model, a.coordinates, a.lowpass, a.convention,
+  const std::string how = fmt::format("myoknee so: model {}, coordinates {}, {}, muscle force convention {}, objective {}; {} of {} frames not optimal",
+                                      a.model, a.coordinates, lowpassText(a.lowpass), a.convention,
                                       a.volumeWeighted ? "sum (Fmax l0 / mean) a^2 + sum c^2" : "sum a^2 + sum c^2", bad, r.frames.size());
   activation.comments.push_back(how);
   force.comments.push_back(how);
+  status.comments.push_back(how);
   io::writeSto(activation, outputs.stage(activationFile));
   io::writeSto(force, outputs.stage(forceFile));
   io::writeSto(status, outputs.stage(statusFile));

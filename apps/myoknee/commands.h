@@ -54,9 +54,19 @@ CLI::Validator positiveNumber();
 CLI::Validator nonNegativeNumber();
 CLI::Validator finiteNumber();
 
+/// The --lowpass default of id, so, jcf and emg-assisted [Hz]: OpenSim's filter of the
+/// coordinates at 6 Hz, as gait analyses (and the ps data's load kinematics) use.
+inline constexpr double kDefaultLowpass = 6.0;
+/// "low-pass 6 Hz" or "no low-pass" (a negative cut-off), for every output header and log.
+std::string lowpassText(double cutoff);
+
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
 void checkOutputPath(const std::string& path, bool overwrite);
+
+/// The rows of `t` with start ≤ time ≤ end (--start/--end, named by `what` in the message);
+/// throws InputError when fewer than two remain.
+io::Table rowsBetween(const io::Table& t, double start, double end, const std::string& what = "--start/--end");
 
 /// The --external-loads file (with the optional --grf data file replacing its datafile) bound to
 /// the model, its reader's warnings logged; null when `xml` is empty. Throws InputError.
@@ -70,7 +80,9 @@ namespace myoknee::cli {
 /// Per-muscle excitations from an EMG envelopes file (`emg`: time + one column per channel,
 /// normalised) through a channel → muscle map (`map`: io/emg_map.h): one column per map entry,
 /// named by its muscle, values as given. Throws InputError naming the map line of a muscle the
-/// model does not have, the channel the file lacks, or the channel and time of a NaN.
+/// model does not have, the channel the file lacks, or the channel and time of a NaN. Without a
+/// map (`map` empty) the file holds per-muscle excitations (what `myoknee emg` writes): its
+/// columns named as model muscles are taken, the others named in one warning; none is an error.
 io::Table readMuscleExcitations(const std::string& emg, const std::string& map, const model::Model& model);
 
 }  // namespace myoknee::cli

@@ -9,17 +9,42 @@
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/model/model.h"
 
+#include <fmt/format.h>
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <set>
 #include <vector>
 
 namespace myoknee::cli {
 
 namespace {
+
+/// The log: on stderr (results go to stdout and files), each warning once per run however many
+/// stages meet it (a model's warnings when a study compiles it per trial).
+class OncePerRunSink : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  OncePerRunSink() : out_(std::make_shared<spdlog::sinks::stderr_color_sink_mt>()) {}
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& m) override {
+    if (m.level >= spdlog::level::warn && !seen_.emplace(m.payload.data(), m.payload.size()).second) return;
+    out_->log(m);
+  }
+  void flush_() override { out_->flush(); }
+  void set_pattern_(const std::string& pattern) override { out_->set_pattern(pattern); }
+  void set_formatter_(std::unique_ptr<spdlog::formatter> f) override { out_->set_formatter(std::move(f)); }
+
+ private:
+  std::shared_ptr<spdlog::sinks::sink> out_;
+  std::set<std::string> seen_;
+};
+
 CLI::Validator numberCheck(const std::string& what, bool (*ok)(double)) {
   return CLI::Validator(
       [what, ok](std::string& text) -> std::string {
@@ -47,6 +72,11 @@ CLI::Validator finiteNumber() {
   return numberCheck("a finite number", [](double v) { return std::isfinite(v); });
 }
 
+std::string lowpassText(double cutoff) {
+  return cutoff >= 0 ? fmt::format("low-pass {:g} Hz{}", cutoff, cutoff == kDefaultLowpass ? " (the default)" : "")
+                     : std::string("no low-pass");
+}
+
 void checkOutputPath(const std::string& path, bool overwrite) {
   io::cleanStaleTemporaries(path);
   if (!overwrite && std::filesystem::exists(path))
@@ -55,6 +85,20 @@ void checkOutputPath(const std::string& path, bool overwrite) {
   if (!parent.empty() && !std::filesystem::exists(parent))
     throw InputError(inputMessage(path, "", "output folder " + parent.string() + " does not exist"));
   io::requireWritableFolder(parent.string(), path);
+}
+
+io::Table rowsBetween(const io::Table& t, double start, double end, const std::string& what) {
+  io::Table out = t;
+  out.time.clear();
+  std::vector<Eigen::Index> keep;
+  for (std::size_t k = 0; k < t.time.size(); ++k)
+    if (t.time[k] >= start - 1e-9 && t.time[k] <= end + 1e-9) keep.push_back(static_cast<Eigen::Index>(k)), out.time.push_back(t.time[k]);
+  out.data.resize(static_cast<Eigen::Index>(keep.size()), t.data.cols());
+  for (std::size_t k = 0; k < keep.size(); ++k) out.data.row(static_cast<Eigen::Index>(k)) = t.data.row(keep[k]);
+  if (out.time.size() < 2)
+    throw InputError(inputMessage(t.source, fmt::format("{} {} … {} s", what, start, end),
+                                  fmt::format("at least two rows in the window (the file covers {} … {} s)", t.time.front(), t.time.back())));
+  return out;
 }
 
 std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Model& model, const std::string& xml,
@@ -70,16 +114,28 @@ std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Mod
 
 io::Table readMuscleExcitations(const std::string& emgFile, const std::string& mapFile, const model::Model& model) {
   const io::Table emg = io::readSto(emgFile, true);
-  const io::EmgMap map = io::readEmgMap(mapFile);
   std::set<std::string> muscles;
   for (const auto& m : model.muscles()) muscles.insert(m.name);
-  io::Table out;
-  out.name = "EMG excitations";
-  out.source = emg.source;
-  out.time = emg.time;
-  out.data.resize(emg.rows(), static_cast<Eigen::Index>(map.entries.size()));
-  for (size_t i = 0; i < map.entries.size(); ++i) {
-    const io::EmgMapEntry& en = map.entries[i];
+  io::EmgMap map;
+  if (!mapFile.empty()) {
+    map = io::readEmgMap(mapFile);
+  } else {
+    // Per-muscle excitations: the columns that are muscles map to themselves.
+    map.source = emgFile;
+    std::vector<std::string> others;
+    for (const auto& l : emg.labels) {
+      if (muscles.count(l)) map.entries.push_back({l, l, 0});
+      else others.push_back(l);
+    }
+    if (map.entries.empty())
+      throw InputError(inputMessage(emgFile, "column labels",
+                                    fmt::format("per-muscle excitations named as the muscles of model {} (as `myoknee emg` writes them), "
+                                                "or --map CHANNELS.csv for EMG channels", model.name())));
+    if (!others.empty())
+      spdlog::warn("{}: {} columns are not muscles of model {} and are not used: {}", emgFile, others.size(), model.name(),
+                   fmt::format("{}", fmt::join(others, " ")));
+  }
+  for (const io::EmgMapEntry& en : map.entries) {
     if (!muscles.count(en.muscle))
       throw InputError(inputMessage(map.source, "line " + std::to_string(en.line), "a muscle of model " + model.name() +
                                                                                       " (got '" + en.muscle + "')"));
@@ -88,9 +144,9 @@ io::Table readMuscleExcitations(const std::string& emgFile, const std::string& m
       if (std::isnan(emg.data(r, c)))
         throw InputError(inputMessage(emg.source, "channel " + en.channel + " at t = " + std::to_string(emg.time[static_cast<size_t>(r)]),
                                       "a number, not NaN"));
-    out.labels.push_back(en.muscle);
-    out.data.col(static_cast<Eigen::Index>(i)) = emg.data.col(c);
   }
+  io::Table out = io::excitationsPerMuscle(map, emg);
+  out.name = "EMG excitations";
   return out;
 }
 
@@ -128,6 +184,7 @@ int main(int argc, char** argv) {
               << "run 'myoknee" << (sub.empty() ? "" : " " + sub) << " --help' for the options\n";
     return 2;
   }
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("myoknee", std::make_shared<OncePerRunSink>()));
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
   spdlog::set_pattern("[%l] %v");
 

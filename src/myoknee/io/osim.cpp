@@ -78,6 +78,30 @@ void addDisplayMesh(OsimContext& ctx, const std::string& owner, const std::strin
                                 "' not found beside the model or in its Geometry folder");
 }
 
+// Several missing display meshes become one warning (GC5 misses 21): "N display meshes not
+// found ...: file (owner), ...". One stays as it is.
+void groupMissingDisplayMeshes(const std::string& path, std::vector<std::string>& warnings) {
+  const std::string mark = ": display mesh '", tail = "' not found beside the model or in its Geometry folder";
+  std::vector<std::string> missing, kept;
+  for (const auto& w : warnings) {
+    const auto at = w.find(mark);
+    const bool isMesh = at != std::string::npos && w.rfind(path + ": ", 0) == 0 && at > path.size() + 2 && w.size() >= tail.size() && w.compare(w.size() - tail.size(), tail.size(), tail) == 0;
+    if (!isMesh) {
+      kept.push_back(w);
+      continue;
+    }
+    const std::string owner = w.substr(path.size() + 2, at - path.size() - 2);
+    const std::string file = w.substr(at + mark.size(), w.size() - tail.size() - at - mark.size());
+    missing.push_back(file + " (" + owner + ")");
+  }
+  if (missing.size() < 2) return;
+  std::string list;
+  for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+  kept.push_back(path + ": " + std::to_string(missing.size()) +
+                 " display meshes not found beside the model or in its Geometry folder (drawing only, nothing computed uses them): " + list);
+  warnings = kept;
+}
+
 // Mesh elements of <attached_geometry> and <components> of a 4.x body or frame.
 void readMeshElements(OsimContext& ctx, pugi::xml_node list, const std::string& owner,
                       std::vector<std::string>& meshFiles) {
@@ -191,7 +215,6 @@ void readSpatialTransform(OsimContext& ctx, pugi::xml_node joint, JointSpec& j) 
 void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& coords,
                        const std::vector<bool>& explicitType) {
   for (std::size_t k = 0; k < coords.size(); ++k) {
-    if (explicitType[k]) continue;
     enum class Mt { Undefined, Rotational, Translational, Coupled } mt = Mt::Undefined;
     for (int i = 0; i < 6; ++i) {
       const auto& ax = j.axes[i];
@@ -202,9 +225,13 @@ void deriveMotionTypes(const JointSpec& j, std::vector<model::CoordinateSpec>& c
       if (pure) mt = i < 3 ? Mt::Rotational : Mt::Translational;
       else if (mt == Mt::Undefined) mt = Mt::Coupled;
     }
-    coords[k].motionType = mt == Mt::Translational ? MotionType::Translational
-                           : mt == Mt::Coupled     ? MotionType::Coupled
-                                                   : MotionType::Rotational;
+    const MotionType derived = mt == Mt::Translational ? MotionType::Translational
+                               : mt == Mt::Coupled     ? MotionType::Coupled
+                                                       : MotionType::Rotational;
+    // OpenSim 4 ignores a 3.x model's declared motion_type; myoknee keeps it as motionType (the
+    // 3.x rule, its ID column names and reserves) and the derived one for OpenSim 4's files.
+    coords[k].opensim4MotionType = derived;
+    if (!explicitType[k]) coords[k].motionType = derived;
   }
 }
 
@@ -451,6 +478,7 @@ model::ModelSpec readOsim(const std::string& path) {
     readComponents(ctx, m.child("components"), "", "model", meshes);
   }
   checkReferences(ctx);
+  groupMissingDisplayMeshes(path, spec.warnings);
   return spec;
 }
 

@@ -1,6 +1,7 @@
 #include "myoknee/solve/comak.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/degrees_rule.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/path.h"
@@ -648,8 +649,11 @@ io::Table comakValuesTable(const model::Model& model, const ComakResult& r) {
   for (const auto& c : model.coordinates()) labels.push_back(c.name);
   io::Table t = io::makeTable("COMAK Model Values", labels, r.time);
   t.inDegrees = true;
-  for (int c = 0; c < model.numCoordinates(); ++c)
-    t.data.col(c) = r.q.col(c) * (model.coordinates()[static_cast<size_t>(c)].motionType == model::MotionType::Rotational ? kRadToDeg : 1.0);
+  io::markOpenSim4DegreesRule(t);
+  for (int c = 0; c < model.numCoordinates(); ++c) {
+    const auto& mc = model.coordinates()[static_cast<size_t>(c)];
+    t.data.col(c) = r.q.col(c) * (io::inDegreesUnder(io::DegreesRule::OpenSim4, mc.motionType, mc.opensim4MotionType) ? kRadToDeg : 1.0);
+  }
   return t;
 }
 

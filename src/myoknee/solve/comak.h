@@ -183,7 +183,7 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
 std::vector<std::string> comakDefaultSecondary(const model::Model& model);
 
 /// The solution's coordinates as COMAK's _values.sto: every model coordinate by its bare name,
-/// rotational ones in degrees (inDegrees=yes), at the solved frames.
+/// rotational ones in degrees under OpenSim 4's rule (inDegrees=yes, io/degrees_rule.h), at the solved frames.
 io::Table comakValuesTable(const model::Model& model, const ComakResult& result);
 
 }  // namespace myoknee::solve
