@@ -88,6 +88,32 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   std::string noFrame = good;
   noFrame.replace(noFrame.find("c3d_frame_at_zero=\"618\""), 23, "");
   bad(noFrame, {"s.xml", "needs c3d_frame_at_zero"});
+
+  // A trial whole from its .c3d, and what does not go with one.
+  const std::string c3dTrial = "    <Trial name=\"ss1\" c3d=\"ps/c3d/PS_ngait_og_ss1.c3d\" rotate=\"-x,z,y\" plate_feet=\"3=none\" window=\"stance\"/>\n";
+  test::writeText(dir / "c3d.xml", psStudy(c3dTrial, "so_1dof", root));
+  const study::StudySpec c3dStudy = io::readStudyFile((dir / "c3d.xml").string());
+  const study::TrialSpec t = c3dStudy.subjects.at(0).trials.at(0);
+  const auto run = study::runTrialVariant(c3dStudy.subjects.at(0), t, c3dStudy.variants.at(0));
+  EXPECT_EQ(run.status, "ok") << run.message;
+  // The left stance, 0.0583–0.7750 s of the .c3d (first frame 611): 86 frames, one fewer than from
+  // the files (87, 0–0.7167 s): the events (float seconds) fall within 1e-6 s of a frame, on the
+  // other side of it in the .c3d's own time base.
+  EXPECT_EQ(run.frames, 86);
+  EXPECT_TRUE(t.coordinates.empty());
+  EXPECT_EQ(fs::path(t.c3d).filename(), "PS_ngait_og_ss1.c3d");
+  EXPECT_EQ(t.c3dRotation, "-x,z,y");
+  EXPECT_EQ(t.plateFeet, (std::vector<std::pair<int, std::string>>{{3, "none"}}));
+  EXPECT_EQ(t.window, "stance");
+  std::string both = c3dTrial;
+  both.replace(both.find("rotate="), 7, "coordinates=\"ps/ik/PS_ngait_og_ss1_kinematics.mot\" rotate=");
+  bad(psStudy(both, "so_1dof", root), {"s.xml", "c3d holds the whole trial: coordinates does not go with it"});
+  std::string badFeet = c3dTrial;
+  badFeet.replace(badFeet.find("3=none"), 6, "3=both");
+  bad(psStudy(badFeet, "so_1dof", root), {"s.xml", "plate_feet '3=both'"});
+  std::string rotateAlone = good;
+  rotateAlone.replace(rotateAlone.find("c3d_frame_at_zero="), 18, "rotate=\"yup\" c3d_frame_at_zero=");
+  bad(rotateAlone, {"s.xml", "rotate is a setting of a c3d trial"});
 }
 
 // The study's SO 1-DoF contact force equals `myoknee so` + `jcf` against eTibia (validation.md:

@@ -49,19 +49,7 @@ int runC3dExport(const C3dExportArgs& a) {
   for (const auto& p : {trc, grf, analog, loadsXml}) outputs.add(p);
   // --plate-feet N=left|right|none: overrides of the assignment.
   std::vector<std::pair<int, std::string>> given;
-  for (const auto& g : a.plateFeet) {
-    const auto eq = g.find('=');
-    int plate = 0;
-    const std::string side = eq == std::string::npos ? "" : g.substr(eq + 1);
-    try {
-      plate = eq == std::string::npos ? 0 : std::stoi(g.substr(0, eq));
-    } catch (const std::exception&) {
-      plate = 0;
-    }
-    if (plate < 1 || (side != "left" && side != "right" && side != "none"))
-      throw InputError(fmt::format("--plate-feet '{}': expected N=left, N=right or N=none (N the plate, from 1)", g));
-    given.emplace_back(plate, side);
-  }
+  for (const auto& g : a.plateFeet) given.push_back(io::parsePlateFoot(g, "--plate-feet"));
 
   // Read and convert everything before writing anything, so bad input leaves no output.
   const io::C3dFile f = io::readC3d(a.input);

@@ -3,6 +3,7 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/c3d_export.h"
 #include "myoknee/io/ceinms.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/study_runner.h"
@@ -102,6 +103,8 @@ struct RunArgs {
   std::string model, coordinates, externalLoads, grf, emg, map, reserves, solver = "so", kneeJoint, reference, alignment = "percent",
                                                                      out, variantName, calibratedSubject, window;
   std::string subjectName = "subject", trialName;
+  std::string c3d, rotate = "none", ikTasks, leftFoot = "calcn_l", rightFoot = "calcn_r";
+  std::vector<std::string> plateFeet;
   std::vector<std::string> tracked, momentCoordinates, tibiofemoralContact;
   int c3dFrameAtZero = -1;
   double bodyWeight = 0, lowpass = 6, emgWeight = 0, delay = 0.015, step = 0;
@@ -123,8 +126,18 @@ int runRunCommand(const RunArgs& a) {
   sub.kneeJoint = a.kneeJoint;
   sub.momentCoordinates = a.momentCoordinates;
   study::TrialSpec t;
-  t.name = a.trialName.empty() ? fs::path(a.coordinates).stem().string() : a.trialName;
+  if (a.coordinates.empty() == a.c3d.empty()) throw InputError("give either --coordinates (with --external-loads, --emg) or --c3d (the whole trial)");
+  if (!a.c3d.empty() && (!a.externalLoads.empty() || !a.grf.empty() || !a.emg.empty() || a.c3dFrameAtZero >= 0))
+    throw InputError("--c3d holds the whole trial: --external-loads, --grf, --emg and --c3d-frame-at-zero do not go with it");
+  t.name = a.trialName.empty() ? fs::path(a.c3d.empty() ? a.coordinates : a.c3d).stem().string() : a.trialName;
   t.coordinates = a.coordinates;
+  t.c3d = a.c3d;
+  t.c3dRotation = a.rotate;
+  (void)io::parseAxisRotation(a.rotate);
+  t.ikTasks = a.ikTasks;
+  t.leftFootBody = a.leftFoot;
+  t.rightFootBody = a.rightFoot;
+  for (const auto& g : a.plateFeet) t.plateFeet.push_back(io::parsePlateFoot(g, "--plate-feet"));
   t.externalLoads = a.externalLoads;
   t.grf = a.grf;
   t.emg = a.emg;
@@ -136,7 +149,7 @@ int runRunCommand(const RunArgs& a) {
   if (a.end) t.end = *a.end;
   if (!a.window.empty()) {
     if (a.window != "stance" && a.window != "cycle") throw InputError(fmt::format("--window '{}': expected stance or cycle", a.window));
-    if (fs::path(a.emg).extension() != ".c3d") throw InputError("--window takes the gait events of a .c3d --emg");
+    if (fs::path(a.emg).extension() != ".c3d" && a.c3d.empty()) throw InputError("--window takes the gait events of a .c3d (--c3d or a .c3d --emg)");
     if (a.start || a.end) throw InputError("--window and --start/--end exclude each other");
     t.window = a.window;
   }
@@ -158,7 +171,8 @@ int runRunCommand(const RunArgs& a) {
   v.electromechanicalDelay = a.delay;
   v.comakStep = a.step;
   v.volumeWeighted = a.volumeWeighted;
-  if (v.usesEmg() && a.emg.empty()) throw InputError(fmt::format("--solver {} with EMG needs --emg and --emg-map", a.solver));
+  if (v.usesEmg() && (a.emg.empty() && a.c3d.empty())) throw InputError(fmt::format("--solver {} with EMG needs --emg (or --c3d) and --emg-map", a.solver));
+  if (v.usesEmg() && a.map.empty()) throw InputError(fmt::format("--solver {} with EMG needs --emg-map", a.solver));
   std::vector<io::CeinmsMtuSpec> calibrated;
   if (!a.calibratedSubject.empty()) {
     if (v.solver != study::Solver::EmgAssisted) throw InputError("--calibrated-subject applies to --solver emg-assisted");
@@ -200,7 +214,17 @@ Command addRun(CLI::App& app) {
   c.app = app.add_subcommand("run", "One trial × one model variant: solver, joint reaction / contact, scores, in one result folder");
   auto* cmd = c.app;
   cmd->add_option("--model", a->model, "OpenSim model (.osim)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--coordinates", a->coordinates, "Coordinates (.mot/.sto)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--coordinates", a->coordinates, "Coordinates (.mot/.sto); or --c3d")->check(CLI::ExistingFile);
+  cmd->add_option("--c3d", a->c3d,
+                  "The whole trial from one .c3d: IK of its markers, its force plates on the feet they load, EMG from its analog "
+                  "channels (with --emg-map), events for --window; t = 0 at its first frame")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--rotate", a->rotate, "--c3d: lab axes → OpenSim's, as c3d-export (none, yup, or e.g. -x,z,y)")->capture_default_str();
+  cmd->add_option("--ik-tasks", a->ikTasks, "--c3d: OpenSim IKTaskSet .xml (default: every model marker in the file, weight 1)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--plate-feet", a->plateFeet, "--c3d: plate → foot overrides, N=left|right|none (default: from the COP and the foot markers)");
+  cmd->add_option("--left-foot-body", a->leftFoot, "--c3d: body the left foot's plates load")->capture_default_str();
+  cmd->add_option("--right-foot-body", a->rightFoot, "--c3d: body the right foot's plates load")->capture_default_str();
   cmd->add_option("--external-loads", a->externalLoads, "ExternalLoads .xml")->check(CLI::ExistingFile);
   cmd->add_option("--grf", a->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
   cmd->add_option("--reserves", a->reserves, "Reserve actuators (ForceSet .xml) added to the model")->check(CLI::ExistingFile);

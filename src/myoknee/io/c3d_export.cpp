@@ -235,4 +235,14 @@ ExternalLoads externalLoadsForPlates(const std::vector<PlateFootAssignment>& pla
   return e;
 }
 
+std::pair<int, std::string> parsePlateFoot(const std::string& text, const std::string& where) {
+  const auto eq = text.find('=');
+  const std::string side = eq == std::string::npos ? "" : text.substr(eq + 1);
+  int plate = 0;
+  if (eq != std::string::npos && eq > 0 && text.find_first_not_of("0123456789") == eq && eq < 9) plate = std::stoi(text.substr(0, eq));
+  if (plate < 1 || (side != "left" && side != "right" && side != "none"))
+    throw InputError(fmt::format("{} '{}': expected N=left, N=right or N=none (N the plate, from 1)", where, text));
+  return {plate, side};
+}
+
 }  // namespace myoknee::io

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace myoknee::io {
@@ -57,6 +58,10 @@ std::vector<std::string> footMarkers(const C3dFile& file, char side);
 /// For each plate: over the point frames where it carries more than `threshold` N, the side whose
 /// foot-marker centroid is nearer the COP (distance in the plate plane), by majority of frames.
 std::vector<PlateFootAssignment> assignPlatesToFeet(const C3dFile& file, const std::vector<ForcePlateLoads>& plates, double threshold);
+
+/// One plate → foot override, "N=left", "N=right" or "N=none" (N the plate, from 1). Throws
+/// InputError naming `where` and the text otherwise.
+std::pair<int, std::string> parsePlateFoot(const std::string& text, const std::string& where);
 
 /// An ExternalLoads for c3dGrfTable's columns: each assigned plate applied to `leftBody` or
 /// `rightBody` (force and point in ground, torque the free moment), an unassigned one disabled.

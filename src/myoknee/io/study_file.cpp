@@ -1,5 +1,7 @@
 #include "myoknee/io/study_file.h"
 
+#include "myoknee/io/c3d_export.h"
+
 #include "myoknee/error.h"
 #include "myoknee/io/osim_xml.h"
 
@@ -125,20 +127,45 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
 }
 
 study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
-  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window"});
+  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window", "c3d", "rotate",
+             "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
   study::TrialSpec t;
   t.name = r.required(e, "name");
-  t.coordinates = r.file(e, "coordinates", true);
+  t.c3d = r.file(e, "c3d", false);
+  if (!t.c3d.empty()) {
+    for (const char* a : {"coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero"})
+      if (e.attribute(a)) fail(r.f, e, fmt::format("c3d holds the whole trial: {} does not go with it", a));
+    t.c3dRotation = e.attribute("rotate") ? e.attribute("rotate").as_string() : t.c3dRotation;
+    try {
+      (void)parseAxisRotation(t.c3dRotation);
+    } catch (const InputError& x) {
+      fail(r.f, e, std::string("rotate: ") + x.what());
+    }
+    t.ikTasks = r.file(e, "ik_tasks", false);
+    for (const auto& w : Reader::words(e, "plate_feet")) {
+      try {
+        t.plateFeet.push_back(parsePlateFoot(w, "plate_feet"));
+      } catch (const InputError& x) {
+        fail(r.f, e, x.what());
+      }
+    }
+    if (e.attribute("left_foot_body")) t.leftFootBody = e.attribute("left_foot_body").as_string();
+    if (e.attribute("right_foot_body")) t.rightFootBody = e.attribute("right_foot_body").as_string();
+  } else {
+    for (const char* a : {"rotate", "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"})
+      if (e.attribute(a)) fail(r.f, e, fmt::format("{} is a setting of a c3d trial", a));
+  }
+  t.coordinates = r.file(e, "coordinates", t.c3d.empty());
   t.externalLoads = r.file(e, "external_loads", false);
   t.grf = r.file(e, "grf", false);
   if (!t.grf.empty() && t.externalLoads.empty()) fail(r.f, e, "grf needs external_loads (the ExternalLoads .xml it is the data of)");
   t.emg = r.file(e, "emg", false);
-  const bool c3d = fs::path(t.emg).extension() == ".c3d";
+  const bool c3d = fs::path(t.emg).extension() == ".c3d" || !t.c3d.empty();
   const double frameAtZero = r.number(e, "c3d_frame_at_zero", -1);
   if (!(frameAtZero >= -1 && frameAtZero <= 1e9 && std::floor(frameAtZero) == frameAtZero))
     fail(r.f, e, fmt::format("c3d_frame_at_zero=\"{}\": expected a whole number of frames", frameAtZero));
   t.c3dFrameAtZero = static_cast<int>(frameAtZero);
-  if (c3d && t.c3dFrameAtZero < 0) fail(r.f, e, "a .c3d emg needs c3d_frame_at_zero (the c3d frame at t = 0 of the coordinates)");
+  if (c3d && t.c3d.empty() && t.c3dFrameAtZero < 0) fail(r.f, e, "a .c3d emg needs c3d_frame_at_zero (the c3d frame at t = 0 of the coordinates)");
   if (!c3d && e.attribute("c3d_frame_at_zero")) fail(r.f, e, "c3d_frame_at_zero applies to a .c3d emg only");
   t.start = r.number(e, "start", t.start);
   t.end = r.number(e, "end", t.end);
@@ -146,7 +173,7 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
   t.window = e.attribute("window").as_string();
   if (!t.window.empty() && t.window != "stance" && t.window != "cycle")
     fail(r.f, e, fmt::format("window=\"{}\": expected stance or cycle (from the .c3d's gait events)", t.window));
-  if (!t.window.empty() && !c3d) fail(r.f, e, "window takes the gait events of a .c3d emg");
+  if (!t.window.empty() && !c3d) fail(r.f, e, "window takes the gait events of a .c3d (c3d, or a .c3d emg)");
   if (!t.window.empty() && (e.attribute("start") || e.attribute("end"))) fail(r.f, e, "window and start/end exclude each other");
   for (auto c : e.children()) {
     if (c.type() != pugi::node_element) continue;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace myoknee::study {
@@ -60,7 +61,16 @@ struct ContactReferenceSpec {
 
 struct TrialSpec {
   std::string name;
-  std::string coordinates;                 ///< .mot/.sto
+  std::string coordinates;                 ///< .mot/.sto ("" with a c3d: IK of its markers)
+  /// A .c3d holding the whole trial, in place of coordinates, external_loads/grf and a .c3d emg:
+  /// IK of its markers (every model marker the file has, weight 1, or ikTasks), its force plates
+  /// applied to the feet they load (from the COP and the foot markers, or plateFeet), EMG from its
+  /// analog channels and the window from its events; t = 0 at its first frame.
+  std::string c3d;
+  std::string c3dRotation = "none";        ///< lab → OpenSim axes (io::parseAxisRotation, e.g. "-x,z,y")
+  std::string ikTasks;                     ///< OpenSim IKTaskSet .xml (optional)
+  std::vector<std::pair<int, std::string>> plateFeet;  ///< plate (from 1) → left | right | none
+  std::string leftFootBody = "calcn_l", rightFootBody = "calcn_r";
   std::string externalLoads, grf;          ///< ExternalLoads .xml and (optional) its data file
   /// EMG: a .sto of envelopes (normalised, one column per channel) or a .c3d (raw analog
   /// channels, processed by signal::calcExcitations); "" = none.

@@ -62,8 +62,9 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
     for (const auto& t : subject.trials)
       if (t.name == name) spec = &t;
     if (!spec) throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
-    if (spec->emg.empty()) throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
-    const io::Table q = kinematics && kinematics->count(name) ? kinematics->at(name) : io::readSto(spec->coordinates);
+    if (spec->emg.empty() && (spec->c3d.empty() || subject.emgMap.empty()))
+      throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
+    const io::Table q = kinematics && kinematics->count(name) ? kinematics->at(name) : trialCoordinates(*spec, *model, warnings);
     loads.push_back(trialLoads(*spec, *model, warnings));
     const io::Table ex = trialExcitations(subject, *spec, *model);
     mechanics::TrialSettings ts;

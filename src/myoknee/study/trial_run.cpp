@@ -5,6 +5,9 @@
 #include "myoknee/io/c3d.h"
 #include "myoknee/io/c3d_export.h"
 #include "myoknee/io/emg_map.h"
+#include "myoknee/io/c3d_force_plates.h"
+#include "myoknee/io/ik_settings.h"
+#include "myoknee/mechanics/inverse_kinematics.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/opensim_labels.h"
 #include "myoknee/io/osim.h"
@@ -28,6 +31,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace myoknee::study {
@@ -225,12 +229,47 @@ void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, mo
   }
 }
 
+std::pair<std::string, int> trialEmgC3d(const TrialSpec& trial) {
+  if (fs::path(trial.emg).extension() == ".c3d") return {trial.emg, trial.c3dFrameAtZero};
+  if (trial.emg.empty() && !trial.c3d.empty()) return {trial.c3d, -1};  // t = 0 at the first frame
+  return {"", -1};
+}
+
+namespace {
+
+/// Whether the trial has EMG: an emg file, or a c3d trial of a subject with an EMG map.
+bool trialHasEmg(const SubjectSpec& subject, const TrialSpec& trial) {
+  return !trial.emg.empty() || (!trial.c3d.empty() && !subject.emgMap.empty());
+}
+
+int frameAtZero(int given, const io::C3dFile& c3d) { return given >= 0 ? given : c3d.firstFrame; }
+
+}  // namespace
+
+io::Table trialCoordinates(const TrialSpec& trial, const model::Model& model, std::vector<std::string>& warnings) {
+  if (trial.c3d.empty() || !trial.coordinates.empty()) return io::readSto(trial.coordinates);
+  const io::C3dFile c3d = io::readC3d(trial.c3d);
+  const io::MarkerTable markers = io::c3dMarkerTable(c3d, io::parseAxisRotation(trial.c3dRotation));
+  std::optional<io::IKTaskSet> tasks;
+  if (!trial.ikTasks.empty()) tasks = io::readIKTaskSet(trial.ikTasks);
+  const mechanics::IKProblem problem = mechanics::makeIKProblem(model, markers, tasks ? &*tasks : nullptr);
+  mechanics::IKResult ik = mechanics::runInverseKinematics(model, markers, problem, markers.time.front(), markers.time.back());
+  int bad = 0;
+  for (const auto& st : ik.status) bad += st.converged ? 0 : 1;
+  const Eigen::Index rms = ik.markerErrors.column("marker_error_RMS");
+  warnings.push_back(fmt::format("{}: inverse kinematics of {} frames ({} markers tracked{}), {} not converged, marker RMS error mean {:.1f} mm",
+                                 trial.c3d, ik.status.size(), problem.markers.size(), tasks ? ", tasks " + trial.ikTasks : ", weight 1",
+                                 bad, rms >= 0 ? 1000 * ik.markerErrors.data.col(rms).mean() : std::nan("")));
+  ik.coordinates.comments.push_back("inverse kinematics by myoknee of the markers of " + trial.c3d);
+  return ik.coordinates;
+}
+
 io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model) {
   const io::EmgMap map = io::readEmgMap(subject.emgMap);
-  if (fs::path(trial.emg).extension() == ".c3d") {
-    const io::C3dFile c3d = io::readC3d(trial.emg);
+  if (const auto [file, atZero] = trialEmgC3d(trial); !file.empty()) {
+    const io::C3dFile c3d = io::readC3d(file);
     io::Table raw = io::c3dAnalogTable(c3d, map.channels());
-    const double shift = -(trial.c3dFrameAtZero - c3d.firstFrame) / c3d.frameRate;
+    const double shift = -(frameAtZero(atZero, c3d) - c3d.firstFrame) / c3d.frameRate;
     for (double& t : raw.time) t += shift;
     std::vector<std::string> names;
     for (const auto& m : model.muscles()) names.push_back(m.name);
@@ -244,8 +283,10 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
     return {std::isfinite(trial.start) ? trial.start : q.time.front(), std::isfinite(trial.end) ? trial.end : q.time.back()};
   const bool left = subject.kneeJoint.size() > 2 && subject.kneeJoint.compare(subject.kneeJoint.size() - 2, 2, "_l") == 0;
   const std::string side = left ? "Left" : "Right";
-  const io::C3dFile c3d = io::readC3d(trial.emg);
-  const double shift = (trial.c3dFrameAtZero - 1) / c3d.pointRate;  // c3d event time: frame 1 at 0 s
+  const auto [file, atZero] = trialEmgC3d(trial);
+  if (file.empty()) throw InputError("trial " + trial.name + ": window " + trial.window + " takes the gait events of a .c3d (c3d or a .c3d emg)");
+  const io::C3dFile c3d = io::readC3d(file);
+  const double shift = (frameAtZero(atZero, c3d) - 1) / c3d.pointRate;  // c3d event time: frame 1 at 0 s
   const double slack = 1.5 / c3d.pointRate;
   std::vector<double> strikes, offs;
   for (const auto& e : c3d.events) {
@@ -264,16 +305,41 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
   const double start = firstAfter(strikes, q.time.front() - slack);
   const double end = firstAfter(trial.window == "stance" ? offs : strikes, start);
   if (!std::isfinite(start) || !std::isfinite(end))
-    throw InputError(inputMessage(trial.emg, "EVENT", fmt::format("a {} Foot Strike and its next {} {} within the coordinates (window {})", side, side,
+    throw InputError(inputMessage(file, "EVENT", fmt::format("a {} Foot Strike and its next {} {} within the coordinates (window {})", side, side,
                                                                   trial.window == "stance" ? "Foot Off" : "Foot Strike", trial.window)));
   if (end > q.time.back() + slack)
-    throw InputError(inputMessage(trial.emg, "EVENT", fmt::format("window {} {:.4f}–{:.4f} s within the coordinates' {:.4f}–{:.4f} s", trial.window,
+    throw InputError(inputMessage(file, "EVENT", fmt::format("window {} {:.4f}–{:.4f} s within the coordinates' {:.4f}–{:.4f} s", trial.window,
                                                                   start, end, q.time.front(), q.time.back())));
   return {std::max(start, q.time.front()), std::min(end, q.time.back())};
 }
 
 std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
                                                        std::vector<std::string>& warnings) {
+  if (trial.externalLoads.empty() && !trial.c3d.empty()) {
+    const io::C3dFile c3d = io::readC3d(trial.c3d);
+    io::ForcePlateOptions opt;
+    opt.unloaded = io::CopWhenUnloaded::Zero;
+    const auto plates = io::calcForcePlateLoads(c3d, opt);
+    if (plates.empty()) return nullptr;
+    std::vector<io::PlateFootAssignment> feet = io::assignPlatesToFeet(c3d, plates, opt.fzThreshold);
+    for (const auto& [plate, side] : trial.plateFeet) {
+      if (plate < 1 || plate > static_cast<int>(feet.size()))
+        throw InputError(inputMessage(trial.c3d, "plate_feet", fmt::format("a plate from 1 to {} (got {})", feet.size(), plate)));
+      auto& p = feet[static_cast<size_t>(plate - 1)];
+      p.side = side == "none" ? "" : side;
+      p.note = "as given";
+    }
+    io::ExternalLoads ext = io::externalLoadsForPlates(feet, trial.leftFootBody, trial.rightFootBody);
+    ext.file = trial.c3d;
+    ext.data = io::c3dGrfTable(c3d, plates, io::parseAxisRotation(trial.c3dRotation));
+    io::resolveExternalForceColumns(ext);
+    for (const auto& p : feet)
+      warnings.push_back(fmt::format("{}: force plate {} {}{}", trial.c3d, p.plate,
+                                     p.side.empty() ? std::string("not applied") : "applied to the " + p.side + " foot (" +
+                                                                                      (p.side == "left" ? trial.leftFootBody : trial.rightFootBody) + ")",
+                                     p.note.empty() ? fmt::format(", COP {:.3f} m from its markers (median)", p.medianDistance) : " — " + p.note));
+    return std::make_unique<mechanics::ExternalLoadSet>(model, ext);
+  }
   if (trial.externalLoads.empty()) return nullptr;
   const io::ExternalLoads ext = io::readExternalLoads(trial.externalLoads, trial.grf.empty() ? std::nullopt : std::optional<std::string>(trial.grf));
   for (const auto& w : ext.warnings) warnings.push_back(w);
@@ -295,10 +361,11 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   if (comak && variant.calibrated) applyCalibratedMuscles(*calibrated, spec);
   const auto model = model::compile(spec, comak ? model::CompileOptions{} : model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) out.warnings.push_back(w);
-  const io::Table q = io::readSto(trial.coordinates);
+  const io::Table q = trialCoordinates(trial, *model, out.warnings);
+  if (trial.coordinates.empty()) out.tables.emplace_back("inverse_kinematics.mot", q);
   const std::unique_ptr<mechanics::ExternalLoadSet> loads = trialLoads(trial, *model, out.warnings);
   std::optional<io::Table> excitations;
-  if (!trial.emg.empty()) excitations = trialExcitations(subject, trial, *model);
+  if (trialHasEmg(subject, trial)) excitations = trialExcitations(subject, trial, *model);
   const auto [start, end] = trialWindow(subject, trial, q);
 
   io::Table excitationEstimate, contact;

@@ -55,9 +55,19 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
 /// runs take the calibrated subject whole). Throws InputError naming the model for a muscle it lacks.
 void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, model::ModelSpec& spec);
 
-/// The trial's external loads (null without an ExternalLoads file); their warnings appended.
+/// The trial's coordinates: its coordinates file, or (a c3d trial) IK of the .c3d's markers on
+/// `model` over every marker frame (rotational coordinates in degrees, t = 0 at the first frame;
+/// unconverged frames counted in the warnings).
+io::Table trialCoordinates(const TrialSpec& trial, const model::Model& model, std::vector<std::string>& warnings);
+
+/// The trial's external loads (null without an ExternalLoads file or force plates); their warnings
+/// appended. A c3d trial's: its plates (io::calcForcePlateLoads, unloaded samples zero) applied to the
+/// feet they load (io::assignPlatesToFeet, |F| > 10 N; plateFeet overrides), each assignment in the warnings.
 std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
                                                        std::vector<std::string>& warnings);
+
+/// The .c3d whose analog channels are the trial's EMG ("" when none), and the c3d frame at t = 0.
+std::pair<std::string, int> trialEmgC3d(const TrialSpec& trial);
 
 /// Runs `variant` on `trial` of `subject`. A calibrated variant takes the subject's calibrated
 /// muscles (`calibrated`, study/subject_calibration.h; InputError when null). COMAK's tables
