@@ -26,6 +26,17 @@ namespace myoknee::study {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// The subject's trial named in its calibration_trials. Throws InputError when it has none of that name.
+const TrialSpec& calibrationTrial(const SubjectSpec& subject, const std::string& name) {
+  for (const auto& t : subject.trials)
+    if (t.name == name) return t;
+  throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
+}
+
+}  // namespace
+
 calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& subject, const VariantSpec& variant,
                                                             std::vector<std::string>& warnings,
                                                             const std::map<std::string, io::Table>* kinematics) {
@@ -58,10 +69,7 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
   std::vector<calibrate::ModelCalibrationTrial> trials;
   const Eigen::Index nmModel = static_cast<Eigen::Index>(model->muscles().size());
   for (const auto& name : subject.calibrationTrials) {
-    const TrialSpec* spec = nullptr;
-    for (const auto& t : subject.trials)
-      if (t.name == name) spec = &t;
-    if (!spec) throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
+    const TrialSpec* spec = &calibrationTrial(subject, name);
     if (spec->emg.empty() && (spec->c3d.empty() || subject.emgMap.empty()))
       throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
     const io::Table q = kinematics && kinematics->count(name) ? kinematics->at(name) : trialCoordinates(*spec, *model, warnings);
@@ -171,10 +179,7 @@ void runComakOnCalibrationTrials(const SubjectSpec& subject, const VariantSpec& 
                                  std::map<std::string, io::Table>& kinematics, std::map<std::string, io::Table>& forces,
                                  KneeCalibrationIteration& it, std::vector<std::string>& warnings) {
   for (const auto& name : subject.calibrationTrials) {
-    const TrialSpec* spec = nullptr;
-    for (const auto& t : subject.trials)
-      if (t.name == name) spec = &t;
-    if (!spec) throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
+    const TrialSpec* spec = &calibrationTrial(subject, name);
     TrialRunResult r = runTrialVariant(subject, *spec, variant, mtus);
     for (auto& [file, table] : r.tables) {
       if (file == "solution_kinematics.sto") kinematics[name] = table;
