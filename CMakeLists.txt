@@ -52,10 +52,21 @@ find_package(TBB REQUIRED CONFIG)
 # zlib (zlib1g-dev): the compressed .vtp pressure maps (io/contact_vtp.cpp; the tests inflate them).
 find_package(ZLIB REQUIRED)
 
-# The library: one concept per file under src/myoknee/<area>/.
+# The library: one concept per file under src/myoknee/<area>/. Shared by default, so other C++
+# projects link the installed libmyoknee.so (find_package(myoknee), below); -DBUILD_SHARED_LIBS=OFF
+# gives a static one.
+option(BUILD_SHARED_LIBS "Build libmyoknee as a shared library" ON)
+include(GNUInstallDirs)
 file(GLOB_RECURSE MYOKNEE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee/*.cpp)
 add_library(myoknee ${MYOKNEE_SOURCES})
-target_include_directories(myoknee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_library(myoknee::myoknee ALIAS myoknee)
+set_target_properties(myoknee PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+# The version every output file names (src/myoknee/version.h); set on one file, so a new version
+# rebuilds that file only.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee/version.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "MYOKNEE_VERSION_STRING=\"${PROJECT_VERSION}\"")
+target_include_directories(myoknee PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(myoknee PUBLIC SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen
                       PRIVATE pugixml::pugixml fmt::fmt spdlog::spdlog PkgConfig::IPOPT embree TBB::tbb ZLIB::ZLIB)
 target_compile_options(myoknee PRIVATE -Wall -Wextra -Wno-unused-parameter)
@@ -68,7 +79,28 @@ add_executable(myoknee_cli ${MYOKNEE_APP_SOURCES})
 set_target_properties(myoknee_cli PROPERTIES OUTPUT_NAME myoknee)
 target_link_libraries(myoknee_cli PRIVATE myoknee fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json)
 target_include_directories(myoknee_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/myoknee)
-target_compile_definitions(myoknee_cli PRIVATE MYOKNEE_VERSION="${PROJECT_VERSION}")
+# The installed tool finds the installed library next to it (lib/ beside bin/).
+set_target_properties(myoknee_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# `cmake --install build --prefix P`: the tool, the library, its headers and a CMake package, so a
+# consumer writes find_package(myoknee) and links myoknee::myoknee (examples/consumer; CI builds it).
+# The private dependencies (pugixml, fmt, spdlog, IPOPT, Embree, TBB, zlib) stay inside the shared
+# library; its public headers need Simbody and Eigen only, which the package config finds.
+include(CMakePackageConfigHelpers)
+install(TARGETS myoknee myoknee_cli EXPORT myokneeTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Three headers are the library's own plumbing (the .osim reader's pugixml and fmt helpers) and are
+# not installed; every other header compiles on its own with Simbody and Eigen (examples/consumer
+# includes them all).
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
+        PATTERN "osim_xml.h" EXCLUDE PATTERN "osim_reader.h" EXCLUDE PATTERN "frame_resolver.h" EXCLUDE)
+install(EXPORT myokneeTargets NAMESPACE myoknee:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/myoknee)
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/myokneeConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/myokneeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/myoknee)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/myokneeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/myokneeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/myokneeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/myoknee)
 
 if(MYOKNEE_BUILD_TESTS)
   enable_testing()
@@ -80,7 +112,8 @@ if(MYOKNEE_BUILD_TESTS)
     MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     MYOKNEE_FIGURES_DIR="${CMAKE_CURRENT_BINARY_DIR}/figures"
     MYOKNEE_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-tmp"
-    MYOKNEE_CLI="$<TARGET_FILE:myoknee_cli>")
+    MYOKNEE_CLI="$<TARGET_FILE:myoknee_cli>"
+    MYOKNEE_PROJECT_VERSION="${PROJECT_VERSION}")
   add_dependencies(myoknee_tests myoknee_cli)
   include(GoogleTest)
   # The figures the tests record (tests/figures.h) are checked against docs/validation.md after
@@ -101,6 +134,12 @@ if(MYOKNEE_BUILD_TESTS)
                    $<TARGET_FILE:myoknee_cli> ${CMAKE_CURRENT_BINARY_DIR}/test-tmp/statsmodels ${CMAKE_CURRENT_BINARY_DIR}/figures)
   set_tests_properties(StatsmodelsAgreement PROPERTIES SKIP_RETURN_CODE 77
                        FIXTURES_REQUIRED validation_figures_reset FIXTURES_SETUP validation_figures)
+  # cmake --install into a temporary prefix, then examples/consumer built with find_package(myoknee)
+  # and run, and the installed tool's --version (about 30 s: the consumer includes every header).
+  add_test(NAME InstalledPackage.ExampleConsumerBuildsAndRuns
+           COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures/check_install.sh ${CMAKE_CURRENT_BINARY_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} ${PROJECT_VERSION})
+  set_tests_properties(InstalledPackage.ExampleConsumerBuildsAndRuns PROPERTIES TIMEOUT 600)
   # Under CI a reference test whose data is missing fails instead of skipping (tests/shared_data.h).
   add_test(NAME CiFailsWhenSharedDataIsMissing
            COMMAND myoknee_tests --gtest_filter=InverseDynamicsTrial.JamWalkingReproducesOpenSim)

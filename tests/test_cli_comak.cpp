@@ -64,7 +64,7 @@ TEST(CliComak, DmBouncyWithComakSettingsWritesComakFilesAndTheJointMechanics) {
   ASSERT_EQ(poses.rows(), 6);
   EXPECT_EQ(poses.labels.front(), "tibia_proximal_r_in_femur_distal_r.tx");
   const std::string pvd = readText(out / "walking_contact.pvd");
-  EXPECT_EQ(std::count(pvd.begin(), pvd.end(), '\n') - 5, 4 * 6) << pvd.substr(0, 400);
+  EXPECT_EQ(pvdDataSetCount(pvd), 4u * 6u) << pvd.substr(0, 400);
   auto points = [&](const std::string& mesh, int frame) {
     return decodeVtp(readText(out / "vtp" / ("walking_contact_" + mesh + "_" + std::to_string(frame) + ".vtp"))).arrays.at("Points");
   };

@@ -67,7 +67,7 @@ TEST(CliContact, P1Lenhart2015AtBouncyIKWritesForcesLigamentsAndMaps) {
   const model::Frame tibia = frames.require("tibia_proximal_r", "test"), femur = frames.require("femur_distal_r", "test");
   // The series: one map per contact mesh (casting and target) and frame, one part per mesh.
   const std::string pvd = readText(out / "p1_contact.pvd");
-  EXPECT_EQ(std::count(pvd.begin(), pvd.end(), '\n') - 5, 4 * n) << pvd.substr(0, 400);
+  EXPECT_EQ(test::pvdDataSetCount(pvd), static_cast<std::size_t>(4 * n)) << pvd.substr(0, 400);
   double worstPoint = 0, worstPose = 0, worstPressure = 0;
   // The same maps raw (--vtp-uncompressed): the same arrays, and the size without compression.
   const fs::path outRaw = dir / "out-raw";

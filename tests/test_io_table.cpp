@@ -182,7 +182,7 @@ TEST(WriteSto, NaNRoundTripsWithAllowNaN) {
   t.data << 1.5, std::numeric_limits<double>::quiet_NaN();
   const auto path = (tempDir("sto-nan") / "gap.sto").string();
   writeSto(t, path);
-  expectInputError([&] { readSto(path); }, {path, "line 9", "NaN", "allowNaN"});
+  expectInputError([&] { readSto(path); }, {path, "line 10", "NaN", "allowNaN"});
   const Table back = readSto(path, true);
   EXPECT_EQ(back.data(0, 0), 1.5);
   EXPECT_TRUE(std::isnan(back.data(1, 0)));

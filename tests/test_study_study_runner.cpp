@@ -9,6 +9,7 @@
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/study_runner.h"
 #include "myoknee/study/trial_run.h"
+#include "myoknee/version.h"
 
 #include <gtest/gtest.h>
 
@@ -179,8 +180,8 @@ TEST(CliStudy, FailedRunIsReportedAndResumeAfterSigkillGivesTheSameTables) {
   EXPECT_NE(a.output.find("[6/6]"), std::string::npos) << a.output;
   EXPECT_NE(a.output.find("left"), std::string::npos) << a.output;
   const std::string runs = test::readText(dir / "a" / "runs.csv");
-  EXPECT_NE(runs.find("ps,ss9,so_1dof,failed,0,0,\""), std::string::npos) << runs;
-  EXPECT_NE(runs.find("ps,ss9,emg_assisted_1dof,failed,0,0,\""), std::string::npos) << runs;
+  EXPECT_NE(runs.find(std::string("ps,ss9,so_1dof,failed,0,0,") + version() + ",\""), std::string::npos) << runs;
+  EXPECT_NE(runs.find(std::string("ps,ss9,emg_assisted_1dof,failed,0,0,") + version() + ",\""), std::string::npos) << runs;
   EXPECT_NE(runs.find("ps,ss1,so_1dof,ok,"), std::string::npos) << runs;
   EXPECT_NE(runs.find("ps,ss8,emg_assisted_1dof,"), std::string::npos) << runs;
   const std::string scoresA = test::readText(dir / "a" / "scores.csv");

@@ -34,6 +34,13 @@ inline std::string xmlAttribute(const std::string& element, const std::string& n
   return m[1];
 }
 
+/// The number of <DataSet> entries of a .pvd collection.
+inline std::size_t pvdDataSetCount(const std::string& pvd) {
+  std::size_t n = 0;
+  for (auto p = pvd.find("<DataSet "); p != std::string::npos; p = pvd.find("<DataSet ", p + 1)) ++n;
+  return n;
+}
+
 /// Throws std::runtime_error when the file is not what writeContactVtp writes.
 inline VtpArrays decodeVtp(const std::string& bytes) {
   VtpArrays out;

@@ -2,6 +2,8 @@
 // would, printed for people and optionally written as JSON.
 #include "commands.h"
 
+#include "myoknee/version.h"
+
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/osim.h"
@@ -155,6 +157,7 @@ void printReport(const Report& r, std::ostream& out) {
 Json toJson(const Report& r) {
   const model::ModelSummary& s = r.summary;
   Json j;
+  j["myokneeVersion"] = myoknee::version();
   j["model"] = {{"name", s.name},
                 {"file", s.file},
                 {"openSimVersion", s.openSimVersion > 0 ? Json(s.openSimVersion) : Json(nullptr)},

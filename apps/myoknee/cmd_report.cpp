@@ -5,6 +5,7 @@
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/report/html_report.h"
 #include "myoknee/report/study_folder.h"
+#include "myoknee/version.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -25,7 +26,7 @@ int runReport(const ReportArgs& a) {
   const report::StudyFiles files = report::findStudyFiles(a.folder);
   report::ReportSettings s;
   s.title = a.title;
-  s.versions = {{"myoknee", MYOKNEE_VERSION}};
+  s.versions = {{"myoknee", myoknee::version()}};
   const report::Report r = report::buildReport(files, s);
   for (const auto& n : r.notes) spdlog::warn("{}", n);
   io::AtomicFile file(a.out);

@@ -8,6 +8,7 @@
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/model/model.h"
+#include "myoknee/version.h"
 
 #include <fmt/format.h>
 #include <spdlog/sinks/base_sink.h>
@@ -155,7 +156,7 @@ io::Table readMuscleExcitations(const std::string& emgFile, const std::string& m
 int main(int argc, char** argv) {
   using namespace myoknee::cli;
   CLI::App app{"myoknee: EMG-assisted 12-DoF knee musculoskeletal simulation (OpenSim files in and out)"};
-  app.set_version_flag("--version", std::string(MYOKNEE_VERSION));
+  app.set_version_flag("--version", myoknee::writtenBy());
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log details of each stage");

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "myoknee/error.h"
+#include "myoknee/version.h"
 
 #include <fmt/format.h>
 
@@ -226,7 +227,7 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
 }
 
 std::string calibrationReport(const std::string& title, const CalibrationProblem& problem, const CalibrationResult& r) {
-  std::string text = fmt::format("# {}\nobjective {:.6f} -> {:.6f}; {} evaluations, {} stages, {}; {:.2f} s\n", title,
+  std::string text = fmt::format("# {}\n# written by {}\nobjective {:.6f} -> {:.6f}; {} evaluations, {} stages, {}; {:.2f} s\n", title, writtenBy(),
                                  r.before.objective, r.after.objective, r.sa.evaluations, r.sa.stages,
                                  r.sa.converged ? "converged" : "evaluation budget spent", r.seconds);
   text += "# objective over evaluations (after each stage)\n";

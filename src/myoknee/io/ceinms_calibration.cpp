@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "myoknee/error.h"
-#include "myoknee/io/atomic_file.h"
+#include "myoknee/io/osim_xml.h"
 #include "myoknee/io/text_scan.h"
 
 namespace myoknee::io {
@@ -207,10 +207,7 @@ void writeCalibratedCeinmsSubject(const std::string& inputSubjectFile, const std
   pugi::xml_node info = root.append_child("calibrationInfo").append_child("calibrated");
   info.append_child("startSubjectFile").text().set(inputSubjectFile.c_str());
   info.append_child("calibrationSequence").text().set(calibrationFile.c_str());
-  AtomicFile out(outputPath);
-  d.doc.save(out.stream(), "  ");
-  if (!out.stream()) throw InputError(inputMessage(outputPath, "", "cannot write the file"));
-  out.commit();
+  detail::saveXml(d.doc, d.doc.document_element(), outputPath, "  ");
 }
 
 void writeCeinmsSubject(const CeinmsSubject& subject, const std::string& calibrationInfo, const std::string& outputPath) {
@@ -266,10 +263,7 @@ void writeCeinmsSubject(const CeinmsSubject& subject, const std::string& calibra
   }
   if (!calibrationInfo.empty())
     root.append_child("calibrationInfo").append_child("calibrated").append_child("calibrationSequence").text().set(calibrationInfo.c_str());
-  AtomicFile out(outputPath);
-  doc.save(out.stream(), "  ");
-  if (!out.stream()) throw InputError(inputMessage(outputPath, "", "cannot write the file"));
-  out.commit();
+  detail::saveXml(doc, root, outputPath, "  ");
 }
 
 }  // namespace myoknee::io

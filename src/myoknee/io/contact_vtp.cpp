@@ -1,6 +1,7 @@
 #include "myoknee/io/contact_vtp.h"
 
 #include "myoknee/error.h"
+#include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 
 #include <fmt/format.h>
@@ -114,7 +115,7 @@ void ContactVtpWriter::write(const std::string& path, const std::vector<Eigen::V
   Appended appended;
   AtomicFile file(path);
   std::ostream& out = file.stream();
-  out << "<?xml version=\"1.0\"?>\n"
+  out << "<?xml version=\"1.0\"?>\n" << xmlWrittenByComment() << "\n"
          "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\""
       << (compression_ == VtpCompression::ZLib ? " compressor=\"vtkZLibDataCompressor\"" : "") << ">\n  <PolyData>\n";
   out << fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
@@ -141,7 +142,7 @@ void ContactVtpWriter::write(const std::string& path, const std::vector<Eigen::V
 void writePvd(const std::string& path, const std::vector<PvdEntry>& series) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
-  out << "<?xml version=\"1.0\"?>\n"
+  out << "<?xml version=\"1.0\"?>\n" << xmlWrittenByComment() << "\n"
          "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
          "  <Collection>\n";
   for (const auto& e : series)

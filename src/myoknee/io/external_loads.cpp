@@ -2,7 +2,7 @@
 #include "myoknee/io/external_loads.h"
 
 #include "myoknee/error.h"
-#include "myoknee/io/atomic_file.h"
+#include "myoknee/io/osim_xml.h"
 #include "myoknee/io/text_scan.h"
 
 #include <pugixml.hpp>
@@ -216,9 +216,7 @@ void writeExternalLoads(const ExternalLoads& loads, const std::string& path, con
   if (!loads.kinematicsFile.empty()) text(el, "external_loads_model_kinematics_file", loads.kinematicsFile);
   if (loads.lowpassCutoffForLoadKinematics >= 0)
     text(el, "lowpass_cutoff_frequency_for_load_kinematics", std::to_string(loads.lowpassCutoffForLoadKinematics));
-  AtomicFile out(path);
-  doc.save(out.stream(), "\t");
-  out.commit();
+  detail::saveXml(doc, root, path, "\t");
 }
 
 }  // namespace myoknee::io

@@ -1,6 +1,7 @@
 #include "myoknee/io/function_set.h"
 
 #include "myoknee/error.h"
+#include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/osim_xml.h"
 
@@ -74,7 +75,7 @@ void writeFunctionSet(const std::string& path, const std::string& setName, const
     }
   }
   AtomicFile out(path);
-  out.stream() << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n<OpenSimDocument Version=\"40000\">\n"
+  out.stream() << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n" << xmlWrittenByComment() << "\n<OpenSimDocument Version=\"40000\">\n"
                << fmt::format("\t<FunctionSet name=\"{}\">\n\t\t<objects>\n", setName) << body
                << "\t\t</objects>\n\t\t<groups />\n\t</FunctionSet>\n</OpenSimDocument>\n";
   out.commit();

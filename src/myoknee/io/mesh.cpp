@@ -2,6 +2,7 @@
 #include "myoknee/io/mesh.h"
 
 #include "myoknee/error.h"
+#include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/text_scan.h"
 
@@ -357,7 +358,7 @@ void writeStl(const model::TriangleMesh& mesh, const std::string& path) {
   // One buffer: header, count, then normal + three vertices + attribute per triangle.
   const std::size_t n = mesh.triangles.size();
   std::string bytes(84 + 50 * n, '\0');
-  const std::string header = "binary STL written by myoknee";
+  const std::string header = "binary STL written by " + writtenBy();  // < 80 bytes
   std::memcpy(bytes.data(), header.data(), header.size());
   const std::uint32_t count = static_cast<std::uint32_t>(n);
   std::memcpy(bytes.data() + 80, &count, 4);

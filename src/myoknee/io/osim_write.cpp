@@ -22,19 +22,6 @@ pugi::xml_node loadOsimDocument(const std::string& inputOsim, pugi::xml_document
   return root;
 }
 
-/// Writes `doc` with `note` as a comment before its root, atomically.
-void saveOsimDocument(pugi::xml_document& doc, pugi::xml_node root, const std::string& note, const std::string& outputPath) {
-  if (!note.empty()) {
-    std::string text = " " + note + " ";
-    for (std::size_t p; (p = text.find("--")) != std::string::npos;) text.replace(p, 2, "- -");  // not allowed in a comment
-    doc.insert_child_before(pugi::node_comment, root).set_value(text.c_str());
-  }
-  AtomicFile out(outputPath);
-  doc.save(out.stream(), "\t", pugi::format_default);
-  if (!out.stream()) throw InputError(inputMessage(outputPath, "", "cannot write the file"));
-  out.commit();
-}
-
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -112,7 +99,7 @@ void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<O
                                                      {"tendon_slack_length", m.tendonSlackLength}};
     for (const auto& [element, v] : values) setChild(inputOsim, node, element, number(v), "muscle " + m.name);
   }
-  saveOsimDocument(doc, root, note, outputPath);
+  detail::saveXml(doc, root, outputPath, "\t", note);
 }
 
 void writeScaledOsim(const std::string& inputOsim, const model::ModelSpec& scaled, const std::string& note,
@@ -229,7 +216,7 @@ void writeScaledOsim(const std::string& inputOsim, const model::ModelSpec& scale
     writePath(n, l.path, what);
     setChild(inputOsim, n, "slack_length", number(l.slackLength), what);
   }
-  saveOsimDocument(doc, root, note, outputPath);
+  detail::saveXml(doc, root, outputPath, "\t", note);
 }
 
 void writeOsimMarkerSet(const std::string& osimPath, const std::string& outputPath) {
@@ -244,7 +231,7 @@ void writeOsimMarkerSet(const std::string& osimPath, const std::string& outputPa
   pugi::xml_node outRoot = out.append_child("OpenSimDocument");
   outRoot.append_attribute("Version") = root.attribute("Version").value();
   outRoot.append_copy(set);
-  saveOsimDocument(out, outRoot, "", outputPath);
+  detail::saveXml(out, outRoot, outputPath, "\t");
 }
 
 }  // namespace myoknee::io

@@ -2,6 +2,8 @@
 #include "myoknee/io/osim_xml.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/atomic_file.h"
+#include "myoknee/version.h"
 
 #include <algorithm>
 #include <cctype>
@@ -20,6 +22,25 @@ int XmlFile::lineOf(std::ptrdiff_t offset) const {
   if (offset < 0 || lineStarts.empty()) return 0;
   auto it = std::upper_bound(lineStarts.begin(), lineStarts.end(), static_cast<std::size_t>(offset));
   return static_cast<int>(it - lineStarts.begin());
+}
+
+void saveXml(pugi::xml_document& doc, pugi::xml_node root, const std::string& path, const char* indent, const std::string& note) {
+  // A document read from an earlier output keeps one writer's comment: this one.
+  for (pugi::xml_node c = doc.first_child(); c;) {
+    const pugi::xml_node next = c.next_sibling();
+    if (c.type() == pugi::node_comment && std::string(c.value()).rfind(" written by myoknee", 0) == 0) doc.remove_child(c);
+    c = next;
+  }
+  doc.insert_child_before(pugi::node_comment, root).set_value((" written by " + writtenBy() + " ").c_str());
+  if (!note.empty()) {
+    std::string text = " " + note + " ";
+    for (std::size_t p; (p = text.find("--")) != std::string::npos;) text.replace(p, 2, "- -");  // not allowed in a comment
+    doc.insert_child_before(pugi::node_comment, root).set_value(text.c_str());
+  }
+  AtomicFile out(path);
+  doc.save(out.stream(), indent, pugi::format_default);
+  if (!out.stream()) throw InputError(inputMessage(path, "", "cannot write the file"));
+  out.commit();
 }
 
 void loadXml(const std::string& path, XmlFile& out) {

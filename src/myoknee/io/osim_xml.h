@@ -33,6 +33,11 @@ struct XmlFile {
 /// unreadable, or is not well-formed XML (with the line of the parse error).
 void loadXml(const std::string& path, XmlFile& out);
 
+/// Writes `doc` to `path` atomically (io/atomic_file.h): the writer's comment (version.h) and `note`,
+/// when given, as comments before the root element `root`; `indent` per level. Throws InputError when
+/// the file cannot be written.
+void saveXml(pugi::xml_document& doc, pugi::xml_node root, const std::string& path, const char* indent, const std::string& note = "");
+
 /// XPath-like location of an element, with [@name='...'] on named elements, e.g.
 /// /OpenSimDocument/Model/JointSet/objects/CustomJoint[@name='knee_r'].
 std::string xmlPath(pugi::xml_node node);

@@ -2,6 +2,7 @@
 #include "myoknee/io/scale_settings.h"
 
 #include "myoknee/error.h"
+#include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/osim_xml.h"
 
@@ -181,7 +182,7 @@ std::vector<ManualScale> readScaleSet(const std::string& path) {
 void writeScaleSet(const std::vector<std::string>& bodies, const std::vector<model::Vec3>& factors, const std::string& path) {
   AtomicFile out(path);
   std::ostream& o = out.stream();
-  o << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n<OpenSimDocument Version=\"40000\">\n\t<ScaleSet name=\"ScaleSet\">\n\t\t<objects>\n";
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n" << xmlWrittenByComment() << "\n<OpenSimDocument Version=\"40000\">\n\t<ScaleSet name=\"ScaleSet\">\n\t\t<objects>\n";
   const auto scale = [&](const std::string& body, const model::Vec3& s) {
     o << fmt::format("\t\t\t<Scale>\n\t\t\t\t<scales> {:.17g} {:.17g} {:.17g}</scales>\n\t\t\t\t<segment>{}</segment>\n"
                      "\t\t\t\t<apply>true</apply>\n\t\t\t</Scale>\n",

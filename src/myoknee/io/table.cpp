@@ -3,6 +3,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/text_scan.h"
+#include "myoknee/version.h"
 
 #include <charconv>
 #include <cmath>
@@ -26,8 +27,10 @@ using text::lineRef;
 using text::inQuotes;
 
 // Header keys that readSto interprets and writeSto writes itself; they are not kept in Table::header.
+// myokneeVersion names the writer of the file (src/myoknee/version.h): a file written again names
+// the program that wrote it this time.
 bool isReservedKey(std::string_view key) {
-  return key == "nRows" || key == "nColumns" || key == "inDegrees" || key == "version";
+  return key == "nRows" || key == "nColumns" || key == "inDegrees" || key == "version" || key == "myokneeVersion";
 }
 
 // What the header told us beyond what goes into the Table.
@@ -248,7 +251,7 @@ void writeSto(const Table& table, const std::string& path) {
   std::string out;
   const std::string name = table.name.empty() ? std::filesystem::path(path).stem().string() : table.name;
   out += name + "\nversion=1\nnRows=" + std::to_string(table.time.size()) +
-         "\nnColumns=" + std::to_string(table.labels.size() + 1) + "\ninDegrees=" + (table.inDegrees ? "yes" : "no") + "\n";
+         "\nnColumns=" + std::to_string(table.labels.size() + 1) + "\ninDegrees=" + (table.inDegrees ? "yes" : "no") + "\nmyokneeVersion=" + version() + "\n";
   for (const auto& [key, value] : table.header)
     if (!isReservedKey(key)) out += key + "=" + value + "\n";
   for (const auto& comment : table.comments) out += comment + "\n";

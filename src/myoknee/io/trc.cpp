@@ -1,6 +1,7 @@
 #include "myoknee/io/trc.h"
 
 #include "myoknee/error.h"
+#include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/text_scan.h"
 
@@ -216,7 +217,9 @@ void writeTrc(const MarkerTable& m, const std::string& path, const std::string& 
   const double rate = m.dataRate > 0 ? m.dataRate : (n > 1 ? (n - 1) / (m.time.back() - m.time.front()) : 0.0);
 
   std::string out;
-  out += "PathFileType\t4\t(X/Y/Z)\t" + std::filesystem::path(path).filename().string() + "\n";
+  // OpenSim's TRCFileAdapter keeps line 1 whole as the "header" metadata, so the writer's name
+  // after the file name is read as it is written.
+  out += "PathFileType\t4\t(X/Y/Z)\t" + std::filesystem::path(path).filename().string() + "\t" + writtenBy() + "\n";
   out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
   out += fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", rate, rate, n, nm, units, rate, m.origDataStartFrame, n);
   out += "Frame#\tTime";

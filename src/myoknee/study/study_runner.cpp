@@ -151,7 +151,7 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
 void writeStudyTables(const StudySpec& spec, const std::string& out) {
   const auto tasks = studyTasks(spec, out);
   std::vector<io::ScoreRow> rows;
-  std::string runs = "subject,trial,variant,status,frames,unconverged,message\n";
+  std::string runs = "subject,trial,variant,status,frames,unconverged,myoknee_version,message\n";
   for (const auto& t : tasks) {
     if (!fs::exists(fs::path(t.folder) / "run.txt"))
       throw InputError(inputMessage(t.folder, "", "a committed result folder (run the study, or --resume it)"));
@@ -160,8 +160,8 @@ void writeStudyTables(const StudySpec& spec, const std::string& out) {
     std::string msg = r.message;
     for (auto& c : msg)
       if (c == '"') c = '\'';
-    runs += fmt::format("{},{},{},{},{},{},\"{}\"\n", spec.subjects[t.subject].name, spec.subjects[t.subject].trials[t.trial].name,
-                        t.variant, r.status, r.frames, r.unconverged, msg);
+    runs += fmt::format("{},{},{},{},{},{},{},\"{}\"\n", spec.subjects[t.subject].name, spec.subjects[t.subject].trials[t.trial].name,
+                        t.variant, r.status, r.frames, r.unconverged, r.version, msg);
   }
   {
     io::AtomicFile f((fs::path(out) / "runs.csv").string());

@@ -1,6 +1,7 @@
 #include "myoknee/study/trial_run.h"
 
 #include "myoknee/error.h"
+#include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/c3d.h"
 #include "myoknee/io/c3d_export.h"
@@ -549,7 +550,7 @@ void writeTrialResult(const TrialRunResult& result, const std::string& folder) {
       f.commit();
     }
     io::AtomicFile f((tmp / "run.txt").string());
-    f.stream() << "status=" << result.status << "\nframes=" << result.frames << "\nunconverged=" << result.unconverged
+    f.stream() << "myoknee_version=" << version() << "\nstatus=" << result.status << "\nframes=" << result.frames << "\nunconverged=" << result.unconverged
                << "\nmessage=" << result.message << "\n";
     f.commit();
   });
@@ -568,6 +569,7 @@ TrialRunResult readTrialResult(const std::string& folder) {
     else if (k == "frames") r.frames = std::stoi(v);
     else if (k == "unconverged") r.unconverged = std::stoi(v);
     else if (k == "message") r.message = v;
+    else if (k == "myoknee_version") r.version = v;
   }
   r.scores = io::readScoreTable((p / "scores.csv").string()).rows;
   return r;

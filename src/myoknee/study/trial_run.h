@@ -38,6 +38,10 @@ struct TrialRunResult {
   std::vector<io::ScoreRow> scores;
   std::vector<std::pair<std::string, io::Table>> tables;  ///< file name in the result folder → table
   std::vector<std::string> warnings;
+  /// The myoknee version that wrote the result folder (run.txt's myoknee_version; readTrialResult
+  /// fills it, "" for a folder written before versions were recorded): runs.csv names it per run, so
+  /// a study resumed with a newer build says which runs came from which.
+  std::string version;
 };
 
 /// The trial's per-muscle EMG excitations (time + one column per mapped muscle of `model`): raw
