@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <regex>
@@ -348,6 +349,80 @@ TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
   EXPECT_GT(scores["knee_angle_r_moment"][0], 0.92);
   EXPECT_GT(scores["ankle_angle_r_moment"][0], 0.99);
   EXPECT_LT(reserve["reserve_knee_angle_r"], 40.0);
+  // The knee contact force of both solutions (the knee_r reaction, Winby's split), first / second
+  // peak of stance as printed, in N and BW, and the same figures in the contact files.
+  const double bodyWeight = 26.05 * 9.80665;
+  ASSERT_NE(r.output.find("BW = the model's weight, 255 N"), std::string::npos) << r.output;
+  const std::string number = R"(([-0-9.]+))";
+  auto contactLine = [&](const std::string& name, const std::string& file) {
+    std::string pattern = name + ":\\s+";
+    for (const char* part : {"total", "medial", "lateral"})
+      pattern += std::string(part) + " " + number + " / " + number + " N \\(" + number + " / " + number + " BW\\),? ?";
+    std::smatch c;
+    EXPECT_TRUE(std::regex_search(r.output, c, std::regex(pattern))) << name << "\n" << r.output;
+    std::map<std::string, std::array<double, 4>> peaks;  // N first, second; BW first, second (as printed)
+    const char* parts[] = {"total", "medial", "lateral"};
+    for (int k = 0; k < 3 && c.size() == 13; ++k) {
+      peaks[parts[k]] = {std::stod(c[1 + 4 * k].str()), std::stod(c[2 + 4 * k].str()), std::stod(c[3 + 4 * k].str()),
+                         std::stod(c[4 + 4 * k].str())};
+      EXPECT_NEAR(std::stod(c[3 + 4 * k].str()), peaks[parts[k]][0] / bodyWeight, 0.006) << name << " " << parts[k];
+      EXPECT_NEAR(std::stod(c[4 + 4 * k].str()), peaks[parts[k]][1] / bodyWeight, 0.006) << name << " " << parts[k];
+    }
+    // The file: jcf's columns, and its largest total over stance is the larger printed peak.
+    const auto t = myoknee::io::readSto((out / file).string());
+    for (const char* col : {"knee_r_F_total", "knee_r_F_compressive", "knee_r_F_medial", "knee_r_F_lateral", "knee_r_F_total_BW",
+                            "knee_r_F_compressive_BW", "knee_r_F_medial_BW", "knee_r_F_lateral_BW"})
+      EXPECT_GE(t.column(col), 0) << file << " " << col;
+    EXPECT_EQ(t.rows(), 101);
+    double stanceMax = 0;
+    for (Eigen::Index f = 0; f < t.rows(); ++f)
+      if (t.time[static_cast<size_t>(f)] <= 0.6 + 1e-9) stanceMax = std::max(stanceMax, t.data(f, t.requireColumn("knee_r_F_total")));
+    EXPECT_NEAR(stanceMax, std::max(peaks["total"][0], peaks["total"][1]), 0.5) << file;
+    return peaks;
+  };
+  const auto soContact = contactLine("static optimisation", "demo_so_knee_contact_forces.sto");
+  const auto eaContact = contactLine("EMG-assisted", "demo_emg_assisted_knee_contact_forces.sto");
+  for (const auto& [prefix, peaks] : {std::pair{std::string("so"), &soContact}, std::pair{std::string("emg_assisted"), &eaContact}})
+    for (const auto& [part, p] : *peaks) {
+      MYOKNEE_FIGURE(prefix + "_contact_" + part + "_first_peak", p[0]);
+      MYOKNEE_FIGURE(prefix + "_contact_" + part + "_second_peak", p[1]);
+      MYOKNEE_FIGURE(prefix + "_contact_" + part + "_first_peak_bw", p[2]);
+      MYOKNEE_FIGURE(prefix + "_contact_" + part + "_second_peak_bw", p[3]);
+    }
+  // Near what is achieved (N, ±1.5 %): SO 1556 / 2899 total, 958 / 1098 medial, 642 / 1510 lateral;
+  // EMG-assisted 2934 / 2915, 1971 / 1141, 1057 / 1493.
+  const std::map<std::string, std::array<double, 2>> soExpected{{"total", {1556, 2899}}, {"medial", {958, 1098}}, {"lateral", {642, 1510}}};
+  const std::map<std::string, std::array<double, 2>> eaExpected{{"total", {2934, 2915}}, {"medial", {1971, 1141}}, {"lateral", {1057, 1493}}};
+  for (const auto& [part, e] : soExpected)
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(soContact.at(part)[k], e[k], 0.015 * e[k]) << "SO " << part << " peak " << k + 1;
+  for (const auto& [part, e] : eaExpected)
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(eaContact.at(part)[k], e[k], 0.015 * e[k]) << "EMG-assisted " << part << " peak " << k + 1;
+  // Muscle moments vs inverse dynamics as printed (R² / RMSE): SO as its CSV, EMG-assisted hip and
+  // knee close (R² 0.994 both), its ankle not (the passive gastrocnemius; R² −12.4).
+  auto momentLine = [&](const std::string& name) {
+    std::smatch c;
+    const std::string pattern = name + ":\\s+hip " + number + " / " + number + " N·m, knee " + number + " / " + number + " N·m, ankle " +
+                                number + " / " + number + " N·m";
+    EXPECT_TRUE(std::regex_search(r.output, c, std::regex(pattern))) << name << "\n" << r.output;
+    std::vector<double> v;
+    for (size_t k = 1; k < c.size(); ++k) v.push_back(std::stod(c[k].str()));
+    v.resize(6, std::nan(""));
+    return v;
+  };
+  const auto soMoments = momentLine("static optimisation"), eaMoments = momentLine("EMG-assisted");
+  EXPECT_NEAR(soMoments[0], scores["hip_flexion_r_moment"][0], 6e-4);
+  EXPECT_NEAR(soMoments[3], scores["knee_angle_r_moment"][2], 6e-3);
+  const char* joints[] = {"hip", "knee", "ankle"};
+  for (int k = 0; k < 3; ++k) {
+    MYOKNEE_FIGURE(std::string("emg_assisted_") + joints[k] + "_moment_r2", eaMoments[2 * k]);
+    MYOKNEE_FIGURE(std::string("emg_assisted_") + joints[k] + "_moment_rmse", eaMoments[2 * k + 1]);
+  }
+  EXPECT_GT(eaMoments[0], 0.99);  // hip 0.994 / 5.03 N·m
+  EXPECT_GT(eaMoments[2], 0.99);  // knee 0.994 / 2.95 N·m
+  EXPECT_NEAR(eaMoments[4], -12.4, 0.3);
+  EXPECT_NEAR(eaMoments[5], 12.2, 0.3);
+  // The EMG scores stay in the CSV files, not on the screen.
+  EXPECT_EQ(r.output.find("activation vs synthetic EMG:"), std::string::npos) << r.output;
   const RunResult again = runCli(dir, {"demo", "--out", out.string()});
   EXPECT_EQ(again.exitCode, 2);
   EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;

@@ -10,6 +10,8 @@
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/mechanics/inverse_dynamics_trial.h"
 #include "myoknee/mechanics/inverse_kinematics.h"
+#include "myoknee/mechanics/joint_reaction.h"
+#include "myoknee/mechanics/knee_compartments.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/output_set.h"
@@ -24,6 +26,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 
 namespace myoknee::cli {
 
@@ -42,6 +45,40 @@ double maxColumnDifference(const io::Table& a, const io::Table& b, const std::st
   return (a.data.col(ca) - b.data.col(cb)).cwiseAbs().maxCoeff();
 }
 
+/// The first and second peak of a knee contact column: its largest value in the first and in the
+/// second half of stance [tOn, tOff] (the windows 0–50 % and 50–100 % the study scores contact in).
+struct StancePeaks {
+  double first = 0, second = 0;
+};
+
+StancePeaks stancePeaks(const io::Table& contact, const std::string& label, double tOn, double tOff) {
+  const int c = contact.requireColumn(label);
+  const double mid = 0.5 * (tOn + tOff);
+  StancePeaks p{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (size_t f = 0; f < contact.time.size(); ++f) {
+    const double t = contact.time[f], v = contact.data(static_cast<Eigen::Index>(f), c);
+    if (t >= tOn && t <= mid) p.first = std::max(p.first, v);
+    if (t >= mid && t <= tOff) p.second = std::max(p.second, v);
+  }
+  return p;
+}
+
+/// The knee contact forces of a solution's muscle and actuator forces (`myoknee jcf`'s table: the
+/// knee_r reaction on the tibia, total, compressive, medial, lateral by Winby's split, N and BW).
+io::Table kneeContact(const model::Model& model, const io::Table& coordinates, const mechanics::ExternalLoadSet& loads,
+                      const io::Table& forces, double lowpass, double bodyWeight, const std::string& what) {
+  mechanics::JointReactionTrialSettings js;
+  js.trial.lowpassCutoff = lowpass;
+  js.joints = {"knee_r"};
+  js.missingMusclesAreZero = true;  // EMG-assisted writes its solved muscles only
+  const mechanics::JointReactionTrialResult r = mechanics::runJointReactionTrial(model, coordinates, &loads, forces, js);
+  io::Table t = mechanics::kneeContactTable(model, r, {}, bodyWeight);
+  t.comments = {"Knee contact force on the tibia (tibia frame, compressive positive), N and body weights (_BW): as myoknee jcf.",
+                fmt::format("method=Winby2009 medial_distance=0.02 m lateral_distance=0.02 m body_weight={} N (model mass x |g|)", bodyWeight),
+                "myoknee demo: the knee_r joint reaction with the muscle forces of " + what};
+  return t;
+}
+
 int runDemo(const DemoArgs& a) {
   const fs::path dir(a.out);
   if (fs::exists(dir) && !fs::is_empty(dir) && !a.overwrite)
@@ -52,6 +89,7 @@ int runDemo(const DemoArgs& a) {
                            "demo_ik_marker_errors.sto", "demo_id.sto", "demo_so_activation.sto", "demo_so_force.sto",
                            "demo_so_muscle_moments.sto", "demo_emg_envelopes.sto", "demo_emg_map.csv",
                            "demo_emg_assisted_excitation.sto", "demo_emg_assisted_force.sto", "demo_emg_assisted_moments.sto",
+                           "demo_so_knee_contact_forces.sto", "demo_emg_assisted_knee_contact_forces.sto",
                            "demo_scores_so.csv", "demo_scores_emg_assisted.csv"})
     outputs.add((dir / name).string());
   auto output = [&](const std::string& name) { return outputs.stage((dir / name).string()); };
@@ -128,6 +166,19 @@ int runDemo(const DemoArgs& a) {
   io::writeSto(ea.torque, output("demo_emg_assisted_moments.sto"));
   const int eaUnconverged = ea.unconverged();
 
+  // The knee contact force of each solution: the knee joint reaction with its muscle forces, split
+  // into medial and lateral (Winby), as `myoknee jcf` computes it; peaks in the two halves of stance.
+  const double bodyWeight = model->totalMass() * model->gravity().norm();
+  const io::Table soContact = kneeContact(*model, ik.coordinates, loads, so.force, s.lowpassCutoff, bodyWeight, "static optimisation");
+  const io::Table eaContact = kneeContact(*model, ik.coordinates, loads, ea.force, s.lowpassCutoff, bodyWeight, "EMG-assisted");
+  io::writeSto(soContact, output("demo_so_knee_contact_forces.sto"));
+  io::writeSto(eaContact, output("demo_emg_assisted_knee_contact_forces.sto"));
+  double stanceOn = std::numeric_limits<double>::infinity(), stanceOff = -stanceOn;
+  const int grfY = trial.loads.data.requireColumn("ground_force_vy");
+  for (size_t f = 0; f < trial.loads.data.time.size(); ++f)
+    if (trial.loads.data.data(static_cast<Eigen::Index>(f), grfY) > 0)
+      stanceOn = std::min(stanceOn, trial.loads.data.time[f]), stanceOff = std::max(stanceOff, trial.loads.data.time[f]);
+
   // Scores of each neural solution: activations (SO) or excitations (EMG-assisted) vs EMG, muscle
   // moments vs inverse dynamics.
   study::ScoreSettings scoreSettings;
@@ -171,15 +222,38 @@ int runDemo(const DemoArgs& a) {
              reserve("reserve_hip_flexion_r"), reserve("reserve_knee_angle_r"), reserve("reserve_ankle_angle_r"));
   fmt::print("  EMG-assisted ({} muscles, {} with EMG): {}/{} frames converged\n", ea.muscles.size(),
              std::count(ea.hasEmg.begin(), ea.hasEmg.end(), 1), ea.frames.size() - eaUnconverged, ea.frames.size());
-  for (const auto& sc : scored) {
-    fmt::print("  scores of {} (R² = 1 − SSres/SStot, Pearson R², RMSE; written to demo_scores_{}.csv):\n", sc.name, sc.name);
-    fmt::print("    activation vs synthetic EMG:");
-    for (const auto& c : sc.emg) fmt::print(" {} {:.2f}/{:.2f}/{:.3f}", c.estimate, c.whole.fit.r2, c.whole.fit.pearsonR2, c.whole.fit.rmse);
-    fmt::print("\n    muscle moments vs inverse dynamics:");
-    for (const auto& c : sc.moments)
-      fmt::print(" {} {:.3f}/{:.3f}/{:.2f} N·m", c.estimate, c.whole.fit.r2, c.whole.fit.pearsonR2, c.whole.fit.rmse);
+  fmt::print("  knee contact force in stance ({:.2f}–{:.2f} s), first / second peak, in N and in BW = the model's weight, {:.0f} N:\n",
+             stanceOn, stanceOff, bodyWeight);
+  const std::pair<const char*, const io::Table*> contacts[] = {{"static optimisation", &soContact}, {"EMG-assisted", &eaContact}};
+  for (const auto& [name, table] : contacts) {
+    fmt::print("    {:<20}", std::string(name) + ":");
+    for (const char* part : {"total", "medial", "lateral"}) {
+      const StancePeaks p = stancePeaks(*table, fmt::format("knee_r_F_{}", part), stanceOn, stanceOff);
+      fmt::print(" {} {:.0f} / {:.0f} N ({:.2f} / {:.2f} BW){}", part, p.first, p.second, p.first / bodyWeight, p.second / bodyWeight,
+                 std::string(part) == "lateral" ? "" : ",");
+    }
     fmt::print("\n");
   }
+  fmt::print("    (the knee joint reaction on the tibia with the solution's muscle forces, medial/lateral by moment balance about\n"
+             "     points 20 mm either side of the knee centre, Winby 2009: demo_*_knee_contact_forces.sto. Many BW: the leg is the\n"
+             "     whole subject, its ground reaction peaks at its own weight, and its sine-shaped knee flexes under load in late\n"
+             "     stance, a knee moment up to {:.0f} N·m that the quadriceps carry across the joint)\n",
+             peak("knee_angle_r_moment"));
+  fmt::print("  muscle moments vs inverse dynamics, R² (1 − SSres/SStot) / RMSE — near 1 / small: the muscles, not reserves, carry them:\n");
+  for (const auto& sc : scored) {
+    fmt::print("    {:<20}", (sc.name == "so" ? std::string("static optimisation") : std::string("EMG-assisted")) + ":");
+    for (size_t i = 0; i < sc.moments.size(); ++i) {
+      const auto& c = sc.moments[i];
+      const std::string joint = c.estimate.substr(0, c.estimate.find('_'));
+      fmt::print(" {} {:.3f} / {:.2f} N·m{}", joint, c.whole.fit.r2, c.whole.fit.rmse, i + 1 < sc.moments.size() ? "," : "");
+    }
+    fmt::print("\n");
+  }
+  fmt::print("    (EMG-assisted's ankle: its CEINMS muscles have passive force, and the gastrocnemius, slack at 32° knee flexion, pulls\n"
+             "     with the knee extended and the ankle dorsiflexed at heel strike: more than this trial's ankle moment, peak {:.1f} N·m)\n",
+             peak("ankle_angle_r_moment"));
+  fmt::print("  activations vs the synthetic EMG: in demo_scores_so.csv and demo_scores_emg_assisted.csv, not shown — the EMG is a\n"
+             "    textbook walking pattern, not made from this model's solution, so its R² measures the pattern, not the model\n");
   return unconverged == 0 && soOptimal == static_cast<int>(so.frames.size()) && eaUnconverged == 0 ? 0 : 1;
 }
 
