@@ -235,3 +235,44 @@ TEST(Calibration, ParametersAtBoundsAreReported) {
   EXPECT_EQ(r.atBounds[0], "strengthCoefficient m");
   EXPECT_TRUE(std::isfinite(r.after.objective));
 }
+
+// The proximal term (CalibrationProblem::proximalCentre): the objective is the plain one plus
+// w·Σ((x − c)/range)²; a coordinate the objective does not see (the strength of a muscle with no
+// moment arm) ends at the centre, while the one it sees still reaches its optimum.
+TEST(Calibration, ProximalTermHoldsWhatTheObjectiveDoesNotSee) {
+  CalibrationProblem p = tinyProblem();
+  CalibratedMtu n = p.start[0];
+  n.name = "n";
+  p.start.push_back(n);
+  OpenLoopTrial& t = p.trials[0];
+  t.lmt.conservativeResize(Eigen::NoChange, 2);
+  t.lmt.col(1) = t.lmt.col(0);
+  t.excitation.conservativeResize(Eigen::NoChange, 2);
+  t.excitation.col(1) = t.excitation.col(0);
+  t.momentArm[0].conservativeResize(Eigen::NoChange, 2);
+  t.momentArm[0].col(1).setZero();
+  t.hasExcitation = {1, 1};
+  CalibrationParameter q = p.parameters[0];
+  q.muscles = {1};
+  q.label = "strengthCoefficient n";
+  p.parameters.push_back(q);
+  SimulatedAnnealingSettings s;
+  s.maxNoEval = 4000;
+  const CalibrationResult plain = calibrate::calibrate(p, s);
+  EXPECT_EQ(plain.after.proximalTerm, 0);
+
+  p.proximalCentre = Eigen::Vector2d(1.0, 1.7);
+  p.proximalWeight = 0.1 * plain.after.objective;
+  const CalibrationResult held = calibrate::calibrate(p, s, {}, &plain.sa.x);
+  std::printf("without the term: strength m %.6f, n %.6f (objective %.6f); with it: m %.6f, n %.6f (proximal %.3g)\n", plain.sa.x[0],
+              plain.sa.x[1], plain.after.objective, held.sa.x[0], held.sa.x[1], held.after.proximalTerm);
+  EXPECT_NEAR(held.sa.x[1], 1.7, 1e-3);           // unseen: held at the centre
+  EXPECT_NEAR(held.sa.x[0], plain.sa.x[0], 2e-3);  // seen: its optimum, the term's pull on it negligible
+  const double d0 = (held.sa.x[0] - 1.0) / 2.0, d1 = (held.sa.x[1] - 1.7) / 2.0;
+  EXPECT_NEAR(held.after.proximalTerm, p.proximalWeight * (d0 * d0 + d1 * d1), 1e-12);
+  CalibrationObjective o(p);
+  std::vector<CalibratedMtu> mtus;
+  applyCoordinates(p, held.sa.x, mtus);
+  EXPECT_NEAR(o(held.sa.x), o.evaluate(mtus).objective + held.after.proximalTerm, 1e-12);
+  EXPECT_NEAR(held.after.objective, o(held.sa.x), 1e-12);
+}

@@ -64,7 +64,8 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   EXPECT_EQ(study::studyTasks(s, "out").size(), 18u);
   EXPECT_TRUE(s.variant("emg_assisted_comak_12dof_calibrated").calibrated);
   EXPECT_EQ(s.variant("emg_assisted_comak_12dof_calibrated").muscleForce, "rigid_tendon");
-  EXPECT_EQ(s.subjects[1].calibrationIterations, 3);
+  EXPECT_EQ(s.subjects[1].calibrationIterations, 8);
+  EXPECT_EQ(s.subjects[1].calibrationProximalWeight, 0.1);
   EXPECT_TRUE(s.variant("emg_assisted_1dof_calibrated").calibrated);
   EXPECT_EQ(s.subjects[0].calibrationTrials, (std::vector<std::string>{"ss1", "ss3"}));
 
@@ -89,6 +90,12 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   std::string noFrame = good;
   noFrame.replace(noFrame.find("c3d_frame_at_zero=\"618\""), 23, "");
   bad(noFrame, {"s.xml", "needs c3d_frame_at_zero"});
+  std::string proximal = good;
+  proximal.replace(proximal.find("body_weight="), 12, "calibration_proximal_weight=\"-1\" body_weight=");
+  bad(proximal, {"s.xml", "calibration_proximal_weight", "expected a fraction of the objective ≥ 0"});
+  proximal.replace(proximal.find("\"-1\""), 4, "\"0.5\"");
+  test::writeText(dir / "proximal.xml", proximal);
+  EXPECT_EQ(io::readStudyFile((dir / "proximal.xml").string()).subjects.at(0).calibrationProximalWeight, 0.5);
 
   // A trial whole from its .c3d, and what does not go with one.
   const std::string c3dTrial = "    <Trial name=\"ss1\" c3d=\"ps/c3d/PS_ngait_og_ss1.c3d\" rotate=\"-x,z,y\" plate_feet=\"3=none\" window=\"stance\"/>\n";

@@ -218,15 +218,20 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   for (size_t k = 0; k < c.problem.dofs.size(); ++k)
     std::printf("  %s moment RMSE %.2f -> %.2f N m\n", c.problem.dofs[k].c_str(), c.result.before.rmse[0][static_cast<Eigen::Index>(k)],
                 c.result.after.rmse[0][static_cast<Eigen::Index>(k)]);
-  // What this loop achieves today (docs/validation.md): the moments fit, but it does not meet the
-  // seed's 5 % — parameters that barely change the objective wander across their ranges.
-  ASSERT_EQ(c.iterations.size(), 3u);
-  EXPECT_FALSE(c.converged);
-  EXPECT_NE(c.report.find("NOT converged after 3 iterations"), std::string::npos);
+  // With the proximal term (weight 0.1 of the previous objective) the loop meets the seed's 5 % in
+  // 6 iterations; the changes fall from iteration to iteration (docs/validation.md).
+  ASSERT_EQ(c.iterations.size(), 6u);
+  EXPECT_TRUE(c.converged);
+  EXPECT_NE(c.report.find("converged after 6 iterations"), std::string::npos);
   EXPECT_NEAR(c.iterations[0].objectiveStart, 1057.2, 0.5);
   EXPECT_NEAR(c.iterations[0].objectiveEnd, 125.69, 0.5);
-  EXPECT_NEAR(c.iterations[2].objectiveEnd, 129.96, 0.5);
-  for (const auto& it : c.iterations) EXPECT_LE(it.comakUnconverged, 1) << "iteration " << it.iteration;
+  EXPECT_NEAR(c.iterations[5].objectiveEnd, 129.62, 0.5);
+  EXPECT_LT(c.iterations[5].parameterChange, 0.05);
+  EXPECT_LT(c.iterations[5].forceChange, 0.05);
+  EXPECT_NEAR(c.iterations[1].parameterChange, 0.177, 0.01);
+  EXPECT_NEAR(c.iterations[5].parameterChange, 0.0211, 0.002);
+  EXPECT_NEAR(c.iterations[5].forceChange, 0.0312, 0.003);
+  for (const auto& it : c.iterations) EXPECT_EQ(it.comakUnconverged, 0) << "iteration " << it.iteration;
   EXPECT_NEAR(c.result.after.rmse[0][3], 5.44, 0.05);  // knee_flex_r [N m], from 18.2
   EXPECT_NEAR(c.result.after.rmse[0][4], 9.54, 0.05);  // ankle_flex_r, from 62.9
 
@@ -239,10 +244,10 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   const auto calibrated = study::runTrialVariant(dm, trial, cal, &c.calibrated.mtus);
   const auto uncalibratedSame = study::runTrialVariant(dm, trial, same);
   const auto uncalibrated = study::runTrialVariant(dm, trial, s.variant("emg_assisted_comak_12dof"));
-  EXPECT_LE(calibrated.unconverged, 1);
-  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.115, 0.003);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1389, 5);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 883, 5);
+  EXPECT_EQ(calibrated.unconverged, 0);
+  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.118, 0.003);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1336, 5);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 802, 5);
   for (const auto* r : {&calibrated, &uncalibratedSame, &uncalibrated}) {
     const double med = peakOf(*r, "contact_force_solution.sto", "medial"), lat = peakOf(*r, "contact_force_solution.sto", "lateral");
     std::printf("%s: %d of %d frames unconverged; EMG RMSE %.3f, R² %.3f (mean over mapped muscles); peak medial %.0f N, lateral %.0f N\n",

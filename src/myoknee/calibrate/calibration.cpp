@@ -118,9 +118,20 @@ CalibrationObjective::CalibrationObjective(const CalibrationProblem& problem, bo
   ws_.reserve(longest);
 }
 
+double proximalTerm(const CalibrationProblem& problem, const Eigen::VectorXd& x) {
+  if (problem.proximalCentre.size() == 0) return 0;
+  double sum = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const CalibrationParameter& p = problem.parameters[static_cast<std::size_t>(i)];
+    const double d = (x[i] - problem.proximalCentre[i]) / (p.upper - p.lower);
+    sum += d * d;
+  }
+  return problem.proximalWeight * sum;
+}
+
 double CalibrationObjective::operator()(const Eigen::VectorXd& x) {
   applyCoordinates(problem_, x, mtus_);
-  return compute(mtus_, nullptr);
+  return compute(mtus_, nullptr) + proximalTerm(problem_, x);
 }
 
 CalibrationTerms CalibrationObjective::evaluate(const std::vector<CalibratedMtu>& mtus) {
@@ -205,9 +216,11 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
   const auto n = static_cast<Eigen::Index>(problem.parameters.size());
   Eigen::VectorXd lower(n), upper(n);
   for (Eigen::Index i = 0; i < n; ++i) lower[i] = problem.parameters[static_cast<std::size_t>(i)].lower, upper[i] = problem.parameters[static_cast<std::size_t>(i)].upper;
+  if (problem.proximalCentre.size() != 0 && problem.proximalCentre.size() != n)
+    throw std::invalid_argument("calibrate: a proximal centre of another problem");
   CalibrationObjective objective(problem, true);
   CalibrationResult r;
-  r.before = objective.evaluate(problem.start);
+  r.before = objective.evaluate(problem.start);  // the model's values: no proximal term
   const auto t0 = std::chrono::steady_clock::now();
   if (from && from->size() != n) throw std::invalid_argument("calibrate: starting coordinates of another problem");
   const Eigen::VectorXd x0 = from ? from->cwiseMax(lower).cwiseMin(upper) : startCoordinates(problem);
@@ -219,6 +232,8 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   applyCoordinates(problem, r.sa.x, r.calibrated);
   r.after = objective.evaluate(r.calibrated);
+  r.after.proximalTerm = proximalTerm(problem, r.sa.x);
+  r.after.objective += r.after.proximalTerm;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double tol = 1e-3 * (upper[i] - lower[i]);  // within 0.1 % of the range
     if (r.sa.x[i] <= lower[i] + tol || r.sa.x[i] >= upper[i] - tol) r.atBounds.push_back(problem.parameters[static_cast<std::size_t>(i)].label);
@@ -230,6 +245,9 @@ std::string calibrationReport(const std::string& title, const CalibrationProblem
   std::string text = fmt::format("# {}\n# written by {}\nobjective {:.6f} -> {:.6f}; {} evaluations, {} stages, {}; {:.2f} s\n", title, writtenBy(),
                                  r.before.objective, r.after.objective, r.sa.evaluations, r.sa.stages,
                                  r.sa.converged ? "converged" : "evaluation budget spent", r.seconds);
+  if (problem.proximalCentre.size() != 0)
+    text += fmt::format("# proximal term (weight {:.6g} per squared range, centred on the previous optimum; in the objective "
+                        "after, not before): {:.6f}\n", problem.proximalWeight, r.after.proximalTerm);
   text += "# objective over evaluations (after each stage)\n";
   for (const auto& [e, f] : r.history) text += fmt::format("{}\t{:.6f}\n", e, f);
   text += "# moment RMSE per trial and DoF [N m]: before\tafter\n";

@@ -76,7 +76,18 @@ struct CalibrationProblem {
   /// joint moments"): 0.05 makes φ·(a 2000 N peak) ≈ 100, the size of the calibrated moment term
   /// (mean squared error, (N·m)²) on ps; docs/validation.md, "Calibration on an OpenSim model".
   double medialWeight = 0.05, lateralWeight = 0.05;
+  /// A proximal term w·Σ_i ((x_i − c_i)/(upper_i − lower_i))² over the SA coordinates, added to the
+  /// objective when `proximalCentre` is set (one value per parameter; empty: no term). The
+  /// calibration loop with the 12-DoF knee centres it on the previous iteration's optimum: a
+  /// coordinate the moments and contact peaks do not determine (a muscle that carries little force)
+  /// then stays where it was instead of drifting across its range, and what moves is what the new
+  /// kinematics ask for (a proximal-point iteration).
+  Eigen::VectorXd proximalCentre;
+  double proximalWeight = 0;
 };
+
+/// The proximal term of `problem` at SA coordinates x (0 without a centre).
+double proximalTerm(const CalibrationProblem& problem, const Eigen::VectorXd& x);
 
 /// The SA coordinates at the problem's starting values (relative parameters: 1) and the bounds.
 Eigen::VectorXd startCoordinates(const CalibrationProblem& problem);
@@ -88,6 +99,7 @@ void applyCoordinates(const CalibrationProblem& problem, const Eigen::VectorXd& 
 struct CalibrationTerms {
   double objective = 0;
   double torqueTerm = 0, penaltyTerm = 0, contactTerm = 0;
+  double proximalTerm = 0;  ///< CalibrationProblem's proximal term (in `objective`; calibrate() fills it for `after`)
   std::vector<Eigen::VectorXd> rmse;  ///< per trial, per DoF [N·m]
   std::vector<double> peakMedial, peakLateral;  ///< per trial [N] (0 without a contact map)
 };

@@ -220,7 +220,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     if (n != "Subject") fail(r.f, e, fmt::format("unknown element <{}> (expected <Variant> or <Subject>)", n));
     r.only(e, {"name", "model", "reserves", "emg_map", "body_weight", "knee_joint", "moment_coordinates", "variants",
                "calibration_trials", "calibration_dofs", "calibration_evaluations", "calibration_contact_weights",
-               "calibration_iterations", "calibration_tolerance", "tibiofemoral_contact"});
+               "calibration_iterations", "calibration_tolerance", "calibration_proximal_weight", "tibiofemoral_contact"});
     study::SubjectSpec sub;
     sub.name = r.required(e, "name");
     if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
@@ -244,6 +244,9 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     sub.calibrationIterations = static_cast<int>(iterations);
     sub.calibrationTolerance = r.number(e, "calibration_tolerance", sub.calibrationTolerance);
     if (!(sub.calibrationTolerance > 0)) fail(r.f, e, "calibration_tolerance: expected a relative change > 0, e.g. 0.05");
+    sub.calibrationProximalWeight = r.number(e, "calibration_proximal_weight", sub.calibrationProximalWeight);
+    if (!(sub.calibrationProximalWeight >= 0 && std::isfinite(sub.calibrationProximalWeight)))
+      fail(r.f, e, "calibration_proximal_weight: expected a fraction of the objective ≥ 0, e.g. 0.01");
     if (e.attribute("calibration_contact_weights")) {
       const auto w = Reader::words(e, "calibration_contact_weights");
       char* end = nullptr;

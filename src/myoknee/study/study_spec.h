@@ -105,8 +105,13 @@ struct SubjectSpec {
   double calibrationMedialWeight = 0.05, calibrationLateralWeight = 0.05;
   /// COMAK (12-DoF) calibration loop: at most this many calibrations, until every calibrated value
   /// and muscle force changes by less than calibrationTolerance (relative) from the previous one.
-  int calibrationIterations = 3;
+  int calibrationIterations = 8;
   double calibrationTolerance = 0.05;
+  /// The loop's calibrations after the first add a proximal term (calibrate/calibration.h) centred
+  /// on the previous optimum, with weight calibrationProximalWeight × the previous objective: moving
+  /// one coordinate across its whole range costs that fraction of the objective (0: no term). On
+  /// dm-bouncy 0.1 converges in 6 iterations, 0.01 and 0 do not in 3 (docs/validation.md).
+  double calibrationProximalWeight = 0.1;
   std::vector<TrialSpec> trials;
 };
 

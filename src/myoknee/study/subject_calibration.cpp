@@ -279,6 +279,10 @@ SubjectCalibration calibrateWithKnee(const SubjectSpec& subject, const VariantSp
     // its last stage (the same parameters), so a change measures the new kinematics, not the SA's
     // exploration of a flat objective from a fresh start.
     const bool warm = k > 1 && sameParameters(c.problem, out.problem);
+    if (warm && subject.calibrationProximalWeight > 0) {
+      c.problem.proximalCentre = out.result.sa.x;
+      c.problem.proximalWeight = subject.calibrationProximalWeight * (out.result.after.objective - out.result.after.proximalTerm);
+    }
     const double temperature = warm ? calibrate::SimulatedAnnealingSettings{}.T * std::pow(calibrate::SimulatedAnnealingSettings{}.rt, out.result.sa.stages - 1) : 0;
     runCalibration(c, subject, variant, settings, warm ? &out.result.sa.x : nullptr, temperature);
     KneeCalibrationIteration it;
