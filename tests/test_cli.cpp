@@ -343,12 +343,12 @@ TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
     MYOKNEE_FIGURE("so_" + f[0] + "_rmse", scores[f[0]][2]);
   }
   EXPECT_EQ(scores.size(), 8u + 3u);  // 8 muscles with EMG, 3 moments
-  // The muscles' moments follow inverse dynamics (R² 0.982, 0.935, 0.996; the rest is in the
-  // reserves, up to 31.6, 33.4, 2.1 N·m).
-  EXPECT_GT(scores["hip_flexion_r_moment"][0], 0.97);
-  EXPECT_GT(scores["knee_angle_r_moment"][0], 0.92);
-  EXPECT_GT(scores["ankle_angle_r_moment"][0], 0.99);
-  EXPECT_LT(reserve["reserve_knee_angle_r"], 40.0);
+  // The muscles' moments follow inverse dynamics (R² 1.000 on all three, RMSE 0.005, 0.007,
+  // 0.004 N·m; the 1 N·m reserves take at most 0.017, 0.017, 0.009 N·m).
+  EXPECT_GT(scores["hip_flexion_r_moment"][0], 0.9999);
+  EXPECT_GT(scores["knee_angle_r_moment"][0], 0.9999);
+  EXPECT_GT(scores["ankle_angle_r_moment"][0], 0.9999);
+  for (const auto& [name, value] : reserve) EXPECT_LT(value, 0.03) << name;
   // The knee contact force of both solutions (the knee_r reaction, Winby's split), first / second
   // peak of stance as printed, in N and BW, and the same figures in the contact files.
   const double bodyWeight = 26.05 * 9.80665;
@@ -389,16 +389,17 @@ TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
       MYOKNEE_FIGURE(prefix + "_contact_" + part + "_first_peak_bw", p[2]);
       MYOKNEE_FIGURE(prefix + "_contact_" + part + "_second_peak_bw", p[3]);
     }
-  // Near what is achieved (N, ±1.5 %): SO 1556 / 2899 total, 958 / 1098 medial, 642 / 1510 lateral;
-  // EMG-assisted 2934 / 2915, 1971 / 1141, 1057 / 1493.
-  const std::map<std::string, std::array<double, 2>> soExpected{{"total", {1556, 2899}}, {"medial", {958, 1098}}, {"lateral", {642, 1510}}};
-  const std::map<std::string, std::array<double, 2>> eaExpected{{"total", {2934, 2915}}, {"medial", {1971, 1141}}, {"lateral", {1057, 1493}}};
+  // Near what is achieved (N, ±1.5 %, at least 3 N): SO 561 / 441 total (2.20 / 1.73 BW), 614 / 438
+  // medial, 55 / 327 lateral; EMG-assisted 1887 / 1813, 1141 / 1260, 760 / 639.
+  const std::map<std::string, std::array<double, 2>> soExpected{{"total", {561, 441}}, {"medial", {614, 438}}, {"lateral", {55, 327}}};
+  const std::map<std::string, std::array<double, 2>> eaExpected{{"total", {1887, 1813}}, {"medial", {1141, 1260}}, {"lateral", {760, 639}}};
   for (const auto& [part, e] : soExpected)
-    for (int k = 0; k < 2; ++k) EXPECT_NEAR(soContact.at(part)[k], e[k], 0.015 * e[k]) << "SO " << part << " peak " << k + 1;
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(soContact.at(part)[k], e[k], std::max(3.0, 0.015 * e[k])) << "SO " << part << " peak " << k + 1;
   for (const auto& [part, e] : eaExpected)
-    for (int k = 0; k < 2; ++k) EXPECT_NEAR(eaContact.at(part)[k], e[k], 0.015 * e[k]) << "EMG-assisted " << part << " peak " << k + 1;
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(eaContact.at(part)[k], e[k], std::max(3.0, 0.015 * e[k])) << "EMG-assisted " << part << " peak " << k + 1;
   // Muscle moments vs inverse dynamics as printed (R² / RMSE): SO as its CSV, EMG-assisted hip and
-  // knee close (R² 0.994 both), its ankle not (the passive gastrocnemius; R² −12.4).
+  // knee close (R² 0.999, 0.990), its ankle not (the passive gastrocnemius and soleus; R² 0.064).
   auto momentLine = [&](const std::string& name) {
     std::smatch c;
     const std::string pattern = name + ":\\s+hip " + number + " / " + number + " N·m, knee " + number + " / " + number + " N·m, ankle " +
@@ -417,10 +418,18 @@ TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
     MYOKNEE_FIGURE(std::string("emg_assisted_") + joints[k] + "_moment_r2", eaMoments[2 * k]);
     MYOKNEE_FIGURE(std::string("emg_assisted_") + joints[k] + "_moment_rmse", eaMoments[2 * k + 1]);
   }
-  EXPECT_GT(eaMoments[0], 0.99);  // hip 0.994 / 5.03 N·m
-  EXPECT_GT(eaMoments[2], 0.99);  // knee 0.994 / 2.95 N·m
-  EXPECT_NEAR(eaMoments[4], -12.4, 0.3);
-  EXPECT_NEAR(eaMoments[5], 12.2, 0.3);
+  EXPECT_GT(eaMoments[0], 0.997);  // hip 0.999 / 0.46 N·m
+  EXPECT_LT(eaMoments[1], 0.5);
+  EXPECT_GT(eaMoments[2], 0.985);  // knee 0.990 / 0.98 N·m
+  EXPECT_LT(eaMoments[3], 1.1);
+  EXPECT_NEAR(eaMoments[4], 0.064, 0.03);
+  EXPECT_NEAR(eaMoments[5], 8.36, 0.2);
+  // The explanation: the knee follows normal gait, its extension moment in stance (loading response).
+  std::smatch ext;
+  ASSERT_TRUE(std::regex_search(r.output, ext, std::regex(R"(extension moment in stance peaks at (\d+) N·m \(([0-9.]+) s\))"))) << r.output;
+  EXPECT_EQ(ext[1].str(), "17");
+  EXPECT_EQ(ext[2].str(), "0.16");
+  EXPECT_EQ(r.output.find("flexes under load"), std::string::npos) << r.output;
   // The EMG scores stay in the CSV files, not on the screen.
   EXPECT_EQ(r.output.find("activation vs synthetic EMG:"), std::string::npos) << r.output;
   const RunResult again = runCli(dir, {"demo", "--out", out.string()});

@@ -101,22 +101,23 @@ TEST(DemoMuscles, StaticOptimisationWarmEqualsColdAndMeetsTheMoments) {
   MYOKNEE_FIGURE("max_difference", diff);
   MYOKNEE_FIGURE("worst_moment_error", worstMoment);
   MYOKNEE_FIGURE("volume_weighting_change", volumeDiff);
-  EXPECT_LT(diff, 5e-12);         // 9.3e-13
-  EXPECT_LT(worstMoment, 3e-10);  // 6.0e-11
-  EXPECT_GT(volumeDiff, 0.3);     // the weights matter: 0.38
+  EXPECT_LT(diff, 5e-12);         // 4.2e-16
+  EXPECT_LT(worstMoment, 3e-10);  // 9.2e-14
+  EXPECT_GT(volumeDiff, 0.12);    // the weights matter: 0.13
   // Weights are Fmax·l0 over their mean: they average 1.
   double mean = 0;
   for (double w : volume.muscleWeight) mean += w;
   MYOKNEE_FIGURE("mean_weight", mean / volume.muscleWeight.size());
   EXPECT_NEAR(mean / volume.muscleWeight.size(), 1.0, 1e-12);
-  // Muscles, not the 1 N·m reserve, carry most of the knee moment (the reserve takes over only
-  // where muscles saturate, in this fast synthetic swing): their share against the target.
+  // Muscles, not the 1 N·m reserve, carry the knee moment (the largest knee reserve is 0.018 N·m):
+  // their share against the target.
   const int knee = warm.muscleMoment.column("knee_angle_r_moment");
   ASSERT_GE(knee, 0);
   const study::FitScore share = study::calcFit(warm.muscleMoment.data.col(knee), warm.momentTarget.data.col(knee));
   std::printf("  knee: muscles' moment vs target R² %.3f, RMSE %.2f N m (peak target %.1f N m)\n", share.r2, share.rmse,
               warm.momentTarget.data.col(knee).cwiseAbs().maxCoeff());
-  EXPECT_GT(share.r2, 0.9);
+  EXPECT_GT(share.r2, 0.9999);  // 1.000, RMSE 0.01 N·m
+  EXPECT_LT(worstKneeReserve, 0.05);  // 0.018 N·m
 }
 
 TEST(DemoMuscles, MomentsTheMusclesCannotProduceAreReported) {
@@ -154,10 +155,10 @@ TEST(DemoMuscles, MomentsTheMusclesCannotProduceAreReported) {
   MYOKNEE_FIGURE("frames", without.frames.size());
   MYOKNEE_FIGURE("saturated", saturated);
   MYOKNEE_FIGURE("largest_reserve", worstReserve);
-  EXPECT_EQ(infeasible, 59);
-  EXPECT_EQ(saturated, 59);
-  EXPECT_NEAR(worstReserve, 2221.5, 20);
-  EXPECT_EQ(worstReserveName, "reserve_hip_flexion_r");
+  EXPECT_EQ(infeasible, 57);
+  EXPECT_EQ(saturated, 57);
+  EXPECT_NEAR(worstReserve, 634.7, 6);
+  EXPECT_EQ(worstReserveName, "reserve_ankle_angle_r");
 }
 
 TEST(DemoMuscles, SyntheticEmgMapsChannelsToMuscles) {

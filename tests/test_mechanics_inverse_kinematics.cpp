@@ -106,7 +106,7 @@ TEST(InverseKinematics, ResidualJacobianWithCouplerMatchesFiniteDifferences) {
     worst = std::max(worst, (fd - J.col(k)).lpNorm<Eigen::Infinity>());
   }
   std::printf("marker Jacobian with coupler vs central differences: max |diff| = %.3g m/rad\n", worst);
-  EXPECT_LT(worst, 1e-9);  // achieved 1.7e-10 (the differences' truncation and round-off)
+  EXPECT_LT(worst, 1e-9);  // achieved 1.1e-10 (the differences' truncation and round-off)
 }
 
 TEST(InverseKinematics, RecoversExactCoordinatesOnDemoModel) {
@@ -128,8 +128,8 @@ TEST(InverseKinematics, RecoversExactCoordinatesOnDemoModel) {
   }
   std::printf("noise-free demo IK: max |q - q_true| = %.3g (rad or m), max marker error %.3g m, max iterations %d (first frame %d)\n",
               worst, res.markerErrors.data.col(2).maxCoeff(), maxIter, res.status[0].iterations);
-  EXPECT_LT(worst, 1e-10);  // achieved 1.9e-12
-  EXPECT_LT(res.markerErrors.data.col(2).maxCoeff(), 1e-12);  // achieved 2e-13 m
+  EXPECT_LT(worst, 1e-10);  // achieved 5.3e-13
+  EXPECT_LT(res.markerErrors.data.col(2).maxCoeff(), 1e-12);  // achieved 6e-14 m
 }
 
 TEST(InverseKinematics, NoisyMarkersGivePlausibleCoordinatesAndKeepBounds) {
@@ -158,8 +158,8 @@ TEST(InverseKinematics, NoisyMarkersGivePlausibleCoordinatesAndKeepBounds) {
   }
   std::printf("1 mm noise demo IK: max angle error %.3f deg, max translation error %.2f mm, mean RMS %.3f mm\n", worstAngle,
               1e3 * worstTrans, 1e3 * res.markerErrors.data.col(1).mean());
-  EXPECT_LT(worstAngle, 2.0);     // achieved 1.16°
-  EXPECT_LT(worstTrans, 0.0025);  // achieved 1.69 mm
+  EXPECT_LT(worstAngle, 2.0);     // achieved 1.35°
+  EXPECT_LT(worstTrans, 0.0025);  // achieved 1.92 mm
   // The RMS marker error of a least-squares fit to 1 mm (SD per axis) noise: below sqrt(3) mm.
   EXPECT_LT(res.markerErrors.data.col(1).mean(), 0.0018);
 }

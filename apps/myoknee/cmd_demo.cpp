@@ -234,11 +234,22 @@ int runDemo(const DemoArgs& a) {
     }
     fmt::print("\n");
   }
+  // The largest knee extension moment in stance (inverse dynamics), and when.
+  double kneeExtension = 0, kneeExtensionTime = 0;
+  {
+    const int k = id.requireColumn("knee_angle_r_moment");
+    for (size_t f = 0; f < id.time.size(); ++f)
+      if (id.time[f] >= stanceOn && id.time[f] <= stanceOff && -id.data(static_cast<Eigen::Index>(f), k) > kneeExtension)
+        kneeExtension = -id.data(static_cast<Eigen::Index>(f), k), kneeExtensionTime = id.time[f];
+  }
   fmt::print("    (the knee joint reaction on the tibia with the solution's muscle forces, medial/lateral by moment balance about\n"
-             "     points 20 mm either side of the knee centre, Winby 2009: demo_*_knee_contact_forces.sto. Many BW: the leg is the\n"
-             "     whole subject, its ground reaction peaks at its own weight, and its sine-shaped knee flexes under load in late\n"
-             "     stance, a knee moment up to {:.0f} N·m that the quadriceps carry across the joint)\n",
-             peak("knee_angle_r_moment"));
+             "     points 20 mm either side of the knee centre, Winby 2009: demo_*_knee_contact_forces.sto. BW is the leg's: it is the\n"
+             "     whole subject, its ground reaction peaks at about its own weight. The knee follows normal gait, 5° at heel strike,\n"
+             "     18° in loading response, 5° at 40 %, 37° at toe-off; its extension moment in stance peaks at {:.0f} N·m ({:.2f} s).\n"
+             "     EMG-assisted's forces are higher: its muscles have passive force, and the hamstrings, stretched at heel strike\n"
+             "     (hip flexed, knee extended), and the gastrocnemius and soleus, in terminal stance (knee extended, ankle\n"
+             "     dorsiflexed), pull unexcited while the iliopsoas and tibialis anterior pull against them)\n",
+             kneeExtension, kneeExtensionTime);
   fmt::print("  muscle moments vs inverse dynamics, R² (1 − SSres/SStot) / RMSE — near 1 / small: the muscles, not reserves, carry them:\n");
   for (const auto& sc : scored) {
     fmt::print("    {:<20}", (sc.name == "so" ? std::string("static optimisation") : std::string("EMG-assisted")) + ":");
@@ -249,9 +260,10 @@ int runDemo(const DemoArgs& a) {
     }
     fmt::print("\n");
   }
-  fmt::print("    (EMG-assisted's ankle: its CEINMS muscles have passive force, and the gastrocnemius, slack at 32° knee flexion, pulls\n"
-             "     with the knee extended and the ankle dorsiflexed at heel strike: more than this trial's ankle moment, peak {:.1f} N·m)\n",
-             peak("ankle_angle_r_moment"));
+  const auto eaAnkle = ea.torque.data.col(ea.torque.requireColumn("ankle_angle_r_moment"));
+  fmt::print("    (EMG-assisted's ankle: the passive gastrocnemius and soleus give up to {:.0f} N·m of plantarflexion in terminal\n"
+             "     stance, with tibialis anterior fully excited against them: more than this trial's ankle moment, peak {:.1f} N·m)\n",
+             std::max(-eaAnkle.minCoeff(), eaAnkle.maxCoeff()), peak("ankle_angle_r_moment"));
   fmt::print("  activations vs the synthetic EMG: in demo_scores_so.csv and demo_scores_emg_assisted.csv, not shown — the EMG is a\n"
              "    textbook walking pattern, not made from this model's solution, so its R² measures the pattern, not the model\n");
   return unconverged == 0 && soOptimal == static_cast<int>(so.frames.size()) && eaUnconverged == 0 ? 0 : 1;

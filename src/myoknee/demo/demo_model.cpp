@@ -3,9 +3,15 @@
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/model/data.h"
 
-#include <cmath>
 #include "myoknee/units.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
 #include <random>
+#include <utility>
 
 namespace myoknee::demo {
 
@@ -63,6 +69,59 @@ model::FrameSpec frame(const std::string& name, const std::string& parent, Vec3 
   f.parent = parent;
   f.translation = translation;
   return f;
+}
+
+/// A smooth periodic curve through key points of a gait cycle: the least-squares fit of a
+/// five-harmonic Fourier series to (percent of the cycle, value) pairs, so that it is smooth (no
+/// content above 5 cycles per cycle) and closes on itself at 100 %.
+class GaitCurve {
+ public:
+  explicit GaitCurve(std::initializer_list<std::pair<double, double>> points) {
+    Eigen::MatrixXd a(static_cast<Eigen::Index>(points.size()), 2 * kHarmonics + 1);
+    Eigen::VectorXd b(a.rows());
+    Eigen::Index i = 0;
+    for (const auto& [percent, value] : points) {
+      a.row(i) = basis(percent).transpose();
+      b[i++] = value;
+    }
+    coefficients_ = a.colPivHouseholderQr().solve(b);
+  }
+  double operator()(double percent) const { return basis(percent).dot(coefficients_); }
+
+ private:
+  static constexpr int kHarmonics = 5;
+  static Eigen::VectorXd basis(double percent) {
+    Eigen::VectorXd f(2 * kHarmonics + 1);
+    const double x = 2 * kPi * percent / 100;
+    f[0] = 1;
+    for (int k = 1; k <= kHarmonics; ++k) f[2 * k - 1] = std::cos(k * x), f[2 * k] = std::sin(k * x);
+    return f;
+  }
+  Eigen::VectorXd coefficients_;
+};
+
+// Sagittal angles of normal walking (degrees at percent of the cycle; heel strike at 0, toe-off
+// at 60 %), key points of the typical curves (after Winter 1991 and Perry 2010): the knee at 5°
+// at heel strike, flexing to 18° in loading response (15 %), extending to 5° at 40 %, 37° at
+// toe-off, 62° in mid-swing (72 %); the hip from 30° flexion through −10° (50 %) to 35° (85 %);
+// the ankle from 0° through −5° (10 %), +10° dorsiflexion (45 %), −15° just after toe-off (62 %),
+// back to 0° in swing. The fits pass within 1.6° of every point.
+const GaitCurve& kneeCurve() {
+  static const GaitCurve c{{0, 5},   {5, 11},  {10, 16}, {15, 18}, {20, 17}, {25, 14}, {30, 10},
+                           {35, 7},  {40, 5},  {45, 6},  {50, 10}, {55, 20}, {60, 37}, {65, 52},
+                           {70, 61}, {72, 62}, {75, 61}, {80, 54}, {85, 41}, {90, 25}, {95, 11}};
+  return c;
+}
+const GaitCurve& hipCurve() {
+  static const GaitCurve c{{0, 30},  {10, 26}, {20, 18}, {30, 8},  {40, -2}, {50, -10}, {55, -8}, {60, 0},
+                           {65, 8},  {70, 17}, {75, 25}, {80, 31}, {85, 35}, {90, 34},  {95, 32}};
+  return c;
+}
+const GaitCurve& ankleCurve() {
+  static const GaitCurve c{{0, 0},   {5, -3},  {10, -5}, {15, -2}, {20, 2},   {30, 6},   {40, 9},
+                           {45, 10}, {50, 7},  {55, -1}, {58, -9}, {60, -13}, {62, -16}, {64, -15},
+                           {67, -11}, {70, -7}, {75, -3}, {80, -1}, {85, 0},   {90, 0},   {95, 0}};
+  return c;
 }
 
 }  // namespace
@@ -135,7 +194,10 @@ DemoTrial makeDemoTrial(const model::Model& model, double duration, double rate)
   const int nc = model.numCoordinates();
   const double w = 2 * kPi / duration;
 
-  // True coordinates: a smooth, walking-like cycle (SI units).
+  // True coordinates: a smooth, walking-like cycle (SI units); hip, knee and ankle flexion follow
+  // normal gait, the rest are sines. The pelvis is tilted forward 10° (pelvis_tilt about −10°), so
+  // that the thigh is 20° forward of vertical at heel strike and the shank near vertical in
+  // loading response, as in walking: the ground reaction then passes behind the knee there.
   io::Table& q = trial.coordinates;
   q.name = "demo_coordinates";
   q.inDegrees = true;
@@ -146,17 +208,17 @@ DemoTrial makeDemoTrial(const model::Model& model, double duration, double rate)
     const double t = i / rate;
     q.time.push_back(t);
     auto set = [&](const char* name, double v) { qSI(i, model.findCoordinate(name)->value) = v; };
-    set("pelvis_tilt", (2 + 3 * std::sin(2 * w * t)) * kDeg);
+    set("pelvis_tilt", (-10 + 3 * std::sin(2 * w * t)) * kDeg);
     set("pelvis_list", 4 * std::sin(w * t) * kDeg);
     set("pelvis_rotation", 5 * std::sin(w * t + 0.3) * kDeg);
     set("pelvis_tx", 1.2 * t);
     set("pelvis_ty", 0.93 + 0.012 * std::sin(2 * w * t));
     set("pelvis_tz", 0.01 * std::sin(w * t));
-    set("hip_flexion_r", (10 + 25 * std::sin(w * t + 1.2)) * kDeg);
+    set("hip_flexion_r", hipCurve()(100 * t / duration) * kDeg);
     set("hip_adduction_r", 4 * std::sin(w * t) * kDeg);
     set("hip_rotation_r", 3 * std::sin(w * t + 0.5) * kDeg);
-    set("knee_angle_r", (32 - 28 * std::cos(w * t - 0.4)) * kDeg);
-    set("ankle_angle_r", 10 * std::sin(w * t + 1.0) * kDeg);
+    set("knee_angle_r", kneeCurve()(100 * t / duration) * kDeg);
+    set("ankle_angle_r", ankleCurve()(100 * t / duration) * kDeg);
   }
   for (int c = 0; c < nc; ++c) {
     const bool rot = model.coordinates()[c].motionType == model::MotionType::Rotational;

@@ -19,9 +19,9 @@ model::ModelSpec makeDemoLegSpec();
 /// Adds ten Millard2012 muscles used with a rigid tendon (glmax, iliopsoas, recfem, vaslat,
 /// vasmed, bflh, semimem, gasmed, soleus, tibant; Arnold et al. 2010 strengths, fibre lengths and
 /// pennation; straight paths through via points spanning hip, knee and ankle; tendon slack
-/// lengths that put each fibre at its optimal length in the trial's middle posture, hip 10°,
-/// knee 32°) and reserve
-/// CoordinateActuators on every coordinate (strong pelvis residuals, 1 N·m flexion reserves).
+/// lengths that put each fibre at its optimal length in the trial's middle posture, hip 10°
+/// flexion, knee 32° flexion, ankle 2° plantarflexion) and reserve CoordinateActuators on every
+/// coordinate (strong pelvis residuals, 1 N·m flexion reserves).
 void addDemoMuscles(model::ModelSpec& spec);
 
 /// Synthetic EMG for eight of the demo muscles: envelopes shaped like normal walking EMG.
@@ -33,7 +33,9 @@ struct DemoEmg {
 /// The envelopes at `time`, the cycle running from its first to its last value.
 DemoEmg makeDemoEmg(const std::vector<double>& time);
 
-/// A synthetic walking-like trial for the demo model.
+/// A synthetic walking-like trial for the demo model: hip, knee and ankle flexion follow normal
+/// gait (smooth periodic fits to its key points; heel strike at 0, toe-off at 60 % of the cycle),
+/// the pelvis tilted forward 10°, and a ground reaction force on the foot in the first 60 %.
 struct DemoTrial {
   io::Table coordinates;   ///< the true coordinates, OpenSim .mot style (inDegrees = yes)
   io::MarkerTable markers; ///< markers from the true kinematics plus 1 mm deterministic noise

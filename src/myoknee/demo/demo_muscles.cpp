@@ -84,7 +84,8 @@ void addDemoMuscles(model::ModelSpec& s) {
   for (const char* c : {"hip_flexion_r", "knee_angle_r", "ankle_angle_r"}) s.actuators.push_back(actuator(c, 1));
 
   // Tendon slack lengths: each fibre at its optimal length (along its pennated direction) in the
-  // middle posture of the demo trial (hip 10°, knee 32° flexion, ankle 0): L = l_s + l0·cos α0.
+  // middle posture of the demo trial (hip 10° flexion, knee 32° flexion, ankle 2° plantarflexion,
+  // near the middles of its ranges −10…35°, 5…62°, −15…+11°): L = l_s + l0·cos α0.
   for (auto& m : s.muscles) m.parameters.tendonSlackLength = 0.1;  // placeholder for the path evaluation
   const auto model = model::compile(s);
   model::Data data(*model);
@@ -92,6 +93,7 @@ void addDemoMuscles(model::ModelSpec& s) {
   q(0, model->findCoordinate("pelvis_ty")->value) = 0.93;
   q(0, model->findCoordinate("hip_flexion_r")->value) = 10 * kDegToRad;
   q(0, model->findCoordinate("knee_angle_r")->value) = 32 * kDegToRad;
+  q(0, model->findCoordinate("ankle_angle_r")->value) = -2 * kDegToRad;
   const muscle::MusclePathTrial paths = muscle::calcMusclePathTrial(*model, data, q, Eigen::MatrixXd(), false);
   for (size_t j = 0; j < s.muscles.size(); ++j) {
     model::MuscleParameters& p = s.muscles[j].parameters;
