@@ -10,12 +10,6 @@
 namespace myoknee::calibrate {
 namespace {
 
-const io::CeinmsMtuSpec& findMtu(const io::CeinmsSubject& s, const std::string& name) {
-  for (const auto& m : s.mtus)
-    if (m.name == name) return m;
-  throw InputError(inputMessage("subject", "", "no MTU named '" + name + "'"));
-}
-
 const io::CeinmsDofSpec& findDof(const io::CeinmsSubject& s, const std::string& name) {
   for (const auto& d : s.dofs)
     if (d.name == name) return d;

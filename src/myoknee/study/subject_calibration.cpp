@@ -70,7 +70,7 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
   const Eigen::Index nmModel = static_cast<Eigen::Index>(model->muscles().size());
   for (const auto& name : subject.calibrationTrials) {
     const TrialSpec* spec = &calibrationTrial(subject, name);
-    if (spec->emg.empty() && (spec->c3d.empty() || subject.emgMap.empty()))
+    if (!trialHasEmg(subject, *spec))
       throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
     const io::Table q = kinematics && kinematics->count(name) ? kinematics->at(name) : trialCoordinates(*spec, *model, warnings);
     loads.push_back(trialLoads(*spec, *model, warnings));

@@ -238,11 +238,6 @@ std::pair<std::string, int> trialEmgC3d(const TrialSpec& trial) {
 
 namespace {
 
-/// Whether the trial has EMG: an emg file, or a c3d trial of a subject with an EMG map.
-bool trialHasEmg(const SubjectSpec& subject, const TrialSpec& trial) {
-  return !trial.emg.empty() || (!trial.c3d.empty() && !subject.emgMap.empty());
-}
-
 int frameAtZero(int given, const io::C3dFile& c3d) { return given >= 0 ? given : c3d.firstFrame; }
 
 }  // namespace
@@ -263,6 +258,10 @@ io::Table trialCoordinates(const TrialSpec& trial, const model::Model& model, st
                                  bad, rms >= 0 ? 1000 * ik.markerErrors.data.col(rms).mean() : std::nan("")));
   ik.coordinates.comments.push_back("inverse kinematics by myoknee of the markers of " + trial.c3d);
   return ik.coordinates;
+}
+
+bool trialHasEmg(const SubjectSpec& subject, const TrialSpec& trial) {
+  return !trial.emg.empty() || (!trial.c3d.empty() && !subject.emgMap.empty());
 }
 
 io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model) {

@@ -44,6 +44,9 @@ struct TrialRunResult {
   std::string version;
 };
 
+/// Whether the trial has EMG: an emg file, or a c3d trial of a subject with an EMG map.
+bool trialHasEmg(const SubjectSpec& subject, const TrialSpec& trial);
+
 /// The trial's per-muscle EMG excitations (time + one column per mapped muscle of `model`): raw
 /// .c3d analog channels through signal::calcExcitations, or an envelope .sto, through the subject's map.
 io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model);
