@@ -261,3 +261,20 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
 
 }  // namespace
 }  // namespace myoknee
+
+namespace myoknee {
+namespace {
+
+// A calibration trial without EMG (no emg file, no c3d) is named in a clear error before any work.
+TEST(SubjectCalibration, CalibrationTrialWithoutEmgIsAClearError) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss1_etibia.sto");
+  const study::StudySpec s = exampleStudy();
+  study::SubjectSpec ps = s.subjects.at(0);
+  for (auto& t : ps.trials)
+    if (t.name == "ss3") t.emg.clear(), t.c3d.clear();
+  test::expectInputError([&] { study::calibrateSubject(ps, s.variant("emg_assisted_1dof_calibrated"), {}); },
+                         {"subject ps", "calibration trial ss3 has no EMG"});
+}
+
+}  // namespace
+}  // namespace myoknee
