@@ -107,7 +107,7 @@ if(MYOKNEE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE MYOKNEE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(myoknee_tests ${MYOKNEE_TEST_SOURCES})
-  target_link_libraries(myoknee_tests PRIVATE myoknee GTest::gtest GTest::gtest_main pugixml::pugixml fmt::fmt ZLIB::ZLIB)
+  target_link_libraries(myoknee_tests PRIVATE myoknee GTest::gtest GTest::gtest_main pugixml::pugixml fmt::fmt ZLIB::ZLIB TBB::tbb)
   target_compile_definitions(myoknee_tests PRIVATE
     MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     MYOKNEE_FIGURES_DIR="${CMAKE_CURRENT_BINARY_DIR}/figures"
@@ -164,7 +164,7 @@ if(MYOKNEE_BUILD_BENCH)
   foreach(src ${MYOKNEE_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE myoknee benchmark::benchmark)
+    target_link_libraries(${name} PRIVATE myoknee benchmark::benchmark TBB::tbb)
     target_compile_definitions(${name} PRIVATE MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
 endif()

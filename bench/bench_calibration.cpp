@@ -10,6 +10,7 @@
 #include "myoknee/study/subject_calibration.h"
 
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -73,11 +74,19 @@ void evaluations(benchmark::State& state, const calibrate::CalibrationProblem* p
   state.counters["parameters"] = static_cast<double>(x.size());
 }
 
-void BM_CalibrationEvaluationPsGc5(benchmark::State& state) { evaluations(state, psProblem()); }
-void BM_CalibrationEvaluationCeinmsReference(benchmark::State& state) { evaluations(state, ceinmsProblem()); }
+// Arg: the threads the evaluation's trials may use (tbb::global_control); real time.
+void BM_CalibrationEvaluationPsGc5(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  evaluations(state, psProblem());
+}
+void BM_CalibrationEvaluationCeinmsReference(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
+  evaluations(state, ceinmsProblem());
+}
 
-// A whole calibration of ps (the SA with CEINMS's settings; the problem built once, outside).
+// A whole calibration of ps (the SA with CEINMS's settings; the problem built once, outside); Arg: threads.
 void BM_CalibrationWholePsGc5(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(state.range(0)));
   const calibrate::CalibrationProblem* p = psProblem();
   if (!p) {
     state.SkipWithError("shared data not found");
@@ -103,8 +112,8 @@ void BM_CalibrationProblemPsGc5(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_CalibrationEvaluationPsGc5)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_CalibrationEvaluationCeinmsReference)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CalibrationEvaluationPsGc5)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_CalibrationEvaluationCeinmsReference)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_CalibrationProblemPsGc5)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_CalibrationWholePsGc5)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_CalibrationWholePsGc5)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK_MAIN();

@@ -2,6 +2,7 @@
 // calibration run (shared/data/ceinms/reference-calibration), caching on/off, a reduced SA run,
 // and bad input (a DoF with constant ID moment, an EMG channel with no signal, ranges).
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstdio>
@@ -108,6 +109,32 @@ TEST(Calibration, CachingOnAndOffGiveTheIdenticalObjective) {
   EXPECT_EQ(identical, steps);
   std::printf("MTU-trial simulations: cached %ld, full %ld\n", cached.simulations(), full.simulations());
   EXPECT_LT(cached.simulations() * 10, full.simulations());
+}
+
+// The trials of an evaluation run in parallel; the objective is the one of a single thread, bit for
+// bit (the trials' parts are added in a fixed order).
+TEST(Calibration, TrialsInParallelGiveTheObjectiveOfOneThread) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/ceinmsCalibrationSetup.xml");
+  RefProblem r = loadReference();
+  const auto& P = r.problem;
+  ASSERT_EQ(P.trials.size(), 2u);
+  CalibrationObjective parallel(P, false), serial(P, false);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::VectorXd x(static_cast<Eigen::Index>(P.parameters.size()));
+  int identical = 0;
+  for (int s = 0; s < 20; ++s) {
+    for (std::size_t i = 0; i < P.parameters.size(); ++i)
+      x[static_cast<Eigen::Index>(i)] = P.parameters[i].lower + u(rng) * (P.parameters[i].upper - P.parameters[i].lower);
+    const double a = parallel(x);
+    double b = 0;
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      b = serial(x);
+    }
+    identical += a == b;
+  }
+  EXPECT_EQ(identical, 20);
 }
 
 // The objective equals a direct computation from the MTU forces and moment arms.

@@ -9,6 +9,9 @@
 #include "myoknee/version.h"
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 
 namespace myoknee::calibrate {
 
@@ -89,12 +92,10 @@ CalibrationObjective::CalibrationObjective(const CalibrationProblem& problem, bo
     throw InputError("calibration: the contact-force maps must be one per trial");
   cached_.resize(nm);
   valid_.assign(nm, 0);
-  long longest = 0;
   for (std::size_t t = 0; t < problem.trials.size(); ++t) {
     const OpenLoopTrial& tr = problem.trials[t];
     const long nf = tr.frames();
     if (nf < 2) throw InputError(inputMessage(tr.name, "", "a calibration trial needs at least 2 frames"));
-    longest = std::max(longest, nf);
     unitForce_.emplace_back(Eigen::MatrixXd::Zero(nf, static_cast<Eigen::Index>(nm)));
     penalty_.emplace_back(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nm)));
     moments_.emplace_back(Eigen::MatrixXd::Zero(nf, nd));
@@ -115,7 +116,12 @@ CalibrationObjective::CalibrationObjective(const CalibrationProblem& problem, bo
     variance_.push_back(var);
     dofMuscles_.push_back(std::move(dm));
   }
-  ws_.reserve(longest);
+  ws_.resize(problem.trials.size());
+  for (std::size_t t = 0; t < problem.trials.size(); ++t) ws_[t].reserve(problem.trials[t].frames());
+  changed_.reserve(nm);
+  sse_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(problem.trials.size()), nd);
+  peakMedial_.assign(problem.trials.size(), 0.0);
+  peakLateral_.assign(problem.trials.size(), 0.0);
 }
 
 double proximalTerm(const CalibrationProblem& problem, const Eigen::VectorXd& x) {
@@ -144,18 +150,59 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
   const std::size_t nm = mtus.size();
   const std::size_t nt = problem_.trials.size();
   const auto nd = static_cast<Eigen::Index>(problem_.dofs.size());
-  for (std::size_t j = 0; j < nm; ++j) {
-    if (caching_ && valid_[j] && sameSimulation(cached_[j], mtus[j].p)) continue;
-    for (std::size_t t = 0; t < nt; ++t) {
+  changed_.clear();
+  for (std::size_t j = 0; j < nm; ++j)
+    if (!(caching_ && valid_[j] && sameSimulation(cached_[j], mtus[j].p))) changed_.push_back(static_cast<int>(j));
+
+  // Per trial, independently: re-simulate the changed MTUs, then the moments' squared errors and
+  // the contact peaks.
+  auto trialWork = [&](std::size_t t) {
+    const OpenLoopTrial& tr = problem_.trials[t];
+    for (int j : changed_) {
       OpenLoopMtuOutput out;
-      out.unitForce = unitForce_[t].col(static_cast<Eigen::Index>(j)).data();
-      penalty_[t][static_cast<Eigen::Index>(j)] =
-          simulateOpenLoopMtu(problem_.curves, mtus[j].p, problem_.trials[t], static_cast<long>(j), ws_, out);
-      ++simulations_;
+      out.unitForce = unitForce_[t].col(j).data();
+      penalty_[t][j] = simulateOpenLoopMtu(problem_.curves, mtus[static_cast<std::size_t>(j)].p, tr, j, ws_[t], out);
     }
-    cached_[j] = mtus[j].p;
-    valid_[j] = 1;
+    for (Eigen::Index k = 0; k < nd; ++k) {
+      auto tau = moments_[t].col(k);
+      tau.setZero();
+      const Eigen::MatrixXd& r = tr.momentArm[static_cast<std::size_t>(k)];
+      for (int j : dofMuscles_[t][static_cast<std::size_t>(k)])
+        tau += (mtus[static_cast<std::size_t>(j)].p.mtu.strengthCoefficient) * r.col(j).cwiseProduct(unitForce_[t].col(j));
+      sse_(static_cast<Eigen::Index>(t), k) = (tr.idMoment.col(k) - tau).squaredNorm();
+    }
+    if (!problem_.contact.empty()) {
+      const ContactForceMap& c = problem_.contact[t];
+      double peakMed = -1e300, peakLat = -1e300;
+      for (Eigen::Index f = 0; f < tr.frames(); ++f) {
+        double med = c.medialOffset[f], lat = c.lateralOffset[f];
+        for (std::size_t j = 0; j < nm; ++j) {
+          const double F = mtus[j].p.mtu.strengthCoefficient * unitForce_[t](f, static_cast<Eigen::Index>(j));
+          med += c.medialGain(f, static_cast<Eigen::Index>(j)) * F;
+          lat += c.lateralGain(f, static_cast<Eigen::Index>(j)) * F;
+        }
+        peakMed = std::max(peakMed, med);
+        peakLat = std::max(peakLat, lat);
+      }
+      peakMedial_[t] = peakMed;
+      peakLateral_[t] = peakLat;
+    }
+  };
+  if (nt > 1)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nt, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t t = range.begin(); t != range.end(); ++t) trialWork(t);
+                      },
+                      tbb::simple_partitioner());
+  else
+    trialWork(0);
+  simulations_ += static_cast<long>(changed_.size() * nt);
+  for (int j : changed_) {
+    cached_[static_cast<std::size_t>(j)] = mtus[static_cast<std::size_t>(j)].p;
+    valid_[static_cast<std::size_t>(j)] = 1;
   }
+
+  // The parts, added in trial and DoF order.
   if (terms) {
     terms->rmse.assign(nt, Eigen::VectorXd::Zero(nd));
     terms->peakMedial.assign(nt, 0.0);
@@ -163,17 +210,11 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
   }
   double torqueTerm = 0, penaltyTerm = 0, contactTerm = 0;
   for (std::size_t t = 0; t < nt; ++t) {
-    const OpenLoopTrial& tr = problem_.trials[t];
-    const Eigen::Index nf = tr.frames();
+    const Eigen::Index nf = problem_.trials[t].frames();
     const double P = penalty_[t].sum();
     double trialTorque = 0;
     for (Eigen::Index k = 0; k < nd; ++k) {
-      auto tau = moments_[t].col(k);
-      tau.setZero();
-      const Eigen::MatrixXd& r = tr.momentArm[static_cast<std::size_t>(k)];
-      for (int j : dofMuscles_[t][static_cast<std::size_t>(k)])
-        tau += (mtus[static_cast<std::size_t>(j)].p.mtu.strengthCoefficient) * r.col(j).cwiseProduct(unitForce_[t].col(j));
-      const double sse = (tr.idMoment.col(k) - tau).squaredNorm();
+      const double sse = sse_(static_cast<Eigen::Index>(t), k);
       if (terms) terms->rmse[t][k] = std::sqrt(sse / static_cast<double>(nf));
       if (problem_.form == CalibrationObjectiveForm::ceinms) {
         torqueTerm += sse / variance_[t][k] / static_cast<double>(nf);
@@ -184,21 +225,9 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
     }
     if (problem_.form == CalibrationObjectiveForm::seed) torqueTerm += trialTorque / static_cast<double>(nd) / static_cast<double>(nt);
     if (!problem_.contact.empty()) {
-      const ContactForceMap& c = problem_.contact[t];
-      double peakMed = -1e300, peakLat = -1e300;
-      for (Eigen::Index f = 0; f < nf; ++f) {
-        double med = c.medialOffset[f], lat = c.lateralOffset[f];
-        for (std::size_t j = 0; j < nm; ++j) {
-          const double F = mtus[j].p.mtu.strengthCoefficient * unitForce_[t](f, static_cast<Eigen::Index>(j));
-          med += c.medialGain(f, static_cast<Eigen::Index>(j)) * F;
-          lat += c.lateralGain(f, static_cast<Eigen::Index>(j)) * F;
-        }
-        peakMed = std::max(peakMed, med);
-        peakLat = std::max(peakLat, lat);
-      }
       const double scale = problem_.form == CalibrationObjectiveForm::seed ? 1.0 / static_cast<double>(nt) : 1.0;
-      contactTerm += scale * (problem_.medialWeight * peakMed + problem_.lateralWeight * peakLat);
-      if (terms) terms->peakMedial[t] = peakMed, terms->peakLateral[t] = peakLat;
+      contactTerm += scale * (problem_.medialWeight * peakMedial_[t] + problem_.lateralWeight * peakLateral_[t]);
+      if (terms) terms->peakMedial[t] = peakMedial_[t], terms->peakLateral[t] = peakLateral_[t];
     }
   }
   const double f = torqueTerm + penaltyTerm + contactTerm;

@@ -20,6 +20,8 @@
 // parameters they were computed for; an evaluation re-simulates only the MTUs whose parameters
 // (other than the strength coefficient, which only scales) differ, then re-sums the moments. The
 // result does not depend on the cache (CalibrationObjective(…, caching = false) recomputes all).
+// Trials run in parallel (TBB) within an evaluation, each with its own workspace; their parts are
+// added in a fixed order afterwards, so the objective is bit for bit the same on any number of threads.
 #pragma once
 
 #include "myoknee/calibrate/open_loop.h"
@@ -128,7 +130,10 @@ class CalibrationObjective {
   std::vector<Eigen::MatrixXd> moments_;
   std::vector<Eigen::VectorXd> variance_;       ///< per trial, per DoF
   std::vector<std::vector<std::vector<int>>> dofMuscles_;  ///< per trial, per DoF: MTUs with a non-zero moment arm
-  OpenLoopWorkspace ws_;
+  std::vector<OpenLoopWorkspace> ws_;           ///< per trial (trials run in parallel)
+  std::vector<int> changed_;                    ///< MTUs an evaluation re-simulates
+  Eigen::MatrixXd sse_;                         ///< trials × DoFs: squared moment error of the last evaluation
+  std::vector<double> peakMedial_, peakLateral_;  ///< per trial: contact peaks of the last evaluation
   long simulations_ = 0;
 };
 
