@@ -72,9 +72,11 @@ io::Table kneeContact(const model::Model& model, const io::Table& coordinates, c
   js.joints = {"knee_r"};
   js.missingMusclesAreZero = true;  // EMG-assisted writes its solved muscles only
   const mechanics::JointReactionTrialResult r = mechanics::runJointReactionTrial(model, coordinates, &loads, forces, js);
-  io::Table t = mechanics::kneeContactTable(model, r, {}, bodyWeight);
+  const mechanics::KneeCompartmentGeometry geometry;  // Winby's distances, as jcf's defaults
+  io::Table t = mechanics::kneeContactTable(model, r, geometry, bodyWeight);
   t.comments = {"Knee contact force on the tibia (tibia frame, compressive positive), N and body weights (_BW): as myoknee jcf.",
-                fmt::format("method=Winby2009 medial_distance=0.02 m lateral_distance=0.02 m body_weight={} N (model mass x |g|)", bodyWeight),
+                fmt::format("method=Winby2009 medial_distance={} m lateral_distance={} m body_weight={} N (model mass x |g|)",
+                            geometry.medialDistance, geometry.lateralDistance, bodyWeight),
                 "myoknee demo: the knee_r joint reaction with the muscle forces of " + what};
   return t;
 }

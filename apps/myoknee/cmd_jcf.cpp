@@ -28,7 +28,8 @@ namespace {
 struct JcfArgs {
   std::string model, coordinates, forces, externalLoads, grf, out, inFrame = "child";
   std::vector<std::string> joints;
-  double lowpass = kDefaultLowpass, medialDistance = 0.020, lateralDistance = 0.020;
+  double lowpass = kDefaultLowpass, medialDistance = mechanics::KneeCompartmentGeometry{}.medialDistance,
+         lateralDistance = mechanics::KneeCompartmentGeometry{}.lateralDistance;
   double start = -std::numeric_limits<double>::infinity(), end = std::numeric_limits<double>::infinity();
   std::optional<double> bodyWeight;
   bool bodyWeightFromModel = false, overwrite = false;
