@@ -172,6 +172,15 @@ TEST(IoMesh, VtpBadInputIsReported) {
   writeText(path, appended);
   expectInputError(path, "not supported");
 
+  // A point count that disagrees with the points given, including one so large that three times
+  // it overflows (found by fuzz_vtp).
+  for (const char* count : {"6", "9223372036854775807"}) {
+    std::string wrongCount = text;
+    wrongCount.replace(wrongCount.find("NumberOfPoints=\"5\""), 18, std::string("NumberOfPoints=\"") + count + "\"");
+    writeText(path, wrongCount);
+    expectInputError(path, std::string("expected ") + count + " points of 3 components, found 15 numbers");
+  }
+
   // A connectivity index beyond the points.
   std::string outOfRange = text;
   outOfRange.replace(outOfRange.find("3 0 4<"), 5, "3 0 9");

@@ -257,7 +257,7 @@ void readVtp(const std::string& path, const std::string& bytes, model::TriangleM
     if (!pointsArray) throw InputError(inputMessage(path, where + " <Points>", "expected a DataArray"));
     const std::vector<double> p = readDataArray<double>(path, pointsArray, where + " <Points>");
     if (pointsArray.attribute("NumberOfComponents").as_int(3) != 3 || p.size() % 3 != 0 ||
-        (nPoints >= 0 && static_cast<long>(p.size()) != 3 * nPoints))
+        (nPoints >= 0 && static_cast<long>(p.size() / 3) != nPoints))
       throw InputError(inputMessage(path, where + " <Points>",
                                     "expected " + std::to_string(nPoints) + " points of 3 components, found " +
                                         std::to_string(p.size()) + " numbers"));
