@@ -55,6 +55,16 @@ const std::string kJamTrc = "jam-walking/motion/overground_17.trc";
 const std::string kJamFunctions = "jam-walking/reference/results/comak-inverse-kinematics/secondary_coordinate_constraint_functions.xml";
 const std::string kCeinms = "ceinms/reference-calibration/";
 
+/// A study of dm-bouncy's bouncy1 with one COMAK variant on the settings file `settings`.
+std::string comakSettingsStudy(const std::string& settings) {
+  return "<Study name=\"s\" root=\"" + dataPath("") + "\">\n"
+         "  <Variant name=\"comak_jam\" solver=\"comak\" comak_settings=\"" + settings + "\"/>\n"
+         "  <Subject name=\"dm\" model=\"" + kDm + "\" reserves=\"" + kDmReserves + "\" body_weight=\"686.5\" knee_joint=\"knee_r\"\n"
+         "           tibiofemoral_contact=\"tf_contact_Med tf_contact_Lat\">\n"
+         "    <Trial name=\"bouncy1\" coordinates=\"" + kDmQ + "\" start=\"0\" end=\"0.03\"/>\n"
+         "  </Subject>\n</Study>\n";
+}
+
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
   std::string cur;
@@ -631,6 +641,23 @@ const std::vector<Case>& cases() {
          const auto x = put(d, "settings.xml", t.substr(0, t.size() / 2));
          return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--out", (d / "comak").string()},
                         {"myoknee comak: error: " + x + ": line ", "not well-formed XML"}};
+       }},
+      // ---- COMAK settings of a study's variant (io/study_file: comak_settings), stopped before any run
+      {"study_comak_settings_missing",
+       [](const fs::path& d) {
+         const std::string x = (d / "no-such-settings.xml").string();
+         const auto s = put(d, "study.xml", comakSettingsStudy(x));
+         return CaseRun{{"study", s, "--out", (d / "study").string()},
+                        {"myoknee study: error: " + s + ": ", "Variant[@name='comak_jam'] (line 2)", "comak_settings=\"" + x + "\": file " + x + " does not exist"}};
+       }},
+      {"study_comak_settings_unknown_element",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<COMAKTool>\n",
+                                                              "<COMAKTool>\n<frobnicate>1</frobnicate>\n"));
+         const auto s = put(d, "study.xml", comakSettingsStudy(x));
+         return CaseRun{{"study", s, "--out", (d / "study").string()},
+                        {"myoknee study: error: " + s + ": ", "(line 2)", "comak_settings=\"" + x + "\": " + x + ": ",
+                         "/COMAKTool/frobnicate (line 4)", "unknown element of COMAKTool"}};
        }},
       // ---- ScaleTool setups (io/scale_settings) through scale --setup
       {"scale_setup_truncated",

@@ -258,3 +258,67 @@ TEST(CliComak, BadInputsStopBeforeAnythingIsWritten) {
     EXPECT_FALSE(fs::exists(dir / "out3"));
   }
 }
+
+namespace {
+
+/// A study of dm-bouncy's bouncy1 (0–0.03 s) with COMAK variants on the seed authors' settings file.
+std::string settingsStudy(const std::string& settings, const std::string& variantAttributes = "") {
+  return "<Study name=\"comak-settings\" root=\"" + sharedDataDir().string() + "\">\n"
+         "  <Variant name=\"comak_jam\" solver=\"comak\" comak_settings=\"" + settings + "\"/>\n" +
+         (variantAttributes.empty() ? std::string()
+                                    : "  <Variant name=\"comak_jam_step\" solver=\"comak\" comak_settings=\"" + settings + "\" " + variantAttributes + "/>\n") +
+         "  <Subject name=\"dm\" model=\"" + kD + "model/P1_lenhart2015.osim\" reserves=\"" + kD + "model/lenhart2015_reserve_actuators.xml\"\n"
+         "           body_weight=\"686.5\" knee_joint=\"knee_r\" tibiofemoral_contact=\"tf_contact_Med tf_contact_Lat\">\n"
+         "    <Trial name=\"bouncy1\" coordinates=\"" + kD + "trial/DM_bouncy1_1_IK.mot\" external_loads=\"" + kD +
+         "trial/DM_bouncy1_1_grf_Setup.xml\" start=\"0\" end=\"0.03\"/>\n"
+         "  </Subject>\n</Study>\n";
+}
+
+double largestDifference(const myoknee::io::Table& a, const myoknee::io::Table& b) {
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.data.rows(), b.data.rows());
+  EXPECT_EQ(a.data.cols(), b.data.cols());
+  if (a.data.rows() != b.data.rows() || a.data.cols() != b.data.cols()) return INFINITY;
+  return (a.data - b.data).cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+// A study's COMAK variant with comak_settings runs what `myoknee comak --settings` runs on the same
+// trial: the same activations and kinematics, to the last bit (one mapping, the same solver). A
+// variant attribute written beside the file wins (step 0.015 s: 3 frames, not the file's 0.01 s: 4),
+// and the file's per-trial entries are named in the run's log.
+TEST(CliComak, StudyVariantWithComakSettingsGivesWhatComakSettingsGives) {
+  MYOKNEE_REQUIRE_DATA(kD + "reference-comak/inputs/comak_settings.xml");
+  const fs::path dir = tempDir("cli-comak-study-settings");
+  const std::string settings = dataPath(kD + "reference-comak/inputs/comak_settings.xml");
+  writeText(dir / "study.xml", settingsStudy(settings, "step=\"0.015\""));
+  const RunResult st = runCliVector(dir, {"study", (dir / "study.xml").string(), "--out", (dir / "study").string(), "--jobs", "2"});
+  ASSERT_EQ(st.exitCode, 0) << st.output;
+  std::vector<std::string> args = baseArgs(dir / "comak");
+  args.insert(args.end(), {"--end", "0.03"});
+  const RunResult cm = runCliVector(dir, args);
+  ASSERT_EQ(cm.exitCode, 0) << cm.output;
+
+  const fs::path run = dir / "study" / "dm" / "bouncy1" / "comak_jam";
+  const myoknee::io::Table q = myoknee::io::readSto((run / "solution_kinematics.sto").string());
+  const myoknee::io::Table a = myoknee::io::readSto((run / "solution_activations.sto").string());
+  const myoknee::io::Table qc = myoknee::io::readSto((dir / "comak" / "walking_values.sto").string());
+  const myoknee::io::Table ac = myoknee::io::readSto((dir / "comak" / "walking_activations.sto").string());
+  ASSERT_EQ(q.rows(), 4);  // 0, 0.01, 0.02, 0.03 s: the file's time_step
+  EXPECT_EQ(q.labels, qc.labels);
+  for (size_t c = 0; c < a.labels.size(); ++c) EXPECT_EQ("/forceset/" + a.labels[c], ac.labels.at(c));
+  // Measured: 0 (bit-identical; the .sto files hold shortest round-trip decimals).
+  EXPECT_EQ(largestDifference(q, qc), 0.0);
+  EXPECT_EQ(largestDifference(a, ac), 0.0);
+  // The file's per-trial entries and the settings that do not apply are named in the run's log.
+  const std::string log = readText(run / "log.txt");
+  EXPECT_NE(log.find("model_file, coordinates_file, external_loads_file, start_time, stop_time, results_directory not used"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("udot_worse_case_tolerance does not apply"), std::string::npos) << log;
+
+  // The variant that writes step: 0, 0.015, 0.03 s.
+  const fs::path stepRun = dir / "study" / "dm" / "bouncy1" / "comak_jam_step";
+  EXPECT_EQ(myoknee::io::readSto((stepRun / "solution_kinematics.sto").string()).rows(), 3);
+  EXPECT_NE(readText(stepRun / "log.txt").find("variant comak_jam_step replaces its values with step"), std::string::npos);
+}

@@ -124,6 +124,71 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   bad(rotateAlone, {"s.xml", "rotate is a setting of a c3d trial"});
 }
 
+// comak_settings: the COMAKTool settings file is read with the study (a bad one is bad input in the
+// study file); the file's is_emg_assisted and use_activation_dynamics are the defaults of emg_weight
+// and activation_dynamics; it goes with solver="comak" only, not with calibrated, and its
+// force_set_file must exist when the subject gives no reserves.
+TEST(StudyFile, ComakSettingsAreReadWithTheStudy) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/reference-comak/inputs/comak_settings.xml");
+  const fs::path dir = test::tempDir("study-file-comak-settings");
+  const std::string settings = dataPath("dm-bouncy/reference-comak/inputs/comak_settings.xml");
+  auto study = [&](const std::string& variant, const std::string& subjectExtra) {
+    return "<Study name=\"s\" root=\"" + test::sharedDataDir().string() + "\">\n  " + variant +
+           "\n  <Subject name=\"dm\" model=\"dm-bouncy/model/P1_lenhart2015.osim\" " + subjectExtra +
+           " emg_map=\"dm-bouncy/trial/emg_to_muscle_map.csv\" body_weight=\"686.5\" knee_joint=\"knee_r\" calibration_trials=\"bouncy1\" "
+           "calibration_dofs=\"knee_flex_r\">\n"
+           "    <Trial name=\"bouncy1\" coordinates=\"dm-bouncy/trial/DM_bouncy1_1_IK.mot\" emg=\"dm-bouncy/trial/DM_bouncy1_1_emg.sto\"/>\n"
+           "  </Subject>\n</Study>\n";
+  };
+  auto read = [&](const std::string& name, const std::string& text) {
+    test::writeText(dir / name, text);
+    return io::readStudyFile((dir / name).string());
+  };
+  const std::string reserves = "reserves=\"dm-bouncy/model/lenhart2015_reserve_actuators.xml\"";
+  const study::StudySpec s = read("good.xml", study("<Variant name=\"c\" solver=\"comak\" comak_settings=\"" + settings + "\"/>", reserves));
+  const study::VariantSpec& v = s.variants.at(0);
+  EXPECT_EQ(v.comakSettings, settings);
+  ASSERT_NE(v.comakTool, nullptr);
+  EXPECT_EQ(v.comakTool->secondary.size(), 11u);
+  EXPECT_EQ(v.emgWeight, 0);  // is_emg_assisted false
+  EXPECT_FALSE(v.activationDynamics);
+
+  // The file's is_emg_assisted and use_activation_dynamics as defaults; attributes written win.
+  std::string text = test::readText(settings);
+  text.replace(text.find("<COMAKTool>"), 11, "<COMAKTool>\n<use_activation_dynamics>true</use_activation_dynamics>");
+  text.replace(text.find("<is_emg_assisted>false<"), 23, "<is_emg_assisted>true<");
+  test::writeText(dir / "emg_settings.xml", text);
+  const std::string emgVariant = "<Variant name=\"c\" solver=\"comak\" comak_settings=\"./emg_settings.xml\"";
+  const study::VariantSpec e = read("emg.xml", study(emgVariant + " c1=\"-0.6\"/>", reserves)).variants.at(0);
+  EXPECT_EQ(e.comakSettings, (dir / "emg_settings.xml").string());  // ./: beside the study file
+  EXPECT_EQ(e.emgWeight, 1);
+  EXPECT_TRUE(e.activationDynamics);
+  EXPECT_TRUE(e.usesEmg());
+  EXPECT_DOUBLE_EQ(e.c1, -0.6);  // c1 goes with the file's activation dynamics
+  const study::VariantSpec w = read("written.xml", study(emgVariant + " emg_weight=\"0\" activation_dynamics=\"false\"/>", reserves)).variants.at(0);
+  EXPECT_EQ(w.emgWeight, 0);
+  EXPECT_FALSE(w.activationDynamics);
+  EXPECT_TRUE(w.written("emg_weight"));
+  EXPECT_FALSE(w.written("lowpass"));
+
+  auto bad = [&](const std::string& text, const std::vector<std::string>& pieces) {
+    test::writeText(dir / "bad.xml", text);
+    test::expectInputError([&] { io::readStudyFile((dir / "bad.xml").string()); }, pieces);
+  };
+  bad(study("<Variant name=\"c\" solver=\"static_optimization\" comak_settings=\"" + settings + "\"/>", reserves),
+      {"bad.xml", "(line 2)", "comak_settings is a setting of solver=\"comak\""});
+  bad(study("<Variant name=\"c\" solver=\"comak\" calibrated=\"true\" comak_settings=\"" + settings + "\"/>", reserves),
+      {"bad.xml", "comak_settings does not go with calibrated=\"true\""});
+  // The seed authors' file names JAM's force set (Bindings/Java/…), which is not beside it.
+  bad(study("<Variant name=\"c\" solver=\"comak\" comak_settings=\"" + settings + "\"/>", ""),
+      {"bad.xml", "the subject gives no reserves and the force_set_file of " + settings, "lenhart2015_reserve_actuators.xml, does not exist"});
+  std::string replace = test::readText(settings);
+  replace.replace(replace.find("<replace_force_set>false<"), 25, "<replace_force_set>true<");
+  test::writeText(dir / "replace.xml", replace);
+  bad(study("<Variant name=\"c\" solver=\"comak\" comak_settings=\"./replace.xml\"/>", reserves),
+      {"bad.xml", "comak_settings=\"./replace.xml\": " + (dir / "replace.xml").string(), "replace_force_set", "not supported"});
+}
+
 // The study's SO 1-DoF contact force equals `myoknee so` + `jcf` against eTibia (validation.md:
 // 0.309 / 0.485 BW total RMSE, JointReaction.PsOwnStaticOptimizationKneeWithin5PercentAndContactVsETibia).
 TEST(Study, PsSoContactForceEqualsSoPlusJcf) {

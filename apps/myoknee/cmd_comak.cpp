@@ -12,8 +12,8 @@
 #include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/pressure_maps.h"
 #include "myoknee/mechanics/trial.h"
-#include "myoknee/model/function.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/solve/comak_tool_settings.h"
 #include "myoknee/units.h"
 
 #include <fmt/format.h>
@@ -49,43 +49,25 @@ struct Resolved {
   solve::ComakSettings solver;
 };
 
-std::shared_ptr<const model::Function1D> function(const std::optional<model::FunctionSpec>& f) {
-  return f ? std::make_shared<const model::Function1D>(*f) : nullptr;
-}
-
 Resolved resolve(const ComakArgs& a) {
   Resolved r;
   if (!a.settings.empty()) {
     const io::ComakToolSettings s = io::readComakSettings(a.settings);
     for (const auto& n : s.notes) spdlog::info("{}", n);
-    // Files named in the settings are used unless a flag names another.
+    // Files named in the settings are used unless a flag names another; the solver's settings,
+    // frames, filter and reserves by the library's mapping (solve/comak_tool_settings.h).
+    const solve::ComakToolRun run = solve::mapComakToolSettings(s);
     r.model = s.modelPath;
     r.coordinates = s.coordinatesPath;
     r.externalLoads = s.externalLoadsPath;
-    r.reserves = s.replaceForceSet ? std::string() : s.forceSetPath;
-    if (s.replaceForceSet && !s.forceSetFile.empty())
-      throw InputError(inputMessage(a.settings, "replace_force_set", "false (replacing the model's forces is not supported)"));
+    r.reserves = run.reserves;
     r.out = s.resultsDirectoryPath;
     r.prefix = s.resultsPrefix;
     r.start = s.startTime;
     r.end = s.stopTime;
-    r.step = s.timeStep;
-    r.lowpass = s.lowpassCutoff;
-    r.solver.primary = s.primary;
-    for (const auto& sc : s.secondary) r.solver.secondary.push_back({sc.coordinate, sc.maxChange});
-    r.solver.settle = s.settle;
-    r.solver.maxIterations = s.maxIterations;
-    r.solver.udotTolerance = s.udotTolerance;
-    r.solver.contactEnergyWeight = s.contactEnergyWeight;
-    r.solver.reserveWeight = s.nonMuscleActuatorWeight;
-    r.solver.muscleForce = s.useMusclePhysiology ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
-    for (const auto& p : s.costParameters)
-      r.solver.muscleParameters.push_back(
-          {p.actuator, function(p.weight), function(p.desiredActivation), function(p.lowerBound), function(p.upperBound)});
-    r.solver.activationDynamics.enabled = s.useActivationDynamics;
-    if (s.activationC1) r.solver.activationDynamics.c1 = *s.activationC1;
-    if (s.activationC2) r.solver.activationDynamics.c2 = *s.activationC2;
-    if (s.activationShapeFactor) r.solver.activationDynamics.shapeFactor = *s.activationShapeFactor;
+    r.step = run.timeStep;
+    r.lowpass = run.lowpassCutoff;
+    r.solver = run.solver;
     if (s.isEmgAssisted && a.emg.empty())
       throw InputError(inputMessage(a.settings, "is_emg_assisted", "--emg and --map with the EMG envelopes (the settings file names none)"));
   }

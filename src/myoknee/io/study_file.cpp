@@ -3,13 +3,16 @@
 #include "myoknee/io/c3d_export.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/comak_settings.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/solve/comak_tool_settings.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -81,7 +84,7 @@ struct Reader {
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "step", "activation_dynamics", "c1", "c2", "shape_factor",
-             "calibrated", "muscle_force", "passive_muscle_force"});
+             "calibrated", "muscle_force", "passive_muscle_force", "comak_settings"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -100,7 +103,20 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.secondaryDriver = e.attribute("secondary_driver").as_string();
   if (v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
     fail(r.f, e, "secondary_coordinates and secondary_driver go together");
-  v.emgWeight = r.number(e, "emg_weight", 0);
+  // A COMAKTool settings file: read (and mapped) now, so that a bad one stops the study before it runs.
+  if (e.attribute("comak_settings")) {
+    if (v.solver != study::Solver::Comak) fail(r.f, e, "comak_settings is a setting of solver=\"comak\"");
+    v.comakSettings = r.file(e, "comak_settings", true);
+    try {
+      auto tool = std::make_shared<ComakToolSettings>(readComakSettings(v.comakSettings));
+      (void)solve::mapComakToolSettings(*tool);
+      v.comakTool = std::move(tool);
+    } catch (const InputError& x) {
+      fail(r.f, e, fmt::format("comak_settings=\"{}\": {}", e.attribute("comak_settings").as_string(), x.what()));
+    }
+  }
+  const bool toolEmg = v.comakTool && v.comakTool->isEmgAssisted, toolDynamics = v.comakTool && v.comakTool->useActivationDynamics;
+  v.emgWeight = r.number(e, "emg_weight", toolEmg ? 1 : 0);
   if (v.emgWeight < 0) fail(r.f, e, "emg_weight: expected a weight ≥ 0");
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
   v.comakStep = r.number(e, "step", 0);
@@ -113,7 +129,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
     fail(r.f, e, fmt::format("muscle_force=\"{}\": expected max_isometric or rigid_tendon", v.muscleForce));
   v.passiveMuscleForce = r.flag(e, "passive_muscle_force", false);
   if (v.passiveMuscleForce && v.muscleForce != "rigid_tendon") fail(r.f, e, "passive_muscle_force needs muscle_force=\"rigid_tendon\"");
-  v.activationDynamics = r.flag(e, "activation_dynamics", false);
+  v.activationDynamics = r.flag(e, "activation_dynamics", toolDynamics);
   if (!v.activationDynamics && (e.attribute("c1") || e.attribute("c2") || e.attribute("shape_factor")))
     fail(r.f, e, "c1, c2 and shape_factor are settings of activation_dynamics=\"true\"");
   v.c1 = r.number(e, "c1", v.c1);
@@ -123,6 +139,8 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.calibrated = r.flag(e, "calibrated", false);
   if (v.calibrated && v.solver == study::Solver::StaticOptimization)
     fail(r.f, e, "calibrated is a setting of solver=\"emg_assisted\" or \"comak\"");
+  if (v.calibrated && v.comakTool)
+    fail(r.f, e, "comak_settings does not go with calibrated=\"true\" (the calibration loop takes its coordinates from the variant's attributes)");
   return v;
 }
 
@@ -286,6 +304,10 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
       if (spec.usesEmg())
         for (const auto& t : sub.trials)
           if (t.emg.empty()) fail(r.f, e, fmt::format("variant {} needs EMG, which trial {} has none of", v, t.name));
+      if (spec.comakTool && sub.reserves.empty() && !spec.comakTool->forceSetPath.empty() && !spec.comakTool->replaceForceSet &&
+          !fs::exists(spec.comakTool->forceSetPath))
+        fail(r.f, e, fmt::format("variant {}: the subject gives no reserves and the force_set_file of {}, {}, does not exist", v,
+                                 spec.comakSettings, spec.comakTool->forceSetPath));
       if (spec.calibrated && sub.calibrationTrials.empty())
         fail(r.f, e, fmt::format("variant {} is calibrated: the subject needs calibration_trials", v));
       if (spec.calibrated && sub.calibrationDofs.empty() && sub.momentCoordinates.empty())

@@ -4,8 +4,11 @@
 // path is absolute (resolved against the study's root when read).
 #pragma once
 
+#include "myoknee/io/comak_settings.h"
+
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,7 +51,18 @@ struct VariantSpec {
   /// (a·F0·fL·fV·cos α, the seed's; passiveMuscleForce adds F0·fPE·cos α).
   std::string muscleForce = "max_isometric";
   bool passiveMuscleForce = false;
+  /// COMAK: an OpenSim JAM COMAKTool settings file (comak_settings; "" = none) and what was read
+  /// from it. Its solver settings, lowpass_filter_frequency, time_step and (for a subject without
+  /// reserves) force_set_file apply to the variant's runs, mapped by solve::mapComakToolSettings; an
+  /// attribute written beside it wins over the file's value (lowpass, coordinates, step, emg_weight,
+  /// activation_dynamics, c1, c2, shape_factor, muscle_force). The reader resolves emgWeight (the
+  /// file's is_emg_assisted: 1) and activationDynamics (use_activation_dynamics) so that they hold
+  /// the values run; the run resolves the others (study/trial_run.h). Its per-trial entries (files,
+  /// window, results folder) are not used and are named in each run's warnings.
+  std::string comakSettings;
+  std::shared_ptr<const io::ComakToolSettings> comakTool;
   std::map<std::string, std::string> settings;  ///< every attribute as written
+  bool written(const std::string& attribute) const { return settings.count(attribute) > 0; }
   bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
 };
 

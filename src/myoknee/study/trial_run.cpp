@@ -19,6 +19,7 @@
 #include "myoknee/model/model.h"
 #include "myoknee/signal/emg.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/solve/comak_tool_settings.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/solve/static_optimization.h"
 #include "myoknee/study/neural_scores.h"
@@ -216,6 +217,32 @@ io::Table contactFromMechanics(const io::Table& contact, const std::vector<std::
   return c;
 }
 
+/// What a run says about its COMAKTool settings file: the per-trial entries it does not use (the
+/// study's subject and trial give them), the variant's attributes that replace the file's values,
+/// and the reader's notes on settings that do not apply to myoknee's COMAK.
+std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, const VariantSpec& variant) {
+  std::vector<std::string> out;
+  std::vector<std::string> perTrial;
+  const std::pair<const char*, bool> entries[] = {{"model_file", !s.modelFile.empty()},
+                                                  {"coordinates_file", !s.coordinatesFile.empty()},
+                                                  {"external_loads_file", !s.externalLoadsFile.empty()},
+                                                  {"start_time", s.startTime >= 0},
+                                                  {"stop_time", s.stopTime >= 0},
+                                                  {"results_directory", !s.resultsDirectory.empty()}};
+  for (const auto& [name, present] : entries)
+    if (present) perTrial.push_back(name);
+  std::string list, overridden;
+  for (const auto& n : perTrial) list += (list.empty() ? "" : ", ") + n;
+  if (!list.empty())
+    out.push_back(fmt::format("comak_settings {}: {} not used (per trial in a study: the subject's model, the trial's files and window, "
+                              "the study's output folder)", s.file, list));
+  for (const char* a : {"lowpass", "coordinates", "step", "emg_weight", "activation_dynamics", "c1", "c2", "shape_factor", "muscle_force"})
+    if (variant.written(a)) overridden += std::string(overridden.empty() ? "" : ", ") + a;
+  if (!overridden.empty()) out.push_back(fmt::format("comak_settings {}: variant {} replaces its values with {}", s.file, variant.name, overridden));
+  for (const auto& n : s.notes) out.push_back("comak_settings: " + n);
+  return out;
+}
+
 }  // namespace
 
 void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, model::ModelSpec& spec) {
@@ -354,8 +381,15 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   out.variant = variant.name;
   const std::string modelFile = variant.model.empty() ? subject.model : subject.models.at(variant.model);
   model::ModelSpec spec = io::readOsim(modelFile);
-  if (!subject.reserves.empty()) io::readActuatorForceSet(subject.reserves, spec);
   const bool comak = variant.solver == Solver::Comak;
+  // A COMAKTool settings file: its solver settings, frames and filter; its reserves where the subject has none.
+  std::optional<solve::ComakToolRun> tool;
+  if (comak && variant.comakTool) {
+    tool = solve::mapComakToolSettings(*variant.comakTool);
+    for (const auto& w : comakSettingsWarnings(*variant.comakTool, variant)) out.warnings.push_back(w);
+  }
+  const std::string reserves = !subject.reserves.empty() ? subject.reserves : tool ? tool->reserves : std::string();
+  if (!reserves.empty()) io::readActuatorForceSet(reserves, spec);
   if (variant.calibrated && !calibrated)
     throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibration (myoknee study calibrates it)");
   if (comak && variant.calibrated) applyCalibratedMuscles(*calibrated, spec);
@@ -427,25 +461,33 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     out.tables.emplace_back("solution_forces.sto", forces);
     contact = contactFromReaction(*model, subject, q, loads.get(), forces, variant.lowpass, out);
   } else {
+    // The settings file's values, then the variant's attributes as written over them.
+    const auto given = [&](const char* attribute) { return !tool || variant.written(attribute); };
+    const double lowpass = given("lowpass") ? variant.lowpass : tool->lowpassCutoff;
+    const double step = given("step") ? variant.comakStep : std::max(tool->timeStep, 0.0);
     mechanics::TrialSettings ts;
-    ts.lowpassCutoff = variant.lowpass;
+    ts.lowpassCutoff = lowpass;
     ts.startTime = start;
     ts.endTime = end;
-    if (variant.comakStep > 0)
-      for (double t = start; t <= end + 1e-9; t += variant.comakStep) ts.times.push_back(std::min(t, end));
+    if (step > 0)
+      for (double t = start; t <= end + 1e-9; t += step) ts.times.push_back(std::min(t, end));
     ts.inverseDynamics = ts.musclePaths = false;
     ts.electromechanicalDelay = variant.electromechanicalDelay;
     const bool withEmg = variant.emgWeight > 0;
     const mechanics::Trial tr = mechanics::prepareTrial(*model, q, loads.get(), withEmg ? &*excitations : nullptr, ts);
     for (const auto& w : tr.warnings) out.warnings.push_back(w);
-    solve::ComakSettings s;
-    s.primary = variant.coordinates;
-    s.emgWeight = variant.emgWeight;
+    solve::ComakSettings s = tool ? tool->solver : solve::ComakSettings{};
+    if (given("coordinates")) s.primary = variant.coordinates;
+    s.emgWeight = variant.emgWeight;                          // the reader took is_emg_assisted into account
     s.volumeWeighted = variant.volumeWeighted;
-    s.activationDynamics = {variant.activationDynamics, variant.c1, variant.c2, variant.shapeFactor, {}};
+    s.activationDynamics.enabled = variant.activationDynamics;  // and use_activation_dynamics
+    if (given("c1")) s.activationDynamics.c1 = variant.c1;
+    if (given("c2")) s.activationDynamics.c2 = variant.c2;
+    if (given("shape_factor")) s.activationDynamics.shapeFactor = variant.shapeFactor;
     if (variant.calibrated && variant.activationDynamics)
       for (const io::CeinmsMtuSpec& m : *calibrated) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
-    s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
+    if (given("muscle_force"))
+      s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
     s.passiveMuscleForce = variant.passiveMuscleForce;
     const auto r = solve::solveComak(*model, tr, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
