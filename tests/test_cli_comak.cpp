@@ -313,7 +313,12 @@ TEST(CliComak, StudyVariantWithComakSettingsGivesWhatComakSettingsGives) {
   EXPECT_EQ(largestDifference(a, ac), 0.0);
   // The file's per-trial entries and the settings that do not apply are named in the run's log.
   const std::string log = readText(run / "log.txt");
-  EXPECT_NE(log.find("model_file, coordinates_file, external_loads_file, start_time, stop_time, results_directory not used"), std::string::npos)
+  EXPECT_NE(log.find("model_file, coordinates_file, external_loads_file, start_time, stop_time, results_directory, results_prefix not used"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("force_set_file Bindings/Java/Matlab/examples/JAM/models/GCD/lenhart2015/lenhart2015_reserve_actuators.xml not used "
+                     "(the subject's reserves " + dataPath(kD + "model/lenhart2015_reserve_actuators.xml") + ")"),
+            std::string::npos)
       << log;
   EXPECT_NE(log.find("udot_worse_case_tolerance does not apply"), std::string::npos) << log;
 

@@ -218,9 +218,10 @@ io::Table contactFromMechanics(const io::Table& contact, const std::vector<std::
 }
 
 /// What a run says about its COMAKTool settings file: the per-trial entries it does not use (the
-/// study's subject and trial give them), the variant's attributes that replace the file's values,
+/// study's subject and trial give them), its force set when the subject has reserves, the
+/// variant's attributes that replace the file's values,
 /// and the reader's notes on settings that do not apply to myoknee's COMAK.
-std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, const VariantSpec& variant) {
+std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, const VariantSpec& variant, const SubjectSpec& subject) {
   std::vector<std::string> out;
   std::vector<std::string> perTrial;
   const std::pair<const char*, bool> entries[] = {{"model_file", !s.modelFile.empty()},
@@ -228,7 +229,8 @@ std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, c
                                                   {"external_loads_file", !s.externalLoadsFile.empty()},
                                                   {"start_time", s.startTime >= 0},
                                                   {"stop_time", s.stopTime >= 0},
-                                                  {"results_directory", !s.resultsDirectory.empty()}};
+                                                  {"results_directory", !s.resultsDirectory.empty()},
+                                                  {"results_prefix", s.resultsPrefix != "comak"}};
   for (const auto& [name, present] : entries)
     if (present) perTrial.push_back(name);
   std::string list, overridden;
@@ -236,6 +238,8 @@ std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, c
   if (!list.empty())
     out.push_back(fmt::format("comak_settings {}: {} not used (per trial in a study: the subject's model, the trial's files and window, "
                               "the study's output folder)", s.file, list));
+  if (!subject.reserves.empty() && !s.forceSetFile.empty())
+    out.push_back(fmt::format("comak_settings {}: force_set_file {} not used (the subject's reserves {})", s.file, s.forceSetFile, subject.reserves));
   for (const char* a : {"lowpass", "coordinates", "step", "emg_weight", "activation_dynamics", "c1", "c2", "shape_factor", "muscle_force"})
     if (variant.written(a)) overridden += std::string(overridden.empty() ? "" : ", ") + a;
   if (!overridden.empty()) out.push_back(fmt::format("comak_settings {}: variant {} replaces its values with {}", s.file, variant.name, overridden));
@@ -386,7 +390,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   std::optional<solve::ComakToolRun> tool;
   if (comak && variant.comakTool) {
     tool = solve::mapComakToolSettings(*variant.comakTool);
-    for (const auto& w : comakSettingsWarnings(*variant.comakTool, variant)) out.warnings.push_back(w);
+    for (const auto& w : comakSettingsWarnings(*variant.comakTool, variant, subject)) out.warnings.push_back(w);
   }
   const std::string reserves = !subject.reserves.empty() ? subject.reserves : tool ? tool->reserves : std::string();
   if (!reserves.empty()) io::readActuatorForceSet(reserves, spec);
