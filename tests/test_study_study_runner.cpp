@@ -170,6 +170,10 @@ TEST(StudyFile, ComakSettingsAreReadWithTheStudy) {
   EXPECT_FALSE(w.activationDynamics);
   EXPECT_TRUE(w.written("emg_weight"));
   EXPECT_FALSE(w.written("lowpass"));
+  // The seed authors' file has use_muscle_physiology: passive_muscle_force goes with it, unless
+  // muscle_force="max_isometric" is written.
+  const std::string seedVariant = "<Variant name=\"c\" solver=\"comak\" comak_settings=\"" + settings + "\"";
+  EXPECT_TRUE(read("passive.xml", study(seedVariant + " passive_muscle_force=\"true\"/>", reserves)).variants.at(0).passiveMuscleForce);
 
   auto bad = [&](const std::string& text, const std::vector<std::string>& pieces) {
     test::writeText(dir / "bad.xml", text);
@@ -177,6 +181,8 @@ TEST(StudyFile, ComakSettingsAreReadWithTheStudy) {
   };
   bad(study("<Variant name=\"c\" solver=\"static_optimization\" comak_settings=\"" + settings + "\"/>", reserves),
       {"bad.xml", "(line 2)", "comak_settings is a setting of solver=\"comak\""});
+  bad(study(seedVariant + " muscle_force=\"max_isometric\" passive_muscle_force=\"true\"/>", reserves),
+      {"bad.xml", "passive_muscle_force needs muscle_force=\"rigid_tendon\" (or use_muscle_physiology in comak_settings)"});
   bad(study("<Variant name=\"c\" solver=\"comak\" calibrated=\"true\" comak_settings=\"" + settings + "\"/>", reserves),
       {"bad.xml", "comak_settings does not go with calibrated=\"true\""});
   // The seed authors' file names JAM's force set (Bindings/Java/…), which is not beside it.

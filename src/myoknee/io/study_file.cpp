@@ -128,7 +128,9 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   if (v.muscleForce != "max_isometric" && v.muscleForce != "rigid_tendon")
     fail(r.f, e, fmt::format("muscle_force=\"{}\": expected max_isometric or rigid_tendon", v.muscleForce));
   v.passiveMuscleForce = r.flag(e, "passive_muscle_force", false);
-  if (v.passiveMuscleForce && v.muscleForce != "rigid_tendon") fail(r.f, e, "passive_muscle_force needs muscle_force=\"rigid_tendon\"");
+  const bool rigidTendon = e.attribute("muscle_force") ? v.muscleForce == "rigid_tendon" : v.comakTool && v.comakTool->useMusclePhysiology;
+  if (v.passiveMuscleForce && !rigidTendon)
+    fail(r.f, e, "passive_muscle_force needs muscle_force=\"rigid_tendon\" (or use_muscle_physiology in comak_settings)");
   v.activationDynamics = r.flag(e, "activation_dynamics", toolDynamics);
   if (!v.activationDynamics && (e.attribute("c1") || e.attribute("c2") || e.attribute("shape_factor")))
     fail(r.f, e, "c1, c2 and shape_factor are settings of activation_dynamics=\"true\"");

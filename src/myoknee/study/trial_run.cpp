@@ -218,9 +218,8 @@ io::Table contactFromMechanics(const io::Table& contact, const std::vector<std::
 }
 
 /// What a run says about its COMAKTool settings file: the per-trial entries it does not use (the
-/// study's subject and trial give them), its force set when the subject has reserves, the
-/// variant's attributes that replace the file's values,
-/// and the reader's notes on settings that do not apply to myoknee's COMAK.
+/// study's subject and trial give them), its force set when the subject has reserves, the variant's
+/// attributes that replace the file's values, and the reader's notes on settings that do not apply.
 std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, const VariantSpec& variant, const SubjectSpec& subject) {
   std::vector<std::string> out;
   std::vector<std::string> perTrial;
