@@ -159,33 +159,6 @@ void requireComponents(const io::ComponentSelection& sel, const std::vector<std:
       throw InputError(inputMessage(file, element, fmt::format("the name of one of the model's {} (found '{}')", what, n)));
 }
 
-/// COMAK's convergence file, with the errors split by kind.
-io::Table convergenceTable(const solve::ComakResult& r) {
-  io::Table t = makeTable("COMAK Convergence",
-                          {"converged", "iterations", "max_udot_error", "max_primary_udot_error", "max_secondary_udot_error",
-                           "max_residual_force", "max_residual_moment", "last_step", "status"},
-                          r.time);
-  for (size_t f = 0; f < r.frames.size(); ++f) {
-    const solve::ComakFrameReport& p = r.frames[f];
-    t.data.row(static_cast<Eigen::Index>(f)) << (p.converged() ? 1 : 0), p.iterations,
-        std::max(p.maxPrimaryUdotError, p.maxSecondaryUdotError), p.maxPrimaryUdotError, p.maxSecondaryUdotError,
-        p.maxResidualForce, p.maxResidualMoment, p.lastStep, static_cast<double>(p.status);
-  }
-  t.comments = {"udot errors in rad/s^2 (rotations) or m/s^2 (translations): M_ff^-1 times the generalized-force residual; "
-                "residuals in N and N m; status 0 converged, 1 iteration limit, 2 QP failed, 3 line search failed"};
-  return t;
-}
-
-/// The optimised actuators' activations (a, then reserve controls) or forces, COMAK's names.
-io::Table actuatorTable(const model::Model& model, const solve::ComakResult& r, bool forces) {
-  std::vector<std::string> labels;
-  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name);
-  for (int k : r.reserves) labels.push_back("/forceset/" + model.actuators()[static_cast<size_t>(k)].name);
-  io::Table t = makeTable(forces ? "COMAK Actuator Forces" : "COMAK Actuator Activations", labels, r.time);
-  t.data = forces ? r.force : r.activation;
-  return t;
-}
-
 /// The muscles' excitations (activation dynamics on): the unknowns, before the filter and shape.
 io::Table excitationTable(const model::Model& model, const solve::ComakResult& r) {
   std::vector<std::string> labels;
@@ -307,7 +280,7 @@ int runComak(const ComakArgs& a) {
   mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, res.time, res.q, res.qdot, js, [&](int f, const model::Data& data) {
     if (maps) maps->write(f, res.time[static_cast<size_t>(f)], data);
   });
-  std::vector<io::Table> outs{convergenceTable(res), actuatorTable(*model, res, false), actuatorTable(*model, res, true), solve::comakValuesTable(*model, res),
+  std::vector<io::Table> outs{solve::comakConvergenceTable(res), solve::comakActuatorTable(*model, res, false), solve::comakActuatorTable(*model, res, true), solve::comakValuesTable(*model, res),
                               statesTable(*model, res)};
   if (writeContact) outs.push_back(jms && !jms->contacts.all ? selectComponents(jm.contact, jms->contacts.names) : jm.contact);
   if (writeLigaments) outs.push_back(jms && !jms->ligaments.all ? selectComponents(jm.ligaments, jms->ligaments.names) : jm.ligaments);

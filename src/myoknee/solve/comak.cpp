@@ -187,6 +187,7 @@ class FrameSolver {
     xBase_ = xEval_ = Eigen::VectorXd::Zero(p.ns());
     lower_ = upper_ = weight_ = desired_ = emg_ = Eigen::VectorXd::Zero(p.nm());
     dynamics_ = s.activationDynamics.enabled;
+    proximal_ = s.proximalWeight;
     if (dynamics_) neural_.assign(static_cast<size_t>(p.nm()), muscle::NeuralState{});
     history_ = activation_ = gain_ = Eigen::VectorXd::Zero(p.nm());
     if (s.muscleForce == ComakMuscleForce::RigidTendon) {
@@ -211,6 +212,12 @@ class FrameSolver {
   /// is (x − xPrevious)/Δt); act: activations and controls (in: warm start; out: solution).
   ComakFrameReport solve(model::Data& data, const mechanics::Trial& trial, int f, double dt, const Eigen::VectorXd& xPrevious,
                          Eigen::VectorXd& x, Eigen::VectorXd& act);
+  /// Ends frame `f` at its solution (x, act) after the last solve: with `reevaluate` (the solution
+  /// kept is not the last solve's), the forces per activation are evaluated at it again; the
+  /// activations are set and, with dynamics, the neural activations become the filter's history.
+  void finishFrame(model::Data& data, int f, const Eigen::VectorXd& x, const Eigen::VectorXd& act, bool reevaluate);
+  /// μ of the next solves (ComakSettings::proximalWeight, times a retry's factor).
+  void setProximalWeight(double mu) { proximal_ = mu; }
 
   /// Per optimised muscle at the last evaluation: force per unit activation and passive force [N].
   const Eigen::VectorXd& perActivation() const { return perActivation_; }
@@ -247,6 +254,7 @@ class FrameSolver {
   int frame_ = 0;
   double dt_ = 0.01;
   const Eigen::VectorXd* xPrevious_ = nullptr;
+  double proximal_ = 1;
   QPSolver qp_;
   QPProblem qp_p_;
   Eigen::VectorXd r_, R_, rTrial_, RTrial_, udot_, armAll_, perActivation_, passive_, z_, zTrial_, step_, xBase_, xEval_;
@@ -367,7 +375,7 @@ void FrameSolver::buildQP(const Eigen::VectorXd& act) {
     qp_p_.H.bottomRightCorner(ns, ns) = s_.contactEnergyWeight * hessQ_;
   }
   for (int i = 0; i < ns; ++i) {
-    qp_p_.H(nm + nr + i, nm + nr + i) += 2 * s_.proximalWeight;
+    qp_p_.H(nm + nr + i, nm + nr + i) += 2 * proximal_;
     // ∂U/∂q_s = −(contact generalized force).
     const int u = static_cast<int>(model_.coordinate(p_.secondary[static_cast<size_t>(i)]).q);
     qp_p_.g[nm + nr + i] = -s_.contactEnergyWeight * ws_.contactGeneralizedForce[u];
@@ -539,6 +547,19 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
   rep.objective = cost(z_) + s_.contactEnergyWeight * energy;
   x = xBase_;
   act = z_.head(off);
+  return rep;
+}
+
+void FrameSolver::finishFrame(model::Data& data, int f, const Eigen::VectorXd& x, const Eigen::VectorXd& act, bool reevaluate) {
+  const int nm = p_.nm(), off = nm + p_.nr(), ns = p_.ns();
+  if (reevaluate) {
+    ComakFrameReport ignored;
+    double energy = 0;
+    xBase_ = x;
+    z_.head(off) = act;
+    z_.tail(ns).setZero();
+    evaluate(data, z_, r_, R_, energy, ignored);
+  }
   // The solution's activations; with dynamics, its neural activations become the history.
   for (int j = 0; j < nm; ++j) {
     if (!dynamics_) {
@@ -551,7 +572,6 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
     if (f == 0) st = {n, n, act[j], act[j], 3};
     else muscle::pushNeural(st, n, act[j]);
   }
-  return rep;
 }
 
 }  // namespace
@@ -577,6 +597,7 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
 
   model::Data data(model);
   Eigen::VectorXd x(ns), xPrevious(ns), xBefore(ns), act = Eigen::VectorXd::Zero(nm + nr);
+  Eigen::VectorXd xStart(ns), actStart(nm + nr), xBest(ns), actBest(nm + nr);  // a frame's retries
   for (int i = 0; i < ns; ++i) x[i] = trial.q(0, p.secondary[static_cast<size_t>(i)].value);
   act.head(nm).setConstant(settings.initialActivation);
 
@@ -612,7 +633,37 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
     data.q = trial.q.row(f).transpose();
     data.qdot = trial.qdot.row(f).transpose();
     data.qddot = trial.qddot.row(f).transpose();
+    xStart = x;
+    actStart = act;
     ComakFrameReport rep = solver.solve(data, trial, f, dt, xPrevious, x, act);
+    // Retries from the same start with another proximal weight; the best attempt is kept.
+    bool lastKept = true;
+    for (size_t k = 0; k < settings.retryProximalFactors.size() && !rep.converged(); ++k) {
+      if (lastKept) xBest = x, actBest = act;
+      x = xStart;
+      act = actStart;
+      solver.setProximalWeight(settings.proximalWeight * settings.retryProximalFactors[k]);
+      ComakFrameReport retry = solver.solve(data, trial, f, dt, xPrevious, x, act);
+      retry.attempts = rep.attempts + 1;
+      retry.iterations += rep.iterations;
+      retry.residualEvaluations += rep.residualEvaluations;
+      retry.jacobianEvaluations += rep.jacobianEvaluations;
+      retry.qpIterations += rep.qpIterations;
+      lastKept = retry.converged() ||
+                 std::max(retry.maxPrimaryUdotError, retry.maxSecondaryUdotError) <= std::max(rep.maxPrimaryUdotError, rep.maxSecondaryUdotError);
+      if (!lastKept) {
+        // Keep the earlier attempt's solution, with this one's counts.
+        retry.status = rep.status;
+        for (auto field : {&ComakFrameReport::maxPrimaryUdotError, &ComakFrameReport::maxSecondaryUdotError, &ComakFrameReport::maxResidualForce,
+                           &ComakFrameReport::maxResidualMoment, &ComakFrameReport::lastStep, &ComakFrameReport::objective})
+          retry.*field = rep.*field;
+        retry.worstRow = rep.worstRow;
+      }
+      rep = retry;
+    }
+    if (!lastKept) x = xBest, act = actBest;
+    solver.setProximalWeight(settings.proximalWeight);
+    solver.finishFrame(data, f, x, act, !lastKept);
     // Record the frame.
     for (int i = 0; i < ns; ++i) {
       const int c = p.secondary[static_cast<size_t>(i)].value;
@@ -642,6 +693,34 @@ std::vector<std::string> comakDefaultSecondary(const model::Model& model) {
   for (const auto& d : kDefaultSecondary)
     if (model.findCoordinate(d.name)) out.push_back(d.name);
   return out;
+}
+
+/// COMAK's convergence file, with the errors split by kind.
+io::Table comakConvergenceTable(const ComakResult& r) {
+  io::Table t = io::makeTable("COMAK Convergence",
+                          {"converged", "iterations", "max_udot_error", "max_primary_udot_error", "max_secondary_udot_error",
+                           "max_residual_force", "max_residual_moment", "last_step", "status", "attempts"},
+                          r.time);
+  for (size_t f = 0; f < r.frames.size(); ++f) {
+    const ComakFrameReport& p = r.frames[f];
+    t.data.row(static_cast<Eigen::Index>(f)) << (p.converged() ? 1 : 0), p.iterations,
+        std::max(p.maxPrimaryUdotError, p.maxSecondaryUdotError), p.maxPrimaryUdotError, p.maxSecondaryUdotError,
+        p.maxResidualForce, p.maxResidualMoment, p.lastStep, static_cast<double>(p.status), p.attempts;
+  }
+  t.comments = {"udot errors in rad/s^2 (rotations) or m/s^2 (translations): M_ff^-1 times the generalized-force residual; "
+                "residuals in N and N m; status 0 converged, 1 iteration limit, 2 QP failed, 3 line search failed; "
+                "attempts: 1 + the retries with another proximal weight (iterations count them all)"};
+  return t;
+}
+
+/// The optimised actuators' activations (a, then reserve controls) or forces, COMAK's names.
+io::Table comakActuatorTable(const model::Model& model, const ComakResult& r, bool forces) {
+  std::vector<std::string> labels;
+  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name);
+  for (int k : r.reserves) labels.push_back("/forceset/" + model.actuators()[static_cast<size_t>(k)].name);
+  io::Table t = io::makeTable(forces ? "COMAK Actuator Forces" : "COMAK Actuator Activations", labels, r.time);
+  t.data = forces ? r.force : r.activation;
+  return t;
 }
 
 io::Table comakValuesTable(const model::Model& model, const ComakResult& r) {

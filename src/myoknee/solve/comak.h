@@ -34,7 +34,8 @@
 // has H = diag(2 W V̂ + 2β[EMG], 2ω, 2μ) (μ, a small proximal weight on Δq_s, keeps H positive
 // definite where U is linearised) and g = (−2 W V̂ d − 2β e, 0, γ ∂U/∂q_s). The step is taken with
 // a backtracking line search on the ℓ1 merit J + ρ Σ|R| (ρ above the QP's multipliers), which
-// converges where COMAK's full steps cycle. A frame has converged when the acceleration error
+// converges where COMAK's full steps cycle; a frame that has not converged is solved again from
+// the same start with another proximal weight μ (retryProximalFactors). A frame has converged when the acceleration error
 // ü_error = M_ff⁻¹ R (f: primary and secondary; the accelerations COMAK checks) is below
 // udotTolerance on every row and the last step moved no secondary coordinate by more than
 // stepTolerance. Every frame is reported (status, iterations, worst errors); nothing unconverged
@@ -107,6 +108,11 @@ struct ComakSettings {
   double contactEnergyWeight = 0;  ///< γ (contact_energy_weight)
   double emgWeight = 0;            ///< β; > 0 tracks the trial's EMG (EMG-assisted COMAK)
   double proximalWeight = 1;       ///< μ of ½·2μ·Δq² [1/rad², 1/m²]
+  /// A frame that has not converged is solved again from the same start with μ multiplied by each
+  /// factor in turn, until an attempt converges. μ weighs the step, not the solution (Δq_s → 0 at
+  /// convergence), so each attempt solves the same problem along another path; where all fail, the
+  /// attempt with the smallest ü error is kept and reported. Empty: one attempt.
+  std::vector<double> retryProximalFactors{10, 0.1};
   int maxIterations = 25;
   double udotTolerance = 1.0;      ///< [rad/s² or m/s²] (COMAK's udot_tolerance)
   double stepTolerance = 1e-4;     ///< [rad or m] largest secondary change of the last step at convergence
@@ -141,13 +147,14 @@ const char* toString(ComakStatus s);
 struct ComakFrameReport {
   double time = 0;
   ComakStatus status = ComakStatus::IterationLimit;
-  int iterations = 0;
+  int iterations = 0;                ///< SQP iterations, over every attempt
   double maxPrimaryUdotError = 0;    ///< [rad/s² or m/s²] at the end
   double maxSecondaryUdotError = 0;  ///< [rad/s² or m/s²]
   double maxResidualForce = 0, maxResidualMoment = 0;  ///< |R| on translational [N] / rotational [N·m] rows
   double lastStep = 0;               ///< max |Δq_s| of the last step
   int worstRow = -1;                 ///< index into ComakResult::rows of the largest ü error
-  int residualEvaluations = 0, jacobianEvaluations = 0, qpIterations = 0;
+  int residualEvaluations = 0, jacobianEvaluations = 0, qpIterations = 0;  ///< over every attempt
+  int attempts = 1;                  ///< 1 + the retries made (ComakSettings::retryProximalFactors)
   double objective = 0;
   bool converged() const { return status == ComakStatus::Converged; }
 };
@@ -181,6 +188,14 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
 /// The coordinates COMAK solves for when none are given: those of knee_r and pf_r but knee_flex_r
 /// that `model` has (names; empty for a model without a 12-DoF knee).
 std::vector<std::string> comakDefaultSecondary(const model::Model& model);
+
+/// COMAK's _convergence.sto, with the errors split by kind: per frame converged, iterations, the
+/// largest ü error (all rows, primary, secondary), the residuals, the last step, status and attempts.
+io::Table comakConvergenceTable(const ComakResult& result);
+
+/// The optimised actuators' activations (muscles' a, then reserve controls) or forces [N, N·m] as
+/// COMAK's _activation.sto / _force.sto name them (/forceset/<name>).
+io::Table comakActuatorTable(const model::Model& model, const ComakResult& result, bool forces);
 
 /// The solution's coordinates as COMAK's _values.sto: every model coordinate by its bare name,
 /// rotational ones in degrees under OpenSim 4's rule (inDegrees=yes, io/degrees_rule.h), at the solved frames.
