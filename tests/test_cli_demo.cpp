@@ -153,6 +153,60 @@ TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
   EXPECT_EQ(ext[1].str(), "17");
   EXPECT_EQ(ext[2].str(), "0.16");
   EXPECT_EQ(r.output.find("flexes under load"), std::string::npos) << r.output;
+  // COMAK on the 12-DoF knee: every frame converged (some after a retry), the secondary reserves
+  // idle, its contact peaks as printed and in its file, the patellofemoral contact.
+  std::smatch cm;
+  ASSERT_TRUE(std::regex_search(r.output, cm, std::regex(R"(COMAK on a 12-DoF knee \(10 muscles; 11 secondary coordinates solved with them, held by contact and 7 ligaments\):\s+(\d+)/(\d+) frames converged \((\d+) after a retry\), [0-9]+ ms a frame; largest reserve ([0-9.]+) N·m or N)")))
+      << r.output;
+  EXPECT_EQ(cm[1].str(), "101");
+  EXPECT_EQ(cm[2].str(), "101");
+  MYOKNEE_FIGURE("comak_frames_converged", std::stod(cm[1].str()));
+  MYOKNEE_FIGURE("comak_frames_retried", std::stod(cm[3].str()));
+  EXPECT_LE(std::stoi(cm[3].str()), 12);  // 8
+  EXPECT_LT(std::stod(cm[4].str()), 0.01);
+  const auto conv = myoknee::io::readSto((out / "demo_comak_convergence.sto").string());
+  ASSERT_EQ(conv.rows(), 101);
+  int retried = 0;
+  for (Eigen::Index f = 0; f < conv.rows(); ++f) {
+    EXPECT_EQ(conv.data(f, conv.requireColumn("converged")), 1) << conv.time[static_cast<size_t>(f)];
+    EXPECT_LT(conv.data(f, conv.requireColumn("max_udot_error")), 1.0);
+    retried += conv.data(f, conv.requireColumn("attempts")) > 1;
+  }
+  EXPECT_EQ(retried, std::stoi(cm[3].str()));
+  for (const char* f : {"demo_comak_values.sto", "demo_comak_activation.sto", "demo_comak_force.sto", "demo_comak_contact.sto",
+                        "demo_comak_ligaments.sto"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  {
+    std::string pattern = "COMAK, 12-DoF knee:\\s+";
+    for (const char* part : {"total", "medial", "lateral"})
+      pattern += std::string(part) + " " + number + " / " + number + " N \\(" + number + " / " + number + " BW\\),? ?";
+    pattern += "\\s+patellofemoral " + number + " / " + number + " N";
+    std::smatch c;
+    ASSERT_TRUE(std::regex_search(r.output, c, std::regex(pattern))) << r.output;
+    // Near what is achieved (±2 %, at least 5 N): total 788 / 949, medial 697 / 543, lateral 160 / 496,
+    // patellofemoral 278 / 237 N.
+    const char* names[] = {"total", "medial", "lateral", "patellofemoral"};
+    const double expected[4][2] = {{788, 949}, {697, 543}, {160, 496}, {278, 237}};
+    const int group[4] = {1, 5, 9, 13};
+    for (int k = 0; k < 4; ++k)
+      for (int p = 0; p < 2; ++p) {
+        const double v = std::stod(c[group[k] + p].str());
+        MYOKNEE_FIGURE(std::string("comak_contact_") + names[k] + (p == 0 ? "_first_peak" : "_second_peak"), v);
+        EXPECT_NEAR(v, expected[k][p], std::max(5.0, 0.02 * expected[k][p])) << names[k] << " peak " << p + 1;
+      }
+    const auto t = myoknee::io::readSto((out / "demo_comak_knee_contact_forces.sto").string());
+    ASSERT_EQ(t.rows(), 101);
+    double stanceMax = 0;
+    for (Eigen::Index f = 0; f < t.rows(); ++f)
+      if (t.time[static_cast<size_t>(f)] <= 0.6 + 1e-9) stanceMax = std::max(stanceMax, t.data(f, t.requireColumn("total")));
+    EXPECT_NEAR(stanceMax, std::max(std::stod(c[1].str()), std::stod(c[2].str())), 0.5);
+  }
+  // Its explanation names the patellar tendon against the quadriceps and the gastrocnemius / soleus split.
+  std::smatch why;
+  ASSERT_TRUE(std::regex_search(r.output, why, std::regex(R"(\((\d+) N of tendon for (\d+) N of quadriceps at the first peak)"))) << r.output;
+  EXPECT_GT(std::stod(why[1].str()), std::stod(why[2].str()));  // 518 N for 400 N
+  MYOKNEE_FIGURE("comak_patellar_tendon_first_peak", std::stod(why[1].str()));
+  MYOKNEE_FIGURE("comak_quadriceps_first_peak", std::stod(why[2].str()));
   // The EMG scores stay in the CSV files, not on the screen.
   EXPECT_EQ(r.output.find("activation vs synthetic EMG:"), std::string::npos) << r.output;
   const RunResult again = runCli(dir, {"demo", "--out", out.string()});

@@ -2,6 +2,7 @@
 // nothing from outside the project. Writes the inputs it made and every output into --out.
 #include "commands.h"
 
+#include "myoknee/demo/demo_knee.h"
 #include "myoknee/demo/demo_model.h"
 #include "myoknee/error.h"
 #include "myoknee/io/external_loads.h"
@@ -10,12 +11,14 @@
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/mechanics/inverse_dynamics_trial.h"
 #include "myoknee/mechanics/inverse_kinematics.h"
+#include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/joint_reaction.h"
 #include "myoknee/mechanics/knee_compartments.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/solve/static_optimization.h"
+#include "myoknee/solve/comak.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/study/neural_scores.h"
 #include "myoknee/units.h"
@@ -81,6 +84,55 @@ io::Table kneeContact(const model::Model& model, const io::Table& coordinates, c
   return t;
 }
 
+/// COMAK on the demo leg with its 12-DoF knee (demo/demo_knee.h): the IK coordinates with the
+/// secondary ones solved, the same ground reaction; the joint mechanics at the solution.
+struct DemoComak {
+  std::shared_ptr<const model::Model> model;
+  solve::ComakResult result;
+  io::Table values, activation, force, convergence;  ///< COMAK's tables (solve/comak.h)
+  io::Table contact, ligaments;                      ///< the joint mechanics at the solution
+  io::Table tibiofemoral, patellofemoral;            ///< total/medial/lateral, total [N]
+  int retried = 0;                                   ///< frames solved after a retry
+  double seconds = 0;
+};
+
+DemoComak runDemoComak(const io::Table& coordinates, const io::ExternalLoads& grf, double lowpass) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DemoComak d;
+  d.model = model::compile(demo::makeDemoKneeLegSpec());
+  const model::Model& m = *d.model;
+  const mechanics::ExternalLoadSet loads(m, grf);
+  mechanics::TrialSettings ts;
+  ts.lowpassCutoff = lowpass;
+  ts.inverseDynamics = ts.musclePaths = false;
+  const mechanics::Trial trial = mechanics::prepareTrial(m, demo::withSecondaryColumns(m, coordinates), &loads, nullptr, ts);
+  const solve::ComakSettings s = demo::demoKneeComakSettings(m);
+  d.result = solve::solveComak(m, trial, s, [](const solve::ComakFrameReport& f, int i, int n) {
+    if (!f.converged())
+      spdlog::warn("COMAK frame {}/{} (t = {:.3f} s) not converged: {} after {} iterations, largest ü error {:.3g}", i + 1, n, f.time,
+                   solve::toString(f.status), f.iterations, std::max(f.maxPrimaryUdotError, f.maxSecondaryUdotError));
+  });
+  for (const auto& w : d.result.warnings) spdlog::warn("COMAK: {}", w);
+  for (const auto& f : d.result.frames) d.retried += f.attempts > 1 && f.converged();
+  d.values = solve::comakValuesTable(m, d.result);
+  d.activation = solve::comakActuatorTable(m, d.result, false);
+  d.force = solve::comakActuatorTable(m, d.result, true);
+  d.convergence = solve::comakConvergenceTable(d.result);
+  const mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(m, d.result.time, d.result.q, d.result.qdot);
+  d.contact = jm.contact;
+  d.ligaments = jm.ligaments;
+  d.tibiofemoral = mechanics::tibiofemoralContact(d.contact, {"tf_contact"}, "knee_r");
+  d.patellofemoral = io::makeTable("patellofemoral contact force", {"total"}, d.contact.time);
+  for (Eigen::Index f = 0; f < d.contact.rows(); ++f) {
+    double s2 = 0;
+    for (const char* x : {"x", "y", "z"})
+      s2 += std::pow(d.contact.data(f, d.contact.requireColumn(std::string("pf_contact.patella_cartilage.total.contact_force_") + x)), 2);
+    d.patellofemoral.data(f, 0) = std::sqrt(s2);
+  }
+  d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return d;
+}
+
 int runDemo(const DemoArgs& a) {
   const fs::path dir(a.out);
   if (fs::exists(dir) && !fs::is_empty(dir) && !a.overwrite)
@@ -92,6 +144,9 @@ int runDemo(const DemoArgs& a) {
                            "demo_so_muscle_moments.sto", "demo_emg_envelopes.sto", "demo_emg_map.csv",
                            "demo_emg_assisted_excitation.sto", "demo_emg_assisted_force.sto", "demo_emg_assisted_moments.sto",
                            "demo_so_knee_contact_forces.sto", "demo_emg_assisted_knee_contact_forces.sto",
+                           "demo_comak_values.sto", "demo_comak_activation.sto", "demo_comak_force.sto",
+                           "demo_comak_convergence.sto", "demo_comak_contact.sto", "demo_comak_ligaments.sto",
+                           "demo_comak_knee_contact_forces.sto",
                            "demo_scores_so.csv", "demo_scores_emg_assisted.csv"})
     outputs.add((dir / name).string());
   auto output = [&](const std::string& name) { return outputs.stage((dir / name).string()); };
@@ -175,6 +230,16 @@ int runDemo(const DemoArgs& a) {
   const io::Table eaContact = kneeContact(*model, ik.coordinates, loads, ea.force, s.lowpassCutoff, bodyWeight, "EMG-assisted");
   io::writeSto(soContact, output("demo_so_knee_contact_forces.sto"));
   io::writeSto(eaContact, output("demo_emg_assisted_knee_contact_forces.sto"));
+  // COMAK on the 12-DoF knee.
+  const DemoComak comak = runDemoComak(ik.coordinates, trial.loads, s.lowpassCutoff);
+  io::writeSto(comak.values, output("demo_comak_values.sto"));
+  io::writeSto(comak.activation, output("demo_comak_activation.sto"));
+  io::writeSto(comak.force, output("demo_comak_force.sto"));
+  io::writeSto(comak.convergence, output("demo_comak_convergence.sto"));
+  io::writeSto(comak.contact, output("demo_comak_contact.sto"));
+  io::writeSto(comak.ligaments, output("demo_comak_ligaments.sto"));
+  io::writeSto(comak.tibiofemoral, output("demo_comak_knee_contact_forces.sto"));
+
   double stanceOn = std::numeric_limits<double>::infinity(), stanceOff = -stanceOn;
   const int grfY = trial.loads.data.requireColumn("ground_force_vy");
   for (size_t f = 0; f < trial.loads.data.time.size(); ++f)
@@ -224,18 +289,32 @@ int runDemo(const DemoArgs& a) {
              reserve("reserve_hip_flexion_r"), reserve("reserve_knee_angle_r"), reserve("reserve_ankle_angle_r"));
   fmt::print("  EMG-assisted ({} muscles, {} with EMG): {}/{} frames converged\n", ea.muscles.size(),
              std::count(ea.hasEmg.begin(), ea.hasEmg.end(), 1), ea.frames.size() - eaUnconverged, ea.frames.size());
+  {
+    const int frames = static_cast<int>(comak.result.frames.size()), bad = comak.result.unconverged();
+    double reserve = 0;
+    for (size_t k = 0; k < comak.result.reserves.size(); ++k)
+      reserve = std::max(reserve, comak.force.data.col(static_cast<Eigen::Index>(comak.result.muscles.size() + k)).cwiseAbs().maxCoeff());
+    fmt::print("  COMAK on a 12-DoF knee ({} muscles; {} secondary coordinates solved with them, held by contact and {} ligaments):\n"
+               "    {}/{} frames converged ({} after a retry), {:.0f} ms a frame; largest reserve {:.2f} N·m or N\n",
+               comak.result.muscles.size(), comak.result.secondary.size(), comak.model->ligaments().size(), frames - bad, frames,
+               comak.retried, 1e3 * comak.seconds / std::max(frames, 1), reserve);
+  }
   fmt::print("  knee contact force in stance ({:.2f}–{:.2f} s), first / second peak, in N and in BW = the model's weight, {:.0f} N:\n",
              stanceOn, stanceOff, bodyWeight);
-  const std::pair<const char*, const io::Table*> contacts[] = {{"static optimisation", &soContact}, {"EMG-assisted", &eaContact}};
-  for (const auto& [name, table] : contacts) {
+  const std::tuple<const char*, const io::Table*, const char*> contacts[] = {
+      {"static optimisation", &soContact, "knee_r_F_"}, {"EMG-assisted", &eaContact, "knee_r_F_"}, {"COMAK, 12-DoF knee", &comak.tibiofemoral, ""}};
+  for (const auto& [name, table, prefix] : contacts) {
     fmt::print("    {:<20}", std::string(name) + ":");
     for (const char* part : {"total", "medial", "lateral"}) {
-      const StancePeaks p = stancePeaks(*table, fmt::format("knee_r_F_{}", part), stanceOn, stanceOff);
+      const StancePeaks p = stancePeaks(*table, std::string(prefix) + part, stanceOn, stanceOff);
       fmt::print(" {} {:.0f} / {:.0f} N ({:.2f} / {:.2f} BW){}", part, p.first, p.second, p.first / bodyWeight, p.second / bodyWeight,
                  std::string(part) == "lateral" ? "" : ",");
     }
     fmt::print("\n");
   }
+  const StancePeaks pf = stancePeaks(comak.patellofemoral, "total", stanceOn, stanceOff);
+  fmt::print("    {:<20} patellofemoral {:.0f} / {:.0f} N ({:.2f} / {:.2f} BW)\n", "", pf.first, pf.second, pf.first / bodyWeight,
+             pf.second / bodyWeight);
   // The largest knee extension moment in stance (inverse dynamics), and when.
   double kneeExtension = 0, kneeExtensionTime = 0;
   {
@@ -252,6 +331,32 @@ int runDemo(const DemoArgs& a) {
              "     (hip flexed, knee extended), and the gastrocnemius and soleus, in terminal stance (knee extended, ankle\n"
              "     dorsiflexed), pull unexcited while the iliopsoas and tibialis anterior pull against them)\n",
              kneeExtension, kneeExtensionTime);
+  {
+    // The peaks' times; at the first the patellar tendon's force against the quadriceps', at the
+    // second the gastrocnemius's and soleus's forces in COMAK and in static optimisation.
+    const int total = comak.tibiofemoral.requireColumn("total");
+    Eigen::Index first = -1, second = -1;
+    for (Eigen::Index f = 0; f < comak.tibiofemoral.rows(); ++f) {
+      const double t = comak.tibiofemoral.time[static_cast<size_t>(f)], v = comak.tibiofemoral.data(f, total);
+      Eigen::Index& peak = t <= 0.5 * (stanceOn + stanceOff) ? first : second;
+      if (t >= stanceOn && t <= stanceOff && (peak < 0 || v > comak.tibiofemoral.data(peak, total))) peak = f;
+    }
+    first = std::max<Eigen::Index>(first, 0);
+    second = std::max<Eigen::Index>(second, 0);
+    auto at = [](const io::Table& t, Eigen::Index f, const std::string& column) { return t.data(f, t.requireColumn(column)); };
+    double quadriceps = 0;
+    for (const char* m : {"/forceset/recfem_r", "/forceset/vaslat_r", "/forceset/vasmed_r"}) quadriceps += at(comak.force, first, m);
+    const double tendon = at(comak.ligaments, first, "patellar_tendon.force_total");
+    fmt::print("    (COMAK: the articular contact of the 12-DoF knee's meshes at its solved kinematics, elastic foundation, medial and\n"
+               "     lateral the two tibial dishes: demo_comak_*.sto. Above static optimisation's 1-DoF reaction: the quadriceps pull\n"
+               "     the tibia through the patella and its tendon ({:.0f} N of tendon for {:.0f} N of quadriceps at the first peak,\n"
+               "     {:.2f} s); every muscle keeps COMAK's 1 % activation floor; and its force a·Fmax (OpenSim JAM's) has no\n"
+               "     force-length curve, so at the second peak ({:.2f} s) the gastrocnemius shares the plantarflexion with the soleus,\n"
+               "     {:.0f} / {:.0f} N against static optimisation's {:.0f} / {:.0f} N, and flexes the knee against the rectus femoris)\n",
+               tendon, quadriceps, comak.tibiofemoral.time[static_cast<size_t>(first)], comak.tibiofemoral.time[static_cast<size_t>(second)],
+               at(comak.force, second, "/forceset/gasmed_r"), at(comak.force, second, "/forceset/soleus_r"),
+               at(so.force, second, "gasmed_r"), at(so.force, second, "soleus_r"));
+  }
   fmt::print("  muscle moments vs inverse dynamics, R² (1 − SSres/SStot) / RMSE — near 1 / small: the muscles, not reserves, carry them:\n");
   for (const auto& sc : scored) {
     fmt::print("    {:<20}", (sc.name == "so" ? std::string("static optimisation") : std::string("EMG-assisted")) + ":");
@@ -268,7 +373,7 @@ int runDemo(const DemoArgs& a) {
              std::max(-eaAnkle.minCoeff(), eaAnkle.maxCoeff()), peak("ankle_angle_r_moment"));
   fmt::print("  activations vs the synthetic EMG: in demo_scores_so.csv and demo_scores_emg_assisted.csv, not shown — the EMG is a\n"
              "    textbook walking pattern, not made from this model's solution, so its R² measures the pattern, not the model\n");
-  return unconverged == 0 && soOptimal == static_cast<int>(so.frames.size()) && eaUnconverged == 0 ? 0 : 1;
+  return unconverged == 0 && soOptimal == static_cast<int>(so.frames.size()) && eaUnconverged == 0 && comak.result.unconverged() == 0 ? 0 : 1;
 }
 
 }  // namespace

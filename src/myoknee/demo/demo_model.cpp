@@ -1,5 +1,7 @@
 #include "myoknee/demo/demo_model.h"
 
+#include "myoknee/demo/demo_spec_parts.h"
+
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/model/data.h"
 
@@ -17,59 +19,14 @@ namespace myoknee::demo {
 
 using model::FunctionSpec;
 using model::Vec3;
+using detail::body;
+using detail::coordinate;
+using detail::customJoint;
+using detail::frame;
 
 namespace {
 
 constexpr double kDeg = kDegToRad;
-
-model::BodySpec body(const std::string& name, double mass, Vec3 com, std::array<double, 6> inertia) {
-  model::BodySpec b;
-  b.name = name;
-  b.mass = mass;
-  b.massCenter = com;
-  b.inertia = inertia;
-  return b;
-}
-
-model::CoordinateSpec coordinate(const std::string& name, const std::string& joint, model::MotionType type,
-                                 double lo, double hi) {
-  model::CoordinateSpec c;
-  c.name = name;
-  c.joint = joint;
-  c.motionType = type;
-  c.rangeMin = lo;
-  c.rangeMax = hi;
-  c.clamped = true;
-  return c;
-}
-
-/// A CustomJoint whose axes are the unit axes given, each driven by one coordinate (or none).
-model::JointSpec customJoint(const std::string& name, const std::string& parent, const std::string& child,
-                             const std::array<std::string, 6>& coords, const std::array<Vec3, 6>& axes) {
-  model::JointSpec j;
-  j.name = name;
-  j.type = model::JointType::Custom;
-  j.parentFrame = parent;
-  j.childFrame = child;
-  for (int a = 0; a < 6; ++a) {
-    j.axes[a].axis = axes[a];
-    if (!coords[a].empty()) {
-      j.axes[a].coordinates = {coords[a]};
-      j.axes[a].function = FunctionSpec::linear(1.0, 0.0);
-      if (std::find(j.coordinates.begin(), j.coordinates.end(), coords[a]) == j.coordinates.end())
-        j.coordinates.push_back(coords[a]);
-    }
-  }
-  return j;
-}
-
-model::FrameSpec frame(const std::string& name, const std::string& parent, Vec3 translation) {
-  model::FrameSpec f;
-  f.name = name;
-  f.parent = parent;
-  f.translation = translation;
-  return f;
-}
 
 /// A smooth periodic curve through key points of a gait cycle: the least-squares fit of a
 /// five-harmonic Fourier series to (percent of the cycle, value) pairs, so that it is smooth (no

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iterator>
 #include <string>
 
@@ -126,6 +127,42 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
   for (const FramePoseRequest& p : settings.framePoses)
     out.framePoses.comments.push_back(fmt::format("{} in {}", p.child.name, p.parent.name));
   return out;
+}
+
+io::Table tibiofemoralContact(const io::Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint) {
+  auto prefixOf = [&](const std::string& pair) {
+    for (const auto& l : contact.labels) {
+      const auto p = l.find(".total.contact_force_x");
+      if (p != std::string::npos && l.rfind(pair + ".", 0) == 0) return l.substr(0, p);
+    }
+    throw InputError(inputMessage(contact.source, "", "the contact force '" + pair + "' of tibiofemoral_contact in the model"));
+  };
+  auto norm = [&](const std::string& column, Eigen::Index row) {
+    double s = 0;
+    for (const char* x : {"x", "y", "z"}) {
+      const double v = contact.data(row, contact.requireColumn(column + x));
+      s += v * v;
+    }
+    return std::sqrt(s);
+  };
+  io::Table c = io::makeTable("knee contact force (articular contact)", {"total", "medial", "lateral"}, contact.time);
+  if (pairs.size() == 1) {
+    const std::string p = prefixOf(pairs[0]);
+    const bool left = kneeJoint.size() > 2 && kneeJoint.compare(kneeJoint.size() - 2, 2, "_l") == 0;
+    for (Eigen::Index f = 0; f < contact.rows(); ++f) {
+      c.data(f, 0) = norm(p + ".total.contact_force_", f);
+      c.data(f, 1) = norm(p + (left ? ".regional.contact_force_5_" : ".regional.contact_force_4_"), f);
+      c.data(f, 2) = norm(p + (left ? ".regional.contact_force_4_" : ".regional.contact_force_5_"), f);
+    }
+  } else {
+    const std::string m = prefixOf(pairs.at(0)), l = prefixOf(pairs.at(1));
+    for (Eigen::Index f = 0; f < contact.rows(); ++f) {
+      c.data(f, 1) = norm(m + ".total.contact_force_", f);
+      c.data(f, 2) = norm(l + ".total.contact_force_", f);
+      c.data(f, 0) = c.data(f, 1) + c.data(f, 2);
+    }
+  }
+  return c;
 }
 
 }  // namespace myoknee::mechanics

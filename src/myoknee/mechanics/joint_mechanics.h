@@ -50,4 +50,11 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
                                         const Eigen::MatrixXd& qdot, const JointMechanicsSettings& settings = {},
                                         const JointMechanicsFrameHook& hook = {});
 
+/// The tibiofemoral contact force (total, medial, lateral [N], one row per frame) from `contact`
+/// (JointMechanicsTables::contact). `pairs`: one contact force (total |F|; medial and lateral the
+/// casting mesh's regions 4 and 5 of a right knee, 5 and 4 of a left one, told by `kneeJoint`'s
+/// _l) or two (medial, lateral; total = |F_medial| + |F_lateral|, as they are reported in their own
+/// mesh frames). Throws InputError for a pair without columns in `contact`.
+io::Table tibiofemoralContact(const io::Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint);
+
 }  // namespace myoknee::mechanics

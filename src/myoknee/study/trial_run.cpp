@@ -178,45 +178,6 @@ io::Table contactFromReaction(const model::Model& model, const SubjectSpec& subj
   return c;
 }
 
-/// COMAK's tibiofemoral contact from the joint mechanics' contact table. `pairs`: one contact force
-/// (total |F|; medial and lateral the tibial regions 4 and 5 of a right knee, 5 and 4 of a left one)
-/// or two (medial, lateral; total = |F_medial| + |F_lateral|, as they are reported in their own mesh frames).
-io::Table contactFromMechanics(const io::Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint) {
-  auto prefixOf = [&](const std::string& pair) {
-    for (const auto& l : contact.labels) {
-      const auto p = l.find(".total.contact_force_x");
-      if (p != std::string::npos && l.rfind(pair + ".", 0) == 0) return l.substr(0, p);
-    }
-    throw InputError(inputMessage(contact.source, "", "the contact force '" + pair + "' of tibiofemoral_contact in the model"));
-  };
-  auto norm = [&](const std::string& column, Eigen::Index row) {
-    double s = 0;
-    for (const char* x : {"x", "y", "z"}) {
-      const double v = contact.data(row, contact.requireColumn(column + x));
-      s += v * v;
-    }
-    return std::sqrt(s);
-  };
-  io::Table c = makeTable("knee contact force (articular contact)", {"total", "medial", "lateral"}, contact.time);
-  if (pairs.size() == 1) {
-    const std::string p = prefixOf(pairs[0]);
-    const bool left = kneeJoint.size() > 2 && kneeJoint.compare(kneeJoint.size() - 2, 2, "_l") == 0;
-    for (Eigen::Index f = 0; f < contact.rows(); ++f) {
-      c.data(f, 0) = norm(p + ".total.contact_force_", f);
-      c.data(f, 1) = norm(p + (left ? ".regional.contact_force_5_" : ".regional.contact_force_4_"), f);
-      c.data(f, 2) = norm(p + (left ? ".regional.contact_force_4_" : ".regional.contact_force_5_"), f);
-    }
-  } else {
-    const std::string m = prefixOf(pairs.at(0)), l = prefixOf(pairs.at(1));
-    for (Eigen::Index f = 0; f < contact.rows(); ++f) {
-      c.data(f, 1) = norm(m + ".total.contact_force_", f);
-      c.data(f, 2) = norm(l + ".total.contact_force_", f);
-      c.data(f, 0) = c.data(f, 1) + c.data(f, 2);
-    }
-  }
-  return c;
-}
-
 /// What a run says about its COMAKTool settings file: the per-trial entries it does not use (the
 /// study's subject and trial give them), its force set when the subject has reserves, the variant's
 /// attributes that replace the file's values, and the reader's notes on settings that do not apply.
@@ -521,7 +482,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     out.tables.emplace_back("joint_mechanics_contact.sto", jm.contact);
     if (subject.tibiofemoralContact.empty())
       throw InputError("subject " + subject.name + ": a COMAK variant needs tibiofemoral_contact (the contact force(s) of the knee)");
-    contact = contactFromMechanics(jm.contact, subject.tibiofemoralContact, subject.kneeJoint);
+    contact = mechanics::tibiofemoralContact(jm.contact, subject.tibiofemoralContact, subject.kneeJoint);
   }
   out.frames = static_cast<int>(frameTime.size());
   for (int s : status) out.unconverged += s != 0;
