@@ -202,7 +202,8 @@ class FrameSolver {
     const int nu = model.defaultState().getNU();
     M_.resize(nu, nu);
     Mff_ = Eigen::MatrixXd::Zero(nrow, nrow);
-    hessQ_ = Eigen::MatrixXd::Zero(p.ns(), p.ns());
+    hessQ_ = eigenScaled_ = Eigen::MatrixXd::Zero(p.ns(), p.ns());
+    eigenPositive_ = Eigen::VectorXd::Zero(p.ns());
     eig_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p.ns());
     lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(static_cast<Eigen::Index>(nrow));
   }
@@ -259,7 +260,8 @@ class FrameSolver {
   QPProblem qp_p_;
   Eigen::VectorXd r_, R_, rTrial_, RTrial_, udot_, armAll_, perActivation_, passive_, z_, zTrial_, step_, xBase_, xEval_;
   Eigen::VectorXd lower_, upper_, weight_, desired_, emg_;
-  Eigen::MatrixXd J_, Am_, Mff_, hessQ_;
+  Eigen::MatrixXd J_, Am_, Mff_, hessQ_, eigenScaled_;
+  Eigen::VectorXd eigenPositive_;
   // Activation dynamics (each muscle's filter and shape in the problem): each muscle's state
   // (previous frames' n and u), this frame's history term h and gain (α, or 1 at the first frame:
   // the filter at rest).
@@ -371,7 +373,9 @@ void FrameSolver::buildQP(const Eigen::VectorXd& act) {
   if (s_.contactEnergyWeight > 0) {
     hessQ_ = -0.5 * (ws_.contactStiffness + ws_.contactStiffness.transpose());
     eig_.compute(hessQ_);
-    hessQ_.noalias() = eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(0.0).asDiagonal() * eig_.eigenvectors().transpose();
+    eigenPositive_ = eig_.eigenvalues().cwiseMax(0.0);  // V·max(Λ, 0)·Vᵀ through buffers sized once
+    eigenScaled_.noalias() = eig_.eigenvectors() * eigenPositive_.asDiagonal();
+    hessQ_.noalias() = eigenScaled_ * eig_.eigenvectors().transpose();
     qp_p_.H.bottomRightCorner(ns, ns) = s_.contactEnergyWeight * hessQ_;
   }
   for (int i = 0; i < ns; ++i) {

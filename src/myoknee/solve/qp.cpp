@@ -31,6 +31,7 @@ QPSolver::QPSolver(int n, int m) : n_(n), m_(m) {
   active_.reserve(n);
   warmBounds_.reserve(n);
   eqSign_.resize(m);
+  rowWork_.resize(m);
   result_.x.resize(n);
   result_.lambda.resize(m);
   result_.boundMultiplier.resize(n);
@@ -102,7 +103,8 @@ void QPSolver::dropFromFactorisation(int k) {
 double QPSolver::kkt(const QPProblem& p) {
   const Eigen::VectorXd& x = result_.x;
   // Stationarity: H x + g = Σ u_k n_k over the active set.
-  work_ = p.H * x + p.g;
+  work_.noalias() = p.H * x;  // into the buffers sized once: no temporaries in the per-frame loop
+  work_ += p.g;
   double res = 0;
   for (size_t k = 0; k < active_.size(); ++k) {
     normal(p, active_[k], d_);
@@ -110,7 +112,11 @@ double QPSolver::kkt(const QPProblem& p) {
     if (active_[k] >= m_) res = std::max(res, -u_[k]);  // inequality multipliers must be ≥ 0
   }
   res = std::max(res, work_.cwiseAbs().maxCoeff());
-  if (m_ > 0) res = std::max(res, (p.A * x - p.b).cwiseAbs().maxCoeff());
+  if (m_ > 0) {
+    rowWork_.noalias() = p.A * x;
+    rowWork_ -= p.b;
+    res = std::max(res, rowWork_.cwiseAbs().maxCoeff());
+  }
   for (int i = 0; i < n_; ++i) res = std::max({res, p.lower[i] - x[i], x[i] - p.upper[i]});
   return res;
 }
@@ -262,7 +268,8 @@ const QPResult& QPSolver::solve(const QPProblem& p, int maxIterations, QPStart s
   warmBounds_.clear();
   for (int id : active_)
     if (id >= m_) warmBounds_.push_back(id);
-  out.objective = 0.5 * out.x.dot(p.H * out.x) + p.g.dot(out.x);
+  work_.noalias() = p.H * out.x;
+  out.objective = 0.5 * out.x.dot(work_) + p.g.dot(out.x);
   out.lambda.setZero();
   out.boundMultiplier.setZero();
   for (size_t k = 0; k < active_.size(); ++k) {

@@ -72,7 +72,7 @@ class QPSolver {
   QPResult result_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd J_, R_;
-  Eigen::VectorXd d_, z_, r_, u_, s_, work_, eqSign_;
+  Eigen::VectorXd d_, z_, r_, u_, s_, work_, eqSign_, rowWork_;  // rowWork_: m (the equality residual)
   std::vector<int> active_;  ///< constraint ids: 0..m-1 equalities, m + i lower bound i, m + n + i upper bound i
   std::vector<int> warmBounds_;  ///< active bounds of the last Optimal solve
 
