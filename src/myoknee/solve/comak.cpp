@@ -640,31 +640,27 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
     xStart = x;
     actStart = act;
     ComakFrameReport rep = solver.solve(data, trial, f, dt, xPrevious, x, act);
-    // Retries from the same start with another proximal weight; the best attempt is kept.
+    // Retries from the same start with another proximal weight; the best attempt is kept, with
+    // the counts of them all.
+    ComakFrameReport best = rep;
     bool lastKept = true;
-    for (size_t k = 0; k < settings.retryProximalFactors.size() && !rep.converged(); ++k) {
+    for (size_t k = 0; k < settings.retryProximalFactors.size() && !best.converged(); ++k) {
       if (lastKept) xBest = x, actBest = act;
       x = xStart;
       act = actStart;
       solver.setProximalWeight(settings.proximalWeight * settings.retryProximalFactors[k]);
-      ComakFrameReport retry = solver.solve(data, trial, f, dt, xPrevious, x, act);
-      retry.attempts = rep.attempts + 1;
-      retry.iterations += rep.iterations;
-      retry.residualEvaluations += rep.residualEvaluations;
-      retry.jacobianEvaluations += rep.jacobianEvaluations;
-      retry.qpIterations += rep.qpIterations;
-      lastKept = retry.converged() ||
-                 std::max(retry.maxPrimaryUdotError, retry.maxSecondaryUdotError) <= std::max(rep.maxPrimaryUdotError, rep.maxSecondaryUdotError);
-      if (!lastKept) {
-        // Keep the earlier attempt's solution, with this one's counts.
-        retry.status = rep.status;
-        for (auto field : {&ComakFrameReport::maxPrimaryUdotError, &ComakFrameReport::maxSecondaryUdotError, &ComakFrameReport::maxResidualForce,
-                           &ComakFrameReport::maxResidualMoment, &ComakFrameReport::lastStep, &ComakFrameReport::objective})
-          retry.*field = rep.*field;
-        retry.worstRow = rep.worstRow;
-      }
-      rep = retry;
+      const ComakFrameReport retry = solver.solve(data, trial, f, dt, xPrevious, x, act);
+      const auto udot = [](const ComakFrameReport& r) { return std::max(r.maxPrimaryUdotError, r.maxSecondaryUdotError); };
+      lastKept = retry.converged() || udot(retry) <= udot(best);
+      const ComakFrameReport counts = best;
+      if (lastKept) best = retry;
+      best.attempts = counts.attempts + 1;
+      best.iterations = counts.iterations + retry.iterations;
+      best.residualEvaluations = counts.residualEvaluations + retry.residualEvaluations;
+      best.jacobianEvaluations = counts.jacobianEvaluations + retry.jacobianEvaluations;
+      best.qpIterations = counts.qpIterations + retry.qpIterations;
     }
+    rep = best;
     if (!lastKept) x = xBest, act = actBest;
     solver.setProximalWeight(settings.proximalWeight);
     solver.finishFrame(data, f, x, act, !lastKept);
