@@ -1,18 +1,31 @@
-// Counts heap allocations through operator new (std containers, Simbody), so that a benchmark can
-// report what its per-frame loop allocates. Include it in exactly one benchmark source of an
-// executable: it replaces the global operator new/delete. Eigen's own mallocs are not counted.
+// Counts heap allocations, so that a benchmark can report what its per-frame loop allocates.
+// It interposes malloc, calloc and realloc (glibc: the executable's definitions take the place of
+// libc's for every library, so operator new of the standard library and Simbody, and Eigen's
+// aligned mallocs, are all counted) and forwards to glibc's own. Include it in exactly one
+// benchmark source of an executable.
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdlib>
-#include <new>
 
 inline std::atomic<long> allocationCount{0};
 
-void* operator new(std::size_t n) {
-  ++allocationCount;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+
+void* malloc(std::size_t n) noexcept {
+  allocationCount.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  allocationCount.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+  allocationCount.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+}

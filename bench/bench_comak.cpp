@@ -1,7 +1,8 @@
 // COMAK over the dm-bouncy trial (P1_lenhart2015, DM_bouncy1, 0–0.8 s every 0.01 s: 81 frames;
 // the seed authors' settings), plain, EMG-assisted and plain with activation dynamics: time per frame (the whole trial, settle
 // included, divided by the frames), iterations per frame, full evaluations (contact with its
-// stiffness, ligaments, muscles, inverse dynamics) per iteration, heap allocations per frame.
+// stiffness, ligaments, muscles, inverse dynamics) per iteration, heap allocations per frame (the
+// whole run, setup and result tables included, divided by the frames; and the frame loop alone).
 // The seed authors' implementation takes 8.5 s a frame plain and 6.6 s EMG-assisted on this kind
 // of machine. Skipped without ../shared/data.
 #include "myoknee/io/emg_map.h"
@@ -73,9 +74,16 @@ void run(benchmark::State& state, bool emgAssisted, bool activationDynamics = fa
   settings.activationDynamics.enabled = activationDynamics;
   const mechanics::Trial& trial = emgAssisted ? s->emg : s->plain;
   long allocs = 0, frames = 0, iterations = 0, evaluations = 0, unconverged = 0;
+  // The frame loop alone: allocations between the progress calls of consecutive frames.
+  long loopAllocs = 0, loopFrames = 0, atLastFrame = 0;
+  const solve::ComakProgress progress = [&](const solve::ComakFrameReport&, int frame, int) {
+    const long now = allocationCount.load();
+    if (frame > 0) loopAllocs += now - atLastFrame, ++loopFrames;
+    atLastFrame = now;
+  };
   for (auto _ : state) {
     const long a0 = allocationCount.load();
-    const solve::ComakResult r = solve::solveComak(*s->model, trial, settings);
+    const solve::ComakResult r = solve::solveComak(*s->model, trial, settings, progress);
     allocs += allocationCount.load() - a0;
     frames += static_cast<long>(r.frames.size());
     for (const auto& f : r.frames) iterations += f.iterations, evaluations += f.residualEvaluations;
@@ -86,6 +94,7 @@ void run(benchmark::State& state, bool emgAssisted, bool activationDynamics = fa
   state.counters["iterations/frame"] = static_cast<double>(iterations) / static_cast<double>(frames);
   state.counters["evaluations/iteration"] = static_cast<double>(evaluations) / static_cast<double>(iterations);
   state.counters["allocs/frame"] = static_cast<double>(allocs) / static_cast<double>(frames);
+  state.counters["loop_allocs/frame"] = loopFrames ? static_cast<double>(loopAllocs) / static_cast<double>(loopFrames) : 0.0;
   state.counters["unconverged"] = static_cast<double>(unconverged);
 }
 

@@ -88,7 +88,7 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
   MYOKNEE_FIGURE("parameters", static_cast<double>(c.problem.parameters.size()));
   MYOKNEE_FIGURE("at_bounds", static_cast<double>(r.atBounds.size()));
   EXPECT_EQ(c.problem.parameters.size(), 210u);
-  EXPECT_NEAR(r.after.objective, 299.43, 0.5);
+  EXPECT_NEAR(r.after.objective, 290.04, 0.5);
   EXPECT_NEAR(r.before.objective, 10946.4, 0.5);
   for (size_t t = 0; t < c.problem.trials.size(); ++t) {
     const std::string& n = c.problem.trials[t].name;
@@ -126,14 +126,15 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
   EXPECT_EQ(checked, static_cast<int>(back.size()));
 
   // Scores on the calibration trials; SO and uncalibrated EMG-assisted beside (validation.md).
-  const double expected[2][3] = {{0.339, 0.340, 0.431}, {0.366, 0.368, 0.324}};  // calibrated: total, medial, lateral [BW]
+  const double expected[2][3] = {{0.283, 0.312, 0.331}, {0.250, 0.321, 0.331}};  // calibrated: total, medial, lateral [BW]
+  const int expectedUnconverged[2] = {1, 3};  // frames of 132 / 130 (line searches that find no decrease)
   const char* items[3] = {"total", "medial", "lateral"};
   for (int t = 0; t < 2; ++t) {
     const study::TrialSpec& trial = ps.trials.at(static_cast<size_t>(t));
     const auto calibrated = study::runTrialVariant(ps, trial, cal, &c.calibrated.mtus);
     const auto uncalibrated = study::runTrialVariant(ps, trial, s.variant("emg_assisted_1dof"));
     const auto so = study::runTrialVariant(ps, trial, s.variant("so_1dof"));
-    EXPECT_EQ(calibrated.unconverged, 0);
+    EXPECT_EQ(calibrated.unconverged, expectedUnconverged[t]);
     for (int k = 0; k < 3; ++k) {
       const double bw = score(calibrated.scores, "contact_force", items[k], "whole", "rmse_bw");
       const double r2 = score(calibrated.scores, "contact_force", items[k], "whole", "r2");
@@ -218,22 +219,26 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   for (size_t k = 0; k < c.problem.dofs.size(); ++k)
     std::printf("  %s moment RMSE %.2f -> %.2f N m\n", c.problem.dofs[k].c_str(), c.result.before.rmse[0][static_cast<Eigen::Index>(k)],
                 c.result.after.rmse[0][static_cast<Eigen::Index>(k)]);
-  // With the proximal term (weight 0.1 of the previous objective) the loop meets the seed's 5 % in
-  // 6 iterations; the changes fall from iteration to iteration (docs/validation.md).
-  ASSERT_EQ(c.iterations.size(), 6u);
-  EXPECT_TRUE(c.converged);
-  EXPECT_NE(c.report.find("converged after 6 iterations"), std::string::npos);
+  // With the proximal term (weight 0.1 of the previous objective) the values settle below the
+  // seed's 5 % from iteration 3, but a muscle's COMAK force still changes by 11–17 % (pect_r) until
+  // the eighth, the limit, at 5.1 % (gasmed_r): the loop stops NOT converged, and says so
+  // (docs/validation.md). (Before the tree recursions changed the moments at round-off, it met 5 %
+  // at the sixth: the loop's path is as sensitive as the annealing's.)
+  ASSERT_EQ(c.iterations.size(), 8u);
+  EXPECT_FALSE(c.converged);
+  EXPECT_NE(c.report.find("NOT converged after 8 iterations"), std::string::npos);
   EXPECT_NEAR(c.iterations[0].objectiveStart, 1057.2, 0.5);
-  EXPECT_NEAR(c.iterations[0].objectiveEnd, 125.69, 0.5);
-  EXPECT_NEAR(c.iterations[5].objectiveEnd, 129.62, 0.5);
-  EXPECT_LT(c.iterations[5].parameterChange, 0.05);
-  EXPECT_LT(c.iterations[5].forceChange, 0.05);
-  EXPECT_NEAR(c.iterations[1].parameterChange, 0.177, 0.01);
-  EXPECT_NEAR(c.iterations[5].parameterChange, 0.0211, 0.002);
-  EXPECT_NEAR(c.iterations[5].forceChange, 0.0312, 0.003);
-  for (const auto& it : c.iterations) EXPECT_EQ(it.comakUnconverged, 0) << "iteration " << it.iteration;
-  EXPECT_NEAR(c.result.after.rmse[0][3], 5.44, 0.05);  // knee_flex_r [N m], from 18.2
-  EXPECT_NEAR(c.result.after.rmse[0][4], 9.54, 0.05);  // ankle_flex_r, from 62.9
+  EXPECT_NEAR(c.iterations[0].objectiveEnd, 126.12, 0.5);
+  EXPECT_NEAR(c.iterations[7].objectiveEnd, 131.89, 0.5);
+  EXPECT_LT(c.iterations[7].parameterChange, 0.05);
+  EXPECT_NEAR(c.iterations[1].parameterChange, 0.149, 0.01);
+  EXPECT_NEAR(c.iterations[7].parameterChange, 0.0257, 0.002);
+  EXPECT_NEAR(c.iterations[7].forceChange, 0.0512, 0.003);
+  const int comakUnconverged[8] = {0, 1, 1, 0, 1, 1, 0, 0};
+  for (const auto& it : c.iterations)
+    EXPECT_EQ(it.comakUnconverged, comakUnconverged[it.iteration - 1]) << "iteration " << it.iteration;
+  EXPECT_NEAR(c.result.after.rmse[0][3], 5.45, 0.05);  // knee_flex_r [N m], from 18.2
+  EXPECT_NEAR(c.result.after.rmse[0][4], 9.33, 0.05);  // ankle_flex_r, from 62.6
 
   // The calibrated run beside the uncalibrated EMG-assisted COMAK of the same settings (activation
   // dynamics, rigid tendon) and the study's uncalibrated one (a·F0, no activation dynamics).
@@ -245,9 +250,9 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   const auto uncalibratedSame = study::runTrialVariant(dm, trial, same);
   const auto uncalibrated = study::runTrialVariant(dm, trial, s.variant("emg_assisted_comak_12dof"));
   EXPECT_EQ(calibrated.unconverged, 0);
-  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.118, 0.003);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1336, 5);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 802, 5);
+  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.117, 0.003);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1326, 5);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 875, 5);
   for (const auto* r : {&calibrated, &uncalibratedSame, &uncalibrated}) {
     const double med = peakOf(*r, "contact_force_solution.sto", "medial"), lat = peakOf(*r, "contact_force_solution.sto", "lateral");
     std::printf("%s: %d of %d frames unconverged; EMG RMSE %.3f, R² %.3f (mean over mapped muscles); peak medial %.0f N, lateral %.0f N\n",

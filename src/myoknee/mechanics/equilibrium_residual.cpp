@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/model/tree_dynamics.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/tissue/contact_stage.h"
@@ -73,7 +74,7 @@ void addFrozenContactForces(const Model& model, const Data& data, ResidualWorksp
 
 /// r = Jᵀ·(body forces) + mobility forces − τ_ID on the row coordinates.
 void finishResidual(const Model& model, Data& data, ResidualWorkspace& ws, Eigen::Ref<Eigen::VectorXd> r) {
-  model.matter().multiplyBySystemJacobianTranspose(data.state, ws.bodyForces, ws.generalizedForces);
+  model::multiplyByJacobianTranspose(model.matter(), data.state, ws.bodyForces, data.tree, ws.generalizedForces);
   for (size_t i = 0; i < ws.rows.size(); ++i) {
     const int c = ws.rows[i].value;
     const SimTK::QIndex qi = model.coordinates()[c].q;
@@ -107,18 +108,16 @@ void calcCheapResidual(const Model& model, Data& data, const EquilibriumLoads& l
 /// casting frame C relative to the target frame T, expressed in C. From Simbody frame Jacobians
 /// of the casting body and of the target body at the point coinciding with C's origin:
 /// ω_rel = ω_C − ω_T, v_rel = v_C(Co) − v_T(Co), both re-expressed in C.
-void calcRelativeJacobian(const Model& model, const Data& data, int k, ResidualWorkspace& ws) {
+void calcRelativeJacobian(const Model& model, Data& data, int k, ResidualWorkspace& ws) {
   const model::Contact& c = model.contacts()[k];
   const model::ContactMeshOnBody& cm = model.contactMeshes()[c.castingMesh];
   const model::ContactMeshOnBody& tm = model.contactMeshes()[c.targetMesh];
   const auto& matter = model.matter();
   const auto& mobodT = matter.getMobilizedBody(model.body(tm.body).mobod);
   const SimTK::Transform X_GC = meshPose_G(model, data, cm);
-  ws.frameBodies[0] = model.body(cm.body).mobod;
-  ws.frameOrigins[0] = cm.X_BM.p();
-  ws.frameBodies[1] = model.body(tm.body).mobod;
-  ws.frameOrigins[1] = ~mobodT.getBodyTransform(data.state) * X_GC.p();
-  matter.calcFrameJacobian(data.state, ws.frameBodies, ws.frameOrigins, ws.frameJacobian);
+  model::calcFrameJacobianRow(matter, data.state, model.body(cm.body).mobod, cm.X_BM.p(), data.tree, 0, ws.frameJacobian);
+  model::calcFrameJacobianRow(matter, data.state, model.body(tm.body).mobod, ~mobodT.getBodyTransform(data.state) * X_GC.p(),
+                              data.tree, 1, ws.frameJacobian);
   const SimTK::Rotation R_CG = ~X_GC.R();
   const auto fill = [&](const std::vector<model::CoordinateId>& coords, Eigen::Matrix<double, 6, Eigen::Dynamic>& out) {
     for (size_t i = 0; i < coords.size(); ++i) {
@@ -188,8 +187,6 @@ ResidualWorkspace::ResidualWorkspace(const Model& model, std::vector<model::Coor
   contactGeneralizedForce.resize(nu);
   contactGeneralizedForce.setToZero();
   frozenWrench_C.assign(model.contacts().size(), tissue::Vector6d::Zero());
-  frameBodies.resize(2);
-  frameOrigins.resize(2);
   frameJacobian.resize(2, nu);
   relativeJacobian = stiffnessTimesJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, ns);
   relativeJacobianRows = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nr);
@@ -213,7 +210,7 @@ void calcEquilibriumResidual(const Model& model, Data& data, const EquilibriumLo
     tissue::addInContactForces(model, data, ws.bodyForces);
     ws.contactBodyForces.setToZero();
     tissue::addInContactForces(model, data, ws.contactBodyForces);
-    model.matter().multiplyBySystemJacobianTranspose(data.state, ws.contactBodyForces, ws.contactGeneralizedForce);
+    model::multiplyByJacobianTranspose(model.matter(), data.state, ws.contactBodyForces, data.tree, ws.contactGeneralizedForce);
     for (size_t k = 0; k < model.contacts().size(); ++k)
       ws.frozenWrench_C[k] << data.contacts[k].total.moment, data.contacts[k].total.force;
   }

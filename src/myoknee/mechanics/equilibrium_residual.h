@@ -72,8 +72,6 @@ struct ResidualWorkspace {
   std::vector<tissue::Vector6d> frozenWrench_C;
   // Relative Jacobian of each pair: rows (δθ, δp) of the casting frame in the target frame,
   // expressed in the casting frame (the variables of the pair stiffness), columns secondary.
-  SimTK::Array_<SimTK::MobilizedBodyIndex> frameBodies;
-  SimTK::Array_<SimTK::Vec3> frameOrigins;
   SimTK::Matrix_<SimTK::SpatialVec> frameJacobian;
   Eigen::Matrix<double, 6, Eigen::Dynamic> relativeJacobian, stiffnessTimesJacobian, relativeJacobianRows;
   /// Σ_pairs J_relᵀ K J_rel on the secondary coordinates (secondary × secondary) at the last

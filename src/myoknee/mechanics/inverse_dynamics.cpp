@@ -1,6 +1,7 @@
 #include "myoknee/mechanics/inverse_dynamics.h"
 
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/model/tree_dynamics.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/tissue/blankevoort_ligament.h"
 #include "myoknee/tissue/contact_stage.h"
@@ -52,7 +53,7 @@ void calcInverseDynamics(const Model& model, Data& data, const std::vector<BodyL
   }
 
   for (size_t i = 0; i < coords.size(); ++i) data.knownUdot[coords[i].q] = data.qddot[static_cast<Eigen::Index>(i)];
-  matter.calcResidualForceIgnoringConstraints(data.state, data.mobilityForces, data.bodyForces, data.knownUdot, data.residual);
+  model::calcResidualForce(matter, data.state, data.mobilityForces, data.bodyForces, data.knownUdot, data.tree, data.residual);
   for (size_t i = 0; i < coords.size(); ++i) data.tau[static_cast<Eigen::Index>(i)] = data.residual[coords[i].q];
 }
 

@@ -104,7 +104,7 @@ void calcJointReactions(const Model& model, Data& data, const std::vector<BodyLo
 
   // What the applied forces leave unexplained: constraint forces on dependent and locked
   // coordinates, and the mismatch on the unconstrained ones (reported, couplers folded).
-  matter.calcResidualForceIgnoringConstraints(s, data.mobilityForces, data.bodyForces, data.knownUdot, data.residual);
+  model::calcResidualForce(matter, s, data.mobilityForces, data.bodyForces, data.knownUdot, data.tree, data.residual);
   const auto& coords = model.coordinates();
   ws.maxResidual = 0;
   ws.maxResidualCoordinate = -1;

@@ -4,7 +4,7 @@
 
 namespace myoknee::model {
 
-Data::Data(const Model& model) : state(model.defaultState()) {
+Data::Data(const Model& model) : state(model.defaultState()), tree(model.matter(), model.defaultState()) {
   const int nc = model.numCoordinates();
   const int nm = model.numMarkers();
   const int nb = model.matter().getNumBodies();

@@ -4,6 +4,7 @@
 
 #include "myoknee/model/contact_state.h"
 #include "myoknee/model/model.h"
+#include "myoknee/model/tree_dynamics.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -17,6 +18,7 @@ class Data {
   explicit Data(const Model& model);
 
   SimTK::State state;  ///< Simbody state (q, u in Simbody order)
+  TreeWorkspace tree;  ///< scratch of the tree recursions (model/tree_dynamics.h)
 
   // Generalized coordinates in the Model's coordinate order (SI: rad, m).
   Eigen::VectorXd q, qdot, qddot;

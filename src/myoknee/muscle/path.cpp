@@ -3,6 +3,7 @@
 #include "myoknee/model/data.h"
 #include "myoknee/model/function.h"
 #include "myoknee/model/model.h"
+#include "myoknee/model/tree_dynamics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -210,7 +211,7 @@ void calcMomentArms(const model::Model& model, model::Data& data, const Geometry
   data.pathBodyForces.setToZero();
   data.pathMobilityForces.setToZero();
   addInPathTension(model, data, path, ps, 1.0, data.pathBodyForces, data.pathMobilityForces);
-  model.matter().multiplyBySystemJacobianTranspose(data.state, data.pathBodyForces, data.pathGeneralizedForces);
+  model::multiplyByJacobianTranspose(model.matter(), data.state, data.pathBodyForces, data.tree, data.pathGeneralizedForces);
   const auto& coords = model.coordinates();
   for (size_t i = 0; i < coords.size(); ++i)
     momentArms[static_cast<Eigen::Index>(i)] =

@@ -3,11 +3,12 @@
 #include "myoknee/error.h"
 #include "myoknee/io/degrees_rule.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/model/tree_dynamics.h"
 #include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/path.h"
+#include "myoknee/solve/psd_projection.h"
 #include "myoknee/units.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <fmt/format.h>
 
@@ -199,12 +200,9 @@ class FrameSolver {
     loads_.external.reserve(8);
     options_ = s.forces;
     options_.fdStep = s.fdStep;
-    const int nu = model.defaultState().getNU();
-    M_.resize(nu, nu);
     Mff_ = Eigen::MatrixXd::Zero(nrow, nrow);
-    hessQ_ = eigenScaled_ = Eigen::MatrixXd::Zero(p.ns(), p.ns());
-    eigenPositive_ = Eigen::VectorXd::Zero(p.ns());
-    eig_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(p.ns());
+    hessQ_ = Eigen::MatrixXd::Zero(p.ns(), p.ns());
+    psd_ = PsdProjection(p.ns());
     lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(static_cast<Eigen::Index>(nrow));
   }
 
@@ -239,7 +237,7 @@ class FrameSolver {
   void evaluate(model::Data& data, const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::VectorXd& R, double& energy,
                 ComakFrameReport& rep);
   void calcMuscleColumns(model::Data& data);
-  void buildQP(const Eigen::VectorXd& act);
+  void buildQP(const Eigen::Ref<const Eigen::VectorXd>& act);
   double cost(const Eigen::VectorXd& z) const;
   void calcUdotError(model::Data& data, const Eigen::VectorXd& R, ComakFrameReport& rep);
   bool secondOrderCorrection(model::Data& data, const Eigen::VectorXd& x, double merit0, double slope, double rho, double& energy,
@@ -260,16 +258,14 @@ class FrameSolver {
   QPProblem qp_p_;
   Eigen::VectorXd r_, R_, rTrial_, RTrial_, udot_, armAll_, perActivation_, passive_, z_, zTrial_, step_, xBase_, xEval_;
   Eigen::VectorXd lower_, upper_, weight_, desired_, emg_;
-  Eigen::MatrixXd J_, Am_, Mff_, hessQ_, eigenScaled_;
-  Eigen::VectorXd eigenPositive_;
+  Eigen::MatrixXd J_, Am_, Mff_, hessQ_;
   // Activation dynamics (each muscle's filter and shape in the problem): each muscle's state
   // (previous frames' n and u), this frame's history term h and gain (α, or 1 at the first frame:
   // the filter at rest).
   bool dynamics_ = false;
   std::vector<muscle::NeuralState> neural_;
   Eigen::VectorXd history_, activation_, gain_;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
-  SimTK::Matrix M_;
+  PsdProjection psd_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
@@ -354,7 +350,7 @@ void FrameSolver::calcMuscleColumns(model::Data& data) {
   }
 }
 
-void FrameSolver::buildQP(const Eigen::VectorXd& act) {
+void FrameSolver::buildQP(const Eigen::Ref<const Eigen::VectorXd>& act) {
   const int nm = p_.nm(), nr = p_.nr(), ns = p_.ns();
   // Cost: ½ zᵀHz + gᵀz.
   qp_p_.H.setZero();
@@ -372,10 +368,7 @@ void FrameSolver::buildQP(const Eigen::VectorXd& act) {
   // (the QP needs H > 0; the linearised U of COMAK has none), plus the proximal 2μ.
   if (s_.contactEnergyWeight > 0) {
     hessQ_ = -0.5 * (ws_.contactStiffness + ws_.contactStiffness.transpose());
-    eig_.compute(hessQ_);
-    eigenPositive_ = eig_.eigenvalues().cwiseMax(0.0);  // V·max(Λ, 0)·Vᵀ through buffers sized once
-    eigenScaled_.noalias() = eig_.eigenvectors() * eigenPositive_.asDiagonal();
-    hessQ_.noalias() = eigenScaled_ * eig_.eigenvectors().transpose();
+    psd_.project(hessQ_);  // V·max(Λ, 0)·Vᵀ
     qp_p_.H.bottomRightCorner(ns, ns) = s_.contactEnergyWeight * hessQ_;
   }
   for (int i = 0; i < ns; ++i) {
@@ -417,10 +410,8 @@ void FrameSolver::buildQP(const Eigen::VectorXd& act) {
 void FrameSolver::calcUdotError(model::Data& data, const Eigen::VectorXd& R, ComakFrameReport& rep) {
   // The acceleration error of the free (primary, secondary) coordinates with the prescribed ones
   // held: M_ff ü = R.
-  model_.matter().calcM(data.state, M_);
+  model::calcMassMatrixBlock(model_.matter(), data.state, p_.rowU, data.tree, Mff_);
   const Eigen::Index n = static_cast<Eigen::Index>(p_.rows.size());
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) Mff_(i, j) = M_(p_.rowU[static_cast<size_t>(i)], p_.rowU[static_cast<size_t>(j)]);
   lu_.compute(Mff_);
   udot_ = lu_.solve(R);
   rep.maxPrimaryUdotError = rep.maxSecondaryUdotError = rep.maxResidualForce = rep.maxResidualMoment = 0;
