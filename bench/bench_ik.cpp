@@ -1,8 +1,11 @@
-// Inverse kinematics time per frame on lenhart2015 / overground_17 (skipped when ../shared/data is absent).
+// Inverse kinematics time per frame on lenhart2015 / overground_17, and heap allocations per frame
+// (skipped when ../shared/data is absent).
 #include "myoknee/io/ik_settings.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/trc.h"
 #include "myoknee/mechanics/inverse_kinematics.h"
+
+#include "allocation_counter.h"
 
 #include <benchmark/benchmark.h>
 
@@ -36,13 +39,17 @@ void BM_IkFrameLenhart2015(benchmark::State& state) {
   mechanics::solveIKFrame(*model, d, first, ws, markers, 0);
   Eigen::Index f = 1;
   int iterations = 0;
+  long allocs = 0;
   for (auto _ : state) {
+    const long a0 = allocationCount.load();
     const auto st = mechanics::solveIKFrame(*model, d, problem, ws, markers, f);
+    allocs += allocationCount.load() - a0;
     iterations += st.iterations;
     benchmark::DoNotOptimize(st.cost);
     if (++f >= 473) f = 1;
   }
   state.counters["iterations/frame"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  state.counters["allocs/frame"] = benchmark::Counter(static_cast<double>(allocs), benchmark::Counter::kAvgIterations);
 }
 
 }  // namespace

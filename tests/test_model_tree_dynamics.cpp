@@ -1,6 +1,6 @@
 // Our tree recursions (model/tree_dynamics.h) against the Simbody calls they replace, at random
 // poses, speeds, accelerations and forces: Jᵀ·F, the inverse-dynamics residual (with its Coriolis
-// and gyroscopic terms), blocks of the mass matrix and frame Jacobians. On the demo's 12-DoF knee
+// and gyroscopic terms), blocks of the mass matrix and frame and station Jacobians. On the demo's 12-DoF knee
 // leg (made in code) and on DM.osim (shared data: 6-DoF knee and patellofemoral joints, custom
 // joints with spline couplings).
 #include "myoknee/model/tree_dynamics.h"
@@ -32,7 +32,7 @@ double maxAbs(const SimTK::Vector& v) {
 }
 
 struct Errors {
-  double jacobianTranspose = 0, residual = 0, massMatrix = 0, frameJacobian = 0;
+  double jacobianTranspose = 0, residual = 0, massMatrix = 0, frameJacobian = 0, stationJacobian = 0;
 };
 
 /// Relative errors (max |ours − Simbody| / max |Simbody|) over `trials` random states.
@@ -94,9 +94,17 @@ Errors compareWithSimbody(const model::Model& model, int trials) {
           m = std::max(m, Jref(k, u)[h].norm());
         }
     e.frameJacobian = std::max(e.frameJacobian, d / m);
+
+    SimTK::Matrix Sref, S(6, nu);
+    matter.calcStationJacobian(s, bodies, stations, Sref);
+    for (int k = 0; k < 2; ++k) model::calcStationJacobianRows(matter, s, bodies[static_cast<unsigned>(k)], stations[static_cast<unsigned>(k)], ws, 3 * k, S);
+    d = 0, m = 0;
+    for (int i = 0; i < 6; ++i)
+      for (int u = 0; u < nu; ++u) d = std::max(d, std::abs(S(i, u) - Sref(i, u))), m = std::max(m, std::abs(Sref(i, u)));
+    e.stationJacobian = std::max(e.stationJacobian, d / m);
   }
-  std::printf("%d bodies, %d u, %d random states: relative error J^T F %.2e, residual %.2e, M %.2e, frame J %.2e\n",
-              nb, nu, trials, e.jacobianTranspose, e.residual, e.massMatrix, e.frameJacobian);
+  std::printf("%d bodies, %d u, %d random states: relative error J^T F %.2e, residual %.2e, M %.2e, frame J %.2e, station J %.2e\n",
+              nb, nu, trials, e.jacobianTranspose, e.residual, e.massMatrix, e.frameJacobian, e.stationJacobian);
   return e;
 }
 
@@ -109,6 +117,7 @@ TEST(TreeDynamics, MatchesSimbodyOnTheDemoKneeLeg) {
   EXPECT_LT(e.residual, 4e-15);
   EXPECT_LT(e.massMatrix, 4e-15);
   EXPECT_LT(e.frameJacobian, 4e-15);
+  EXPECT_LT(e.stationJacobian, 4e-15);
 }
 
 TEST(TreeDynamics, MatchesSimbodyOnDM) {
@@ -119,4 +128,5 @@ TEST(TreeDynamics, MatchesSimbodyOnDM) {
   EXPECT_LT(e.residual, 4e-15);
   EXPECT_LT(e.massMatrix, 4e-15);
   EXPECT_LT(e.frameJacobian, 4e-15);
+  EXPECT_LT(e.stationJacobian, 4e-15);
 }

@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/degrees_rule.h"
+#include "myoknee/model/tree_dynamics.h"
 #include "myoknee/units.h"
 
 #include <fmt/format.h>
@@ -81,7 +82,9 @@ void calcMarkerPositions(const Model& model, Data& data) {
 }
 
 void calcMarkerJacobian(const Model& model, Data& data) {
-  model.matter().calcStationJacobian(data.state, data.markerBodies_, data.markerStations_, data.stationJacobian_);
+  for (unsigned m = 0; m < data.markerBodies_.size(); ++m)
+    model::calcStationJacobianRows(model.matter(), data.state, data.markerBodies_[m], data.markerStations_[m], data.tree,
+                                   static_cast<int>(3 * m), data.stationJacobian_);
   const auto& coords = model.coordinates();
   for (int r = 0; r < data.stationJacobian_.nrow(); ++r)
     for (size_t c = 0; c < coords.size(); ++c)

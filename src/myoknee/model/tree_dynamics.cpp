@@ -69,6 +69,22 @@ void accumulate(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State&
   }
 }
 
+/// fn(u, column) for every mobility u that moves `body`: the spatial velocity (ω, v of the point
+/// station_B) per unit u. The other columns are zero.
+template <class Fn>
+void forEachChainColumn(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& state, MobilizedBodyIndex body,
+                        const Vec3& station_B, const TreeWorkspace& ws, Fn fn) {
+  const Vec3 p_G = matter.getMobilizedBody(body).findStationLocationInGround(state, station_B);
+  for (int b = body; b > 0; b = ws.parent[static_cast<size_t>(b)]) {
+    const SimTK::MobilizedBody& mb = matter.getMobilizedBody(MobilizedBodyIndex(b));
+    const Vec3 r = p_G - mb.getBodyOriginLocation(state);
+    for (int k = 0; k < ws.numU[static_cast<size_t>(b)]; ++k) {
+      const SpatialVec h = mb.getHCol(state, SimTK::MobilizerUIndex(k));
+      fn(ws.firstU[static_cast<size_t>(b)] + k, SpatialVec(h[0], h[1] + h[0] % r));
+    }
+  }
+}
+
 void sizeLike(SimTK::Vector& v, int n) {
   if (v.size() != n) v.resize(n);
 }
@@ -141,15 +157,17 @@ void calcFrameJacobianRow(const SimTK::SimbodyMatterSubsystem& matter, const Sim
                           SimTK::Matrix_<SpatialVec>& J) {
   assert(J.ncol() == state.getNU() && row < J.nrow());
   for (int u = 0; u < J.ncol(); ++u) J(row, u) = SpatialVec(Vec3(0), Vec3(0));
-  const Vec3 p_G = matter.getMobilizedBody(body).findStationLocationInGround(state, station_B);
-  for (int b = body; b > 0; b = ws.parent[static_cast<size_t>(b)]) {
-    const SimTK::MobilizedBody& mb = matter.getMobilizedBody(MobilizedBodyIndex(b));
-    const Vec3 r = p_G - mb.getBodyOriginLocation(state);
-    for (int k = 0; k < ws.numU[static_cast<size_t>(b)]; ++k) {
-      const SpatialVec h = mb.getHCol(state, SimTK::MobilizerUIndex(k));
-      J(row, ws.firstU[static_cast<size_t>(b)] + k) = SpatialVec(h[0], h[1] + h[0] % r);
-    }
-  }
+  forEachChainColumn(matter, state, body, station_B, ws, [&](int u, const SpatialVec& col) { J(row, u) = col; });
+}
+
+void calcStationJacobianRows(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& state,
+                             MobilizedBodyIndex body, const Vec3& station_B, TreeWorkspace& ws, int firstRow, SimTK::Matrix& J) {
+  assert(J.ncol() == state.getNU() && firstRow + 2 < J.nrow());
+  for (int a = 0; a < 3; ++a)
+    for (int u = 0; u < J.ncol(); ++u) J(firstRow + a, u) = 0;
+  forEachChainColumn(matter, state, body, station_B, ws, [&](int u, const SpatialVec& col) {
+    for (int a = 0; a < 3; ++a) J(firstRow + a, u) = col[1][a];
+  });
 }
 
 }  // namespace myoknee::model

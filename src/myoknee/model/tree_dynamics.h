@@ -1,7 +1,7 @@
 // The multibody operators of the per-frame stages as our own recursions over the tree: Jᵀ·F, the
-// inverse-dynamics residual, a block of the mass matrix and frame Jacobians. Simbody's versions of
+// inverse-dynamics residual, a block of the mass matrix, frame and station Jacobians. Simbody's versions of
 // these (multiplyBySystemJacobianTranspose, calcResidualForceIgnoringConstraints, calcM,
-// calcFrameJacobian) allocate temporaries on every call — about 2,400 a COMAK frame. These read
+// calcFrameJacobian, calcStationJacobian) allocate temporaries on every call — about 2,400 a COMAK frame. These read
 // only what Simbody has cached in the realized state (hinge columns H, body poses, spatial
 // inertias, Coriolis accelerations and centrifugal forces) and work in a TreeWorkspace sized once,
 // so the frame loop does not allocate. Same conventions as Simbody: spatial vectors are
@@ -51,5 +51,11 @@ void calcMassMatrixBlock(const SimTK::SimbodyMatterSubsystem& matter, const SimT
 void calcFrameJacobianRow(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& state,
                           SimTK::MobilizedBodyIndex body, const SimTK::Vec3& station_B, TreeWorkspace& ws, int row,
                           SimTK::Matrix_<SimTK::SpatialVec>& J);
+
+/// Rows firstRow … firstRow + 2 of a station Jacobian: J(firstRow + a, u) maps u to component a
+/// of the ground velocity of the point `station_B` on `body`, as Simbody's calcStationJacobian.
+void calcStationJacobianRows(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& state,
+                             SimTK::MobilizedBodyIndex body, const SimTK::Vec3& station_B, TreeWorkspace& ws, int firstRow,
+                             SimTK::Matrix& J);
 
 }  // namespace myoknee::model
