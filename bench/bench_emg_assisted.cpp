@@ -1,7 +1,14 @@
 // EMG-assisted neural solution on the Rajagopal GC5 model (ps ss1, left-leg hip/knee/ankle
 // flexion, EMG from the c3d): one frame's gradient solve, and the whole trial per frame
-// (inverse dynamics, paths, EMG delay and every frame). Skipped when ../shared/data is absent.
+// (inverse dynamics, paths, EMG delay and every frame). And CEINMS's execution from CEINMS's own
+// files (ceinms/reference-calibration, Running1, 78 frames, 34 MTUs, 4 DoFs), per frame beside
+// CEINMS's own times (issue 12 item 5): hybrid (synthMTUs iliacus and psoas only), EMG-assisted
+// with the stiff and with the equilibrium-elastic tendon, uncalibrated and calibrated subject.
+// Skipped when ../shared/data is absent.
 #include "myoknee/io/c3d.h"
+#include "myoknee/io/ceinms.h"
+#include "myoknee/io/ceinms_calibration.h"
+#include "myoknee/solve/ceinms_execution.h"
 #include "myoknee/io/c3d_export.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
@@ -96,8 +103,48 @@ void BM_EmgAssistedFrameSolveGc5(benchmark::State& state) {
   state.counters["iterations"] = iterations;
 }
 
+/// args: subject (0 uncal, 1 cal), mode (0 hybrid, 1 EMG-assisted stiff, 2 EMG-assisted elastic).
+void BM_CeinmsExecutionRunning1PerFrame(benchmark::State& state) {
+  const std::string ref = data("ceinms/reference-calibration/");
+  if (!std::filesystem::exists(ref + "setup_uncal__Running1__EA.xml")) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  const auto setup = io::readCeinmsExecutionSetup(ref + (state.range(0) ? "setup_cal__Running1__EA.xml" : "setup_uncal__Running1__EA.xml"));
+  const io::CeinmsSubject subject = io::readCeinmsSubject(setup.subjectFile);
+  const io::CeinmsExcitationMap map = io::readCeinmsExcitationMap(setup.excitationGeneratorFile);
+  const io::CeinmsInputData input = io::readCeinmsInputData(setup.inputDataFile);
+  io::CeinmsExecution e = io::readCeinmsExecution(setup.executionFile);
+  if (state.range(1) == 0) {  // CEINMS's hybrid: the MTUs with EMG fixed to it
+    e.adjustMtus.clear();
+    e.gamma = 0;
+  }
+  if (state.range(1) == 2) e.tendon = io::CeinmsExecution::Tendon::equilibriumElastic;
+  size_t frames = 0;
+  double iterations = 0;
+  int unconverged = 0;
+  for (auto _ : state) {
+    const solve::CeinmsExecutionResult r = solve::runCeinmsExecution(subject, map, e, input, "Running1");
+    frames = r.run.frames.size();
+    iterations = 0;
+    for (const auto& f : r.run.frames) iterations += f.report.iterations;
+    unconverged = r.run.unconverged();
+    benchmark::DoNotOptimize(r.run.force.data.sum());
+  }
+  state.counters["frames"] = static_cast<double>(frames);
+  state.counters["iterations/frame"] = iterations / static_cast<double>(frames);
+  state.counters["unconverged"] = unconverged;
+  state.counters["per_frame"] = benchmark::Counter(static_cast<double>(frames) * static_cast<double>(state.iterations()),
+                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
+BENCHMARK(BM_CeinmsExecutionRunning1PerFrame)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}})
+    ->ArgNames({"calibrated", "mode"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 BENCHMARK(BM_EmgAssistedFrameSolveGc5)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EmgAssistedTrialPerFrameGc5)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

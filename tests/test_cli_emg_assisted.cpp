@@ -108,3 +108,57 @@ TEST(CliEmgAssisted, TakesEmgsExcitationsAndTracksTheEmgLegByDefault) {
   EXPECT_NE(r.output.find("not tracked, no muscle with EMG spans them (a leg or joint the EMG does not cover): mtp_angle_r"), std::string::npos)
       << r.output;
 }
+
+// Issue 12 item 4: CEINMS's execution from CEINMS's own files, writing CEINMS's output files.
+TEST(CliEmgAssisted, CeinmsSetupWritesCeinmsFiles) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/setup_uncal__Running1__EA.xml");
+  const auto dir = test::tempDir("cli-emg-assisted-ceinms");
+  const std::string ref = test::dataPath("ceinms/reference-calibration/");
+  // The setup's own outputDirectory (relative to the setup's folder, as CEINMS resolves it): a
+  // copy of the setup here, naming the shared files by absolute path.
+  std::string setup = test::readText(ref + "setup_uncal__Running1__EA.xml");
+  for (const std::string f : {"uncalibratedSubject.xml", "inputData__Running1_.xml", "execution_EA.xml", "excitationGenerator.xml"})
+    setup.replace(setup.find(">" + f + "<") + 1, f.size(), ref + f);
+  test::writeText(dir / "setup.xml", setup);
+  const auto r = test::runCli(dir, {"emg-assisted", "--setup", (dir / "setup.xml").string()});
+  std::printf("%s", r.output.c_str());
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  const fs::path out = dir / "out/exec/uncal/_Running1_/EA";
+  for (const char* f : {"Activations", "FiberLenghts", "NormFiberLengths", "FiberVelocities", "NormFiberVelocities", "PennationAngles",
+                        "MuscleForces", "Torques", "AdjustedEmgs", "Status"})
+    EXPECT_TRUE(fs::exists(out / (std::string(f) + ".sto"))) << f;
+  const io::Table torques = io::readSto((out / "Torques.sto").string());
+  EXPECT_EQ(torques.labels, (std::vector<std::string>{"R_hip_aa", "R_hip_fe", "R_knee_fe", "R_ankle_fe"}));
+  EXPECT_EQ(torques.rows(), 78);
+  const io::Table forces = io::readSto((out / "MuscleForces.sto").string());
+  EXPECT_EQ(forces.labels.size(), 34u);
+  EXPECT_GE(forces.column("psoas_r"), 0);
+  const io::Table status = io::readSto((out / "Status.sto").string());
+  EXPECT_EQ(status.data.col(status.column("status")).cwiseAbs().sum(), 0.0);  // 0 of 78 not converged, exit 0
+
+  // Open-loop into --out; a second run without --overwrite refuses and changes nothing.
+  const auto ol = test::runCli(dir, {"emg-assisted", "--setup", ref + "setup_uncal__Running1__OLoffline.xml", "--out", (dir / "ol").string()});
+  EXPECT_EQ(ol.exitCode, 0) << ol.output;
+  EXPECT_TRUE(fs::exists(dir / "ol/Torques.sto"));
+  EXPECT_FALSE(fs::exists(dir / "ol/Status.sto"));
+  const std::string before = test::readText(dir / "ol/Torques.sto");
+  const auto again = test::runCli(dir, {"emg-assisted", "--setup", ref + "setup_uncal__Running1__OLoffline.xml", "--out", (dir / "ol").string()});
+  EXPECT_EQ(again.exitCode, 2) << again.output;
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
+  EXPECT_EQ(test::readText(dir / "ol/Torques.sto"), before);
+
+  // Bad input: exit 2, the file and element named, nothing written.
+  std::string missing = setup;
+  missing.replace(missing.find(ref + "uncalibratedSubject.xml"), ref.size() + 23, (dir / "no_subject.xml").string());
+  test::writeText(dir / "missing.xml", missing);
+  const auto bad = test::runCli(dir, {"emg-assisted", "--setup", (dir / "missing.xml").string(), "--out", (dir / "bad").string()});
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("no_subject.xml"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("subjectFile"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  const auto mixed = test::runCli(dir, {"emg-assisted", "--setup", (dir / "setup.xml").string(), "--model",
+                                        test::dataPath("dm-bouncy/model/P1_lenhart2015.osim"), "--out", (dir / "mixed").string()});
+  EXPECT_EQ(mixed.exitCode, 2) << mixed.output;
+  EXPECT_NE(mixed.output.find("takes no --model"), std::string::npos) << mixed.output;
+  EXPECT_FALSE(fs::exists(dir / "mixed"));
+}

@@ -1,7 +1,10 @@
-// myoknee emg-assisted: CEINMS's EMG-assisted (or hybrid) neural solution of a trial.
+// myoknee emg-assisted: CEINMS's EMG-assisted (or hybrid) neural solution of a trial, on an
+// OpenSim model and trial, or (--setup) CEINMS's execution from CEINMS users' own files.
 #include "commands.h"
 
 #include "myoknee/io/ceinms.h"
+#include "myoknee/io/ceinms_calibration.h"
+#include "myoknee/solve/ceinms_execution.h"
 
 #include "myoknee/error.h"
 #include "myoknee/io/emg_map.h"
@@ -26,7 +29,7 @@ namespace myoknee::cli {
 namespace {
 
 struct EmgAssistedArgs {
-  std::string model, coordinates, externalLoads, grf, emg, map, out, mode = "assisted";
+  std::string setup, model, coordinates, externalLoads, grf, emg, map, out, mode = "assisted";
   std::vector<std::string> track, secondary;
   std::string driver, calibratedSubject;
   double alpha = 1, beta = 5, gamma = 10, delay = 0.015, lowpass = kDefaultLowpass;
@@ -34,8 +37,87 @@ struct EmgAssistedArgs {
   bool overwrite = false, gammaGiven = false;
 };
 
+/// The per-frame report (status 0 converged, 1 iteration limit, 2 line search failed, 3 QP failed),
+/// with each unconverged frame logged.
+io::Table statusTable(const std::vector<solve::EmgAssistedFrameRecord>& frames) {
+  io::Table status;
+  status.name = "EMG-assisted status";
+  status.labels = {"status", "iterations", "objective", "torque_rms", "max_torque_error", "unbracketed_muscles"};
+  status.data.resize(static_cast<Eigen::Index>(frames.size()), 6);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const auto& f = frames[i];
+    status.time.push_back(f.time);
+    status.data.row(static_cast<Eigen::Index>(i)) << static_cast<double>(f.report.status), f.report.iterations, f.report.objective,
+        f.report.torqueRms, f.report.maxTorqueError, f.report.unbracketed;
+    if (f.report.status != solve::EmgAssistedStatus::Converged)
+      spdlog::warn("t = {:.4f} s: {} after {} iterations (objective {:.4g}, max torque error {:.3g})", f.time,
+                   solve::toString(f.report.status), f.report.iterations, f.report.objective, f.report.maxTorqueError);
+  }
+  status.comments.push_back("status: 0 converged, 1 iteration limit, 2 line search failed, 3 QP failed; torque errors in N·m");
+  return status;
+}
+
+/// CEINMS's execution from its setup XML, writing what CEINMS writes, under its names.
+int runCeinmsSetup(const EmgAssistedArgs& a) {
+  namespace fs = std::filesystem;
+  const auto t0 = std::chrono::steady_clock::now();
+  const io::CeinmsExecutionSetup setup = io::readCeinmsExecutionSetup(a.setup);
+  for (const auto& [file, element] : {std::pair{&setup.subjectFile, "subjectFile"}, {&setup.inputDataFile, "inputDataFile"},
+                                      {&setup.executionFile, "executionFile"}, {&setup.excitationGeneratorFile, "excitationGeneratorFile"}})
+    if (!fs::is_regular_file(*file))
+      throw InputError(inputMessage(*file, "", fmt::format("file not found (<{}> in {})", element, a.setup)));
+  const std::string dir = a.out.empty() ? setup.outputDirectory : a.out;
+  const io::CeinmsExecution execution = io::readCeinmsExecution(setup.executionFile);
+  const bool hybrid = execution.type == io::CeinmsExecution::Type::hybrid;
+  // CEINMS's names (FiberLenghts.sto as CEINMS spells it, so that its users' scripts find it); Status.sto is ours.
+  std::vector<std::string> names = {"Activations", "FiberLenghts", "NormFiberLengths", "FiberVelocities", "NormFiberVelocities",
+                                    "PennationAngles", "MuscleForces", "Torques"};
+  if (hybrid) names.insert(names.end(), {"AdjustedEmgs", "Status"});
+  io::OutputSet outputs(a.overwrite);
+  outputs.folder(dir);
+  std::vector<std::string> files;
+  for (const auto& n : names) files.push_back((fs::path(dir) / (n + ".sto")).string());
+  for (const auto& f : files) outputs.add(f);
+  const io::CeinmsSubject subject = io::readCeinmsSubject(setup.subjectFile);
+  const io::CeinmsExcitationMap map = io::readCeinmsExcitationMap(setup.excitationGeneratorFile);
+  const io::CeinmsInputData input = io::readCeinmsInputData(setup.inputDataFile);
+  if (execution.hasAnnealing)
+    spdlog::info("{}: the per-frame <simulatedAnnealing> settings are read but not used: each frame is solved by SQP to its "
+                 "first-order point (docs/cli.md)", setup.executionFile);
+  spdlog::info("CEINMS {} execution of {} ({} MTUs, {} DoFs, {} tendon, {})", hybrid ? "hybrid" : "open-loop", setup.inputDataFile,
+               subject.mtus.size(), subject.dofs.size(),
+               execution.tendon == io::CeinmsExecution::Tendon::stiff ? "stiff" : "equilibrium-elastic", execution.online ? "online" : "offline");
+  const solve::CeinmsExecutionResult r =
+      solve::runCeinmsExecution(subject, map, execution, input, fs::path(setup.inputDataFile).stem().string());
+  for (const auto& w : r.run.warnings) spdlog::warn("{}", w);
+  const int unconverged = r.run.unconverged();
+  const std::string how = fmt::format("myoknee emg-assisted --setup {}: {} execution{}{}", a.setup, hybrid ? "hybrid" : "open-loop",
+                                      hybrid ? fmt::format(" (alpha {} beta {} gamma {})", execution.alpha, execution.beta, execution.gamma) : "",
+                                      hybrid ? fmt::format("; {} of {} frames not converged", unconverged, r.run.frames.size()) : "");
+  std::vector<io::Table> tables = {r.run.activation, r.run.fibreLength, r.normFibreLength, r.run.fibreVelocity, r.normFibreVelocity,
+                                   r.pennation, r.run.force, r.run.torque};
+  if (hybrid) tables.insert(tables.end(), {r.run.excitation, statusTable(r.run.frames)});
+  for (size_t i = 0; i < files.size(); ++i) {
+    tables[i].comments.push_back(how);
+    io::writeSto(tables[i], outputs.stage(files[i]));
+  }
+  outputs.commit();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("wrote {} files in {} ({} frames × {} MTUs{}) in {:.2f} s", files.size(), dir, r.run.torque.rows(), r.run.muscles.size(),
+               hybrid ? fmt::format(", {} not converged", unconverged) : "", secs);
+  return unconverged == 0 ? 0 : 1;
+}
+
 int runEmgAssisted(const EmgAssistedArgs& a) {
   namespace fs = std::filesystem;
+  if (!a.setup.empty()) {
+    if (!a.model.empty() || !a.coordinates.empty() || !a.emg.empty() || !a.map.empty() || !a.externalLoads.empty())
+      throw InputError("--setup runs CEINMS's own files (subject, excitation generator, execution, inputData): it takes no "
+                       "--model, --coordinates, --emg, --map or --external-loads");
+    return runCeinmsSetup(a);
+  }
+  for (const auto& [value, flag] : {std::pair{&a.model, "--model"}, {&a.coordinates, "--coordinates"}, {&a.emg, "--emg"}, {&a.out, "--out"}})
+    if (value->empty()) throw InputError(fmt::format("{} is required (or --setup with CEINMS's execution setup XML)", flag));
   const fs::path dir(a.out);
   const std::string names[] = {"excitations", "activations", "forces", "fiber_lengths", "moments", "status"};
   std::vector<std::string> files;
@@ -72,21 +154,7 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   const solve::EmgAssistedResult r = solve::runEmgAssistedTrial(*model, q, loads.get(), excitations, s);
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
 
-  // Per-frame report: status (0 converged, 1 iteration limit, 2 line search failed, 3 QP failed).
-  io::Table status;
-  status.name = "EMG-assisted status";
-  status.labels = {"status", "iterations", "objective", "torque_rms", "max_torque_error", "unbracketed_muscles"};
-  status.data.resize(static_cast<Eigen::Index>(r.frames.size()), 6);
-  for (size_t i = 0; i < r.frames.size(); ++i) {
-    const auto& f = r.frames[i];
-    status.time.push_back(f.time);
-    status.data.row(static_cast<Eigen::Index>(i)) << static_cast<double>(f.report.status), f.report.iterations, f.report.objective,
-        f.report.torqueRms, f.report.maxTorqueError, f.report.unbracketed;
-    if (f.report.status != solve::EmgAssistedStatus::Converged)
-      spdlog::warn("t = {:.4f} s: {} after {} iterations (objective {:.4g}, max torque error {:.3g})", f.time,
-                   solve::toString(f.report.status), f.report.iterations, f.report.objective, f.report.maxTorqueError);
-  }
-  status.comments.push_back("status: 0 converged, 1 iteration limit, 2 line search failed, 3 QP failed; torque errors in N·m");
+  const io::Table status = statusTable(r.frames);
   const std::string how = fmt::format(
       "myoknee emg-assisted: mode {}, model {}, coordinates {}, EMG {}, map {}; alpha {} beta {} gamma {}, delay {} s, "
       "{}; tracked {}; {} of {} frames not converged",
@@ -118,12 +186,16 @@ Command addEmgAssisted(CLI::App& app) {
                              "CEINMS EMG-assisted (or hybrid) neural solution: min α·Σ(τ_ID − τ)² + β·Σe² + γ·Σ|e − e_EMG| per frame, "
                              "elastic-tendon muscles with activation dynamics");
   auto* cmd = c.app;
-  cmd->add_option("--model", args->model, "OpenSim model (.osim)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--coordinates", args->coordinates, "Coordinates (.mot/.sto)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--setup", args->setup,
+                  "CEINMS execution setup (.xml: subjectFile, inputDataFile, executionFile, excitationGeneratorFile, "
+                  "outputDirectory): run CEINMS's open-loop or hybrid execution from its own files")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--model", args->model, "OpenSim model (.osim)")->check(CLI::ExistingFile);
+  cmd->add_option("--coordinates", args->coordinates, "Coordinates (.mot/.sto)")->check(CLI::ExistingFile);
   cmd->add_option("--external-loads", args->externalLoads, "ExternalLoads .xml")->check(CLI::ExistingFile);
   cmd->add_option("--grf", args->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
   cmd->add_option("--emg", args->emg, "Normalised EMG envelopes (.sto/.mot: time + one column per channel, or per muscle without --map; 0..1)")
-      ->required()->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile);
   cmd->add_option("--map", args->map,
                   "Channel → muscle map (.csv, emg_channel,muscle); without it --emg holds per-muscle excitations (myoknee emg's output)")
       ->check(CLI::ExistingFile);
@@ -144,8 +216,10 @@ Command addEmgAssisted(CLI::App& app) {
   cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
   cmd->add_option("--start", args->start, "First time (s)");
   cmd->add_option("--end", args->end, "Last time (s)");
-  cmd->add_option("--out", args->out, "Output folder: emg_assisted_{excitations,activations,forces,fiber_lengths,moments,status}.sto")
-      ->required();
+  cmd->add_option("--out", args->out,
+                  "Output folder: emg_assisted_{excitations,activations,forces,fiber_lengths,moments,status}.sto; with --setup "
+                  "(default: the setup's outputDirectory) CEINMS's files: Activations, FiberLenghts, NormFiberLengths, "
+                  "FiberVelocities, NormFiberVelocities, PennationAngles, MuscleForces, Torques (+ AdjustedEmgs, Status).sto");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args, cmd] {
     args->gammaGiven = cmd->count("--gamma") > 0;

@@ -37,6 +37,22 @@ muscle::CeinmsCurves ceinmsSubjectCurves(const io::CeinmsSubject& subject) {
   return c;
 }
 
+OpenLoopMtuParameters ceinmsMtuParameters(const io::CeinmsSubject& subject, const io::CeinmsMtuSpec& m) {
+  OpenLoopMtuParameters p;
+  p.mtu.maxIsometricForce = m.maxIsometricForce;
+  p.mtu.optimalFibreLength = m.optimalFibreLength;
+  p.mtu.tendonSlackLength = m.tendonSlackLength;
+  p.mtu.pennationAngleAtOptimal = m.pennationAngle;
+  p.mtu.maxContractionVelocity = m.maxContractionVelocity;
+  p.mtu.strengthCoefficient = m.strengthCoefficient;
+  p.mtu.damping = m.damping >= 0 ? m.damping : subject.damping;
+  p.mtu.percentageChange = subject.percentageChange;
+  p.c1 = m.c1;
+  p.c2 = m.c2;
+  p.shapeFactor = m.shapeFactor;
+  return p;
+}
+
 OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io::CeinmsExcitationMap& map,
                                       const std::vector<std::string>& muscles, const std::vector<std::string>& dofs,
                                       const std::string& name, const io::CeinmsInputData& input,
@@ -211,17 +227,7 @@ CalibrationProblem makeCeinmsCalibrationProblem(const io::CeinmsSubject& subject
     muscles.push_back(m.name);
     CalibratedMtu c;
     c.name = m.name;
-    c.p.mtu.maxIsometricForce = m.maxIsometricForce;
-    c.p.mtu.optimalFibreLength = m.optimalFibreLength;
-    c.p.mtu.tendonSlackLength = m.tendonSlackLength;
-    c.p.mtu.pennationAngleAtOptimal = m.pennationAngle;
-    c.p.mtu.maxContractionVelocity = m.maxContractionVelocity;
-    c.p.mtu.strengthCoefficient = m.strengthCoefficient;
-    c.p.mtu.damping = m.damping >= 0 ? m.damping : subject.damping;
-    c.p.mtu.percentageChange = subject.percentageChange;
-    c.p.c1 = m.c1;
-    c.p.c2 = m.c2;
-    c.p.shapeFactor = m.shapeFactor;
+    c.p = ceinmsMtuParameters(subject, m);
     p.start.push_back(c);
   }
   addCalibrationParameters(p, muscles, step.parameters, warnings);

@@ -16,6 +16,9 @@ namespace myoknee::calibrate {
 /// The curves of the subject's mtuDefault (CEINMS's defaults for any it does not give).
 muscle::CeinmsCurves ceinmsSubjectCurves(const io::CeinmsSubject& subject);
 
+/// One subject MTU's parameters (mtuDefault's damping and percentageChange where the MTU gives none).
+OpenLoopMtuParameters ceinmsMtuParameters(const io::CeinmsSubject& subject, const io::CeinmsMtuSpec& mtu);
+
 /// One trial prepared for the open-loop simulation of `muscles` (subject MTU names) on `dofs`.
 /// Moment arms are read for the MTUs of each DoF's mtuNameSet (others are 0); the ID moment
 /// column is "<dof>_moment" or "<dof>"; each frame is paired with the first EMG sample with

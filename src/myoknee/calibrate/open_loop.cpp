@@ -9,7 +9,28 @@ namespace myoknee::calibrate {
 
 void OpenLoopWorkspace::reserve(long frames) {
   const auto n = static_cast<std::size_t>(std::max(frames, 2L));
-  if (b.size() < n) b.resize(n), c.resize(n), d.resize(n), fibreLength.resize(n);
+  if (b.size() < n) b.resize(n), c.resize(n), d.resize(n), fibreLength.resize(n), velocity.resize(n);
+}
+
+void ceinmsFibreVelocities(const double* t, const double* lm, long n, bool online, OpenLoopWorkspace& ws, double* v) {
+  ws.reserve(n);
+  if (n < 2) {
+    if (n == 1) v[0] = 0;
+    return;
+  }
+  if (!online) {
+    // The spline through the whole trace; its derivative at knot k is b[k].
+    muscle::fmmSpline(t, lm, static_cast<std::size_t>(n), ws.b.data(), ws.c.data(), ws.d.data());
+    std::copy(ws.b.data(), ws.b.data() + n, v);
+    return;
+  }
+  constexpr long window = 15;
+  v[0] = 0;
+  for (long k = 1; k < n; ++k) {
+    const long first = std::max(0L, k - window + 1), m = k - first + 1;
+    muscle::fmmSpline(t + first, lm + first, static_cast<std::size_t>(m), ws.b.data(), ws.c.data(), ws.d.data());
+    v[k] = ws.b[static_cast<std::size_t>(m - 1)];  // the derivative at the newest knot
+  }
 }
 
 double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
@@ -44,14 +65,14 @@ double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtu
     lm[k] = muscle::ceinmsStiffFibreLength(p.mtu, trial.lmt(k, j));
   }
   if (out.fibreLength) std::copy(lm, lm + nf, out.fibreLength);
-  // Offline fibre velocity: the spline through the whole trace; its derivative at knot k is b[k].
-  if (nf >= 2) muscle::fmmSpline(trial.frameTime.data(), lm, static_cast<std::size_t>(nf), ws.b.data(), ws.c.data(), ws.d.data());
-  else ws.b[0] = 0;
+  double* v = ws.velocity.data();
+  ceinmsFibreVelocities(trial.frameTime.data(), lm, nf, trial.onlineVelocity, ws, v);
+  if (out.fibreVelocity) std::copy(v, v + nf, out.fibreVelocity);
   muscle::CeinmsMtuParameters unit = p.mtu;
   unit.strengthCoefficient = 1;
   double penalty = 0;
   for (long k = 0; k < nf; ++k) {
-    const double vm = ws.b[static_cast<std::size_t>(k)];
+    const double vm = v[k];
     out.unitForce[k] = muscle::ceinmsFibreForce(curves, unit, a[k], lm[k], vm).force;
     penalty += fibreLengthPenalty(lm[k] / p.mtu.optimalFibreLength);
   }

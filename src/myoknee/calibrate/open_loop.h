@@ -39,6 +39,9 @@ struct OpenLoopTrial {
   /// Start the filter at rest at the first frame's excitation (u = e, as the EMG-assisted solver
   /// starts its first frame, solve/emg_assisted.h) instead of from zero (CEINMS).
   bool steadyStart = false;
+  /// CEINMS's online fibre velocity (the derivative at the newest point of the FMM spline through
+  /// the last 15 fibre lengths, causal) instead of the offline one (the whole trial's spline).
+  bool onlineVelocity = false;
 
   long frames() const { return static_cast<long>(frameTime.size()); }
   long samples() const { return static_cast<long>(excitation.rows()); }
@@ -52,7 +55,7 @@ struct OpenLoopMtuParameters {
 
 /// Buffers for one simulation (sized by reserve() for the longest trial).
 struct OpenLoopWorkspace {
-  std::vector<double> b, c, d, fibreLength;
+  std::vector<double> b, c, d, fibreLength, velocity;
   void reserve(long frames);
 };
 
@@ -60,6 +63,7 @@ struct OpenLoopWorkspace {
 struct OpenLoopMtuOutput {
   double* activation = nullptr;   ///< may be null
   double* fibreLength = nullptr;  ///< may be null
+  double* fibreVelocity = nullptr;  ///< [m/s], may be null
   double* unitForce = nullptr;    ///< F/s [N], required
 };
 
@@ -67,6 +71,12 @@ struct OpenLoopMtuOutput {
 /// Throws InputError when C1, C2 are outside (−1, 1) (the filter would be unstable).
 double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
                            long muscle, OpenLoopWorkspace& ws, const OpenLoopMtuOutput& out);
+
+/// CEINMS's fibre velocities of a fibre-length trace lm at times t (n values, into v): offline, the
+/// derivative of the FMM spline through the whole trace at each point; online, at each point the
+/// derivative at that point of the spline through it and the (up to) 14 points before it.
+/// `ws` holds the spline's coefficients (reserve(n)). No allocation.
+void ceinmsFibreVelocities(const double* t, const double* lm, long n, bool online, OpenLoopWorkspace& ws, double* v);
 
 /// The fibre-length penalty of one frame: 100·(l̃ − 1)² when |l̃ − 1| > 0.5 (l̃ = lm/l0), else 0.
 inline double fibreLengthPenalty(double normFibreLength) {

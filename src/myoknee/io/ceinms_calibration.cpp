@@ -74,6 +74,20 @@ std::vector<std::string> words(const char* s) {
   return w;
 }
 
+/// <simulatedAnnealing> into any settings struct with CEINMS's field names (defaults where absent).
+template <class S>
+void readAnnealing(const Doc& d, pugi::xml_node sa, S& s) {
+  s.noEpsilon = static_cast<int>(std::min(d.count(sa, "noEpsilon", s.noEpsilon), 1000000000L));
+  s.rt = d.number(sa, "rt", s.rt);
+  s.T = d.number(sa, "T", s.T);
+  s.NS = static_cast<int>(std::min(d.count(sa, "NS", s.NS), 1000000000L));
+  s.NT = static_cast<int>(std::min(d.count(sa, "NT", s.NT), 1000000000L));
+  s.epsilon = d.number(sa, "epsilon", s.epsilon);
+  s.maxNoEval = d.count(sa, "maxNoEval", s.maxNoEval);
+  if (s.NS < 1 || s.NT < 1 || s.noEpsilon < 1 || !(s.rt > 0 && s.rt < 1) || !(s.T > 0) || s.maxNoEval < 1)
+    d.fail("<simulatedAnnealing>", "expected NS, NT, noEpsilon, maxNoEval >= 1, 0 < rt < 1 and T > 0");
+}
+
 }  // namespace
 
 CeinmsCalibrationSetup readCeinmsCalibrationSetup(const std::string& path) {
@@ -93,15 +107,7 @@ CeinmsCalibrationSettings readCeinmsCalibrationSettings(const std::string& path)
   CeinmsCalibrationSettings s;
   const pugi::xml_node sa = r.child("algorithm").child("simulatedAnnealing");
   if (!sa) d.fail("<calibration>", "missing <algorithm><simulatedAnnealing> (the only algorithm supported)");
-  s.noEpsilon = static_cast<int>(std::min(d.count(sa, "noEpsilon", s.noEpsilon), 1000000000L));
-  s.rt = d.number(sa, "rt", s.rt);
-  s.T = d.number(sa, "T", s.T);
-  s.NS = static_cast<int>(std::min(d.count(sa, "NS", s.NS), 1000000000L));
-  s.NT = static_cast<int>(std::min(d.count(sa, "NT", s.NT), 1000000000L));
-  s.epsilon = d.number(sa, "epsilon", s.epsilon);
-  s.maxNoEval = d.count(sa, "maxNoEval", s.maxNoEval);
-  if (s.NS < 1 || s.NT < 1 || s.noEpsilon < 1 || !(s.rt > 0 && s.rt < 1) || !(s.T > 0) || s.maxNoEval < 1)
-    d.fail("<simulatedAnnealing>", "expected NS, NT, noEpsilon, maxNoEval >= 1, 0 < rt < 1 and T > 0");
+  readAnnealing(d, sa, s);
   if (const pugi::xml_node m = r.child("NMSmodel")) {
     if (m.child("type") && !m.child("type").child("openLoop"))
       d.fail("<NMSmodel><type>", "only <openLoop/> calibration is supported (CEINMS calibrates open-loop)");
@@ -178,6 +184,71 @@ CeinmsInputData readCeinmsInputData(const std::string& path) {
   }
   if (in.momentArmsFiles.empty()) d.fail("<inputData>", "no <momentArmsFiles><momentArmsFile>");
   return in;
+}
+
+CeinmsExecutionSetup readCeinmsExecutionSetup(const std::string& path) {
+  Doc d(path);
+  const pugi::xml_node r = d.root("ceinms");
+  CeinmsExecutionSetup s;
+  s.subjectFile = d.path(r, "subjectFile");
+  s.inputDataFile = d.path(r, "inputDataFile");
+  s.executionFile = d.path(r, "executionFile");
+  s.excitationGeneratorFile = d.path(r, "excitationGeneratorFile");
+  s.outputDirectory = d.path(r, "outputDirectory");
+  return s;
+}
+
+CeinmsExecution readCeinmsExecution(const std::string& path) {
+  Doc d(path);
+  const pugi::xml_node r = d.root("execution");
+  const pugi::xml_node m = r.child("NMSmodel");
+  if (!m) d.fail("<execution>", "missing <NMSmodel>");
+  CeinmsExecution e;
+  const pugi::xml_node type = m.child("type");
+  if (type.child("openLoop")) {
+    e.type = CeinmsExecution::Type::openLoop;
+  } else if (const pugi::xml_node h = type.child("hybrid")) {
+    e.type = CeinmsExecution::Type::hybrid;
+    for (const char* name : {"alpha", "beta", "gamma"})
+      if (!h.child(name)) d.fail("<hybrid>", std::string("missing <") + name + ">");
+    e.alpha = d.number(h, "alpha", 0);
+    e.beta = d.number(h, "beta", 0);
+    e.gamma = d.number(h, "gamma", 0);
+    if (e.alpha < 0 || e.beta < 0 || e.gamma < 0) d.fail("<hybrid>", "alpha, beta and gamma must not be negative");
+    // CEINMS-RT and the manual name the lists trackedMuscles/predictedMuscles (ceinms.md §8).
+    e.synthMtus = words(h.child("synthMTUs") ? h.child_value("synthMTUs") : h.child_value("predictedMuscles"));
+    e.adjustMtus = words(h.child("adjustMTUs") ? h.child_value("adjustMTUs") : h.child_value("trackedMuscles"));
+    if (e.synthMtus.empty() && e.adjustMtus.empty())
+      d.fail("<hybrid>", "both <synthMTUs> and <adjustMTUs> are empty: nothing to optimise (use <openLoop/>)");
+    for (const auto& a : e.adjustMtus)
+      if (std::find(e.synthMtus.begin(), e.synthMtus.end(), a) != e.synthMtus.end())
+        d.fail("<hybrid>", "MTU " + a + " is in both <synthMTUs> and <adjustMTUs>");
+    if (const pugi::xml_node sa = h.child("algorithm").child("simulatedAnnealing")) {
+      e.hasAnnealing = true;
+      readAnnealing(d, sa, e);
+    }
+  } else {
+    d.fail("<NMSmodel><type>", "expected <openLoop/> or <hybrid>");
+  }
+  if (const pugi::xml_node t = m.child("tendon")) {
+    if (t.child("stiff")) e.tendon = CeinmsExecution::Tendon::stiff;
+    else if (const pugi::xml_node ee = t.child("equilibriumElastic")) {
+      e.tendon = CeinmsExecution::Tendon::equilibriumElastic;
+      e.tendonTolerance = d.number(ee, "tolerance", e.tendonTolerance);
+    } else if (t.child("integrationElastic")) {
+      d.fail("<NMSmodel><tendon>", "<integrationElastic> is not supported (CEINMS wires it to no run mode either); use <stiff/> or <equilibriumElastic/>");
+    } else {
+      d.fail("<NMSmodel><tendon>", "expected <stiff/> or <equilibriumElastic/>");
+    }
+  }
+  if (const pugi::xml_node a = m.child("activation"))
+    if (!a.child("exponential")) d.fail("<NMSmodel><activation>", "only <exponential/> activation is supported");
+  if (r.child("offline")) e.online = false;
+  else if (r.child("online")) e.online = true;
+  else d.fail("<execution>", "expected <online/> or <offline/>");
+  if (e.type == CeinmsExecution::Type::hybrid && !e.online)
+    d.fail("<execution><offline/>", "a hybrid execution runs <online/> only (CEINMS rejects offline hybrid too)");
+  return e;
 }
 
 void writeCalibratedCeinmsSubject(const std::string& inputSubjectFile, const std::vector<CeinmsCalibratedMtu>& mtus,

@@ -1,9 +1,11 @@
-// CEINMS's calibration files (CEINMS HEAD's calibration.xsd; ../shared/specs/ceinms.md §5, §8):
-// the calibration setup (<ceinmsCalibration>: subjectFile, excitationGeneratorFile,
+// CEINMS's run files (CEINMS HEAD's calibration.xsd and execution.xsd; ../shared/specs/ceinms.md
+// §5, §6, §8): the calibration setup (<ceinmsCalibration>: subjectFile, excitationGeneratorFile,
 // calibrationFile, outputSubjectFile), the calibration XML (<calibration>: simulatedAnnealing,
-// NMSmodel, calibrationSteps with dofs, objective and parameterSet, trialSet), the trials'
-// inputData XMLs (lmt, moment-arm, excitation and external-torque files), and the writer of a
-// calibrated subject XML. Paths inside a file are resolved against that file's folder, as CEINMS
+// NMSmodel, calibrationSteps with dofs, objective and parameterSet, trialSet), the execution setup
+// (<ceinms>: subjectFile, inputDataFile, executionFile, excitationGeneratorFile, outputDirectory)
+// and execution XML (<execution>: NMSmodel type openLoop | hybrid, tendon, activation; online |
+// offline), the trials' inputData XMLs (lmt, moment-arm, excitation and external-torque files),
+// and the writer of a calibrated subject XML. Paths inside a file are resolved against that file's folder, as CEINMS
 // resolves them. Unknown or unsupported settings are errors naming the element.
 #pragma once
 
@@ -53,6 +55,33 @@ struct CeinmsInputData {
 };
 
 CeinmsInputData readCeinmsInputData(const std::string& path);
+
+/// CEINMS's execution setup (`CEINMS -S setup.xml`): resolved paths.
+struct CeinmsExecutionSetup {
+  std::string subjectFile, inputDataFile, executionFile, excitationGeneratorFile, outputDirectory;
+};
+
+CeinmsExecutionSetup readCeinmsExecutionSetup(const std::string& path);
+
+/// CEINMS's execution XML. hybrid covers CEINMS's three presets (ceinms.md §6): EMG-assisted
+/// (adjustMTUs = the MTUs with EMG, synthMTUs = the rest), hybrid (adjust empty, synth = the MTUs
+/// without EMG) and static optimisation (synth = all). MTUs in neither list keep their EMG.
+struct CeinmsExecution {
+  enum class Type { openLoop, hybrid } type = Type::openLoop;
+  double alpha = 1, beta = 0, gamma = 0;
+  std::vector<std::string> synthMtus, adjustMtus;
+  bool hasAnnealing = false;  ///< <algorithm><simulatedAnnealing> given (read, reported; we solve each frame by SQP)
+  int noEpsilon = 4, NS = 15, NT = 5;
+  double rt = 0.3, T = 20, epsilon = 1e-3;
+  long maxNoEval = 200000;
+  enum class Tendon { stiff, equilibriumElastic } tendon = Tendon::stiff;
+  double tendonTolerance = 1e-6;  ///< equilibriumElastic <tolerance>, CEINMS's x-tolerance [m]: read, not used (ours is a force residual of 1e-9 N)
+  bool online = true;             ///< <online/> (causal 15-point velocity spline) or <offline/> (whole-trial spline)
+};
+
+/// Reads an execution XML. Unsupported settings (integrationElastic tendon, piecewise activation,
+/// offline hybrid, which CEINMS itself rejects) are errors naming the element.
+CeinmsExecution readCeinmsExecution(const std::string& path);
 
 /// The calibrated values of one MTU, written over the subject's.
 struct CeinmsCalibratedMtu {

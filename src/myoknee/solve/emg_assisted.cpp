@@ -149,6 +149,7 @@ void makeTables(const model::Model& model, const mechanics::Trial& trial, const 
   out.activation = makeTable("EMG-assisted activations", out.muscles, trial.time);
   out.force = makeTable("EMG-assisted muscle forces", out.muscles, trial.time);
   out.fibreLength = makeTable("EMG-assisted fibre lengths", out.muscles, trial.time);
+  out.fibreVelocity = makeTable("EMG-assisted fibre velocities", out.muscles, trial.time);
   std::vector<std::string> dofLabels;
   for (model::CoordinateId c : tracked) {
     out.coordinates.push_back(model.coordinate(c).name);
@@ -160,17 +161,13 @@ void makeTables(const model::Model& model, const mechanics::Trial& trial, const 
 }
 
 /// Which solved muscles are free and which tracked, by mode (header).
-EmgAssistedFrameInput makeFrameInput(const EmgAssistedSettings& s, const EmgAssistedResult& out, int dofs, int& nFree, int& nTracked) {
+EmgAssistedFrameInput makeFrameInput(const EmgAssistedSettings& s, const EmgAssistedResult& out, int dofs) {
   const int nm = static_cast<int>(out.muscles.size());
   EmgAssistedFrameInput in(nm, dofs);
-  nFree = nTracked = 0;
   for (int j = 0; j < nm; ++j) {
     const bool emg = out.hasEmg[static_cast<size_t>(j)] != 0;
-    const bool isFree = s.mode == EmgAssistedMode::Assisted || !emg;
-    in.free[static_cast<size_t>(j)] = isFree ? 1 : 0;
+    in.free[static_cast<size_t>(j)] = (s.mode == EmgAssistedMode::Assisted || !emg) ? 1 : 0;
     in.tracked[static_cast<size_t>(j)] = (s.mode == EmgAssistedMode::Assisted && emg) ? 1 : 0;
-    nFree += isFree ? 1 : 0;
-    nTracked += in.tracked[static_cast<size_t>(j)];
   }
   return in;
 }
@@ -234,32 +231,53 @@ EmgAssistedResult solveEmgAssisted(const model::Model& model, const mechanics::T
   makeTables(model, trial, tracked, modelIndex, out);
   out.inverseDynamics.data = tauId;
 
-  const int nm = static_cast<int>(modelIndex.size());
   const std::vector<EmgAssistedMuscle> muscles = makeEmgAssistedMuscles(model, out.muscles, settings);
   const muscle::CeinmsCurves curves = muscle::CeinmsCurves::defaults();
+  EmgAssistedFrameInput in = makeFrameInput(settings, out, nd);
+  EmgAssistedFrames frames;
+  frames.time = &trial.time;
+  frames.tauId = &tauId;
+  frames.momentArm = &arm;
+  frames.lmt = &trial.paths.length;
+  frames.emg = &trial.emg;
+  frames.column = modelIndex;
+  solveEmgAssistedFrames(curves, muscles, frames, settings.weights, settings.solver, in, out, observer);
+  return out;
+}
+
+void solveEmgAssistedFrames(const muscle::CeinmsCurves& curves, const std::vector<EmgAssistedMuscle>& muscles,
+                            const EmgAssistedFrames& fr, const EmgAssistedWeights& weights, const EmgAssistedSolverSettings& solverSettings,
+                            EmgAssistedFrameInput& in, EmgAssistedResult& out, const EmgAssistedObserver& observer) {
+  const int nm = static_cast<int>(muscles.size());
+  const int nd = static_cast<int>(fr.tauId->cols());
+  const int frames = static_cast<int>(fr.time->size());
   int nFree = 0, nTracked = 0;
-  EmgAssistedFrameInput in = makeFrameInput(settings, out, nd, nFree, nTracked);
+  for (int j = 0; j < nm; ++j) nFree += in.free[static_cast<size_t>(j)], nTracked += in.tracked[static_cast<size_t>(j)];
   EmgAssistedFrameSolver solver(curves, muscles, nd, nFree, nTracked);
+  in.stiffTendon = fr.stiffFibreVelocity != nullptr;
+  const bool warmStart = !fr.startNeural.empty();
+  if (warmStart) in.neural = fr.startNeural;
   Eigen::VectorXd e = Eigen::VectorXd::Zero(nm);
-  for (int f = 0; f < trial.frames(); ++f) {
+  for (int f = 0; f < frames; ++f) {
     // The frame's inputs; EMG muscles start from their EMG, the others from the previous frame.
-    in.tauId = tauId.row(f).transpose();
+    in.tauId = fr.tauId->row(f).transpose();
     for (int r = 0; r < nd; ++r)
-      for (int j = 0; j < nm; ++j) in.momentArm(r, j) = arm[static_cast<size_t>(r)](f, modelIndex[static_cast<size_t>(j)]);
+      for (int j = 0; j < nm; ++j) in.momentArm(r, j) = (*fr.momentArm)[static_cast<size_t>(r)](f, fr.column[static_cast<size_t>(j)]);
     for (int j = 0; j < nm; ++j) {
-      const int mj = modelIndex[static_cast<size_t>(j)];
+      const int mj = fr.column[static_cast<size_t>(j)];
       const bool emg = out.hasEmg[static_cast<size_t>(j)] != 0;
-      in.lmt[j] = trial.paths.length(f, mj);
-      in.emg[j] = emg ? trial.emg(f, mj) : std::nan("");
-      in.fixed[j] = emg ? trial.emg(f, mj) : 0.0;
-      if (emg) e[j] = trial.emg(f, mj);
+      in.lmt[j] = (*fr.lmt)(f, mj);
+      in.emg[j] = emg ? (*fr.emg)(f, mj) : std::nan("");
+      in.fixed[j] = emg ? (*fr.emg)(f, mj) : 0.0;
+      if (emg) e[j] = (*fr.emg)(f, mj);
+      if (in.stiffTendon) in.fibreVelocity[j] = (*fr.stiffFibreVelocity)(f, j);
     }
-    in.steadyStart = f == 0;
-    in.dt = f == 0 ? 0.0 : trial.time[static_cast<size_t>(f)] - trial.time[static_cast<size_t>(f - 1)];
-    const EmgAssistedFrameReport rep = solver.solve(in, settings.weights, settings.solver, e);
+    in.steadyStart = f == 0 && !warmStart;
+    in.dt = f == 0 ? 0.0 : (*fr.time)[static_cast<size_t>(f)] - (*fr.time)[static_cast<size_t>(f - 1)];
+    const EmgAssistedFrameReport rep = solver.solve(in, weights, solverSettings, e);
     if (observer) observer(f, in, solver, e, rep);
-    out.frames[static_cast<size_t>(f)] = {trial.time[static_cast<size_t>(f)], rep};
-    // The accepted state becomes the history (first frame: the filter at rest at u = e).
+    out.frames[static_cast<size_t>(f)] = {(*fr.time)[static_cast<size_t>(f)], rep};
+    // The accepted state becomes the history (first frame of a steady start: the filter at rest at u = e).
     const EmgAssistedEvaluation& ev = solver.evaluation();
     for (int j = 0; j < nm; ++j) {
       const EmgAssistedMuscleState& m = ev.muscle[static_cast<size_t>(j)];
@@ -267,14 +285,14 @@ EmgAssistedResult solveEmgAssisted(const model::Model& model, const mechanics::T
       out.activation.data(f, j) = m.activation;
       out.force.data(f, j) = m.force;
       out.fibreLength.data(f, j) = m.fibreLength;
+      out.fibreVelocity.data(f, j) = m.fibreVelocity;
       muscle::NeuralState& s = in.neural[static_cast<size_t>(j)];
-      if (f == 0) s = {m.neural, m.neural, m.excitation, m.excitation, 3};
+      if (f == 0 && !warmStart) s = {m.neural, m.neural, m.excitation, m.excitation, 3};
       else muscle::pushNeural(s, m.neural, m.excitation);
       in.previousFibreLength[j] = m.fibreLength;
     }
     out.torque.data.row(f) = ev.tau.transpose();
   }
-  return out;
 }
 
 EmgAssistedResult runEmgAssistedTrial(const model::Model& model, const io::Table& coordinates,

@@ -64,7 +64,7 @@ struct EmgAssistedResult {
   std::vector<std::string> coordinates;  ///< tracked, in model order
   std::vector<std::string> muscles;      ///< solved muscles, model order
   std::vector<char> hasEmg;              ///< per solved muscle
-  io::Table excitation, activation, force, fibreLength;  ///< columns: muscles
+  io::Table excitation, activation, force, fibreLength, fibreVelocity;  ///< columns: muscles
   io::Table emgTarget;                   ///< ẽ(t − d) of the muscles with EMG
   io::Table torque, inverseDynamics;     ///< model and ID moments on the tracked coordinates
   std::vector<EmgAssistedFrameRecord> frames;
@@ -76,6 +76,32 @@ struct EmgAssistedResult {
 /// Called after each frame's solve, before its state becomes history: the SA cross-check uses it.
 using EmgAssistedObserver = std::function<void(int frame, const EmgAssistedFrameInput&, const EmgAssistedFrameSolver&,
                                                const Eigen::VectorXd& excitation, const EmgAssistedFrameReport&)>;
+
+/// The frames of one trial as the neural solution consumes them, whichever route prepared them
+/// (solveEmgAssisted from an OpenSim trial; solveCeinmsExecution from CEINMS's own files). Solved
+/// muscle j reads column `column[j]` of the frames × columns arrays; the caller keeps them alive.
+struct EmgAssistedFrames {
+  const std::vector<double>* time = nullptr;
+  const Eigen::MatrixXd* tauId = nullptr;                   ///< frames × dofs [N·m or N]
+  const std::vector<Eigen::MatrixXd>* momentArm = nullptr;  ///< per dof: frames × columns [m]
+  const Eigen::MatrixXd* lmt = nullptr;                     ///< frames × columns [m]
+  const Eigen::MatrixXd* emg = nullptr;                     ///< frames × columns: ẽ, read where the muscle has EMG
+  std::vector<int> column;
+  /// Stiff tendon: the fibre velocity of each solved muscle per frame (frames × muscles) [m/s];
+  /// null: the equilibrium-elastic tendon.
+  const Eigen::MatrixXd* stiffFibreVelocity = nullptr;
+  /// Per solved muscle, the activation filter's state before the first frame (CEINMS runs it over
+  /// the EMG before the first kinematic frame); empty: the filter at rest at the first frame's excitation.
+  std::vector<muscle::NeuralState> startNeural;
+};
+
+/// The frame loop shared by both routes: per frame, fill `in` from `frames`, solve, record into
+/// `out` (its tables and `frames` sized by the caller, `hasEmg` set), push the accepted state as
+/// history. `in.free` and `in.tracked` say which muscles are optimised and tracked.
+void solveEmgAssistedFrames(const muscle::CeinmsCurves& curves, const std::vector<EmgAssistedMuscle>& muscles,
+                            const EmgAssistedFrames& frames, const EmgAssistedWeights& weights,
+                            const EmgAssistedSolverSettings& solver, EmgAssistedFrameInput& in, EmgAssistedResult& out,
+                            const EmgAssistedObserver& observer = {});
 
 /// Runs the neural solution on a prepared trial (inverse dynamics, muscle paths and EMG). Throws
 /// InputError (no partial result) for an unknown or non-free tracked coordinate, or a bad

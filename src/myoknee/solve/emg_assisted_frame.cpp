@@ -15,7 +15,8 @@ EmgAssistedFrameInput::EmgAssistedFrameInput(int nm, int nd)
       fixed(Eigen::VectorXd::Zero(nm)),
       tracked(static_cast<size_t>(nm), 0),
       neural(static_cast<size_t>(nm)),
-      previousFibreLength(Eigen::VectorXd::Zero(nm)) {}
+      previousFibreLength(Eigen::VectorXd::Zero(nm)),
+      fibreVelocity(Eigen::VectorXd::Zero(nm)) {}
 
 EmgAssistedEvaluation::EmgAssistedEvaluation(int nm, int nd)
     : muscle(static_cast<size_t>(nm)), force(Eigen::VectorXd::Zero(nm)), tau(Eigen::VectorXd::Zero(nd)) {}
@@ -26,6 +27,12 @@ EmgAssistedMuscleState calcEmgAssistedMuscle(const muscle::CeinmsCurves& curves,
   s.excitation = std::clamp(e, 0.0, 1.0);
   s.neural = in.steadyStart ? s.excitation : muscle::neuralActivation(m.filter, in.neural[static_cast<size_t>(j)], s.excitation);
   s.activation = muscle::exponentialActivation(s.neural, m.shapeFactor);
+  if (in.stiffTendon) {
+    s.fibreLength = muscle::ceinmsStiffFibreLength(m.mtu, in.lmt[j]);
+    s.fibreVelocity = in.fibreVelocity[j];
+    s.force = muscle::ceinmsFibreForce(curves, m.mtu, s.activation, s.fibreLength, s.fibreVelocity).force;
+    return s;
+  }
   const muscle::CeinmsElasticResult r = muscle::ceinmsElasticFibreLength(
       curves, m.mtu, s.activation, in.lmt[j], in.previousFibreLength[j], in.steadyStart ? 0.0 : in.dt, 1e-9,
       muscle::CeinmsForceVariant::spec, in.steadyStart ? 0.0 : in.previousFibreLength[j]);
@@ -33,9 +40,9 @@ EmgAssistedMuscleState calcEmgAssistedMuscle(const muscle::CeinmsCurves& curves,
   s.bracketed = r.bracketed;
   // The MTU force is the tendon force at equilibrium (= the fibre force along the tendon); on the
   // stiff fallback the fibre force is the one that defines it.
-  const double vm = (!in.steadyStart && in.dt > 0) ? (r.fibreLength - in.previousFibreLength[j]) / in.dt : 0.0;
+  s.fibreVelocity = (!in.steadyStart && in.dt > 0) ? (r.fibreLength - in.previousFibreLength[j]) / in.dt : 0.0;
   s.force = r.bracketed ? muscle::ceinmsTendonForce(curves, m.mtu, in.lmt[j], r.fibreLength)
-                        : muscle::ceinmsFibreForce(curves, m.mtu, s.activation, r.fibreLength, vm).force;
+                        : muscle::ceinmsFibreForce(curves, m.mtu, s.activation, r.fibreLength, s.fibreVelocity).force;
   return s;
 }
 

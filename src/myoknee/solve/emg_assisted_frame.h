@@ -59,11 +59,17 @@ struct EmgAssistedFrameInput {
   Eigen::VectorXd previousFibreLength;  ///< [m]
   double dt = 0;               ///< time since the previous frame [s]; ≤ 0: none (zero fibre velocity)
   bool steadyStart = false;    ///< first frame: u = e (the filter at rest at this excitation)
+  /// CEINMS's stiff tendon (<stiff/>): lm = √((l0·sin φ0)² + (lmt − lts)²), the MTU force is the
+  /// fibre force at the given `fibreVelocity` (with a stiff tendon neither depends on e). Otherwise
+  /// the equilibrium-elastic tendon with the backward-difference velocity.
+  bool stiffTendon = false;
+  Eigen::VectorXd fibreVelocity;  ///< muscles [m/s]: the stiff tendon's fibre velocity
 };
 
 /// Per-muscle result of one evaluation.
 struct EmgAssistedMuscleState {
   double excitation = 0, neural = 0, activation = 0, fibreLength = 0, force = 0;
+  double fibreVelocity = 0;  ///< [m/s] the velocity the force used
   bool bracketed = true;  ///< false: no elastic equilibrium, stiff-tendon length used
 };
 

@@ -6,7 +6,7 @@
 //     ─► the hybrid EMG-assisted solution at the starting values (CEINMS's hybrid mode: muscles with
 //        EMG fixed to it, the others found to match the moments): the excitations of the muscles
 //        without EMG, which the open-loop simulation then takes as given (synthesised once, at the
-//        start, not re-synthesised per evaluation as CEINMS's hybrid calibration does)
+//        start, as the seed does with CEINMS: hybrid mode, then CEINMS's calibration, always open-loop)
 //     ─► the knee's medial/lateral force as a linear map of the muscle forces
 //   all trials ─► CalibrationProblem (the seed's objective, Eq. 1) ─► simulated annealing
 //   result ─► the calibrated muscles as a CEINMS subject (what EMG-assisted runs take) and as an
