@@ -140,7 +140,7 @@ TEST(CeinmsExecution, EmgAssistedOnRunning1BelowCeinmsObjective) {
                 subject.c_str(), unconverged(o), iterations / 78, objective, c.torqueTermOurs, c.torqueTermCeinms);
     // CEINMS's objective is at least its torque term: ours, whole, is below it.
     EXPECT_LT(objective, c.torqueTermCeinms * (subject == "uncal" ? 0.9995 : 0.82));
-    EXPECT_EQ(unconverged(o), subject == "uncal" ? 0 : 2);
+    EXPECT_EQ(unconverged(o), 0);  // calibrated: 2 with the dense QP in place of the dual solver
     // The adjusted excitations stay in [0, 1]; the synthesised psoas and iliacus are used.
     EXPECT_GE(o.excitation.data.minCoeff(), 0.0);
     EXPECT_LE(o.excitation.data.maxCoeff(), 1.0);
@@ -164,7 +164,7 @@ TEST(CeinmsExecution, EmgAssistedOnTheOtherTrialsAgainstCeinms) {
     std::printf("cal %s EA: %d of %zu frames not converged; Σ objective %.1f against CEINMS's torque term alone %.1f\n", trial.c_str(),
                 unconverged(r.result.run), r.result.run.frames.size(), objective, c.torqueTermCeinms);
     EXPECT_LT(objective, c.torqueTermCeinms * (trial == "_Running3_" ? 0.97 : 0.83));
-    EXPECT_EQ(unconverged(r.result.run), trial == "_Running3_" ? 1 : 9);
+    EXPECT_EQ(unconverged(r.result.run), 0);  // 1 and 9 with the dense QP in place of the dual solver
     EXPECT_NEAR(c.rmsOurs.at("R_knee_fe"), trial == "_Running3_" ? 110.01 : 8.24, 0.01);
   }
 }

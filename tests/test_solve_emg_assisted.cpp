@@ -202,14 +202,14 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
     const solve::EmgAssistedResult r = solve::runEmgAssistedTrial(*model, ik, &loads, ex, s, sa);
     const Summary sum = report("ps " + trial + " assisted (α 1, β 5, γ 10)", trial + "_assisted", r);
     // The moments are met to a few N·m (the ID ranges are 65–160 N·m): RMSE hip 0.49 / 0.38, knee
-    // 4.4 / 4.0, ankle 1.4 / 2.1 N·m (ss1 / ss3). The unconverged frames are listed above (3 of 132
-    // on ss1, 4 of 130 on ss3: line searches that find no decrease where the local model predicts
-    // one; with Simbody's inverse dynamics, different from ours at round-off, they were 2 and 0).
+    // 4.4 / 4.0, ankle 1.4 / 2.1 N·m (ss1 / ss3). Every frame converges since the local model is
+    // solved through its dual (solve/low_rank_box_qp.h); with the dense QP, whose answer was
+    // inexact at the noise floor, 3 of 132 (ss1) and 4 of 130 (ss3) line searches failed.
     ASSERT_EQ(sum.torqueRmse.size(), 3u);
     EXPECT_LT(sum.torqueRmse[0], 1.0);
     EXPECT_LT(sum.torqueRmse[1], 6.0);
     EXPECT_LT(sum.torqueRmse[2], 3.0);
-    EXPECT_EQ(sum.unconverged, trial == "ss1" ? 3 : 4);
+    EXPECT_EQ(sum.unconverged, 0);
     EXPECT_EQ(r.frames.size(), ik.time.size());
     if (std::filesystem::exists(test::dataPath("ps/etibia/PS_ngait_og_" + trial + "_etibia.sto"))) {
       // Uncalibrated: about 2.8× the measured peak, but the shape is followed (Pearson 0.68).
@@ -286,7 +286,7 @@ TEST(EmgAssisted, DmBouncyOnLenhart2015) {
   EXPECT_LT(fitM, 2e-4);
   for (const auto& w : r.warnings) std::printf("  %s\n", w.c_str());
   EXPECT_GE(r.excitation.column("vasmed_r"), 0);
-  EXPECT_LE(sum.unconverged, 3);  // 1 of 97
+  EXPECT_EQ(sum.unconverged, 0);  // 2 of 97 with the dense QP
   // Folding brings the knee moment within a few N·m (1.00 N·m RMSE, ID range 69 N·m); the hip
   // within 0.4 N·m; the ankle 5.0 N·m.
   EXPECT_LT(sum.torqueRmse[3], 2.0);

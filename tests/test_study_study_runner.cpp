@@ -38,10 +38,14 @@ std::string psTrial(const std::string& t, int frameAtZero, const std::string& wi
   return s + ">\n      <ContactReference file=\"ps/etibia/PS_ngait_og_" + t + "_etibia.sto\"/>\n    </Trial>\n";
 }
 
-std::string psStudy(const std::string& trials, const std::string& variants, const std::string& root) {
+/// `emgAttributes`: more attributes of the EMG-assisted variant (e.g. max_iterations="3", whose
+/// frames then stop at the iteration limit: a run with unconverged frames for the tests of how
+/// such a run is reported).
+std::string psStudy(const std::string& trials, const std::string& variants, const std::string& root, const std::string& emgAttributes = "") {
   return "<Study name=\"test\" root=\"" + root + "\">\n"
          "  <Variant name=\"so_1dof\" solver=\"static_optimization\"/>\n"
-         "  <Variant name=\"emg_assisted_1dof\" solver=\"emg_assisted\" coordinates=\"hip_flexion_l knee_angle_l ankle_angle_l\"/>\n"
+         "  <Variant name=\"emg_assisted_1dof\" solver=\"emg_assisted\" coordinates=\"hip_flexion_l knee_angle_l ankle_angle_l\" " +
+         emgAttributes + "/>\n"
          "  <Subject name=\"ps\" model=\"ps/models/GC5.osim\" emg_map=\"" + std::string(MYOKNEE_SOURCE_DIR) +
          "/examples/ps_emg_map.csv\" body_weight=\"735.75\" knee_joint=\"walker_knee_l\" moment_coordinates=\"hip_flexion_l knee_angle_l "
          "ankle_angle_l\" variants=\"" + variants + "\">\n" + trials + "  </Subject>\n</Study>\n";
@@ -90,6 +94,11 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   std::string noFrame = good;
   noFrame.replace(noFrame.find("c3d_frame_at_zero=\"618\""), 23, "");
   bad(noFrame, {"s.xml", "needs c3d_frame_at_zero"});
+  std::string capped = good;
+  capped.replace(capped.find("solver=\"static_optimization\""), 28, "solver=\"static_optimization\" max_iterations=\"3\"");
+  bad(capped, {"s.xml", "max_iterations is a setting of solver=\"emg_assisted\""});
+  bad(psStudy(psTrial("ss1", 618, "", true), "emg_assisted_1dof", root, "max_iterations=\"2.5\""),
+      {"s.xml", "max_iterations: expected a whole number from 1 to 1000000"});
   std::string proximal = good;
   proximal.replace(proximal.find("body_weight="), 12, "calibration_proximal_weight=\"-1\" body_weight=");
   bad(proximal, {"s.xml", "calibration_proximal_weight", "expected a fraction of the objective ≥ 0"});
@@ -320,10 +329,10 @@ TEST(CliStudy, TwoShardsGiveTheTablesOfOneRun) {
   const fs::path dir = test::tempDir("cli-study-shards");
   const std::string window = "start=\"0.1\" end=\"0.3\"";
   test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, window, true) + psTrial("ss3", 513, window, true), "so_1dof emg_assisted_1dof",
-                                         test::sharedDataDir().string()));
+                                         test::sharedDataDir().string(), "max_iterations=\"3\""));
   const std::string study = (dir / "s.xml").string();
   const test::RunResult one = test::runCli(dir, {"study", study, "--out", (dir / "one").string()});
-  // Exit 1: ss1's EMG-assisted run leaves a frame unconverged in this window (it is task 1, shard 1's).
+  // Exit 1: the EMG-assisted runs (tasks 1 and 3, shard 1's) stop frames at the 3-iteration limit.
   ASSERT_EQ(one.exitCode, 1) << one.output;
 
   const std::string out = (dir / "sharded").string();
@@ -391,10 +400,10 @@ TEST(CliStudy, MpirunTwoRanksGiveTheTablesOfOneProcess) {
   const fs::path dir = test::tempDir("cli-study-mpirun");
   const std::string window = "start=\"0.1\" end=\"0.3\"";
   test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, window, true) + psTrial("ss3", 513, window, true), "so_1dof emg_assisted_1dof",
-                                         test::sharedDataDir().string()));
+                                         test::sharedDataDir().string(), "max_iterations=\"3\""));
   const std::string study = (dir / "s.xml").string();
   const test::RunResult one = test::runCli(dir, {"study", study, "--out", (dir / "one").string(), "--jobs", "1"});
-  ASSERT_EQ(one.exitCode, 1) << one.output;  // ss1's EMG-assisted run leaves a frame unconverged in this window
+  ASSERT_EQ(one.exitCode, 1) << one.output;  // the EMG-assisted runs stop frames at the 3-iteration limit
   // Open MPI refuses root without these (CI machines run as root); --oversubscribe: 2 ranks on any machine.
   const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -n 2 --oversubscribe " +
                               test::quoted(MYOKNEE_CLI) + " study " + test::quoted(study) + " --out " + test::quoted((dir / "mpi").string()) +

@@ -127,7 +127,7 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
 
   // Scores on the calibration trials; SO and uncalibrated EMG-assisted beside (validation.md).
   const double expected[2][3] = {{0.283, 0.312, 0.331}, {0.250, 0.321, 0.331}};  // calibrated: total, medial, lateral [BW]
-  const int expectedUnconverged[2] = {1, 3};  // frames of 132 / 130 (line searches that find no decrease)
+  const int expectedUnconverged[2] = {0, 0};  // frames of 132 / 130 (1 and 3 line searches failed with the dense QP)
   const char* items[3] = {"total", "medial", "lateral"};
   for (int t = 0; t < 2; ++t) {
     const study::TrialSpec& trial = ps.trials.at(static_cast<size_t>(t));
@@ -219,26 +219,24 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   for (size_t k = 0; k < c.problem.dofs.size(); ++k)
     std::printf("  %s moment RMSE %.2f -> %.2f N m\n", c.problem.dofs[k].c_str(), c.result.before.rmse[0][static_cast<Eigen::Index>(k)],
                 c.result.after.rmse[0][static_cast<Eigen::Index>(k)]);
-  // With the proximal term (weight 0.1 of the previous objective) the values settle below the
-  // seed's 5 % from iteration 3, but a muscle's COMAK force still changes by 11–17 % (pect_r) until
-  // the eighth, the limit, at 5.1 % (gasmed_r): the loop stops NOT converged, and says so
-  // (docs/validation.md). (Before the tree recursions changed the moments at round-off, it met 5 %
-  // at the sixth: the loop's path is as sensitive as the annealing's.)
-  ASSERT_EQ(c.iterations.size(), 8u);
-  EXPECT_FALSE(c.converged);
-  EXPECT_NE(c.report.find("NOT converged after 8 iterations"), std::string::npos);
+  // With the proximal term (weight 0.1 of the previous objective) the loop meets the seed's 5 % at
+  // its fifth iteration: values 2.9 %, forces 3.5 %. (With the dense QP in the hybrid synthesis, in
+  // place of the dual solver, it stopped NOT converged at its limit of 8, a force changing by 5.1 %:
+  // the loop's path is as sensitive to the last bits as the annealing inside it.)
+  ASSERT_EQ(c.iterations.size(), 5u);
+  EXPECT_TRUE(c.converged);
+  EXPECT_EQ(c.report.find("NOT converged"), std::string::npos);
   EXPECT_NEAR(c.iterations[0].objectiveStart, 1057.2, 0.5);
-  EXPECT_NEAR(c.iterations[0].objectiveEnd, 126.12, 0.5);
-  EXPECT_NEAR(c.iterations[7].objectiveEnd, 131.89, 0.5);
-  EXPECT_LT(c.iterations[7].parameterChange, 0.05);
-  EXPECT_NEAR(c.iterations[1].parameterChange, 0.149, 0.01);
-  EXPECT_NEAR(c.iterations[7].parameterChange, 0.0257, 0.002);
-  EXPECT_NEAR(c.iterations[7].forceChange, 0.0512, 0.003);
-  const int comakUnconverged[8] = {0, 1, 1, 0, 1, 1, 0, 0};
+  EXPECT_NEAR(c.iterations[0].objectiveEnd, 121.72, 0.5);
+  EXPECT_NEAR(c.iterations[4].objectiveEnd, 138.48, 0.5);
+  EXPECT_NEAR(c.iterations[1].parameterChange, 0.0729, 0.005);
+  EXPECT_NEAR(c.iterations[4].parameterChange, 0.0295, 0.002);
+  EXPECT_NEAR(c.iterations[4].forceChange, 0.0349, 0.003);
+  const int comakUnconverged[5] = {3, 3, 2, 2, 2};
   for (const auto& it : c.iterations)
     EXPECT_EQ(it.comakUnconverged, comakUnconverged[it.iteration - 1]) << "iteration " << it.iteration;
-  EXPECT_NEAR(c.result.after.rmse[0][3], 5.45, 0.05);  // knee_flex_r [N m], from 18.2
-  EXPECT_NEAR(c.result.after.rmse[0][4], 9.33, 0.05);  // ankle_flex_r, from 62.6
+  EXPECT_NEAR(c.result.after.rmse[0][3], 4.43, 0.05);  // knee_flex_r [N m], from 18.0
+  EXPECT_NEAR(c.result.after.rmse[0][4], 8.27, 0.05);  // ankle_flex_r, from 61.9
 
   // The calibrated run beside the uncalibrated EMG-assisted COMAK of the same settings (activation
   // dynamics, rigid tendon) and the study's uncalibrated one (a·F0, no activation dynamics).
@@ -249,10 +247,10 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   const auto calibrated = study::runTrialVariant(dm, trial, cal, &c.calibrated.mtus);
   const auto uncalibratedSame = study::runTrialVariant(dm, trial, same);
   const auto uncalibrated = study::runTrialVariant(dm, trial, s.variant("emg_assisted_comak_12dof"));
-  EXPECT_EQ(calibrated.unconverged, 0);
-  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.117, 0.003);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1326, 5);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 875, 5);
+  EXPECT_EQ(calibrated.unconverged, 2);  // COMAK's frames (listed in its convergence table)
+  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.105, 0.003);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1499, 5);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 1135, 5);
   for (const auto* r : {&calibrated, &uncalibratedSame, &uncalibrated}) {
     const double med = peakOf(*r, "contact_force_solution.sto", "medial"), lat = peakOf(*r, "contact_force_solution.sto", "lateral");
     std::printf("%s: %d of %d frames unconverged; EMG RMSE %.3f, R² %.3f (mean over mapped muscles); peak medial %.0f N, lateral %.0f N\n",

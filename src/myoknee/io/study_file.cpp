@@ -83,7 +83,7 @@ struct Reader {
 
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
-             "secondary_driver", "emg_weight", "electromechanical_delay", "step", "activation_dynamics", "c1", "c2", "shape_factor",
+             "secondary_driver", "emg_weight", "electromechanical_delay", "max_iterations", "step", "activation_dynamics", "c1", "c2", "shape_factor",
              "calibrated", "muscle_force", "passive_muscle_force", "comak_settings"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
@@ -119,6 +119,12 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.emgWeight = r.number(e, "emg_weight", toolEmg ? 1 : 0);
   if (v.emgWeight < 0) fail(r.f, e, "emg_weight: expected a weight ≥ 0");
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
+  if (e.attribute("max_iterations")) {
+    if (v.solver != study::Solver::EmgAssisted) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\"");
+    const double n = r.number(e, "max_iterations", 0);
+    if (!(n >= 1 && n <= 1e6 && std::floor(n) == n)) fail(r.f, e, "max_iterations: expected a whole number from 1 to 1000000");
+    v.maxIterations = static_cast<int>(n);
+  }
   v.comakStep = r.number(e, "step", 0);
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
   if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics") ||

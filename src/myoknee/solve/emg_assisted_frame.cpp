@@ -92,7 +92,10 @@ EmgAssistedFrameSolver::EmgAssistedFrameSolver(const muscle::CeinmsCurves& curve
       curvature_(Eigen::VectorXd::Zero(nf)),
       candidate_(Eigen::VectorXd::Zero(nm_)),
       c_(Eigen::VectorXd::Zero(nd)),
-      M_(Eigen::MatrixXd::Zero(nd, nf)) {
+      M_(Eigen::MatrixXd::Zero(nd, nf)),
+      xq_(Eigen::VectorXd::Zero(nf)),
+      lr_(nf, nd),
+      lrSolver_(nf, nd) {
   const int n = nf + 2 * nt;
   qp_.H = Eigen::MatrixXd::Zero(n, n);
   qp_.g = Eigen::VectorXd::Zero(n);
@@ -160,18 +163,44 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
     }
     // Linearised torque residual τ_ID − τ(e) ≈ c − M·e_free with c = τ_ID − τ(e⁰) + M·e⁰_free.
     for (int k = 0; k < nf_; ++k) c_.noalias() += M_.col(k) * e[freeIndex_[static_cast<size_t>(k)]];
-    qp_.H.setZero();
-    qp_.H.topLeftCorner(nf_, nf_).noalias() = 2 * w.alpha * M_.transpose() * M_;
-    for (int k = 0; k < nf_; ++k) qp_.H(k, k) += 2 * std::max(w.beta, 1e-9) + curvature_[k];
-    for (int k = nf_; k < nf_ + 2 * nt_; ++k) qp_.H(k, k) = eps;
-    qp_.g.head(nf_).noalias() = -2 * w.alpha * M_.transpose() * c_;
-    // The correction must leave the model's gradient at e⁰ unchanged.
-    for (int k = 0; k < nf_; ++k) qp_.g[k] -= curvature_[k] * e[freeIndex_[static_cast<size_t>(k)]];
-    qp_.g.tail(2 * nt_).setConstant(w.gamma);
-    const QPResult& q = solver_.solve(qp_);
-    if (q.status != QPStatus::Optimal) {
-      rep.status = EmgAssistedStatus::QPFailed;
-      break;
+    // The local model: α‖c − M·e‖² + Σ_k ½D_k·e_k² + g_k·e_k (+ γ|e_k − ẽ_k| if tracked), D_k the
+    // diagonal of β and the Newton correction, g_k the correction's linear part so that the model's
+    // gradient at e⁰ is f's. Solved through its dual in the nd multipliers of τ (low_rank_box_qp.h);
+    // when that does not converge, as the dense QP with |e − ẽ| split into p − n (QPSolver).
+    double modelValue = 0;  // the local model's minimum, less the correction's constant
+    bool solved = false;
+    if (w.alpha > 0) {
+      lr_.M = M_;
+      lr_.c = c_;
+      lr_.alpha = w.alpha;
+      for (int k = 0; k < nf_; ++k) {
+        const int j = freeIndex_[static_cast<size_t>(k)];
+        lr_.D[k] = 2 * std::max(w.beta, 1e-9) + curvature_[k];
+        lr_.g[k] = -curvature_[k] * e[j];
+        const int slot = trackedSlot_[static_cast<size_t>(k)];
+        lr_.gamma[k] = slot >= 0 ? w.gamma : 0.0;
+        lr_.target[k] = slot >= 0 ? in.emg[j] : 0.0;
+      }
+      const LowRankBoxQPResult& d = lrSolver_.solve(lr_, xq_);
+      solved = d.converged;
+      modelValue = d.objective;
+      rep.denseQpSolves += solved ? 0 : 1;
+    }
+    if (!solved) {
+      qp_.H.setZero();
+      qp_.H.topLeftCorner(nf_, nf_).noalias() = 2 * w.alpha * M_.transpose() * M_;
+      for (int k = 0; k < nf_; ++k) qp_.H(k, k) += 2 * std::max(w.beta, 1e-9) + curvature_[k];
+      for (int k = nf_; k < nf_ + 2 * nt_; ++k) qp_.H(k, k) = eps;
+      qp_.g.head(nf_).noalias() = -2 * w.alpha * M_.transpose() * c_;
+      for (int k = 0; k < nf_; ++k) qp_.g[k] -= curvature_[k] * e[freeIndex_[static_cast<size_t>(k)]];
+      qp_.g.tail(2 * nt_).setConstant(w.gamma);
+      const QPResult& q = solver_.solve(qp_);
+      if (q.status != QPStatus::Optimal) {
+        rep.status = EmgAssistedStatus::QPFailed;
+        break;
+      }
+      xq_ = q.x.head(nf_);
+      modelValue = q.objective + w.alpha * c_.squaredNorm();
     }
     // Decrease the local model predicts (its value at e⁰ is f(e⁰); α·cᵀc and the correction's
     // constant are what the QP leaves out). Below the tolerance, e⁰ satisfies the first-order conditions: converged.
@@ -181,7 +210,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
       const double e0 = e[freeIndex_[static_cast<size_t>(k)]];
       correction += 0.5 * curvature_[k] * e0 * e0;
     }
-    const double predicted = fx - (q.objective + w.alpha * c_.squaredNorm() + correction);
+    const double predicted = fx - (modelValue + correction);
     rep.predictedDecrease = predicted;
     if (predicted <= s.objectiveTolerance * (1 + std::abs(fx))) {
       rep.status = EmgAssistedStatus::Converged;
@@ -189,14 +218,14 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
     }
     // Backtracking on the true objective along the step to the QP solution.
     double stepMax = 0;
-    for (int k = 0; k < nf_; ++k) stepMax = std::max(stepMax, std::abs(q.x[k] - e[freeIndex_[static_cast<size_t>(k)]]));
+    for (int k = 0; k < nf_; ++k) stepMax = std::max(stepMax, std::abs(xq_[k] - e[freeIndex_[static_cast<size_t>(k)]]));
     double lambda = 1;
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls, lambda *= 0.5) {
       candidate_ = e;
       for (int k = 0; k < nf_; ++k) {
         const int j = freeIndex_[static_cast<size_t>(k)];
-        candidate_[j] = std::clamp(e[j] + lambda * (q.x[k] - e[j]), 0.0, 1.0);  // the QP's x may leave [0, 1] by round-off
+        candidate_[j] = std::clamp(e[j] + lambda * (xq_[k] - e[j]), 0.0, 1.0);  // the QP's x may leave [0, 1] by round-off
       }
       const double ft = calcEmgAssistedObjective(curves_, muscles_, in, w, candidate_, trial_);
       if (ft <= fx) {
@@ -222,7 +251,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
         rep.status = EmgAssistedStatus::LineSearchFailed;
         break;
       }
-      for (int k = 0; k < nf_; ++k) candidate_[freeIndex_[static_cast<size_t>(k)]] = q.x[k];
+      for (int k = 0; k < nf_; ++k) candidate_[freeIndex_[static_cast<size_t>(k)]] = xq_[k];
       retry = true;
       continue;
     }

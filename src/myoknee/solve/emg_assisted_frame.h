@@ -14,13 +14,17 @@
 // ẽ_j is the (delayed) EMG excitation of muscle j. Each F_j depends on e_j alone, so ∂τ/∂e is
 // R·diag(dF_j/de_j). The gradient solver (EmgAssistedFrameSolver) is an SQP: the forces are
 // linearised in e (Gauss–Newton) plus the diagonal second-order term of the torque error (Newton,
-// clipped so the Hessian stays ≥ β·I), the |·| terms split into positive and negative parts (e − ẽ = p − n,
-// p, n ≥ 0), and the resulting convex QP solved by solve::QPSolver; a backtracking line search
-// on the true f makes every accepted step decrease f. Nothing here allocates after construction.
+// clipped so the Hessian stays ≥ β·I); the resulting convex local model, a low-rank coupling (the
+// DoFs) plus separable terms with the |·| kinks, is solved through its dual in the DoFs'
+// multipliers (solve/low_rank_box_qp.h), or, where that does not converge, as the dense QP with
+// the |·| terms split into positive and negative parts (e − ẽ = p − n, p, n ≥ 0; solve::QPSolver);
+// a backtracking line search on the true f makes every accepted step decrease f. Nothing here
+// allocates after construction.
 #pragma once
 
 #include "myoknee/muscle/activation.h"
 #include "myoknee/muscle/ceinms_muscle.h"
+#include "myoknee/solve/low_rank_box_qp.h"
 #include "myoknee/solve/qp.h"
 
 #include <Eigen/Core>
@@ -109,6 +113,7 @@ struct EmgAssistedFrameReport {
   double torqueRms = 0, maxTorqueError = 0;  ///< of τ_ID − τ at the solution
   int unbracketed = 0;  ///< muscles without elastic equilibrium (stiff-tendon fallback)
   double predictedDecrease = 0;  ///< of the last local model (≈ 0 at a first-order point)
+  int denseQpSolves = 0;  ///< iterations whose local model the dual solver left to the dense QP
 };
 
 /// Workspace of the gradient solver for a fixed set of muscles and dofs.
@@ -135,6 +140,9 @@ class EmgAssistedFrameSolver {
   EmgAssistedEvaluation best_, trial_;
   Eigen::VectorXd slope_, curvature_, candidate_, c_;
   Eigen::MatrixXd M_;
+  Eigen::VectorXd xq_;  ///< the local model's minimiser (free muscles)
+  LowRankBoxQPProblem lr_;
+  LowRankBoxQP lrSolver_;
 };
 
 }  // namespace myoknee::solve

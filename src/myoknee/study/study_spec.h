@@ -39,6 +39,7 @@ struct VariantSpec {
   std::string secondaryDriver;
   double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
   double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
+  int maxIterations = 0;                        ///< EMG-assisted: SQP iterations per frame (0: the solver's default, 100)
   double comakStep = 0;                         ///< COMAK: time between frames [s] (0: every coordinate row)
   /// On the subject's calibrated muscles (study/subject_calibration.h: calibrated once per subject
   /// on its calibration trials, before its runs). EMG-assisted: the 1-DoF calibration; COMAK: the

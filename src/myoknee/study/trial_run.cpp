@@ -402,6 +402,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.trial.startTime = start;
     s.trial.endTime = end;
     s.trial.electromechanicalDelay = variant.electromechanicalDelay;
+    if (variant.maxIterations > 0) s.solver.maxIterations = variant.maxIterations;
     if (variant.calibrated) s.subjectMtus = *calibrated;
     const auto r = solve::runEmgAssistedTrial(*model, q, loads.get(), *excitations, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
