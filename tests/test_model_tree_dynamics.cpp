@@ -108,11 +108,8 @@ Errors compareWithSimbody(const model::Model& model, int trials) {
   return e;
 }
 
-}  // namespace
-
-TEST(TreeDynamics, MatchesSimbodyOnTheDemoKneeLeg) {
-  const auto model = model::compile(demo::makeDemoKneeLegSpec());
-  const Errors e = compareWithSimbody(*model, 20);
+/// Every operator equals Simbody's to round-off (the largest seen: 6.0e-16).
+void expectRoundOff(const Errors& e) {
   EXPECT_LT(e.jacobianTranspose, 4e-15);
   EXPECT_LT(e.residual, 4e-15);
   EXPECT_LT(e.massMatrix, 4e-15);
@@ -120,13 +117,17 @@ TEST(TreeDynamics, MatchesSimbodyOnTheDemoKneeLeg) {
   EXPECT_LT(e.stationJacobian, 4e-15);
 }
 
+}  // namespace
+
+TEST(TreeDynamics, MatchesSimbodyOnTheDemoKneeLeg) {
+  const auto model = model::compile(demo::makeDemoKneeLegSpec());
+  const Errors e = compareWithSimbody(*model, 20);
+  expectRoundOff(e);
+}
+
 TEST(TreeDynamics, MatchesSimbodyOnDM) {
   MYOKNEE_REQUIRE_DATA("dm/DM.osim");
   const auto model = model::compile(io::readOsim(test::dataPath("dm/DM.osim")));
   const Errors e = compareWithSimbody(*model, 20);
-  EXPECT_LT(e.jacobianTranspose, 4e-15);
-  EXPECT_LT(e.residual, 4e-15);
-  EXPECT_LT(e.massMatrix, 4e-15);
-  EXPECT_LT(e.frameJacobian, 4e-15);
-  EXPECT_LT(e.stationJacobian, 4e-15);
+  expectRoundOff(e);
 }
