@@ -410,7 +410,10 @@ TEST(CliStudy, MpirunTwoRanksGiveTheTablesOfOneProcess) {
                               " --jobs 1 > " + test::quoted((dir / "mpi.log").string()) + " 2>&1";
   const int status = std::system(command.c_str());
   const std::string log = test::readText(dir / "mpi.log");
-  EXPECT_NE(status, 0) << log;  // the rank with the unconverged run exits 1, and mpirun with it
+  // The rank that writes the tables exits 1 (the study has unconverged runs), and mpirun with it;
+  // the other exits 0, so that mpirun does not abort the job before the tables are written (it
+  // did, under the sanitizers, when the EMG-assisted rank finished first and exited 1).
+  EXPECT_NE(status, 0) << log;
   EXPECT_NE(log.find("shard 0/2"), std::string::npos) << log;
   EXPECT_NE(log.find("shard 1/2"), std::string::npos) << log;
   EXPECT_EQ(test::readText(dir / "mpi" / "scores.csv"), test::readText(dir / "one" / "scores.csv")) << log;

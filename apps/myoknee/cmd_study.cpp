@@ -89,13 +89,13 @@ int runStudyCommand(const StudyArgs& a) {
                s.unconverged, s.failed);
   if (s.tablesWritten) spdlog::info("wrote {}/scores.csv and {}/runs.csv", a.out, a.out);
   else spdlog::info("shard {}/{} done; the study tables are written by the last shard to finish (or myoknee study --merge)", shard, shards);
-  // Failed runs of this invocation or of an earlier one (this shard's): the table says.
+  // The exit code says whether every run of the study is ok (runs.csv says which are not). With
+  // shards, only the shard that writes the tables says it; the others exit 0 once their runs are
+  // done, whatever the runs' statuses: mpirun aborts every rank when one exits non-zero, and the
+  // rank that would write the tables could be among them.
+  if (shards > 1 && !s.tablesWritten) return 0;
   int bad = 0;
-  for (size_t i = 0; i < tasks.size(); ++i) {
-    if (static_cast<int>(i % static_cast<size_t>(shards)) != shard) continue;
-    const auto r = study::readTrialResult(tasks[i].folder);
-    if (r.status != "ok") ++bad;
-  }
+  for (const auto& t : tasks) bad += study::readTrialResult(t.folder).status != "ok";
   return bad == 0 ? 0 : 1;
 }
 
