@@ -124,14 +124,14 @@ CeinmsExecutionResult runCeinmsExecution(const io::CeinmsSubject& subject, const
     for (int j = 0; j < nm; ++j)
       emgUsed[static_cast<std::size_t>(j)] = o.hasEmg[static_cast<std::size_t>(j)] && indexOf(execution.synthMtus, o.muscles[static_cast<std::size_t>(j)]) < 0;
     // The EMG at each frame and, before the first frame, the filter run over the EMG samples.
-    Eigen::MatrixXd emg(t.frames(), nm), lmt = t.lmt;
+    Eigen::MatrixXd emg(t.frames(), nm);
     for (long f = 0; f < t.frames(); ++f)
       for (int j = 0; j < nm; ++j) emg(f, j) = std::clamp(t.excitation(t.frameSample[static_cast<std::size_t>(f)], j), 0.0, 1.0);
     EmgAssistedFrames frames;
     frames.time = &t.frameTime;
     frames.tauId = &t.idMoment;
     frames.momentArm = &t.momentArm;
-    frames.lmt = &lmt;
+    frames.lmt = &t.lmt;
     frames.emg = &emg;
     for (int j = 0; j < nm; ++j) frames.column.push_back(j);
     frames.startNeural.resize(static_cast<std::size_t>(nm));
@@ -154,12 +154,11 @@ CeinmsExecutionResult runCeinmsExecution(const io::CeinmsSubject& subject, const
       frames.stiffFibreVelocity = &velocity;
     }
     // The solver reads ẽ only where the muscle has EMG it uses.
-    EmgAssistedResult& out = o;
-    const std::vector<char> hasEmg = out.hasEmg;
-    out.hasEmg = emgUsed;
-    out.frames.resize(static_cast<std::size_t>(t.frames()));
-    solveEmgAssistedFrames(curves, muscles, frames, {execution.alpha, execution.beta, execution.gamma}, solverSettings, in, out, observer);
-    out.hasEmg = hasEmg;
+    const std::vector<char> hasEmg = o.hasEmg;
+    o.hasEmg = emgUsed;
+    o.frames.resize(static_cast<std::size_t>(t.frames()));
+    solveEmgAssistedFrames(curves, muscles, frames, {execution.alpha, execution.beta, execution.gamma}, solverSettings, in, o, observer);
+    o.hasEmg = hasEmg;
   }
   // What CEINMS also writes: l̃, ṽ and φ at each frame's state.
   for (std::size_t j = 0; j < o.muscles.size(); ++j) {
