@@ -108,7 +108,8 @@ struct RunArgs {
   std::vector<std::string> tracked, momentCoordinates, tibiofemoralContact;
   int c3dFrameAtZero = -1;
   double bodyWeight = 0, lowpass = 6, emgWeight = 0, delay = 0.015, step = 0;
-  std::optional<double> start, end;
+  std::optional<double> start, end, windowAt, windowThreshold, windowMinDuration;
+  std::optional<int> windowIndex;
   bool overwrite = false, volumeWeighted = false;
 };
 
@@ -149,9 +150,21 @@ int runRunCommand(const RunArgs& a) {
   if (a.end) t.end = *a.end;
   if (!a.window.empty()) {
     if (a.window != "stance" && a.window != "cycle") throw InputError(fmt::format("--window '{}': expected stance or cycle", a.window));
-    if (fs::path(a.emg).extension() != ".c3d" && a.c3d.empty()) throw InputError("--window takes the gait events of a .c3d (--c3d or a .c3d --emg)");
+    const bool c3dEvents = fs::path(a.emg).extension() == ".c3d" || !a.c3d.empty();
+    if (!c3dEvents && a.externalLoads.empty())
+      throw InputError("--window takes the gait events of a .c3d (--c3d or a .c3d --emg) or the force plates of --external-loads");
     if (a.start || a.end) throw InputError("--window and --start/--end exclude each other");
+    if (a.windowIndex && a.windowAt) throw InputError("--window-index and --window-at exclude each other");
+    if (a.windowIndex && *a.windowIndex < 1) throw InputError(fmt::format("--window-index {}: expected a whole number ≥ 1", *a.windowIndex));
+    if (c3dEvents && (a.windowThreshold || a.windowMinDuration))
+      throw InputError("--window-threshold and --window-min-duration set a window from the force plates (the .c3d gives its events)");
     t.window = a.window;
+    t.windowIndex = a.windowIndex.value_or(t.windowIndex);
+    t.windowAt = a.windowAt.value_or(t.windowAt);
+    t.windowThreshold = a.windowThreshold.value_or(t.windowThreshold);
+    t.windowMinDuration = a.windowMinDuration.value_or(t.windowMinDuration);
+  } else if (a.windowIndex || a.windowAt || a.windowThreshold || a.windowMinDuration) {
+    throw InputError("--window-index, --window-at, --window-threshold and --window-min-duration go with --window");
   }
   if (!a.reference.empty()) {
     t.hasContactReference = true;
@@ -223,8 +236,9 @@ Command addRun(CLI::App& app) {
   cmd->add_option("--ik-tasks", a->ikTasks, "--c3d: OpenSim IKTaskSet .xml (default: every model marker in the file, weight 1)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--plate-feet", a->plateFeet, "--c3d: plate → foot overrides, N=left|right|none (default: from the COP and the foot markers)");
-  cmd->add_option("--left-foot-body", a->leftFoot, "--c3d: body the left foot's plates load")->capture_default_str();
-  cmd->add_option("--right-foot-body", a->rightFoot, "--c3d: body the right foot's plates load")->capture_default_str();
+  cmd->add_option("--left-foot-body", a->leftFoot, "Body the left foot's plates load (--c3d; --window from --external-loads)")->capture_default_str();
+  cmd->add_option("--right-foot-body", a->rightFoot, "Body the right foot's plates load (--c3d; --window from --external-loads)")
+      ->capture_default_str();
   cmd->add_option("--external-loads", a->externalLoads, "ExternalLoads .xml")->check(CLI::ExistingFile);
   cmd->add_option("--grf", a->grf, "Data file of the external loads, replacing the .xml's <datafile>")->check(CLI::ExistingFile);
   cmd->add_option("--reserves", a->reserves, "Reserve actuators (ForceSet .xml) added to the model")->check(CLI::ExistingFile);
@@ -242,7 +256,14 @@ Command addRun(CLI::App& app) {
   cmd->add_option("--step", a->step, "COMAK: time between frames (s; default every coordinate row)");
   cmd->add_flag("--volume-weighted", a->volumeWeighted, "SO: Σ(Fmax·l0/mean)a²");
   cmd->add_option("--lowpass", a->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
-  cmd->add_option("--window", a->window, "stance or cycle: the window from the .c3d --emg's gait events (side of --knee-joint)");
+  cmd->add_option("--window", a->window,
+                  "stance or cycle of the side of --knee-joint: from the .c3d's gait events, else from the plates of --external-loads");
+  cmd->add_option("--window-index", a->windowIndex, "--window: the N-th such window within the coordinates (default 1)");
+  cmd->add_option("--window-at", a->windowAt, "--window: the one containing this time (s)");
+  cmd->add_option("--window-threshold", a->windowThreshold, "--window from the plates: vertical force of a loaded foot (N; default 15)")
+      ->check(finiteNumber());
+  cmd->add_option("--window-min-duration", a->windowMinDuration, "--window from the plates: how long a crossing must persist (s; default 0.02)")
+      ->check(nonNegativeNumber());
   cmd->add_option("--start", a->start, "First time (s; default the coordinates' first)");
   cmd->add_option("--end", a->end, "Last time (s; default the coordinates' last)");
   cmd->add_option("--body-weight", a->bodyWeight, "Body weight in N (rmse_bw, _BW columns)")->required();

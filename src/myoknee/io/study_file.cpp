@@ -152,9 +152,28 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   return v;
 }
 
+/// window_index | window_at, and (plates) window_threshold, window_min_duration: each only with a window.
+void readWindowChoice(Reader& r, pugi::xml_node e, bool c3dEvents, study::TrialSpec& t) {
+  for (const char* a : {"window_index", "window_at", "window_threshold", "window_min_duration"})
+    if (e.attribute(a) && t.window.empty()) fail(r.f, e, fmt::format("{} goes with window=\"stance\" or \"cycle\"", a));
+  if (e.attribute("window_index") && e.attribute("window_at")) fail(r.f, e, "window_index and window_at exclude each other");
+  const double index = r.number(e, "window_index", 1);
+  if (!(index >= 1 && index <= 1e6 && std::floor(index) == index))
+    fail(r.f, e, fmt::format("window_index=\"{}\": expected a whole number ≥ 1 (the first window within the coordinates is 1)",
+                             e.attribute("window_index").as_string()));
+  t.windowIndex = static_cast<int>(index);
+  t.windowAt = r.number(e, "window_at", t.windowAt);
+  for (const char* a : {"window_threshold", "window_min_duration"})
+    if (e.attribute(a) && c3dEvents) fail(r.f, e, fmt::format("{} is a setting of a window from the force plates (the .c3d gives its events)", a));
+  t.windowThreshold = r.number(e, "window_threshold", t.windowThreshold);
+  t.windowMinDuration = r.number(e, "window_min_duration", t.windowMinDuration);
+  if (!(t.windowMinDuration >= 0))
+    fail(r.f, e, fmt::format("window_min_duration=\"{}\": expected a duration ≥ 0 s", e.attribute("window_min_duration").as_string()));
+}
+
 study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
-  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window", "c3d", "rotate",
-             "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
+  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window", "window_index", "window_at",
+             "window_threshold", "window_min_duration", "c3d", "rotate", "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
   study::TrialSpec t;
   t.name = r.required(e, "name");
   t.c3d = r.file(e, "c3d", false);
@@ -175,12 +194,12 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
         fail(r.f, e, x.what());
       }
     }
-    if (e.attribute("left_foot_body")) t.leftFootBody = e.attribute("left_foot_body").as_string();
-    if (e.attribute("right_foot_body")) t.rightFootBody = e.attribute("right_foot_body").as_string();
   } else {
-    for (const char* a : {"rotate", "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"})
+    for (const char* a : {"rotate", "ik_tasks", "plate_feet"})
       if (e.attribute(a)) fail(r.f, e, fmt::format("{} is a setting of a c3d trial", a));
   }
+  if (e.attribute("left_foot_body")) t.leftFootBody = r.required(e, "left_foot_body");
+  if (e.attribute("right_foot_body")) t.rightFootBody = r.required(e, "right_foot_body");
   t.coordinates = r.file(e, "coordinates", t.c3d.empty());
   t.externalLoads = r.file(e, "external_loads", false);
   t.grf = r.file(e, "grf", false);
@@ -198,9 +217,11 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
   if (t.start >= t.end) fail(r.f, e, "start must be before end");
   t.window = e.attribute("window").as_string();
   if (!t.window.empty() && t.window != "stance" && t.window != "cycle")
-    fail(r.f, e, fmt::format("window=\"{}\": expected stance or cycle (from the .c3d's gait events)", t.window));
-  if (!t.window.empty() && !c3d) fail(r.f, e, "window takes the gait events of a .c3d (c3d, or a .c3d emg)");
+    fail(r.f, e, fmt::format("window=\"{}\": expected stance or cycle (from the .c3d's gait events or the force plates)", t.window));
+  if (!t.window.empty() && !c3d && t.externalLoads.empty())
+    fail(r.f, e, "window takes the gait events of a .c3d (c3d, or a .c3d emg) or the force plates of external_loads");
   if (!t.window.empty() && (e.attribute("start") || e.attribute("end"))) fail(r.f, e, "window and start/end exclude each other");
+  readWindowChoice(r, e, c3d, t);
   for (auto c : e.children()) {
     if (c.type() != pugi::node_element) continue;
     if (std::string(c.name()) != "ContactReference") fail(r.f, c, fmt::format("unknown element <{}> (expected <ContactReference>)", c.name()));

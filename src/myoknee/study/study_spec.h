@@ -92,9 +92,15 @@ struct TrialSpec {
   std::string emg;
   /// .c3d EMG only: the c3d frame at t = 0 of the coordinates (e.g. the trc's OrigDataStartFrame).
   int c3dFrameAtZero = -1;
-  /// The window from the .c3d's gait events (the emg .c3d; side of the subject's knee_joint):
-  /// "stance" (foot strike to foot off) or "cycle" (foot strike to the next); "" = start/end.
+  /// The window of the side of the subject's knee_joint: "stance" (foot strike to foot off) or
+  /// "cycle" (foot strike to the next); "" = start/end. From the .c3d's gait events (c3d or a .c3d
+  /// emg), else from the force plates of external_loads (mechanics/gait_events.h: the plates
+  /// applied to leftFootBody/rightFootBody, windowThreshold, windowMinDuration).
   std::string window;
+  int windowIndex = 1;  ///< the windowIndex-th such window within the coordinates (from 1)
+  double windowAt = std::numeric_limits<double>::quiet_NaN();  ///< or (finite) the one containing this time [s]
+  double windowThreshold = 15;      ///< [N] plates: vertical force of a loaded foot
+  double windowMinDuration = 0.02;  ///< [s] plates: how long a crossing must persist
   double start = -std::numeric_limits<double>::infinity();  ///< window (default: the coordinates' range)
   double end = std::numeric_limits<double>::infinity();
   bool hasContactReference = false;

@@ -13,6 +13,7 @@
 #include "myoknee/io/opensim_labels.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/mechanics/external_loads.h"
+#include "myoknee/mechanics/gait_events.h"
 #include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/joint_reaction.h"
 #include "myoknee/mechanics/knee_compartments.h"
@@ -275,7 +276,19 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
   const bool left = subject.kneeJoint.size() > 2 && subject.kneeJoint.compare(subject.kneeJoint.size() - 2, 2, "_l") == 0;
   const std::string side = left ? "Left" : "Right";
   const auto [file, atZero] = trialEmgC3d(trial);
-  if (file.empty()) throw InputError("trial " + trial.name + ": window " + trial.window + " takes the gait events of a .c3d (c3d or a .c3d emg)");
+  const mechanics::GaitWindowKind kind = mechanics::parseGaitWindowKind(trial.window, "window");
+  const mechanics::GaitWindowChoice choice{trial.windowIndex, trial.windowAt};
+  if (file.empty()) {  // the force plates of the trial's ExternalLoads (mechanics/gait_events.h)
+    if (trial.externalLoads.empty())
+      throw InputError("trial " + trial.name + ": window " + trial.window + " takes the gait events of a .c3d or the plates of external_loads");
+    const std::string body = left ? trial.leftFootBody : trial.rightFootBody;
+    const double step = (q.time.back() - q.time.front()) / std::max<double>(1, static_cast<double>(q.time.size()) - 1);
+    const auto w = mechanics::gaitWindowFromLoads(
+        io::readExternalLoads(trial.externalLoads, trial.grf.empty() ? std::nullopt : std::optional<std::string>(trial.grf)), body, kind,
+        {trial.windowThreshold, trial.windowMinDuration}, choice, q.time.front(), q.time.back(), 1.5 * step,
+        fmt::format("trial {}, {} foot ({})", trial.name, left ? "left" : "right", body));
+    return {w.start, w.end};
+  }
   const io::C3dFile c3d = io::readC3d(file);
   const double shift = (frameAtZero(atZero, c3d) - 1) / c3d.pointRate;  // c3d event time: frame 1 at 0 s
   const double slack = 1.5 / c3d.pointRate;
@@ -288,20 +301,10 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
   }
   std::sort(strikes.begin(), strikes.end());
   std::sort(offs.begin(), offs.end());
-  auto firstAfter = [](const std::vector<double>& v, double t) {
-    for (double x : v)
-      if (x > t) return x;
-    return std::numeric_limits<double>::quiet_NaN();
-  };
-  const double start = firstAfter(strikes, q.time.front() - slack);
-  const double end = firstAfter(trial.window == "stance" ? offs : strikes, start);
-  if (!std::isfinite(start) || !std::isfinite(end))
-    throw InputError(inputMessage(file, "EVENT", fmt::format("a {} Foot Strike and its next {} {} within the coordinates (window {})", side, side,
-                                                                  trial.window == "stance" ? "Foot Off" : "Foot Strike", trial.window)));
-  if (end > q.time.back() + slack)
-    throw InputError(inputMessage(file, "EVENT", fmt::format("window {} {:.4f}–{:.4f} s within the coordinates' {:.4f}–{:.4f} s", trial.window,
-                                                                  start, end, q.time.front(), q.time.back())));
-  return {std::max(start, q.time.front()), std::min(end, q.time.back())};
+  const auto w = mechanics::chooseGaitWindow(mechanics::gaitWindows(strikes, offs, kind), kind, choice, q.time.front(), q.time.back(), slack,
+                                             fmt::format("{}: EVENT: {} Foot Strike/{}", file, side,
+                                                         kind == mechanics::GaitWindowKind::Stance ? "Foot Off" : "Foot Strike"));
+  return {w.start, w.end};
 }
 
 std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,

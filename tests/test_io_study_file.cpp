@@ -1,0 +1,121 @@
+// The study file's window from the force plates (io/study_file.cpp: window, window_index,
+// window_at, window_threshold, window_min_duration, the foot bodies) and the window a trial of it
+// gets (study::trialWindow → mechanics/gait_events.h), on DM's overground trials og1 and og3.
+#include "cli_runner.h"
+#include "shared_data.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/study_file.h"
+#include "myoknee/io/trc.h"
+#include "myoknee/study/trial_run.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace myoknee {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A coordinates file over the .trc's frame times (the window takes only the coordinates' times).
+io::Table coordinatesOver(const std::string& trc) {
+  const io::MarkerTable m = io::readTrc(test::dataPath(trc));
+  io::Table q;
+  q.time = m.time;
+  q.labels = {"knee_flex_r"};
+  q.data = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(q.time.size()), 1);
+  return q;
+}
+
+/// A trial `name` on DM's ExternalLoads of `trial` (e.g. og1).
+std::string dmTrial(const std::string& name, const std::string& trial, const std::string& attributes) {
+  return "    <Trial name=\"" + name + "\" coordinates=\"./q.sto\" external_loads=\"dm/trials/DM_ngait_" + trial + "_external_loads.xml\" " +
+         attributes + "/>\n";
+}
+
+std::string dmStudy(const std::string& trials) {
+  return "<Study name=\"dm\" root=\"" + test::sharedDataDir().string() + "\">\n"
+         "  <Variant name=\"so\" solver=\"static_optimization\"/>\n"
+         "  <Subject name=\"dm\" model=\"dm/DM.osim\" body_weight=\"686.3\" knee_joint=\"knee_r\">\n" + trials + "  </Subject>\n</Study>\n";
+}
+
+TEST(StudyFile, WindowFromTheForcePlates) {
+  MYOKNEE_REQUIRE_DATA("dm/trials/DM_ngait_og3_new.trc");
+  const fs::path dir = test::tempDir("study-file-plate-window");
+  test::writeText(dir / "q.sto", "q\nversion=1\nnRows=2\nnColumns=2\ninDegrees=yes\nendheader\ntime\tknee_flex_r\n0\t0\n1\t0\n");
+  auto read = [&](const std::string& trials) {
+    test::writeText(dir / "s.xml", dmStudy(trials));
+    return io::readStudyFile((dir / "s.xml").string());
+  };
+  const io::Table og1 = coordinatesOver("dm/trials/DM_ngait_og1_new.trc"), og3 = coordinatesOver("dm/trials/DM_ngait_og3_new.trc");
+
+  // og1: the right stance on plate 1.
+  study::StudySpec s = read(dmTrial("og1", "og1", "window=\"stance\""));
+  const study::SubjectSpec& dm = s.subjects.at(0);
+  auto [start, end] = study::trialWindow(dm, dm.trials.at(0), og1);
+  std::printf("og1 right stance %.4f–%.4f s\n", start, end);
+  EXPECT_NEAR(start, 2.4058, 1e-3);
+  EXPECT_NEAR(end, 3.1300, 1e-3);
+  // ... and no right cycle: the message names the trial, the foot and what a cycle needs.
+  study::TrialSpec cycle = dm.trials.at(0);
+  cycle.window = "cycle";
+  test::expectInputError([&] { study::trialWindow(dm, cycle, og1); },
+                         {"DM_ngait_og1_external_loads.xml", "trial og1, right foot (calcn_r)", "a cycle needs two strikes of the foot"});
+  // og3: plates 2 and 3 give two right stances and one cycle; window_index and window_at choose.
+  s = read(dmTrial("og3", "og3", "window=\"stance\" window_index=\"2\"") + dmTrial("og3_cycle", "og3", "window=\"cycle\" window_at=\"3.0\"") +
+           dmTrial("og3_high", "og3", "window=\"stance\" window_threshold=\"40\" window_min_duration=\"0.01\" right_foot_body=\"calcn_r\""));
+  const study::SubjectSpec& dm3 = s.subjects.at(0);
+  EXPECT_EQ(dm3.trials[0].windowIndex, 2);
+  EXPECT_DOUBLE_EQ(dm3.trials[1].windowAt, 3.0);
+  EXPECT_DOUBLE_EQ(dm3.trials[2].windowThreshold, 40);
+  EXPECT_DOUBLE_EQ(dm3.trials[2].windowMinDuration, 0.01);
+  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[0], og3);
+  std::printf("og3 second right stance %.4f–%.4f s (the coordinates end at %.4f s)\n", start, end, og3.time.back());
+  EXPECT_NEAR(start, 3.7375, 1e-3);
+  EXPECT_NEAR(end, 4.5600, 5e-3);
+  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[1], og3);
+  std::printf("og3 right cycle %.4f–%.4f s\n", start, end);
+  EXPECT_NEAR(start, 2.4775, 1e-3);
+  EXPECT_NEAR(end, 3.7375, 1e-3);
+  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[2], og3);
+  EXPECT_GT(start, 2.4775);  // a higher threshold: a later strike and an earlier off
+  EXPECT_LT(end, 3.2967);
+
+  // Bad values: InputError naming the study file and the attribute.
+  auto bad = [&](const std::string& attributes, const std::vector<std::string>& pieces) {
+    test::writeText(dir / "bad.xml", dmStudy(dmTrial("og1", "og1", attributes)));
+    auto all = pieces;
+    all.push_back("bad.xml");
+    test::expectInputError([&] { io::readStudyFile((dir / "bad.xml").string()); }, all);
+  };
+  bad("window=\"swing\"", {"window=\"swing\": expected stance or cycle"});
+  bad("window=\"stance\" window_index=\"0\"", {"window_index=\"0\": expected a whole number ≥ 1"});
+  bad("window=\"stance\" window_index=\"1.5\"", {"window_index=\"1.5\""});
+  bad("window=\"stance\" window_at=\"late\"", {"window_at=\"late\": expected a number"});
+  bad("window=\"stance\" window_index=\"1\" window_at=\"2\"", {"window_index and window_at exclude each other"});
+  bad("window=\"stance\" window_threshold=\"x\"", {"window_threshold=\"x\": expected a number"});
+  bad("window=\"stance\" window_min_duration=\"-0.1\"", {"window_min_duration=\"-0.1\": expected a duration ≥ 0 s"});
+  bad("window_index=\"2\"", {"window_index goes with window=\"stance\" or \"cycle\""});
+  bad("window=\"stance\" right_foot_body=\"\"", {"right_foot_body"});
+  // Without a .c3d or plates there is nothing to take a window from.
+  test::writeText(dir / "bad.xml", dmStudy("    <Trial name=\"x\" coordinates=\"./q.sto\" window=\"stance\"/>\n"));
+  test::expectInputError([&] { io::readStudyFile((dir / "bad.xml").string()); },
+                         {"bad.xml", "window takes the gait events of a .c3d (c3d, or a .c3d emg) or the force plates of external_loads"});
+  // A .c3d trial's events give its window: the plates' settings do not go with it.
+  MYOKNEE_REQUIRE_DATA("ps/c3d/PS_ngait_og_ss1.c3d");
+  test::writeText(dir / "bad.xml",
+                  dmStudy("    <Trial name=\"x\" c3d=\"ps/c3d/PS_ngait_og_ss1.c3d\" window=\"stance\" window_threshold=\"20\"/>\n"));
+  test::expectInputError([&] { io::readStudyFile((dir / "bad.xml").string()); },
+                         {"bad.xml", "window_threshold is a setting of a window from the force plates"});
+  // Through the tool: exit 2, the attribute named, nothing written.
+  test::writeText(dir / "bad.xml", dmStudy(dmTrial("og1", "og1", "window=\"cycle\" window_index=\"-1\"")));
+  const auto r = test::runCli(dir, {"study", (dir / "bad.xml").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("window_index=\"-1\""), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace myoknee
