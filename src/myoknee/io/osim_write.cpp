@@ -1,12 +1,15 @@
 // Writing .osim documents: the model's own XML with some values replaced (osim.h).
 #include "myoknee/io/osim.h"
+#include "myoknee/io/osim_knee_coupling.h"
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/osim_xml.h"
 
+#include <fmt/format.h>
 #include <pugixml.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <string_view>
 
@@ -81,6 +84,143 @@ void writeTranslationFunction(const std::string& file, pugi::xml_node axisNode, 
   }
   m.append_child("scale").text().set(number(f.scale).c_str());
   parent.remove_child(fn);
+}
+
+
+std::string numberList(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += " " + number(x);
+  return s;
+}
+
+/// Appends `f` to `parent` as OpenSim 4 writes a Function property (the element named by its type,
+/// `name` as its name attribute when given; a MultiplierFunction holds its inner function in a
+/// <function> element, as OpenSim 4.5 writes it).
+void appendFunction(const std::string& file, pugi::xml_node parent, const model::FunctionSpec& f, const char* name,
+                    const std::string& what) {
+  using Kind = model::FunctionSpec::Kind;
+  const char* tag = nullptr;
+  switch (f.kind) {
+    case Kind::Constant: tag = "Constant"; break;
+    case Kind::Linear: tag = "LinearFunction"; break;
+    case Kind::SimmSpline: tag = "SimmSpline"; break;
+    case Kind::PiecewiseLinear: tag = "PiecewiseLinearFunction"; break;
+    case Kind::Polynomial: tag = "PolynomialFunction"; break;
+    case Kind::Multiplier: tag = "MultiplierFunction"; break;
+    case Kind::GCVSpline: break;
+  }
+  if (!tag) throw InputError(inputMessage(file, what, "a function myoknee can write (not a GCVSpline)"));
+  pugi::xml_node e = parent.append_child(tag);
+  if (name) e.append_attribute("name") = name;
+  switch (f.kind) {
+    case Kind::Constant: e.append_child("value").text().set(number(f.value).c_str()); break;
+    case Kind::Linear:
+    case Kind::Polynomial: e.append_child("coefficients").text().set(numberList(f.coefficients).c_str()); break;
+    case Kind::SimmSpline:
+    case Kind::PiecewiseLinear:
+      e.append_child("x").text().set(numberList(f.x).c_str());
+      e.append_child("y").text().set(numberList(f.y).c_str());
+      break;
+    case Kind::Multiplier:
+      if (!f.inner) throw InputError(inputMessage(file, what, "a MultiplierFunction with its inner function"));
+      appendFunction(file, e.append_child("function"), *f.inner, "function", what);
+      e.append_child("scale").text().set(number(f.scale).c_str());
+      break;
+    case Kind::GCVSpline: break;
+  }
+}
+
+/// The named child element of `objects` (a set's <objects>), or a null node.
+pugi::xml_node namedChild(pugi::xml_node objects, const std::string& name) {
+  for (pugi::xml_node n : objects.children())
+    if (n.type() == pugi::node_element && name == n.attribute("name").value()) return n;
+  return {};
+}
+
+/// The socket path of a spec frame name: a body name is /bodyset/<name>; ground and component
+/// paths as they are.
+std::string framePath(const std::string& frame) {
+  if (frame == "ground") return "/ground";
+  if (!frame.empty() && frame[0] == '/') return frame;
+  return "/bodyset/" + frame;
+}
+
+/// Appends a 4.x <Coordinate> with the spec's default value, range and flags.
+void appendCoordinate(pugi::xml_node coordinates, const model::CoordinateSpec& c) {
+  pugi::xml_node e = coordinates.append_child("Coordinate");
+  e.append_attribute("name") = c.name.c_str();
+  e.append_child("default_value").text().set(number(c.defaultValue).c_str());
+  e.append_child("default_speed_value").text().set(number(c.defaultSpeed).c_str());
+  e.append_child("range").text().set((number(c.rangeMin) + " " + number(c.rangeMax)).c_str());
+  e.append_child("clamped").text().set(c.clamped ? "true" : "false");
+  e.append_child("locked").text().set(c.locked ? "true" : "false");
+  e.append_child("prescribed").text().set("false");
+}
+
+/// Appends a 4.x CoordinateCouplerConstraint with one independent coordinate.
+void appendCoupler(const std::string& file, pugi::xml_node objects, const model::CouplerConstraintSpec& k) {
+  pugi::xml_node e = objects.append_child("CoordinateCouplerConstraint");
+  e.append_attribute("name") = k.name.c_str();
+  e.append_child("isEnforced").text().set(k.enabled ? "true" : "false");
+  appendFunction(file, e.append_child("coupled_coordinates_function"), k.function, nullptr, "constraint " + k.name);
+  std::string independent;
+  for (const auto& c : k.independentCoordinates) independent += (independent.empty() ? "" : " ") + c;
+  e.append_child("independent_coordinate_names").text().set(independent.c_str());
+  e.append_child("dependent_coordinate_name").text().set(k.dependentCoordinate.c_str());
+  e.append_child("scale_factor").text().set(number(k.scaleFactor).c_str());
+}
+
+/// Appends the extension's path points and wraps to a muscle's <GeometryPath>; the wraps that
+/// spanned the whole path (range absent or -1 -1) are kept on the original points.
+void extendPath(const std::string& file, pugi::xml_node muscle, const OsimKneeCoupling::PathExtension& x) {
+  const std::string what = "muscle " + x.muscle;
+  pugi::xml_node gp = muscle.child("GeometryPath");
+  pugi::xml_node points = gp.child("PathPointSet").child("objects");
+  if (!gp || !points) throw InputError(inputMessage(file, what, "a <GeometryPath> with a <PathPointSet>"));
+  int n = 0;
+  for (pugi::xml_node p : points.children()) n += p.type() == pugi::node_element ? 1 : 0;
+  if (n != x.originalPoints)
+    throw InputError(inputMessage(file, what, fmt::format("{} path points, as in the model read (found {})", x.originalPoints, n)));
+  for (const model::PathPointSpec& p : x.points) {
+    pugi::xml_node e = points.append_child("PathPoint");
+    e.append_attribute("name") = p.name.c_str();
+    e.append_child("socket_parent_frame").text().set(framePath(p.frame).c_str());
+    e.append_child("location").text().set(vec3(p.location).c_str());
+  }
+  pugi::xml_node wrapSet = gp.child("PathWrapSet");
+  if (!wrapSet) wrapSet = gp.insert_child_after("PathWrapSet", gp.child("PathPointSet"));
+  pugi::xml_node wraps = wrapSet.child("objects");
+  if (!wraps) wraps = wrapSet.prepend_child("objects");
+  for (pugi::xml_node w : wraps.children("PathWrap")) {
+    pugi::xml_node r = w.child("range");
+    const std::string range = r ? detail::text(r) : std::string();
+    if (!r) r = w.append_child("range");
+    if (range.empty() || range == "-1 -1") r.text().set(fmt::format("1 {}", x.originalPoints).c_str());
+  }
+  for (const model::PathWrapSpec& w : x.wraps) {
+    pugi::xml_node e = wraps.append_child("PathWrap");
+    e.append_attribute("name") = ("patellar_tendon_" + w.wrapObject).c_str();
+    e.append_child("wrap_object").text().set(w.wrapObject.c_str());
+    e.append_child("method").text().set(w.method.c_str());
+    e.append_child("range").text().set(fmt::format("{} {}", w.rangeBegin, w.rangeEnd).c_str());
+  }
+  setChild(file, muscle, "tendon_slack_length", number(x.tendonSlackLength), what);
+}
+
+/// The TransformAxis `index` of `joint` given `coordinate` (empty: none) and `f`.
+void setTransformAxis(const std::string& file, pugi::xml_node joint, int index, const std::string& coordinate,
+                      const model::FunctionSpec& f, const std::string& what) {
+  static const char* names[6] = {"rotation1", "rotation2", "rotation3", "translation1", "translation2", "translation3"};
+  pugi::xml_node axis = namedChild(joint.child("SpatialTransform"), names[index]);
+  if (!axis) throw InputError(inputMessage(file, what, std::string("a TransformAxis ") + names[index]));
+  pugi::xml_node coordinates = axis.child("coordinates");
+  if (!coordinates) coordinates = axis.prepend_child("coordinates");
+  coordinates.text().set(coordinate.c_str());
+  std::vector<pugi::xml_node> old;
+  for (pugi::xml_node c : axis.children())
+    if (c.type() == pugi::node_element && std::string(c.attribute("name").value()) == "function") old.push_back(c);
+  for (pugi::xml_node c : old) axis.remove_child(c);
+  appendFunction(file, axis, f, "function", what + " " + names[index]);
 }
 
 }  // namespace
@@ -217,6 +357,102 @@ void writeScaledOsim(const std::string& inputOsim, const model::ModelSpec& scale
     setChild(inputOsim, n, "slack_length", number(l.slackLength), what);
   }
   detail::saveXml(doc, root, outputPath, "\t", note);
+}
+
+void writeCoupledKneeOsim(const std::string& inputOsim, const OsimKneeCoupling& k, const std::string& note,
+                          const std::string& outputPath) {
+  pugi::xml_document doc;
+  const pugi::xml_node root = loadOsimDocument(inputOsim, doc);
+  if (root.attribute("Version").as_int() < 40000)
+    throw InputError(inputMessage(inputOsim, "OpenSimDocument", "an OpenSim 4 document (Version 40000 or later); open and save the "
+                                                                "model in OpenSim 4 first"));
+  pugi::xml_node modelNode = root.child("Model");
+  pugi::xml_node jointSet = modelNode.child("JointSet").child("objects");
+  const auto joint = [&](const std::string& name) {
+    const pugi::xml_node j = namedChild(jointSet, name);
+    if (!j) throw InputError(inputMessage(inputOsim, "JointSet", "a joint named '" + name + "'"));
+    return j;
+  };
+
+  // Coordinates: the secondary ones removed, the patella's one added.
+  for (const std::string& c : k.removedCoordinates) {
+    bool found = false;
+    for (pugi::xml_node j : jointSet.children()) {
+      pugi::xml_node list = j.child("coordinates");
+      if (pugi::xml_node e = namedChild(list, c)) list.remove_child(e), found = true;
+    }
+    if (!found) throw InputError(inputMessage(inputOsim, "JointSet", "a coordinate named '" + c + "'"));
+  }
+  for (const std::string& c : k.lockedCoordinates) {
+    pugi::xml_node e;
+    for (pugi::xml_node j : jointSet.children())
+      if (!e) e = namedChild(j.child("coordinates"), c);
+    if (!e) throw InputError(inputMessage(inputOsim, "JointSet", "a coordinate named '" + c + "'"));
+    pugi::xml_node locked = e.child("locked");
+    if (!locked) locked = e.append_child("locked");
+    locked.text().set("true");
+  }
+  if (k.patellaCoordinate) {
+    pugi::xml_node j = joint(k.patellaJoint);
+    pugi::xml_node list = j.child("coordinates");
+    if (!list) list = j.prepend_child("coordinates");
+    appendCoordinate(list, *k.patellaCoordinate);
+  }
+  // Transform axes.
+  for (const OsimKneeCoupling::Axis& a : k.axes)
+    setTransformAxis(inputOsim, joint(a.joint), a.index, a.coordinate, a.function, "joint " + a.joint);
+  // The coupler.
+  if (k.coupler) {
+    pugi::xml_node set = modelNode.child("ConstraintSet");
+    if (!set) set = modelNode.insert_child_before("ConstraintSet", modelNode.child("ForceSet"));
+    pugi::xml_node objects = set.child("objects");
+    if (!objects) objects = set.prepend_child("objects");
+    appendCoupler(inputOsim, objects, *k.coupler);
+  }
+  // Forces and contact meshes.
+  pugi::xml_node forces = modelNode.child("ForceSet").child("objects");
+  for (const std::string& f : k.removedForces) {
+    const pugi::xml_node e = namedChild(forces, f);
+    if (!e) throw InputError(inputMessage(inputOsim, "ForceSet", "a force named '" + f + "'"));
+    forces.remove_child(e);
+  }
+  for (const std::string& m : k.removedContactMeshes) {
+    const pugi::xml_node e = modelNode.find_node([&](pugi::xml_node n) {
+      return n.type() == pugi::node_element && std::string(n.name()) == "Smith2018ContactMesh" && m == n.attribute("name").value();
+    });
+    if (!e) throw InputError(inputMessage(inputOsim, "Model", "a Smith2018ContactMesh named '" + m + "'"));
+    e.parent().remove_child(e);
+  }
+  // Paths continued along the patellar tendon.
+  for (const OsimKneeCoupling::PathExtension& x : k.extensions) {
+    const pugi::xml_node m = namedChild(forces, x.muscle);
+    if (!m) throw InputError(inputMessage(inputOsim, "ForceSet", "a muscle named '" + x.muscle + "'"));
+    extendPath(inputOsim, m, x);
+  }
+  detail::saveXml(doc, root, outputPath, "\t", note);
+}
+
+std::vector<std::string> writeForceSetWithoutCoordinates(const std::string& inputXml, const std::vector<std::string>& coordinates,
+                                                         const std::string& note, const std::string& outputPath) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result parsed = doc.load_file(inputXml.c_str(), pugi::parse_default | pugi::parse_comments | pugi::parse_declaration);
+  if (!parsed) throw InputError(inputMessage(inputXml, "", std::string("a readable XML document (") + parsed.description() + ")"));
+  pugi::xml_node root = doc.document_element();
+  const pugi::xml_node set = std::string(root.name()) == "ForceSet" ? root : root.child("ForceSet");
+  if (!set) throw InputError(inputMessage(inputXml, root.name(), "a <ForceSet>"));
+  std::vector<std::string> removed;
+  pugi::xml_node objects = set.child("objects");
+  for (pugi::xml_node n = objects.first_child(); n;) {
+    const pugi::xml_node next = n.next_sibling();
+    if (n.type() == pugi::node_element && std::string(n.name()) == "CoordinateActuator" &&
+        std::find(coordinates.begin(), coordinates.end(), detail::text(n.child("coordinate"))) != coordinates.end()) {
+      removed.push_back(n.attribute("name").value());
+      objects.remove_child(n);
+    }
+    n = next;
+  }
+  detail::saveXml(doc, root, outputPath, "\t", note);
+  return removed;
 }
 
 void writeOsimMarkerSet(const std::string& osimPath, const std::string& outputPath) {
