@@ -40,6 +40,7 @@ Command addScore(CLI::App& app);
 Command addEmgAssisted(CLI::App& app);
 Command addContact(CLI::App& app);
 Command addPassiveFlexion(CLI::App& app);
+Command addCoupleKnee(CLI::App& app);
 Command addComak(CLI::App& app);
 Command addCalibrate(CLI::App& app);
 Command addScale(CLI::App& app);
