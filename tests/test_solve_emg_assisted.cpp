@@ -46,15 +46,15 @@ struct Summary {
 Summary report(const std::string& what, const std::string& key, const solve::EmgAssistedResult& r) {
   Summary s;
   for (const auto& f : r.frames) {
-    s.unconverged += f.report.status == solve::EmgAssistedStatus::Converged ? 0 : 1;
+    s.unconverged += f.report.status == solve::SolveStatus::Converged ? 0 : 1;
     s.maxIterations = std::max(s.maxIterations, f.report.iterations);
     s.meanIterations += f.report.iterations;
   }
   s.meanIterations /= static_cast<double>(r.frames.size());
   for (const auto& f : r.frames)
-    if (f.report.status != solve::EmgAssistedStatus::Converged)
+    if (f.report.status != solve::SolveStatus::Converged)
       std::printf("  t = %.4f s: %s after %d iterations, f = %.6g, predicted decrease %.3g, max torque error %.3g\n", f.time,
-                  solve::toString(f.report.status).c_str(), f.report.iterations, f.report.objective, f.report.predictedDecrease,
+                  solve::toString(f.report.status), f.report.iterations, f.report.objective, f.report.predictedDecrease,
                   f.report.maxTorqueError);
   std::printf("%s: %zu frames, %zu muscles (%d with EMG), %d not converged, iterations mean %.1f max %d\n", what.c_str(),
               r.frames.size(), r.muscles.size(), static_cast<int>(r.emgTarget.labels.size()), s.unconverged, s.meanIterations,
@@ -189,13 +189,13 @@ TEST(EmgAssisted, PsGc5LeftLegWithC3dEmg) {
                   "evaluations (%s); max |e_grad − e_SA| = %.3f\n",
                   frame, 0.0 + frame / 120.0, static_cast<long>(n), rep.objective, rep.iterations, r.f, r.evaluations,
                   r.converged ? "converged" : "budget spent", (r.x - e).cwiseAbs().maxCoeff());
-      std::printf("    gradient status %s, relative gap (f_grad − f_SA)/f_SA = %.2e\n", solve::toString(rep.status).c_str(),
+      std::printf("    gradient status %s, relative gap (f_grad − f_SA)/f_SA = %.2e\n", solve::toString(rep.status),
                   (rep.objective - r.f) / r.f);
       const std::string fk = "sa_frame_" + std::to_string(frame);
       MYOKNEE_FIGURE(fk + "_relative_gap", (rep.objective - r.f) / r.f);
       MYOKNEE_FIGURE(fk + "_sa_evaluations", r.evaluations);
       MYOKNEE_FIGURE(fk + "_gradient_iterations", rep.iterations);
-      MYOKNEE_FIGURE(fk + "_gradient_converged", rep.status == solve::EmgAssistedStatus::Converged ? 1 : 0);
+      MYOKNEE_FIGURE(fk + "_gradient_converged", rep.status == solve::SolveStatus::Converged ? 1 : 0);
       EXPECT_LE(rep.objective, r.f * (1 + 5e-6)) << "frame " << frame;  // gaps −1.2e-7 … +1.2e-6
       ++checked;
     };

@@ -89,10 +89,10 @@ TEST(EmgAssistedFrame, RecoversConsistentEmgExactly) {
   EmgAssistedFrameSolver solver(p.curves, p.muscles, 2, 6, 6);
   Eigen::VectorXd e = Eigen::VectorXd::Constant(6, 0.5);
   const EmgAssistedFrameReport rep = solver.solve(p.in, w, EmgAssistedSolverSettings{}, e);
-  std::printf("consistent EMG: %s in %d iterations, f = %.3g, max |e − ẽ| = %.2e\n", toString(rep.status).c_str(),
+  std::printf("consistent EMG: %s in %d iterations, f = %.3g, max |e − ẽ| = %.2e\n", toString(rep.status),
               rep.iterations, rep.objective, (e - eTrue).cwiseAbs().maxCoeff());
   MYOKNEE_FIGURE("max_difference", (e - eTrue).cwiseAbs().maxCoeff());
-  EXPECT_EQ(rep.status, EmgAssistedStatus::Converged);
+  EXPECT_EQ(rep.status, SolveStatus::Converged);
   EXPECT_LT((e - eTrue).cwiseAbs().maxCoeff(), 1e-9);  // 1.8e-10
   EXPECT_LT(rep.maxTorqueError, 1e-3);
 }
@@ -115,7 +115,7 @@ TEST(EmgAssistedFrame, GradientSolverReachesTheSimulatedAnnealingObjective) {
     EmgAssistedFrameSolver solver(p.curves, p.muscles, 2, static_cast<int>(freeIdx.size()), nTracked);
     Eigen::VectorXd e = Eigen::VectorXd::Constant(6, 0.1);
     const EmgAssistedFrameReport rep = solver.solve(p.in, w, EmgAssistedSolverSettings{}, e);
-    ASSERT_EQ(rep.status, EmgAssistedStatus::Converged);
+    ASSERT_EQ(rep.status, SolveStatus::Converged);
 
     // First-order optimality by probing: no feasible coordinate step lowers f.
     EmgAssistedEvaluation ev(6, 2);

@@ -8,6 +8,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/study_runner.h"
+#include "myoknee/study/trial_inputs.h"
 #include "myoknee/study/trial_run.h"
 #include "myoknee/version.h"
 
@@ -371,13 +372,14 @@ TEST(Study, WindowFromTheC3dGaitEvents) {
   study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
   const study::SubjectSpec& ps = s.subjects.at(0);
   const io::Table q = io::readSto(ps.trials[0].coordinates);
-  const auto [start, end] = study::trialWindow(ps, ps.trials[0], q);
+  const study::TrialFiles files = study::readTrialFiles(ps, ps.trials[0], false);
+  const auto [start, end] = study::trialWindow(ps, ps.trials[0], files, q);
   std::printf("ss1 stance %.4f–%.4f s, coordinates %.4f–%.4f s\n", start, end, q.time.front(), q.time.back());
   EXPECT_NEAR(start, 0.0, 1e-3);
   EXPECT_NEAR(end, 5.8583 - 617.0 / 120, 1e-3);
   study::TrialSpec cycle = ps.trials[0];
   cycle.window = "cycle";
-  const auto [c0, c1] = study::trialWindow(ps, cycle, q);
+  const auto [c0, c1] = study::trialWindow(ps, cycle, study::readTrialFiles(ps, cycle, false), q);
   EXPECT_NEAR(c0, 0.0, 1e-3);
   EXPECT_NEAR(c1, std::min(6.2333 - 617.0 / 120, q.time.back()), 1e-3);
   const auto r = study::runTrialVariant(ps, ps.trials[0], s.variants[0]);

@@ -11,6 +11,7 @@
 #include "myoknee/mechanics/knee_compartments.h"
 #include "myoknee/model/model.h"
 #include "myoknee/study/subject_calibration.h"
+#include "myoknee/study/trial_inputs.h"
 #include "myoknee/study/trial_run.h"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,7 @@ TEST(KneeCompartmentMap, PsSs1EqualsTheJointReactionSplitAtRandomTensions) {
   const study::TrialSpec& ss1 = ps.trials.at(0);
   const auto model = model::compile(io::readOsim(ps.model), model::CompileOptions::withoutContact());
   std::vector<std::string> warnings;
-  const auto loads = study::trialLoads(ss1, *model, warnings);
+  const auto loads = study::trialLoads(ss1, study::readTrialFiles(ps, ss1, false), *model, warnings);
   const io::Table q = io::readSto(ss1.coordinates);
   mechanics::TrialSettings ts;
   ts.inverseDynamics = ts.musclePaths = false;

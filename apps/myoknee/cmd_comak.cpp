@@ -14,6 +14,7 @@
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/solve/comak_tool_settings.h"
+#include "myoknee/study/variant_solvers.h"
 #include "myoknee/units.h"
 
 #include <fmt/format.h>
@@ -42,36 +43,44 @@ struct ComakArgs {
   bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false, vtpUncompressed = false;
 };
 
-/// The settings file's values, then the flags over them.
+/// The files, window and output names of the run (a settings file's, the flags over them), and the
+/// variant the flags describe over the settings file's solver settings (study/variant_solvers.h).
 struct Resolved {
   std::string model, coordinates, externalLoads, reserves, out, prefix;
-  double start = -1, end = -1, step = -1, lowpass = 6;
-  solve::ComakSettings solver;
+  double start = -1, end = -1;
+  study::VariantSpec variant;
+  std::optional<solve::ComakToolRun> tool;
 };
 
 Resolved resolve(const ComakArgs& a) {
   Resolved r;
+  study::VariantSpec& v = r.variant;
+  v.name = "comak";
+  v.solver = study::Solver::Comak;
+  v.volumeWeighted = solve::ComakSettings{}.volumeWeighted;
   if (!a.settings.empty()) {
-    const io::ComakToolSettings s = io::readComakSettings(a.settings);
-    for (const auto& n : s.notes) spdlog::info("{}", n);
+    const auto s = std::make_shared<const io::ComakToolSettings>(io::readComakSettings(a.settings));
+    for (const auto& n : s->notes) spdlog::info("{}", n);
     // Files named in the settings are used unless a flag names another; the solver's settings,
     // frames, filter and reserves by the library's mapping (solve/comak_tool_settings.h).
-    const solve::ComakToolRun run = solve::mapComakToolSettings(s);
-    r.model = s.modelPath;
-    r.coordinates = s.coordinatesPath;
-    r.externalLoads = s.externalLoadsPath;
-    r.reserves = run.reserves;
-    r.out = s.resultsDirectoryPath;
-    r.prefix = s.resultsPrefix;
-    r.start = s.startTime;
-    r.end = s.stopTime;
-    r.step = run.timeStep;
-    r.lowpass = run.lowpassCutoff;
-    r.solver = run.solver;
-    if (s.isEmgAssisted && a.emg.empty())
+    r.tool = solve::mapComakToolSettings(*s);
+    r.model = s->modelPath;
+    r.coordinates = s->coordinatesPath;
+    r.externalLoads = s->externalLoadsPath;
+    r.reserves = r.tool->reserves;
+    r.out = s->resultsDirectoryPath;
+    r.prefix = s->resultsPrefix;
+    r.start = s->startTime;
+    r.end = s->stopTime;
+    v.comakSettings = a.settings;
+    v.comakTool = s;
+    v.emgWeight = r.tool->solver.emgWeight;
+    v.volumeWeighted = r.tool->solver.volumeWeighted;
+    v.activationDynamics = r.tool->solver.activationDynamics.enabled;
+    if (s->isEmgAssisted && a.emg.empty())
       throw InputError(inputMessage(a.settings, "is_emg_assisted", "--emg and --map with the EMG envelopes (the settings file names none)"));
   }
-  const auto over = [](std::string& v, const std::string& flag) { if (!flag.empty()) v = flag; };
+  const auto over = [](std::string& value, const std::string& flag) { if (!flag.empty()) value = flag; };
   over(r.model, a.model);
   over(r.coordinates, a.coordinates);
   over(r.externalLoads, a.externalLoads);
@@ -81,47 +90,38 @@ Resolved resolve(const ComakArgs& a) {
   if (r.prefix.empty()) r.prefix = "comak";
   if (a.start) r.start = *a.start;
   if (a.end) r.end = *a.end;
-  if (a.step) r.step = *a.step;
-  if (a.lowpass) r.lowpass = *a.lowpass;
-  if (!a.primary.empty()) r.solver.primary = a.primary;
-  if (!a.secondary.empty()) {
-    r.solver.secondary.clear();
-    for (const auto& s : a.secondary) {
-      const auto colon = s.find(':');
-      solve::ComakSecondaryCoordinate c{s.substr(0, colon), 0.05};
-      if (colon != std::string::npos) {
-        try {
-          c.maxChange = std::stod(s.substr(colon + 1));
-        } catch (const std::exception&) {
-          throw InputError(fmt::format("--secondary '{}': expected name or name:max_change", s));
-        }
-      }
-      r.solver.secondary.push_back(c);
-    }
-  }
+  // Each flag given is an attribute written on the variant, over the settings file's value.
+  const auto written = [&](const char* attribute) { v.settings[attribute] = "flag"; };
+  if (a.step) v.comakStep = *a.step, written("step");
+  if (a.lowpass) v.lowpass = *a.lowpass, written("lowpass");
+  if (!a.primary.empty()) v.coordinates = a.primary, written("coordinates");
+  if (!a.secondary.empty()) v.secondaryCoordinates = a.secondary, written("secondary_coordinates");
   if (!a.muscleForce.empty()) {
-    if (a.muscleForce == "max-isometric") r.solver.muscleForce = solve::ComakMuscleForce::MaxIsometric;
-    else if (a.muscleForce == "rigid-tendon") r.solver.muscleForce = solve::ComakMuscleForce::RigidTendon;
+    if (a.muscleForce == "max-isometric") v.muscleForce = "max_isometric";
+    else if (a.muscleForce == "rigid-tendon") v.muscleForce = "rigid_tendon";
     else throw InputError(fmt::format("--muscle-force '{}': expected max-isometric or rigid-tendon", a.muscleForce));
+    written("muscle_force");
   }
-  r.solver.passiveMuscleForce = a.passive;
-  if (a.contactEnergyWeight) r.solver.contactEnergyWeight = *a.contactEnergyWeight;
-  if (a.reserveWeight) r.solver.reserveWeight = *a.reserveWeight;
-  if (a.udotTolerance) r.solver.udotTolerance = *a.udotTolerance;
-  if (a.maxIterations) r.solver.maxIterations = *a.maxIterations;
-  if (a.noSettle) r.solver.settle = false;
-  if (a.noLineSearch) r.solver.lineSearch = false;
-  if (!a.emg.empty()) r.solver.emgWeight = a.emgWeight.value_or(1.0);
+  v.passiveMuscleForce = a.passive;
+  v.contactEnergyWeight = a.contactEnergyWeight;
+  v.reserveWeight = a.reserveWeight;
+  v.udotTolerance = a.udotTolerance;
+  if (a.maxIterations) v.maxIterations = *a.maxIterations;
+  if (a.noSettle) v.settle = false;
+  if (a.noLineSearch) v.lineSearch = false;
+  if (!a.emg.empty()) v.emgWeight = a.emgWeight.value_or(1.0);
   if (a.emg.empty() != a.map.empty()) throw InputError("--emg and --map go together");
-  solve::ComakActivationDynamics& ad = r.solver.activationDynamics;
-  ad.enabled = ad.enabled || a.activationDynamics;
-  if (!ad.enabled && (a.c1 || a.c2 || a.shapeFactor))
+  v.electromechanicalDelay = a.delay;
+  v.activationDynamics = v.activationDynamics || a.activationDynamics;
+  if (!v.activationDynamics && (a.c1 || a.c2 || a.shapeFactor))
     throw InputError("--c1, --c2 and --shape-factor need --activation-dynamics (or use_activation_dynamics in --settings)");
-  if (a.c1) ad.c1 = *a.c1;
-  if (a.c2) ad.c2 = *a.c2;
-  if (a.shapeFactor) ad.shapeFactor = *a.shapeFactor;
-  if (ad.enabled && (!(ad.c1 > -1 && ad.c1 < 1) || !(ad.c2 > -1 && ad.c2 < 1)))
-    throw InputError(fmt::format("--c1 {} / --c2 {}: the activation filter needs -1 < C1, C2 < 1", ad.c1, ad.c2));
+  if (a.c1) v.c1 = *a.c1, written("c1");
+  if (a.c2) v.c2 = *a.c2, written("c2");
+  if (a.shapeFactor) v.shapeFactor = *a.shapeFactor, written("shape_factor");
+  const auto& ad = r.tool ? r.tool->solver.activationDynamics : solve::ComakActivationDynamics{};
+  const double c1 = a.c1 ? *a.c1 : ad.c1, c2 = a.c2 ? *a.c2 : ad.c2;
+  if (v.activationDynamics && (!(c1 > -1 && c1 < 1) || !(c2 > -1 && c2 < 1)))
+    throw InputError(fmt::format("--c1 {} / --c2 {}: the activation filter needs -1 < C1, C2 < 1", c1, c2));
   for (const auto& [value, what] : {std::pair{&r.model, "--model (or model_file in --settings)"},
                                     {&r.coordinates, "--coordinates (or coordinates_file in --settings)"},
                                     {&r.out, "--out (or results_directory in --settings)"}})
@@ -231,7 +231,7 @@ int runComak(const ComakArgs& a) {
     files.push_back((dir / (r.prefix + "_frame_poses.sto")).string());
     outputs.add(files.back());
   }
-  const bool dynamics = r.solver.activationDynamics.enabled;
+  const bool dynamics = r.variant.activationDynamics;
   if (dynamics) {
     files.push_back((dir / (r.prefix + "_excitations.sto")).string());
     outputs.add(files.back());
@@ -247,32 +247,33 @@ int runComak(const ComakArgs& a) {
   const auto loads = readExternalLoadSet(*model, r.externalLoads, a.grf);
   std::optional<io::Table> emg;
   if (!a.emg.empty()) emg = readMuscleExcitations(a.emg, a.map, *model);
-  mechanics::TrialSettings ts;
-  ts.lowpassCutoff = r.lowpass;
   const double start = r.start >= 0 ? r.start : q.time.front(), end = r.end >= 0 ? r.end : q.time.back();
   if (start > end) throw InputError(fmt::format("start time {} is after the end time {}", start, end));
-  if (r.step > 0)
-    for (double t = start; t <= end + 1e-9; t += r.step) ts.times.push_back(std::min(t, end));
-  ts.startTime = start;
-  ts.endTime = end;
-  ts.inverseDynamics = ts.musclePaths = false;
-  ts.electromechanicalDelay = a.delay;
-  const mechanics::Trial trial = mechanics::prepareTrial(*model, q, loads.get(), emg ? &*emg : nullptr, ts);
-  for (const auto& w : trial.warnings) spdlog::warn("{}", w);
-  spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s, {} frames; muscle force {}{}", emg ? " (EMG-assisted)" : "", model->name(),
-               trial.time.front(), trial.time.back(), trial.frames(),
-               r.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax",
-               dynamics ? fmt::format("; activation dynamics C1 {}, C2 {}, shape factor {}", r.solver.activationDynamics.c1,
-                                      r.solver.activationDynamics.c2, r.solver.activationDynamics.shapeFactor)
+  const study::ComakRunSettings settings = study::comakRunSettings(r.variant, r.tool ? &*r.tool : nullptr, start, end, nullptr);
+  spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s; muscle force {}{}", emg ? " (EMG-assisted)" : "", model->name(), start, end,
+               settings.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax",
+               dynamics ? fmt::format("; activation dynamics C1 {}, C2 {}, shape factor {}", settings.solver.activationDynamics.c1,
+                                      settings.solver.activationDynamics.c2, settings.solver.activationDynamics.shapeFactor)
                         : std::string());
 
-  const solve::ComakResult res = solve::solveComak(*model, trial, r.solver, [](const solve::ComakFrameReport& f, int i, int n) {
+  // The variant the flags describe, run through the study's adapter (study/variant_solvers.h).
+  study::SolverInputs in;
+  in.model = model.get();
+  in.coordinates = &q;
+  in.loads = loads.get();
+  in.excitations = emg ? &*emg : nullptr;
+  in.start = start;
+  in.end = end;
+  in.comakTool = r.tool ? &*r.tool : nullptr;
+  in.comakProgress = [](const solve::ComakFrameReport& f, int i, int n) {
     const auto log = f.converged() ? spdlog::level::info : spdlog::level::warn;
     spdlog::log(log, "frame {}/{} t = {:.3f} s: {} in {} iterations (ü error primary {:.3g}, secondary {:.3g}; |R| {:.3g} N, {:.3g} N·m)",
                 i + 1, n, f.time, solve::toString(f.status), f.iterations, f.maxPrimaryUdotError, f.maxSecondaryUdotError,
                 f.maxResidualForce, f.maxResidualMoment);
-  });
-  for (const auto& w : res.warnings) spdlog::warn("{}", w);
+  };
+  const study::SolverRun run = study::runComakVariant(in, r.variant);
+  const solve::ComakResult& res = *run.comak;
+  for (const auto& w : run.warnings) spdlog::warn("{}", w);
 
   // Outputs: COMAK's files, then the joint mechanics at the solution.
   if (maps)

@@ -13,6 +13,7 @@
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/solve/emg_assisted.h"
+#include "myoknee/study/variant_solvers.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -49,11 +50,11 @@ io::Table statusTable(const std::vector<solve::EmgAssistedFrameRecord>& frames) 
     status.time.push_back(f.time);
     status.data.row(static_cast<Eigen::Index>(i)) << static_cast<double>(f.report.status), f.report.iterations, f.report.objective,
         f.report.torqueRms, f.report.maxTorqueError, f.report.unbracketed;
-    if (f.report.status != solve::EmgAssistedStatus::Converged)
+    if (f.report.status != solve::SolveStatus::Converged)
       spdlog::warn("t = {:.4f} s: {} after {} iterations (objective {:.4g}, max torque error {:.3g})", f.time,
                    solve::toString(f.report.status), f.report.iterations, f.report.objective, f.report.maxTorqueError);
   }
-  status.comments.push_back("status: 0 converged, 1 iteration limit, 2 line search failed, 3 QP failed; torque errors in N·m");
+  status.comments.push_back(std::string("status: ") + solve::solveStatusCodes() + "; torque errors in N·m");
   return status;
 }
 
@@ -137,21 +138,36 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);
   const io::Table excitations = readMuscleExcitations(a.emg, a.map, *model);
 
-  solve::EmgAssistedSettings s;
-  s.mode = a.mode == "hybrid" ? solve::EmgAssistedMode::Hybrid : solve::EmgAssistedMode::Assisted;
-  s.weights = {a.alpha, a.beta, a.gamma};
-  s.coordinates = a.track;
-  s.secondaryCoordinates = a.secondary;
-  s.secondaryDriver = a.driver;
-  if (!a.calibratedSubject.empty()) s.subjectMtus = io::readCeinmsSubject(a.calibratedSubject).mtus;
-  if (a.secondary.empty() != a.driver.empty())
-    throw InputError("--secondary-coordinates and --secondary-driver go together");
-  s.trial.lowpassCutoff = a.lowpass;
-  s.trial.electromechanicalDelay = a.delay;
-  s.trial.startTime = a.start.value_or(q.time.front());
-  s.trial.endTime = a.end.value_or(q.time.back());
-  spdlog::info("EMG-assisted ({}) solution of {} over {}–{} s", a.mode, model->name(), s.trial.startTime, s.trial.endTime);
-  const solve::EmgAssistedResult r = solve::runEmgAssistedTrial(*model, q, loads.get(), excitations, s);
+  // The variant the flags describe, run through the study's adapter (study/variant_solvers.h).
+  if (a.secondary.empty() != a.driver.empty()) throw InputError("--secondary-coordinates and --secondary-driver go together");
+  study::VariantSpec v;
+  v.name = "emg-assisted";
+  v.solver = study::Solver::EmgAssisted;
+  v.mode = a.mode;
+  v.alpha = a.alpha;
+  v.beta = a.beta;
+  v.gamma = a.gamma;
+  v.coordinates = a.track;
+  v.secondaryCoordinates = a.secondary;
+  v.secondaryDriver = a.driver;
+  v.lowpass = a.lowpass;
+  v.electromechanicalDelay = a.delay;
+  std::vector<io::CeinmsMtuSpec> calibrated;
+  if (!a.calibratedSubject.empty()) {
+    v.calibrated = true;
+    calibrated = io::readCeinmsSubject(a.calibratedSubject).mtus;
+  }
+  study::SolverInputs in;
+  in.model = model.get();
+  in.coordinates = &q;
+  in.loads = loads.get();
+  in.excitations = &excitations;
+  in.start = a.start.value_or(q.time.front());
+  in.end = a.end.value_or(q.time.back());
+  in.calibrated = v.calibrated ? &calibrated : nullptr;
+  spdlog::info("EMG-assisted ({}) solution of {} over {}–{} s", a.mode, model->name(), in.start, in.end);
+  const study::SolverRun run = study::runEmgAssistedVariant(in, v);
+  const solve::EmgAssistedResult& r = *run.emgAssisted;
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
 
   const io::Table status = statusTable(r.frames);

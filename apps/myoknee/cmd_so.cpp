@@ -7,6 +7,7 @@
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/solve/static_optimization.h"
+#include "myoknee/study/variant_solvers.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -55,21 +56,28 @@ int runSo(const SoArgs& a) {
   const io::Table q = io::readSto(a.coordinates);
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);
 
-  solve::StaticOptimizationSettings s;
-  s.trial.lowpassCutoff = a.lowpass;
-  s.trial.startTime = a.start.value_or(q.time.front());
-  s.trial.endTime = a.end.value_or(q.time.back());
-  if (a.convention == "opensim33") s.convention = solve::MuscleForceConvention::FibreForceOpenSim33;
-  else if (a.convention == "tendon") s.convention = solve::MuscleForceConvention::TendonForce;
-  else throw InputError(fmt::format("--convention '{}': expected opensim33 or tendon", a.convention));
-  s.volumeWeighted = a.volumeWeighted;
-  s.warmStart = !a.coldStart;
+  // The variant the flags describe, run through the study's adapter (study/variant_solvers.h).
+  study::VariantSpec v;
+  v.name = "so";
+  v.solver = study::Solver::StaticOptimization;
+  v.lowpass = a.lowpass;
+  if (a.convention != "opensim33" && a.convention != "tendon")
+    throw InputError(fmt::format("--convention '{}': expected opensim33 or tendon", a.convention));
+  v.convention = a.convention;
+  v.volumeWeighted = a.volumeWeighted;
+  v.warmStart = !a.coldStart;
+  study::SolverInputs in;
+  in.model = model.get();
+  in.coordinates = &q;
+  in.loads = loads.get();
+  in.start = a.start.value_or(q.time.front());
+  in.end = a.end.value_or(q.time.back());
+  spdlog::info("static optimisation of {} ({} muscles) over {}–{} s", model->name(), model->muscles().size(), in.start, in.end);
+  const study::SolverRun run = study::runStaticOptimizationVariant(in, v);
+  const solve::StaticOptimizationResult& r = *run.staticOptimization;
 
-  spdlog::info("static optimisation of {} ({} muscles) over {}–{} s", model->name(), model->muscles().size(), s.trial.startTime, s.trial.endTime);
-  const solve::StaticOptimizationResult r = solve::runStaticOptimizationTrial(*model, q, loads.get(), s);
-
-  // Per-frame solver report: status (0 optimal, 1 infeasible, 2 not positive definite, 3 iteration
-  // limit), iterations, KKT residual, the largest moment error and the largest reserve
+  // Per-frame solver report: status (solve/solve_status.h: 0 converged, 1 iteration limit, 3 QP
+  // failed), iterations, KKT residual, the largest moment error and the largest reserve
   // (coordinate actuator) force.
   io::Table status;
   status.name = "Static Optimization status";
@@ -79,15 +87,15 @@ int runSo(const SoArgs& a) {
   for (size_t i = 0; i < r.frames.size(); ++i) {
     const auto& f = r.frames[i];
     status.time.push_back(f.time);
-    status.data.row(static_cast<Eigen::Index>(i)) << static_cast<double>(f.status), f.iterations, f.kktResidual, f.maxMomentError,
-        f.maxReserve;
+    status.data.row(static_cast<Eigen::Index>(i)) << static_cast<double>(solve::solveStatus(f.status)), f.iterations, f.kktResidual,
+        f.maxMomentError, f.maxReserve;
     if (f.status != solve::QPStatus::Optimal) {
       ++bad;
-      spdlog::warn("t = {:.4f} s: {} after {} iterations (KKT residual {:.3g}, moment error {:.3g})", f.time,
-                   solve::toString(f.status), f.iterations, f.kktResidual, f.maxMomentError);
+      spdlog::warn("t = {:.4f} s: {} ({}) after {} iterations (KKT residual {:.3g}, moment error {:.3g})", f.time,
+                   solve::toString(solve::solveStatus(f.status)), solve::toString(f.status), f.iterations, f.kktResidual, f.maxMomentError);
     }
   }
-  status.comments.push_back("status: 0 optimal, 1 infeasible, 2 hessian not positive definite, 3 iteration limit");
+  status.comments.push_back(std::string("status: ") + solve::solveStatusCodes() + " (QP failed: infeasible or Hessian not positive definite)");
   status.comments.push_back("max_reserve: largest |optimal_force x control| of the coordinate actuators (N m or N)");
   double worstReserve = 0;
   std::string worstReserveName;

@@ -77,12 +77,7 @@ std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Mod
 
 namespace myoknee::cli {
 
-/// Per-muscle excitations from an EMG envelopes file (`emg`: time + one column per channel,
-/// normalised) through a channel → muscle map (`map`: io/emg_map.h): one column per map entry,
-/// named by its muscle, values as given. Throws InputError naming the map line of a muscle the
-/// model does not have, the channel the file lacks, or the channel and time of a NaN. Without a
-/// map (`map` empty) the file holds per-muscle excitations (what `myoknee emg` writes): its
-/// columns named as model muscles are taken, the others named in one warning; none is an error.
+/// io::readMuscleExcitations for the model's muscles, its warnings logged.
 io::Table readMuscleExcitations(const std::string& emg, const std::string& map, const model::Model& model);
 
 }  // namespace myoknee::cli

@@ -114,40 +114,10 @@ std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Mod
 }
 
 io::Table readMuscleExcitations(const std::string& emgFile, const std::string& mapFile, const model::Model& model) {
-  const io::Table emg = io::readSto(emgFile, true);
-  std::set<std::string> muscles;
-  for (const auto& m : model.muscles()) muscles.insert(m.name);
-  io::EmgMap map;
-  if (!mapFile.empty()) {
-    map = io::readEmgMap(mapFile);
-  } else {
-    // Per-muscle excitations: the columns that are muscles map to themselves.
-    map.source = emgFile;
-    std::vector<std::string> others;
-    for (const auto& l : emg.labels) {
-      if (muscles.count(l)) map.entries.push_back({l, l, 0});
-      else others.push_back(l);
-    }
-    if (map.entries.empty())
-      throw InputError(inputMessage(emgFile, "column labels",
-                                    fmt::format("per-muscle excitations named as the muscles of model {} (as `myoknee emg` writes them), "
-                                                "or --map CHANNELS.csv for EMG channels", model.name())));
-    if (!others.empty())
-      spdlog::warn("{}: {} columns are not muscles of model {} and are not used: {}", emgFile, others.size(), model.name(),
-                   fmt::format("{}", fmt::join(others, " ")));
-  }
-  for (const io::EmgMapEntry& en : map.entries) {
-    if (!muscles.count(en.muscle))
-      throw InputError(inputMessage(map.source, "line " + std::to_string(en.line), "a muscle of model " + model.name() +
-                                                                                      " (got '" + en.muscle + "')"));
-    const int c = emg.requireColumn(en.channel);
-    for (Eigen::Index r = 0; r < emg.rows(); ++r)
-      if (std::isnan(emg.data(r, c)))
-        throw InputError(inputMessage(emg.source, "channel " + en.channel + " at t = " + std::to_string(emg.time[static_cast<size_t>(r)]),
-                                      "a number, not NaN"));
-  }
-  io::Table out = io::excitationsPerMuscle(map, emg);
-  out.name = "EMG excitations";
+  std::vector<std::string> muscles, warnings;
+  for (const auto& m : model.muscles()) muscles.push_back(m.name);
+  io::Table out = io::readMuscleExcitations(emgFile, mapFile, muscles, warnings);
+  for (const auto& w : warnings) spdlog::warn("{}", w);
   return out;
 }
 

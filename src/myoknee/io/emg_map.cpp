@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+
+#include <fmt/format.h>
 
 namespace myoknee::io {
 
@@ -35,6 +38,52 @@ Table excitationsPerMuscle(const EmgMap& map, const Table& channels) {
     out.data.col(m) += e.weight * channels.data.col(channels.requireColumn(e.channel));
   }
   return out;
+}
+
+Table muscleExcitations(const Table& emg, const EmgMap* given, const std::vector<std::string>& muscles,
+                        std::vector<std::string>& warnings) {
+  const std::set<std::string> known(muscles.begin(), muscles.end());
+  EmgMap map;
+  if (given) {
+    map = *given;
+  } else {
+    // Per-muscle excitations: the columns that are muscles map to themselves.
+    map.source = emg.source;
+    std::vector<std::string> others;
+    for (const auto& l : emg.labels) {
+      if (known.count(l)) map.entries.push_back({l, l, 0});
+      else others.push_back(l);
+    }
+    if (map.entries.empty())
+      throw InputError(inputMessage(emg.source, "column labels",
+                                    "per-muscle excitations named as the model's muscles (as `myoknee emg` writes them), "
+                                    "or a channel → muscle map (.csv) for EMG channels"));
+    if (!others.empty()) {
+      std::string list;
+      for (const auto& o : others) list += (list.empty() ? "" : " ") + o;
+      warnings.push_back(fmt::format("{}: {} columns are not muscles of the model and are not used: {}", emg.source, others.size(), list));
+    }
+  }
+  for (const EmgMapEntry& en : map.entries) {
+    if (!known.count(en.muscle))
+      throw InputError(inputMessage(map.source, "line " + std::to_string(en.line), "a muscle of the model (got '" + en.muscle + "')"));
+    const int c = emg.requireColumn(en.channel);
+    for (Eigen::Index r = 0; r < emg.rows(); ++r)
+      if (std::isnan(emg.data(r, c)))
+        throw InputError(inputMessage(emg.source, fmt::format("channel {} at t = {}", en.channel, emg.time[static_cast<size_t>(r)]),
+                                      "a number, not NaN"));
+  }
+  Table out = excitationsPerMuscle(map, emg);
+  out.name = "EMG excitations";
+  return out;
+}
+
+Table readMuscleExcitations(const std::string& emgFile, const std::string& mapFile, const std::vector<std::string>& muscles,
+                            std::vector<std::string>& warnings) {
+  const Table emg = readSto(emgFile, true);
+  if (mapFile.empty()) return muscleExcitations(emg, nullptr, muscles, warnings);
+  const EmgMap map = readEmgMap(mapFile);
+  return muscleExcitations(emg, &map, muscles, warnings);
 }
 
 EmgMap readEmgMap(const std::string& path) {

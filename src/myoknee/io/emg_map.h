@@ -34,6 +34,20 @@ struct EmgMap {
 /// naming `channels.source` and a channel it lacks.
 Table excitationsPerMuscle(const EmgMap& map, const Table& channels);
 
+/// Per-muscle EMG excitations of a model from an envelopes table (time + one column per channel,
+/// normalised) through `map`: one column per mapped muscle, values as given (excitationsPerMuscle).
+/// Without a map (null) the table holds per-muscle excitations (what `myoknee emg` writes): its
+/// columns named as `muscles` are taken, the others named in one entry of `warnings`; none is an
+/// error. Throws InputError naming the map line of a muscle not in `muscles`, a channel the table
+/// lacks, or the channel and time of a NaN in a mapped channel (NaN elsewhere is not read).
+Table muscleExcitations(const Table& emg, const EmgMap* map, const std::vector<std::string>& muscles,
+                        std::vector<std::string>& warnings);
+
+/// readSto(emgFile) (NaN allowed where no muscle reads it), readEmgMap(mapFile) ("" = no map),
+/// then muscleExcitations: the one reading of an EMG file for a model's muscles.
+Table readMuscleExcitations(const std::string& emgFile, const std::string& mapFile, const std::vector<std::string>& muscles,
+                            std::vector<std::string>& warnings);
+
 /// Reads the map. Throws InputError (file, line, what was expected) for a missing or wrong
 /// header, a row without exactly two (three with weights) non-empty fields, a weight that is not
 /// a finite number > 0, a muscle mapped twice without a weight column (or to one channel twice),

@@ -84,7 +84,8 @@ struct Reader {
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "max_iterations", "step", "activation_dynamics", "c1", "c2", "shape_factor",
-             "calibrated", "muscle_force", "passive_muscle_force", "comak_settings"});
+             "calibrated", "muscle_force", "passive_muscle_force", "comak_settings", "warm_start", "mode", "alpha", "beta", "gamma",
+             "contact_energy_weight", "reserve_weight", "udot_tolerance", "settle", "line_search"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -101,8 +102,37 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.coordinates = Reader::words(e, "coordinates");
   v.secondaryCoordinates = Reader::words(e, "secondary_coordinates");
   v.secondaryDriver = e.attribute("secondary_driver").as_string();
-  if (v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
+  if (v.solver != study::Solver::Comak && v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
     fail(r.f, e, "secondary_coordinates and secondary_driver go together");
+  if (v.solver == study::Solver::Comak && e.attribute("secondary_driver"))
+    fail(r.f, e, "secondary_driver is a setting of solver=\"emg_assisted\" (COMAK solves its secondary_coordinates)");
+  // Solver settings of one solver each (study/variant_solvers.h maps them).
+  const std::pair<const char*, study::Solver> only[] = {
+      {"warm_start", study::Solver::StaticOptimization}, {"mode", study::Solver::EmgAssisted},
+      {"alpha", study::Solver::EmgAssisted},             {"beta", study::Solver::EmgAssisted},
+      {"gamma", study::Solver::EmgAssisted},             {"contact_energy_weight", study::Solver::Comak},
+      {"reserve_weight", study::Solver::Comak},          {"udot_tolerance", study::Solver::Comak},
+      {"settle", study::Solver::Comak},                  {"line_search", study::Solver::Comak}};
+  for (const auto& [name, solver] : only)
+    if (e.attribute(name) && v.solver != solver) fail(r.f, e, fmt::format("{} is a setting of solver=\"{}\"", name, study::toString(solver)));
+  v.warmStart = r.flag(e, "warm_start", v.warmStart);
+  v.mode = e.attribute("mode") ? e.attribute("mode").as_string() : v.mode;
+  if (v.mode != "assisted" && v.mode != "hybrid") fail(r.f, e, fmt::format("mode=\"{}\": expected assisted or hybrid", v.mode));
+  if (v.mode == "hybrid" && e.attribute("gamma"))
+    fail(r.f, e, "gamma weighs the EMG tracking of mode=\"assisted\"; hybrid mode fixes the EMG muscles and has no such term");
+  v.alpha = r.number(e, "alpha", v.alpha);
+  v.beta = r.number(e, "beta", v.beta);
+  v.gamma = r.number(e, "gamma", v.gamma);
+  if (v.alpha < 0 || v.beta < 0 || v.gamma < 0) fail(r.f, e, "alpha, beta, gamma: expected weights ≥ 0");
+  for (const auto& [name, field] : {std::pair{"contact_energy_weight", &v.contactEnergyWeight}, {"reserve_weight", &v.reserveWeight},
+                                    {"udot_tolerance", &v.udotTolerance}})
+    if (e.attribute(name)) {
+      *field = r.number(e, name, 0);
+      if (**field < 0 || (**field == 0 && std::string(name) == "udot_tolerance"))
+        fail(r.f, e, fmt::format("{}: expected a {}", name, std::string(name) == "udot_tolerance" ? "tolerance > 0" : "weight ≥ 0"));
+    }
+  if (e.attribute("settle")) v.settle = r.flag(e, "settle", true);
+  if (e.attribute("line_search")) v.lineSearch = r.flag(e, "line_search", true);
   // A COMAKTool settings file: read (and mapped) now, so that a bad one stops the study before it runs.
   if (e.attribute("comak_settings")) {
     if (v.solver != study::Solver::Comak) fail(r.f, e, "comak_settings is a setting of solver=\"comak\"");
@@ -120,7 +150,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   if (v.emgWeight < 0) fail(r.f, e, "emg_weight: expected a weight ≥ 0");
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
   if (e.attribute("max_iterations")) {
-    if (v.solver != study::Solver::EmgAssisted) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\"");
+    if (v.solver == study::Solver::StaticOptimization) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\" or \"comak\"");
     const double n = r.number(e, "max_iterations", 0);
     if (!(n >= 1 && n <= 1e6 && std::floor(n) == n)) fail(r.f, e, "max_iterations: expected a whole number from 1 to 1000000");
     v.maxIterations = static_cast<int>(n);

@@ -19,16 +19,6 @@
 
 namespace myoknee::solve {
 
-const char* toString(ComakStatus s) {
-  switch (s) {
-    case ComakStatus::Converged: return "converged";
-    case ComakStatus::IterationLimit: return "iteration limit";
-    case ComakStatus::QPFailed: return "QP failed";
-    case ComakStatus::LineSearchFailed: return "line search failed";
-  }
-  return "?";
-}
-
 int ComakResult::unconverged() const {
   return static_cast<int>(std::count_if(frames.begin(), frames.end(), [](const ComakFrameReport& f) { return !f.converged(); }));
 }
@@ -477,7 +467,7 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
   double energy = 0, energyTrial = 0;
   evaluate(data, z_, r_, R_, energy, rep);
   double rho = 0;
-  rep.status = ComakStatus::IterationLimit;
+  rep.status = SolveStatus::IterationLimit;
   for (int it = 0; it < s_.maxIterations; ++it) {
     rep.iterations = it + 1;
     // Linearisation at the iterate: ∂R/∂q_s (contact stiffness + differences) and the muscle columns.
@@ -488,7 +478,7 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
     const QPResult& res = qp_.solve(qp_p_, 500, QPStart::Warm);
     rep.qpIterations += res.iterations;
     if (res.status != QPStatus::Optimal) {
-      rep.status = ComakStatus::QPFailed;
+      rep.status = SolveStatus::QPFailed;
       break;
     }
     // Step and the ℓ1 merit J + γU + ρ‖R‖₁ (ρ above the multipliers).
@@ -521,7 +511,7 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
     if (!accepted) {
       // Back to the iterate (its evaluation is needed by the next Jacobian).
       evaluate(data, z_, r_, R_, energy, rep);
-      rep.status = ComakStatus::LineSearchFailed;
+      rep.status = SolveStatus::LineSearchFailed;
       break;
     }
     // Accept: the new iterate about its own base.
@@ -534,11 +524,11 @@ ComakFrameReport FrameSolver::solve(model::Data& data, const mechanics::Trial& t
     energy = energyTrial;
     calcUdotError(data, R_, rep);
     if (std::max(rep.maxPrimaryUdotError, rep.maxSecondaryUdotError) < s_.udotTolerance && rep.lastStep < s_.stepTolerance) {
-      rep.status = ComakStatus::Converged;
+      rep.status = SolveStatus::Converged;
       break;
     }
   }
-  if (rep.status != ComakStatus::Converged) calcUdotError(data, R_, rep);
+  if (rep.status != SolveStatus::Converged) calcUdotError(data, R_, rep);
   rep.objective = cost(z_) + s_.contactEnergyWeight * energy;
   x = xBase_;
   act = z_.head(off);
@@ -699,7 +689,7 @@ io::Table comakConvergenceTable(const ComakResult& r) {
         p.maxResidualForce, p.maxResidualMoment, p.lastStep, static_cast<double>(p.status), p.attempts;
   }
   t.comments = {"udot errors in rad/s^2 (rotations) or m/s^2 (translations): M_ff^-1 times the generalized-force residual; "
-                "residuals in N and N m; status 0 converged, 1 iteration limit, 2 QP failed, 3 line search failed; "
+                "residuals in N and N m; status " + std::string(solveStatusCodes()) + "; "
                 "attempts: 1 + the retries with another proximal weight (iterations count them all)"};
   return t;
 }

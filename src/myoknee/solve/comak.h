@@ -57,6 +57,7 @@
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/function.h"
 #include "myoknee/solve/qp.h"
+#include "myoknee/solve/solve_status.h"
 
 #include <memory>
 #include <string>
@@ -136,17 +137,10 @@ struct ComakSettings {
   }();
 };
 
-enum class ComakStatus {
-  Converged,        ///< ü error below tolerance, secondary coordinates settled
-  IterationLimit,   ///< not converged: max iterations
-  QPFailed,         ///< not converged: the QP had no solution (e.g. bounds that cannot carry the moments)
-  LineSearchFailed, ///< not converged: no step along the QP direction decreased the merit
-};
-const char* toString(ComakStatus s);
 
 struct ComakFrameReport {
   double time = 0;
-  ComakStatus status = ComakStatus::IterationLimit;
+  SolveStatus status = SolveStatus::IterationLimit;
   int iterations = 0;                ///< SQP iterations, over every attempt
   double maxPrimaryUdotError = 0;    ///< [rad/s² or m/s²] at the end
   double maxSecondaryUdotError = 0;  ///< [rad/s² or m/s²]
@@ -156,7 +150,7 @@ struct ComakFrameReport {
   int residualEvaluations = 0, jacobianEvaluations = 0, qpIterations = 0;  ///< over every attempt
   int attempts = 1;                  ///< 1 + the retries made (ComakSettings::retryProximalFactors)
   double objective = 0;
-  bool converged() const { return status == ComakStatus::Converged; }
+  bool converged() const { return status == SolveStatus::Converged; }
 };
 
 struct ComakResult {

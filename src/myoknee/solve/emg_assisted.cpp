@@ -176,7 +176,7 @@ EmgAssistedFrameInput makeFrameInput(const EmgAssistedSettings& s, const EmgAssi
 
 int EmgAssistedResult::unconverged() const {
   int n = 0;
-  for (const auto& f : frames) n += f.report.status == EmgAssistedStatus::Converged ? 0 : 1;
+  for (const auto& f : frames) n += f.report.status == SolveStatus::Converged ? 0 : 1;
   return n;
 }
 

@@ -65,16 +65,6 @@ double calcEmgAssistedObjective(const muscle::CeinmsCurves& curves, const std::v
   return out.objective;
 }
 
-std::string toString(EmgAssistedStatus s) {
-  switch (s) {
-    case EmgAssistedStatus::Converged: return "converged";
-    case EmgAssistedStatus::IterationLimit: return "iteration limit";
-    case EmgAssistedStatus::LineSearchFailed: return "line search failed";
-    case EmgAssistedStatus::QPFailed: return "QP failed";
-  }
-  return "?";
-}
-
 EmgAssistedFrameSolver::EmgAssistedFrameSolver(const muscle::CeinmsCurves& curves, const std::vector<EmgAssistedMuscle>& muscles,
                                                int nd, int nf, int nt)
     : curves_(curves),
@@ -131,7 +121,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
   for (int j = 0; j < nm_; ++j) e[j] = std::clamp(in.free[static_cast<size_t>(j)] ? e[j] : in.fixed[j], 0.0, 1.0);
   double fx = calcEmgAssistedObjective(curves_, muscles_, in, w, e, best_);
   EmgAssistedFrameReport rep;
-  rep.status = EmgAssistedStatus::IterationLimit;
+  rep.status = SolveStatus::IterationLimit;
   bool retry = false;
   candidate_ = e;
   for (int it = 1; it <= s.maxIterations; ++it) {
@@ -196,7 +186,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
       qp_.g.tail(2 * nt_).setConstant(w.gamma);
       const QPResult& q = solver_.solve(qp_);
       if (q.status != QPStatus::Optimal) {
-        rep.status = EmgAssistedStatus::QPFailed;
+        rep.status = SolveStatus::QPFailed;
         break;
       }
       xq_ = q.x.head(nf_);
@@ -213,7 +203,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
     const double predicted = fx - (modelValue + correction);
     rep.predictedDecrease = predicted;
     if (predicted <= s.objectiveTolerance * (1 + std::abs(fx))) {
-      rep.status = EmgAssistedStatus::Converged;
+      rep.status = SolveStatus::Converged;
       break;
     }
     // Backtracking on the true objective along the step to the QP solution.
@@ -235,20 +225,20 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
         std::swap(best_, trial_);
         fx = ft;
         if (stepMax * lambda < s.stepTolerance || (lambda == 1 && decrease <= s.objectiveTolerance * (1 + std::abs(fx))))
-          rep.status = EmgAssistedStatus::Converged;
+          rep.status = SolveStatus::Converged;
         break;
       }
     }
-    if (rep.status == EmgAssistedStatus::Converged) break;
+    if (rep.status == SolveStatus::Converged) break;
     if (!accepted) {
       // No decrease along the step: converged if the step itself was negligible; otherwise retry
       // once with directional one-sided derivatives (candidate_ keeps the failed step's direction).
       if (stepMax < 1e3 * s.stepTolerance) {
-        rep.status = EmgAssistedStatus::Converged;
+        rep.status = SolveStatus::Converged;
         break;
       }
       if (retry) {
-        rep.status = EmgAssistedStatus::LineSearchFailed;
+        rep.status = SolveStatus::LineSearchFailed;
         break;
       }
       for (int k = 0; k < nf_; ++k) candidate_[freeIndex_[static_cast<size_t>(k)]] = xq_[k];

@@ -26,6 +26,7 @@
 #include "myoknee/muscle/ceinms_muscle.h"
 #include "myoknee/solve/low_rank_box_qp.h"
 #include "myoknee/solve/qp.h"
+#include "myoknee/solve/solve_status.h"
 
 #include <Eigen/Core>
 
@@ -95,8 +96,6 @@ double calcEmgAssistedObjective(const muscle::CeinmsCurves& curves, const std::v
                                 const EmgAssistedFrameInput& in, const EmgAssistedWeights& w, const Eigen::VectorXd& e,
                                 EmgAssistedEvaluation& out);
 
-enum class EmgAssistedStatus { Converged, IterationLimit, LineSearchFailed, QPFailed };
-std::string toString(EmgAssistedStatus s);
 
 struct EmgAssistedSolverSettings {
   int maxIterations = 100;        ///< Gauss–Newton iterations per frame
@@ -107,7 +106,7 @@ struct EmgAssistedSolverSettings {
 };
 
 struct EmgAssistedFrameReport {
-  EmgAssistedStatus status = EmgAssistedStatus::IterationLimit;
+  SolveStatus status = SolveStatus::IterationLimit;
   int iterations = 0;
   double objective = 0;
   double torqueRms = 0, maxTorqueError = 0;  ///< of τ_ID − τ at the solution

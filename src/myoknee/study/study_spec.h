@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,11 +36,20 @@ struct VariantSpec {
   bool volumeWeighted = false;                  ///< SO: Σ(Fmax·l0/mean)a² (COMAK: its own V̂, default on)
   std::string convention = "opensim33";         ///< SO muscle force per activation: opensim33 | tendon
   std::vector<std::string> coordinates;         ///< EMG-assisted tracked / COMAK primary coordinates (empty: the solver's default)
-  std::vector<std::string> secondaryCoordinates;  ///< EMG-assisted: prescribed, folded onto secondaryDriver
+  /// EMG-assisted: prescribed, folded onto secondaryDriver. COMAK: the coordinates it solves, each
+  /// "name" or "name:max_change" (empty: the solver's default, the knee's 11).
+  std::vector<std::string> secondaryCoordinates;
   std::string secondaryDriver;
   double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
   double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
-  int maxIterations = 0;                        ///< EMG-assisted: SQP iterations per frame (0: the solver's default, 100)
+  int maxIterations = 0;                        ///< EMG-assisted / COMAK: SQP iterations per frame (0: the solver's default)
+  bool warmStart = true;                        ///< SO: start each frame's QP from the previous frame's active bounds
+  std::string mode = "assisted";                ///< EMG-assisted: assisted | hybrid (solve/emg_assisted.h)
+  double alpha = 1, beta = 5, gamma = 10;       ///< EMG-assisted weights: torque error, Σe², EMG tracking (CEINMS's)
+  /// COMAK: set when written (over a COMAKTool settings file's value; unset: the file's, else the
+  /// solver's default, solve/comak.h).
+  std::optional<double> contactEnergyWeight, reserveWeight, udotTolerance;
+  std::optional<bool> settle, lineSearch;
   double comakStep = 0;                         ///< COMAK: time between frames [s] (0: every coordinate row)
   /// On the subject's calibrated muscles (study/subject_calibration.h: calibrated once per subject
   /// on its calibration trials, before its runs). EMG-assisted: the 1-DoF calibration; COMAK: the

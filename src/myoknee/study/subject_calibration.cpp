@@ -10,6 +10,7 @@
 #include "myoknee/model/model.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/solve/emg_assisted.h"
+#include "myoknee/study/trial_inputs.h"
 #include "myoknee/study/trial_run.h"
 
 #include <fmt/format.h>
@@ -68,16 +69,23 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
   std::deque<mechanics::KneeCompartmentMap> maps;
   std::vector<calibrate::ModelCalibrationTrial> trials;
   const Eigen::Index nmModel = static_cast<Eigen::Index>(model->muscles().size());
+  // Every calibration trial's files first, then the computing.
+  std::vector<TrialFiles> files;
   for (const auto& name : subject.calibrationTrials) {
+    const TrialSpec& spec = calibrationTrial(subject, name);
+    if (!trialHasEmg(subject, spec)) throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
+    files.push_back(readTrialFiles(subject, spec, true));
+    for (const auto& w : files.back().warnings) warnings.push_back(name + ": " + w);
+  }
+  for (size_t i = 0; i < subject.calibrationTrials.size(); ++i) {
+    const std::string& name = subject.calibrationTrials[i];
     const TrialSpec* spec = &calibrationTrial(subject, name);
-    if (!trialHasEmg(subject, *spec))
-      throw InputError("subject " + subject.name + ": calibration trial " + name + " has no EMG");
-    const io::Table q = kinematics && kinematics->count(name) ? kinematics->at(name) : trialCoordinates(*spec, *model, warnings);
-    loads.push_back(trialLoads(*spec, *model, warnings));
-    const io::Table ex = trialExcitations(subject, *spec, *model);
+    const io::Table q = kinematics && kinematics->count(name) ? kinematics->at(name) : trialCoordinates(*spec, files[i], *model, warnings);
+    loads.push_back(trialLoads(*spec, files[i], *model, warnings));
+    const io::Table ex = trialExcitations(*spec, files[i], *model, warnings);
     mechanics::TrialSettings ts;
     ts.lowpassCutoff = variant.lowpass;
-    std::tie(ts.startTime, ts.endTime) = trialWindow(subject, *spec, q);
+    std::tie(ts.startTime, ts.endTime) = trialWindow(subject, *spec, files[i], q);
     ts.electromechanicalDelay = variant.electromechanicalDelay;
     prepared.push_back(mechanics::prepareTrial(*model, q, loads.back().get(), &ex, ts));
     const mechanics::Trial& tr = prepared.back();

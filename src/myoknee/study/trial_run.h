@@ -44,37 +44,9 @@ struct TrialRunResult {
   std::string version;
 };
 
-/// Whether the trial has EMG: an emg file, or a c3d trial of a subject with an EMG map.
-bool trialHasEmg(const SubjectSpec& subject, const TrialSpec& trial);
-
-/// The trial's per-muscle EMG excitations (time + one column per mapped muscle of `model`): raw
-/// .c3d analog channels through signal::calcExcitations, or an envelope .sto, through the subject's map.
-io::Table trialExcitations(const SubjectSpec& subject, const TrialSpec& trial, const model::Model& model);
-
-/// The analysed window [s, in the coordinates' time]: start/end as given, else from the .c3d's gait
-/// events (window stance | cycle: the first foot strike of the side of the subject's knee_joint at
-/// or after the coordinates' start, to that foot's next foot off | foot strike; event times mapped
-/// with c3d_frame_at_zero), else the coordinates' range. Throws InputError naming the .c3d when the
-/// events are missing or lie outside the coordinates.
-std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpec& trial, const io::Table& coordinates);
-
 /// Sets each calibrated muscle's F0·s, l0 and lts in `spec` (a calibrated COMAK run; EMG-assisted
 /// runs take the calibrated subject whole). Throws InputError naming the model for a muscle it lacks.
 void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, model::ModelSpec& spec);
-
-/// The trial's coordinates: its coordinates file, or (a c3d trial) IK of the .c3d's markers on
-/// `model` over every marker frame (rotational coordinates in degrees, t = 0 at the first frame;
-/// unconverged frames counted in the warnings).
-io::Table trialCoordinates(const TrialSpec& trial, const model::Model& model, std::vector<std::string>& warnings);
-
-/// The trial's external loads (null without an ExternalLoads file or force plates); their warnings
-/// appended. A c3d trial's: its plates (io::calcForcePlateLoads, unloaded samples zero) applied to the
-/// feet they load (io::assignPlatesToFeet, |F| > 10 N; plateFeet overrides), each assignment in the warnings.
-std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const model::Model& model,
-                                                       std::vector<std::string>& warnings);
-
-/// The .c3d whose analog channels are the trial's EMG ("" when none), and the c3d frame at t = 0.
-std::pair<std::string, int> trialEmgC3d(const TrialSpec& trial);
 
 /// Runs `variant` on `trial` of `subject`. A calibrated variant takes the subject's calibrated
 /// muscles (`calibrated`, study/subject_calibration.h; InputError when null). A COMAK variant with a

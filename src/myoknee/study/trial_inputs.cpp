@@ -1,0 +1,161 @@
+#include "myoknee/study/trial_inputs.h"
+
+#include "myoknee/error.h"
+#include "myoknee/io/c3d_export.h"
+#include "myoknee/io/c3d_force_plates.h"
+#include "myoknee/mechanics/inverse_kinematics.h"
+#include "myoknee/signal/emg.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+namespace myoknee::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool emgIsC3d(const TrialSpec& trial) { return fs::path(trial.emg).extension() == ".c3d"; }
+
+/// The c3d frame at t = 0 of the coordinates: c3d_frame_at_zero for a .c3d EMG file, the first
+/// frame of the trial's own .c3d.
+int frameAtZero(const TrialSpec& trial, const io::C3dFile& c3d) {
+  return emgIsC3d(trial) && trial.c3dFrameAtZero >= 0 ? trial.c3dFrameAtZero : c3d.firstFrame;
+}
+
+std::string eventsFile(const TrialSpec& trial) { return emgIsC3d(trial) ? trial.emg : trial.c3d; }
+
+}  // namespace
+
+const io::C3dFile* TrialFiles::eventsC3d() const {
+  if (emgC3d) return &*emgC3d;
+  return c3d ? &*c3d : nullptr;
+}
+
+bool trialHasEmg(const SubjectSpec& subject, const TrialSpec& trial) {
+  return !trial.emg.empty() || (!trial.c3d.empty() && !subject.emgMap.empty());
+}
+
+TrialFiles readTrialFiles(const SubjectSpec& subject, const TrialSpec& trial, bool emg) {
+  TrialFiles f;
+  if (!trial.coordinates.empty()) f.coordinates = io::readSto(trial.coordinates);
+  if (!trial.c3d.empty()) f.c3d = io::readC3d(trial.c3d);
+  if (!trial.ikTasks.empty()) f.ikTasks = io::readIKTaskSet(trial.ikTasks);
+  if (!trial.externalLoads.empty()) {
+    f.externalLoads = io::readExternalLoads(trial.externalLoads, trial.grf.empty() ? std::nullopt : std::optional<std::string>(trial.grf));
+    f.warnings.insert(f.warnings.end(), f.externalLoads->warnings.begin(), f.externalLoads->warnings.end());
+  }
+  // A .c3d EMG file holds the EMG and the gait events a window takes.
+  if (emgIsC3d(trial) && (emg || !trial.window.empty())) f.emgC3d = io::readC3d(trial.emg);
+  if (emg) {
+    if (!trialHasEmg(subject, trial)) throw InputError("trial " + trial.name + ": the variant uses EMG and the trial has none (emg)");
+    if (!subject.emgMap.empty()) f.emgMap = io::readEmgMap(subject.emgMap);
+    const bool fromC3d = emgIsC3d(trial) || (trial.emg.empty() && !trial.c3d.empty());
+    if (fromC3d && !f.emgMap)
+      throw InputError("subject " + subject.name + ": EMG from the analog channels of a .c3d needs emg_map (channel → muscle)");
+    if (!trial.emg.empty() && !emgIsC3d(trial)) f.emgEnvelopes = io::readSto(trial.emg, true);
+  }
+  if (trial.hasContactReference) f.contactReference = io::readSto(trial.contactReference.file);
+  return f;
+}
+
+io::Table trialCoordinates(const TrialSpec& trial, const TrialFiles& files, const model::Model& model,
+                           std::vector<std::string>& warnings) {
+  if (files.coordinates) return *files.coordinates;
+  if (!files.c3d) throw InputError("trial " + trial.name + ": no coordinates (a coordinates file or a .c3d of its markers)");
+  const io::MarkerTable markers = io::c3dMarkerTable(*files.c3d, io::parseAxisRotation(trial.c3dRotation));
+  const io::IKTaskSet* tasks = files.ikTasks ? &*files.ikTasks : nullptr;
+  const mechanics::IKProblem problem = mechanics::makeIKProblem(model, markers, tasks);
+  mechanics::IKResult ik = mechanics::runInverseKinematics(model, markers, problem, markers.time.front(), markers.time.back());
+  int bad = 0;
+  for (const auto& st : ik.status) bad += st.converged ? 0 : 1;
+  const Eigen::Index rms = ik.markerErrors.column("marker_error_RMS");
+  warnings.push_back(fmt::format("{}: inverse kinematics of {} frames ({} markers tracked{}), {} not converged, marker RMS error mean {:.1f} mm",
+                                 trial.c3d, ik.status.size(), problem.markers.size(), tasks ? ", tasks " + trial.ikTasks : ", weight 1",
+                                 bad, rms >= 0 ? 1000 * ik.markerErrors.data.col(rms).mean() : std::nan("")));
+  ik.coordinates.comments.push_back("inverse kinematics by myoknee of the markers of " + trial.c3d);
+  return ik.coordinates;
+}
+
+std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, const TrialFiles& files, const model::Model& model,
+                                                       std::vector<std::string>& warnings) {
+  if (files.externalLoads) return std::make_unique<mechanics::ExternalLoadSet>(model, *files.externalLoads);
+  if (!files.c3d) return nullptr;
+  const io::C3dFile& c3d = *files.c3d;
+  io::ForcePlateOptions opt;
+  opt.unloaded = io::CopWhenUnloaded::Zero;
+  const auto plates = io::calcForcePlateLoads(c3d, opt);
+  if (plates.empty()) return nullptr;
+  std::vector<io::PlateFootAssignment> feet = io::assignPlatesToFeet(c3d, plates, opt.fzThreshold);
+  for (const auto& [plate, side] : trial.plateFeet) {
+    if (plate < 1 || plate > static_cast<int>(feet.size()))
+      throw InputError(inputMessage(trial.c3d, "plate_feet", fmt::format("a plate from 1 to {} (got {})", feet.size(), plate)));
+    auto& p = feet[static_cast<size_t>(plate - 1)];
+    p.side = side == "none" ? "" : side;
+    p.note = "as given";
+  }
+  io::ExternalLoads ext = io::externalLoadsForPlates(feet, trial.leftFootBody, trial.rightFootBody);
+  ext.file = trial.c3d;
+  ext.data = io::c3dGrfTable(c3d, plates, io::parseAxisRotation(trial.c3dRotation));
+  io::resolveExternalForceColumns(ext);
+  for (const auto& p : feet)
+    warnings.push_back(fmt::format("{}: force plate {} {}{}", trial.c3d, p.plate,
+                                   p.side.empty() ? std::string("not applied") : "applied to the " + p.side + " foot (" +
+                                                                                    (p.side == "left" ? trial.leftFootBody : trial.rightFootBody) + ")",
+                                   p.note.empty() ? fmt::format(", COP {:.3f} m from its markers (median)", p.medianDistance) : " — " + p.note));
+  return std::make_unique<mechanics::ExternalLoadSet>(model, ext);
+}
+
+io::Table trialExcitations(const TrialSpec& trial, const TrialFiles& files, const model::Model& model,
+                           std::vector<std::string>& warnings) {
+  std::vector<std::string> muscles;
+  for (const auto& m : model.muscles()) muscles.push_back(m.name);
+  if (files.emgEnvelopes) return io::muscleExcitations(*files.emgEnvelopes, files.emgMap ? &*files.emgMap : nullptr, muscles, warnings);
+  const io::C3dFile* c3d = files.eventsC3d();
+  if (!c3d || !files.emgMap) throw InputError("trial " + trial.name + ": no EMG was read (an emg file, or a .c3d with the subject's emg_map)");
+  io::Table raw = io::c3dAnalogTable(*c3d, files.emgMap->channels());
+  const double shift = -(frameAtZero(trial, *c3d) - c3d->firstFrame) / c3d->frameRate;
+  for (double& t : raw.time) t += shift;
+  return signal::calcExcitations(raw, {}, *files.emgMap, muscles, nullptr, signal::EmgSettings{}).excitations;
+}
+
+std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpec& trial, const TrialFiles& files, const io::Table& q) {
+  if (trial.window.empty())
+    return {std::isfinite(trial.start) ? trial.start : q.time.front(), std::isfinite(trial.end) ? trial.end : q.time.back()};
+  const bool left = subject.kneeJoint.size() > 2 && subject.kneeJoint.compare(subject.kneeJoint.size() - 2, 2, "_l") == 0;
+  const std::string side = left ? "Left" : "Right";
+  const io::C3dFile* c3d = files.eventsC3d();
+  if (!c3d) throw InputError("trial " + trial.name + ": window " + trial.window + " takes the gait events of a .c3d (c3d or a .c3d emg)");
+  const std::string file = eventsFile(trial);
+  const double shift = (frameAtZero(trial, *c3d) - 1) / c3d->pointRate;  // c3d event time: frame 1 at 0 s
+  const double slack = 1.5 / c3d->pointRate;
+  std::vector<double> strikes, offs;
+  for (const auto& e : c3d->events) {
+    if (e.context != side) continue;
+    const double t = e.time - shift;
+    if (e.label == "Foot Strike") strikes.push_back(t);
+    else if (e.label == "Foot Off") offs.push_back(t);
+  }
+  std::sort(strikes.begin(), strikes.end());
+  std::sort(offs.begin(), offs.end());
+  auto firstAfter = [](const std::vector<double>& v, double t) {
+    for (double x : v)
+      if (x > t) return x;
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  const double start = firstAfter(strikes, q.time.front() - slack);
+  const double end = firstAfter(trial.window == "stance" ? offs : strikes, start);
+  if (!std::isfinite(start) || !std::isfinite(end))
+    throw InputError(inputMessage(file, "EVENT", fmt::format("a {} Foot Strike and its next {} {} within the coordinates (window {})", side, side,
+                                                                  trial.window == "stance" ? "Foot Off" : "Foot Strike", trial.window)));
+  if (end > q.time.back() + slack)
+    throw InputError(inputMessage(file, "EVENT", fmt::format("window {} {:.4f}–{:.4f} s within the coordinates' {:.4f}–{:.4f} s", trial.window,
+                                                                  start, end, q.time.front(), q.time.back())));
+  return {std::max(start, q.time.front()), std::min(end, q.time.back())};
+}
+
+}  // namespace myoknee::study
