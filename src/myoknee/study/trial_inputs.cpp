@@ -3,6 +3,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/c3d_export.h"
 #include "myoknee/io/c3d_force_plates.h"
+#include "myoknee/mechanics/gait_events.h"
 #include "myoknee/mechanics/inverse_kinematics.h"
 #include "myoknee/signal/emg.h"
 
@@ -128,8 +129,19 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
     return {std::isfinite(trial.start) ? trial.start : q.time.front(), std::isfinite(trial.end) ? trial.end : q.time.back()};
   const bool left = subject.kneeJoint.size() > 2 && subject.kneeJoint.compare(subject.kneeJoint.size() - 2, 2, "_l") == 0;
   const std::string side = left ? "Left" : "Right";
+  const mechanics::GaitWindowKind kind = mechanics::parseGaitWindowKind(trial.window, "window");
+  const mechanics::GaitWindowChoice choice{trial.windowIndex, trial.windowAt};
   const io::C3dFile* c3d = files.eventsC3d();
-  if (!c3d) throw InputError("trial " + trial.name + ": window " + trial.window + " takes the gait events of a .c3d (c3d or a .c3d emg)");
+  if (!c3d) {  // the force plates of the trial's ExternalLoads (mechanics/gait_events.h)
+    if (!files.externalLoads)
+      throw InputError("trial " + trial.name + ": window " + trial.window + " takes the gait events of a .c3d or the plates of external_loads");
+    const std::string body = left ? trial.leftFootBody : trial.rightFootBody;
+    const double step = (q.time.back() - q.time.front()) / std::max<double>(1, static_cast<double>(q.time.size()) - 1);
+    const auto w = mechanics::gaitWindowFromLoads(*files.externalLoads, body, kind, {trial.windowThreshold, trial.windowMinDuration}, choice,
+                                                  q.time.front(), q.time.back(), 1.5 * step,
+                                                  fmt::format("trial {}, {} foot ({})", trial.name, left ? "left" : "right", body));
+    return {w.start, w.end};
+  }
   const std::string file = eventsFile(trial);
   const double shift = (frameAtZero(trial, *c3d) - 1) / c3d->pointRate;  // c3d event time: frame 1 at 0 s
   const double slack = 1.5 / c3d->pointRate;
@@ -142,20 +154,10 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
   }
   std::sort(strikes.begin(), strikes.end());
   std::sort(offs.begin(), offs.end());
-  auto firstAfter = [](const std::vector<double>& v, double t) {
-    for (double x : v)
-      if (x > t) return x;
-    return std::numeric_limits<double>::quiet_NaN();
-  };
-  const double start = firstAfter(strikes, q.time.front() - slack);
-  const double end = firstAfter(trial.window == "stance" ? offs : strikes, start);
-  if (!std::isfinite(start) || !std::isfinite(end))
-    throw InputError(inputMessage(file, "EVENT", fmt::format("a {} Foot Strike and its next {} {} within the coordinates (window {})", side, side,
-                                                                  trial.window == "stance" ? "Foot Off" : "Foot Strike", trial.window)));
-  if (end > q.time.back() + slack)
-    throw InputError(inputMessage(file, "EVENT", fmt::format("window {} {:.4f}–{:.4f} s within the coordinates' {:.4f}–{:.4f} s", trial.window,
-                                                                  start, end, q.time.front(), q.time.back())));
-  return {std::max(start, q.time.front()), std::min(end, q.time.back())};
+  const auto w = mechanics::chooseGaitWindow(mechanics::gaitWindows(strikes, offs, kind), kind, choice, q.time.front(), q.time.back(), slack,
+                                             fmt::format("{}: EVENT: {} Foot Strike/{}", file, side,
+                                                         kind == mechanics::GaitWindowKind::Stance ? "Foot Off" : "Foot Strike"));
+  return {w.start, w.end};
 }
 
 }  // namespace myoknee::study

@@ -66,11 +66,12 @@ std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, c
 io::Table trialExcitations(const TrialSpec& trial, const TrialFiles& files, const model::Model& model,
                            std::vector<std::string>& warnings);
 
-/// The analysed window [s, in the coordinates' time]: start/end as given, else from the .c3d's gait
-/// events (window stance | cycle: the first foot strike of the side of the subject's knee_joint at
-/// or after the coordinates' start, to that foot's next foot off | foot strike; event times mapped
-/// with c3d_frame_at_zero), else the coordinates' range. Throws InputError naming the .c3d when the
-/// events are missing or lie outside the coordinates.
+/// The analysed window [s, in the coordinates' time]: start/end as given, else the window (stance |
+/// cycle of the side of the subject's knee_joint, the window_index-th within the coordinates or the
+/// one at window_at) from the .c3d's gait events (event times mapped with c3d_frame_at_zero) or, for a
+/// trial without a .c3d, from the force plates of its ExternalLoads (mechanics/gait_events.h), else
+/// the coordinates' range. Throws InputError naming the file when the events are missing or lie
+/// outside the coordinates.
 std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpec& trial, const TrialFiles& files,
                                       const io::Table& coordinates);
 
