@@ -7,6 +7,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/io/trc.h"
+#include "myoknee/study/trial_inputs.h"
 #include "myoknee/study/trial_run.h"
 
 #include <gtest/gtest.h>
@@ -54,14 +55,14 @@ TEST(StudyFile, WindowFromTheForcePlates) {
   // og1: the right stance on plate 1.
   study::StudySpec s = read(dmTrial("og1", "og1", "window=\"stance\""));
   const study::SubjectSpec& dm = s.subjects.at(0);
-  auto [start, end] = study::trialWindow(dm, dm.trials.at(0), og1);
+  auto [start, end] = study::trialWindow(dm, dm.trials.at(0), study::readTrialFiles(dm, dm.trials.at(0), false), og1);
   std::printf("og1 right stance %.4f–%.4f s\n", start, end);
   EXPECT_NEAR(start, 2.4058, 1e-3);
   EXPECT_NEAR(end, 3.1300, 1e-3);
   // ... and no right cycle: the message names the trial, the foot and what a cycle needs.
   study::TrialSpec cycle = dm.trials.at(0);
   cycle.window = "cycle";
-  test::expectInputError([&] { study::trialWindow(dm, cycle, og1); },
+  test::expectInputError([&] { study::trialWindow(dm, cycle, study::readTrialFiles(dm, cycle, false), og1); },
                          {"DM_ngait_og1_external_loads.xml", "trial og1, right foot (calcn_r)", "a cycle needs two strikes of the foot"});
   // og3: plates 2 and 3 give two right stances and one cycle; window_index and window_at choose.
   s = read(dmTrial("og3", "og3", "window=\"stance\" window_index=\"2\"") + dmTrial("og3_cycle", "og3", "window=\"cycle\" window_at=\"3.0\"") +
@@ -71,15 +72,15 @@ TEST(StudyFile, WindowFromTheForcePlates) {
   EXPECT_DOUBLE_EQ(dm3.trials[1].windowAt, 3.0);
   EXPECT_DOUBLE_EQ(dm3.trials[2].windowThreshold, 40);
   EXPECT_DOUBLE_EQ(dm3.trials[2].windowMinDuration, 0.01);
-  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[0], og3);
+  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[0], study::readTrialFiles(dm3, dm3.trials[0], false), og3);
   std::printf("og3 second right stance %.4f–%.4f s (the coordinates end at %.4f s)\n", start, end, og3.time.back());
   EXPECT_NEAR(start, 3.7375, 1e-3);
   EXPECT_NEAR(end, 4.5600, 5e-3);
-  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[1], og3);
+  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[1], study::readTrialFiles(dm3, dm3.trials[1], false), og3);
   std::printf("og3 right cycle %.4f–%.4f s\n", start, end);
   EXPECT_NEAR(start, 2.4775, 1e-3);
   EXPECT_NEAR(end, 3.7375, 1e-3);
-  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[2], og3);
+  std::tie(start, end) = study::trialWindow(dm3, dm3.trials[2], study::readTrialFiles(dm3, dm3.trials[2], false), og3);
   EXPECT_GT(start, 2.4775);  // a higher threshold: a later strike and an earlier off
   EXPECT_LT(end, 3.2967);
 
