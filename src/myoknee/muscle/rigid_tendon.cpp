@@ -40,4 +40,28 @@ RigidTendonState rigidTendonState(const MillardCurves& c, const RigidTendonMuscl
   return s;
 }
 
+SeedMuscleForce seedMuscleForce(const MillardCurves& c, const RigidTendonMuscle& m, double a, double lmt, double vmt) {
+  SeedMuscleForce out;
+  out.state = rigidTendonState(c, m, lmt, vmt);
+  const RigidTendonState& s = out.state;
+  out.perActivation = s.activeForcePerActivation;
+  out.force = a * out.perActivation;
+  const double along = lmt - m.tendonSlackLength;
+  const double h = m.optimalFibreLength * std::sin(m.pennationAngleAtOptimal);
+  const double minLength = std::max(0.01 * m.optimalFibreLength, h / std::sin(m.maximumPennationAngle));
+  if (along <= 0 || std::sqrt(h * h + along * along) < minLength) return out;  // held at the minimum length: no motion
+  const CurveValue fl = c.activeForceLength.evaluate(s.normFibreLength);
+  const CurveValue fv = c.forceVelocity.evaluate(s.normFibreVelocity);
+  const double cosA = s.cosPennation, sin2 = 1 - cosA * cosA, lm = s.fibreLength;
+  const double vScale = m.optimalFibreLength * m.maxContractionVelocity;
+  const double dCos = sin2 / lm;                     // ∂cos α/∂lMT
+  const double dNormLength = cosA / m.optimalFibreLength;  // ∂l̃M/∂lMT
+  const double dNormSpeed = vmt * dCos / vScale;     // ∂ṽM/∂lMT
+  out.dForceDLength = a * m.maxIsometricForce *
+                      (fl.derivative * dNormLength * fv.value * cosA + fl.value * fv.derivative * dNormSpeed * cosA +
+                       fl.value * fv.value * dCos);
+  out.dForceDSpeed = a * m.maxIsometricForce * fl.value * fv.derivative * cosA * cosA / vScale;
+  return out;
+}
+
 }  // namespace myoknee::muscle

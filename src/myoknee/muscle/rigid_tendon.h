@@ -50,4 +50,26 @@ inline double rigidTendonForce(const RigidTendonState& s, double activation, boo
   return activation * s.activeForcePerActivation + (withPassive ? s.passiveForce : 0.0);
 }
 
+/// The seed's muscle model (Esrafilian et al. 2022, J Biomech Eng 144(12):121010, §2.2.1: the
+/// EMG-assisted and static-optimisation muscles "implemented with rigid tendons and without parallel
+/// elastic components", with Millard et al. 2013's force–length–velocity relation), at activation a:
+///   F = a·Fmax·fL(l̃M)·fV(ṽM)·cos α   [N],   l̃M = lM/lopt, ṽM = vM/(lopt·vmax),
+/// with lM, α, vM of the rigid tendon above (lM·cos α = lMT − lTs, lM·sin α = lopt·sin α0,
+/// vM = vMT·cos α). No passive fibre force, no damping. Its partial derivatives (x = lMT − lTs):
+///   ∂F/∂a   = Fmax·fL·fV·cos α,
+///   ∂F/∂lMT = a·Fmax·[fL′·cos²α/lopt·fV + fL·fV′·vMT·sin²α/(lM·lopt·vmax)·cos α + fL·fV·sin²α/lM],
+///   ∂F/∂vMT = a·Fmax·fL·fV′·cos²α/(lopt·vmax),
+/// from ∂lM/∂x = cos α and ∂cos α/∂x = sin²α/lM; all 0 in lMT and vMT where the fibre is held at
+/// its minimum length (that state does not move).
+struct SeedMuscleForce {
+  double force = 0;               ///< F [N]
+  double perActivation = 0;       ///< ∂F/∂a [N]
+  double dForceDLength = 0;       ///< ∂F/∂lMT [N/m]
+  double dForceDSpeed = 0;        ///< ∂F/∂vMT [N·s/m]
+  RigidTendonState state;         ///< the fibre state (its passiveForce is not part of F)
+};
+
+SeedMuscleForce seedMuscleForce(const MillardCurves& curves, const RigidTendonMuscle& m, double activation, double lmt,
+                                double vmt);
+
 }  // namespace myoknee::muscle
