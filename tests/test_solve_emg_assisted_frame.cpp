@@ -144,3 +144,56 @@ TEST(EmgAssistedFrame, GradientSolverReachesTheSimulatedAnnealingObjective) {
     EXPECT_NEAR(rep.objective, r.f, 1e-6 * (1 + r.f));  // the same to the 6 decimals printed
   }
 }
+
+TEST(EmgAssistedFrame, RigidTendonForceIsActivationTimesTheFramesForcePerActivation) {
+  // The seed's muscle: F = a·forcePerActivation, whatever the MTU length and fibre history.
+  Synthetic p;
+  p.in.muscleForce = EmgAssistedMuscleForce::RigidTendon;
+  for (int j = 0; j < 6; ++j) p.in.forcePerActivation[j] = 300.0 * (j + 1), p.in.rigidFibreLength[j] = 0.05 + 0.01 * j, p.in.fibreVelocity[j] = -0.1 * j;
+  const auto& f = p.muscles[3].filter;
+  for (double e : {0.0, 0.2, 0.7, 1.0}) {
+    const EmgAssistedMuscleState s = calcEmgAssistedMuscle(p.curves, p.muscles[3], p.in, 3, e);
+    EXPECT_NEAR(s.neural, f.alpha * e - f.beta1 * 0.2 - f.beta2 * 0.2, 1e-12);
+    EXPECT_NEAR(s.activation, muscle::exponentialActivation(s.neural, -1), 1e-12);
+    EXPECT_NEAR(s.force, s.activation * 1200.0, 1e-9);
+    EXPECT_EQ(s.fibreLength, 0.08);
+    EXPECT_NEAR(s.fibreVelocity, -0.3, 1e-15);
+  }
+  // Without activation dynamics a = u = e.
+  p.in.activationDynamics = false;
+  const EmgAssistedMuscleState s = calcEmgAssistedMuscle(p.curves, p.muscles[3], p.in, 3, 0.35);
+  EXPECT_EQ(s.neural, 0.35);
+  EXPECT_EQ(s.activation, 0.35);
+  EXPECT_NEAR(s.force, 0.35 * 1200.0, 1e-12);
+}
+
+TEST(EmgAssistedFrame, RigidTendonWithoutActivationDynamicsIsTheConvexQP) {
+  // F = e·F̂ makes f(e) = α‖τ − R·diag(F̂)·e‖² + β‖e‖² a convex QP on [0, 1]⁶ (γ = 0): the SQP must
+  // land on the dense QP's minimiser.
+  Synthetic p;
+  p.in.muscleForce = EmgAssistedMuscleForce::RigidTendon;
+  p.in.activationDynamics = false;
+  for (int j = 0; j < 6; ++j) p.in.forcePerActivation[j] = 400.0 + 150.0 * j, p.in.tracked[j] = 0;
+  p.in.tauId << 45, -20;
+  const EmgAssistedWeights w{1, 5, 0};
+  Eigen::MatrixXd M = p.in.momentArm;
+  for (int j = 0; j < 6; ++j) M.col(j) *= p.in.forcePerActivation[j];
+  QPProblem qp;
+  qp.H = 2 * w.alpha * M.transpose() * M + 2 * w.beta * Eigen::MatrixXd::Identity(6, 6);
+  qp.g = -2 * w.alpha * M.transpose() * p.in.tauId;
+  qp.A.resize(0, 6);
+  qp.b.resize(0);
+  qp.lower = Eigen::VectorXd::Zero(6);
+  qp.upper = Eigen::VectorXd::Ones(6);
+  QPSolver dense(6, 0);
+  const QPResult& ref = dense.solve(qp);
+  ASSERT_EQ(ref.status, QPStatus::Optimal);
+  EmgAssistedFrameSolver solver(p.curves, p.muscles, 2, 6, 0);
+  Eigen::VectorXd e = Eigen::VectorXd::Constant(6, 0.5);
+  const EmgAssistedFrameReport rep = solver.solve(p.in, w, EmgAssistedSolverSettings{}, e);
+  std::printf("rigid tendon, a = e: %s in %d iterations, max |e − e_QP| = %.2e\n", toString(rep.status).c_str(), rep.iterations,
+              (e - ref.x).cwiseAbs().maxCoeff());
+  EXPECT_EQ(rep.status, EmgAssistedStatus::Converged);
+  EXPECT_LT((e - ref.x).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_NEAR(rep.objective, ref.objective + w.alpha * p.in.tauId.squaredNorm(), 1e-6 * (1 + rep.objective));
+}

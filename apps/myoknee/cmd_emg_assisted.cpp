@@ -31,10 +31,10 @@ namespace {
 struct EmgAssistedArgs {
   std::string setup, model, coordinates, externalLoads, grf, emg, map, out, mode = "assisted";
   std::vector<std::string> track, secondary;
-  std::string driver, calibratedSubject;
+  std::string driver, calibratedSubject, muscleModel = "default";
   double alpha = 1, beta = 5, gamma = 10, delay = 0.015, lowpass = kDefaultLowpass;
   std::optional<double> start, end;
-  bool overwrite = false, gammaGiven = false;
+  bool overwrite = false, gammaGiven = false, noActivationDynamics = false;
 };
 
 /// The per-frame report (status 0 converged, 1 iteration limit, 2 line search failed, 3 QP failed),
@@ -141,6 +141,9 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   s.mode = a.mode == "hybrid" ? solve::EmgAssistedMode::Hybrid : solve::EmgAssistedMode::Assisted;
   s.weights = {a.alpha, a.beta, a.gamma};
   s.coordinates = a.track;
+  if (a.muscleModel != "default" && a.muscleModel != "seed") throw InputError(fmt::format("--muscle-model {}: expected default or seed", a.muscleModel));
+  if (a.muscleModel == "seed") s.muscleForce = solve::EmgAssistedMuscleForce::RigidTendon;
+  s.activationDynamics = !a.noActivationDynamics;
   s.secondaryCoordinates = a.secondary;
   s.secondaryDriver = a.driver;
   if (!a.calibratedSubject.empty()) s.subjectMtus = io::readCeinmsSubject(a.calibratedSubject).mtus;
@@ -213,6 +216,10 @@ Command addEmgAssisted(CLI::App& app) {
   cmd->add_option("--beta", args->beta, "Weight of Σe²")->capture_default_str()->check(nonNegativeNumber());
   cmd->add_option("--gamma", args->gamma, "Weight of Σ|e − e_EMG| (assisted mode)")->capture_default_str()->check(nonNegativeNumber());
   cmd->add_option("--delay", args->delay, "Electromechanical delay in s")->capture_default_str()->check(nonNegativeNumber());
+  cmd->add_option("--muscle-model", args->muscleModel,
+                  "default (CEINMS's: elastic tendon, passive force) or seed (rigid tendon, Millard FLV, no passive force)")
+      ->capture_default_str();
+  cmd->add_flag("--no-activation-dynamics", args->noActivationDynamics, "a = e (no activation filter and shape)");
   cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
   cmd->add_option("--start", args->start, "First time (s)");
   cmd->add_option("--end", args->end, "Last time (s)");

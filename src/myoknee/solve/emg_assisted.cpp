@@ -3,6 +3,8 @@
 #include "myoknee/error.h"
 #include "myoknee/io/opensim_labels.h"
 #include "myoknee/muscle/ceinms_conversion.h"
+#include "myoknee/muscle/millard_curves.h"
+#include "myoknee/muscle/rigid_tendon.h"
 
 #include <algorithm>
 #include <cmath>
@@ -160,6 +162,38 @@ void makeTables(const model::Model& model, const mechanics::Trial& trial, const 
   out.frames.resize(trial.time.size());
 }
 
+/// The seed's rigid-tendon muscle of each solved muscle at each frame (frames × muscles): force per
+/// activation, fibre length and velocity, from the path lengths and speeds, the model's Millard
+/// curves and the solved muscle's parameters (F0·s, l0, lts, φ0, vmax: calibrated ones included).
+struct RigidTendonFrames {
+  Eigen::MatrixXd forcePerActivation, fibreLength, fibreVelocity;
+};
+
+RigidTendonFrames rigidTendonFrames(const model::Model& model, const mechanics::Trial& trial, const std::vector<int>& modelIndex,
+                                    const std::vector<EmgAssistedMuscle>& muscles) {
+  const Eigen::Index nf = trial.frames(), nm = static_cast<Eigen::Index>(muscles.size());
+  RigidTendonFrames out{Eigen::MatrixXd(nf, nm), Eigen::MatrixXd(nf, nm), Eigen::MatrixXd(nf, nm)};
+  for (Eigen::Index j = 0; j < nm; ++j) {
+    const int mj = modelIndex[static_cast<size_t>(j)];
+    const model::Muscle& mu = model.muscles()[static_cast<size_t>(mj)];
+    const muscle::MillardCurves curves = muscle::buildMillardCurves(mu.curveParameters, mu.name);
+    muscle::RigidTendonMuscle p = muscle::rigidTendonMuscle(mu);
+    const muscle::CeinmsMtuParameters& c = muscles[static_cast<size_t>(j)].mtu;
+    p.maxIsometricForce = c.maxIsometricForce * c.strengthCoefficient;
+    p.optimalFibreLength = c.optimalFibreLength;
+    p.tendonSlackLength = c.tendonSlackLength;
+    p.pennationAngleAtOptimal = c.pennationAngleAtOptimal;
+    p.maxContractionVelocity = c.maxContractionVelocity;
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      const muscle::SeedMuscleForce m = muscle::seedMuscleForce(curves, p, 1.0, trial.paths.length(f, mj), trial.paths.lengtheningSpeed(f, mj));
+      out.forcePerActivation(f, j) = m.perActivation;
+      out.fibreLength(f, j) = m.state.fibreLength;
+      out.fibreVelocity(f, j) = m.state.fibreVelocity;
+    }
+  }
+  return out;
+}
+
 /// Which solved muscles are free and which tracked, by mode (header).
 EmgAssistedFrameInput makeFrameInput(const EmgAssistedSettings& s, const EmgAssistedResult& out, int dofs) {
   const int nm = static_cast<int>(out.muscles.size());
@@ -169,6 +203,7 @@ EmgAssistedFrameInput makeFrameInput(const EmgAssistedSettings& s, const EmgAssi
     in.free[static_cast<size_t>(j)] = (s.mode == EmgAssistedMode::Assisted || !emg) ? 1 : 0;
     in.tracked[static_cast<size_t>(j)] = (s.mode == EmgAssistedMode::Assisted && emg) ? 1 : 0;
   }
+  in.activationDynamics = s.activationDynamics;
   return in;
 }
 
@@ -241,6 +276,13 @@ EmgAssistedResult solveEmgAssisted(const model::Model& model, const mechanics::T
   frames.lmt = &trial.paths.length;
   frames.emg = &trial.emg;
   frames.column = modelIndex;
+  RigidTendonFrames rigid;
+  if (settings.muscleForce == EmgAssistedMuscleForce::RigidTendon) {
+    rigid = rigidTendonFrames(model, trial, modelIndex, muscles);
+    frames.rigidForcePerActivation = &rigid.forcePerActivation;
+    frames.rigidFibreLength = &rigid.fibreLength;
+    frames.rigidFibreVelocity = &rigid.fibreVelocity;
+  }
   solveEmgAssistedFrames(curves, muscles, frames, settings.weights, settings.solver, in, out, observer);
   return out;
 }
@@ -255,6 +297,7 @@ void solveEmgAssistedFrames(const muscle::CeinmsCurves& curves, const std::vecto
   for (int j = 0; j < nm; ++j) nFree += in.free[static_cast<size_t>(j)], nTracked += in.tracked[static_cast<size_t>(j)];
   EmgAssistedFrameSolver solver(curves, muscles, nd, nFree, nTracked);
   in.stiffTendon = fr.stiffFibreVelocity != nullptr;
+  in.muscleForce = fr.rigidForcePerActivation ? EmgAssistedMuscleForce::RigidTendon : EmgAssistedMuscleForce::Ceinms;
   const bool warmStart = !fr.startNeural.empty();
   if (warmStart) in.neural = fr.startNeural;
   Eigen::VectorXd e = Eigen::VectorXd::Zero(nm);
@@ -271,6 +314,11 @@ void solveEmgAssistedFrames(const muscle::CeinmsCurves& curves, const std::vecto
       in.fixed[j] = emg ? (*fr.emg)(f, mj) : 0.0;
       if (emg) e[j] = (*fr.emg)(f, mj);
       if (in.stiffTendon) in.fibreVelocity[j] = (*fr.stiffFibreVelocity)(f, j);
+      if (fr.rigidForcePerActivation) {
+        in.forcePerActivation[j] = (*fr.rigidForcePerActivation)(f, j);
+        in.rigidFibreLength[j] = (*fr.rigidFibreLength)(f, j);
+        in.fibreVelocity[j] = (*fr.rigidFibreVelocity)(f, j);
+      }
     }
     in.steadyStart = f == 0 && !warmStart;
     in.dt = f == 0 ? 0.0 : (*fr.time)[static_cast<size_t>(f)] - (*fr.time)[static_cast<size_t>(f - 1)];

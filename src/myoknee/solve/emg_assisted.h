@@ -39,6 +39,11 @@ struct EmgAssistedSettings {
   std::vector<std::string> coordinates;  ///< tracked coordinates (empty: the default above)
   /// How runEmgAssistedTrial prepares the trial (6 Hz low-pass; range; electromechanical delay).
   mechanics::TrialSettings trial;
+  /// The muscle model: CEINMS's (equilibrium-elastic tendon, passive force and damping) or the
+  /// seed's (RigidTendon: a·Fmax·fL·fV·cos α with the model's Millard curves, no parallel elastic
+  /// element; emg_assisted_frame.h). Either takes the parameters below (F0·s, l0, lts, φ0, vmax).
+  EmgAssistedMuscleForce muscleForce = EmgAssistedMuscleForce::Ceinms;
+  bool activationDynamics = true;          ///< false: a = e (no filter, no shape)
   double c1 = -0.5, c2 = -0.5;            ///< activation filter (CEINMS initial guess)
   double shapeFactor = -1;                ///< exponential shape A (CEINMS range (−3, 0))
   double momentArmThreshold = 1e-4;       ///< [m] a muscle spans a coordinate above this
@@ -90,6 +95,12 @@ struct EmgAssistedFrames {
   /// Stiff tendon: the fibre velocity of each solved muscle per frame (frames × muscles) [m/s];
   /// null: the equilibrium-elastic tendon.
   const Eigen::MatrixXd* stiffFibreVelocity = nullptr;
+  /// The seed's rigid tendon (EmgAssistedMuscleForce::RigidTendon): per frame and solved muscle
+  /// (frames × muscles) the force per activation Fmax·fL·fV·cos α [N], the fibre length [m] and
+  /// velocity [m/s]; null: the CEINMS muscle.
+  const Eigen::MatrixXd* rigidForcePerActivation = nullptr;
+  const Eigen::MatrixXd* rigidFibreLength = nullptr;
+  const Eigen::MatrixXd* rigidFibreVelocity = nullptr;
   /// Per solved muscle, the activation filter's state before the first frame (CEINMS runs it over
   /// the EMG before the first kinematic frame); empty: the filter at rest at the first frame's excitation.
   std::vector<muscle::NeuralState> startNeural;
@@ -97,7 +108,8 @@ struct EmgAssistedFrames {
 
 /// The frame loop shared by both routes: per frame, fill `in` from `frames`, solve, record into
 /// `out` (its tables and `frames` sized by the caller, `hasEmg` set), push the accepted state as
-/// history. `in.free` and `in.tracked` say which muscles are optimised and tracked.
+/// history. `in.free` and `in.tracked` say which muscles are optimised and tracked, and
+/// `in.activationDynamics` whether a = e; the tendon and muscle force follow from `frames`.
 void solveEmgAssistedFrames(const muscle::CeinmsCurves& curves, const std::vector<EmgAssistedMuscle>& muscles,
                             const EmgAssistedFrames& frames, const EmgAssistedWeights& weights,
                             const EmgAssistedSolverSettings& solver, EmgAssistedFrameInput& in, EmgAssistedResult& out,

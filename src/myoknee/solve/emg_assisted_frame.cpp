@@ -16,7 +16,9 @@ EmgAssistedFrameInput::EmgAssistedFrameInput(int nm, int nd)
       tracked(static_cast<size_t>(nm), 0),
       neural(static_cast<size_t>(nm)),
       previousFibreLength(Eigen::VectorXd::Zero(nm)),
-      fibreVelocity(Eigen::VectorXd::Zero(nm)) {}
+      fibreVelocity(Eigen::VectorXd::Zero(nm)),
+      forcePerActivation(Eigen::VectorXd::Zero(nm)),
+      rigidFibreLength(Eigen::VectorXd::Zero(nm)) {}
 
 EmgAssistedEvaluation::EmgAssistedEvaluation(int nm, int nd)
     : muscle(static_cast<size_t>(nm)), force(Eigen::VectorXd::Zero(nm)), tau(Eigen::VectorXd::Zero(nd)) {}
@@ -25,8 +27,18 @@ EmgAssistedMuscleState calcEmgAssistedMuscle(const muscle::CeinmsCurves& curves,
                                              const EmgAssistedFrameInput& in, int j, double e) {
   EmgAssistedMuscleState s;
   s.excitation = std::clamp(e, 0.0, 1.0);
-  s.neural = in.steadyStart ? s.excitation : muscle::neuralActivation(m.filter, in.neural[static_cast<size_t>(j)], s.excitation);
-  s.activation = muscle::exponentialActivation(s.neural, m.shapeFactor);
+  if (in.activationDynamics) {
+    s.neural = in.steadyStart ? s.excitation : muscle::neuralActivation(m.filter, in.neural[static_cast<size_t>(j)], s.excitation);
+    s.activation = muscle::exponentialActivation(s.neural, m.shapeFactor);
+  } else {
+    s.neural = s.activation = s.excitation;
+  }
+  if (in.muscleForce == EmgAssistedMuscleForce::RigidTendon) {
+    s.fibreLength = in.rigidFibreLength[j];
+    s.fibreVelocity = in.fibreVelocity[j];
+    s.force = s.activation * in.forcePerActivation[j];
+    return s;
+  }
   if (in.stiffTendon) {
     s.fibreLength = muscle::ceinmsStiffFibreLength(m.mtu, in.lmt[j]);
     s.fibreVelocity = in.fibreVelocity[j];

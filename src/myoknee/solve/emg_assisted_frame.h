@@ -7,7 +7,9 @@
 //     → muscle activation a_j = (e^{A·u} − 1)/(e^{A} − 1)             (exponential shape)
 //     → MTU force F_j(a_j) [N] of the CEINMS muscle with an equilibrium-elastic tendon and
 //       passive fibre force (muscle/ceinms_muscle.h), fibre velocity by the backward difference
-//       (lm − lm(t−1))/dt of the accepted fibre lengths
+//       (lm − lm(t−1))/dt of the accepted fibre lengths; or of the seed's muscle, rigid tendon
+//       without passive force, F_j = a_j·Fmax·fL·fV·cos α (EmgAssistedMuscleForce::RigidTendon);
+//       without activation dynamics a_j = e_j
 //     → joint moments τ_k = Σ_j r_kj·F_j [N·m]
 //   objective f(e) = α·Σ_k (τ_ID,k − τ_k)² + β·Σ_j e_j² + γ·Σ_{tracked j} |e_j − ẽ_j|
 //
@@ -48,6 +50,17 @@ struct EmgAssistedMuscle {
   double shapeFactor = -1;  ///< A of the exponential shape
 };
 
+/// The muscle–tendon model that turns activations into MTU forces.
+enum class EmgAssistedMuscleForce {
+  /// CEINMS's (muscle/ceinms_muscle.h): equilibrium-elastic tendon (or stiff, `stiffTendon`),
+  /// passive fibre force, damping, activation-dependent optimal fibre length, CEINMS's curves.
+  Ceinms,
+  /// The seed's (muscle/rigid_tendon.h, seedMuscleForce): rigid tendon, Millard's active
+  /// force–length and force–velocity, no parallel elastic element:
+  /// F = a·Fmax·fL·fV·cos α = a·forcePerActivation, the factor given per frame by the caller.
+  RigidTendon,
+};
+
 /// What a frame needs, filled by the caller (sizes fixed at construction).
 struct EmgAssistedFrameInput {
   EmgAssistedFrameInput(int muscles, int dofs);
@@ -67,7 +80,13 @@ struct EmgAssistedFrameInput {
   /// fibre force at the given `fibreVelocity` (with a stiff tendon neither depends on e). Otherwise
   /// the equilibrium-elastic tendon with the backward-difference velocity.
   bool stiffTendon = false;
-  Eigen::VectorXd fibreVelocity;  ///< muscles [m/s]: the stiff tendon's fibre velocity
+  Eigen::VectorXd fibreVelocity;  ///< muscles [m/s]: the stiff (or rigid) tendon's fibre velocity
+  /// RigidTendon: F_j = a_j·forcePerActivation[j] [N], with the fibre length `rigidFibreLength` [m]
+  /// and velocity `fibreVelocity` of the frame (none depends on e).
+  EmgAssistedMuscleForce muscleForce = EmgAssistedMuscleForce::Ceinms;
+  Eigen::VectorXd forcePerActivation, rigidFibreLength;
+  /// false: no activation dynamics, a = e (no filter, no shape; the seed's Fig. S16 comparison).
+  bool activationDynamics = true;
 };
 
 /// Per-muscle result of one evaluation.
