@@ -133,6 +133,48 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   bad(rotateAlone, {"s.xml", "rotate is a setting of a c3d trial"});
 }
 
+// muscle_model: one setting for the three solvers' muscle (the seed's: rigid tendon, no passive
+// force, activation dynamics unless written), and what does not go with it.
+TEST(StudyFile, MuscleModelSeedSetsEachSolversMuscle) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss1_etibia.sto");
+  const fs::path dir = test::tempDir("study-file-muscle-model");
+  const std::string root = test::sharedDataDir().string();
+  auto read = [&](const std::string& variants) {
+    std::string text = psStudy(psTrial("ss1", 618, "", true), "so_1dof", root);
+    text.replace(text.find("  <Subject"), 0, variants);
+    test::writeText(dir / "s.xml", text);
+    return io::readStudyFile((dir / "s.xml").string());
+  };
+  const study::StudySpec s = read(
+      "  <Variant name=\"so_seed\" solver=\"static_optimization\" muscle_model=\"seed\"/>\n"
+      "  <Variant name=\"emg_seed\" solver=\"emg_assisted\" muscle_model=\"seed\"/>\n"
+      "  <Variant name=\"emg_seed_static\" solver=\"emg_assisted\" muscle_model=\"seed\" activation_dynamics=\"false\"/>\n"
+      "  <Variant name=\"comak_seed\" solver=\"comak\" muscle_model=\"seed\"/>\n"
+      "  <Variant name=\"comak_seed_static\" solver=\"comak\" muscle_model=\"seed\" activation_dynamics=\"false\"/>\n");
+  EXPECT_EQ(s.variant("so_1dof").muscleModel, "default");
+  EXPECT_EQ(s.variant("so_1dof").convention, "opensim33");
+  EXPECT_TRUE(s.variant("emg_assisted_1dof").activationDynamics);  // CEINMS's, as before
+  EXPECT_EQ(s.variant("so_seed").convention, "tendon");
+  EXPECT_FALSE(s.variant("so_seed").activationDynamics);
+  EXPECT_EQ(s.variant("emg_seed").muscleModel, "seed");
+  EXPECT_TRUE(s.variant("emg_seed").activationDynamics);
+  EXPECT_FALSE(s.variant("emg_seed_static").activationDynamics);
+  EXPECT_EQ(s.variant("comak_seed").muscleForce, "rigid_tendon");
+  EXPECT_FALSE(s.variant("comak_seed").passiveMuscleForce);
+  EXPECT_TRUE(s.variant("comak_seed").activationDynamics);
+  EXPECT_FALSE(s.variant("comak_seed_static").activationDynamics);
+  auto bad = [&](const std::string& variant, const std::vector<std::string>& pieces) {
+    test::expectInputError([&] { read(variant); }, pieces);
+  };
+  bad("  <Variant name=\"x\" solver=\"emg_assisted\" muscle_model=\"hill\"/>\n", {"s.xml", "muscle_model=\"hill\": expected default or seed"});
+  bad("  <Variant name=\"x\" solver=\"static_optimization\" muscle_model=\"seed\" convention=\"opensim33\"/>\n",
+      {"s.xml", "convention=\"opensim33\" does not go with muscle_model=\"seed\""});
+  bad("  <Variant name=\"x\" solver=\"comak\" muscle_model=\"seed\" muscle_force=\"rigid_tendon\"/>\n",
+      {"s.xml", "muscle_force and passive_muscle_force do not go with it"});
+  bad("  <Variant name=\"x\" solver=\"static_optimization\" muscle_model=\"seed\" activation_dynamics=\"true\"/>\n",
+      {"s.xml", "static optimisation has none"});
+}
+
 // comak_settings: the COMAKTool settings file is read with the study (a bad one is bad input in the
 // study file); the file's is_emg_assisted and use_activation_dynamics are the defaults of emg_weight
 // and activation_dynamics; it goes with solver="comak" only, not with calibrated, and its
@@ -231,6 +273,43 @@ TEST(Study, PsSoContactForceEqualsSoPlusJcf) {
     MYOKNEE_FIGURE(name + "_vasmed_l_excitation_r2", score(r.scores, "excitation", "vasmed_l", "whole", "r2"));
     // The muscles meet the knee moment but for the reserves. share.
     EXPECT_LT(score(r.scores, "moment", "knee_angle_l", "whole", "rmse"), 0.1);  // 0.049 / 0.036 N·m
+  }
+}
+
+// The seed's muscle model (muscle_model="seed": rigid tendon, Millard FLV, no passive fibre force,
+// activation dynamics) in the uncalibrated EMG-assisted 1-DoF variant of examples/study.xml, against
+// eTibia (validation.md, "Why uncalibrated EMG-assisted overestimates the knee force"). The seed's
+// muscle does not bring the force down: EMG tracking with uncalibrated strengths does the harm.
+TEST(Study, PsSeedMuscleModelEmgAssistedAgainstEtibia) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
+  const fs::path dir = test::tempDir("study-ps-seed");
+  std::string text = psStudy(psTrial("ss1", 618, "", true) + psTrial("ss3", 513, "", true), "emg_assisted_1dof", test::sharedDataDir().string(),
+                             "muscle_model=\"seed\"");
+  test::writeText(dir / "s.xml", text);
+  const study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
+  const study::VariantSpec& v = s.variant("emg_assisted_1dof");
+  ASSERT_EQ(v.muscleModel, "seed");
+  ASSERT_TRUE(v.activationDynamics);
+  // total, medial, lateral RMSE [BW] (CEINMS's muscle, the study's variant: 2.861, 1.259, 1.694 / 2.764, 1.209, 1.606).
+  const double expected[2][3] = {{3.010, 1.520, 1.581}, {2.764, 1.303, 1.523}};
+  for (int t = 0; t < 2; ++t) {
+    const auto r = study::runTrialVariant(s.subjects[0], s.subjects[0].trials[t], v);
+    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.unconverged, 0);
+    const std::string name = s.subjects[0].trials[t].name;
+    const char* items[3] = {"total", "medial", "lateral"};
+    for (int k = 0; k < 3; ++k) {
+      const double bw = score(r.scores, "contact_force", items[k], "whole", "rmse_bw");
+      std::printf("%s EMG-assisted 1-DoF, seed muscle: %s contact RMSE %.4f BW, peak estimate %.0f N (in vivo %.0f)\n", name.c_str(), items[k], bw,
+                  score(r.scores, "contact_force", items[k], "first_peak", "peak_estimate"),
+                  score(r.scores, "contact_force", items[k], "first_peak", "peak_reference"));
+      MYOKNEE_FIGURE(name + "_" + items[k] + "_rmse_bw", bw);
+      EXPECT_NEAR(bw, expected[t][k], 0.003) << name << " " << items[k];
+    }
+    // The rigid tendon without passive force meets the moments closely (CEINMS's muscle: knee 4.4 / 4.0 N·m).
+    const double knee = score(r.scores, "moment", "knee_angle_l", "whole", "rmse");
+    MYOKNEE_FIGURE(name + "_knee_angle_l_moment_rmse", knee);
+    EXPECT_LT(knee, 0.3);  // 0.20 / 0.18 N·m
   }
 }
 
@@ -449,7 +528,7 @@ TEST(Study, ComakWithActivationDynamicsScoresTheExcitations) {
   onSo.replace(onSo.find("solver=\"static_optimization\""), 28, "solver=\"static_optimization\" activation_dynamics=\"true\"");
   test::writeText(dir / "so.xml", onSo);
   test::expectInputError([&] { io::readStudyFile((dir / "so.xml").string(), test::sharedDataDir().string()); },
-                         {"so.xml", "passive_muscle_force are settings of solver=\"comak\""});
+                         {"so.xml", "activation_dynamics is a setting of solver=\"emg_assisted\" or \"comak\""});
   std::string loneC1 = text;
   loneC1.replace(loneC1.find("activation_dynamics=\"true\" "), 27, "");
   test::writeText(dir / "c1.xml", loneC1);

@@ -102,7 +102,7 @@ int runStudyCommand(const StudyArgs& a) {
 struct RunArgs {
   std::string model, coordinates, externalLoads, grf, emg, map, reserves, solver = "so", kneeJoint, reference, alignment = "percent",
                                                                      out, variantName, calibratedSubject, window;
-  std::string subjectName = "subject", trialName;
+  std::string subjectName = "subject", trialName, muscleModel = "default";
   std::string c3d, rotate = "none", ikTasks, leftFoot = "calcn_l", rightFoot = "calcn_r";
   std::vector<std::string> plateFeet;
   std::vector<std::string> tracked, momentCoordinates, tibiofemoralContact;
@@ -171,6 +171,9 @@ int runRunCommand(const RunArgs& a) {
   v.electromechanicalDelay = a.delay;
   v.comakStep = a.step;
   v.volumeWeighted = a.volumeWeighted;
+  if (a.muscleModel != "default" && a.muscleModel != "seed") throw InputError(fmt::format("--muscle-model {}: expected default or seed", a.muscleModel));
+  v.muscleModel = a.muscleModel;
+  v.activationDynamics = study::defaultActivationDynamics(v.solver, v.muscleModel, false);
   if (v.usesEmg() && (a.emg.empty() && a.c3d.empty())) throw InputError(fmt::format("--solver {} with EMG needs --emg (or --c3d) and --emg-map", a.solver));
   if (v.usesEmg() && a.map.empty()) throw InputError(fmt::format("--solver {} with EMG needs --emg-map", a.solver));
   std::vector<io::CeinmsMtuSpec> calibrated;
@@ -241,6 +244,9 @@ Command addRun(CLI::App& app) {
   cmd->add_option("--delay", a->delay, "Electromechanical delay applied to the EMG (s)")->capture_default_str();
   cmd->add_option("--step", a->step, "COMAK: time between frames (s; default every coordinate row)");
   cmd->add_flag("--volume-weighted", a->volumeWeighted, "SO: Σ(Fmax·l0/mean)a²");
+  cmd->add_option("--muscle-model", a->muscleModel,
+                  "default (each solver's own) or seed (rigid tendon, Millard FLV, no passive force, activation dynamics)")
+      ->capture_default_str();
   cmd->add_option("--lowpass", a->lowpass, "Low-pass cut-off of the coordinates in Hz (negative: none)")->capture_default_str();
   cmd->add_option("--window", a->window, "stance or cycle: the window from the .c3d --emg's gait events (side of --knee-joint)");
   cmd->add_option("--start", a->start, "First time (s; default the coordinates' first)");

@@ -84,7 +84,7 @@ struct Reader {
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "max_iterations", "step", "activation_dynamics", "c1", "c2", "shape_factor",
-             "calibrated", "muscle_force", "passive_muscle_force", "comak_settings"});
+             "calibrated", "muscle_force", "passive_muscle_force", "comak_settings", "muscle_model"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -98,6 +98,15 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == study::Solver::Comak);
   v.convention = e.attribute("convention") ? e.attribute("convention").as_string() : v.convention;
   if (v.convention != "opensim33" && v.convention != "tendon") fail(r.f, e, "convention: expected opensim33 or tendon");
+  if (e.attribute("muscle_model")) v.muscleModel = e.attribute("muscle_model").as_string();
+  if (v.muscleModel != "default" && v.muscleModel != "seed")
+    fail(r.f, e, fmt::format("muscle_model=\"{}\": expected default or seed", v.muscleModel));
+  const bool seed = v.muscleModel == "seed";
+  if (seed && v.solver == study::Solver::StaticOptimization) {
+    if (e.attribute("convention") && v.convention != "tendon")
+      fail(r.f, e, "convention=\"opensim33\" does not go with muscle_model=\"seed\" (its force is the tendon's, a·Fmax·fL·fV·cos α)");
+    v.convention = "tendon";
+  }
   v.coordinates = Reader::words(e, "coordinates");
   v.secondaryCoordinates = Reader::words(e, "secondary_coordinates");
   v.secondaryDriver = e.attribute("secondary_driver").as_string();
@@ -127,17 +136,22 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   }
   v.comakStep = r.number(e, "step", 0);
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
-  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics") ||
+  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") ||
                                            e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
-    fail(r.f, e, "emg_weight, step, activation_dynamics, muscle_force and passive_muscle_force are settings of solver=\"comak\"");
+    fail(r.f, e, "emg_weight, step, muscle_force and passive_muscle_force are settings of solver=\"comak\"");
+  if (v.solver == study::Solver::StaticOptimization && e.attribute("activation_dynamics"))
+    fail(r.f, e, "activation_dynamics is a setting of solver=\"emg_assisted\" or \"comak\" (static optimisation has none)");
+  if (seed && (e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
+    fail(r.f, e, "muscle_model=\"seed\" sets the muscle force (rigid tendon, no passive force): muscle_force and passive_muscle_force do not go with it");
   if (e.attribute("muscle_force")) v.muscleForce = e.attribute("muscle_force").as_string();
+  if (seed && v.solver == study::Solver::Comak) v.muscleForce = "rigid_tendon";
   if (v.muscleForce != "max_isometric" && v.muscleForce != "rigid_tendon")
     fail(r.f, e, fmt::format("muscle_force=\"{}\": expected max_isometric or rigid_tendon", v.muscleForce));
   v.passiveMuscleForce = r.flag(e, "passive_muscle_force", false);
   const bool rigidTendon = e.attribute("muscle_force") ? v.muscleForce == "rigid_tendon" : v.comakTool && v.comakTool->useMusclePhysiology;
   if (v.passiveMuscleForce && !rigidTendon)
     fail(r.f, e, "passive_muscle_force needs muscle_force=\"rigid_tendon\" (or use_muscle_physiology in comak_settings)");
-  v.activationDynamics = r.flag(e, "activation_dynamics", toolDynamics);
+  v.activationDynamics = r.flag(e, "activation_dynamics", study::defaultActivationDynamics(v.solver, v.muscleModel, toolDynamics));
   if (!v.activationDynamics && (e.attribute("c1") || e.attribute("c2") || e.attribute("shape_factor")))
     fail(r.f, e, "c1, c2 and shape_factor are settings of activation_dynamics=\"true\"");
   v.c1 = r.number(e, "c1", v.c1);

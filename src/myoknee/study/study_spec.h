@@ -46,8 +46,17 @@ struct VariantSpec {
   /// calibration iterated with the 12-DoF knee's secondary kinematics (F0·s, l0, lts, and with
   /// activation dynamics each muscle's c1, c2, A).
   bool calibrated = false;
-  bool activationDynamics = false;              ///< COMAK: excitations → activations by CEINMS's filter and shape
-  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;  ///< COMAK activation dynamics (CEINMS's defaults)
+  /// The muscle model (muscle_model): "default", each solver's own (SO: `convention`; EMG-assisted:
+  /// CEINMS's equilibrium-elastic tendon with passive fibre force and damping; COMAK: `muscle_force`),
+  /// or "seed", the seed's for all three (its §2.2.1): rigid tendon, Millard's force–length–velocity,
+  /// no passive fibre force — SO: convention "tendon"; EMG-assisted: EmgAssistedMuscleForce::
+  /// RigidTendon; COMAK: muscle_force "rigid_tendon" without passive force — with activation
+  /// dynamics on unless activation_dynamics is written (SO has none).
+  std::string muscleModel = "default";
+  /// EMG-assisted and COMAK: excitations → activations by CEINMS's filter and shape (false: a = e).
+  /// The reader resolves it (defaultActivationDynamics when not written).
+  bool activationDynamics = false;
+  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;  ///< activation dynamics (CEINMS's defaults)
   /// COMAK muscle force per activation: "max_isometric" (a·F0, OpenSim JAM) or "rigid_tendon"
   /// (a·F0·fL·fV·cos α, the seed's; passiveMuscleForce adds F0·fPE·cos α).
   std::string muscleForce = "max_isometric";
@@ -66,6 +75,14 @@ struct VariantSpec {
   bool written(const std::string& attribute) const { return settings.count(attribute) > 0; }
   bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
 };
+
+/// Whether a variant runs with activation dynamics when activation_dynamics is not written: on for
+/// EMG-assisted (CEINMS's) and for muscle_model="seed" (the seed's model has them), else
+/// `otherwise` (COMAK: off, or its settings file's use_activation_dynamics; SO: none).
+inline bool defaultActivationDynamics(Solver solver, const std::string& muscleModel, bool otherwise) {
+  if (solver == Solver::StaticOptimization) return false;
+  return solver == Solver::EmgAssisted || muscleModel == "seed" || otherwise;
+}
 
 /// The in vivo knee contact force of a trial (e.g. eTibia) and how it is aligned to the estimate.
 struct ContactReferenceSpec {

@@ -377,7 +377,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.trial.lowpassCutoff = variant.lowpass;
     s.trial.startTime = start;
     s.trial.endTime = end;
-    s.convention = variant.convention == "tendon" ? solve::MuscleForceConvention::TendonForce
+    s.convention = variant.convention == "tendon" || variant.muscleModel == "seed" ? solve::MuscleForceConvention::TendonForce
                                                   : solve::MuscleForceConvention::FibreForceOpenSim33;
     s.volumeWeighted = variant.volumeWeighted;
     const auto r = solve::runStaticOptimizationTrial(*model, q, loads.get(), s);
@@ -403,6 +403,9 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.trial.endTime = end;
     s.trial.electromechanicalDelay = variant.electromechanicalDelay;
     if (variant.maxIterations > 0) s.solver.maxIterations = variant.maxIterations;
+    if (variant.muscleModel == "seed") s.muscleForce = solve::EmgAssistedMuscleForce::RigidTendon;
+    s.activationDynamics = variant.activationDynamics;
+    s.c1 = variant.c1, s.c2 = variant.c2, s.shapeFactor = variant.shapeFactor;
     if (variant.calibrated) s.subjectMtus = *calibrated;
     const auto r = solve::runEmgAssistedTrial(*model, q, loads.get(), *excitations, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
@@ -454,6 +457,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     if (given("muscle_force"))
       s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
     s.passiveMuscleForce = variant.passiveMuscleForce;
+    if (variant.muscleModel == "seed") s.muscleForce = solve::ComakMuscleForce::RigidTendon, s.passiveMuscleForce = false;
     const auto r = solve::solveComak(*model, tr, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
     for (const auto& f : r.frames) {
