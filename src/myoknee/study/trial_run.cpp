@@ -189,7 +189,7 @@ std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, c
   if (!subject.reserves.empty() && !s.forceSetFile.empty())
     out.push_back(fmt::format("comak_settings {}: force_set_file {} not used (the subject's reserves {})", s.file, s.forceSetFile, subject.reserves));
   for (const char* a : {"lowpass", "coordinates", "secondary_coordinates", "step", "emg_weight", "activation_dynamics", "c1", "c2",
-                        "shape_factor", "muscle_force", "contact_energy_weight", "reserve_weight", "udot_tolerance", "settle", "line_search",
+                        "shape_factor", "muscle_force", "muscle_model", "contact_energy_weight", "reserve_weight", "udot_tolerance", "settle", "line_search",
                         "max_iterations"})
     if (variant.written(a)) overridden += std::string(overridden.empty() ? "" : ", ") + a;
   if (!overridden.empty()) out.push_back(fmt::format("comak_settings {}: variant {} replaces its values with {}", s.file, variant.name, overridden));

@@ -48,8 +48,8 @@ solve::StaticOptimizationSettings staticOptimizationSettings(const VariantSpec& 
   s.trial.lowpassCutoff = variant.lowpass;
   s.trial.startTime = start;
   s.trial.endTime = end;
-  s.convention = variant.convention == "tendon" ? solve::MuscleForceConvention::TendonForce
-                                                : solve::MuscleForceConvention::FibreForceOpenSim33;
+  s.convention = variant.convention == "tendon" || variant.muscleModel == "seed" ? solve::MuscleForceConvention::TendonForce
+                                                                                : solve::MuscleForceConvention::FibreForceOpenSim33;
   s.volumeWeighted = variant.volumeWeighted;
   s.warmStart = variant.warmStart;
   return s;
@@ -68,6 +68,9 @@ solve::EmgAssistedSettings emgAssistedSettings(const VariantSpec& variant, doubl
   s.trial.endTime = end;
   s.trial.electromechanicalDelay = variant.electromechanicalDelay;
   if (variant.maxIterations > 0) s.solver.maxIterations = variant.maxIterations;
+  if (variant.muscleModel == "seed") s.muscleForce = solve::EmgAssistedMuscleForce::RigidTendon;
+  s.activationDynamics = variant.activationDynamics;
+  s.c1 = variant.c1, s.c2 = variant.c2, s.shapeFactor = variant.shapeFactor;
   if (variant.calibrated) {
     if (!calibrated) throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibrated muscles");
     s.subjectMtus = *calibrated;
@@ -110,6 +113,7 @@ ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::Comak
   if (given("muscle_force"))
     s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
   s.passiveMuscleForce = variant.passiveMuscleForce;
+  if (variant.muscleModel == "seed") s.muscleForce = solve::ComakMuscleForce::RigidTendon, s.passiveMuscleForce = false;
   if (variant.contactEnergyWeight) s.contactEnergyWeight = *variant.contactEnergyWeight;
   if (variant.reserveWeight) s.reserveWeight = *variant.reserveWeight;
   if (variant.udotTolerance) s.udotTolerance = *variant.udotTolerance;
