@@ -191,9 +191,9 @@ TEST(EmgAssistedFrame, RigidTendonWithoutActivationDynamicsIsTheConvexQP) {
   EmgAssistedFrameSolver solver(p.curves, p.muscles, 2, 6, 0);
   Eigen::VectorXd e = Eigen::VectorXd::Constant(6, 0.5);
   const EmgAssistedFrameReport rep = solver.solve(p.in, w, EmgAssistedSolverSettings{}, e);
-  std::printf("rigid tendon, a = e: %s in %d iterations, max |e − e_QP| = %.2e\n", toString(rep.status).c_str(), rep.iterations,
+  std::printf("rigid tendon, a = e: %s in %d iterations, max |e − e_QP| = %.2e\n", toString(rep.status), rep.iterations,
               (e - ref.x).cwiseAbs().maxCoeff());
-  EXPECT_EQ(rep.status, EmgAssistedStatus::Converged);
+  EXPECT_EQ(rep.status, SolveStatus::Converged);
   EXPECT_LT((e - ref.x).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_NEAR(rep.objective, ref.objective + w.alpha * p.in.tauId.squaredNorm(), 1e-6 * (1 + rep.objective));
 }
