@@ -303,3 +303,125 @@ TEST(Calibration, ProximalTermHoldsWhatTheObjectiveDoesNotSee) {
   EXPECT_NEAR(o(held.sa.x), o.evaluate(mtus).objective + held.after.proximalTerm, 1e-12);
   EXPECT_NEAR(held.after.objective, o(held.sa.x), 1e-12);
 }
+
+// The independent check of the objective: ours evaluated at the subject CEINMScalibrate itself wrote
+// (calibratedSubject.xml), against the fopt CEINMS printed there (336.857; README: recomputed from
+// its OLoffline outputs 336.8571, torque part 3.774, fibre-length penalty part 333.08). The MTU
+// values come from CEINMS's file, not from our annealing, so the figure tests our objective (the
+// open-loop simulation, the penalty, the torque term) at a point chosen by someone else.
+TEST(Calibration, ObjectiveAtCeinmsCalibratedSubjectMatchesCeinms) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/calibratedSubject.xml");
+  RefProblem r = loadReference();
+  const io::CeinmsSubject cal = io::readCeinmsSubject(test::dataPath(std::string(kRef) + "/calibratedSubject.xml"));
+  std::vector<CalibratedMtu> mtus = r.problem.start;
+  int found = 0;
+  for (auto& m : mtus)
+    for (const auto& spec : cal.mtus)
+      if (spec.name == m.name) {
+        m.p = ceinmsMtuParameters(cal, spec);
+        ++found;
+      }
+  ASSERT_EQ(found, 34);
+  // Every calibrated coordinate inside its range (CEINMS's README: all 34 c1, c2, shapeFactor, lts).
+  Eigen::VectorXd x = startCoordinates(r.problem);
+  for (std::size_t i = 0; i < r.problem.parameters.size(); ++i) {
+    const auto& q = r.problem.parameters[i];
+    const double v = getMtuParameter(mtus[static_cast<std::size_t>(q.muscles.front())], q.kind);
+    const double start = getMtuParameter(r.problem.start[static_cast<std::size_t>(q.muscles.front())], q.kind);
+    x[static_cast<Eigen::Index>(i)] = q.relative ? v / start : v;
+    EXPECT_GE(x[static_cast<Eigen::Index>(i)], q.lower - 1e-9 * std::abs(q.lower)) << q.label;
+    EXPECT_LE(x[static_cast<Eigen::Index>(i)], q.upper + 1e-9 * std::abs(q.upper)) << q.label;
+  }
+  CalibrationObjective objective(r.problem);
+  const CalibrationTerms terms = objective.evaluate(mtus);
+  std::printf("at CEINMS's calibrated subject: objective %.6f (torque %.6f, penalty %.6f); CEINMS 336.857 (3.774 + 333.08)\n",
+              terms.objective, terms.torqueTerm, terms.penaltyTerm);
+  // The same point reached through the SA coordinates (applyCoordinates: what calibrate() evaluates).
+  std::vector<CalibratedMtu> viaX;
+  applyCoordinates(r.problem, x, viaX);
+  const double fx = objective(x);
+  std::printf("through the SA coordinates: %.6f\n", fx);
+  MYOKNEE_FIGURE("objective", terms.objective);
+  MYOKNEE_FIGURE("torque_term", terms.torqueTerm);
+  MYOKNEE_FIGURE("penalty_term", terms.penaltyTerm);
+  EXPECT_NEAR(fx, terms.objective, 1e-6 * terms.objective);
+  // The torque term split by trial and DoF, ours and CEINMS's (recomputed here from its OLoffline
+  // Torques.sto of this subject and the same ID moments: the README's 3.774), and the part of each
+  // difference in the first 5 frames (the activation filter's start, where the uncalibrated
+  // subject's moments already differ by 10 N·m).
+  double ceinmsTorqueTerm = 0, startPart = 0;
+  for (std::size_t t = 0; t < r.problem.trials.size(); ++t) {
+    const auto& trial = r.problem.trials[t];
+    const std::string name = trial.name.substr(trial.name.find("__") + 1);
+    const io::Table ref = io::readCeinmsTable(test::dataPath(std::string(kRef) + "/results/cal/" + name + "/OLoffline/Torques.sto"));
+    ASSERT_EQ(ref.rows(), trial.frames());
+    const double nf = static_cast<double>(trial.frames());
+    for (std::size_t k = 0; k < r.problem.dofs.size(); ++k) {
+      const auto K = static_cast<Eigen::Index>(k);
+      const int c = ref.requireColumn(r.problem.dofs[k]);
+      const Eigen::VectorXd id = trial.idMoment.col(K);
+      const double var = (id.array() - id.mean()).square().sum() / (nf - 1);
+      double maxErr = 0, ours = 0, theirs = 0, oursStart = 0, theirsStart = 0;
+      for (long f = 0; f < trial.frames(); ++f) {
+        const double tau = objective.moments()[t](f, K), tauC = ref.data(f, c);
+        maxErr = std::max(maxErr, std::abs(tau - tauC));
+        const double eo = (id[f] - tau) * (id[f] - tau) / var / nf, ec = (id[f] - tauC) * (id[f] - tauC) / var / nf;
+        ours += eo;
+        theirs += ec;
+        if (f < 5) oursStart += eo, theirsStart += ec;
+      }
+      ceinmsTorqueTerm += theirs;
+      startPart += oursStart - theirsStart;
+      std::printf("%s %s: RMSE vs ID %.4f N·m, largest |τ − τ_CEINMS| %.3g N·m; torque term ours %.4f, CEINMS's %.4f (first 5 frames: "
+                  "%.4f, %.4f)\n", name.c_str(), r.problem.dofs[k].c_str(), terms.rmse[t][K], maxErr, ours, theirs, oursStart, theirsStart);
+    }
+  }
+  std::printf("torque term: ours %.6f, CEINMS's recomputed %.6f (difference %.4f, of which %.4f in the first 5 frames of each trial); "
+              "our penalty + CEINMS's torque term %.6f\n", terms.torqueTerm, ceinmsTorqueTerm, terms.torqueTerm - ceinmsTorqueTerm, startPart,
+              terms.penaltyTerm + ceinmsTorqueTerm);
+  MYOKNEE_FIGURE("ceinms_torque_term", ceinmsTorqueTerm);
+  MYOKNEE_FIGURE("torque_term_difference_first_5_frames", startPart);
+  // Asserted near what is achieved: 336.8076 against CEINMS's 336.857 (1.5e-4 relative; at the
+  // uncalibrated subject 2319.822 against 2319.844). The whole difference is in the torque term:
+  // our penalty plus CEINMS's own torque term is CEINMS's objective.
+  EXPECT_NEAR(terms.objective, 336.857, 0.06);
+  EXPECT_NEAR(terms.penaltyTerm, 333.08, 0.005);                      // 333.0830 (README: 333.08)
+  EXPECT_NEAR(ceinmsTorqueTerm, 3.774, 0.0005);                       // 3.77409 (README: 3.774)
+  EXPECT_NEAR(terms.penaltyTerm + ceinmsTorqueTerm, 336.857, 0.001);  // 336.85710
+  EXPECT_NEAR(terms.torqueTerm, ceinmsTorqueTerm, 0.06);              // 3.7246 against 3.7741
+
+  // Two readings of CEINMS's stepping that do not explain the rest (our moments' RMS difference from
+  // CEINMS's, over both trials and the 4 DoFs): the filter stepped on every EMG sample (farther),
+  // and each frame paired with the EMG 8 samples (one lmt frame) earlier or later (both farther).
+  const auto rmsDifference = [&](const CalibrationProblem& p, double* objectiveOut) {
+    CalibrationObjective o(p);
+    *objectiveOut = o.evaluate(mtus).objective;
+    double sum = 0;
+    long n = 0;
+    for (std::size_t t = 0; t < p.trials.size(); ++t) {
+      const std::string name = p.trials[t].name.substr(p.trials[t].name.find("__") + 1);
+      const io::Table ref = io::readCeinmsTable(test::dataPath(std::string(kRef) + "/results/cal/" + name + "/OLoffline/Torques.sto"));
+      for (std::size_t k = 0; k < p.dofs.size(); ++k)
+        for (long f = 0; f < p.trials[t].frames(); ++f, ++n)
+          sum += std::pow(o.moments()[t](f, static_cast<Eigen::Index>(k)) - ref.data(f, ref.requireColumn(p.dofs[k])), 2);
+    }
+    return std::sqrt(sum / static_cast<double>(n));
+  };
+  double f0 = 0, fSample = 0, fEarlier = 0, fLater = 0;
+  const double d0 = rmsDifference(r.problem, &f0);
+  CalibrationProblem everySample = r.problem, earlier = r.problem, later = r.problem;
+  for (auto& t : everySample.trials) t.framePacedActivation = false;
+  for (auto& t : earlier.trials)
+    for (auto& k : t.frameSample) k = std::max<long>(0, k - 8);
+  for (auto& t : later.trials)
+    for (auto& k : t.frameSample) k = std::min<long>(t.samples() - 1, k + 8);
+  const double dSample = rmsDifference(everySample, &fSample), dEarlier = rmsDifference(earlier, &fEarlier),
+               dLater = rmsDifference(later, &fLater);
+  std::printf("RMS |τ − τ_CEINMS| over both trials and DoFs: as calibrated %.3f N·m (objective %.4f); filter on every EMG sample %.3f "
+              "(%.4f); EMG 8 samples earlier %.3f (%.4f), later %.3f (%.4f)\n", d0, f0, dSample, fSample, dEarlier, fEarlier, dLater, fLater);
+  MYOKNEE_FIGURE("moment_rms_difference", d0);
+  MYOKNEE_FIGURE("objective_every_sample", fSample);
+  EXPECT_LT(d0, dSample);
+  EXPECT_LT(d0, dEarlier);
+  EXPECT_LT(d0, dLater);
+}
