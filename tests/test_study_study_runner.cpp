@@ -7,6 +7,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/study_file.h"
+#include "myoknee/io/table.h"
 #include "myoknee/study/study_runner.h"
 #include "myoknee/study/trial_run.h"
 #include "myoknee/version.h"
@@ -22,6 +23,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <thread>
 
 namespace myoknee {
@@ -204,28 +207,84 @@ TEST(StudyFile, ComakSettingsAreReadWithTheStudy) {
       {"bad.xml", "comak_settings=\"./replace.xml\": " + (dir / "replace.xml").string(), "replace_force_set", "not supported"});
 }
 
-// The study's SO 1-DoF contact force equals `myoknee so` + `jcf` against eTibia (validation.md:
-// 0.309 / 0.485 BW total RMSE, JointReaction.PsOwnStaticOptimizationKneeWithin5PercentAndContactVsETibia).
+/// `myoknee score`'s whole-window rows of `csv`: estimate column → (RMSE, R²).
+std::map<std::string, std::pair<double, double>> wholeScores(const std::string& csv) {
+  std::map<std::string, std::pair<double, double>> out;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // estimate,reference,window,samples,rmse,r2,pearson_r2,...
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    if (f.size() >= 6 && f[2] == "all") out[f[0]] = {std::stod(f[4]), std::stod(f[5])};
+  }
+  return out;
+}
+
+// The study's SO 1-DoF contact force equals what the commands give that docs/validation.md tells
+// users to run, computed here: `myoknee so`, then `myoknee jcf` on its forces (the knee contact
+// forces, frame by frame), then `myoknee score` against eTibia (the RMSE, over the body weight, and R²).
 TEST(Study, PsSoContactForceEqualsSoPlusJcf) {
   MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
   const fs::path dir = test::tempDir("study-ps-so");
   test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, "", true) + psTrial("ss3", 513, "", true), "so_1dof", test::sharedDataDir().string()));
   const study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
-  const double expected[2][3] = {{0.309, 0.301, 0.341}, {0.485, 0.410, 0.275}};  // total, medial, lateral (validation.md)
+  const std::string ps = dataPath("ps");
   for (int t = 0; t < 2; ++t) {
     const auto r = study::runTrialVariant(s.subjects[0], s.subjects[0].trials[t], s.variants[0]);
     EXPECT_EQ(r.status, "ok");
     EXPECT_EQ(r.unconverged, 0);
     const std::string name = s.subjects[0].trials[t].name;
+
+    // The commands, on the trial's files.
+    const std::string ik = ps + "/ik/PS_ngait_og_" + name + "_kinematics.mot", ext = ps + "/grf/PS_ngait_og_" + name + "_External_Forces.xml";
+    const auto so = test::runCli(dir, {"so", "--model", ps + "/models/GC5.osim", "--coordinates", ik, "--external-loads", ext, "--out",
+                                       (dir / name).string()});
+    ASSERT_EQ(so.exitCode, 0) << so.output;
+    const auto jcf = test::runCli(dir, {"jcf", "--model", ps + "/models/GC5.osim", "--coordinates", ik, "--forces",
+                                        (dir / (name + "_StaticOptimization_force.sto")).string(), "--external-loads", ext,
+                                        "--body-weight", "735.75", "--out", (dir / (name + "-jcf")).string()});
+    ASSERT_EQ(jcf.exitCode, 0) << jcf.output;
+    const io::Table cli = io::readSto((dir / (name + "-jcf") / "knee_contact_forces.sto").string());
+    const io::Table* study = nullptr;
+    for (const auto& [file, table] : r.tables)
+      if (file == "knee_contact_forces.sto") study = &table;
+    ASSERT_NE(study, nullptr);
+    ASSERT_EQ(study->rows(), cli.rows());
+    double worstTime = 0, worstForce = 0, peak = 0;
+    for (const char* c : {"walker_knee_l_F_total", "walker_knee_l_F_medial", "walker_knee_l_F_lateral"})
+      for (Eigen::Index f = 0; f < cli.rows(); ++f) {
+        worstTime = std::max(worstTime, std::abs(study->time[static_cast<size_t>(f)] - cli.time[static_cast<size_t>(f)]));
+        worstForce = std::max(worstForce, std::abs(study->data(f, study->requireColumn(c)) - cli.data(f, cli.requireColumn(c))));
+        peak = std::max(peak, std::abs(cli.data(f, cli.requireColumn(c))));
+      }
+    std::printf("%s: study vs so + jcf knee contact forces, %ld frames: largest difference %.3g N (peak %.0f N), times %.3g s\n",
+                name.c_str(), static_cast<long>(cli.rows()), worstForce, peak, worstTime);
+    MYOKNEE_FIGURE(name + "_largest_force_difference_N", worstForce);
+    EXPECT_LT(worstTime, 1e-9);
+    EXPECT_LE(worstForce, 1e-12 * peak);  // 0 achieved: the .sto keeps every digit
+
+    const std::string csv = (dir / (name + "_scores.csv")).string();
+    const auto sc = test::runCli(dir, {"score", "--estimate", (dir / (name + "-jcf") / "knee_contact_forces.sto").string(), "--reference",
+                                       ps + "/etibia/PS_ngait_og_" + name + "_etibia.sto", "--columns",
+                                       "walker_knee_l_F_total:F_total,walker_knee_l_F_medial:F_medial,walker_knee_l_F_lateral:F_lateral",
+                                       "--align", "percent", "--peak-windows", "0-50,50-100", "--out", csv});
+    ASSERT_EQ(sc.exitCode, 0) << sc.output;
+    const auto cliScores = wholeScores(test::readText(csv));
     const char* items[3] = {"total", "medial", "lateral"};
     for (int k = 0; k < 3; ++k) {
       const double bw = score(r.scores, "contact_force", items[k], "whole", "rmse_bw");
-      std::printf("%s SO 1-DoF %s contact RMSE %.4f BW (so + jcf: %.3f), R² %.4f; first peak error %.1f N, second %.1f N\n",
-                  name.c_str(), items[k], bw, expected[t][k], score(r.scores, "contact_force", items[k], "whole", "r2"),
-                  score(r.scores, "contact_force", items[k], "first_peak", "peak_error"),
+      const double r2 = score(r.scores, "contact_force", items[k], "whole", "r2");
+      const std::string column = std::string("walker_knee_l_F_") + items[k];
+      ASSERT_EQ(cliScores.count(column), 1u) << column << "\n" << test::readText(csv);
+      const double cliBw = cliScores.at(column).first / 735.75, cliR2 = cliScores.at(column).second;  // RMSE in N, per body weight
+      std::printf("%s SO 1-DoF %s contact RMSE %.4f BW (so + jcf + score: %.4f), R² %.4f (%.4f); first peak error %.1f N, second %.1f N\n",
+                  name.c_str(), items[k], bw, cliBw, r2, cliR2, score(r.scores, "contact_force", items[k], "first_peak", "peak_error"),
                   score(r.scores, "contact_force", items[k], "second_peak", "peak_error"));
       MYOKNEE_FIGURE(name + "_" + items[k] + "_rmse_bw", bw);
-      EXPECT_NEAR(bw, expected[t][k], 0.0015) << name << " " << items[k];  // the figure's rounding + the percent resampling of |F|
+      EXPECT_NEAR(bw, cliBw, 1e-5) << name << " " << items[k];  // the CSV's digits
+      EXPECT_NEAR(r2, cliR2, 1e-5) << name << " " << items[k];
     }
     MYOKNEE_FIGURE(name + "_knee_angle_l_moment_rmse", score(r.scores, "moment", "knee_angle_l", "whole", "rmse"));
     MYOKNEE_FIGURE(name + "_vasmed_l_excitation_r2", score(r.scores, "excitation", "vasmed_l", "whole", "r2"));

@@ -148,8 +148,13 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
       MYOKNEE_FIGURE(trial.name + "_" + items[k] + "_rmse_bw", bw);
       MYOKNEE_FIGURE(trial.name + "_" + items[k] + "_r2", r2);
       MYOKNEE_FIGURE(trial.name + "_" + items[k] + "_uncalibrated_rmse_bw", un);
+      MYOKNEE_FIGURE(trial.name + "_" + items[k] + "_so_rmse_bw", sb);
       EXPECT_NEAR(bw, expected[t][k], 0.003) << trial.name << " " << items[k];
       EXPECT_LT(bw, 0.35 * un);  // 0.12–0.31 of the uncalibrated RMSE
+      // "Beats SO" (validation.md), with this calibration's seed 1: the total knee contact force of
+      // both trials (ss1 0.283 against SO's 0.309 BW, ss3 0.250 against 0.485); not every
+      // compartment (ss1 medial and ss3 lateral lose), nor every seed (4 and 5 lose).
+      if (k == 0) EXPECT_LT(bw, sb) << trial.name << ": the calibrated EMG-assisted total contact-force RMSE is not below SO's";
     }
     for (const char* dof : {"hip_flexion_l", "knee_angle_l", "ankle_angle_l"}) {
       const double m = score(calibrated.scores, "moment", dof, "whole", "rmse");
