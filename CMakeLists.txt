@@ -134,6 +134,13 @@ if(MYOKNEE_BUILD_TESTS)
                    $<TARGET_FILE:myoknee_cli> ${CMAKE_CURRENT_BINARY_DIR}/test-tmp/statsmodels ${CMAKE_CURRENT_BINARY_DIR}/figures)
   set_tests_properties(StatsmodelsAgreement PROPERTIES SKIP_RETURN_CODE 77
                        FIXTURES_REQUIRED validation_figures_reset FIXTURES_SETUP validation_figures)
+  # The significance brackets myoknee report draws against scipy's ttest_rel with statsmodels'
+  # Bonferroni correction on the same synthetic score table (none of myoknee's statistics code).
+  add_test(NAME ReportBracketsAgreement
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/fixtures/report_brackets_agreement.py
+                   $<TARGET_FILE:myoknee_cli> ${CMAKE_CURRENT_BINARY_DIR}/test-tmp/report-brackets ${CMAKE_CURRENT_BINARY_DIR}/figures)
+  set_tests_properties(ReportBracketsAgreement PROPERTIES SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED validation_figures_reset FIXTURES_SETUP validation_figures)
   # cmake --install into a temporary prefix, then examples/consumer built with find_package(myoknee)
   # and run, and the installed tool's --version (about 30 s: the consumer includes every header).
   add_test(NAME InstalledPackage.ExampleConsumerBuildsAndRuns
