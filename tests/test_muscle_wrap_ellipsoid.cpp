@@ -21,16 +21,28 @@ Vec3 normal(const Vec3& x, const Vec3& a) {
   return n / n.norm();
 }
 
+/// Three draws of U, scaled by s, in this order. The draws are separate statements: the arguments
+/// of one call (Vec3(U(rng), U(rng), U(rng))) are evaluated in an unspecified order, right to left
+/// by GCC and left to right by clang, so the two compilers drew different samples from the same
+/// seed (that, not the wrap solver, made clang's largest excess 55.0 mm against GCC's 46.0 mm).
+Vec3 draw(std::mt19937& rng, std::uniform_real_distribution<double>& U, const Vec3& s) {
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) v[i] = s[i] * U(rng);
+  return v;
+}
+
 /// A random segment through the ellipsoid: end points outside, on opposite sides.
 void crossingSegment(std::mt19937& rng, const Vec3& a, Vec3& p, Vec3& q) {
   std::uniform_real_distribution<double> U(-1, 1);
   for (;;) {
-    const Vec3 c(0.5 * a[0] * U(rng), 0.5 * a[1] * U(rng), 0.5 * a[2] * U(rng));  // a point inside
-    Vec3 d(U(rng), U(rng), U(rng));
+    const Vec3 c = draw(rng, U, 0.5 * a);  // a point inside
+    Vec3 d = draw(rng, U, Vec3(1));
     if (d.norm() < 0.2) continue;
     d = d / d.norm();
-    p = c + 3 * a.norm() * (0.6 + 0.3 * U(rng)) * d;
-    q = c - 3 * a.norm() * (0.6 + 0.3 * U(rng)) * d;
+    const double sp = 0.6 + 0.3 * U(rng);
+    const double sq = 0.6 + 0.3 * U(rng);
+    p = c + 3 * a.norm() * sp * d;
+    q = c - 3 * a.norm() * sq * d;
     if (surface(p, a) > 0.01 && surface(q, a) > 0.01) return;
   }
 }
@@ -44,7 +56,7 @@ TEST(WrapEllipsoidOpenSim, NearestPointIsOnTheSurfaceAlongTheNormal) {
   double worstSurface = 0, worstNormal = 0, worstBrute = 0;
   for (int k = 0; k < 200; ++k) {
     const double scale = k % 2 ? 0.5 : 2.0;  // inside and outside
-    const Vec3 x(scale * a[0] * U(rng), scale * a[1] * U(rng), scale * a[2] * U(rng));
+    const Vec3 x = draw(rng, U, scale * a);
     const Vec3 y = nearestPointOnEllipsoid(a, x);
     worstSurface = std::max(worstSurface, std::abs(surface(y, a)));
     const Vec3 d = x - y;
@@ -63,8 +75,8 @@ TEST(WrapEllipsoidOpenSim, NearestPointIsOnTheSurfaceAlongTheNormal) {
   MYOKNEE_FIGURE("surface", worstSurface);
   MYOKNEE_FIGURE("normal", worstNormal);
   MYOKNEE_FIGURE("nearer_grid_point", worstBrute);
-  EXPECT_LT(worstSurface, 2e-13);  // 3.1e-14
-  EXPECT_LT(worstNormal, 2e-14);   // 2.1e-15
+  EXPECT_LT(worstSurface, 2e-13);  // 4.4e-14
+  EXPECT_LT(worstNormal, 2e-14);   // 1.8e-15
   EXPECT_LE(worstBrute, 0.0);      // no grid point is nearer
 }
 
@@ -140,11 +152,13 @@ TEST(WrapEllipsoidOpenSim, TangentAndNoShorterThanTheShortestPlanarPath) {
   MYOKNEE_FIGURE("tangent", worstTangent);
   MYOKNEE_FIGURE("mean_excess_mm", 1e3 * sumExcess / n);
   MYOKNEE_FIGURE("max_excess_mm", 1e3 * maxExcess);
-  EXPECT_LT(worstSurface, 5e-14);  // 6.4e-15
-  EXPECT_LT(worstTangent, 1e-13);  // 1.5e-14
+  EXPECT_LT(worstSurface, 5e-14);  // 1.6e-15
+  EXPECT_LT(worstTangent, 1e-13);  // 6.6e-15
   EXPECT_GT(minExcess, -1e-7);  // the shortest planar path is a lower bound of every planar path
-  EXPECT_NEAR(1e3 * sumExcess / n, 1.28, 0.05);
-  EXPECT_NEAR(1e3 * maxExcess, 46, 1);
+  // The same on every compiler since the draws are sequenced (GCC -O3 and clang -O1 with the
+  // sanitizers: bit-identical lengths): the largest excess, 55.04 mm, is an axial-method wrap.
+  EXPECT_NEAR(1e3 * sumExcess / n, 1.27, 0.05);
+  EXPECT_NEAR(1e3 * maxExcess, 55.04, 1);
 }
 
 TEST(WrapEllipsoidOpenSim, ASegmentThatBarelyCrossesWrapsByAlmostNothing) {
