@@ -149,6 +149,21 @@ class EmgAssistedFrameSolver {
   const std::vector<EmgAssistedMuscle>& muscles() const { return muscles_; }
 
  private:
+  /// The steps of solve(), each on the members below (no allocation).
+  void layOut(const EmgAssistedFrameInput& in);  ///< freeIndex_, trackedSlot_, the QP's split rows
+  /// The local model at e: slope_, curvature_ (the Newton correction), M_ and c_; `retry` takes
+  /// one-sided differences in the direction of the failed step held in candidate_.
+  void linearise(const EmgAssistedFrameInput& in, const EmgAssistedWeights& w, const EmgAssistedSolverSettings& s,
+                 const Eigen::VectorXd& e, bool retry);
+  /// Minimises the local model into xq_ (dual low-rank solver, the dense QP when that fails);
+  /// its minimum less the correction's constant in `modelValue`; false when the dense QP fails.
+  bool solveLocalModel(const EmgAssistedFrameInput& in, const EmgAssistedWeights& w, const EmgAssistedSolverSettings& s,
+                       const Eigen::VectorXd& e, EmgAssistedFrameReport& rep, double& modelValue);
+  enum class StepOutcome { Decreased, Converged, NoDecrease };
+  /// Backtracking on the true objective along the step to xq_: accepts into e, best_ and fx.
+  StepOutcome lineSearch(const EmgAssistedFrameInput& in, const EmgAssistedWeights& w, const EmgAssistedSolverSettings& s,
+                         Eigen::VectorXd& e, double& fx, double& stepMax);
+
   const muscle::CeinmsCurves& curves_;
   const std::vector<EmgAssistedMuscle>& muscles_;
   int nm_, nd_, nf_, nt_;
