@@ -29,14 +29,14 @@ const study::StudySpec* exampleStudy() {
 }
 
 // The calibrated muscles of a subject, calibrated once (the calibrated runs take them).
-const std::vector<io::CeinmsMtuSpec>& calibrated(const study::StudySpec& s, const study::SubjectSpec& subject) {
-  static std::map<std::string, std::vector<io::CeinmsMtuSpec>> cache;
+const io::CeinmsSubject& calibrated(const study::StudySpec& s, const study::SubjectSpec& subject) {
+  static std::map<std::string, io::CeinmsSubject> cache;
   auto it = cache.find(subject.name);
   if (it == cache.end()) {
     const study::VariantSpec* v = nullptr;
     for (const auto& name : subject.variants)
       if (s.variant(name).calibrated) v = &s.variant(name);
-    it = cache.emplace(subject.name, study::calibrateSubject(subject, *v, {}).calibrated.mtus).first;
+    it = cache.emplace(subject.name, study::calibrateSubject(subject, *v, {}).calibrated).first;
   }
   return it->second;
 }

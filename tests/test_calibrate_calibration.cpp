@@ -145,15 +145,15 @@ TEST(Calibration, ObjectiveEqualsDirectComputation) {
   CalibrationObjective objective(P);
   const double f = objective.evaluate(P.start).objective;
   double direct = 0;
-  OpenLoopWorkspace ws;
+  muscle::OpenLoopWorkspace ws;
   for (const auto& trial : P.trials) {
     const long nf = trial.frames();
     Eigen::MatrixXd F(nf, static_cast<Eigen::Index>(P.start.size()));
     double penalty = 0;
     for (std::size_t j = 0; j < P.start.size(); ++j) {
-      OpenLoopMtuOutput out;
+      muscle::OpenLoopMtuOutput out;
       out.unitForce = F.col(static_cast<Eigen::Index>(j)).data();
-      penalty += simulateOpenLoopMtu(P.curves, P.start[j].p, trial, static_cast<long>(j), ws, out);
+      penalty += muscle::simulateOpenLoopMtu(P.curves, P.start[j].p, trial, static_cast<long>(j), ws, out);
       F.col(static_cast<Eigen::Index>(j)) *= P.start[j].p.mtu.strengthCoefficient;
     }
     for (std::size_t k = 0; k < P.dofs.size(); ++k) {
@@ -205,7 +205,7 @@ CalibrationProblem tinyProblem() {
   m.p.shapeFactor = -1;
   p.start.push_back(m);
   p.dofs = {"q"};
-  OpenLoopTrial t;
+  muscle::OpenLoopTrial t;
   t.name = "tiny";
   const int nf = 40;
   t.lmt.resize(nf, 1);
@@ -271,7 +271,7 @@ TEST(Calibration, ProximalTermHoldsWhatTheObjectiveDoesNotSee) {
   CalibratedMtu n = p.start[0];
   n.name = "n";
   p.start.push_back(n);
-  OpenLoopTrial& t = p.trials[0];
+  muscle::OpenLoopTrial& t = p.trials[0];
   t.lmt.conservativeResize(Eigen::NoChange, 2);
   t.lmt.col(1) = t.lmt.col(0);
   t.excitation.conservativeResize(Eigen::NoChange, 2);

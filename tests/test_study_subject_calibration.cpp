@@ -107,7 +107,7 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
   // Written and read back: the CEINMS subject (what the EMG-assisted runs take) and the .osim.
   const fs::path dir = test::tempDir("subject-calibration-ps");
   study::writeSubjectCalibration(c, ps, (dir / "calibration").string());
-  const std::vector<io::CeinmsMtuSpec> back = study::readSubjectCalibration((dir / "calibration").string());
+  const std::vector<io::CeinmsMtuSpec> back = study::readSubjectCalibration((dir / "calibration").string()).mtus;
   ASSERT_EQ(back.size(), c.calibrated.mtus.size());
   const model::ModelSpec osim = io::readOsim((dir / "calibration" / "calibrated.osim").string());
   int checked = 0;
@@ -131,7 +131,7 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
   const char* items[3] = {"total", "medial", "lateral"};
   for (int t = 0; t < 2; ++t) {
     const study::TrialSpec& trial = ps.trials.at(static_cast<size_t>(t));
-    const auto calibrated = study::runTrialVariant(ps, trial, cal, &c.calibrated.mtus);
+    const auto calibrated = study::runTrialVariant(ps, trial, cal, &c.calibrated);
     const auto uncalibrated = study::runTrialVariant(ps, trial, s.variant("emg_assisted_1dof"));
     const auto so = study::runTrialVariant(ps, trial, s.variant("so_1dof"));
     EXPECT_EQ(calibrated.unconverged, expectedUnconverged[t]);
@@ -161,7 +161,7 @@ TEST(SubjectCalibration, PsOnSs1Ss3ThenCalibratedEmgAssistedAgainstEtibia) {
   // The trials outside the calibration (ss8, ss9, ss11; no eTibia) run end to end on the calibrated
   // muscles; a frame that does not converge is counted, not hidden.
   for (size_t t = 2; t < ps.trials.size(); ++t) {
-    const auto o = study::runTrialVariant(ps, ps.trials[t], cal, &c.calibrated.mtus);
+    const auto o = study::runTrialVariant(ps, ps.trials[t], cal, &c.calibrated);
     std::printf("%s calibrated EMG-assisted: %s, %d frames, %d unconverged; knee moment RMSE %.2f N m\n", ps.trials[t].name.c_str(),
                 o.status.c_str(), o.frames, o.unconverged, score(o.scores, "moment", "knee_angle_l", "whole", "rmse"));
     MYOKNEE_FIGURE(ps.trials[t].name + "_unconverged", o.unconverged);
@@ -244,7 +244,7 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   study::VariantSpec same = cal;
   same.name = "emg_assisted_comak_12dof_same_settings_uncalibrated";
   same.calibrated = false;
-  const auto calibrated = study::runTrialVariant(dm, trial, cal, &c.calibrated.mtus);
+  const auto calibrated = study::runTrialVariant(dm, trial, cal, &c.calibrated);
   const auto uncalibratedSame = study::runTrialVariant(dm, trial, same);
   const auto uncalibrated = study::runTrialVariant(dm, trial, s.variant("emg_assisted_comak_12dof"));
   EXPECT_EQ(calibrated.unconverged, 2);  // COMAK's frames (listed in its convergence table)

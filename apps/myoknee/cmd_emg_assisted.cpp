@@ -143,7 +143,7 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   s.coordinates = a.track;
   s.secondaryCoordinates = a.secondary;
   s.secondaryDriver = a.driver;
-  if (!a.calibratedSubject.empty()) s.subjectMtus = io::readCeinmsSubject(a.calibratedSubject).mtus;
+  if (!a.calibratedSubject.empty()) s.calibratedSubject = io::readCeinmsSubject(a.calibratedSubject);
   if (a.secondary.empty() != a.driver.empty())
     throw InputError("--secondary-coordinates and --secondary-driver go together");
   s.trial.lowpassCutoff = a.lowpass;

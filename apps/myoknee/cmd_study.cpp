@@ -173,11 +173,11 @@ int runRunCommand(const RunArgs& a) {
   v.volumeWeighted = a.volumeWeighted;
   if (v.usesEmg() && (a.emg.empty() && a.c3d.empty())) throw InputError(fmt::format("--solver {} with EMG needs --emg (or --c3d) and --emg-map", a.solver));
   if (v.usesEmg() && a.map.empty()) throw InputError(fmt::format("--solver {} with EMG needs --emg-map", a.solver));
-  std::vector<io::CeinmsMtuSpec> calibrated;
+  io::CeinmsSubject calibrated;
   if (!a.calibratedSubject.empty()) {
     if (v.solver != study::Solver::EmgAssisted) throw InputError("--calibrated-subject applies to --solver emg-assisted");
     v.calibrated = true;
-    calibrated = io::readCeinmsSubject(a.calibratedSubject).mtus;
+    calibrated = io::readCeinmsSubject(a.calibratedSubject);
   }
   const auto t0 = std::chrono::steady_clock::now();
   const study::TrialRunResult r = study::runTrialVariant(sub, t, v, v.calibrated ? &calibrated : nullptr);

@@ -73,7 +73,7 @@ void applyCoordinates(const CalibrationProblem& problem, const Eigen::VectorXd& 
 }
 
 namespace {
-bool sameSimulation(const OpenLoopMtuParameters& a, const OpenLoopMtuParameters& b) {
+bool sameSimulation(const muscle::OpenLoopMtuParameters& a, const muscle::OpenLoopMtuParameters& b) {
   return a.c1 == b.c1 && a.c2 == b.c2 && a.shapeFactor == b.shapeFactor &&
          a.mtu.optimalFibreLength == b.mtu.optimalFibreLength && a.mtu.tendonSlackLength == b.mtu.tendonSlackLength &&
          a.mtu.pennationAngleAtOptimal == b.mtu.pennationAngleAtOptimal &&
@@ -93,7 +93,7 @@ CalibrationObjective::CalibrationObjective(const CalibrationProblem& problem, bo
   cached_.resize(nm);
   valid_.assign(nm, 0);
   for (std::size_t t = 0; t < problem.trials.size(); ++t) {
-    const OpenLoopTrial& tr = problem.trials[t];
+    const muscle::OpenLoopTrial& tr = problem.trials[t];
     const long nf = tr.frames();
     if (nf < 2) throw InputError(inputMessage(tr.name, "", "a calibration trial needs at least 2 frames"));
     unitForce_.emplace_back(Eigen::MatrixXd::Zero(nf, static_cast<Eigen::Index>(nm)));
@@ -157,11 +157,11 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
   // Per trial, independently: re-simulate the changed MTUs, then the moments' squared errors and
   // the contact peaks.
   auto trialWork = [&](std::size_t t) {
-    const OpenLoopTrial& tr = problem_.trials[t];
+    const muscle::OpenLoopTrial& tr = problem_.trials[t];
     for (int j : changed_) {
-      OpenLoopMtuOutput out;
+      muscle::OpenLoopMtuOutput out;
       out.unitForce = unitForce_[t].col(j).data();
-      penalty_[t][j] = simulateOpenLoopMtu(problem_.curves, mtus[static_cast<std::size_t>(j)].p, tr, j, ws_[t], out);
+      penalty_[t][j] = muscle::simulateOpenLoopMtu(problem_.curves, mtus[static_cast<std::size_t>(j)].p, tr, j, ws_[t], out);
     }
     for (Eigen::Index k = 0; k < nd; ++k) {
       auto tau = moments_[t].col(k);

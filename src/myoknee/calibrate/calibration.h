@@ -1,6 +1,6 @@
 // Muscle–tendon calibration (CEINMS's CEINMScalibrate, ../shared/specs/ceinms.md §5; the seed's
 // Eq. 1 with the knee contact-force terms): simulated annealing over per-MTU parameters of the
-// open-loop model (open_loop.h) to match the inverse-dynamics moments.
+// open-loop model (muscle/open_loop.h) to match the inverse-dynamics moments.
 //
 // Parameters (CalibrationParameter, one coordinate of the SA vector each): c1, c2, shapeFactor,
 // optimalFibreLength, tendonSlackLength, strengthCoefficient; each applies to a set of MTUs
@@ -24,7 +24,7 @@
 // added in a fixed order afterwards, so the objective is bit for bit the same on any number of threads.
 #pragma once
 
-#include "myoknee/calibrate/open_loop.h"
+#include "myoknee/muscle/open_loop.h"
 #include "myoknee/calibrate/simulated_annealing.h"
 
 #include <Eigen/Core>
@@ -43,7 +43,7 @@ const char* mtuParameterName(MtuParameterKind k);
 /// One MTU's calibratable values (the open-loop parameters and its strength coefficient).
 struct CalibratedMtu {
   std::string name;
-  OpenLoopMtuParameters p;  ///< p.mtu.strengthCoefficient is the strength coefficient s
+  muscle::OpenLoopMtuParameters p;  ///< p.mtu.strengthCoefficient is the strength coefficient s
 };
 
 double getMtuParameter(const CalibratedMtu& m, MtuParameterKind k);
@@ -70,7 +70,7 @@ struct CalibrationProblem {
   muscle::CeinmsCurves curves;
   std::vector<CalibratedMtu> start;           ///< every MTU at its starting values
   std::vector<std::string> dofs;              ///< the calibrated DoFs (trials' idMoment / momentArm order)
-  std::vector<OpenLoopTrial> trials;
+  std::vector<muscle::OpenLoopTrial> trials;
   std::vector<ContactForceMap> contact;       ///< empty, or one per trial
   std::vector<CalibrationParameter> parameters;
   CalibrationObjectiveForm form = CalibrationObjectiveForm::ceinms;
@@ -123,14 +123,14 @@ class CalibrationObjective {
   const CalibrationProblem& problem_;
   bool caching_;
   std::vector<CalibratedMtu> mtus_;
-  std::vector<OpenLoopMtuParameters> cached_;   ///< per MTU: the parameters of the cached simulation
+  std::vector<muscle::OpenLoopMtuParameters> cached_;   ///< per MTU: the parameters of the cached simulation
   std::vector<char> valid_;
   std::vector<Eigen::MatrixXd> unitForce_;      ///< per trial: frames × muscles (F/s)
   std::vector<Eigen::VectorXd> penalty_;        ///< per trial: per muscle
   std::vector<Eigen::MatrixXd> moments_;
   std::vector<Eigen::VectorXd> variance_;       ///< per trial, per DoF
   std::vector<std::vector<std::vector<int>>> dofMuscles_;  ///< per trial, per DoF: MTUs with a non-zero moment arm
-  std::vector<OpenLoopWorkspace> ws_;           ///< per trial (trials run in parallel)
+  std::vector<muscle::OpenLoopWorkspace> ws_;           ///< per trial (trials run in parallel)
   std::vector<int> changed_;                    ///< MTUs an evaluation re-simulates
   Eigen::MatrixXd sse_;                         ///< trials × DoFs: squared moment error of the last evaluation
   std::vector<double> peakMedial_, peakLateral_;  ///< per trial: contact peaks of the last evaluation

@@ -1,7 +1,7 @@
 // A calibration problem from CEINMS users' files: the subject XML (MTUs, DoFs and their MTU
-// sets, curves), the excitation generator, one step of the calibration XML and the trials'
-// inputData (lmt, moment arms per DoF, EMG, external torques). Columns are matched by name
-// (CEINMS requires equal order; we do not). ceinms.md §1, §5, §8.
+// sets, curves; muscle/ceinms_subject.h), the excitation generator, one step of the calibration
+// XML and the trials' inputData (lmt, moment arms per DoF, EMG, external torques), each trial read
+// by io::readCeinmsTrialTables and prepared by muscle::makeCeinmsOpenLoopTrial. ceinms.md §1, §5, §8.
 #pragma once
 
 #include "myoknee/calibrate/calibration.h"
@@ -12,23 +12,6 @@
 #include <vector>
 
 namespace myoknee::calibrate {
-
-/// The curves of the subject's mtuDefault (CEINMS's defaults for any it does not give).
-muscle::CeinmsCurves ceinmsSubjectCurves(const io::CeinmsSubject& subject);
-
-/// One subject MTU's parameters (mtuDefault's damping and percentageChange where the MTU gives none).
-OpenLoopMtuParameters ceinmsMtuParameters(const io::CeinmsSubject& subject, const io::CeinmsMtuSpec& mtu);
-
-/// One trial prepared for the open-loop simulation of `muscles` (subject MTU names) on `dofs`.
-/// Moment arms are read for the MTUs of each DoF's mtuNameSet (others are 0); the ID moment
-/// column is "<dof>_moment" or "<dof>"; each frame is paired with the first EMG sample with
-/// t + emDelay ≥ t_frame − 1e-4 s. Throws InputError (file, column/row, what) on missing columns,
-/// moment-arm times that differ from the lmt times, or EMG that ends before the last frame.
-/// Appends warnings (an EMG channel with no signal, excitations outside [0, 1]).
-OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io::CeinmsExcitationMap& map,
-                                      const std::vector<std::string>& muscles, const std::vector<std::string>& dofs,
-                                      const std::string& name, const io::CeinmsInputData& input,
-                                      std::vector<std::string>& warnings);
 
 /// Appends to p.parameters the coordinates of `parameters` (CEINMS's <parameterSet>: global, single,
 /// muscleGroups; absolute or relative ranges) over `muscles` (p.start's names, in order). Warns about

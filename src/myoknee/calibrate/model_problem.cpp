@@ -133,7 +133,7 @@ CalibrationProblem makeModelCalibrationProblem(const model::Model& model, const 
     const ModelCalibrationTrial& t = trials[ti];
     const mechanics::Trial& tr = *t.trial;
     const Eigen::Index nf = tr.frames();
-    OpenLoopTrial o;
+    muscle::OpenLoopTrial o;
     o.name = t.name;
     o.frameTime = tr.time;
     o.lmt.resize(nf, nm);

@@ -186,6 +186,23 @@ CeinmsInputData readCeinmsInputData(const std::string& path) {
   return in;
 }
 
+CeinmsTrialTables readCeinmsTrialTables(const CeinmsInputData& input, const std::vector<std::string>& dofs, const std::string& trial) {
+  CeinmsTrialTables t;
+  t.files = input;
+  t.lmt = readCeinmsTable(input.lmtFile);
+  t.excitations = readCeinmsTable(input.excitationsFile);
+  t.externalTorques = readCeinmsTable(input.externalTorquesFile);
+  for (const std::string& dof : dofs) {
+    std::string file;
+    for (const auto& [d, f] : input.momentArmsFiles)
+      if (d == dof) file = f;
+    if (file.empty()) throw InputError(inputMessage(trial, "<momentArmsFiles>", "no moment-arm file for DoF " + dof));
+    t.momentArmFiles.push_back(file);
+    t.momentArms.push_back(readCeinmsTable(file));
+  }
+  return t;
+}
+
 CeinmsExecutionSetup readCeinmsExecutionSetup(const std::string& path) {
   Doc d(path);
   const pugi::xml_node r = d.root("ceinms");

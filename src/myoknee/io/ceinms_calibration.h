@@ -4,9 +4,10 @@
 // NMSmodel, calibrationSteps with dofs, objective and parameterSet, trialSet), the execution setup
 // (<ceinms>: subjectFile, inputDataFile, executionFile, excitationGeneratorFile, outputDirectory)
 // and execution XML (<execution>: NMSmodel type openLoop | hybrid, tendon, activation; online |
-// offline), the trials' inputData XMLs (lmt, moment-arm, excitation and external-torque files),
-// and the writer of a calibrated subject XML. Paths inside a file are resolved against that file's folder, as CEINMS
-// resolves them. Unknown or unsupported settings are errors naming the element.
+// offline), the trials' inputData XMLs (lmt, moment-arm, excitation and external-torque files) and
+// the tables they name, and the writer of a calibrated subject XML. Paths inside a file are
+// resolved against that file's folder, as CEINMS resolves them. Unknown or unsupported settings
+// are errors naming the element.
 #pragma once
 
 #include "myoknee/io/ceinms.h"
@@ -55,6 +56,20 @@ struct CeinmsInputData {
 };
 
 CeinmsInputData readCeinmsInputData(const std::string& path);
+
+/// The tables a trial's <inputData> names, read for the DoFs a run takes (their moment-arm files only).
+struct CeinmsTrialTables {
+  CeinmsInputData files;                    ///< the names they were read from
+  Table lmt, excitations, externalTorques;  ///< muscleTendonLengthFile, excitationsFile (EMG), externalTorquesFile
+  std::vector<std::string> momentArmFiles;  ///< per DoF asked for, in that order
+  std::vector<Table> momentArms;            ///< per DoF asked for, in that order
+};
+
+/// Reads the lmt, excitation and external-torque tables and the moment-arm table of each of `dofs`
+/// (readCeinmsTable; the last <momentArmsFile> of a DoF wins). Throws InputError naming `trial` and
+/// <momentArmsFiles> for a DoF without a moment-arm file, or naming the file for a table
+/// readCeinmsTable rejects. Checks nothing across the tables (muscle/ceinms_trial.h does).
+CeinmsTrialTables readCeinmsTrialTables(const CeinmsInputData& input, const std::vector<std::string>& dofs, const std::string& trial);
 
 /// CEINMS's execution setup (`CEINMS -S setup.xml`): resolved paths.
 struct CeinmsExecutionSetup {

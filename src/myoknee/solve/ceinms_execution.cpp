@@ -1,9 +1,10 @@
 #include "myoknee/solve/ceinms_execution.h"
 
-#include "myoknee/calibrate/ceinms_problem.h"
-#include "myoknee/calibrate/open_loop.h"
 #include "myoknee/error.h"
 #include "myoknee/muscle/activation.h"
+#include "myoknee/muscle/ceinms_subject.h"
+#include "myoknee/muscle/ceinms_trial.h"
+#include "myoknee/muscle/open_loop.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,7 +20,7 @@ int indexOf(const std::vector<std::string>& names, const std::string& name) {
 }
 
 /// The tables of the result over the trial's frames (muscle and DoF columns).
-void makeTables(const calibrate::OpenLoopTrial& t, CeinmsExecutionResult& r) {
+void makeTables(const muscle::OpenLoopTrial& t, CeinmsExecutionResult& r) {
   EmgAssistedResult& o = r.run;
   const char* mode = r.hybrid ? "CEINMS hybrid" : "CEINMS open-loop";
   o.excitation = makeTable(std::string(mode) + " excitations", o.muscles, t.frameTime);
@@ -44,15 +45,15 @@ void makeTables(const calibrate::OpenLoopTrial& t, CeinmsExecutionResult& r) {
             std::clamp(t.excitation(t.frameSample[static_cast<std::size_t>(f)], static_cast<Eigen::Index>(j)), 0.0, 1.0);
 }
 
-void runOpenLoop(const muscle::CeinmsCurves& curves, const std::vector<calibrate::OpenLoopMtuParameters>& p,
-                 const calibrate::OpenLoopTrial& t, CeinmsExecutionResult& r) {
+void runOpenLoop(const muscle::CeinmsCurves& curves, const std::vector<muscle::OpenLoopMtuParameters>& p,
+                 const muscle::OpenLoopTrial& t, CeinmsExecutionResult& r) {
   EmgAssistedResult& o = r.run;
-  calibrate::OpenLoopWorkspace ws;
+  muscle::OpenLoopWorkspace ws;
   ws.reserve(t.frames());
   std::vector<double> a(static_cast<std::size_t>(t.frames())), lm(a.size()), v(a.size()), unit(a.size());
   for (std::size_t j = 0; j < p.size(); ++j) {
     const auto jj = static_cast<Eigen::Index>(j);
-    calibrate::simulateOpenLoopMtu(curves, p[j], t, static_cast<long>(j), ws, {a.data(), lm.data(), v.data(), unit.data()});
+    muscle::simulateOpenLoopMtu(curves, p[j], t, static_cast<long>(j), ws, {a.data(), lm.data(), v.data(), unit.data()});
     for (long f = 0; f < t.frames(); ++f) {
       const auto k = static_cast<std::size_t>(f);
       o.excitation.data(f, jj) = std::clamp(t.excitation(t.frameSample[k], jj), 0.0, 1.0);
@@ -82,7 +83,8 @@ CeinmsExecutionResult runCeinmsExecution(const io::CeinmsSubject& subject, const
       if (indexOf(o.muscles, name) < 0)
         throw InputError(inputMessage("execution", list == &execution.synthMtus ? "<synthMTUs>" : "<adjustMTUs>",
                                       "MTU '" + name + "' is not in the subject's <mtuSet>"));
-  calibrate::OpenLoopTrial t = calibrate::makeCeinmsOpenLoopTrial(subject, map, o.muscles, o.coordinates, trialName, input, o.warnings);
+  muscle::OpenLoopTrial t = muscle::makeCeinmsOpenLoopTrial(subject, map, o.muscles, o.coordinates, trialName,
+                                                            io::readCeinmsTrialTables(input, o.coordinates, trialName), o.warnings);
   t.onlineVelocity = execution.online;
   o.hasEmg = t.hasExcitation;
   for (const auto& name : execution.adjustMtus)
@@ -91,9 +93,9 @@ CeinmsExecutionResult runCeinmsExecution(const io::CeinmsSubject& subject, const
                                     "MTU '" + name + "' has no EMG in the excitation generator: it cannot be tracked (list it in <synthMTUs>)"));
   makeTables(t, r);
 
-  const muscle::CeinmsCurves curves = calibrate::ceinmsSubjectCurves(subject);
-  std::vector<calibrate::OpenLoopMtuParameters> p;
-  for (const auto& m : subject.mtus) p.push_back(calibrate::ceinmsMtuParameters(subject, m));
+  const muscle::CeinmsCurves curves = muscle::ceinmsSubjectCurves(subject);
+  std::vector<muscle::OpenLoopMtuParameters> p;
+  for (const auto& m : subject.mtus) p.push_back(muscle::ceinmsMtuParameters(subject, m));
   const bool stiff = execution.tendon == io::CeinmsExecution::Tendon::stiff;
 
   if (!r.hybrid) {
@@ -143,12 +145,12 @@ CeinmsExecutionResult runCeinmsExecution(const io::CeinmsSubject& subject, const
     Eigen::MatrixXd velocity;
     if (stiff) {
       velocity.resize(t.frames(), nm);
-      calibrate::OpenLoopWorkspace ws;
+      muscle::OpenLoopWorkspace ws;
       ws.reserve(t.frames());
       std::vector<double> lm(static_cast<std::size_t>(t.frames())), v(lm.size());
       for (int j = 0; j < nm; ++j) {
         for (long f = 0; f < t.frames(); ++f) lm[static_cast<std::size_t>(f)] = muscle::ceinmsStiffFibreLength(muscles[static_cast<std::size_t>(j)].mtu, t.lmt(f, j));
-        calibrate::ceinmsFibreVelocities(t.frameTime.data(), lm.data(), t.frames(), true, ws, v.data());
+        muscle::ceinmsFibreVelocities(t.frameTime.data(), lm.data(), t.frames(), true, ws, v.data());
         for (long f = 0; f < t.frames(); ++f) velocity(f, j) = v[static_cast<std::size_t>(f)];
       }
       frames.stiffFibreVelocity = &velocity;

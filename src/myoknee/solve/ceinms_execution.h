@@ -5,10 +5,11 @@
 //
 // Muscles are the subject's MTUs, DoFs the subject's DoFs (CEINMS's objective sums over all of
 // them, not normalised). The trial is prepared as the calibration prepares it
-// (calibrate::makeCeinmsOpenLoopTrial: columns by name, each lmt frame paired with its EMG sample
+// (muscle::makeCeinmsOpenLoopTrial: columns by name, each lmt frame paired with its EMG sample
 // after the electromechanical delay; the activation filter runs over the EMG up to the first
-// frame, then steps once per frame).
-//   openLoop: every MTU driven by its EMG (calibrate/open_loop.h), fibre velocity offline (the
+// frame, then steps once per frame), the MTUs' parameters and curves by the same mapping
+// (muscle/ceinms_subject.h).
+//   openLoop: every MTU driven by its EMG (muscle/open_loop.h), fibre velocity offline (the
 //             whole trial's spline) or online (the spline through the last 15 frames).
 //   hybrid:   per frame, the MTUs of adjustMTUs (tracked against their EMG, γ) and synthMTUs
 //             (predicted) are optimised, the others keep their EMG, minimising

@@ -3,6 +3,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/opensim_labels.h"
 #include "myoknee/muscle/ceinms_conversion.h"
+#include "myoknee/muscle/ceinms_subject.h"
 
 #include <algorithm>
 #include <cmath>
@@ -191,17 +192,12 @@ std::vector<EmgAssistedMuscle> makeEmgAssistedMuscles(const model::Model& model,
       m.mtu = muscle::ceinmsParametersFromOsim(mu);
       m.filter = muscle::makeActivationFilter(s.c1, s.c2, "activation filter");
       m.shapeFactor = s.shapeFactor;
-      for (const io::CeinmsMtuSpec& c : s.subjectMtus) {
+      for (const io::CeinmsMtuSpec& c : s.calibratedSubject.mtus) {
         if (c.name != name) continue;
-        m.mtu.maxIsometricForce = c.maxIsometricForce;
-        m.mtu.optimalFibreLength = c.optimalFibreLength;
-        m.mtu.tendonSlackLength = c.tendonSlackLength;
-        m.mtu.pennationAngleAtOptimal = c.pennationAngle;
-        m.mtu.maxContractionVelocity = c.maxContractionVelocity;
-        m.mtu.strengthCoefficient = c.strengthCoefficient;
-        if (c.damping >= 0) m.mtu.damping = c.damping;
-        m.filter = muscle::makeActivationFilter(c.c1, c.c2, ("activation filter of " + name).c_str());
-        m.shapeFactor = c.shapeFactor;
+        const muscle::OpenLoopMtuParameters p = muscle::ceinmsMtuParameters(s.calibratedSubject, c);
+        m.mtu = p.mtu;
+        m.filter = muscle::makeActivationFilter(p.c1, p.c2, ("activation filter of " + name).c_str());
+        m.shapeFactor = p.shapeFactor;
       }
       out.push_back(m);
     }
@@ -215,7 +211,7 @@ EmgAssistedResult solveEmgAssisted(const model::Model& model, const mechanics::T
   EmgAssistedResult out;
   out.warnings = trial.warnings;
   std::string unknown;
-  for (const io::CeinmsMtuSpec& c : settings.subjectMtus) {
+  for (const io::CeinmsMtuSpec& c : settings.calibratedSubject.mtus) {
     bool found = false;
     for (const model::Muscle& mu : model.muscles()) found = found || mu.name == c.name;
     if (!found) unknown += (unknown.empty() ? "" : ", ") + c.name;

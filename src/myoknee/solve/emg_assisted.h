@@ -11,7 +11,8 @@
 // flexion with secondaryCoordinates/secondaryDriver, or use COMAK). Those left out are named in
 // the result's warnings with the reason.
 // Muscles: those that span a tracked coordinate (|r| > momentArmThreshold at some frame). Their
-// CEINMS parameters are converted from the model's (muscle/ceinms_conversion.h).
+// CEINMS parameters are converted from the model's (muscle/ceinms_conversion.h), or taken from a
+// calibrated subject (EmgAssistedSettings::calibratedSubject).
 // Modes: assisted — every muscle is a variable, those with EMG start from and are penalised
 // against it (γ), the others are synthesised; hybrid (Sartori et al. 2014) — muscles with EMG are
 // fixed to it, the others are found by the same objective with γ unused (CEINMS's static-
@@ -49,10 +50,12 @@ struct EmgAssistedSettings {
   /// folded), so muscles that act through a secondary body (the vasti on the patella) count.
   std::vector<std::string> secondaryCoordinates;
   std::string secondaryDriver;
-  /// Muscles whose values replace the model's conversion and the c1, c2, A above, by name: a
-  /// calibrated subject (io::readCeinmsSubject of what `myoknee calibrate` or CEINMS writes). Its
-  /// F0, l0, lts, φ0, vmax, strength coefficient, c1, c2, A (and damping when given) are used.
-  std::vector<io::CeinmsMtuSpec> subjectMtus;
+  /// A calibrated subject (io::readCeinmsSubject of what `myoknee calibrate` or CEINMS writes)
+  /// whose MTUs replace, by name, the model's conversion and the c1, c2, A above: each listed
+  /// muscle takes all its CEINMS parameters from it by CEINMS's rules (muscle/ceinms_subject.h:
+  /// F0, l0, lts, φ0, vmax, strength coefficient, c1, c2, A; damping, else mtuDefault's;
+  /// mtuDefault's percentageChange). No MTUs: the model's muscles as converted.
+  io::CeinmsSubject calibratedSubject;
 };
 
 struct EmgAssistedFrameRecord {

@@ -70,7 +70,7 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
   // the loop with the 12-DoF knee (COMAK variants) in <subject>/calibration_12dof.
   using CalibrationKey = std::pair<size_t, bool>;  // subject, 12-DoF
   auto keyOf = [&](const StudyTask& task, const VariantSpec& v) { return CalibrationKey{task.subject, v.solver == Solver::Comak}; };
-  std::map<CalibrationKey, std::vector<io::CeinmsMtuSpec>> calibrated;
+  std::map<CalibrationKey, io::CeinmsSubject> calibrated;
   std::map<CalibrationKey, std::string> calibrationFailed;
   for (size_t i : todo) {
     const StudyTask& task = tasks[i];
@@ -95,7 +95,7 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
         cs.progress = [&](int stage, long evaluations, double f) { options.calibrationProgress(subject.name, stage, evaluations, f); };
       const SubjectCalibration c = calibrateSubject(subject, v, cs);
       writeSubjectCalibration(c, subject, folder);
-      calibrated[key] = c.calibrated.mtus;
+      calibrated[key] = c.calibrated;
     } catch (const std::exception& e) {
       calibrationFailed[key] = std::string("calibration failed: ") + e.what();
     }

@@ -175,12 +175,12 @@ void appendWarnings(SubjectCalibration& out) {
 
 /// The COMAK runs of `variant` on the subject's calibration trials: their kinematics and forces
 /// by trial name; frames and unconverged frames added up.
-void runComakOnCalibrationTrials(const SubjectSpec& subject, const VariantSpec& variant, const std::vector<io::CeinmsMtuSpec>* mtus,
+void runComakOnCalibrationTrials(const SubjectSpec& subject, const VariantSpec& variant, const io::CeinmsSubject* calibrated,
                                  std::map<std::string, io::Table>& kinematics, std::map<std::string, io::Table>& forces,
                                  KneeCalibrationIteration& it, std::vector<std::string>& warnings) {
   for (const auto& name : subject.calibrationTrials) {
     const TrialSpec* spec = &calibrationTrial(subject, name);
-    TrialRunResult r = runTrialVariant(subject, *spec, variant, mtus);
+    TrialRunResult r = runTrialVariant(subject, *spec, variant, calibrated);
     for (auto& [file, table] : r.tables) {
       if (file == "solution_kinematics.sto") kinematics[name] = table;
       if (file == "solution_forces.sto") forces[name] = table;
@@ -291,7 +291,7 @@ SubjectCalibration calibrateWithKnee(const SubjectSpec& subject, const VariantSp
     it.objectiveEnd = c.result.after.objective;
     it.evaluations = c.result.sa.evaluations;
     std::map<std::string, io::Table> nextKinematics, nextForces;
-    runComakOnCalibrationTrials(subject, variant, &c.calibrated.mtus, nextKinematics, nextForces, it, loopWarnings);
+    runComakOnCalibrationTrials(subject, variant, &c.calibrated, nextKinematics, nextForces, it, loopWarnings);
     if (k > 1) {
       parameterChange(c, out, it);
       forceChange(nextForces, forces, c.calibrated.mtus, it);
@@ -343,8 +343,8 @@ void writeSubjectCalibration(const SubjectCalibration& c, const SubjectSpec& sub
   });
 }
 
-std::vector<io::CeinmsMtuSpec> readSubjectCalibration(const std::string& folder) {
-  return io::readCeinmsSubject((fs::path(folder) / "calibrated_subject.xml").string()).mtus;
+io::CeinmsSubject readSubjectCalibration(const std::string& folder) {
+  return io::readCeinmsSubject((fs::path(folder) / "calibrated_subject.xml").string());
 }
 
 }  // namespace myoknee::study

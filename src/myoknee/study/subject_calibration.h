@@ -95,7 +95,7 @@ SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpe
 /// into place; an existing folder is replaced).
 void writeSubjectCalibration(const SubjectCalibration& c, const SubjectSpec& subject, const std::string& folder);
 
-/// The calibrated muscles of a committed calibration folder (its calibrated_subject.xml).
-std::vector<io::CeinmsMtuSpec> readSubjectCalibration(const std::string& folder);
+/// The calibrated subject of a committed calibration folder (its calibrated_subject.xml).
+io::CeinmsSubject readSubjectCalibration(const std::string& folder);
 
 }  // namespace myoknee::study

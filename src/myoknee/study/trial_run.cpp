@@ -338,7 +338,7 @@ std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, c
 }
 
 TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
-                               const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                               const io::CeinmsSubject* calibrated) {
   TrialRunResult out;
   out.subject = subject.name;
   out.trial = trial.name;
@@ -356,7 +356,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   if (!reserves.empty()) io::readActuatorForceSet(reserves, spec);
   if (variant.calibrated && !calibrated)
     throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibration (myoknee study calibrates it)");
-  if (comak && variant.calibrated) applyCalibratedMuscles(*calibrated, spec);
+  if (comak && variant.calibrated) applyCalibratedMuscles(calibrated->mtus, spec);
   const auto model = model::compile(spec, comak ? model::CompileOptions{} : model::CompileOptions::withoutContact());
   for (const auto& w : model->warnings()) out.warnings.push_back(w);
   const io::Table q = trialCoordinates(trial, *model, out.warnings);
@@ -403,7 +403,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     s.trial.endTime = end;
     s.trial.electromechanicalDelay = variant.electromechanicalDelay;
     if (variant.maxIterations > 0) s.solver.maxIterations = variant.maxIterations;
-    if (variant.calibrated) s.subjectMtus = *calibrated;
+    if (variant.calibrated) s.calibratedSubject = *calibrated;
     const auto r = solve::runEmgAssistedTrial(*model, q, loads.get(), *excitations, s);
     for (const auto& w : r.warnings) out.warnings.push_back(w);
     for (const auto& f : r.frames) {
@@ -450,7 +450,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     if (given("c2")) s.activationDynamics.c2 = variant.c2;
     if (given("shape_factor")) s.activationDynamics.shapeFactor = variant.shapeFactor;
     if (variant.calibrated && variant.activationDynamics)
-      for (const io::CeinmsMtuSpec& m : *calibrated) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
+      for (const io::CeinmsMtuSpec& m : calibrated->mtus) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
     if (given("muscle_force"))
       s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
     s.passiveMuscleForce = variant.passiveMuscleForce;
@@ -537,7 +537,7 @@ TrialRunResult failedTrialRun(const SubjectSpec& subject, const TrialSpec& trial
 }
 
 TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
-                                       const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                                       const io::CeinmsSubject* calibrated) {
   try {
     return runTrialVariant(subject, trial, variant, calibrated);
   } catch (const std::exception& e) {

@@ -77,21 +77,21 @@ std::unique_ptr<mechanics::ExternalLoadSet> trialLoads(const TrialSpec& trial, c
 std::pair<std::string, int> trialEmgC3d(const TrialSpec& trial);
 
 /// Runs `variant` on `trial` of `subject`. A calibrated variant takes the subject's calibrated
-/// muscles (`calibrated`, study/subject_calibration.h; InputError when null). A COMAK variant with a
+/// muscles (`calibrated`, a CEINMS subject, study/subject_calibration.h; InputError when null). A COMAK variant with a
 /// COMAKTool settings file (VariantSpec::comakTool) runs with its settings mapped by
 /// solve::mapComakToolSettings, the attributes written on the variant over them, and the file's
 /// reserves where the subject has none; the warnings name what of the file is not used. COMAK's tables
 /// include solution_kinematics.sto (every coordinate, the secondary ones solved; degrees). Throws InputError for
 /// bad input (nothing is returned).
 TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
-                               const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr);
+                               const io::CeinmsSubject* calibrated = nullptr);
 
 /// A "failed" result of the run with `message` on one line (run.txt's message= field).
 TrialRunResult failedTrialRun(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant, std::string message);
 
 /// runTrialVariant, with an error (InputError or another exception) turned into a "failed" result.
 TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
-                                       const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr);
+                                       const io::CeinmsSubject* calibrated = nullptr);
 
 /// Writes the result folder <folder>: the tables (.sto), scores.csv (this run's rows), run.txt
 /// (status, frames, unconverged, message) and log.txt (warnings), first into a temporary sibling

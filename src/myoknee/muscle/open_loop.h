@@ -1,10 +1,12 @@
-// CEINMS's open-loop EMG-driven simulation of a trial as its calibration runs it (../shared/specs/
-// ceinms.md §2, §3, §5): per MTU, excitation (EMG through the excitation generator, clamped to
-// [0, 1]) → Lloyd–Besier filter run once per EMG sample → exponential shape → stiff-tendon fibre
-// length at each kinematic frame → offline fibre velocity (the derivative of the FMM cubic spline
-// through the whole trial's fibre-length trace, at the frames) → MTU force; the fibre-length
-// penalty 100·(lm/l0 − 1)² where |lm/l0 − 1| > 0.5. The joint moments are τ_k = Σ_i r_ik·F_i over
-// the MTUs of DoF k.
+// CEINMS's open-loop EMG-driven simulation of a trial, as its calibration and its open-loop
+// execution run it (../shared/specs/ceinms.md §2, §3, §5, §6): per MTU, excitation (EMG through
+// the excitation generator, clamped to [0, 1]) → Lloyd–Besier filter run once per EMG sample →
+// exponential shape → stiff-tendon fibre length at each kinematic frame → offline fibre velocity
+// (the derivative of the FMM cubic spline through the whole trial's fibre-length trace, at the
+// frames) → MTU force; the fibre-length penalty 100·(lm/l0 − 1)² where |lm/l0 − 1| > 0.5. The joint
+// moments are τ_k = Σ_i r_ik·F_i over the MTUs of DoF k. Used by the calibration
+// (calibrate/calibration.h) and CEINMS's execution (solve/ceinms_execution.h); the trial comes from
+// CEINMS's files (muscle/ceinms_trial.h) or an OpenSim model's trial (calibrate/model_problem.h).
 //
 // One MTU is simulated at a time (simulateOpenLoopMtu), on its own parameters only: that is what
 // makes the calibration's caching possible (an SA step changes one parameter, so only the MTUs it
@@ -19,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace myoknee::calibrate {
+namespace myoknee::muscle {
 
 /// One trial prepared for the open-loop simulation (everything that does not depend on the
 /// calibrated parameters). Muscles are in the calibration's order; DoFs in its DoF order.
@@ -49,7 +51,7 @@ struct OpenLoopTrial {
 
 /// The parameters one MTU's open-loop simulation depends on.
 struct OpenLoopMtuParameters {
-  muscle::CeinmsMtuParameters mtu;  ///< strengthCoefficient is ignored here (forces are per unit s)
+  CeinmsMtuParameters mtu;  ///< strengthCoefficient is ignored here (forces are per unit s)
   double c1 = -0.5, c2 = -0.5, shapeFactor = -1;
 };
 
@@ -69,7 +71,7 @@ struct OpenLoopMtuOutput {
 
 /// Simulates MTU `muscle` of `trial` with parameters `p`; returns its penalty summed over frames.
 /// Throws InputError when C1, C2 are outside (−1, 1) (the filter would be unstable).
-double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
+double simulateOpenLoopMtu(const CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
                            long muscle, OpenLoopWorkspace& ws, const OpenLoopMtuOutput& out);
 
 /// CEINMS's fibre velocities of a fibre-length trace lm at times t (n values, into v): offline, the
@@ -84,4 +86,4 @@ inline double fibreLengthPenalty(double normFibreLength) {
   return (e > 0.5 || e < -0.5) ? 100 * e * e : 0.0;
 }
 
-}  // namespace myoknee::calibrate
+}  // namespace myoknee::muscle

@@ -1,11 +1,11 @@
-#include "myoknee/calibrate/open_loop.h"
+#include "myoknee/muscle/open_loop.h"
 
 #include "myoknee/muscle/activation.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace myoknee::calibrate {
+namespace myoknee::muscle {
 
 void OpenLoopWorkspace::reserve(long frames) {
   const auto n = static_cast<std::size_t>(std::max(frames, 2L));
@@ -20,7 +20,7 @@ void ceinmsFibreVelocities(const double* t, const double* lm, long n, bool onlin
   }
   if (!online) {
     // The spline through the whole trace; its derivative at knot k is b[k].
-    muscle::fmmSpline(t, lm, static_cast<std::size_t>(n), ws.b.data(), ws.c.data(), ws.d.data());
+    fmmSpline(t, lm, static_cast<std::size_t>(n), ws.b.data(), ws.c.data(), ws.d.data());
     std::copy(ws.b.data(), ws.b.data() + n, v);
     return;
   }
@@ -28,17 +28,17 @@ void ceinmsFibreVelocities(const double* t, const double* lm, long n, bool onlin
   v[0] = 0;
   for (long k = 1; k < n; ++k) {
     const long first = std::max(0L, k - window + 1), m = k - first + 1;
-    muscle::fmmSpline(t + first, lm + first, static_cast<std::size_t>(m), ws.b.data(), ws.c.data(), ws.d.data());
+    fmmSpline(t + first, lm + first, static_cast<std::size_t>(m), ws.b.data(), ws.c.data(), ws.d.data());
     v[k] = ws.b[static_cast<std::size_t>(m - 1)];  // the derivative at the newest knot
   }
 }
 
-double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
+double simulateOpenLoopMtu(const CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
                            long j, OpenLoopWorkspace& ws, const OpenLoopMtuOutput& out) {
   const long nf = trial.frames();
   ws.reserve(nf);
-  const muscle::ActivationFilter filter = muscle::makeActivationFilter(p.c1, p.c2, "activation");
-  muscle::NeuralState state;
+  const ActivationFilter filter = makeActivationFilter(p.c1, p.c2, "activation");
+  NeuralState state;
   double* lm = ws.fibreLength.data();
   // Activation: the filter steps on every EMG sample up to the first frame's sample; after that on
   // every sample (framePacedActivation false) or once per frame on the frame's sample (true, as
@@ -51,32 +51,32 @@ double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtu
     if (k == 0 && trial.steadyStart) {
       const double e0 = std::clamp(trial.excitation(target, j), 0.0, 1.0);
       state = {e0, e0, e0, e0, 3};
-      u = muscle::neuralActivation(filter, state, e0);
-      muscle::pushNeural(state, u, e0);
+      u = neuralActivation(filter, state, e0);
+      pushNeural(state, u, e0);
       sample = target + 1;
     } else if (k > 0 && trial.framePacedActivation) {
-      u = muscle::stepNeural(filter, state, trial.excitation(target, j));  // one step per frame (CEINMS offline)
+      u = stepNeural(filter, state, trial.excitation(target, j));  // one step per frame (CEINMS offline)
       sample = target + 1;
     } else {
-      for (; sample <= target; ++sample) u = muscle::stepNeural(filter, state, trial.excitation(sample, j));
+      for (; sample <= target; ++sample) u = stepNeural(filter, state, trial.excitation(sample, j));
     }
-    a[k] = muscle::exponentialActivation(u, p.shapeFactor);
+    a[k] = exponentialActivation(u, p.shapeFactor);
     if (out.activation) out.activation[k] = a[k];
-    lm[k] = muscle::ceinmsStiffFibreLength(p.mtu, trial.lmt(k, j));
+    lm[k] = ceinmsStiffFibreLength(p.mtu, trial.lmt(k, j));
   }
   if (out.fibreLength) std::copy(lm, lm + nf, out.fibreLength);
   double* v = ws.velocity.data();
   ceinmsFibreVelocities(trial.frameTime.data(), lm, nf, trial.onlineVelocity, ws, v);
   if (out.fibreVelocity) std::copy(v, v + nf, out.fibreVelocity);
-  muscle::CeinmsMtuParameters unit = p.mtu;
+  CeinmsMtuParameters unit = p.mtu;
   unit.strengthCoefficient = 1;
   double penalty = 0;
   for (long k = 0; k < nf; ++k) {
     const double vm = v[k];
-    out.unitForce[k] = muscle::ceinmsFibreForce(curves, unit, a[k], lm[k], vm).force;
+    out.unitForce[k] = ceinmsFibreForce(curves, unit, a[k], lm[k], vm).force;
     penalty += fibreLengthPenalty(lm[k] / p.mtu.optimalFibreLength);
   }
   return penalty;
 }
 
-}  // namespace myoknee::calibrate
+}  // namespace myoknee::muscle
