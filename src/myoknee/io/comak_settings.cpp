@@ -3,6 +3,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/io/tool_settings_xml.h"
 
 #include <fmt/format.h>
 
@@ -38,16 +39,16 @@ void forObjects(const XmlFile& f, pugi::xml_node set, const char* type, F&& each
   }
 }
 
-ComakSecondarySetting readSecondary(const XmlFile& f, pugi::xml_node node, std::vector<std::string>& notes) {
+ComakSecondarySetting readSecondary(const detail::ToolSettingsXml& opened, pugi::xml_node node, std::vector<std::string>& notes) {
+  const XmlFile& f = opened.xml;
   ComakSecondarySetting s;
   for (pugi::xml_node c : node.children()) {
     if (c.type() != pugi::node_element) continue;
     const std::string n = c.name();
     if (n == "coordinate") s.coordinate = detail::lastPathComponent(detail::text(c));
     else if (n == "max_change") s.maxChange = detail::oneNumber(f, c);
-    else if (n == "comak_damping") notes.push_back(fmt::format("{}: comak_damping (OpenSim JAM 2020) is not applied: the model's own damping "
-                                                                "(SpringGeneralizedForce viscosity, ligament damping) acts through q̇ = Δq/Δt",
-                                                                detail::where(f, c)));
+    else if (n == "comak_damping") notes.push_back(opened.note(c, "comak_damping (OpenSim JAM 2020) is not applied: the model's own damping "
+                                                                "(SpringGeneralizedForce viscosity, ligament damping) acts through q̇ = Δq/Δt"));
     else detail::fail(f, c, "unknown element of COMAKSecondaryCoordinate (expected coordinate, max_change)");
   }
   if (s.coordinate.empty()) s.coordinate = detail::nameOf(node);
@@ -95,15 +96,14 @@ ComakCostParameter readCostParameter(const XmlFile& f, pugi::xml_node node) {
 }  // namespace
 
 ComakToolSettings readComakSettings(const std::string& path) {
-  XmlFile f;
-  detail::loadXml(path, f);
-  pugi::xml_node tool = f.doc.child("OpenSimDocument").child("COMAKTool");
-  if (!tool) tool = f.doc.child("COMAKTool");
-  if (!tool) throw InputError(inputMessage(path, "", "a <COMAKTool> element (an OpenSim JAM COMAK settings file)"));
+  detail::ToolSettingsXml opened;
+  detail::openToolSettings(path, {"COMAKTool"}, "a <COMAKTool> element (an OpenSim JAM COMAK settings file)", opened);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
   ComakToolSettings s;
   s.file = path;
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  const auto note = [&](pugi::xml_node c, const std::string& why) { s.notes.push_back(fmt::format("{}: {}", detail::where(f, c), why)); };
+  const std::filesystem::path& dir = opened.folder;
+  const auto note = [&](pugi::xml_node c, const std::string& why) { s.notes.push_back(opened.note(c, why)); };
   std::vector<std::string> ipopt;
 
   for (pugi::xml_node c : tool.children()) {
@@ -123,7 +123,7 @@ ComakToolSettings readComakSettings(const std::string& path) {
     else if (n == "prescribed_coordinates") s.prescribed = coordinateNames(c);
     else if (n == "primary_coordinates") s.primary = coordinateNames(c);
     else if (n == "COMAKSecondaryCoordinateSet")
-      forObjects(f, c, "COMAKSecondaryCoordinate", [&](pugi::xml_node o) { s.secondary.push_back(readSecondary(f, o, s.notes)); });
+      forObjects(f, c, "COMAKSecondaryCoordinate", [&](pugi::xml_node o) { s.secondary.push_back(readSecondary(opened, o, s.notes)); });
     else if (n == "COMAKCostFunctionParameterSet")
       forObjects(f, c, "COMAKCostFunctionParameter", [&](pugi::xml_node o) { s.costParameters.push_back(readCostParameter(f, o)); });
     else if (n == "settle_secondary_coordinates_at_start") s.settle = detail::boolValue(f, c);

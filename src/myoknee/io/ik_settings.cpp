@@ -4,6 +4,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/function_set.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/io/tool_settings_xml.h"
 
 #include <fmt/format.h>
 
@@ -89,24 +90,19 @@ IKTaskSet readIKTaskSet(const std::string& path) {
 }
 
 IKSettings readIKSettings(const std::string& path) {
-  XmlFile f;
-  detail::loadXml(path, f);
-  pugi::xml_node root = f.doc.document_element();
-  pugi::xml_node tool;
-  for (const char* name : {"InverseKinematicsTool", "COMAKInverseKinematicsTool"})
-    if ((tool = findDescendant(root, name))) break;
-  if (!tool)
-    throw InputError(inputMessage(path, detail::xmlPath(root), "expected an <InverseKinematicsTool> or <COMAKInverseKinematicsTool> element"));
+  detail::ToolSettingsXml opened;
+  detail::openToolSettings(path, {"InverseKinematicsTool", "COMAKInverseKinematicsTool"},
+                           "an <InverseKinematicsTool> or <COMAKInverseKinematicsTool> element", opened);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
 
   IKSettings s;
   s.file = path;
   s.tool = tool.name();
   s.name = detail::nameOf(tool);
   const bool comak = s.tool == "COMAKInverseKinematicsTool";
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  const auto note = [&](pugi::xml_node c, const std::string& why) {
-    s.notes.push_back(fmt::format("{}: {}", detail::where(f, c), why));
-  };
+  const std::filesystem::path& dir = opened.folder;
+  const auto note = [&](pugi::xml_node c, const std::string& why) { s.notes.push_back(opened.note(c, why)); };
   const auto boolean = [&](pugi::xml_node c) { return detail::childBool(f, c.parent(), c.name(), true); };
   // The secondary-constraint simulation's settings: COMAK runs a forward simulation to make the
   // functions; myoknee makes them with `passive-flexion` (a quasi-static sweep) instead.

@@ -3,6 +3,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/io/tool_settings_xml.h"
 
 #include <fmt/format.h>
 
@@ -35,17 +36,15 @@ bool allOrNone(const XmlFile& f, pugi::xml_node node) {
 }  // namespace
 
 JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
-  XmlFile f;
-  detail::loadXml(path, f);
-  pugi::xml_node tool = f.doc.child("OpenSimDocument").child("JointMechanicsTool");
-  if (!tool) tool = f.doc.child("JointMechanicsTool");
-  if (!tool) throw InputError(inputMessage(path, "", "a <JointMechanicsTool> element (an OpenSim JAM joint-mechanics settings file)"));
+  detail::ToolSettingsXml opened;
+  detail::openToolSettings(path, {"JointMechanicsTool"}, "a <JointMechanicsTool> element (an OpenSim JAM joint-mechanics settings file)",
+                           opened);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
   JointMechanicsToolSettings s;
   s.file = path;
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  const auto note = [&](pugi::xml_node c, const std::string& why) {
-    s.notes.push_back(fmt::format("{}: {}: {}", path, detail::where(f, c), why));
-  };
+  const std::filesystem::path& dir = opened.folder;
+  const auto note = [&](pugi::xml_node c, const std::string& why) { s.notes.push_back(opened.note(c, why)); };
   std::string positionFrame, orientationFrame;
   pugi::xml_node positionNode, orientationNode;
 

@@ -5,6 +5,7 @@
 #include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/io/tool_settings_xml.h"
 
 #include <fmt/format.h>
 
@@ -80,15 +81,14 @@ ManualScale readManualScale(const XmlFile& f, pugi::xml_node s) {
 }  // namespace
 
 ScaleSettings readScaleSettings(const std::string& path) {
-  XmlFile f;
-  detail::loadXml(path, f);
-  const pugi::xml_node root = f.doc.document_element();
-  const pugi::xml_node tool = std::string(root.name()) == "ScaleTool" ? root : root.child("ScaleTool");
-  if (!tool) throw InputError(inputMessage(path, detail::xmlPath(root), "expected a <ScaleTool> element"));
+  detail::ToolSettingsXml opened;
+  detail::openToolSettings(path, {"ScaleTool"}, "a <ScaleTool> element", opened);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
   ScaleSettings s;
   s.file = path;
   s.name = detail::nameOf(tool);
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  const std::filesystem::path& dir = opened.folder;
   const auto file = [&](pugi::xml_node c, std::string& name, std::string& resolved) {
     name = detail::fileText(c);
     resolved = detail::resolvePath(dir, name);
@@ -103,7 +103,7 @@ ScaleSettings readScaleSettings(const std::string& path) {
     if (n == "mass") {
       s.mass = detail::oneNumber(f, c);
     } else if (n == "height" || n == "age" || n == "notes") {
-      s.notes.push_back(fmt::format("{}: informational (OpenSim does not use it for scaling); not applied", detail::where(f, c)));
+      s.notes.push_back(opened.note(c, "informational (OpenSim does not use it for scaling); not applied"));
     } else if (n == "GenericModelMaker") {
       for (pugi::xml_node g : c.children()) {
         if (g.type() != pugi::node_element) continue;
