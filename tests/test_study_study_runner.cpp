@@ -134,7 +134,7 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
 }
 
 // comak_settings: the COMAKTool settings file is read with the study (a bad one is bad input in the
-// study file); the file's is_emg_assisted and use_activation_dynamics are the defaults of emg_weight
+// study file; one COMAK cannot run is stopped by study::checkStudySettings before any run); the file's is_emg_assisted and use_activation_dynamics are the defaults of emg_weight
 // and activation_dynamics; it goes with solver="comak" only, not with calibrated, and its
 // force_set_file must exist when the subject gives no reserves.
 TEST(StudyFile, ComakSettingsAreReadWithTheStudy) {
@@ -197,11 +197,23 @@ TEST(StudyFile, ComakSettingsAreReadWithTheStudy) {
   // The seed authors' file names JAM's force set (Bindings/Java/…), which is not beside it.
   bad(study("<Variant name=\"c\" solver=\"comak\" comak_settings=\"" + settings + "\"/>", ""),
       {"bad.xml", "the subject gives no reserves and the force_set_file of " + settings, "lenhart2015_reserve_actuators.xml, does not exist"});
+  // What COMAK cannot run (replace_force_set true with a force_set_file) is not the reader's to
+  // judge: the file reads, and the study's check stops it before any run computes.
   std::string replace = test::readText(settings);
   replace.replace(replace.find("<replace_force_set>false<"), 25, "<replace_force_set>true<");
   test::writeText(dir / "replace.xml", replace);
-  bad(study("<Variant name=\"c\" solver=\"comak\" comak_settings=\"./replace.xml\"/>", reserves),
-      {"bad.xml", "comak_settings=\"./replace.xml\": " + (dir / "replace.xml").string(), "replace_force_set", "not supported"});
+  const study::StudySpec r = read("replace_study.xml", study("<Variant name=\"c\" solver=\"comak\" comak_settings=\"./replace.xml\"/>", reserves));
+  ASSERT_NE(r.variants.at(0).comakTool, nullptr);
+  EXPECT_TRUE(r.variants.at(0).comakTool->replaceForceSet);
+  const std::vector<std::string> pieces{"replace_study.xml", "<Variant name=\"c\">",
+                                        "comak_settings=\"./replace.xml\": " + (dir / "replace.xml").string(), "replace_force_set",
+                                        "not supported"};
+  test::expectInputError([&] { study::checkStudySettings(r); }, pieces);
+  study::StudyRunOptions o;
+  o.out = (dir / "replace_out").string();
+  test::expectInputError([&] { study::runStudy(r, o); }, pieces);
+  EXPECT_FALSE(fs::exists(dir / "replace_out"));
+  study::checkStudySettings(s);  // the seed authors' file maps
 }
 
 // The study's SO 1-DoF contact force equals `myoknee so` + `jcf` against eTibia (validation.md:

@@ -40,6 +40,7 @@ int runStudyCalibration(const CalibrateArgs& a) {
   if (std::filesystem::exists(a.out) && !a.overwrite) throw InputError(inputMessage(a.out, "", "output exists; pass --overwrite to replace it"));
   checkOutputPath(std::filesystem::absolute(a.out).string(), true);
   const study::StudySpec spec = io::readStudyFile(a.study, a.root);
+  study::checkStudySettings(spec);
   const study::SubjectSpec* subject = nullptr;
   for (const auto& s : spec.subjects)
     if (s.name == a.subject) subject = &s;

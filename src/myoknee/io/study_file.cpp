@@ -5,7 +5,6 @@
 #include "myoknee/error.h"
 #include "myoknee/io/comak_settings.h"
 #include "myoknee/io/osim_xml.h"
-#include "myoknee/solve/comak_tool_settings.h"
 
 #include <fmt/format.h>
 
@@ -81,21 +80,21 @@ struct Reader {
   }
 };
 
-study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
+VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "max_iterations", "step", "activation_dynamics", "c1", "c2", "shape_factor",
              "calibrated", "muscle_force", "passive_muscle_force", "comak_settings"});
-  study::VariantSpec v;
+  VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
-  if (solver == "static_optimization") v.solver = study::Solver::StaticOptimization;
-  else if (solver == "emg_assisted") v.solver = study::Solver::EmgAssisted;
-  else if (solver == "comak") v.solver = study::Solver::Comak;
+  if (solver == "static_optimization") v.solver = Solver::StaticOptimization;
+  else if (solver == "emg_assisted") v.solver = Solver::EmgAssisted;
+  else if (solver == "comak") v.solver = Solver::Comak;
   else fail(r.f, e, fmt::format("solver=\"{}\": expected static_optimization, emg_assisted or comak", solver));
   for (auto a : e.attributes()) v.settings[a.name()] = a.as_string();
   v.model = e.attribute("model").as_string();
   v.lowpass = r.number(e, "lowpass", v.lowpass);
-  v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == study::Solver::Comak);
+  v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == Solver::Comak);
   v.convention = e.attribute("convention") ? e.attribute("convention").as_string() : v.convention;
   if (v.convention != "opensim33" && v.convention != "tendon") fail(r.f, e, "convention: expected opensim33 or tendon");
   v.coordinates = Reader::words(e, "coordinates");
@@ -103,14 +102,13 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.secondaryDriver = e.attribute("secondary_driver").as_string();
   if (v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
     fail(r.f, e, "secondary_coordinates and secondary_driver go together");
-  // A COMAKTool settings file: read (and mapped) now, so that a bad one stops the study before it runs.
+  // A COMAKTool settings file: read now, so that a bad one stops the study before it runs (what
+  // the solver makes of it is checked by study::checkStudySettings, also before any run).
   if (e.attribute("comak_settings")) {
-    if (v.solver != study::Solver::Comak) fail(r.f, e, "comak_settings is a setting of solver=\"comak\"");
+    if (v.solver != Solver::Comak) fail(r.f, e, "comak_settings is a setting of solver=\"comak\"");
     v.comakSettings = r.file(e, "comak_settings", true);
     try {
-      auto tool = std::make_shared<ComakToolSettings>(readComakSettings(v.comakSettings));
-      (void)solve::mapComakToolSettings(*tool);
-      v.comakTool = std::move(tool);
+      v.comakTool = std::make_shared<ComakToolSettings>(readComakSettings(v.comakSettings));
     } catch (const InputError& x) {
       fail(r.f, e, fmt::format("comak_settings=\"{}\": {}", e.attribute("comak_settings").as_string(), x.what()));
     }
@@ -120,14 +118,14 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   if (v.emgWeight < 0) fail(r.f, e, "emg_weight: expected a weight ≥ 0");
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
   if (e.attribute("max_iterations")) {
-    if (v.solver != study::Solver::EmgAssisted) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\"");
+    if (v.solver != Solver::EmgAssisted) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\"");
     const double n = r.number(e, "max_iterations", 0);
     if (!(n >= 1 && n <= 1e6 && std::floor(n) == n)) fail(r.f, e, "max_iterations: expected a whole number from 1 to 1000000");
     v.maxIterations = static_cast<int>(n);
   }
   v.comakStep = r.number(e, "step", 0);
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
-  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics") ||
+  if (v.solver != Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics") ||
                                            e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
     fail(r.f, e, "emg_weight, step, activation_dynamics, muscle_force and passive_muscle_force are settings of solver=\"comak\"");
   if (e.attribute("muscle_force")) v.muscleForce = e.attribute("muscle_force").as_string();
@@ -145,17 +143,17 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.shapeFactor = r.number(e, "shape_factor", v.shapeFactor);
   if (!(v.c1 > -1 && v.c1 < 1) || !(v.c2 > -1 && v.c2 < 1)) fail(r.f, e, "c1, c2: expected -1 < c1, c2 < 1");
   v.calibrated = r.flag(e, "calibrated", false);
-  if (v.calibrated && v.solver == study::Solver::StaticOptimization)
+  if (v.calibrated && v.solver == Solver::StaticOptimization)
     fail(r.f, e, "calibrated is a setting of solver=\"emg_assisted\" or \"comak\"");
   if (v.calibrated && v.comakTool)
     fail(r.f, e, "comak_settings does not go with calibrated=\"true\" (the calibration loop takes its coordinates from the variant's attributes)");
   return v;
 }
 
-study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
+TrialSpec readTrial(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window", "c3d", "rotate",
              "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
-  study::TrialSpec t;
+  TrialSpec t;
   t.name = r.required(e, "name");
   t.c3d = r.file(e, "c3d", false);
   if (!t.c3d.empty()) {
@@ -220,7 +218,7 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
 
 }  // namespace
 
-study::StudySpec readStudyFile(const std::string& path, const std::string& rootOverride) {
+StudySpec readStudyFile(const std::string& path, const std::string& rootOverride) {
   Reader r;
   detail::loadXml(path, r.f);
   const pugi::xml_node s = r.f.doc.child("Study");
@@ -230,7 +228,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
   r.root = rootOverride.empty() ? r.folder / s.attribute("root").as_string() : fs::absolute(rootOverride);
   r.root = r.root.lexically_normal();
   if (!fs::is_directory(r.root)) fail(r.f, s, fmt::format("root folder {} does not exist", r.root.string()));
-  study::StudySpec out;
+  StudySpec out;
   out.name = s.attribute("name").as_string();
   out.source = path;
   out.root = r.root.string();
@@ -247,7 +245,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     r.only(e, {"name", "model", "reserves", "emg_map", "body_weight", "knee_joint", "moment_coordinates", "variants",
                "calibration_trials", "calibration_dofs", "calibration_evaluations", "calibration_contact_weights",
                "calibration_iterations", "calibration_tolerance", "calibration_proximal_weight", "tibiofemoral_contact"});
-    study::SubjectSpec sub;
+    SubjectSpec sub;
     sub.name = r.required(e, "name");
     if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
     sub.model = r.file(e, "model", true);

@@ -1,8 +1,10 @@
 // The study file (docs/file-formats.md, "Study file"): an XML document of subjects, trials and
-// model variants, read into study::StudySpec.
+// model variants, read into io::StudySpec (io/study_spec.h). It reads and checks what the file
+// itself says; what needs the solvers (a COMAKTool settings file's mapping) is checked by
+// study::checkStudySettings before the study runs.
 #pragma once
 
-#include "myoknee/study/study_spec.h"
+#include "myoknee/io/study_spec.h"
 
 #include <string>
 
@@ -13,7 +15,7 @@ namespace myoknee::io {
 /// except those starting with ./ or ../, which are relative to the study file's folder. Throws
 /// InputError (file, element and line, what was expected) for an unknown element or attribute, a
 /// missing required attribute, a bad number, a duplicate name, a subject naming an unknown variant
-/// or model, or a file that does not exist.
-study::StudySpec readStudyFile(const std::string& path, const std::string& rootOverride = "");
+/// or model, a file that does not exist, or a comak_settings file that io::readComakSettings rejects.
+StudySpec readStudyFile(const std::string& path, const std::string& rootOverride = "");
 
 }  // namespace myoknee::io

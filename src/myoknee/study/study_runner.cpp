@@ -46,6 +46,7 @@ void removeStaleTemporaries(const std::vector<StudyTask>& tasks) {
 StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
   if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
     throw InputError(fmt::format("shard {}/{}: expected 0 ≤ shard < shards", options.shard, options.shards));
+  checkStudySettings(spec);
   const auto all = studyTasks(spec, options.out);
   std::vector<StudyTask> tasks;
   for (size_t i = 0; i < all.size(); ++i)

@@ -48,7 +48,8 @@ struct StudySummary {
   bool tablesWritten = false;  ///< false: other shards' runs are not committed yet
 };
 
-/// Runs the study. A subject with a calibrated variant is calibrated first, once, into
+/// Runs the study. Its settings are checked first (checkStudySettings: InputError, nothing written).
+/// A subject with a calibrated variant is calibrated first, once, into
 /// <out>/<subject>/calibration/ (study/subject_calibration.h; read back with `resume`); if that
 /// fails, its calibrated runs are recorded as failed with the reason. Without `resume` the output must not hold results yet (InputError). Stale
 /// temporary folders of a killed run are removed. Ends by writing the study tables when every run

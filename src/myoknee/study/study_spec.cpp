@@ -1,22 +1,24 @@
 #include "myoknee/study/study_spec.h"
 
 #include "myoknee/error.h"
+#include "myoknee/solve/comak_tool_settings.h"
+
+#include <fmt/format.h>
 
 namespace myoknee::study {
 
-const char* toString(Solver s) {
-  switch (s) {
-    case Solver::StaticOptimization: return "static_optimization";
-    case Solver::EmgAssisted: return "emg_assisted";
-    case Solver::Comak: return "comak";
+void checkStudySettings(const StudySpec& spec) {
+  for (const VariantSpec& v : spec.variants) {
+    if (!v.comakTool) continue;
+    try {
+      (void)solve::mapComakToolSettings(*v.comakTool);
+    } catch (const InputError& x) {
+      const auto written = v.settings.find("comak_settings");
+      throw InputError(inputMessage(spec.source, fmt::format("<Variant name=\"{}\">", v.name),
+                                    fmt::format("comak_settings=\"{}\": {}", written != v.settings.end() ? written->second : v.comakSettings,
+                                                x.what())));
+    }
   }
-  return "?";
-}
-
-const VariantSpec& StudySpec::variant(const std::string& name) const {
-  for (const auto& v : variants)
-    if (v.name == name) return v;
-  throw InputError(inputMessage(source, "", "a <Variant name=\"" + name + "\">"));
 }
 
 }  // namespace myoknee::study
