@@ -1,6 +1,7 @@
 // myoknee comak: concurrent optimisation of muscle activity and secondary knee kinematics (COMAK),
 // plain or EMG-assisted, with OpenSim JAM's COMAKTool settings files and output names.
 #include "commands.h"
+#include "joint_mechanics_outputs.h"
 
 #include "myoknee/error.h"
 #include "myoknee/io/degrees_rule.h"
@@ -10,7 +11,6 @@
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_mechanics.h"
-#include "myoknee/mechanics/pressure_maps.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/solve/comak_tool_settings.h"
@@ -32,14 +32,15 @@ namespace {
 
 struct ComakArgs {
   std::string settings, model, coordinates, externalLoads, grf, reserves, out, prefix;
-  std::string emg, map, muscleForce, vtpFrame, jointMechanicsSettings;
-  std::vector<std::string> primary, secondary, framePoses;
+  std::string emg, map, muscleForce, jointMechanicsSettings;
+  std::vector<std::string> primary, secondary;
+  JointMechanicsOutputOptions outputs;  ///< --frame-pose, --vtp, --vtp-frame, --vtp-uncompressed
   std::optional<double> start, end, step, lowpass, contactEnergyWeight, reserveWeight, udotTolerance, emgWeight;
   std::optional<double> c1, c2, shapeFactor;
   bool activationDynamics = false;
   std::optional<int> maxIterations;
   double delay = 0;
-  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false, vtpUncompressed = false;
+  bool noSettle = false, noLineSearch = false, passive = false, overwrite = false;
 };
 
 /// The settings file's values, then the flags over them.
@@ -200,8 +201,8 @@ int runComak(const ComakArgs& a) {
     for (const auto& n : jms->notes) spdlog::info("{}", n);
   }
   const bool writeContact = !jms || !jms->contacts.none(), writeLigaments = !jms || !jms->ligaments.none();
-  const bool vtp = a.vtp || (jms && jms->writeVtpFiles);
-  const std::string vtpFrame = !a.vtpFrame.empty() ? a.vtpFrame : jms ? jms->outputFrame : std::string("ground");
+  const bool vtp = a.outputs.vtp || (jms && jms->writeVtpFiles);
+  const std::string vtpFrame = !a.outputs.vtpFrame.empty() ? a.outputs.vtpFrame : jms ? jms->outputFrame : std::string("ground");
   std::vector<std::string> kinds{"convergence", "activations", "force", "values", "states"};
   if (writeContact) kinds.push_back("contact");
   if (writeLigaments) kinds.push_back("ligaments");
@@ -224,24 +225,13 @@ int runComak(const ComakArgs& a) {
     requireComponents(jms->ligaments, ligaments, a.jointMechanicsSettings, "ligaments", "ligaments");
   }
   mechanics::JointMechanicsSettings js;
-  const model::FrameTable frameTable(*model);
-  for (const auto& w : frameTable.warnings()) spdlog::debug("{}", w);
-  for (const auto& fp : a.framePoses) js.framePoses.push_back(mechanics::parseFramePose(frameTable, fp, "--frame-pose"));
-  if (!js.framePoses.empty()) {
-    files.push_back((dir / (r.prefix + "_frame_poses.sto")).string());
-    outputs.add(files.back());
-  }
+  JointMechanicsOutputs jmOutputs(*model, a.outputs, vtp, vtpFrame, a.outputs.vtpFrame.empty() && jms ? "output_position_frame" : "--vtp-frame",
+                                  r.out, r.prefix, outputs, js);
+  if (!jmOutputs.framePoseFile().empty()) files.push_back(jmOutputs.framePoseFile());
   const bool dynamics = r.solver.activationDynamics.enabled;
   if (dynamics) {
     files.push_back((dir / (r.prefix + "_excitations.sto")).string());
     outputs.add(files.back());
-  }
-  std::optional<mechanics::PressureMapSeries> maps;
-  if (vtp) {
-    if (model->contacts().empty()) throw InputError(inputMessage(r.model, "ForceSet", "--vtp: the model has no active contact force"));
-    maps.emplace(*model, r.out, r.prefix, frameTable.require(vtpFrame, a.vtpFrame.empty() && jms ? "output_position_frame" : "--vtp-frame"),
-                 a.vtpUncompressed ? io::VtpCompression::None : io::VtpCompression::ZLib);
-    maps->stageInto(outputs);
   }
   const io::Table q = io::readSto(r.coordinates);
   const auto loads = readExternalLoadSet(*model, r.externalLoads, a.grf);
@@ -275,10 +265,9 @@ int runComak(const ComakArgs& a) {
   for (const auto& w : res.warnings) spdlog::warn("{}", w);
 
   // Outputs: COMAK's files, then the joint mechanics at the solution.
-  if (maps)
-    for (const auto& p : maps->paths(static_cast<int>(res.time.size()))) outputs.add(p);
+  jmOutputs.addMapFiles(static_cast<int>(res.time.size()));
   mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, res.time, res.q, res.qdot, js, [&](int f, const model::Data& data) {
-    if (maps) maps->write(f, res.time[static_cast<size_t>(f)], data);
+    jmOutputs.writeFrame(f, res.time[static_cast<size_t>(f)], data);
   });
   std::vector<io::Table> outs{solve::comakConvergenceTable(res), solve::comakActuatorTable(*model, res, false), solve::comakActuatorTable(*model, res, true), solve::comakValuesTable(*model, res),
                               statesTable(*model, res)};
@@ -294,7 +283,7 @@ int runComak(const ComakArgs& a) {
     outs[i].comments.insert(outs[i].comments.begin(), how);
     io::writeSto(outs[i], outputs.stage(files[i]));
   }
-  if (maps) maps->finish();
+  jmOutputs.finish();
   outputs.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (res.unconverged() > 0)
@@ -340,18 +329,11 @@ Command addComak(CLI::App& app) {
   cmd->add_option("--shape-factor", a->shapeFactor, "Exponential activation shape A (default -1; 0: linear)");
   cmd->add_option("--max-iterations", a->maxIterations, "Iterations per frame (default 25)");
   cmd->add_option("--udot-tolerance", a->udotTolerance, "Converged when every ü error is below this (rad/s² or m/s²; default 1)");
-  cmd->add_option("--frame-pose", a->framePoses,
-                  "CHILD_FRAME:PARENT_FRAME (repeatable): write the child's pose in the parent (translations, body-fixed x-y-z "
-                  "angles) to <prefix>_frame_poses.sto");
-  cmd->add_flag("--vtp", a->vtp,
-                "Also write pressure maps at the solution: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh "
-                "posed in --vtp-frame) and <prefix>_contact.pvd");
-  cmd->add_option("--vtp-frame", a->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
+  addJointMechanicsOutputOptions(cmd, a->outputs, "at the solution");
   cmd->add_option("--joint-mechanics-settings", a->jointMechanicsSettings,
                   "OpenSim JAM JointMechanicsTool settings .xml: its contacts and ligaments select the tables' components, "
                   "write_vtp_files and output_position_frame the maps (flags override); settings that do not apply are listed")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("--vtp-uncompressed", a->vtpUncompressed, "Write the maps' arrays raw (default: zlib, vtkZLibDataCompressor)");
   cmd->add_flag("--no-settle", a->noSettle, "Do not settle the secondary coordinates at the first frame");
   cmd->add_flag("--no-line-search", a->noLineSearch, "Full steps, as COMAK takes them (no globalisation)");
   cmd->add_flag("--overwrite", a->overwrite, "Replace existing output files");

@@ -2,6 +2,7 @@
 // the coordinates are used as given), OpenSim JAM ForceReporter-like columns, and optional
 // ParaView pressure maps (.vtp per frame + .pvd series).
 #include "commands.h"
+#include "joint_mechanics_outputs.h"
 
 #include "myoknee/error.h"
 #include "myoknee/io/osim.h"
@@ -9,7 +10,6 @@
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/kinematics.h"
-#include "myoknee/mechanics/pressure_maps.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/tissue/contact_stage.h"
 
@@ -19,7 +19,6 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
-#include <optional>
 
 namespace myoknee::cli {
 
@@ -27,10 +26,9 @@ namespace {
 
 struct ContactArgs {
   std::string model, coordinates, out, prefix;
-  std::vector<std::string> framePoses;
-  std::string vtpFrame = "ground";
+  JointMechanicsOutputOptions outputs;  ///< --frame-pose, --vtp, --vtp-frame, --vtp-uncompressed
   double lowpass = -1;
-  bool overwrite = false, vtp = false, quasiStatic = false, vtpUncompressed = false;
+  bool overwrite = false, quasiStatic = false;
 };
 
 int runContact(const ContactArgs& a) {
@@ -63,32 +61,23 @@ int runContact(const ContactArgs& a) {
   const Eigen::Index nf = kin.frames();
   mechanics::JointMechanicsSettings js;
   js.ligamentDamping = !quasiStatic;
-  const model::FrameTable frameTable(*model);
-  for (const auto& w : frameTable.warnings()) spdlog::debug("{}", w);
-  for (const auto& fp : a.framePoses) js.framePoses.push_back(mechanics::parseFramePose(frameTable, fp, "--frame-pose"));
 
   // Every output path, checked before anything is written.
   const std::string prefix = a.prefix.empty() ? model->name() : a.prefix;
   const std::filesystem::path dir(a.out);
   const std::string contactFile = (dir / (prefix + "_contact.sto")).string();
   const std::string ligamentFile = (dir / (prefix + "_ligaments.sto")).string();
-  const std::string poseFile = (dir / (prefix + "_frame_poses.sto")).string();
-  std::vector<std::string> outputs{contactFile, ligamentFile};
-  if (!js.framePoses.empty()) outputs.push_back(poseFile);
-  std::optional<mechanics::PressureMapSeries> maps;
-  if (a.vtp) {
-    maps.emplace(*model, a.out, prefix, frameTable.require(a.vtpFrame, "--vtp-frame"),
-                 a.vtpUncompressed ? io::VtpCompression::None : io::VtpCompression::ZLib);
-    for (auto& p : maps->paths(static_cast<int>(nf))) outputs.push_back(std::move(p));
-  }
   io::OutputSet outputSet(a.overwrite);
   outputSet.folder(a.out);
-  for (const auto& p : outputs) outputSet.add(p);
-  if (maps) maps->stageInto(outputSet);
+  outputSet.add(contactFile);
+  outputSet.add(ligamentFile);
+  const std::string vtpFrame = a.outputs.vtpFrame.empty() ? std::string("ground") : a.outputs.vtpFrame;
+  JointMechanicsOutputs jmOutputs(*model, a.outputs, a.outputs.vtp, vtpFrame, "--vtp-frame", a.out, prefix, outputSet, js);
+  jmOutputs.addMapFiles(static_cast<int>(nf));
 
   // Contact and ligaments at every frame; pressure maps as the frames go.
   mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, kin.time, kin.q, kin.qdot, js, [&](int f, const model::Data& data) {
-    if (maps) maps->write(f, kin.time[static_cast<size_t>(f)], data);
+    jmOutputs.writeFrame(f, kin.time[static_cast<size_t>(f)], data);
   });
   io::Table& contact = jm.contact;
   io::Table& ligaments = jm.ligaments;
@@ -103,16 +92,16 @@ int runContact(const ContactArgs& a) {
                                                           a.lowpass >= 0 ? fmt::format(" low-passed at {} Hz", a.lowpass) : std::string())};
   io::writeSto(contact, outputSet.stage(contactFile));
   io::writeSto(ligaments, outputSet.stage(ligamentFile));
-  if (!js.framePoses.empty()) {
+  if (!jmOutputs.framePoseFile().empty()) {
     jm.framePoses.comments.insert(jm.framePoses.comments.begin(), note);
-    io::writeSto(jm.framePoses, outputSet.stage(poseFile));
+    io::writeSto(jm.framePoses, outputSet.stage(jmOutputs.framePoseFile()));
   }
-  if (maps) maps->finish();
+  jmOutputs.finish();
   outputSet.commit();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   spdlog::info("wrote {} ({} frames, {} contact pairs, max |F| {:.1f} N) and {} ({} ligaments){} in {:.2f} s", contactFile,
                nf, model->contacts().size(), maxForce, ligamentFile, model->ligaments().size(),
-               a.vtp ? " and the .vtp/.pvd pressure maps" : "", secs);
+               jmOutputs.maps() ? " and the .vtp/.pvd pressure maps" : "", secs);
   return 0;
 }
 
@@ -130,15 +119,8 @@ Command addContact(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--prefix", args->prefix, "File name prefix; default: the model name");
   cmd->add_option("--lowpass", args->lowpass, "Low-pass cut-off of the coordinates in Hz before the speeds (OpenSim's filter); negative: none");
-  cmd->add_option("--frame-pose", args->framePoses,
-                  "CHILD_FRAME:PARENT_FRAME (repeatable): write the child's pose in the parent (translations, body-fixed x-y-z "
-                  "angles) to <prefix>_frame_poses.sto");
   cmd->add_flag("--quasi-static", args->quasiStatic, "Zero speeds: no ligament damping");
-  cmd->add_flag("--vtp", args->vtp,
-                "Also write pressure maps: binary vtp/<prefix>_contact_<mesh>_<frame>.vtp (every contact mesh posed in --vtp-frame) "
-                "and <prefix>_contact.pvd");
-  cmd->add_option("--vtp-frame", args->vtpFrame, "Frame the maps are posed in (JAM's output_position_frame; default ground)");
-  cmd->add_flag("--vtp-uncompressed", args->vtpUncompressed, "Write the maps' arrays raw (default: zlib, vtkZLibDataCompressor)");
+  addJointMechanicsOutputOptions(cmd, args->outputs, "");
   cmd->add_flag("--overwrite", args->overwrite, "Replace existing output files");
   c.run = [args] { return runContact(*args); };
   return c;
