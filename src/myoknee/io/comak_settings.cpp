@@ -39,7 +39,7 @@ void forObjects(const XmlFile& f, pugi::xml_node set, const char* type, F&& each
   }
 }
 
-ComakSecondarySetting readSecondary(const detail::ToolSettingsXml& opened, pugi::xml_node node, std::vector<std::string>& notes) {
+ComakSecondarySetting readSecondary(detail::ToolSettingsXml& opened, pugi::xml_node node) {
   const XmlFile& f = opened.xml;
   ComakSecondarySetting s;
   for (pugi::xml_node c : node.children()) {
@@ -47,8 +47,8 @@ ComakSecondarySetting readSecondary(const detail::ToolSettingsXml& opened, pugi:
     const std::string n = c.name();
     if (n == "coordinate") s.coordinate = detail::lastPathComponent(detail::text(c));
     else if (n == "max_change") s.maxChange = detail::oneNumber(f, c);
-    else if (n == "comak_damping") notes.push_back(opened.note(c, "comak_damping (OpenSim JAM 2020) is not applied: the model's own damping "
-                                                                "(SpringGeneralizedForce viscosity, ligament damping) acts through q̇ = Δq/Δt"));
+    else if (n == "comak_damping") opened.note(c, "comak_damping (OpenSim JAM 2020) is not applied: the model's own damping "
+                                                  "(SpringGeneralizedForce viscosity, ligament damping) acts through q̇ = Δq/Δt");
     else detail::fail(f, c, "unknown element of COMAKSecondaryCoordinate (expected coordinate, max_change)");
   }
   if (s.coordinate.empty()) s.coordinate = detail::nameOf(node);
@@ -96,17 +96,13 @@ ComakCostParameter readCostParameter(const XmlFile& f, pugi::xml_node node) {
 }  // namespace
 
 ComakToolSettings readComakSettings(const std::string& path) {
-  detail::ToolSettingsXml opened;
-  detail::openToolSettings(path, {"COMAKTool"}, "a <COMAKTool> element (an OpenSim JAM COMAK settings file)", opened);
-  const XmlFile& f = opened.xml;
-  const pugi::xml_node tool = opened.tool;
   ComakToolSettings s;
   s.file = path;
-  const std::filesystem::path& dir = opened.folder;
-  const auto note = [&](pugi::xml_node c, const std::string& why) { s.notes.push_back(opened.note(c, why)); };
+  detail::ToolSettingsXml opened(path, {"COMAKTool"}, "a <COMAKTool> element (an OpenSim JAM COMAK settings file)", s.notes);
+  const XmlFile& f = opened.xml;
   std::vector<std::string> ipopt;
 
-  for (pugi::xml_node c : tool.children()) {
+  for (pugi::xml_node c : opened.tool.children()) {
     if (c.type() != pugi::node_element) continue;
     const std::string n = c.name();
     if (n == "model_file") s.modelFile = detail::fileText(c);
@@ -123,7 +119,7 @@ ComakToolSettings readComakSettings(const std::string& path) {
     else if (n == "prescribed_coordinates") s.prescribed = coordinateNames(c);
     else if (n == "primary_coordinates") s.primary = coordinateNames(c);
     else if (n == "COMAKSecondaryCoordinateSet")
-      forObjects(f, c, "COMAKSecondaryCoordinate", [&](pugi::xml_node o) { s.secondary.push_back(readSecondary(opened, o, s.notes)); });
+      forObjects(f, c, "COMAKSecondaryCoordinate", [&](pugi::xml_node o) { s.secondary.push_back(readSecondary(opened, o)); });
     else if (n == "COMAKCostFunctionParameterSet")
       forObjects(f, c, "COMAKCostFunctionParameter", [&](pugi::xml_node o) { s.costParameters.push_back(readCostParameter(f, o)); });
     else if (n == "settle_secondary_coordinates_at_start") s.settle = detail::boolValue(f, c);
@@ -145,19 +141,19 @@ ComakToolSettings readComakSettings(const std::string& path) {
       (n == "activation_c1" ? s.activationC1 : s.activationC2) = v;
     } else if (n == "activation_shape_factor") s.activationShapeFactor = detail::oneNumber(f, c);
     else if (n == "emg_file") {
-      if (!detail::fileText(c).empty()) note(c, "emg_file is not read (the Esrafilian fork declares it and never reads it): give --emg and --map");
+      if (!detail::fileText(c).empty()) opened.note(c, "emg_file is not read (the Esrafilian fork declares it and never reads it): give --emg and --map");
     } else if (n == "settle_accuracy" || n == "settle_internal_step_limit")
-      note(c, n + " does not apply: the settle is a static equilibrium solve (Newton with the analytic contact stiffness), not a forward simulation");
+      opened.note(c, n + " does not apply: the settle is a static equilibrium solve (Newton with the analytic contact stiffness), not a forward simulation");
     else if (n == "print_settle_sim_results" || n == "settle_sim_results_directory" || n == "settle_sim_results_prefix")
-      note(c, n + " does not apply: the settle is reported in the log and the convergence file");
+      opened.note(c, n + " does not apply: the settle is reported in the log and the convergence file");
     else if (n == "udot_worse_case_tolerance")
-      note(c, "udot_worse_case_tolerance does not apply: a frame that does not converge is reported as such, never replaced by another iterate");
+      opened.note(c, "udot_worse_case_tolerance does not apply: a frame that does not converge is reported as such, never replaced by another iterate");
     else if (n == "unit_udot_epsilon" || n == "optimization_scale_delta_coord")
-      note(c, n + " does not apply: muscle and reserve columns are exact, the secondary columns use the analytic contact stiffness");
+      opened.note(c, n + " does not apply: muscle and reserve columns are exact, the secondary columns use the analytic contact stiffness");
     else if (n.rfind("ipopt_", 0) == 0)
       ipopt.push_back(n);
     else if (n == "print_processed_input_kinematics" || n == "use_visualizer" || n == "verbose" || n == "model_assembly_accuracy")
-      note(c, n + " is not used");
+      opened.note(c, n + " is not used");
     else if (n == "AnalysisSet") {
       for (pugi::xml_node o : c.child("objects").children())
         if (o.type() == pugi::node_element) detail::fail(f, o, "analyses in COMAK's AnalysisSet are not supported (run them on the outputs)");
@@ -184,11 +180,11 @@ ComakToolSettings readComakSettings(const std::string& path) {
     throw InputError(inputMessage(path, "COMAKTool", "activation_c1, activation_c2 and activation_shape_factor need "
                                                      "<use_activation_dynamics>true</use_activation_dynamics>"));
 
-  s.modelPath = detail::resolvePath(dir, s.modelFile);
-  s.coordinatesPath = detail::resolvePath(dir, s.coordinatesFile);
-  s.externalLoadsPath = detail::resolvePath(dir, s.externalLoadsFile);
-  s.forceSetPath = detail::resolvePath(dir, s.forceSetFile);
-  s.resultsDirectoryPath = detail::resolvePath(dir, s.resultsDirectory);
+  s.modelPath = opened.resolve(s.modelFile);
+  s.coordinatesPath = opened.resolve(s.coordinatesFile);
+  s.externalLoadsPath = opened.resolve(s.externalLoadsFile);
+  s.forceSetPath = opened.resolve(s.forceSetFile);
+  s.resultsDirectoryPath = opened.resolve(s.resultsDirectory);
   return s;
 }
 

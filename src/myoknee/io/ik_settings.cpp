@@ -90,26 +90,22 @@ IKTaskSet readIKTaskSet(const std::string& path) {
 }
 
 IKSettings readIKSettings(const std::string& path) {
-  detail::ToolSettingsXml opened;
-  detail::openToolSettings(path, {"InverseKinematicsTool", "COMAKInverseKinematicsTool"},
-                           "an <InverseKinematicsTool> or <COMAKInverseKinematicsTool> element", opened);
-  const XmlFile& f = opened.xml;
-  const pugi::xml_node tool = opened.tool;
-
   IKSettings s;
   s.file = path;
+  detail::ToolSettingsXml opened(path, {"InverseKinematicsTool", "COMAKInverseKinematicsTool"},
+                                 "an <InverseKinematicsTool> or <COMAKInverseKinematicsTool> element", s.notes);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
   s.tool = tool.name();
   s.name = detail::nameOf(tool);
   const bool comak = s.tool == "COMAKInverseKinematicsTool";
-  const std::filesystem::path& dir = opened.folder;
-  const auto note = [&](pugi::xml_node c, const std::string& why) { s.notes.push_back(opened.note(c, why)); };
   const auto boolean = [&](pugi::xml_node c) { return detail::childBool(f, c.parent(), c.name(), true); };
   // The secondary-constraint simulation's settings: COMAK runs a forward simulation to make the
   // functions; myoknee makes them with `passive-flexion` (a quasi-static sweep) instead.
   const auto simulationOnly = [&](pugi::xml_node c, const char* flag) {
-    note(c, fmt::format("{} applies to COMAK's secondary constraint simulation, which myoknee does not run "
-                        "(make the functions with `myoknee passive-flexion`{}); not applied",
-                        c.name(), flag));
+    opened.note(c, fmt::format("{} applies to COMAK's secondary constraint simulation, which myoknee does not run "
+                               "(make the functions with `myoknee passive-flexion`{}); not applied",
+                               c.name(), flag));
   };
 
   // Every element is applied, named in `notes` as not applied (with the reason), or an error.
@@ -130,17 +126,17 @@ IKSettings readIKSettings(const std::string& path) {
       // InverseKinematicsTool names them accuracy / constraint_weight; COMAK prefixes ik_.
       s.accuracy = detail::childNumber(f, tool, n.c_str(), s.accuracy);
       if (!(s.accuracy > 0) || !std::isfinite(s.accuracy)) detail::fail(f, c, "expected a positive accuracy");
-      note(c, fmt::format("{} {:g} is not applied: every frame is solved to myoknee's own tolerance (1e-10 on the step and the "
-                          "relative cost change), which is tighter", n, s.accuracy));
+      opened.note(c, fmt::format("{} {:g} is not applied: every frame is solved to myoknee's own tolerance (1e-10 on the step and the "
+                                 "relative cost change), which is tighter", n, s.accuracy));
     } else if (n == "constraint_weight" || n == "ik_constraint_weight") {
       s.constraintWeight = detail::childNumber(f, tool, n.c_str(), s.constraintWeight);
       if (!(s.constraintWeight > 0)) detail::fail(f, c, "expected a positive constraint weight (or Inf)");
       if (std::isfinite(s.constraintWeight))
-        note(c, fmt::format("{} {:g} is not applied: couplers and locks are always enforced exactly (as with Inf)", n,
-                            s.constraintWeight));
+        opened.note(c, fmt::format("{} {:g} is not applied: couplers and locks are always enforced exactly (as with Inf)", n,
+                                   s.constraintWeight));
     } else if (n == "report_errors") s.reportErrors = boolean(c);
     else if (n == "report_marker_locations") {
-      if (boolean(c)) note(c, "report_marker_locations is not supported: model marker locations are not written");
+      if (boolean(c)) opened.note(c, "report_marker_locations is not supported: model marker locations are not written");
     } else if (n == "IKTaskSet") s.tasks = detail::readIKTaskSetElement(f, c);
     else if (comak && n == "results_prefix") s.resultsPrefix = detail::text(c);
     else if (comak && n == "secondary_coordinates") {
@@ -152,9 +148,9 @@ IKSettings readIKSettings(const std::string& path) {
     else if (comak && n == "perform_inverse_kinematics") s.performInverseKinematics = boolean(c);
     else if (comak && n == "perform_secondary_constraint_sim") {
       if (boolean(c))
-        note(c, "perform_secondary_constraint_sim is not applied: myoknee does not run COMAK's forward simulation; the "
-                "functions are read from secondary_constraint_function_file (or --secondary-functions), e.g. as written by "
-                "`myoknee passive-flexion`");
+        opened.note(c, "perform_secondary_constraint_sim is not applied: myoknee does not run COMAK's forward simulation; the "
+                       "functions are read from secondary_constraint_function_file (or --secondary-functions), e.g. as written by "
+                       "`myoknee passive-flexion`");
     } else if (comak && n == "secondary_coupled_coordinate_start_value") simulationOnly(c, " --start");
     else if (comak && n == "secondary_coupled_coordinate_stop_value") simulationOnly(c, " --end");
     else if (comak && n == "constraint_function_num_interpolation_points") simulationOnly(c, " --step");
@@ -164,19 +160,19 @@ IKSettings readIKSettings(const std::string& path) {
       simulationOnly(c, "");
     else if (comak && n == "constrained_model_file") {
       if (!detail::fileText(tool.child("constrained_model_file")).empty())
-        note(c, "constrained_model_file is not written: myoknee does not write .osim models (the couplers are added in memory)");
+        opened.note(c, "constrained_model_file is not written: myoknee does not write .osim models (the couplers are added in memory)");
     } else if (n == "use_visualizer" || n == "verbose")
-      note(c, n + " is not used (progress goes to the log)");
+      opened.note(c, n + " is not used (progress goes to the log)");
     else
       detail::fail(f, c, fmt::format("unknown element of {} (myoknee applies or names every setting it knows)", s.tool));
   }
-  s.modelPath = detail::resolvePath(dir, s.modelFile);
-  s.markerPath = detail::resolvePath(dir, s.markerFile);
-  s.coordinatePath = detail::resolvePath(dir, s.coordinateFile);
-  s.resultsDirectoryPath = detail::resolvePath(dir, s.resultsDirectory);
-  s.outputMotionPath = detail::resolvePath(comak && !s.resultsDirectory.empty() ? std::filesystem::path(s.resultsDirectoryPath) : dir,
-                               s.outputMotionFile);
-  s.secondaryConstraintFunctionPath = detail::resolvePath(dir, s.secondaryConstraintFunctionFile);
+  s.modelPath = opened.resolve(s.modelFile);
+  s.markerPath = opened.resolve(s.markerFile);
+  s.coordinatePath = opened.resolve(s.coordinateFile);
+  s.resultsDirectoryPath = opened.resolve(s.resultsDirectory);
+  s.outputMotionPath = comak && !s.resultsDirectory.empty() ? detail::resolvePath(s.resultsDirectoryPath, s.outputMotionFile)
+                                                            : opened.resolve(s.outputMotionFile);
+  s.secondaryConstraintFunctionPath = opened.resolve(s.secondaryConstraintFunctionFile);
   return s;
 }
 

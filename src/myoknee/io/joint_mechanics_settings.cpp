@@ -36,15 +36,12 @@ bool allOrNone(const XmlFile& f, pugi::xml_node node) {
 }  // namespace
 
 JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
-  detail::ToolSettingsXml opened;
-  detail::openToolSettings(path, {"JointMechanicsTool"}, "a <JointMechanicsTool> element (an OpenSim JAM joint-mechanics settings file)",
-                           opened);
-  const XmlFile& f = opened.xml;
-  const pugi::xml_node tool = opened.tool;
   JointMechanicsToolSettings s;
   s.file = path;
-  const std::filesystem::path& dir = opened.folder;
-  const auto note = [&](pugi::xml_node c, const std::string& why) { s.notes.push_back(opened.note(c, why)); };
+  detail::ToolSettingsXml opened(path, {"JointMechanicsTool"},
+                                 "a <JointMechanicsTool> element (an OpenSim JAM joint-mechanics settings file)", s.notes);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
   std::string positionFrame, orientationFrame;
   pugi::xml_node positionNode, orientationNode;
 
@@ -53,31 +50,31 @@ JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
     const std::string n = c.name();
     if (n == "model_file") {
       s.modelFile = detail::fileText(c);
-      if (!s.modelFile.empty()) note(c, "model_file is not read: the joint mechanics are evaluated on the model this run uses");
+      if (!s.modelFile.empty()) opened.note(c, "model_file is not read: the joint mechanics are evaluated on the model this run uses");
     } else if (n == "states_file" || n == "input_states_file") {
       s.statesFile = detail::fileText(c);
-      if (!s.statesFile.empty()) note(c, n + " is not read: the joint mechanics are evaluated at this run's own solution");
+      if (!s.statesFile.empty()) opened.note(c, n + " is not read: the joint mechanics are evaluated at this run's own solution");
     } else if (n == "results_directory") {
       s.resultsDirectory = detail::fileText(c);
-      note(c, "results_directory does not apply: the joint-mechanics files go with the run's other outputs (--out)");
+      opened.note(c, "results_directory does not apply: the joint-mechanics files go with the run's other outputs (--out)");
     } else if (n == "results_file_basename") {
       s.resultsBasename = detail::text(c);
-      note(c, "results_file_basename does not apply: the files are named with the run's prefix (--prefix)");
+      opened.note(c, "results_file_basename does not apply: the files are named with the run's prefix (--prefix)");
     } else if (n == "start_time" || n == "stop_time" || n == "resample_step_size") {
       (n == "start_time" ? s.startTime : n == "stop_time" ? s.stopTime : s.resampleStepSize) = detail::oneNumber(f, c);
-      note(c, n + " does not apply: the joint mechanics are reported at every frame of the run");
+      opened.note(c, n + " does not apply: the joint mechanics are reported at every frame of the run");
     } else if (n == "normalize_to_cycle") {
       s.normalizeToCycle = detail::boolValue(f, c);
       if (s.normalizeToCycle)
-        note(c, "normalize_to_cycle is not applied: the tables are written at the run's frames (myoknee score --align percent resamples to 101 points)");
+        opened.note(c, "normalize_to_cycle is not applied: the tables are written at the run's frames (myoknee score --align percent resamples to 101 points)");
     } else if (n == "lowpass_filter_frequency") {
       s.lowpassCutoff = detail::oneNumber(f, c);
-      if (s.lowpassCutoff > 0) note(c, "lowpass_filter_frequency is not applied to the solution (the run's coordinates are filtered once, --lowpass)");
+      if (s.lowpassCutoff > 0) opened.note(c, "lowpass_filter_frequency is not applied to the solution (the run's coordinates are filtered once, --lowpass)");
     } else if (n == "print_processed_kinematics") {
-      if (detail::boolValue(f, c)) note(c, "print_processed_kinematics: the processed kinematics are the run's <prefix>_values.sto");
+      if (detail::boolValue(f, c)) opened.note(c, "print_processed_kinematics: the processed kinematics are the run's <prefix>_values.sto");
     } else if (n == "use_muscle_physiology") {
-      note(c, "use_muscle_physiology does not apply: contact, ligaments and poses do not depend on the muscle model "
-              "(COMAK's muscle forces are in <prefix>_force.sto)");
+      opened.note(c, "use_muscle_physiology does not apply: contact, ligaments and poses do not depend on the muscle model "
+                     "(COMAK's muscle forces are in <prefix>_force.sto)");
     } else if (n == "contacts") {
       s.contacts = selection(c);
     } else if (n == "contact_outputs") {
@@ -93,11 +90,11 @@ JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
     } else if (n == "muscles") {
       s.muscles = selection(c);
       if (!s.muscles.none())
-        note(c, "muscles: JAM's per-muscle outputs are not written here; COMAK's <prefix>_activations.sto and _force.sto hold every muscle");
+        opened.note(c, "muscles: JAM's per-muscle outputs are not written here; COMAK's <prefix>_activations.sto and _force.sto hold every muscle");
     } else if (n == "muscle_outputs") {
       (void)allOrNone(f, c);
     } else if (n == "attached_geometry_bodies") {
-      if (!selection(c).none()) note(c, "attached_geometry_bodies: bone meshes are not written to the maps (only the contact meshes)");
+      if (!selection(c).none()) opened.note(c, "attached_geometry_bodies: bone meshes are not written to the maps (only the contact meshes)");
     } else if (n == "output_position_frame" || n == "output_origin") {
       positionFrame = detail::text(c);
       positionNode = c;
@@ -109,25 +106,25 @@ JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
     } else if (n == "vtp_file_format") {
       const std::string v = detail::text(c);
       if (v != "binary" && v != "ascii") detail::fail(f, c, "binary or ascii, found '" + v + "'");
-      if (v == "ascii") note(c, "vtp_file_format ascii: the maps are written binary (zlib-compressed), which ParaView reads alike");
+      if (v == "ascii") opened.note(c, "vtp_file_format ascii: the maps are written binary (zlib-compressed), which ParaView reads alike");
     } else if (n == "write_h5_file") {
-      if (detail::boolValue(f, c)) note(c, "write_h5_file: no HDF5 file is written (myoknee has no HDF5 writer); the .sto tables hold the same data");
+      if (detail::boolValue(f, c)) opened.note(c, "write_h5_file: no HDF5 file is written (myoknee has no HDF5 writer); the .sto tables hold the same data");
     } else if (n == "h5_states_data" || n == "h5_kinematics_data") {
       (void)detail::boolValue(f, c);
     } else if (n == "write_transforms_file") {
       if (detail::boolValue(f, c))
-        note(c, "write_transforms_file: body transforms are not written; --frame-pose CHILD:PARENT writes the pose of any frame in another");
+        opened.note(c, "write_transforms_file: body transforms are not written; --frame-pose CHILD:PARENT writes the pose of any frame in another");
     } else if (n == "output_transforms_file_type") {
       const std::string v = detail::text(c);
       if (v != "sto" && v != "csv") detail::fail(f, c, "sto or csv, found '" + v + "'");
     } else if (n == "use_visualizer") {
-      if (detail::boolValue(f, c)) note(c, "use_visualizer is not used");
+      if (detail::boolValue(f, c)) opened.note(c, "use_visualizer is not used");
     } else if (n == "AnalysisSet") {
       for (pugi::xml_node o : c.child("objects").children()) {
         if (o.type() != pugi::node_element) continue;
         if (std::string(o.name()) != "ForceReporter")
           detail::fail(f, o, "only a ForceReporter in the JointMechanicsTool's AnalysisSet (other analyses are not supported)");
-        note(o, "ForceReporter: the actuator forces are COMAK's <prefix>_force.sto; contact and ligament forces are in the joint-mechanics tables");
+        opened.note(o, "ForceReporter: the actuator forces are COMAK's <prefix>_force.sto; contact and ligament forces are in the joint-mechanics tables");
       }
     } else {
       detail::fail(f, c, "unknown element of JointMechanicsTool");
@@ -143,9 +140,9 @@ JointMechanicsToolSettings readJointMechanicsSettings(const std::string& path) {
   if (!positionFrame.empty()) s.outputFrame = positionFrame;
   if (!s.allContactOutputs) s.contacts = ComponentSelection{false, {}};
   if (!s.allLigamentOutputs) s.ligaments = ComponentSelection{false, {}};
-  s.modelPath = detail::resolvePath(dir, s.modelFile);
-  s.statesPath = detail::resolvePath(dir, s.statesFile);
-  s.resultsDirectoryPath = detail::resolvePath(dir, s.resultsDirectory);
+  s.modelPath = opened.resolve(s.modelFile);
+  s.statesPath = opened.resolve(s.statesFile);
+  s.resultsDirectoryPath = opened.resolve(s.resultsDirectory);
   return s;
 }
 

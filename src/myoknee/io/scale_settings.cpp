@@ -81,17 +81,15 @@ ManualScale readManualScale(const XmlFile& f, pugi::xml_node s) {
 }  // namespace
 
 ScaleSettings readScaleSettings(const std::string& path) {
-  detail::ToolSettingsXml opened;
-  detail::openToolSettings(path, {"ScaleTool"}, "a <ScaleTool> element", opened);
-  const XmlFile& f = opened.xml;
-  const pugi::xml_node tool = opened.tool;
   ScaleSettings s;
   s.file = path;
+  detail::ToolSettingsXml opened(path, {"ScaleTool"}, "a <ScaleTool> element", s.notes);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
   s.name = detail::nameOf(tool);
-  const std::filesystem::path& dir = opened.folder;
   const auto file = [&](pugi::xml_node c, std::string& name, std::string& resolved) {
     name = detail::fileText(c);
-    resolved = detail::resolvePath(dir, name);
+    resolved = opened.resolve(name);
   };
   const auto unknown = [&](pugi::xml_node c, const char* owner) {
     detail::fail(f, c, fmt::format("an element of {} that myoknee knows, found <{}>", owner, c.name()));
@@ -103,7 +101,7 @@ ScaleSettings readScaleSettings(const std::string& path) {
     if (n == "mass") {
       s.mass = detail::oneNumber(f, c);
     } else if (n == "height" || n == "age" || n == "notes") {
-      s.notes.push_back(opened.note(c, "informational (OpenSim does not use it for scaling); not applied"));
+      opened.note(c, "informational (OpenSim does not use it for scaling); not applied");
     } else if (n == "GenericModelMaker") {
       for (pugi::xml_node g : c.children()) {
         if (g.type() != pugi::node_element) continue;
