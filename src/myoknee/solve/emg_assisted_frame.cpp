@@ -16,7 +16,9 @@ EmgAssistedFrameInput::EmgAssistedFrameInput(int nm, int nd)
       tracked(static_cast<size_t>(nm), 0),
       neural(static_cast<size_t>(nm)),
       previousFibreLength(Eigen::VectorXd::Zero(nm)),
-      fibreVelocity(Eigen::VectorXd::Zero(nm)) {}
+      fibreVelocity(Eigen::VectorXd::Zero(nm)),
+      forcePerActivation(Eigen::VectorXd::Zero(nm)),
+      rigidFibreLength(Eigen::VectorXd::Zero(nm)) {}
 
 EmgAssistedEvaluation::EmgAssistedEvaluation(int nm, int nd)
     : muscle(static_cast<size_t>(nm)), force(Eigen::VectorXd::Zero(nm)), tau(Eigen::VectorXd::Zero(nd)) {}
@@ -25,8 +27,18 @@ EmgAssistedMuscleState calcEmgAssistedMuscle(const muscle::CeinmsCurves& curves,
                                              const EmgAssistedFrameInput& in, int j, double e) {
   EmgAssistedMuscleState s;
   s.excitation = std::clamp(e, 0.0, 1.0);
-  s.neural = in.steadyStart ? s.excitation : muscle::neuralActivation(m.filter, in.neural[static_cast<size_t>(j)], s.excitation);
-  s.activation = muscle::exponentialActivation(s.neural, m.shapeFactor);
+  if (in.activationDynamics) {
+    s.neural = in.steadyStart ? s.excitation : muscle::neuralActivation(m.filter, in.neural[static_cast<size_t>(j)], s.excitation);
+    s.activation = muscle::exponentialActivation(s.neural, m.shapeFactor);
+  } else {
+    s.neural = s.activation = s.excitation;
+  }
+  if (in.muscleForce == EmgAssistedMuscleForce::RigidTendon) {
+    s.fibreLength = in.rigidFibreLength[j];
+    s.fibreVelocity = in.fibreVelocity[j];
+    s.force = s.activation * in.forcePerActivation[j];
+    return s;
+  }
   if (in.stiffTendon) {
     s.fibreLength = muscle::ceinmsStiffFibreLength(m.mtu, in.lmt[j]);
     s.fibreVelocity = in.fibreVelocity[j];
@@ -63,16 +75,6 @@ double calcEmgAssistedObjective(const muscle::CeinmsCurves& curves, const std::v
   out.torqueTerm = (in.tauId - out.tau).squaredNorm();
   out.objective = w.alpha * out.torqueTerm + w.beta * out.excitationTerm + w.gamma * out.trackingTerm;
   return out.objective;
-}
-
-std::string toString(EmgAssistedStatus s) {
-  switch (s) {
-    case EmgAssistedStatus::Converged: return "converged";
-    case EmgAssistedStatus::IterationLimit: return "iteration limit";
-    case EmgAssistedStatus::LineSearchFailed: return "line search failed";
-    case EmgAssistedStatus::QPFailed: return "QP failed";
-  }
-  return "?";
 }
 
 EmgAssistedFrameSolver::EmgAssistedFrameSolver(const muscle::CeinmsCurves& curves, const std::vector<EmgAssistedMuscle>& muscles,
@@ -131,7 +133,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
   for (int j = 0; j < nm_; ++j) e[j] = std::clamp(in.free[static_cast<size_t>(j)] ? e[j] : in.fixed[j], 0.0, 1.0);
   double fx = calcEmgAssistedObjective(curves_, muscles_, in, w, e, best_);
   EmgAssistedFrameReport rep;
-  rep.status = EmgAssistedStatus::IterationLimit;
+  rep.status = SolveStatus::IterationLimit;
   bool retry = false;
   candidate_ = e;
   for (int it = 1; it <= s.maxIterations; ++it) {
@@ -196,7 +198,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
       qp_.g.tail(2 * nt_).setConstant(w.gamma);
       const QPResult& q = solver_.solve(qp_);
       if (q.status != QPStatus::Optimal) {
-        rep.status = EmgAssistedStatus::QPFailed;
+        rep.status = SolveStatus::QPFailed;
         break;
       }
       xq_ = q.x.head(nf_);
@@ -213,7 +215,7 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
     const double predicted = fx - (modelValue + correction);
     rep.predictedDecrease = predicted;
     if (predicted <= s.objectiveTolerance * (1 + std::abs(fx))) {
-      rep.status = EmgAssistedStatus::Converged;
+      rep.status = SolveStatus::Converged;
       break;
     }
     // Backtracking on the true objective along the step to the QP solution.
@@ -235,20 +237,20 @@ EmgAssistedFrameReport EmgAssistedFrameSolver::solve(const EmgAssistedFrameInput
         std::swap(best_, trial_);
         fx = ft;
         if (stepMax * lambda < s.stepTolerance || (lambda == 1 && decrease <= s.objectiveTolerance * (1 + std::abs(fx))))
-          rep.status = EmgAssistedStatus::Converged;
+          rep.status = SolveStatus::Converged;
         break;
       }
     }
-    if (rep.status == EmgAssistedStatus::Converged) break;
+    if (rep.status == SolveStatus::Converged) break;
     if (!accepted) {
       // No decrease along the step: converged if the step itself was negligible; otherwise retry
       // once with directional one-sided derivatives (candidate_ keeps the failed step's direction).
       if (stepMax < 1e3 * s.stepTolerance) {
-        rep.status = EmgAssistedStatus::Converged;
+        rep.status = SolveStatus::Converged;
         break;
       }
       if (retry) {
-        rep.status = EmgAssistedStatus::LineSearchFailed;
+        rep.status = SolveStatus::LineSearchFailed;
         break;
       }
       for (int k = 0; k < nf_; ++k) candidate_[freeIndex_[static_cast<size_t>(k)]] = xq_[k];

@@ -14,6 +14,7 @@ using io::StudySpec;
 using io::SubjectSpec;
 using io::TrialSpec;
 using io::VariantSpec;
+using io::defaultActivationDynamics;
 
 /// Checks what the solvers must accept of the study's settings before any run computes: each
 /// variant's COMAKTool settings file is mapped onto a COMAK run (solve::mapComakToolSettings).
