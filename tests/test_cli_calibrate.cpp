@@ -11,6 +11,7 @@
 #include "myoknee/io/ceinms.h"
 #include "myoknee/io/ceinms_calibration.h"
 #include "myoknee/io/table.h"
+#include "myoknee/muscle/ceinms_subject.h"
 
 #include <gtest/gtest.h>
 
@@ -133,7 +134,7 @@ TEST(CliCalibrate, CeinmsSetupOnAReducedBudgetWritesASubjectThatLoadsBack) {
   std::vector<calibrate::CalibratedMtu> mtus = problem.start;
   for (auto& m : mtus)
     for (const auto& spec : written.mtus)
-      if (spec.name == m.name) m.p = calibrate::ceinmsMtuParameters(written, spec);
+      if (spec.name == m.name) m.p = muscle::ceinmsMtuParameters(written, spec);
   calibrate::CalibrationObjective objective(problem);
   const calibrate::CalibrationTerms terms = objective.evaluate(mtus);
   std::printf("our objective at the written subject %.6f\n", terms.objective);

@@ -56,7 +56,7 @@ solve::StaticOptimizationSettings staticOptimizationSettings(const VariantSpec& 
 }
 
 solve::EmgAssistedSettings emgAssistedSettings(const VariantSpec& variant, double start, double end,
-                                               const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                                               const io::CeinmsSubject* calibrated) {
   solve::EmgAssistedSettings s;
   s.mode = variant.mode == "hybrid" ? solve::EmgAssistedMode::Hybrid : solve::EmgAssistedMode::Assisted;
   s.weights = {variant.alpha, variant.beta, variant.gamma};
@@ -73,13 +73,13 @@ solve::EmgAssistedSettings emgAssistedSettings(const VariantSpec& variant, doubl
   s.c1 = variant.c1, s.c2 = variant.c2, s.shapeFactor = variant.shapeFactor;
   if (variant.calibrated) {
     if (!calibrated) throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibrated muscles");
-    s.subjectMtus = *calibrated;
+    s.calibratedSubject = *calibrated;
   }
   return s;
 }
 
 ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::ComakToolRun* tool, double start, double end,
-                                  const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                                  const io::CeinmsSubject* calibrated) {
   // The settings file's values, then the variant's attributes as written over them.
   const auto given = [&](const char* attribute) { return !tool || variant.written(attribute); };
   ComakRunSettings out;
@@ -108,7 +108,7 @@ ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::Comak
   if (given("shape_factor")) s.activationDynamics.shapeFactor = variant.shapeFactor;
   if (variant.calibrated && variant.activationDynamics) {
     if (!calibrated) throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibrated muscles");
-    for (const io::CeinmsMtuSpec& m : *calibrated) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
+    for (const io::CeinmsMtuSpec& m : calibrated->mtus) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
   }
   if (given("muscle_force"))
     s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
