@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <regex>
@@ -225,8 +226,165 @@ std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::
   return a;
 }
 
+
+/// A study of dm-bouncy's bouncy1 (0–0.03 s) with one SO variant, under the given names; `more`
+/// is added inside <Subject> after the trial (another trial).
+std::string soStudy(const std::string& subject, const std::string& trial, const std::string& variant, const std::string& more = "") {
+  return "<Study name=\"s\" root=\"" + dataPath("") + "\">\n"
+         "  <Variant name=\"" + variant + "\" solver=\"static_optimization\"/>\n"
+         "  <Subject name=\"" + subject + "\" model=\"" + kDm + "\" reserves=\"" + kDmReserves + "\" body_weight=\"686.5\" knee_joint=\"knee_r\">\n"
+         "    <Trial name=\"" + trial + "\" coordinates=\"" + kDmQ + "\" start=\"0\" end=\"0.03\"/>\n" + more +
+         "  </Subject>\n</Study>\n";
+}
+
+/// A study run whose --out is two folders below the case's folder, so that a name escaping it
+/// ("../../x" and the like) would land inside the case folder, where the catalogue sees it.
+CaseRun studyRun(const fs::path& d, const std::string& study, std::vector<std::string> pieces) {
+  fs::create_directories(d / "work" / "here");
+  const auto s = put(d, "study.xml", study);
+  return CaseRun{{"study", s, "--out", (d / "work" / "here" / "out").string()}, cat({"myoknee study: error: " + s + ": "}, pieces)};
+}
+
+/// The dm-bouncy model copied under `dir` with its <Model name> replaced by `name` (its meshes
+/// linked beside it).
+std::string dmModelNamed(const fs::path& dir, const std::string& name) {
+  const std::string m = dmModelWithMesh(dir, "Femoral_Component.stl", "Femoral_Component.stl", readText(D("dm-bouncy/model/Geometry/Femoral_Component.stl")));
+  writeText(m, replaceFirst(readText(m), "<Model name=\"P1_lenhart2015\">", "<Model name=\"" + name + "\">"));
+  return m;
+}
+
+
 const std::vector<Case>& cases() {
   static const std::vector<Case> all = {
+      // ---- names that become file or folder names (io/path_names.h): each would otherwise write
+      // outside --out (two folders below the case folder; the listing check sees the case folder)
+      {"study_variant_name_escapes",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "../../../../x"),
+                         {"Variant[@name='../../../../x'] (line 2)", "variant name '../../../../x' cannot be a file or folder name", "path separator"});
+       }},
+      {"study_subject_name_absolute",
+       [](const fs::path& d) {
+         const std::string target = (d / "abs").string();
+         return studyRun(d, soStudy(target, "bouncy1", "so"), {"(line 3)", "subject name '" + target + "' cannot be a file or folder name"});
+       }},
+      {"study_trial_name_dot_dot",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "..", "so"), {"Trial[@name='..'] (line 4)", "trial name '..' cannot be a file or folder name", "'.' or '..'"});
+       }},
+      {"study_trial_name_tab",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "a&#9;b", "so"), {"Trial[@name='a\\x09b'] (line 4)", "trial name 'a\\x09b' cannot be a file or folder name", "control character"});
+       }},
+      {"study_variant_name_backslash",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "..\\..\\x"), {"(line 2)", "variant name", "path separator"});
+       }},
+      {"study_variant_name_temporary",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "so.tmp-1"), {"(line 2)", "variant name 'so.tmp-1' cannot be a file or folder name", "'.tmp-'"});
+       }},
+      {"study_subject_name_hidden",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy(".myoknee-tmp-1", "bouncy1", "so"), {"(line 3)", "subject name '.myoknee-tmp-1'", "starts with '.'"});
+       }},
+      {"study_trial_name_drive",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "C:x", "so"), {"(line 4)", "trial name 'C:x'", "holds ':'"});
+       }},
+      {"study_trial_names_differ_in_case",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "so", "    <Trial name=\"Bouncy1\" coordinates=\"" + kDmQ + "\" start=\"0\" end=\"0.03\"/>\n"),
+                         {"Trial[@name='Bouncy1'] (line 5)", "differs from an earlier one only in case", "share a result folder"});
+       }},
+      {"study_trial_named_as_calibration_folder",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "Calibration", "so"), {"trial name 'Calibration' of subject dm is the name of the subject's calibration folder"});
+       }},
+      {"study_subject_named_as_scores_table",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("scores.csv", "bouncy1", "so"), {"subject name 'scores.csv' is the name of a file the study writes"});
+       }},
+      {"study_comak_settings_results_prefix_escapes",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<results_prefix>walking<", "<results_prefix>../../x<"));
+         return studyRun(d, comakSettingsStudy(x), {"(line 2)", x + ": /OpenSimDocument/COMAKTool/results_prefix (line 13)",
+                                                    "<results_prefix> '../../x' cannot be a file or folder name"});
+       }},
+      {"comak_settings_results_prefix_escapes",
+       [](const fs::path& d) {
+         fs::create_directories(d / "work" / "here");
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<results_prefix>walking<", "<results_prefix>../../x<"));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--out", (d / "work" / "here").string()},
+                        {"myoknee comak: error: " + x + ": /OpenSimDocument/COMAKTool/results_prefix (line 13)", "'../../x' cannot be a file or folder name"}};
+       }},
+      {"comak_prefix_escapes",
+       [](const fs::path& d) {
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--prefix", "../../x", "--out", (d / "work" / "here").string()},
+                        {"myoknee comak: error: --prefix: '../../x' cannot be a file or folder name: it holds a path separator"}};
+       }},
+      {"contact_prefix_absolute",
+       [](const fs::path& d) {
+         const std::string target = (d / "abs").string();
+         return CaseRun{{"contact", "--model", D(kDm), "--coordinates", D(kDmQ), "--prefix", target, "--out", (d / "c").string()},
+                        {"myoknee contact: error: --prefix: '" + target + "' cannot be a file or folder name"}};
+       }},
+      {"muscles_prefix_dot_dot",
+       [](const fs::path& d) {
+         return CaseRun{{"muscles", "--model", D(kGc5), "--coordinates", D(kPsQ), "--prefix", "..", "--out", (d / "m").string()},
+                        {"myoknee muscles: error: --prefix: '..' cannot be a file or folder name"}};
+       }},
+      {"passive_flexion_prefix_line_end",
+       [](const fs::path& d) {
+         return CaseRun{{"passive-flexion", "--model", D(kDm), "--prefix", "a\nb", "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: --prefix: 'a\\x0ab' cannot be a file or folder name", "control character"}};
+       }},
+      {"contact_model_name_escapes",
+       [](const fs::path& d) {
+         const auto m = dmModelNamed(d, "../../x");
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"contact", "--model", m, "--coordinates", D(kDmQ), "--out", (d / "work" / "here").string()},
+                        {"myoknee contact: error: " + m + ": Model: model name (the default --prefix; pass --prefix to choose another) '../../x' cannot be"}};
+       }},
+      {"passive_flexion_model_name_escapes",
+       [](const fs::path& d) {
+         const auto m = dmModelNamed(d, "../../x");
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"passive-flexion", "--model", m, "--out", (d / "work" / "here").string()},
+                        {"myoknee passive-flexion: error: " + m + ": Model: model name", "'../../x' cannot be a file or folder name"}};
+       }},
+      {"muscles_model_name_escapes",
+       [](const fs::path& d) {
+         const auto m = put(d, "m.osim", replaceFirst(readText(D(kGc5)), "<Model name=\"Rajagopal_no_arms-scaled_x0.6_kneeFiso\">",
+                                                      "<Model name=\"../../x\">"));
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"muscles", "--model", m, "--coordinates", D(kPsQ), "--out", (d / "work" / "here").string()},
+                        {"myoknee muscles: error: " + m + ": Model: model name", "'../../x' cannot be a file or folder name"}};
+       }},
+      {"muscles_coordinate_name_with_a_drive_colon",
+       [](const fs::path& d) {
+         // knee_angle_l renamed knee:angle_l everywhere (model and coordinates): its MomentArm file's name would hold ':'.
+         const auto m = put(d, "m.osim", std::regex_replace(readText(D(kGc5)), std::regex("knee_angle_l"), "knee:angle_l"));
+         const auto q = put(d, "q.mot", std::regex_replace(readText(D(kPsQ)), std::regex("knee_angle_l"), "knee:angle_l"));
+         return CaseRun{{"muscles", "--model", m, "--coordinates", q, "--out", (d / "m").string()},
+                        {"myoknee muscles: error: " + m + ": coordinate name (in the MomentArm file's name) 'knee:angle_l' cannot be a file or folder name",
+                         "holds ':'"}};
+       }},
+      {"ik_setup_results_prefix_escapes",
+       [](const fs::path& d) {
+         std::string t = readText(D("jam-walking/reference/inputs/comak_inverse_kinematics_settings.xml"));
+         const auto x = put(d, "setup.xml", replaceFirst(t, "<results_prefix>walking<", "<results_prefix>../../x<"));
+         return CaseRun{{"ik", "--setup", x, "--model", D(kJamModel), "--markers", D(kJamTrc)},
+                        {"myoknee ik: error: " + x + ": ", "results_prefix (line 9)", "'../../x' cannot be a file or folder name"}};
+       }},
+      // ---- the unclear messages of issue 29, rewritten
+      {"study_without_variants",
+       [](const fs::path& d) {
+         std::string study = soStudy("dm", "bouncy1", "so");
+         study = replaceFirst(study, "  <Variant name=\"so\" solver=\"static_optimization\"/>\n", "");
+         return studyRun(d, study, {"no <Variant>: a study runs every trial with every variant, so this one runs nothing"});
+       }},
       // ---- .sto / .mot (io/table) through every subcommand that reads coordinates
       {"id_coordinates_zero_rows",
        [](const fs::path& d) {

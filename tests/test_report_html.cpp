@@ -122,6 +122,7 @@ StudyShape writeStudy(const fs::path& dir) {
     }
   myoknee::io::writeScoreTable(scores, (dir / "scores.csv").string());
   writeText(dir / "study.xml", "<study name=\"synthetic\">\n  <variant name=\"so_1dof\" solver=\"so\"/>\n</study>\n");
+  // Not the study's: a file of another name and links out of the folder are never embedded.
   writeText(dir / "so_1dof_settings.txt", "objective = sum a^2\n");
   // Expected figures: one line plot per item, per score two bar charts (RMSE, R²) for the whole
   // window and one (RMSE) per peak window, one convergence plot per variant.
@@ -230,7 +231,8 @@ TEST(Report, SyntheticStudyHoldsEveryFigureAndLoadsInHeadlessChromium) {
   EXPECT_GT(shape.expectedBrackets, 0);
   EXPECT_EQ(count(page, "data-bracket="), shape.expectedBrackets);
   // Settings files, units and the missing cell.
-  EXPECT_NE(page.find("so_1dof_settings.txt"), std::string::npos);
+  EXPECT_NE(page.find("study.xml"), std::string::npos);
+  EXPECT_EQ(page.find("so_1dof_settings.txt"), std::string::npos);
   EXPECT_NE(page.find("&lt;variant name=&quot;so_1dof&quot; solver=&quot;so&quot;/&gt;"), std::string::npos);
   EXPECT_NE(page.find("Contact force (BW)"), std::string::npos);
   EXPECT_NE(page.find("Percent of window (%)"), std::string::npos);
@@ -275,4 +277,40 @@ TEST(Report, BadStudyFoldersExitWithTwoAndWriteNothing) {
   EXPECT_NE(r.output.find("convergence.sto"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("iterations"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "b.html"));
+}
+
+// The report is shared: it embeds only the files the study wrote (its study.xml), and never
+// follows a symbolic link out of the study folder (issue 29: a link to /etc/passwd was embedded).
+TEST(Report, EmbedsOnlyTheStudysFilesAndFollowsNoLinkOut) {
+  const fs::path dir = tempDir("report-links");
+  const fs::path outside = dir / "outside", s = dir / "study";
+  fs::create_directories(outside / "run");
+  writeText(outside / "secret.txt", "SECRET-TOKEN-29\n");
+  writeText(outside / "run" / "convergence.sto", "c\nversion=1\nendheader\ntime\tstatus\titerations\n0\t0\t3\n1\t0\t4\n");
+  fs::create_directories(s / "p" / "t" / "v");
+  writeText(s / "scores.csv", "subject,trial,variant,quantity,item,window,metric,value\np,t,v,moment,knee,whole,rmse,1\n");
+  writeText(s / "p" / "t" / "v" / "convergence.sto", "c\nversion=1\nendheader\ntime\tstatus\titerations\n0\t0\t3\n1\t0\t4\n");
+  fs::create_symlink(outside / "secret.txt", s / "study.xml");         // the settings the study writes, linked out
+  fs::create_symlink(outside / "secret.txt", s / "notes.txt");         // a file the study does not write
+  fs::create_symlink(outside / "run", s / "p" / "t" / "linked");       // a run folder linked out
+  fs::create_symlink(s / "p" / "t" / "v", s / "p" / "t" / "w");        // a link inside the folder is read
+  // A series whose reference has other labels: said in the report, not dropped without a word.
+  writeText(s / "p" / "t" / "v" / "moment_estimate.sto", "m\nversion=1\nendheader\ntime\tknee\n0\t1\n1\t2\n");
+  writeText(s / "p" / "t" / "v" / "moment_reference.sto", "m\nversion=1\nendheader\ntime\thip\n0\t1\n1\t2\n");
+  const auto r = runCli(dir, {"report", s.string(), "--out", (dir / "r.html").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string page = readText(dir / "r.html");
+  EXPECT_EQ(page.find("SECRET-TOKEN-29"), std::string::npos);
+  EXPECT_EQ(page.find("notes.txt"), std::string::npos);
+  EXPECT_NE(page.find((s / "study.xml").string() + ": a symbolic link out of the study folder, not followed"), std::string::npos);
+  EXPECT_NE(page.find((s / "p" / "t" / "linked").string() + ": a symbolic link out of the study folder, not followed"), std::string::npos);
+  EXPECT_NE(r.output.find("2 convergence files"), std::string::npos) << r.output;  // v and its link w, not the one outside
+  EXPECT_NE(page.find("p/t/v: moment item &#39;knee&#39; has no column in its reference"), std::string::npos);
+  // scores.csv itself linked out: refused, nothing written.
+  fs::remove(s / "scores.csv");
+  fs::create_symlink(outside / "secret.txt", s / "scores.csv");
+  const auto bad = runCli(dir, {"report", s.string(), "--out", (dir / "bad.html").string()});
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("a symbolic link out of it"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad.html"));
 }

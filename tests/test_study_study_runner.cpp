@@ -489,3 +489,49 @@ TEST(Study, ComakWithActivationDynamicsScoresTheExcitations) {
 }
 
 }  // namespace myoknee
+namespace myoknee {
+namespace {
+// Names that would share a folder, name a file the study writes or be a path are refused when the
+// study's runs are listed, naming the study file (issue 29: two runs in one folder, scores.csv
+// with one trial's rows twice).
+TEST(StudyTasks, RefusesRunsThatWouldShareAFolderOrLeaveTheOutput) {
+  study::StudySpec spec;
+  spec.source = "s.xml";
+  spec.variants.resize(1);
+  spec.variants[0].name = "so";
+  spec.subjects.resize(1);
+  spec.subjects[0].name = "dm";
+  spec.subjects[0].variants = {"so"};
+  spec.subjects[0].trials.resize(2);
+  spec.subjects[0].trials[0].name = "walk";
+  spec.subjects[0].trials[1].name = "run";
+  EXPECT_EQ(study::studyTasks(spec, "out").size(), 2u);
+  auto refused = [&](study::StudySpec s, const std::vector<std::string>& pieces) {
+    test::expectInputError([&] { study::studyTasks(s, "out"); }, pieces);
+  };
+  study::StudySpec c = spec;
+  c.subjects[0].trials[1].name = "Walk";
+  refused(c, {"s.xml: runs dm/walk/so and dm/Walk/so would share one result folder"});
+  c = spec;
+  c.subjects[0].trials[1].name = "calibration_12dof";
+  refused(c, {"s.xml: trial name 'calibration_12dof' of subject dm is the name of the subject's calibration folder"});
+  c = spec;
+  c.subjects[0].name = "Study.xml";
+  refused(c, {"subject name 'Study.xml' is the name of a file the study writes beside the subjects"});
+  c = spec;
+  c.subjects[0].trials[0].name = "../x";
+  refused(c, {"s.xml: trial name '../x' cannot be a file or folder name"});
+  c = spec;
+  c.variants[0].name = c.subjects[0].variants[0] = "/abs";
+  refused(c, {"variant name '/abs' cannot be a file or folder name"});
+  c = spec;
+  c.variants.clear();
+  c.subjects[0].variants.clear();
+  refused(c, {"s.xml: no <Variant>: a study runs every trial with every variant, so this one runs nothing"});
+  c = spec;
+  c.subjects[0].trials.clear();
+  refused(c, {"s.xml: no <Trial> in any <Subject>"});
+}
+
+}  // namespace
+}  // namespace myoknee

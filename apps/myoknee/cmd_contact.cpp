@@ -68,7 +68,7 @@ int runContact(const ContactArgs& a) {
   for (const auto& fp : a.framePoses) js.framePoses.push_back(mechanics::parseFramePose(frameTable, fp, "--frame-pose"));
 
   // Every output path, checked before anything is written.
-  const std::string prefix = a.prefix.empty() ? model->name() : a.prefix;
+  const std::string prefix = outputPrefix(a.prefix, model->name(), a.model);
   const std::filesystem::path dir(a.out);
   const std::string contactFile = (dir / (prefix + "_contact.sto")).string();
   const std::string ligamentFile = (dir / (prefix + "_ligaments.sto")).string();

@@ -7,6 +7,7 @@
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/osim.h"
+#include "myoknee/io/path_names.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/mechanics/trial.h"
@@ -80,7 +81,7 @@ int runMuscles(const MusclesArgs& a) {
   model::Data data(*model);
   const muscle::MusclePathTrial trial = muscle::calcMusclePathTrial(*model, data, k.q, k.qdot);
 
-  const std::string prefix = a.prefix.empty() ? model->name() : a.prefix;
+  const std::string prefix = outputPrefix(a.prefix, model->name(), a.model);
   const std::filesystem::path dir(a.out);
   std::vector<std::pair<std::string, io::Table>> files;
   files.emplace_back(prefix + "_MuscleAnalysis_Length.sto", musclesTable(*model, qt.time, trial.length, "Length"));
@@ -88,6 +89,7 @@ int runMuscles(const MusclesArgs& a) {
                      musclesTable(*model, qt.time, trial.lengtheningSpeed, "LengtheningSpeed"));
   for (size_t c = 0; c < trial.coordinates.size(); ++c) {
     const std::string cname = model->coordinate(trial.coordinates[c]).name;
+    io::requirePathName(cname, "coordinate name (in the MomentArm file's name)", a.model);
     files.emplace_back(prefix + "_MuscleAnalysis_MomentArm_" + cname + ".sto",
                        musclesTable(*model, qt.time, trial.momentArm[c], "MomentArm_" + cname));
   }

@@ -49,7 +49,7 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
   o.equilibrium.settleFallback = !a.noSettle;
 
   // Every output path, checked before anything is computed.
-  const std::string prefix = a.prefix.empty() ? model->name() : a.prefix;
+  const std::string prefix = outputPrefix(a.prefix, model->name(), a.model);
   const std::filesystem::path dir(a.out);
   const std::string kinFile = (dir / (prefix + "_passive_flexion_kinematics.sto")).string();
   const std::string ligFile = (dir / (prefix + "_passive_flexion_ligaments.sto")).string();

@@ -60,6 +60,11 @@ inline constexpr double kDefaultLowpass = 6.0;
 /// "low-pass 6 Hz" or "no low-pass" (a negative cut-off), for every output header and log.
 std::string lowpassText(double cutoff);
 
+/// The file name prefix of a command's outputs: --prefix (`flag`, checked by main() as a file name
+/// part), else the model's name read from `modelFile`, which must be one (io/path_names.h; a
+/// model named "../x" stops the run, naming the model file, before anything is written).
+std::string outputPrefix(const std::string& flag, const std::string& modelName, const std::string& modelFile);
+
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
 void checkOutputPath(const std::string& path, bool overwrite);

@@ -5,6 +5,7 @@
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/output_set.h"
+#include "myoknee/io/path_names.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/model/model.h"
@@ -73,9 +74,22 @@ CLI::Validator finiteNumber() {
   return numberCheck("a finite number", [](double v) { return std::isfinite(v); });
 }
 
+namespace {
+/// --prefix of every subcommand: one file name part (io/path_names.h), never a path.
+CLI::Validator fileNamePart() {
+  return CLI::Validator([](std::string& text) { return io::pathNameMessage(text, ""); }, "NAME");
+}
+}  // namespace
+
 std::string lowpassText(double cutoff) {
   return cutoff >= 0 ? fmt::format("low-pass {:g} Hz{}", cutoff, cutoff == kDefaultLowpass ? " (the default)" : "")
                      : std::string("no low-pass");
+}
+
+std::string outputPrefix(const std::string& flag, const std::string& modelName, const std::string& modelFile) {
+  if (!flag.empty()) return flag;
+  io::requirePathName(modelName, "model name (the default --prefix; pass --prefix to choose another)", modelFile, "Model");
+  return modelName;
 }
 
 void checkOutputPath(const std::string& path, bool overwrite) {
@@ -166,6 +180,10 @@ int main(int argc, char** argv) {
                                 addJointContactForce(app), addScore(app), addEmgAssisted(app), addContact(app),
                                 addPassiveFlexion(app),      addComak(app),       addStats(app),
                                 addReport(app),              addStudy(app),       addRun(app),      addCalibrate(app), addScale(app)};
+  // Options that mean the same in every subcommand are checked by one rule each.
+  for (const auto& c : commands) {
+    if (CLI::Option* o = c.app->get_option_no_throw("--prefix")) o->check(fileNamePart());
+  }
   // Command-line errors are bad input like any other: "myoknee <sub>: error: …" and exit 2
   // (CLI11's own exit codes 104–109 are not used); --help and --version exit 0 as CLI11 prints them.
   try {

@@ -114,7 +114,7 @@ ComakToolSettings readComakSettings(const std::string& path) {
     else if (n == "external_loads_file") s.externalLoadsFile = detail::fileText(c);
     else if (n == "force_set_file") s.forceSetFile = detail::fileText(c);
     else if (n == "results_directory") s.resultsDirectory = detail::fileText(c);
-    else if (n == "results_prefix") s.resultsPrefix = detail::text(c);
+    else if (n == "results_prefix") s.resultsPrefix = detail::fileNameText(f, c);
     else if (n == "replace_force_set") s.replaceForceSet = detail::boolValue(f, c);
     else if (n == "start_time") s.startTime = detail::oneNumber(f, c);
     else if (n == "stop_time") s.stopTime = detail::oneNumber(f, c);

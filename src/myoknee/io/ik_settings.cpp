@@ -146,7 +146,7 @@ IKSettings readIKSettings(const std::string& path) {
     else if (n == "report_marker_locations") {
       if (boolean(c)) note(c, "report_marker_locations is not supported: model marker locations are not written");
     } else if (n == "IKTaskSet") s.tasks = detail::readIKTaskSetElement(f, c);
-    else if (comak && n == "results_prefix") s.resultsPrefix = detail::text(c);
+    else if (comak && n == "results_prefix") s.resultsPrefix = detail::fileNameText(f, c);
     else if (comak && n == "secondary_coordinates") {
       for (const auto& p : detail::childWords(tool, "secondary_coordinates")) s.secondaryCoordinates.push_back(detail::lastPathComponent(p));
     } else if (comak && n == "secondary_coupled_coordinate")

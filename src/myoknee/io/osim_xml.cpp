@@ -3,6 +3,8 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/path_names.h"
+#include "myoknee/io/text_scan.h"
 #include "myoknee/version.h"
 
 #include <algorithm>
@@ -76,7 +78,12 @@ std::string xmlPath(pugi::xml_node node) {
     std::string part = n.name();
     // The model and the sets are unique in their parent: name only the objects.
     const bool unique = part == "Model" || (part.size() > 3 && part.compare(part.size() - 3, 3, "Set") == 0);
-    if (const auto a = n.attribute("name"); a && !unique) part += "[@name='" + std::string(a.value()) + "']";
+    if (const auto a = n.attribute("name"); a && !unique) {
+      std::string name;  // control bytes (a tab or line end in a name) written out, so the message stays one line
+      for (const char* c = a.value(); *c; ++c)
+        name += static_cast<unsigned char>(*c) < 0x20 || *c == 0x7f ? text::printable(std::string_view(c, 1)) : std::string(1, *c);
+      part += "[@name='" + name + "']";
+    }
     parts.push_back(std::move(part));
   }
   std::string p;
@@ -102,6 +109,12 @@ static std::string trim(const std::string& s) {
 }
 
 std::string text(pugi::xml_node node) { return trim(node.child_value()); }
+
+std::string fileNameText(const XmlFile& f, pugi::xml_node node) {
+  const std::string t = text(node);
+  if (const std::string m = t.empty() ? std::string() : pathNameMessage(t, std::string("<") + node.name() + ">"); !m.empty()) fail(f, node, m);
+  return t;
+}
 
 std::string childText(pugi::xml_node node, const char* name) {
   const pugi::xml_node c = node.child(name);

@@ -51,6 +51,10 @@ std::string where(const XmlFile& f, pugi::xml_node node);
 /// The element's text with surrounding white space removed.
 std::string text(pugi::xml_node node);
 
+/// The element's text as one file or folder name part (a results_prefix; io/path_names.h); fails
+/// naming the element when it is a path, "..", holds a separator or control character ("" when empty).
+std::string fileNameText(const XmlFile& f, pugi::xml_node node);
+
 /// The trimmed text of the child element `name`, or "" when absent.
 std::string childText(pugi::xml_node node, const char* name);
 

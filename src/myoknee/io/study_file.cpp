@@ -5,6 +5,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/comak_settings.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/io/path_names.h"
 #include "myoknee/solve/comak_tool_settings.h"
 
 #include <fmt/format.h>
@@ -24,6 +25,8 @@ namespace {
 
 using detail::fail;
 using detail::XmlFile;
+
+constexpr const char* kSameFolder = "a second name that differs from an earlier one only in case (the two would share a result folder on macOS and Windows)";
 
 struct Reader {
   XmlFile f;
@@ -87,6 +90,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
              "calibrated", "muscle_force", "passive_muscle_force", "comak_settings"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
+  if (const auto m = pathNameMessage(v.name, "variant name"); !m.empty()) fail(r.f, e, m);
   const std::string solver = r.required(e, "solver");
   if (solver == "static_optimization") v.solver = study::Solver::StaticOptimization;
   else if (solver == "emg_assisted") v.solver = study::Solver::EmgAssisted;
@@ -157,6 +161,7 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
              "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
   study::TrialSpec t;
   t.name = r.required(e, "name");
+  if (const auto m = pathNameMessage(t.name, "trial name"); !m.empty()) fail(r.f, e, m);
   t.c3d = r.file(e, "c3d", false);
   if (!t.c3d.empty()) {
     for (const char* a : {"coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero"})
@@ -234,10 +239,11 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
   out.name = s.attribute("name").as_string();
   out.source = path;
   out.root = r.root.string();
-  std::set<std::string> variantNames, subjectNames;
+  std::set<std::string> variantNames, subjectNames, variantFolders, subjectFolders;
   for (auto v : s.children("Variant")) {
     out.variants.push_back(readVariant(r, v));
     if (!variantNames.insert(out.variants.back().name).second) fail(r.f, v, "a second variant of this name");
+    if (!variantFolders.insert(folderKey(out.variants.back().name)).second) fail(r.f, v, kSameFolder);
   }
   for (auto e : s.children()) {
     if (e.type() != pugi::node_element) continue;
@@ -249,7 +255,9 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
                "calibration_iterations", "calibration_tolerance", "calibration_proximal_weight", "tibiofemoral_contact"});
     study::SubjectSpec sub;
     sub.name = r.required(e, "name");
+    if (const auto m = pathNameMessage(sub.name, "subject name"); !m.empty()) fail(r.f, e, m);
     if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
+    if (!subjectFolders.insert(folderKey(sub.name)).second) fail(r.f, e, kSameFolder);
     sub.model = r.file(e, "model", true);
     sub.reserves = r.file(e, "reserves", false);
     sub.emgMap = r.file(e, "emg_map", false);
@@ -288,7 +296,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     }
     if (sub.variants.empty())
       for (const auto& v : out.variants) sub.variants.push_back(v.name);
-    std::set<std::string> trialNames;
+    std::set<std::string> trialNames, trialFolders;
     for (auto c : e.children()) {
       if (c.type() != pugi::node_element) continue;
       const std::string cn = c.name();
@@ -299,6 +307,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
       } else if (cn == "Trial") {
         sub.trials.push_back(readTrial(r, c));
         if (!trialNames.insert(sub.trials.back().name).second) fail(r.f, c, "a second trial of this name");
+        if (!trialFolders.insert(folderKey(sub.trials.back().name)).second) fail(r.f, c, kSameFolder);
         if (sub.trials.back().emg.empty() == false && sub.emgMap.empty()) fail(r.f, c, "EMG needs the subject's emg_map");
       } else {
         fail(r.f, c, fmt::format("unknown element <{}> (expected <Model> or <Trial>)", cn));

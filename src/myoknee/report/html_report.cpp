@@ -113,6 +113,7 @@ details{margin:6px 0}summary{cursor:pointer;font-weight:600}
 
 Report buildReport(const StudyFiles& files, const ReportSettings& settings) {
   Report report;
+  report.notes = files.notes;
   const io::ScoreTable scores = io::readScoreTable(files.scores);
   const auto stats = study::calcStatistics(scores);
 
@@ -152,7 +153,11 @@ Report buildReport(const StudyFiles& files, const ReportSettings& settings) {
     for (size_t c = 0; c < est.labels.size(); ++c) {
       const std::string& item = est.labels[c];
       const int rc = ref.column(item);
-      if (rc < 0) continue;
+      if (rc < 0) {  // said, not dropped without a word
+        report.notes.push_back(sf.run.name() + ": " + sf.quantity + " item '" + item + "' has no column in its reference " + sf.reference +
+                               "; left out of the figures");
+        continue;
+      }
       if (est.rows() < 2 || ref.rows() < 2)
         throw InputError(inputMessage(est.rows() < 2 ? sf.estimate : sf.reference, "", "at least two rows to draw a series"));
       const study::AlignedSeries a =

@@ -6,11 +6,13 @@
 //                                         column per item (muscle, coordinate, total|medial|lateral)
 //   STUDY_OUT/<subject>/<trial>/<variant>/convergence.sto  per frame: status (0 converged, else
 //                                         the solver's failure code), iterations
-//   STUDY_OUT/*.xml|*.toml|*.txt|*.json, <variant>/settings.*   settings and versions, shown as
-//                                         they are
+//   STUDY_OUT/study.xml                    the copy of the study file the study wrote (its
+//                                         settings), shown as it is
 //
 // A series pair is taken when both files exist; a missing reference (e.g. no in vivo data for a
-// trial) leaves the estimate out of the comparison figures, and is listed.
+// trial) leaves the estimate out of the comparison figures, and is listed. Only these files are
+// read (the report is shared: no other file of the folder is embedded), and a symbolic link that
+// leads out of the study folder is never followed (noted instead).
 #pragma once
 
 #include <string>
@@ -39,11 +41,12 @@ struct StudyFiles {
   std::string scores;  ///< path of scores.csv
   std::vector<SeriesFiles> series;
   std::vector<ConvergenceFile> convergence;
-  std::vector<std::string> settings;  ///< settings and version files, in name order
+  std::vector<std::string> settings;  ///< the study's settings (its study.xml)
+  std::vector<std::string> notes;     ///< links out of the folder that were not followed
 };
 
 /// The files of `folder` in the layout above, in name order (subject, trial, variant). Throws
-/// InputError when the folder or its scores.csv does not exist.
+/// InputError when the folder or its scores.csv does not exist, or scores.csv links out of it.
 StudyFiles findStudyFiles(const std::string& folder);
 
 }  // namespace myoknee::report

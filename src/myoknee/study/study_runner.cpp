@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/path_names.h"
 #include "myoknee/study/subject_calibration.h"
 
 #include <fmt/format.h>
@@ -19,12 +20,42 @@ namespace myoknee::study {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// Every name that becomes a folder is one checked name (io/path_names.h), no subject is named as
+/// a file the study writes beside the subjects, no trial as a subject's calibration folder, and no
+/// two runs share a folder (names equal but for case included). Throws InputError naming the
+/// study file.
+void checkRunFolders(const StudySpec& spec, const std::vector<StudyTask>& tasks) {
+  auto fail = [&](const std::string& what) { throw InputError(inputMessage(spec.source, "", what)); };
+  std::map<std::string, std::string> folders;  // folderKey of subject/trial/variant → the run
+  for (const StudyTask& t : tasks) {
+    const SubjectSpec& sub = spec.subjects[t.subject];
+    const std::string& trial = sub.trials[t.trial].name;
+    for (const auto& [name, what] : {std::pair{&sub.name, "subject name"}, {&trial, "trial name"}, {&t.variant, "variant name"}})
+      if (const auto m = io::pathNameMessage(*name, what); !m.empty()) fail(m);
+    for (const char* f : kStudyFiles)
+      if (io::folderKey(sub.name) == io::folderKey(f)) fail(fmt::format("subject name '{}' is the name of a file the study writes beside the subjects", sub.name));
+    for (const char* f : {"calibration", "calibration_12dof"})
+      if (io::folderKey(trial) == f) fail(fmt::format("trial name '{}' of subject {} is the name of the subject's calibration folder", trial, sub.name));
+    const std::string run = sub.name + "/" + trial + "/" + t.variant;
+    const auto [at, fresh] = folders.emplace(io::folderKey(run), run);
+    if (!fresh) fail(fmt::format("runs {} and {} would share one result folder", at->second, run));
+  }
+}
+
+}  // namespace
+
 std::vector<StudyTask> studyTasks(const StudySpec& spec, const std::string& out) {
   std::vector<StudyTask> tasks;
   for (size_t s = 0; s < spec.subjects.size(); ++s)
     for (size_t t = 0; t < spec.subjects[s].trials.size(); ++t)
       for (const auto& v : spec.subjects[s].variants)
         tasks.push_back({s, t, v, (fs::path(out) / spec.subjects[s].name / spec.subjects[s].trials[t].name / v).string()});
+  if (tasks.empty())
+    throw InputError(inputMessage(spec.source, "", spec.variants.empty() ? "no <Variant>: a study runs every trial with every variant, so this one runs nothing"
+                                                                         : "no <Trial> in any <Subject>: the study runs nothing"));
+  checkRunFolders(spec, tasks);
   return tasks;
 }
 

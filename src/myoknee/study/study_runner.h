@@ -20,7 +20,14 @@ struct StudyTask {
   std::string folder;  ///< <out>/<subject>/<trial>/<variant>
 };
 
+/// The files a study writes in its output folder beside the subjects' folders.
+inline constexpr const char* kStudyFiles[] = {"scores.csv", "runs.csv", "study.xml", "study.txt"};
+
 /// The study's runs in order: subjects, their trials, their variants (as in the study file).
+/// Throws InputError (naming the study file) when a name cannot be a folder name
+/// (io/path_names.h), a subject is named as one of kStudyFiles or a trial as a calibration folder,
+/// or two runs would share a result folder (names equal but for case included), and when the
+/// study runs nothing (no variant, or no trial).
 std::vector<StudyTask> studyTasks(const StudySpec& spec, const std::string& out);
 
 struct StudyProgress {
