@@ -249,6 +249,17 @@ TEST(Calibration, EmgWithoutSignalGivesAFiniteObjective) {
   EXPECT_GT(t.objective, 0);
 }
 
+// A calibration whose objective is not finite stops (issue 29: "objective inf → inf", and a
+// subject was still written).
+TEST(Calibration, ANonFiniteObjectiveIsRefused) {
+  CalibrationProblem p = tinyProblem();
+  p.start[0].p.mtu.strengthCoefficient = 1e300;  // moments of 1e304 N·m: their squared error overflows
+  SimulatedAnnealingSettings s;
+  s.maxNoEval = 50;
+  test::expectInputError([&] { calibrate::calibrate(p, s); },
+                         {"calibration: the objective at the subject's starting parameters is not finite (inf", "torque term inf"});
+}
+
 // A start outside the range is searched from the bound; a coordinate ending at a bound is named.
 TEST(Calibration, ParametersAtBoundsAreReported) {
   CalibrationProblem p = tinyProblem();

@@ -76,3 +76,38 @@ TEST(SimulatedAnnealing, RespectsBoundsAndIsReproducible) {
   const auto c = simulatedAnnealing(f, Eigen::VectorXd::Constant(3, 0.5), lo, hi, s);
   EXPECT_LT(c.x.maxCoeff(), 1e-4);
 }
+
+// An exact budget is never exceeded (issue 29: --max-evaluations 300 ran 11,026 evaluations, a whole
+// temperature stage of NT·NS·n = 5·15·147 plus the first, because it was checked between stages
+// only, CEINMS's rule, which stays that of a CEINMS calibration XML's maxNoEval); a budget that
+// ends a stage early leaves the run unconverged, with the best point so far.
+TEST(SimulatedAnnealing, StopsWhenTheBudgetIsSpentWithinAStage) {
+  long calls = 0;
+  const Objective f = [&](const Eigen::VectorXd& x) {
+    ++calls;
+    return x.squaredNorm();
+  };
+  SimulatedAnnealingSettings s;  // NS 15, NT 5: a stage of 75·147 = 11,025 evaluations
+  s.budget = SimulatedAnnealingSettings::Budget::exact;
+  const Eigen::Index n = 147;
+  for (long budget : {1L, 2L, 300L, 11026L, 11027L}) {
+    calls = 0;
+    s.maxNoEval = budget;
+    const auto r = simulatedAnnealing(f, Eigen::VectorXd::Constant(n, 0.5), Eigen::VectorXd::Constant(n, -1), Eigen::VectorXd::Constant(n, 1), s);
+    EXPECT_EQ(r.evaluations, budget);
+    EXPECT_EQ(calls, budget);
+    EXPECT_FALSE(r.converged);
+    EXPECT_LE(r.f, 147 * 0.25);
+    EXPECT_EQ(r.stages, budget <= 1 ? 0 : budget <= 11026 ? 1 : 2);
+  }
+}
+
+// CEINMS's rule (a calibration XML's maxNoEval, the default): checked at the end of a stage.
+TEST(SimulatedAnnealing, CeinmsBudgetIsCheckedAtTheEndOfAStage) {
+  const Objective f = [](const Eigen::VectorXd& x) { return x.squaredNorm(); };
+  SimulatedAnnealingSettings s;
+  s.maxNoEval = 300;
+  const auto r = simulatedAnnealing(f, Eigen::VectorXd::Constant(147, 0.5), Eigen::VectorXd::Constant(147, -1), Eigen::VectorXd::Constant(147, 1), s);
+  EXPECT_EQ(r.evaluations, 11026);
+  EXPECT_EQ(r.stages, 1);
+}

@@ -254,6 +254,65 @@ std::string dmModelNamed(const fs::path& dir, const std::string& name) {
 }
 
 
+/// The ASCII STL `rel` with every vertex coordinate multiplied by `factor` (a mesh in millimetres).
+std::string stlScaled(const std::string& rel, double factor) {
+  std::string out;
+  for (const auto& l : lines(readText(D(rel)))) {
+    const auto at = l.find("vertex");
+    if (at == std::string::npos) {
+      out += l + "\n";
+      continue;
+    }
+    double x = 0, y = 0, z = 0;
+    std::sscanf(l.c_str() + at + 6, "%lf %lf %lf", &x, &y, &z);
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "vertex %.9g %.9g %.9g", factor * x, factor * y, factor * z);
+    out += l.substr(0, at) + buf + "\n";
+  }
+  return out;
+}
+
+/// A CEINMS table (datacolumns … endheader, time first) with every time shifted by `shift` s.
+std::string ceinmsShifted(const std::string& rel, double shift) {
+  std::string out;
+  bool data = false;
+  for (const auto& l : lines(readText(D(rel)))) {
+    if (!data || l.rfind("time", 0) == 0) {
+      out += l + "\n";
+      data = data || l.rfind("endheader", 0) == 0;
+      continue;
+    }
+    const auto tab = l.find('\t');
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", std::stod(l.substr(0, tab)) + shift);
+    out += buf + l.substr(tab) + "\n";
+  }
+  return out;
+}
+
+/// A CEINMS execution setup in `d` for the reference Running1 trial (open-loop), its inputData
+/// naming `emg` and `torques` (the reference files when empty), writing into d/out.
+std::string ceinmsSetup(const fs::path& d, const std::string& emg, const std::string& torques) {
+  const std::string ref = D(kCeinms), data = ref + "data/_Running1_/";
+  std::string moments;
+  for (const char* dof : {"R_hip_aa", "R_hip_fe", "R_knee_fe", "R_ankle_fe"})
+    moments += std::string("<momentArmsFile dofName=\"") + dof + "\">" + data + dof + "Ma.sto</momentArmsFile>";
+  put(d, "inputData.xml", "<?xml version=\"1.0\"?>\n<inputData>\n  <muscleTendonLengthFile>" + data + "lmt.sto</muscleTendonLengthFile>\n  <momentArmsFiles>" +
+                          moments + "</momentArmsFiles>\n  <excitationsFile>" + (emg.empty() ? data + "emg.sto" : emg) +
+                          "</excitationsFile>\n  <externalTorquesFile>" + (torques.empty() ? data + "externalTorques.sto" : torques) +
+                          "</externalTorquesFile>\n</inputData>\n");
+  return put(d, "setup.xml", "<?xml version=\"1.0\"?>\n<ceinms>\n  <subjectFile>" + ref + "uncalibratedSubject.xml</subjectFile>\n  <inputDataFile>" +
+                                 (d / "inputData.xml").string() + "</inputDataFile>\n  <executionFile>" + ref +
+                                 "execution_OLoffline.xml</executionFile>\n  <excitationGeneratorFile>" + ref +
+                                 "excitationGenerator.xml</excitationGeneratorFile>\n  <outputDirectory>" + (d / "out").string() +
+                                 "</outputDirectory>\n</ceinms>\n");
+}
+
+/// The reference uncalibrated CEINMS subject with the first `from` replaced by `to`.
+std::string ceinmsSubjectWith(const fs::path& d, const std::string& from, const std::string& to) {
+  return put(d, "subject.xml", replaceFirst(readText(D(kCeinms + "uncalibratedSubject.xml")), from, to));
+}
+
 const std::vector<Case>& cases() {
   static const std::vector<Case> all = {
       // ---- names that become file or folder names (io/path_names.h): each would otherwise write
@@ -378,12 +437,270 @@ const std::vector<Case>& cases() {
          return CaseRun{{"ik", "--setup", x, "--model", D(kJamModel), "--markers", D(kJamTrc)},
                         {"myoknee ik: error: " + x + ": ", "results_prefix (line 9)", "'../../x' cannot be a file or folder name"}};
        }},
+      // ---- header counts are hints, never allocation sizes (before: std::bad_alloc, exit 3)
+      {"comak_coordinates_nrows_lies",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", std::regex_replace(readText(D(kDmQ)), std::regex("nRows=[0-9]+"), "nRows=99999999999"));
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", q, "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + q + ": line ", "the header says nRows=99999999999 but the file has"}};
+       }},
+      {"id_coordinates_nrows_at_the_largest_count",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", std::regex_replace(readText(D(kPsQ)), std::regex("nRows=[0-9]+"), "nRows=9223372036854775807"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + q + ": line ", "nRows=9223372036854775807 but the file has 132 data rows"}};
+       }},
+      {"ik_trc_num_frames_lies",
+       [](const fs::path& d) {
+         auto ls = lines(readText(D(kPsTrc)));
+         ls[2] = setField(ls[2], 2, "99999999999");
+         const auto t = put(d, "m.trc", join(ls, ls.size()));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", t, "--out", (d / "ik.mot").string()},
+                        {"myoknee ik: error: " + t + ": line ", "the header says NumFrames=99999999999 but the file has 132 data rows"}};
+       }},
+      {"scale_marker_file_num_frames_lies",
+       [](const fs::path& d) {
+         auto ls = lines(readText(D("ps/models/Static_for_scaling.trc")));
+         ls[2] = setField(ls[2], 2, "99999999999");
+         const auto t = put(d, "static.trc", join(ls, ls.size()));
+         return CaseRun{{"scale", "--setup", D("ps/models/SetupScaling.xml"), "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--markers", t,
+                         "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + t + ": line ", "NumFrames=99999999999"}};
+       }},
+      // ---- plausibility of what parses (before: a SimTK exception, exit 3)
+      {"scale_mass_1e300",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", replaceFirst(readText(D("ps/models/SetupScaling.xml")), "<mass>75</mass>", "<mass>1e300</mass>"));
+         return CaseRun{{"scale", "--setup", x, "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + x + ": ", "mass (line 5)", "mass 1e+300 kg: expected a subject's mass, at most 1000 kg"}};
+       }},
+      {"scale_setup_factor_1e300",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", replaceFirst(readText(D("ps/models/SetupScaling.xml")), "<scales> 1.03 1.03 1.03</scales>",
+                                                           "<scales> 1e300 1.03 1.03</scales>"));
+         return CaseRun{{"scale", "--setup", x, "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + x + ": ", "scales (line 207)", "scale factor 1e+300: expected factors from 0.1 to 10"}};
+       }},
+      {"scale_marker_file_in_metres_declared_mm",
+       [](const fs::path& d) {
+         // The static trial's coordinates divided by 1000 (metres) under Units mm: every measured factor about 0.001.
+         auto ls = lines(readText(D("ps/models/Static_for_scaling.trc")));
+         for (size_t i = 5; i < ls.size(); ++i) {
+           std::string row, cur;
+           size_t field = 0;
+           for (char c : ls[i] + "\t") {
+             if (c != '\t') {
+               cur += c;
+               continue;
+             }
+             if (field >= 2 && !cur.empty()) cur = std::to_string(std::stod(cur) / 1000);
+             row += (field ? "\t" : "") + cur;
+             cur.clear();
+             ++field;
+           }
+           ls[i] = row;
+         }
+         const auto t = put(d, "static.trc", join(ls, ls.size()));
+         return CaseRun{{"scale", "--setup", D("ps/models/SetupScaling.xml"), "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--markers", t,
+                         "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + t + ": ", "Measurement", "(experimental / model marker distance): expected 0.1 to 10; are the marker file's Units right?"}};
+       }},
+      // ---- steps, windows and frame counts bounded before anything is allocated
+      {"passive_flexion_step_1e_minus_9",
+       [](const fs::path& d) {
+         return CaseRun{{"passive-flexion", "--model", D(kDm), "--step", "1e-9", "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: --step 1e-09: 9e+10 frames from 0 to 90, more than the 2000000 a run takes",
+                         "a step of at least 4.5e-05"}};
+       }},
+      {"passive_flexion_step_zero",
+       [](const fs::path& d) {
+         return CaseRun{{"passive-flexion", "--model", D(kDm), "--step", "0", "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: --step 0: expected a finite step > 0"}};
+       }},
+      {"comak_step_1e_minus_9",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--step", "1e-9", "--out", (d / "comak").string()},
+                        {"myoknee comak: error: --step (or time_step) 1e-09: ", "frames from 0 to ", "more than the 2000000 a run takes"}};
+       }},
+      {"comak_step_negative",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--step", "-0.01", "--out", (d / "comak").string()},
+                        {"myoknee comak: error: --step: expected a number >= 0, got '-0.01'"}};
+       }},
+      {"comak_settings_time_step_1e_minus_9",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<time_step>0.01</time_step>", "<time_step>1e-9</time_step>"));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--external-loads", D("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml"), "--reserves", D(kDmReserves), "--out", (d / "comak").string()},
+                        {"myoknee comak: error: --step (or time_step) 1e-09: ", "more than the 2000000 a run takes"}};
+       }},
+      {"comak_window_before_the_data",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--start", "-9.9", "--end", "-9.88", "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + D(kDmQ) + ": time range -9.9–-9.88 s holds no sample of the coordinates"}};
+       }},
+      {"comak_window_after_the_data_with_a_step",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--start", "50", "--end", "50.1", "--step", "0.01", "--out",
+                         (d / "comak").string()},
+                        {"myoknee comak: error: " + D(kDmQ) + ": times within the coordinates' 0–0.8 s; 50–", "s were asked"}};
+       }},
+      {"so_window_outside_the_data",
+       [](const fs::path& d) {
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", D(kPsQ), "--start", "-9.9", "--end", "-9.88", "--out", (d / "so").string()},
+                        {"myoknee so: error: ", "-9.9", "holds no sample of the coordinates"}};
+       }},
+      {"coordinates_resampled_at_a_picosecond_step",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoWithValue(kPsQ, "time", 1, "0.000000000001"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + q + ": resampling at the smallest time step of the coordinates", "1e-12: ", "more than the 2000000 a run takes"}};
+       }},
+      // ---- filter cut-offs: finite, > 0, below the Nyquist frequency of the data (120 Hz here)
+      {"so_lowpass_nan",
+       [](const fs::path& d) {
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "nan", "--out", (d / "so").string()},
+                        {"myoknee so: error: --lowpass: expected a cut-off in Hz > 0, or a negative number for no low-pass, got 'nan'"}};
+       }},
+      {"jcf_lowpass_inf",
+       [](const fs::path& d) {
+         return CaseRun{{"jcf", "--model", D(kGc5), "--coordinates", D(kPsQ), "--forces", D(kPsQ), "--lowpass", "inf", "--out", (d / "jcf").string()},
+                        {"myoknee jcf: error: --lowpass: expected a cut-off in Hz > 0", "got 'inf'"}};
+       }},
+      {"id_lowpass_zero",
+       [](const fs::path& d) {
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "0", "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: --lowpass: expected a cut-off in Hz > 0, or a negative number for no low-pass, got '0'"}};
+       }},
+      {"id_lowpass_at_nyquist",
+       [](const fs::path& d) {
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "60", "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + D(kPsQ) + ": low-pass cut-off 60 Hz is at or above the Nyquist frequency 60 Hz",
+                         "expected a cut-off below 60 Hz"}};
+       }},
+      {"muscles_lowpass_above_nyquist",
+       [](const fs::path& d) {
+         return CaseRun{{"muscles", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "1000", "--out", (d / "m").string()},
+                        {"myoknee muscles: error: " + D(kPsQ) + ": low-pass cut-off 1000 Hz is at or above the Nyquist frequency"}};
+       }},
+      {"comak_settings_lowpass_above_nyquist",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<lowpass_filter_frequency>6<",
+                                                              "<lowpass_filter_frequency>500<"));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--external-loads", D("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml"), "--reserves", D(kDmReserves), "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + D(kDmQ) + ": low-pass cut-off 500 Hz is at or above the Nyquist frequency"}};
+       }},
+      {"study_variant_lowpass_zero",
+       [](const fs::path& d) {
+         std::string study = soStudy("dm", "bouncy1", "so");
+         study = replaceFirst(study, "solver=\"static_optimization\"", "solver=\"static_optimization\" lowpass=\"0\"");
+         return studyRun(d, study, {"Variant[@name='so'] (line 2)", "lowpass=\"0\": expected a cut-off > 0 Hz"});
+       }},
+      // ---- mesh units (before: a contact mesh in mm contacted nothing, 0 N without a word)
+      {"contact_mesh_in_millimetres",
+       [](const fs::path& d) {
+         const auto m = dmModelWithMesh(d, "Tibial_Insert_Med.stl", "Tibial_Insert_Med.stl", stlScaled("dm-bouncy/model/Geometry/Tibial_Insert_Med.stl", 1000));
+         return CaseRun{{"contact", "--model", m, "--coordinates", D(kDmQ), "--out", (d / "c").string()},
+                        {"myoknee contact: error: " + m + ": ", "contact mesh 'tibia_cartilage_Med'", "m across, not a joint's (at most 1 m): is it in millimetres?"}};
+       }},
+      {"passive_flexion_mesh_in_millimetres",
+       [](const fs::path& d) {
+         const auto m = dmModelWithMesh(d, "Tibial_Insert_Lat.stl", "Tibial_Insert_Lat.stl", stlScaled("dm-bouncy/model/Geometry/Tibial_Insert_Lat.stl", 1000));
+         return CaseRun{{"passive-flexion", "--model", m, "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: " + m + ": ", "contact mesh 'tibia_cartilage_Lat'", "is it in millimetres?"}};
+       }},
+      // ---- time bases that do not overlap (before: CEINMS's execution ran with EMG 100 s off)
+      {"emg_assisted_setup_emg_100_s_late",
+       [](const fs::path& d) {
+         const auto e = put(d, "emg.sto", ceinmsShifted(kCeinms + "data/_Running1_/emg.sto", 100));
+         return CaseRun{{"emg-assisted", "--setup", ceinmsSetup(d, e, "")},
+                        {"myoknee emg-assisted: error: " + e + ": the EMG covers 103.034 … ", "s and the lmt frames 3.164 … ",
+                         "it starts after the first frame (are the files' time bases the same?)"}};
+       }},
+      {"emg_assisted_setup_emg_100_s_early",
+       [](const fs::path& d) {
+         const auto e = put(d, "emg.sto", ceinmsShifted(kCeinms + "data/_Running1_/emg.sto", -100));
+         return CaseRun{{"emg-assisted", "--setup", ceinmsSetup(d, e, "")}, {"myoknee emg-assisted: error: " + e + ": the EMG ends before the lmt frame"}};
+       }},
+      {"emg_assisted_setup_torques_100_s_late",
+       [](const fs::path& d) {
+         const auto t = put(d, "torques.sto", ceinmsShifted(kCeinms + "data/_Running1_/externalTorques.sto", 100));
+         return CaseRun{{"emg-assisted", "--setup", ceinmsSetup(d, "", t)},
+                        {"myoknee emg-assisted: error: " + t + ": the external torques file covers 103.164", "it starts after the first frame"}};
+       }},
+      // ---- calibration: parameters in their physical ranges, bounded XML
+      {"calibrate_subject_negative_tendon_slack_length",
+       [](const fs::path& d) {
+         const auto s = ceinmsSubjectWith(d, "<tendonSlackLength>0.02</tendonSlackLength>", "<tendonSlackLength>-0.02</tendonSlackLength>");
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": mtu addbrev_r: <tendonSlackLength>: -0.02: expected a length > 0 m"}};
+       }},
+      {"calibrate_subject_c1_outside_the_stable_filter",
+       [](const fs::path& d) {
+         const auto s = ceinmsSubjectWith(d, "<c1>0.768956</c1>", "<c1>1.2</c1>");
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": mtu addbrev_r: <c1>: 1.2: expected -1 < c1 < 1"}};
+       }},
+      {"calibrate_subject_pennation_90_degrees",
+       [](const fs::path& d) {
+         const auto s = ceinmsSubjectWith(d, "<pennationAngle unit=\"deg\">6</pennationAngle>", "<pennationAngle unit=\"deg\">90</pennationAngle>");
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": mtu addlong_r: <pennationAngle>: 90: expected an angle from 0 to below 90 degrees"}};
+       }},
+      {"calibrate_range_allows_a_negative_tendon_slack_length",
+       [](const fs::path& d) {
+         std::string c = readText(D(kCeinms + "calibration.xml"));
+         const auto at = c.find("<name>tendonSlackLength</name>");
+         EXPECT_NE(at, std::string::npos);
+         const auto r0 = c.find("<range>", at), r1 = c.find("</range>", at);
+         c.replace(r0, r1 + 8 - r0, "<range>-0.5 1.15</range>");
+         const auto cal = put(d, "calibration.xml", c);
+         std::string setup = calibrationSetup(D(kCeinms + "uncalibratedSubject.xml"), (d / "calibrated.xml").string());
+         setup = replaceFirst(setup, D(kCeinms + "calibration.xml"), cal);
+         const auto x = put(d, "setup.xml", setup);
+         return CaseRun{{"calibrate", "--setup", x},
+                        {"myoknee calibrate: error: " + cal + ": ", "<range>", "-0.5 … 1.15: expected a lower bound > 0 (the tendonSlackLength of a muscle is positive)"}};
+       }},
+      {"calibrate_subject_nested_10000_deep",
+       [](const fs::path& d) {
+         std::string open, close;
+         for (int i = 0; i < 10000; ++i) open += "<x>", close += "</x>";
+         const auto s = ceinmsSubjectWith(d, "</mtuDefault>", "</mtuDefault>" + open + close);
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": line 27: elements nested more than 100 deep"}};
+       }},
+      {"calibrate_max_evaluations_negative",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", calibrationSetup(D(kCeinms + "uncalibratedSubject.xml"), (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x, "--max-evaluations", "-300"},
+                        {"myoknee calibrate: error: --max-evaluations: expected a number > 0, got '-300'"}};
+       }},
+      {"inspect_osim_nested_500_deep",
+       [](const fs::path& d) {
+         std::string open, close;
+         for (int i = 0; i < 500; ++i) open += "<x>", close += "</x>";
+         const auto m = put(d, "m.osim", replaceFirst(readText(D(kGc5)), "</OpenSimDocument>", open + close + "</OpenSimDocument>"));
+         return CaseRun{{"inspect", m}, {"myoknee inspect: error: " + m + ": line ", "elements nested more than 100 deep"}};
+       }},
+      {"id_external_loads_nested_500_deep",
+       [](const fs::path& d) {
+         std::string open, close;
+         for (int i = 0; i < 500; ++i) open += "<x>", close += "</x>";
+         const auto x = put(d, "loads.xml", replaceFirst(readText(D(kPsLoads)), "</OpenSimDocument>", open + close + "</OpenSimDocument>"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--external-loads", x, "--grf", D(kPsGrf), "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + x + ": line ", "elements nested more than 100 deep"}};
+       }},
       // ---- the unclear messages of issue 29, rewritten
       {"study_without_variants",
        [](const fs::path& d) {
          std::string study = soStudy("dm", "bouncy1", "so");
          study = replaceFirst(study, "  <Variant name=\"so\" solver=\"static_optimization\"/>\n", "");
          return studyRun(d, study, {"no <Variant>: a study runs every trial with every variant, so this one runs nothing"});
+       }},
+      {"jcf_forces_beyond_any_muscle",
+       [](const fs::path& d) {
+         const auto f = put(d, "forces.sto", stoWithValue(kPsQ, "hip_flexion_r", 0, "1.7e308"));
+         return CaseRun{{"jcf", "--model", D(kGc5), "--coordinates", D(kPsQ), "--forces", f, "--out", (d / "jcf").string()},
+                        {"myoknee jcf: error: " + f + ": time 0 s, column 'hip_flexion_r': 1.7e+308: expected a muscle or actuator force"}};
        }},
       // ---- .sto / .mot (io/table) through every subcommand that reads coordinates
       {"id_coordinates_zero_rows",
@@ -881,7 +1198,7 @@ TEST_P(BadInput, ExitsWithTheMessageAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::Range<size_t>(0, cases().size()),
                          [](const ::testing::TestParamInfo<size_t>& info) { return std::string(cases()[info.param].name); });
 
-TEST(BadInputCatalogue, HasAtLeastFortyCases) { EXPECT_GE(cases().size(), 40u); }
+TEST(BadInputCatalogue, HasAtLeastOneHundredTwentyNineCases) { EXPECT_GE(cases().size(), 129u); }  // 69 before issue 29, and 60 more
 
 }  // namespace
 

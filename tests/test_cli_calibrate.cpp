@@ -80,3 +80,27 @@ TEST(CliCalibrate, StudyBadInputExitsTwoAndWritesNothing) {
 
 }  // namespace
 }  // namespace myoknee
+
+namespace myoknee {
+namespace {
+
+// The evaluation budget is a budget (issue 29: --max-evaluations 300 ran 11,026 evaluations, a
+// whole temperature stage of 5·15·147 and the first, because it was checked between stages only).
+TEST(CliCalibrate, MaxEvaluationsIsNeverExceeded) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/ceinmsCalibrationSetup.xml");
+  const fs::path dir = test::tempDir("cli-calibrate-budget");
+  const auto r = test::runCli(dir, {"calibrate", "--setup", test::dataPath("ceinms/reference-calibration/ceinmsCalibrationSetup.xml"), "--out",
+                                    (dir / "calibrated.xml").string(), "--max-evaluations", "300"});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string report = test::readText(dir / "calibrated.xml.report.txt");
+  EXPECT_NE(report.find("; 300 evaluations, 1 stages, evaluation budget spent;"), std::string::npos) << report.substr(0, 300);
+  EXPECT_NE(r.output.find("stage 1: 300 evaluations"), std::string::npos) << r.output;
+  const auto bad = test::runCli(dir, {"calibrate", "--setup", test::dataPath("ceinms/reference-calibration/ceinmsCalibrationSetup.xml"), "--out",
+                                      (dir / "b.xml").string(), "--max-evaluations", "-5"});
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--max-evaluations: expected a number > 0, got '-5'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "b.xml"));
+}
+
+}  // namespace
+}  // namespace myoknee

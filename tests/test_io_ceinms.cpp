@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "myoknee/error.h"
+#include "cli_runner.h"
 #include "shared_data.h"
 
 using namespace myoknee;
@@ -52,4 +53,45 @@ TEST(IoCeinms, ReadsTheSharedSubjectAndGenerator) {
   const auto lmt = io::readCeinmsTable(test::dataPath("ceinms/TestData/unix/_Running1_/lmt.txt"));
   EXPECT_EQ(lmt.time.size(), 78u);
   EXPECT_EQ(lmt.labels.size(), 34u);
+}
+
+namespace {
+std::string referenceSubject() { return test::readText(test::dataPath("ceinms/reference-calibration/uncalibratedSubject.xml")); }
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+}  // namespace
+
+// Parameters outside their physical ranges are refused when read (issue 29: a negative tendon slack
+// length was calibrated and written back).
+TEST(IoCeinms, SubjectParametersOutsideTheirPhysicalRangesAreRefused) {
+  MYOKNEE_REQUIRE_DATA("ceinms/reference-calibration/uncalibratedSubject.xml");
+  const std::string s = referenceSubject();
+  const std::string lts = s.substr(s.find("<tendonSlackLength>"), s.find("</tendonSlackLength>") - s.find("<tendonSlackLength>"));
+  const std::string c1 = s.substr(s.find("<c1>"), s.find("</c1>") - s.find("<c1>"));
+  const std::string l0 = s.substr(s.find("<optimalFibreLength>"), s.find("</optimalFibreLength>") - s.find("<optimalFibreLength>"));
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {replaced(s, lts, "<tendonSlackLength>-0.25"), {"<tendonSlackLength>", "-0.25: expected a length > 0 m"}},
+      {replaced(s, c1, "<c1>1.5"), {"<c1>", "1.5: expected -1 < c1 < 1"}},
+      {replaced(s, l0, "<optimalFibreLength>0"), {"<optimalFibreLength>", "expected a length > 0 m"}},
+  };
+  for (const auto& [text, pieces] : cases) {
+    const auto path = write("subject.xml", text);
+    std::vector<std::string> all = pieces;
+    all.push_back("subject.xml");
+    test::expectInputError([&] { io::readCeinmsSubject(path); }, all);
+  }
+}
+
+// Nesting past any real file's is refused when read (issue 29: a subject 10,000 deep, copied into
+// the calibrated subject with its growing indentation, wrote 51 GB in 120 s).
+TEST(IoCeinms, DeepNestingIsRefusedWhenRead) {
+  std::string deep = "<subject>";
+  for (int i = 0; i < 5000; ++i) deep += "<a>";
+  for (int i = 0; i < 5000; ++i) deep += "</a>";
+  deep += "</subject>\n";
+  const auto path = write("deep.xml", deep);
+  test::expectInputError([&] { io::readCeinmsSubject(path); }, {"deep.xml: line 1: elements nested more than 100 deep"});
 }

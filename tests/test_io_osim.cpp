@@ -211,6 +211,13 @@ TEST(ReadOsim, BadInputs) {
   expectInputError(writeFile("osim-joint", "j.osim", smallModel(ball, "")),
                    {"unknown joint type 'BallJoint'", "BallJoint[@name='pin']", "CustomJoint"});
 
+  // Nesting deeper than any model's (every XML reader parses through io::detail::parseXml).
+  std::string deep = full;
+  std::string open, close;
+  for (int i = 0; i < 200; ++i) open += "<n>", close += "</n>";
+  deep.replace(deep.find("</OpenSimDocument>"), 0, open + close);
+  expectInputError(writeFile("osim-deep", "d.osim", deep), {"d.osim: line ", "elements nested more than 100 deep"});
+
   // A frame reference to nothing.
   std::string badRef = kPin;
   badRef.replace(badRef.find("/bodyset/link"), 13, "/bodyset/nolink");

@@ -68,11 +68,26 @@ TEST(ScaleSettings, BadInputsNameTheElementAndLine) {
             "</BodyScale></objects></BodyScaleSet></Measurement></objects></MeasurementSet></ModelScaler>",
             {"axes", "'W'"});
   expectBad("range", "<ModelScaler><time_range>2 1</time_range></ModelScaler>", {"time_range", "two increasing times"});
+  // Plausibility (issue 29: a factor or a mass of 1e300 reached Simbody as a NaN inertia, exit 3).
+  expectBad("factor", "<ModelScaler><ScaleSet><objects><Scale><scales>1e300 1 1</scales><segment>a</segment></Scale></objects></ScaleSet></ModelScaler>",
+            {"scales (line 5)", "scale factor 1e+300: expected factors from 0.1 to 10"});
+  expectBad("tiny", "<ModelScaler><ScaleSet><objects><Scale><scales>1 0.001 1</scales><segment>a</segment></Scale></objects></ScaleSet></ModelScaler>",
+            {"scale factor 0.001"});
   // Settings myoknee does not apply are errors, not ignored.
   expectBad("coordfile", "<MarkerPlacer><marker_file>s.trc</marker_file><coordinate_file>q.mot</coordinate_file></MarkerPlacer>",
             {"coordinate_file", "does not read one yet"});
   expectBad("nomarkers", "<MarkerPlacer><apply>true</apply></MarkerPlacer>", {"marker_file"});
   expectBad("placer", "", {"marker_file", "marker placement"});
+}
+
+TEST(ScaleSettings, AMassNoSubjectHasIsRefused) {
+  const fs::path dir = test::tempDir("scale-settings-mass");
+  for (const char* mass : {"1e300", "1001", "inf"}) {
+    std::string text = setupWith("");
+    text.replace(text.find("<mass>70</mass>"), 15, std::string("<mass>") + mass + "</mass>");
+    test::writeText(dir / "m.xml", text);
+    test::expectInputError([&] { readScaleSettings((dir / "m.xml").string()); }, {"m.xml", "mass (line 4)", "expected a subject's mass, at most 1000 kg"});
+  }
 }
 
 TEST(ScaleSettings, ScaleSetRoundTrips) {

@@ -291,6 +291,16 @@ TEST(ReadStoBadInput, CountsDisagreeWithHeader) {
   expectInputError([&] { readSto((dir / "nolabels.sto").string()); }, {"nolabels.sto", "column labels"});
 }
 
+// A header count is a hint, never an allocation size (issue 29: nRows=99999999999 asked for 1.6 TB,
+// std::bad_alloc, exit 3): the count's lie is named, and an empty file is called one.
+TEST(ReadStoBadInput, AHeaderCountThatLiesIsNamedNotAllocated) {
+  const auto dir = tempDir("sto-lying-count");
+  writeText(dir / "rows.sto", "nRows=99999999999\nendheader\ntime\ta\tb\n0\t1\t2\n0.1\t1\t2\n");
+  expectInputError([&] { readSto((dir / "rows.sto").string()); }, {"rows.sto", "line 5", "nRows=99999999999", "2 data rows"});
+  writeText(dir / "max.sto", "nRows=9223372036854775807\nendheader\ntime\ta\n0\t1\n");
+  expectInputError([&] { readSto((dir / "max.sto").string()); }, {"max.sto", "nRows=9223372036854775807", "1 data rows"});
+}
+
 TEST(ReadStoBadInput, RequireColumnNamesFileAndLabel) {
   const auto path = tempDir("sto-col") / "cols.sto";
   writeText(path, header + "0\t1\t2\n");

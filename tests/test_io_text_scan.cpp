@@ -72,3 +72,11 @@ TEST(TextScan, ParseIntegerTakesASignAndWholeTokensOnly) {
   EXPECT_FALSE(parseInteger("4/5", n));
   EXPECT_FALSE(parseInteger("1.0", n));
 }
+// Header counts are hints: the capacity is what the text can hold, whatever the count says.
+TEST(TextScan, CapacityHintIsBoundedByTheBytes) {
+  EXPECT_EQ(capacityHint(100, 1 << 20, 10), 100u);
+  EXPECT_EQ(capacityHint(99999999999L, 5000, 50), 101u);
+  EXPECT_EQ(capacityHint(-1, 5000, 50), 0u);
+  EXPECT_EQ(capacityHint(0, 5000, 50), 0u);
+  EXPECT_EQ(capacityHint(10, 5000, 0), 10u);
+}

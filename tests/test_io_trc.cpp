@@ -170,6 +170,16 @@ TEST(ReadTrcBadInput, BadValuesAndCounts) {
   expectInputError([&] { readTrc((dir / "frames.trc").string()); }, {"frames.trc", "NumFrames=3", "1 data rows"});
 }
 
+// NumFrames is a hint, never an allocation size (issue 29: std::bad_alloc from ik and scale).
+TEST(ReadTrcBadInput, ANumFramesThatLiesIsNamedNotAllocated) {
+  const auto path = tempDir("trc-lying-frames") / "frames.trc";
+  std::string text = smallHeader("mm", 1);
+  const std::string counts = "\t1\t2\tmm";
+  text.replace(text.find(counts), counts.size(), "\t99999999999\t2\tmm");
+  writeText(path, text + "1\t0\t1\t2\t3\t4\t5\t6\n");
+  expectInputError([&] { readTrc(path.string()); }, {path.string(), "NumFrames=99999999999", "1 data rows"});
+}
+
 TEST(ReadTrcBadInput, BrokenHeader) {
   const auto dir = tempDir("trc-header");
   expectInputError([&] { readTrc((dir / "absent.trc").string()); }, {"absent.trc", "cannot open"});

@@ -1,10 +1,12 @@
 // OpenSim's coordinate preprocessing: Signal::Pad, Signal::LowpassIIR, quintic GCV splines.
 #include "myoknee/error.h"
 #include "myoknee/signal/opensim_filter.h"
+#include "shared_data.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include "myoknee/units.h"
 #include <vector>
 
@@ -146,4 +148,28 @@ TEST(OpenSimFilter, NonUniformTimesAreResampledAtTheSmallestStep) {
   EXPECT_NEAR(k.q(0, 0), std::cos(0.3), 1e-3);
   EXPECT_THROW(splineKinematicsLikeOpenSim(std::vector<double>{0, 1}, q, -1, std::vector<double>{0.0}),
                myoknee::InputError);
+}
+
+// A cut-off at or above the Nyquist frequency, 0 Hz, NaN or infinity is refused, naming the file
+// (OpenSim clamps the first to 0.49 fs without a word; NaN reached the spline fit as "GCVSpline:
+// point 0 is not finite"); a negative one means no filter. Times whose smallest step would make
+// OpenSim's resampling unbounded are refused before anything is allocated.
+TEST(OpenSimFilter, CutOffsOutsideTheBandAndUnboundedResamplingAreRefused) {
+  std::vector<double> t(40);
+  for (size_t i = 0; i < t.size(); ++i) t[i] = i / 120.0;
+  myoknee::signal::requireLowpassCutoff(6, t, "q.mot");
+  myoknee::signal::requireLowpassCutoff(-1, t, "q.mot");
+  myoknee::signal::requireLowpassCutoff(59.9, t, "q.mot");
+  myoknee::test::expectInputError([&] { myoknee::signal::requireLowpassCutoff(60, t, "q.mot"); },
+                                  {"q.mot: low-pass cut-off 60 Hz is at or above the Nyquist frequency 60 Hz", "120 Hz",
+                                   "OpenSim would quietly filter at 58.8 Hz", "expected a cut-off below 60 Hz"});
+  myoknee::test::expectInputError([&] { myoknee::signal::requireLowpassCutoff(1000, t, "q.mot"); }, {"1000 Hz is at or above"});
+  for (double bad : {0.0, std::nan(""), std::numeric_limits<double>::infinity()})
+    myoknee::test::expectInputError([&] { myoknee::signal::requireLowpassCutoff(bad, t, "q.mot"); }, {"q.mot: low-pass cut-off", "expected a cut-off > 0 Hz"});
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(40, 1);
+  myoknee::test::expectInputError([&] { padAndLowpassLikeOpenSim(t, q, 60.0); }, {"Nyquist"});
+  // One step of 1e-12 s among 1/120 s ones: OpenSim resamples everything at 1e-12 s.
+  std::vector<double> u = t;
+  u[1] = 1e-12;
+  myoknee::test::expectInputError([&] { padAndLowpassLikeOpenSim(u, q, 1e-6); }, {"resampling at the smallest time step", "frames"});
 }

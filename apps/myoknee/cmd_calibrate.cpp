@@ -104,7 +104,10 @@ int runCalibrate(const CalibrateArgs& a) {
   const auto problem = calibrate::makeCeinmsCalibrationProblem(subject, map, settings.steps.front(), settings.trialFiles, warnings);
   for (const auto& w : warnings) spdlog::warn("{}", w);
   auto sa = calibrate::ceinmsAnnealingSettings(settings, a.seed);
-  if (a.maxEvaluations > 0) sa.maxNoEval = a.maxEvaluations;
+  if (a.maxEvaluations > 0) {  // the user's budget: exact (the XML's maxNoEval keeps CEINMS's rule)
+    sa.maxNoEval = a.maxEvaluations;
+    sa.budget = calibrate::SimulatedAnnealingSettings::Budget::exact;
+  }
   const auto r = calibrate::calibrate(problem, sa, [](int stage, long evaluations, double f) {
     fmt::print(stderr, "stage {}: {} evaluations, objective {:.6g}\n", stage, evaluations, f);
   });
@@ -136,7 +139,8 @@ Command addCalibrate(CLI::App& app) {
   cmd->add_option("--root", args->root, "--study: folder its relative data paths are resolved against");
   cmd->add_option("--out", args->out, "--setup: calibrated subject XML (default: the setup's outputSubjectFile); --study: the folder to write");
   cmd->add_option("--report", args->report, "calibration report (default: <out>.report.txt)");
-  cmd->add_option("--max-evaluations", args->maxEvaluations, "evaluation budget (default: the calibration XML's maxNoEval)");
+  cmd->add_option("--max-evaluations", args->maxEvaluations, "evaluation budget, never exceeded (default: the calibration XML's maxNoEval)")
+      ->check(positiveNumber());
   cmd->add_option("--seed", args->seed, "random seed of the simulated annealing (default 1)");
   cmd->add_flag("--overwrite", args->overwrite, "replace existing output files");
   c.run = [args] { return runCalibrate(*args); };

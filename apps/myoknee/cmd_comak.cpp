@@ -2,6 +2,7 @@
 // plain or EMG-assisted, with OpenSim JAM's COMAKTool settings files and output names.
 #include "commands.h"
 
+#include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/io/degrees_rule.h"
 #include "myoknee/io/comak_settings.h"
@@ -23,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -42,10 +44,12 @@ struct ComakArgs {
   bool noSettle = false, noLineSearch = false, passive = false, overwrite = false, vtp = false, vtpUncompressed = false;
 };
 
+constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
+
 /// The settings file's values, then the flags over them.
 struct Resolved {
   std::string model, coordinates, externalLoads, reserves, out, prefix;
-  double start = -1, end = -1, step = -1, lowpass = 6;
+  double start = kNotGiven, end = kNotGiven, step = -1, lowpass = 6;  // start, end: any time (a trial may start before 0)
   solve::ComakSettings solver;
 };
 
@@ -63,8 +67,8 @@ Resolved resolve(const ComakArgs& a) {
     r.reserves = run.reserves;
     r.out = s.resultsDirectoryPath;
     r.prefix = s.resultsPrefix;
-    r.start = s.startTime;
-    r.end = s.stopTime;
+    if (s.startTime >= 0) r.start = s.startTime;  // JAM's -1: the coordinates' own
+    if (s.stopTime >= 0) r.end = s.stopTime;
     r.step = run.timeStep;
     r.lowpass = run.lowpassCutoff;
     r.solver = run.solver;
@@ -249,10 +253,10 @@ int runComak(const ComakArgs& a) {
   if (!a.emg.empty()) emg = readMuscleExcitations(a.emg, a.map, *model);
   mechanics::TrialSettings ts;
   ts.lowpassCutoff = r.lowpass;
-  const double start = r.start >= 0 ? r.start : q.time.front(), end = r.end >= 0 ? r.end : q.time.back();
+  const double start = std::isnan(r.start) ? q.time.front() : r.start, end = std::isnan(r.end) ? q.time.back() : r.end;
   if (start > end) throw InputError(fmt::format("start time {} is after the end time {}", start, end));
-  if (r.step > 0)
-    for (double t = start; t <= end + 1e-9; t += r.step) ts.times.push_back(std::min(t, end));
+  if (r.step > 0) ts.times = boundedStepTimes(start, end, r.step, "--step (or time_step)");
+  requireRunMemory(static_cast<double>(r.step > 0 ? ts.times.size() : q.time.size()), runBytesPerFrame(*model), "comak");
   ts.startTime = start;
   ts.endTime = end;
   ts.inverseDynamics = ts.musclePaths = false;

@@ -61,6 +61,14 @@ int runJcf(const JcfArgs& a) {
   for (const auto& w : model->warnings()) spdlog::warn("{}", w);
   const io::Table q = io::readSto(a.coordinates);
   io::Table forces = io::readSto(a.forces);
+  // Forces beyond any muscle's or actuator's (1.7e308 overflowed the reaction sums, and the error
+  // then named the output): refused here, naming the input's cell.
+  constexpr double kMaxForce = 1e9;
+  for (Eigen::Index r = 0; r < forces.data.rows(); ++r)
+    for (Eigen::Index c = 0; c < forces.data.cols(); ++c)
+      if (std::abs(forces.data(r, c)) > kMaxForce)
+        throw InputError(inputMessage(a.forces, fmt::format("time {} s, column '{}'", forces.time[static_cast<size_t>(r)], forces.labels[static_cast<size_t>(c)]),
+                                      fmt::format("{:g}: expected a muscle or actuator force (at most {:g} N or N·m in magnitude)", forces.data(r, c), kMaxForce)));
   if (!(a.start < a.end)) throw InputError(fmt::format("--start {} --end {}: expected start < end", a.start, a.end));
   if (std::isfinite(a.start) || std::isfinite(a.end)) forces = rowsBetween(forces, a.start, a.end);
   const auto loads = readExternalLoadSet(*model, a.externalLoads, a.grf);

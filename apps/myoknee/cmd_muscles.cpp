@@ -76,6 +76,7 @@ int runMuscles(const MusclesArgs& a) {
   mechanics::requireSplineRows(qt);
   const Eigen::MatrixXd q = mechanics::coordinatesFromTable(*model, qt);
   // Speeds as OpenSim's AnalyzeTool gets them: (optionally low-passed) quintic GCV splines.
+  signal::requireLowpassCutoff(a.lowpass, qt.time, a.coordinates);
   const signal::SplinedKinematics k = signal::splineKinematicsLikeOpenSim(qt.time, q, a.lowpass, qt.time);
 
   model::Data data(*model);

@@ -5,6 +5,7 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/bounds.h"
 #include "myoknee/io/function_set.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/output_set.h"
@@ -39,6 +40,7 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
   if (!(a.activation >= 0 && a.activation <= 1))
     throw InputError(inputMessage("--activation", "value", fmt::format("an activation in [0, 1] (got {})", a.activation)));
 
+  (void)boundedStepCount(a.start, a.end, a.step, "--step");  // --start … --end by --step: a sweep of bounded size
   mechanics::PassiveFlexionOptions o;
   o.start = a.start;
   o.end = a.end;

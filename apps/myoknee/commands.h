@@ -65,6 +65,12 @@ std::string lowpassText(double cutoff);
 /// model named "../x" stops the run, naming the model file, before anything is written).
 std::string outputPrefix(const std::string& flag, const std::string& modelName, const std::string& modelFile);
 
+/// What a solver run keeps per frame, for requireRunMemory (bounds.h): the values a frame's outputs
+/// hold (each coordinate's value, speed, acceleration and force; each muscle's excitation,
+/// activation, force, length and speed; each ligament's force and length; each contact's forces,
+/// moments and centres), 8 bytes each, three times over (solver result, output table, text).
+double runBytesPerFrame(const model::Model& model);
+
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.
 void checkOutputPath(const std::string& path, bool overwrite);

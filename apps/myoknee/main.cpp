@@ -75,6 +75,11 @@ CLI::Validator finiteNumber() {
 }
 
 namespace {
+/// --lowpass of every subcommand: a cut-off in Hz, or a negative number for none (0 Hz would
+/// filter the whole signal away; NaN would reach the spline fit).
+CLI::Validator lowpassCutoff() {
+  return numberCheck("a cut-off in Hz > 0, or a negative number for no low-pass", [](double v) { return std::isfinite(v) && v != 0; });
+}
 /// --prefix of every subcommand: one file name part (io/path_names.h), never a path.
 CLI::Validator fileNamePart() {
   return CLI::Validator([](std::string& text) { return io::pathNameMessage(text, ""); }, "NAME");
@@ -84,6 +89,12 @@ CLI::Validator fileNamePart() {
 std::string lowpassText(double cutoff) {
   return cutoff >= 0 ? fmt::format("low-pass {:g} Hz{}", cutoff, cutoff == kDefaultLowpass ? " (the default)" : "")
                      : std::string("no low-pass");
+}
+
+double runBytesPerFrame(const model::Model& model) {
+  const double values = 4.0 * model.numCoordinates() + 5.0 * static_cast<double>(model.muscles().size()) +
+                        2.0 * static_cast<double>(model.ligaments().size()) + 40.0 * static_cast<double>(model.contacts().size());
+  return 3 * 8 * values;
 }
 
 std::string outputPrefix(const std::string& flag, const std::string& modelName, const std::string& modelFile) {
@@ -183,6 +194,8 @@ int main(int argc, char** argv) {
   // Options that mean the same in every subcommand are checked by one rule each.
   for (const auto& c : commands) {
     if (CLI::Option* o = c.app->get_option_no_throw("--prefix")) o->check(fileNamePart());
+    if (CLI::Option* o = c.app->get_option_no_throw("--lowpass")) o->check(lowpassCutoff());
+    if (CLI::Option* o = c.app->get_option_no_throw("--step")) o->check(nonNegativeNumber());
   }
   // Command-line errors are bad input like any other: "myoknee <sub>: error: …" and exit 2
   // (CLI11's own exit codes 104–109 are not used); --help and --version exit 0 as CLI11 prints them.

@@ -240,6 +240,17 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
   return f;
 }
 
+namespace {
+/// A calibration whose objective is not finite has nothing to compare: it stops (InputError) rather
+/// than report "objective inf → inf" and write a subject.
+void requireFiniteObjective(const CalibrationTerms& t, const char* where) {
+  if (!std::isfinite(t.objective))
+    throw InputError(fmt::format("calibration: the objective {} is not finite ({}: torque term {}, penalty term {}, contact term {}); a muscle "
+                                 "parameter outside its physical range, or trial data the muscles cannot follow",
+                                 where, t.objective, t.torqueTerm, t.penaltyTerm, t.contactTerm));
+}
+}  // namespace
+
 CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAnnealingSettings& settings,
                             const CalibrationProgress& progress, const Eigen::VectorXd* from) {
   const auto n = static_cast<Eigen::Index>(problem.parameters.size());
@@ -250,6 +261,7 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
   CalibrationObjective objective(problem, true);
   CalibrationResult r;
   r.before = objective.evaluate(problem.start);  // the model's values: no proximal term
+  requireFiniteObjective(r.before, "at the subject's starting parameters");
   const auto t0 = std::chrono::steady_clock::now();
   if (from && from->size() != n) throw std::invalid_argument("calibrate: starting coordinates of another problem");
   const Eigen::VectorXd x0 = from ? from->cwiseMax(lower).cwiseMin(upper) : startCoordinates(problem);
@@ -263,6 +275,7 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
   r.after = objective.evaluate(r.calibrated);
   r.after.proximalTerm = proximalTerm(problem, r.sa.x);
   r.after.objective += r.after.proximalTerm;
+  requireFiniteObjective(r.after, "at the calibrated parameters");
   for (Eigen::Index i = 0; i < n; ++i) {
     const double tol = 1e-3 * (upper[i] - lower[i]);  // within 0.1 % of the range
     if (r.sa.x[i] <= lower[i] + tol || r.sa.x[i] >= upper[i] - tol) r.atBounds.push_back(problem.parameters[static_cast<std::size_t>(i)].label);

@@ -53,6 +53,23 @@ OpenLoopMtuParameters ceinmsMtuParameters(const io::CeinmsSubject& subject, cons
   return p;
 }
 
+namespace {
+
+/// Throws InputError naming `file` unless its first time is at or before the first frame, within
+/// one of its sample intervals: a file on another time base (EMG 100 s after the lmt) had its first
+/// sample paired with every frame, without a word. (Its end is checked frame by frame where the
+/// rows are paired; the first EMG value is held over the electromechanical delay, as CEINMS does.)
+void requireStartsByFirstFrame(const io::Table& t, const std::vector<double>& frames, const std::string& file, const char* what) {
+  if (t.time.empty() || frames.empty()) return;
+  const double dt = t.time.size() > 1 ? (t.time.back() - t.time.front()) / static_cast<double>(t.time.size() - 1) : 0.0;
+  if (t.time.front() > frames.front() + dt + 1e-4)
+    throw InputError(inputMessage(file, "", what + std::string(" covers ") + fmt(t.time.front()) + " … " + fmt(t.time.back()) +
+                                                " s and the lmt frames " + fmt(frames.front()) + " … " + fmt(frames.back()) +
+                                                " s: it starts after the first frame (are the files' time bases the same?)"));
+}
+
+}  // namespace
+
 OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io::CeinmsExcitationMap& map,
                                       const std::vector<std::string>& muscles, const std::vector<std::string>& dofs,
                                       const std::string& name, const io::CeinmsInputData& input,
@@ -88,6 +105,7 @@ OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io
     t.momentArm.push_back(std::move(r));
   }
   // External (inverse-dynamics) moments: the first row with time ≥ the frame's.
+  requireStartsByFirstFrame(id, t.frameTime, input.externalTorquesFile, "the external torques file");
   t.idMoment.resize(nf, nd);
   for (Eigen::Index k = 0; k < nd; ++k) {
     const std::string& dof = dofs[static_cast<std::size_t>(k)];
@@ -136,6 +154,7 @@ OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io
   }
   // Pair each frame with its EMG sample (one global electromechanical delay, as CEINMS).
   const double delay = subject.emDelay;
+  requireStartsByFirstFrame(emg, t.frameTime, input.excitationsFile, "the EMG");
   t.frameSample.resize(static_cast<std::size_t>(nf));
   std::size_t s = 0;
   for (Eigen::Index f = 0; f < nf; ++f) {

@@ -31,15 +31,24 @@ SimulatedAnnealingResult simulatedAnnealing(const Objective& f, const Eigen::Vec
   std::vector<double> latest(static_cast<size_t>(history), std::numeric_limits<double>::infinity());
   double T = s.T;
 
-  while (true) {
-    for (int m = 0; m < s.NT; ++m) {
-      for (int j = 0; j < s.NS; ++j) {
-        for (Eigen::Index k = 0; k < n; ++k) {
+  // The budget counts every evaluation, the first included. An exact budget is checked after each
+  // one (as Goffe's SIMANN does): a stage of NT·NS·n evaluations is cut short when it is spent.
+  // CEINMS's rule checks it at the end of each stage only.
+  const bool exact = s.budget == SimulatedAnnealingSettings::Budget::exact;
+  const long perStage = static_cast<long>(s.NT) * s.NS * static_cast<long>(n);
+  bool spent = exact && r.evaluations >= s.maxNoEval;
+  while (!spent) {
+    long inStage = 0;
+    for (int m = 0; m < s.NT && !spent; ++m) {
+      for (int j = 0; j < s.NS && !spent; ++j) {
+        for (Eigen::Index k = 0; k < n && !spent; ++k) {
           trial = x;
           trial[k] = x[k] + (2 * unit(rng) - 1) * v[k];
           if (trial[k] < lower[k] || trial[k] > upper[k]) trial[k] = lower[k] + unit(rng) * (upper[k] - lower[k]);
           const double ft = f(trial);
           ++r.evaluations;
+          ++inStage;
+          spent = exact && r.evaluations >= s.maxNoEval;
           // Metropolis: downhill always, uphill with probability exp(−Δf/T).
           const bool accept = ft <= fx || (T > 0 && unit(rng) < std::exp((fx - ft) / T));
           if (accept) {
@@ -61,6 +70,7 @@ SimulatedAnnealingResult simulatedAnnealing(const Objective& f, const Eigen::Vec
     }
     ++r.stages;
     if (onStage) onStage(r);
+    if (inStage < perStage) break;  // the budget ended the stage early: no termination test on part of a stage
     // Termination: the stage's final value agrees with the last noEpsilon ones and with the best.
     std::rotate(latest.rbegin(), latest.rbegin() + 1, latest.rend());
     latest[0] = fx;
@@ -70,7 +80,7 @@ SimulatedAnnealingResult simulatedAnnealing(const Objective& f, const Eigen::Vec
       r.converged = true;
       break;
     }
-    if (r.evaluations >= s.maxNoEval) break;
+    if (spent || r.evaluations >= s.maxNoEval) break;
     T *= s.rt;
     x = r.x;  // the next stage starts from the best point
     fx = r.f;

@@ -9,8 +9,14 @@
 //       adapt each step v_k from its acceptance ratio ρ = n_k/NS (real division; CEINMS's hybrid
 //       solver divides integers, a bug not copied): ρ > 0.6 → v_k·(1 + 2(ρ − 0.6)/0.4),
 //       ρ < 0.4 → v_k/(1 + 2(0.4 − ρ)/0.4), capped at ub_k − lb_k }
-//     stop when the last noEpsilon stage values and the best differ by ≤ ε, or after maxNoEval;
+//     stop when the last noEpsilon stage values and the best differ by ≤ ε;
 //     T ← rt·T; restart the stage from the best point }
+//   and stop once maxNoEval evaluations are spent: with Budget::endOfStage (CEINMS's rule, for a
+//   CEINMS calibration XML's maxNoEval and CEINMS's default) at the end of the stage in which it
+//   is spent, so up to a stage of NT·NS·n evaluations more; with Budget::exact (a budget given to
+//   myoknee: `calibrate --max-evaluations`, a study's calibration_evaluations) after the evaluation
+//   that spends it, as Goffe's SIMANN does (`--max-evaluations 300` on 147 parameters ran 11,026
+//   under CEINMS's rule).
 //
 // The random numbers come from a seeded std::mt19937_64, so a run is reproducible. Generic: the
 // objective is any callable; the calibration reuses it.
@@ -31,7 +37,10 @@ struct SimulatedAnnealingSettings {
   int NS = 15;               ///< sweeps between step adaptations
   int NT = 5;                ///< step adaptations per temperature
   double epsilon = 1e-3;     ///< termination tolerance on the objective
-  long maxNoEval = 200000;   ///< evaluation budget (checked between stages, as CEINMS)
+  long maxNoEval = 200000;   ///< evaluation budget, the first evaluation included
+  /// When the budget is checked: at the end of a temperature stage (CEINMS), or after every
+  /// evaluation (exact: never exceeded).
+  enum class Budget { endOfStage, exact } budget = Budget::endOfStage;
   std::uint64_t seed = 1;    ///< random seed (CEINMS: srand(1))
 };
 

@@ -1,5 +1,8 @@
 #include "myoknee/io/ceinms.h"
 
+#include "myoknee/io/osim_xml.h"
+
+#include <fmt/format.h>
 #include <pugixml.hpp>
 
 #include <cmath>
@@ -42,10 +45,7 @@ struct Xml {
   pugi::xml_document doc;
   explicit Xml(const std::string& path) : file(path) {
     const std::string bytes = text::readFile(path);
-    const auto r = doc.load_buffer(bytes.data(), bytes.size());
-    if (!r)
-      throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, r.offset)),
-                                    std::string("not well-formed XML: ") + r.description()));
+    detail::parseXml(path, bytes, doc);
   }
   double number(pugi::xml_node parent, const char* name, double fallback, bool required) const {
     const pugi::xml_node n = parent.child(name);
@@ -60,6 +60,23 @@ struct Xml {
     return v;
   }
 };
+
+/// The MTU's parameters within their physical ranges: lengths, force and strength > 0, pennation in
+/// [0, 90°), the activation filter's −1 < C1, C2 < 1 (stable). A negative tendon slack length was
+/// read, calibrated and written back as if it were a muscle.
+void requirePhysicalMtu(const CeinmsMtuSpec& m, const std::string& file) {
+  auto need = [&](bool ok, const char* element, double v, const char* range) {
+    if (!ok) throw InputError(inputMessage(file, std::string("<") + element + ">", fmt::format("{:g}: expected {}", v, range)));
+  };
+  need(m.optimalFibreLength > 0, "optimalFibreLength", m.optimalFibreLength, "a length > 0 m");
+  need(m.tendonSlackLength > 0, "tendonSlackLength", m.tendonSlackLength, "a length > 0 m");
+  need(m.maxIsometricForce > 0, "maxIsometricForce", m.maxIsometricForce, "a force > 0 N");
+  need(m.strengthCoefficient > 0, "strengthCoefficient", m.strengthCoefficient, "a factor > 0");
+  need(m.pennationAngle >= 0 && m.pennationAngle < 0.5 * kPi, "pennationAngle", m.pennationAngle * kRadToDeg, "an angle from 0 to below 90 degrees");
+  need(m.c1 > -1 && m.c1 < 1, "c1", m.c1, "-1 < c1 < 1 (a stable activation filter)");
+  need(m.c2 > -1 && m.c2 < 1, "c2", m.c2, "-1 < c2 < 1 (a stable activation filter)");
+  need(m.maxContractionVelocity > 0, "maxContractionVelocity", m.maxContractionVelocity, "a speed > 0 (optimal fibre lengths per second)");
+}
 
 std::vector<std::string> splitWords(const char* s) {
   std::vector<std::string> w;
@@ -170,8 +187,12 @@ CeinmsSubject readCeinmsSubject(const std::string& path, bool anglesInDegrees) {
       m.maxContractionVelocity = x.number(n, "maxContractionVelocity", 10, false);
       m.damping = x.number(n, "damping", -1, false);
       m.emDelay = x.number(n, "emDelay", -1, false);
+      requirePhysicalMtu(m, path);
     } catch (const InputError& e) {
-      throw InputError(inputMessage("", where, e.what()));
+      // "<file>: mtu <name>: <element>: what", the file first as in every message.
+      std::string what = e.what();
+      if (what.rfind(path + ": ", 0) == 0) what = what.substr(path.size() + 2);
+      throw InputError(inputMessage(path, where, what));
     }
     s.mtus.push_back(std::move(m));
   }

@@ -1,5 +1,6 @@
 #include "myoknee/io/ceinms_calibration.h"
 
+#include <fmt/format.h>
 #include <pugixml.hpp>
 
 #include <algorithm>
@@ -23,10 +24,7 @@ struct Doc {
   explicit Doc(const std::string& path) : file(path), folder(std::filesystem::path(path).parent_path()) {
     // Read whole first, so that a parse error is reported by line (as the other readers do).
     const std::string bytes = text::readFile(path);
-    const auto r = doc.load_buffer(bytes.data(), bytes.size());
-    if (!r)
-      throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, r.offset)),
-                                    std::string("not well-formed XML: ") + r.description()));
+    detail::parseXml(path, bytes, doc);
   }
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
     throw InputError(inputMessage(file, where, what));
@@ -159,6 +157,14 @@ CeinmsCalibrationSettings readCeinmsCalibrationSettings(const std::string& path)
         d.fail(where + " <range>", "expected two finite numbers, lower < upper");
       cp.lower = v[0];
       cp.upper = v[1];
+      // The range keeps the parameter physical: lengths and strengths (and any relative factor)
+      // above 0, the activation filter's C1, C2 within (−1, 1).
+      const bool positive = cp.relative || cp.name == "optimalFibreLength" || cp.name == "tendonSlackLength" || cp.name == "strengthCoefficient";
+      if (positive && !(cp.lower > 0))
+        d.fail(where + " <range>", fmt::format("{} {:g} … {:g}: expected a lower bound > 0 (the {} of a muscle is positive)", cp.relative ? "factor" : "range",
+                                               cp.lower, cp.upper, cp.name));
+      if (!cp.relative && (cp.name == "c1" || cp.name == "c2") && !(cp.lower > -1 && cp.upper < 1))
+        d.fail(where + " <range>", fmt::format("{:g} … {:g}: expected -1 < {} < 1 (a stable activation filter)", cp.lower, cp.upper, cp.name));
       step.parameters.push_back(std::move(cp));
     }
     if (step.parameters.empty()) d.fail("<step>", "empty <parameterSet>");

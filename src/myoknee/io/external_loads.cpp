@@ -107,10 +107,7 @@ ExternalLoads readExternalLoads(const std::string& path, const std::optional<std
   if (!fs::is_regular_file(path, ec)) throw InputError(inputMessage(path, "", "file not found"));
   pugi::xml_document doc;
   const std::string bytes = text::readFile(path);
-  const pugi::xml_parse_result parsed = doc.load_buffer(bytes.data(), bytes.size());
-  if (!parsed)
-    throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, parsed.offset)),
-                                  std::string("not well-formed XML: ") + parsed.description()));
+  detail::parseXml(path, bytes, doc);
   const pugi::xml_node root = findExternalLoads(doc);
   if (!root) throw InputError(inputMessage(path, "", "expected an <ExternalLoads> element"));
   loads.name = root.attribute("name").as_string();

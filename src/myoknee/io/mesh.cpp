@@ -1,6 +1,8 @@
 // Reading triangle meshes (STL binary/ASCII, VTK XML PolyData, Wavefront OBJ) and writing binary STL.
 #include "myoknee/io/mesh.h"
 
+#include "myoknee/io/osim_xml.h"
+
 #include "myoknee/error.h"
 #include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
@@ -234,10 +236,7 @@ pugi::xml_node namedArray(const pugi::xml_node& parent, const char* name) {
 // more than three vertices are fanned. Vertices are not merged: VTP indices already share them.
 void readVtp(const std::string& path, const std::string& bytes, model::TriangleMesh& mesh) {
   pugi::xml_document doc;
-  const pugi::xml_parse_result parsed = doc.load_buffer(bytes.data(), bytes.size());
-  if (!parsed)
-    throw InputError(inputMessage(path, lineRef(text::lineAtOffset(bytes, parsed.offset)),
-                                  std::string("not well-formed XML: ") + parsed.description()));
+  detail::parseXml(path, bytes, doc);
   const pugi::xml_node file = doc.child("VTKFile");
   if (!file || std::string(file.attribute("type").as_string()) != "PolyData")
     throw InputError(inputMessage(path, "<VTKFile>", "expected a VTKFile of type=\"PolyData\""));

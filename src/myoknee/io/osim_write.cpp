@@ -4,6 +4,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/io/text_scan.h"
 
 #include <pugixml.hpp>
 
@@ -15,8 +16,7 @@ namespace {
 
 /// Loads `inputOsim` (comments kept) and returns its <OpenSimDocument>.
 pugi::xml_node loadOsimDocument(const std::string& inputOsim, pugi::xml_document& doc) {
-  const pugi::xml_parse_result parsed = doc.load_file(inputOsim.c_str(), pugi::parse_default | pugi::parse_comments | pugi::parse_declaration);
-  if (!parsed) throw InputError(inputMessage(inputOsim, "", std::string("a readable .osim document (") + parsed.description() + ")"));
+  detail::parseXml(inputOsim, text::readFile(inputOsim), doc, pugi::parse_default | pugi::parse_comments | pugi::parse_declaration);
   const pugi::xml_node root = doc.child("OpenSimDocument");
   if (!root) throw InputError(inputMessage(inputOsim, "", "an <OpenSimDocument> root element"));
   return root;

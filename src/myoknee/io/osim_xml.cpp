@@ -61,15 +61,33 @@ void loadXml(const std::string& path, XmlFile& out) {
   for (std::size_t i = 0; i < out.text.size(); ++i)
     if (out.text[i] == '\n') out.lineStarts.push_back(i + 1);
 
-  const pugi::xml_parse_result r = out.doc.load_buffer(out.text.data(), out.text.size(),
-                                                       pugi::parse_default, pugi::encoding_auto);
-  if (!r) {
-    const int line = out.lineOf(r.offset);
-    throw InputError(inputMessage(path, "line " + std::to_string(line),
-                                  std::string("not well-formed XML: ") + r.description()));
+  parseXml(path, out.text, out.doc);
+}
+
+void parseXml(const std::string& path, const std::string& bytes, pugi::xml_document& doc, unsigned options) {
+  const pugi::xml_parse_result r = doc.load_buffer(bytes.data(), bytes.size(), options, pugi::encoding_auto);
+  if (!r)
+    throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, r.offset)), std::string("not well-formed XML: ") + r.description()));
+  if (!doc.document_element()) throw InputError(inputMessage(path, "", "no XML element found (empty file?)"));
+  // Depth first without recursion (a deep file must not exhaust the stack either); level 1: the root.
+  int level = 1;
+  pugi::xml_node n = doc.first_child();
+  while (n) {
+    if (n.type() == pugi::node_element && level > kMaxXmlDepth)
+      throw InputError(inputMessage(path, text::lineRef(text::lineAtOffset(bytes, n.offset_debug())),
+                                    "elements nested more than " + std::to_string(kMaxXmlDepth) + " deep (no model or settings file nests so deep)"));
+    if (n.first_child()) {
+      n = n.first_child();
+      ++level;
+      continue;
+    }
+    while (n && !n.next_sibling()) {
+      n = n.parent();
+      --level;
+      if (n == doc) n = pugi::xml_node();
+    }
+    if (n) n = n.next_sibling();
   }
-  if (!out.doc.document_element())
-    throw InputError(inputMessage(path, "", "no XML element found (empty file?)"));
 }
 
 std::string xmlPath(pugi::xml_node node) {

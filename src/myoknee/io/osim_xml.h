@@ -29,6 +29,15 @@ struct XmlFile {
   int lineOf(std::ptrdiff_t offset) const;
 };
 
+/// The deepest element nesting any XML file may have: OpenSim models nest about 15 deep; a
+/// subject file 10,000 deep, copied into an output with its indentation, grew to 51 GB.
+inline constexpr int kMaxXmlDepth = 100;
+
+/// Parses `bytes` (the content of `path`) into `doc` with pugixml `options`: every XML reader's
+/// parse. Throws InputError naming the file and line when it is not well-formed XML, holds no
+/// element, or nests elements more than kMaxXmlDepth deep.
+void parseXml(const std::string& path, const std::string& bytes, pugi::xml_document& doc, unsigned options = pugi::parse_default);
+
 /// Reads and parses `path` into `out`. Throws InputError when the file is missing or
 /// unreadable, or is not well-formed XML (with the line of the parse error).
 void loadXml(const std::string& path, XmlFile& out);

@@ -72,6 +72,10 @@ ManualScale readManualScale(const XmlFile& f, pugi::xml_node s) {
   const std::vector<double> v = scales ? detail::numbers(f, scales) : std::vector<double>{};
   if (v.size() != 3 || !(v[0] > 0 && v[1] > 0 && v[2] > 0) || !std::isfinite(v[0] + v[1] + v[2]))
     detail::fail(f, scales ? scales : s, "expected <scales> with three positive numbers");
+  for (double x : v)
+    if (!(x >= kMinScaleFactor && x <= kMaxScaleFactor))
+      detail::fail(f, scales, fmt::format("scale factor {:g}: expected factors from {:g} to {:g} (a tenth to ten times the generic body)", x,
+                                          kMinScaleFactor, kMaxScaleFactor));
   out.factors = model::Vec3(v[0], v[1], v[2]);
   out.apply = detail::childBool(f, s, "apply", true);
   return out;
@@ -102,6 +106,8 @@ ScaleSettings readScaleSettings(const std::string& path) {
     const std::string n = c.name();
     if (n == "mass") {
       s.mass = detail::oneNumber(f, c);
+      if (!std::isfinite(s.mass) || s.mass > kMaxSubjectMass)
+        detail::fail(f, c, fmt::format("mass {:g} kg: expected a subject's mass, at most {:g} kg (≤ 0: none)", s.mass, kMaxSubjectMass));
     } else if (n == "height" || n == "age" || n == "notes") {
       s.notes.push_back(fmt::format("{}: informational (OpenSim does not use it for scaling); not applied", detail::where(f, c)));
     } else if (n == "GenericModelMaker") {

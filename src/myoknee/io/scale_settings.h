@@ -27,6 +27,12 @@ struct ScaleMeasurement {
 };
 
 /// One manual Scale: the body's three factors as given.
+/// What a scaled human model can be: each body's factor within [kMinScaleFactor, kMaxScaleFactor]
+/// (a tenth to ten times the generic model; a marker file in mm read as m gives 1000), the subject's
+/// mass at most kMaxSubjectMass kg. Past them the scaled inertias are not a body's (1e300 made
+/// Simbody refuse a NaN inertia); the readers and the measurements refuse them, naming where.
+inline constexpr double kMinScaleFactor = 0.1, kMaxScaleFactor = 10.0, kMaxSubjectMass = 1000.0;
+
 struct ManualScale {
   std::string body;
   model::Vec3 factors = model::Vec3::Ones();

@@ -99,6 +99,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   for (auto a : e.attributes()) v.settings[a.name()] = a.as_string();
   v.model = e.attribute("model").as_string();
   v.lowpass = r.number(e, "lowpass", v.lowpass);
+  if (v.lowpass == 0) fail(r.f, e, "lowpass=\"0\": expected a cut-off > 0 Hz, or a negative one for none");
   v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == study::Solver::Comak);
   v.convention = e.attribute("convention") ? e.attribute("convention").as_string() : v.convention;
   if (v.convention != "opensim33" && v.convention != "tendon") fail(r.f, e, "convention: expected opensim33 or tendon");

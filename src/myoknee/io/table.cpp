@@ -166,10 +166,9 @@ Table readSto(const std::string& path, bool allowNaN) {
 
   // Numbers go row by row into one buffer, mapped into the column-major matrix at the end.
   std::vector<double> values;
-  if (counts.nRows > 0) {
-    values.reserve(static_cast<std::size_t>(counts.nRows) * nData);
-    table.time.reserve(static_cast<std::size_t>(counts.nRows));
-  }
+  const std::size_t rowsHint = text::capacityHint(counts.nRows, content.size(), 2 * nValues);  // a row: nValues numbers and separators
+  values.reserve(rowsHint * nData);
+  table.time.reserve(rowsHint);
   while (lines.next(line)) {
     if (text::isBlank(line)) continue;
     const int number = lines.lineNumber();

@@ -128,4 +128,10 @@ void appendNumber(std::string& out, double v) {
   out.append(buffer, result.ptr);
 }
 
+std::size_t capacityHint(long count, std::size_t bytes, std::size_t minBytesPerItem) {
+  if (count <= 0) return 0;
+  const std::size_t fits = bytes / std::max<std::size_t>(1, minBytesPerItem) + 1;
+  return std::min(static_cast<std::size_t>(count), fits);
+}
+
 }  // namespace myoknee::io::text

@@ -54,6 +54,12 @@ bool parseInteger(std::string_view s, long& value);
 /// Parses all of `s` (trimmed) as a non-negative integer; false if it is not one.
 bool parseCount(std::string_view s, long& value);
 
+/// A count read from a file's header (nRows, NumFrames) as a capacity to reserve: the count, but no
+/// more than the items `bytes` of text can hold at `minBytesPerItem` each. Counts in headers are
+/// hints, never allocation sizes: a header that says nRows=99999999999 over a few kilobytes reserves
+/// what the kilobytes hold, and the reader's check of the count against the rows it found names the lie.
+std::size_t capacityHint(long count, std::size_t bytes, std::size_t minBytesPerItem);
+
 /// "line N", the conventional `where` of an InputError for line N.
 std::string lineRef(int number);
 

@@ -138,8 +138,9 @@ MarkerTable readTrc(const std::string& path) {
   const std::size_t nCoordinates = 3 * table.markers.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> xyz;
-  xyz.reserve(static_cast<std::size_t>(numFrames) * nCoordinates);
-  table.time.reserve(static_cast<std::size_t>(numFrames));
+  const std::size_t framesHint = text::capacityHint(numFrames, content.size(), 2 * (nCoordinates + 2));  // a full row's fields and tabs
+  xyz.reserve(framesHint * nCoordinates);
+  table.time.reserve(framesHint);
   while (lines.next(line)) {
     if (text::isBlank(line)) continue;
     const int number = lines.lineNumber();

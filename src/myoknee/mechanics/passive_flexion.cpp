@@ -1,5 +1,7 @@
 #include "myoknee/mechanics/passive_flexion.h"
 
+#include "myoknee/bounds.h"
+
 #include "myoknee/error.h"
 #include "myoknee/units.h"
 
@@ -35,7 +37,7 @@ PassiveFlexionResult runPassiveFlexion(const Model& model, Data& data, const Pas
                                   fmt::format("start ≤ end and step > 0 (got {}, {}, {})", o.start, o.end, o.step)));
   const bool rotational = model.coordinate(flex).motionType == model::MotionType::Rotational;
   const double unit = rotational ? kDegToRad : 1.0;
-  const int n = static_cast<int>(std::floor((o.end - o.start) / o.step + 1e-9)) + 1;
+  const int n = static_cast<int>(boundedStepCount(o.start, o.end, o.step, "passive flexion step"));  // before any allocation
 
   EquilibriumWorkspace ws(model, o.equilibrium);
   PassiveFlexionResult r;

@@ -181,6 +181,9 @@ BodyScales calcBodyScales(const model::Model& model, const io::ScaleSettings& se
         sum += exp / mod;
       }
       r.factor = sum / static_cast<double>(m.markerPairs.size());
+      if (!(r.factor >= io::kMinScaleFactor && r.factor <= io::kMaxScaleFactor))
+        throw InputError(inputMessage(markers->source, m.where, fmt::format("scale factor {:.4g} (experimental / model marker distance): expected "
+                                      "{:g} to {:g}; are the marker file's Units right?", r.factor, io::kMinScaleFactor, io::kMaxScaleFactor)));
       for (const auto& ba : m.bodies) {
         Vec3& f = out.factors[bodyOf(ba.body, m.where)];
         for (int k = 0; k < 3; ++k)

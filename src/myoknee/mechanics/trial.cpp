@@ -191,6 +191,7 @@ Trial prepareTrial(const model::Model& model, const io::Table& coordinates, cons
   t.loads = loads;
   // Coordinates by name, once; then the frames and OpenSim's kinematics at them.
   const Eigen::MatrixXd Q = coordinatesFromTable(model, coordinates);
+  signal::requireLowpassCutoff(settings.lowpassCutoff, coordinates.time, coordinates.source);
   t.time = frameTimes(coordinates, settings);
   if (loads && settings.inverseDynamics) checkLoadsCover(coordinates, *loads, t.time);
   const signal::SplinedKinematics k = signal::splineKinematicsLikeOpenSim(coordinates.time, Q, settings.lowpassCutoff, t.time);

@@ -15,12 +15,31 @@ SimTK::Rotation bodyFixedXYZ(const model::Vec3& a) {
   return SimTK::Rotation(SimTK::BodyRotationSequence, a[0], SimTK::XAxis, a[1], SimTK::YAxis, a[2], SimTK::ZAxis);
 }
 
+/// The largest extent a contact mesh of a joint can have [m]: articular and implant surfaces are a
+/// few centimetres across; a mesh written in millimetres (read as metres, 1000× its size) contacted
+/// nothing and gave 0 N without a word.
+constexpr double kMaxContactMeshExtent = 1.0;
+
+/// Throws InputError naming the mesh and its file when its bounding box is larger than
+/// kMaxContactMeshExtent along any axis (OpenSim meshes are in metres).
+void requireJointSizedMesh(const ModelSpec& spec, const ContactMeshSpec& ms, const std::string& where) {
+  if (ms.mesh->vertices.empty()) return;
+  Eigen::Vector3d lo = ms.mesh->vertices.front(), hi = lo;
+  for (const auto& v : ms.mesh->vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const double extent = (hi - lo).maxCoeff();
+  if (extent > kMaxContactMeshExtent)
+    throw InputError(inputMessage(spec.file, where, fmt::format("contact mesh '{}' ({}) is {:.4g} m across, not a joint's (at most {:g} m): "
+                                                              "is it in millimetres? OpenSim meshes are in metres",
+                                                              ms.name, ms.meshFile, extent, kMaxContactMeshExtent)));
+}
+
 ContactMeshOnBody compileMesh(const ModelSpec& spec, const ContactMeshSpec& ms, const FramePlacer& place) {
   const std::string where = ms.source.xmlPath.empty() ? "Smith2018ContactMesh '" + ms.name + "'" : ms.source.xmlPath;
   if (!ms.mesh)
     throw InputError(inputMessage(spec.file, where,
                                   fmt::format("contact mesh '{}' of model '{}': mesh file '{}' not found", ms.name,
                                               spec.name, ms.meshFile)));
+  requireJointSizedMesh(spec, ms, where);
   ContactMeshProperties props;
   props.elasticModulus = ms.elasticModulus;
   props.poissonsRatio = ms.poissonsRatio;

@@ -1,8 +1,11 @@
 #include "myoknee/signal/opensim_filter.h"
 
+#include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/signal/filtfilt.h"
 #include "myoknee/model/gcv_spline.h"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -93,6 +96,7 @@ ResampleRule resampleRule(const std::vector<double>& t) {
 
 /// Storage::resample(T, 5) -> GCVSplineSet::constructStorage(0, T): t = t0, t += T while t <= t_last.
 std::vector<double> resampledTimes(const std::vector<double>& t, double T) {
+  (void)boundedStepCount(t.front(), t.back(), T, "resampling at the smallest time step of the coordinates (OpenSim's, before its filter)");
   std::vector<double> out;
   for (double x = t.front(); x <= t.back(); x += T) out.push_back(x);
   return out;
@@ -107,8 +111,33 @@ std::vector<double> paddedTimes(const std::vector<double>& time) {
 
 }  // namespace
 
+void requireLowpassCutoff(double cutoff, const std::vector<double>& time, const std::string& source) {
+  if (cutoff < 0.0) return;
+  double dtMin = std::numeric_limits<double>::infinity();
+  for (size_t i = 1; i < time.size(); ++i) dtMin = std::min(dtMin, time[i] - time[i - 1]);
+  // The rate of the samples: their mean step (times written with 8 decimals, 1/120 s as 0.00833333
+  // and 0.00833334, make the smallest step read a rate a hair above 120 Hz).
+  const double dtMean = time.size() > 1 ? (time.back() - time.front()) / static_cast<double>(time.size() - 1) : dtMin;
+  const double nyquist = 0.5 / std::max(dtMin, dtMean);
+  if (!std::isfinite(cutoff) || cutoff == 0.0)
+    throw InputError(inputMessage(source, "", fmt::format("low-pass cut-off {} Hz: expected a cut-off > 0 Hz, or a negative one for none", cutoff)));
+  if (time.size() > 1 && cutoff >= nyquist * (1 - 1e-6))
+    throw InputError(inputMessage(source, "", fmt::format("low-pass cut-off {:g} Hz is at or above the Nyquist frequency {:g} Hz of these samples "
+                                                          "({:g} Hz; OpenSim would quietly filter at {:g} Hz): expected a cut-off below {:g} Hz, "
+                                                          "or a negative one for none", cutoff, nyquist, 2 * nyquist, 0.98 * nyquist, nyquist)));
+  // OpenSim resamples non-uniform times at their smallest step before filtering: bounded first.
+  if (time.size() > 1 && dtMean - dtMin > std::numeric_limits<double>::epsilon()) {
+    try {
+      (void)boundedStepCount(time.front(), time.back(), dtMin, "resampling at the smallest time step of the coordinates (OpenSim's, before its filter)");
+    } catch (const InputError& e) {
+      throw InputError(inputMessage(source, "", e.what()));
+    }
+  }
+}
+
 std::vector<double> filteredTimesLikeOpenSim(const std::vector<double>& time, double cutoff) {
   checkTime(time, static_cast<Eigen::Index>(time.size()));
+  requireLowpassCutoff(cutoff, time);
   if (cutoff < 0.0) return time;
   std::vector<double> padded = paddedTimes(time);
   const ResampleRule rule = resampleRule(padded);
@@ -130,6 +159,7 @@ std::vector<double> outputTimesLikeOpenSim(const std::vector<double>& time, doub
 
 FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns, double cutoff) {
   checkTime(time, columns.rows());
+  requireLowpassCutoff(cutoff, time);
   FilteredTable out;
   if (cutoff < 0.0) {
     out.time.assign(time.begin(), time.end());

@@ -39,7 +39,7 @@
 #include <Eigen/Core>
 
 #include <array>
-#include <vector>
+#include <string>
 #include <vector>
 
 namespace myoknee::signal {
@@ -80,6 +80,14 @@ struct FilteredTable {
   Eigen::MatrixXd columns;
 };
 FilteredTable padAndLowpassLikeOpenSim(const std::vector<double>& time, const Eigen::MatrixXd& columns, double cutoff);
+
+/// Throws InputError (naming `source`, the file the samples come from) unless `cutoff` is negative
+/// (no filter) or a finite cut-off > 0 below the Nyquist frequency of samples at `time` (half the
+/// rate of its smallest step). OpenSim clamps a cut-off at or above Nyquist to 0.49 fs without a
+/// word (butterworth3LikeOpenSim keeps that for OpenSim's own files); myoknee's runs refuse it, as
+/// they refuse NaN and 0 Hz (which would filter the signal away). With a filter, non-uniform times
+/// whose smallest step would make OpenSim's resampling larger than a run takes (bounds.h) are refused too.
+void requireLowpassCutoff(double cutoff, const std::vector<double>& time, const std::string& source = "");
 
 /// The row times of the storage that OpenSim fits its splines to (step 1, times only): `time`
 /// itself without filtering (cutoff < 0), else the padded and, for non-uniform steps, resampled

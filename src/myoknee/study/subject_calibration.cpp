@@ -122,6 +122,8 @@ void runCalibration(SubjectCalibration& out, const SubjectSpec& subject, const V
   sa.seed = settings.seed;
   if (settings.maxEvaluations > 0) sa.maxNoEval = settings.maxEvaluations;
   else if (subject.calibrationEvaluations > 0) sa.maxNoEval = subject.calibrationEvaluations;
+  // A budget given to myoknee is exact; CEINMS's default (200,000) keeps CEINMS's end-of-stage rule.
+  if (settings.maxEvaluations > 0 || subject.calibrationEvaluations > 0) sa.budget = calibrate::SimulatedAnnealingSettings::Budget::exact;
   if (from) sa.T = temperature;
   out.result = calibrate::calibrate(out.problem, sa, settings.progress, from);
 

@@ -1,5 +1,6 @@
 #include "myoknee/study/trial_run.h"
 
+#include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
@@ -434,8 +435,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     ts.lowpassCutoff = lowpass;
     ts.startTime = start;
     ts.endTime = end;
-    if (step > 0)
-      for (double t = start; t <= end + 1e-9; t += step) ts.times.push_back(std::min(t, end));
+    if (step > 0) ts.times = boundedStepTimes(start, end, step, "step");
     ts.inverseDynamics = ts.musclePaths = false;
     ts.electromechanicalDelay = variant.electromechanicalDelay;
     const bool withEmg = variant.emgWeight > 0;
