@@ -689,12 +689,49 @@ const std::vector<Case>& cases() {
          return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--external-loads", x, "--grf", D(kPsGrf), "--out", (d / "id.sto").string()},
                         {"myoknee id: error: " + x + ": line ", "elements nested more than 100 deep"}};
        }},
+      // ---- outputs that cannot be written: exit 2 with the path and the reason (before: "internal error")
+      {"study_out_under_a_file",
+       [](const fs::path& d) {
+         const auto f = put(d, "a-file", "x");
+         const auto s = put(d, "study.xml", soStudy("dm", "bouncy1", "so"));
+         return CaseRun{{"study", s, "--out", f + "/out"}, {"myoknee study: error: " + f + "/out: " + f + " is not a folder, so the output cannot be written there"}};
+       }},
+      {"comak_out_under_a_file",
+       [](const fs::path& d) {
+         const auto f = put(d, "a-file", "x");
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--out", f + "/out"}, {"myoknee comak: error: ", f, "is not a folder"}};
+       }},
+      {"run_out_under_a_file",
+       [](const fs::path& d) {
+         const auto f = put(d, "a-file", "x");
+         return CaseRun{{"run", "--model", D(kDm), "--coordinates", D(kDmQ), "--body-weight", "686.5", "--knee-joint", "knee_r", "--out", f + "/out"},
+                        {"myoknee run: error: ", f, "is not a folder"}};
+       }},
       // ---- the unclear messages of issue 29, rewritten
       {"study_without_variants",
        [](const fs::path& d) {
          std::string study = soStudy("dm", "bouncy1", "so");
          study = replaceFirst(study, "  <Variant name=\"so\" solver=\"static_optimization\"/>\n", "");
          return studyRun(d, study, {"no <Variant>: a study runs every trial with every variant, so this one runs nothing"});
+       }},
+      {"study_folder_holding_a_run_without_resume",
+       [](const fs::path& d) {
+         const fs::path out = d / "work" / "here" / "out";
+         fs::create_directories(out / "dm" / "bouncy1" / "so");
+         writeText(out / "dm" / "bouncy1" / "so" / "run.txt", "status=ok\n");
+         const auto s = put(d, "study.xml", soStudy("dm", "bouncy1", "so"));
+         return CaseRun{{"study", s, "--out", out.string()},
+                        {"myoknee study: error: " + out.string() + ": holds results of a study already (" + (out / "dm" / "bouncy1" / "so").string() +
+                         "); pass --resume to continue that study, or choose another --out"}};
+       }},
+      {"study_folder_holding_scores_without_resume",
+       [](const fs::path& d) {
+         const fs::path out = d / "out";
+         fs::create_directories(out);
+         writeText(out / "scores.csv", "subject,trial,variant,quantity,item,window,metric,value\n");
+         const auto s = put(d, "study.xml", soStudy("dm", "bouncy1", "so"));
+         return CaseRun{{"study", s, "--out", out.string()},
+                        {"myoknee study: error: " + out.string() + ": holds the results of a study already (its scores.csv); choose another --out"}};
        }},
       {"jcf_forces_beyond_any_muscle",
        [](const fs::path& d) {

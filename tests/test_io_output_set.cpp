@@ -1,5 +1,6 @@
 // io::OutputSet: all-or-nothing output sets, stale temporaries, the commit journal, checks before computing.
 #include "myoknee/error.h"
+#include "myoknee/io/atomic_file.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
 #include "shared_data.h"
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <limits>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -72,6 +74,42 @@ TEST(OutputSet, AFailureBeforeCommitLeavesNothingNotEvenTheFolders) {
     expectInputError([&] { out.commit(); }, {b, "was not written"});
   }
   EXPECT_TRUE(listing(dir).empty());
+}
+
+// Without --overwrite nothing is replaced at the commit either: a file another run wrote while this
+// one computed (issue 29: a second run into one folder replaced the first's outputs) stops the
+// commit, and this run's files are not renamed over it.
+TEST(OutputSet, CommitReplacesNoFileWrittenMeanwhile) {
+  const fs::path dir = tempDir("output_set_meanwhile");
+  OutputSet out(false);
+  out.add((dir / "a.sto").string());
+  out.add((dir / "b.sto").string());
+  std::ofstream(out.stage((dir / "a.sto").string())) << "mine a";
+  std::ofstream(out.stage((dir / "b.sto").string())) << "mine b";
+  writeText(dir / "b.sto", "the other run's");  // written after the checks of add()
+  expectInputError([&] { out.commit(); }, {(dir / "b.sto").string() + ": was written by another run while this one computed"});
+  EXPECT_EQ(readText(dir / "b.sto"), "the other run's");
+  EXPECT_FALSE(fs::exists(dir / "a.sto"));
+}
+
+// Messages about a file being written name its final path, never the hidden temporary.
+TEST(OutputSet, FinalNamesOfTemporaries) {
+  using myoknee::io::finalName;
+  EXPECT_EQ(finalName("/o/jcf/.myoknee-tmp-32721/knee_contact_forces.sto"), "/o/jcf/knee_contact_forces.sto");
+  EXPECT_EQ(finalName("/o/s/dm/t/so.tmp-77/scores.csv"), "/o/s/dm/t/so/scores.csv");
+  EXPECT_EQ(finalName("/o/runs.csv.tmp-12"), "/o/runs.csv");
+  EXPECT_EQ(finalName("/o/a.tmp-x/b.sto"), "/o/a.tmp-x/b.sto");
+  EXPECT_EQ(finalName("/o/plain.sto"), "/o/plain.sto");
+  // writeSto's own message on a staged file.
+  const fs::path dir = tempDir("output_set_final_names");
+  OutputSet out(false);
+  out.add((dir / "t.sto").string());
+  myoknee::io::Table t;
+  t.labels = {"x"};
+  t.time = {0};
+  t.data = Eigen::MatrixXd::Constant(1, 1, std::numeric_limits<double>::infinity());
+  expectInputError([&] { myoknee::io::writeSto(t, out.stage((dir / "t.sto").string())); },
+                   {(dir / "t.sto").string() + ": infinite value in row 1, column 'x'", "are the inputs' magnitudes right?"});
 }
 
 TEST(OutputSet, ChecksExistingFilesAndUnwritableFoldersBeforeComputing) {

@@ -6,6 +6,7 @@
 #include "shared_data.h"
 
 #include "myoknee/error.h"
+#include "myoknee/io/folder_lock.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/study_runner.h"
 #include "myoknee/study/trial_run.h"
@@ -489,8 +490,20 @@ TEST(Study, ComakWithActivationDynamicsScoresTheExcitations) {
 }
 
 }  // namespace myoknee
+
 namespace myoknee {
 namespace {
+
+/// A study of dm-bouncy's bouncy1 (0–`end` s) with one SO variant: a run of about a second.
+std::string dmSoStudy(const std::string& end = "0.03") {
+  return "<Study name=\"s\" root=\"" + test::sharedDataDir().string() + "\">\n"
+         "  <Variant name=\"so\" solver=\"static_optimization\"/>\n"
+         "  <Subject name=\"dm\" model=\"dm-bouncy/model/P1_lenhart2015.osim\" reserves=\"dm-bouncy/model/lenhart2015_reserve_actuators.xml\" "
+         "body_weight=\"686.5\" knee_joint=\"knee_r\">\n"
+         "    <Trial name=\"bouncy1\" coordinates=\"dm-bouncy/trial/DM_bouncy1_1_IK.mot\" start=\"0\" end=\"" + end + "\"/>\n"
+         "  </Subject>\n</Study>\n";
+}
+
 // Names that would share a folder, name a file the study writes or be a path are refused when the
 // study's runs are listed, naming the study file (issue 29: two runs in one folder, scores.csv
 // with one trial's rows twice).
@@ -531,6 +544,125 @@ TEST(StudyTasks, RefusesRunsThatWouldShareAFolderOrLeaveTheOutput) {
   c = spec;
   c.subjects[0].trials.clear();
   refused(c, {"s.xml: no <Trial> in any <Subject>"});
+}
+
+// --resume continues the study it was started with: a changed study file is refused, saying what
+// changed (issue 29: the results of the old file were kept as the new one's); restored, it resumes.
+TEST(CliStudy, ResumeRefusesAChangedStudyFileAndSaysWhatChanged) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_IK.mot");
+  const fs::path dir = test::tempDir("cli-study-resume-changed");
+  const std::string study = (dir / "s.xml").string(), out = (dir / "out").string();
+  test::writeText(study, dmSoStudy());
+  const test::RunResult a = test::runCli(dir, {"study", study, "--out", out});
+  ASSERT_EQ(a.exitCode, 0) << a.output;
+  EXPECT_EQ(test::readText(dir / "out" / "study.xml"), dmSoStudy());
+  const std::string record = test::readText(dir / "out" / "study.txt");
+  EXPECT_NE(record.find("study_file=" + study + "\n"), std::string::npos) << record;
+  EXPECT_NE(record.find("fnv1a64="), std::string::npos) << record;
+  test::writeText(study, dmSoStudy("0.04"));
+  const test::RunResult changed = test::runCli(dir, {"study", study, "--out", out, "--resume"});
+  EXPECT_EQ(changed.exitCode, 2) << changed.output;
+  EXPECT_NE(changed.output.find("myoknee study: error: " + study + ": --resume: the study file has changed since the study in " + out +
+                                " was started"),
+            std::string::npos)
+      << changed.output;
+  EXPECT_NE(changed.output.find("line 4: was '    <Trial name=\"bouncy1\" coordinates=\"dm-bouncy/trial/DM_bouncy1_1_IK.mot\" start=\"0\" "
+                                "end=\"0.03\"/>', now '    <Trial name=\"bouncy1\" coordinates=\"dm-bouncy/trial/DM_bouncy1_1_IK.mot\" start=\"0\" "
+                                "end=\"0.04\"/>' (1 line differ)"),
+            std::string::npos)
+      << changed.output;
+  EXPECT_EQ(test::readText(dir / "out" / "study.xml"), dmSoStudy());  // the record is the study's, untouched
+  test::writeText(study, dmSoStudy());
+  const test::RunResult resumed = test::runCli(dir, {"study", study, "--out", out, "--resume"});
+  EXPECT_EQ(resumed.exitCode, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("(1 resumed from earlier)"), std::string::npos) << resumed.output;
+  // The messages of a folder that holds results (issue 29: "no result folder yet" when it held some).
+  const test::RunResult again = test::runCli(dir, {"study", study, "--out", out});
+  EXPECT_EQ(again.exitCode, 2) << again.output;
+  EXPECT_NE(again.output.find(out + ": holds the results of a study already (its scores.csv); choose another --out, or pass --resume"),
+            std::string::npos) << again.output;
+  fs::remove(dir / "out" / "scores.csv");
+  const test::RunResult partial = test::runCli(dir, {"study", study, "--out", out});
+  EXPECT_NE(partial.output.find(out + ": holds results of a study already (" + out + "/dm/bouncy1/so); pass --resume to continue that study"),
+            std::string::npos) << partial.output;
+}
+
+// One writer per output folder: a study into a folder another holds is refused, naming the process
+// (issue 29: a second concurrent run replaced the first's outputs without --overwrite).
+TEST(CliStudy, ASecondWriterIntoTheFolderOfARunningStudyIsRefused) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_IK.mot");
+  const fs::path dir = test::tempDir("cli-study-lock");
+  const std::string study = (dir / "s.xml").string(), out = (dir / "out").string();
+  test::writeText(study, dmSoStudy());
+  {
+    const io::FolderLock running(out);  // this process plays the running study
+    const test::RunResult second = test::runCli(dir, {"study", study, "--out", out});
+    EXPECT_EQ(second.exitCode, 2) << second.output;
+    EXPECT_NE(second.output.find("myoknee study: error: " + out + ": another myoknee run (process " + std::to_string(::getpid()) +
+                                 ") is writing this output folder"),
+              std::string::npos)
+        << second.output;
+    EXPECT_FALSE(fs::exists(dir / "out" / "dm"));
+    const test::RunResult shard = test::runCli(dir, {"study", study, "--out", out, "--shard", "0/2"});
+    EXPECT_EQ(shard.exitCode, 2) << shard.output;
+  }
+  const test::RunResult after = test::runCli(dir, {"study", study, "--out", out});
+  EXPECT_EQ(after.exitCode, 0) << after.output;
+}
+
+// An output the study cannot write is exit 2 with the path and the reason (issue 29: "internal
+// error", exit 3). As root, chmod does not stop writes: a path under a file stops them for anyone;
+// a read-only folder is tried as the unprivileged user `nobody` when setpriv can switch to it.
+TEST(CliStudy, AnOutputThatCannotBeWrittenIsExitTwoWithThePathAndTheReason) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_IK.mot");
+  const fs::path dir = test::tempDir("cli-study-unwritable");
+  const std::string study = (dir / "s.xml").string();
+  test::writeText(study, dmSoStudy());
+  test::writeText(dir / "a-file", "x");
+  const test::RunResult under = test::runCli(dir, {"study", study, "--out", (dir / "a-file" / "out").string()});
+  EXPECT_EQ(under.exitCode, 2) << under.output;
+  EXPECT_NE(under.output.find("myoknee study: error: " + (dir / "a-file" / "out").string() + ": " + (dir / "a-file").string() +
+                              " is not a folder, so the output cannot be written there"),
+            std::string::npos)
+      << under.output;
+  if (::geteuid() != 0 || std::system("setpriv --reuid=65534 --regid=65534 --clear-groups true 2>/dev/null") != 0) {
+    std::printf("read-only folder as an unprivileged user: not tried (needs root and setpriv)\n");
+    return;
+  }
+  fs::create_directories(dir / "ro");
+  fs::permissions(dir / "ro", fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  const fs::path log = dir / "ro.log";
+  const std::string cmd = "setpriv --reuid=65534 --regid=65534 --clear-groups " + test::quoted(MYOKNEE_CLI) + " study " + test::quoted(study) +
+                          " --out " + test::quoted((dir / "ro" / "out").string()) + " > " + test::quoted(log.string()) + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string output = test::readText(log);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+  EXPECT_NE(output.find("myoknee study: error: " + (dir / "ro" / "out").string() + ": folder " + (dir / "ro").string() + " is not writable"),
+            std::string::npos)
+      << output;
+  EXPECT_TRUE(fs::is_empty(dir / "ro"));
+}
+
+// A disk that fills during the study (here: a file size limit, SIGXFSZ ignored, so a write fails as
+// on a full disk) stops it with exit 2, naming the file and not its temporary, and leaves no empty
+// run folders behind (issue 29).
+TEST(CliStudy, AFullDiskStopsTheStudyAndLeavesNoEmptyRunFolders) {
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_IK.mot");
+  const fs::path dir = test::tempDir("cli-study-full-disk");
+  const std::string study = (dir / "s.xml").string(), out = (dir / "out").string();
+  test::writeText(study, dmSoStudy());
+  const fs::path log = dir / "full.log";
+  // bash's ulimit -f counts KiB: 4 KiB hold the study's record, not a run's tables.
+  const std::string inner = "trap '' XFSZ; ulimit -f 4; exec " + test::quoted(MYOKNEE_CLI) + " study " + test::quoted(study) + " --out " + test::quoted(out);
+  const std::string cmd = "bash -c " + test::quoted(inner) + " > " + test::quoted(log.string()) + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string output = test::readText(log);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+  EXPECT_NE(output.find("myoknee study: error: " + out + "/dm/bouncy1/so/"), std::string::npos) << output;
+  EXPECT_NE(output.find(": write failed"), std::string::npos) << output;
+  EXPECT_EQ(output.find(".tmp-"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "dm")) << "an empty run folder was left";
+  EXPECT_FALSE(fs::exists(dir / "out" / "scores.csv"));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/c3d_export.h"
 #include "myoknee/io/ceinms.h"
+#include "myoknee/io/folder_lock.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/study_runner.h"
 #include "myoknee/study/trial_run.h"
@@ -55,6 +56,7 @@ int runStudyCommand(const StudyArgs& a) {
   const auto tasks = study::studyTasks(spec, a.out);
   if (a.merge) {
     if (a.resume || !a.shard.empty()) throw InputError("--merge writes the tables of a finished study; it takes neither --resume nor --shard");
+    const io::FolderLock lock(a.out);
     study::writeStudyTables(spec, a.out);
     int bad = 0;
     for (const auto& t : tasks) bad += study::readTrialResult(t.folder).status != "ok";

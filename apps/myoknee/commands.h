@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -53,6 +54,10 @@ Command addReport(CLI::App& app);
 CLI::Validator positiveNumber();
 CLI::Validator nonNegativeNumber();
 CLI::Validator finiteNumber();
+
+/// "<path>: <operation>: <reason>" for a file system error (a folder that cannot be created or
+/// written, a full disk), its temporary paths named by their final ones: main() prints it, exit 2.
+std::string filesystemMessage(const std::filesystem::filesystem_error& e);
 
 /// The --lowpass default of id, so, jcf and emg-assisted [Hz]: OpenSim's filter of the
 /// coordinates at 6 Hz, as gait analyses (and the ps data's load kinematics) use.

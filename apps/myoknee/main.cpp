@@ -4,6 +4,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
+#include "myoknee/io/atomic_file.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/path_names.h"
 #include "myoknee/io/table.h"
@@ -176,6 +177,15 @@ io::Table readMuscleExcitations(const std::string& emgFile, const std::string& m
   return out;
 }
 
+std::string filesystemMessage(const std::filesystem::filesystem_error& e) {
+  // what() reads "filesystem error: cannot create directories: Not a directory [path]": the operation.
+  std::string op = e.what();
+  if (op.rfind("filesystem error: ", 0) == 0) op = op.substr(18);
+  if (const auto at = op.find(" ["); at != std::string::npos) op = op.substr(0, at);
+  const std::string path = e.path1().empty() ? std::string() : e.path1().string();
+  return inputMessage(io::finalName(path), "", op);
+}
+
 }  // namespace myoknee::cli
 
 int main(int argc, char** argv) {
@@ -226,6 +236,11 @@ int main(int argc, char** argv) {
       return c.run();
     } catch (const myoknee::InputError& e) {
       std::cerr << "myoknee " << c.app->get_name() << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // A folder that cannot be created or written (permissions, a file where a folder should be,
+      // a full disk) is the user's to fix, like bad input: the path and the reason, exit 2.
+      std::cerr << "myoknee " << c.app->get_name() << ": error: " << filesystemMessage(e) << "\n";
       return 2;
     } catch (const std::exception& e) {
       std::cerr << "myoknee " << c.app->get_name() << ": internal error: " << e.what() << "\n";

@@ -8,6 +8,12 @@
 
 namespace myoknee::io {
 
+/// The name to show the user for `path`, an output being written: a file staged by an OutputSet
+/// (".../.myoknee-tmp-<pid>/name"), a file of a folder written atomically ("<folder>.tmp-<pid>/name")
+/// or an AtomicFile's temporary ("<path>.tmp-<pid>") is named by the final path it is written to,
+/// never by the hidden temporary the user has never seen.
+std::string finalName(const std::string& path);
+
 /// An output file written to "<path>.tmp-<pid>" and renamed to <path> by commit(). If the
 /// object is destroyed without commit() (an exception), the temporary file is removed, so no
 /// partial output is ever left under the final name.

@@ -15,6 +15,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kJournalPrefix = ".myoknee-commit-";
+const char* const kWrittenMeanwhile = "was written by another run while this one computed; nothing of this run was written "
+                                      "(pass --overwrite to replace it, or choose another output)";
 const std::string kStagingPrefix = ".myoknee-tmp-";
 
 fs::path stagingFolder(const fs::path& finalFile) {
@@ -184,9 +186,22 @@ void OutputSet::commit() {
       j.close();
       if (!j) throw InputError(inputMessage(journal.string(), "", "cannot write the commit journal"));
     }
+    // Without --overwrite nothing is replaced, not even a file another run wrote while this one
+    // computed (two runs into one folder): all are checked, then each is linked into place, which
+    // fails rather than replace.
+    if (!overwrite_)
+      for (const auto& f : files_)
+        if (std::error_code ec; fs::exists(f, ec)) throw InputError(inputMessage(f, "", kWrittenMeanwhile));
     for (const auto& f : files_) {
       std::error_code ec;
-      fs::rename(stagedName(f), f, ec);
+      if (!overwrite_) {
+        if (::link(stagedName(f).c_str(), f.c_str()) == 0) {
+          fs::remove(stagedName(f), ec);
+          continue;
+        }
+        if (errno == EEXIST) throw InputError(inputMessage(f, "", kWrittenMeanwhile));
+      }
+      fs::rename(stagedName(f), f, ec);  // --overwrite, or a file system without hard links
       if (ec) throw InputError(inputMessage(f, "", "cannot rename the staged file into place: " + ec.message()));
     }
     std::error_code ec;

@@ -98,7 +98,7 @@ void writeScoreTable(const ScoreTable& table, const std::string& path) {
   for (const ScoreRow& r : table.rows) {
     for (const std::string* s : {&r.subject, &r.trial, &r.variant, &r.quantity, &r.item, &r.window, &r.metric}) {
       if (s->find_first_of(",\"\r\n") != std::string::npos)
-        throw InputError(inputMessage(path, "", "a score name without comma, quote or line end (got " + text::inQuotes(*s) + ")"));
+        throw InputError(inputMessage(finalName(path), "", "a score name without comma, quote or line end (got " + text::inQuotes(*s) + ")"));
       out += *s + ",";
     }
     if (std::isnan(r.value)) out += "nan";

@@ -228,7 +228,7 @@ Table readSto(const std::string& path, bool allowNaN) {
 void writeSto(const Table& table, const std::string& path) {
   // A table that cannot be read back is refused before anything is written.
   if (table.data.rows() != table.rows() || table.data.cols() != static_cast<Eigen::Index>(table.labels.size()))
-    throw InputError(inputMessage(path, "", "table data is " + std::to_string(table.data.rows()) + "x" +
+    throw InputError(inputMessage(finalName(path), "", "table data is " + std::to_string(table.data.rows()) + "x" +
                                                 std::to_string(table.data.cols()) + " but it has " +
                                                 std::to_string(table.time.size()) + " times and " +
                                                 std::to_string(table.labels.size()) + " labels"));
@@ -237,14 +237,14 @@ void writeSto(const Table& table, const std::string& path) {
   };
   // OpenSim's Storage splits the label row on any blank, so a label with a space would shift
   // every column after it (and OpenSim would refuse the file's nColumns).
-  if (badLabel(table.timeLabel)) throw InputError(inputMessage(path, "", "the time label is empty or holds a blank or line end"));
+  if (badLabel(table.timeLabel)) throw InputError(inputMessage(finalName(path), "", "the time label is empty or holds a blank or line end"));
   for (const auto& label : table.labels)
     if (badLabel(label))
-      throw InputError(inputMessage(path, "", "column label " + inQuotes(label) +
+      throw InputError(inputMessage(finalName(path), "", "column label " + inQuotes(label) +
                                                   " is empty or holds a blank or line end (OpenSim's Storage splits labels on blanks)"));
   for (std::size_t r = 0; r < table.time.size(); ++r)
     if (!std::isfinite(table.time[r]) || (r > 0 && !(table.time[r] > table.time[r - 1])))
-      throw InputError(inputMessage(path, "", "time is not finite and strictly increasing at row " + std::to_string(r + 1)));
+      throw InputError(inputMessage(finalName(path), "", "time is not finite and strictly increasing at row " + std::to_string(r + 1)));
 
   // Header: the version=1 layout, then the other key=value lines and free comments.
   std::string out;
@@ -268,8 +268,9 @@ void writeSto(const Table& table, const std::string& path) {
     for (Eigen::Index c = 0; c < table.data.cols(); ++c) {
       const double v = table.data(r, c);
       if (std::isinf(v))
-        throw InputError(inputMessage(path, "", "infinite value in row " + std::to_string(r + 1) + ", column " +
-                                                    inQuotes(table.labels[static_cast<std::size_t>(c)])));
+        throw InputError(inputMessage(finalName(path), "", "infinite value in row " + std::to_string(r + 1) + ", column " +
+                                                    inQuotes(table.labels[static_cast<std::size_t>(c)]) +
+                                                    " (a result beyond the range of a double: are the inputs' magnitudes right?)"));
       out += '\t';
       text::appendNumber(out, v);
     }

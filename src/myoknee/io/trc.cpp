@@ -210,11 +210,11 @@ namespace myoknee::io {
 
 void writeTrc(const MarkerTable& m, const std::string& path, const std::string& units) {
   const double scale = units == "mm" ? 1000.0 : units == "m" ? 1.0 : 0.0;
-  if (scale == 0.0) throw InputError(inputMessage(path, "", "TRC units must be mm or m, not '" + units + "'"));
+  if (scale == 0.0) throw InputError(inputMessage(finalName(path), "", "TRC units must be mm or m, not '" + units + "'"));
   const Eigen::Index n = static_cast<Eigen::Index>(m.time.size());
   const int nm = static_cast<int>(m.markers.size());
   if (m.xyz.rows() != n || m.xyz.cols() != 3 * nm)
-    throw InputError(inputMessage(path, "", "marker table sizes disagree (time, markers, xyz)"));
+    throw InputError(inputMessage(finalName(path), "", "marker table sizes disagree (time, markers, xyz)"));
   const double rate = m.dataRate > 0 ? m.dataRate : (n > 1 ? (n - 1) / (m.time.back() - m.time.front()) : 0.0);
 
   std::string out;

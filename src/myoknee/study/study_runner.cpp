@@ -2,6 +2,8 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/atomic_file.h"
+#include "myoknee/io/folder_lock.h"
+#include "myoknee/io/output_set.h"
 #include "myoknee/io/path_names.h"
 #include "myoknee/study/subject_calibration.h"
 
@@ -11,6 +13,9 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <cstdint>
+#include <sstream>
+#include <fstream>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -61,6 +66,85 @@ std::vector<StudyTask> studyTasks(const StudySpec& spec, const std::string& out)
 
 namespace {
 
+/// FNV-1a, 64 bits: a fingerprint that tells a changed study file from the one a study folder was
+/// started with (not a defence against anyone forging one).
+std::string fingerprint(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+std::string readWhole(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(inputMessage(p.string(), "", "cannot be read"));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// What study.txt records: the study file, its root and its fingerprint.
+std::map<std::string, std::string> sourceRecord(const StudySpec& spec, const std::string& bytes) {
+  return {{"study_file", fs::absolute(spec.source).lexically_normal().string()}, {"root", spec.root}, {"fnv1a64", fingerprint(bytes)}};
+}
+
+/// The first line where two texts differ, as "line N: was '…', now '…'", and how many lines differ.
+std::string firstDifference(const std::string& was, const std::string& now) {
+  std::istringstream a(was), b(now);
+  std::string la, lb, first;
+  int line = 0, differing = 0;
+  bool moreA = true, moreB = true;
+  while (true) {
+    moreA = static_cast<bool>(std::getline(a, la));
+    moreB = static_cast<bool>(std::getline(b, lb));
+    if (!moreA && !moreB) break;
+    ++line;
+    if (!moreA) la = "(end of file)";
+    if (!moreB) lb = "(end of file)";
+    if (la == lb) continue;
+    if (differing++ == 0) {
+      auto cut = [](std::string s) { return s.size() > 120 ? s.substr(0, 120) + "…" : s; };
+      first = fmt::format("line {}: was '{}', now '{}'", line, cut(la), cut(lb));
+    }
+  }
+  return fmt::format("{} ({} line{} differ)", first, differing, differing == 1 ? "" : "s");
+}
+
+}  // namespace
+
+void recordStudySource(const StudySpec& spec, const std::string& out) {
+  const std::string bytes = readWhole(spec.source);
+  {
+    io::AtomicFile f((fs::path(out) / "study.xml").string());
+    f.stream() << bytes;
+    f.commit();
+  }
+  io::AtomicFile f((fs::path(out) / "study.txt").string());
+  for (const auto& [k, v] : sourceRecord(spec, bytes)) f.stream() << k << "=" << v << "\n";
+  f.commit();
+}
+
+void requireSameStudy(const StudySpec& spec, const std::string& out) {
+  const fs::path txt = fs::path(out) / "study.txt", copy = fs::path(out) / "study.xml";
+  if (!fs::exists(txt)) return;  // a folder of an earlier version: nothing to compare (recorded now)
+  std::map<std::string, std::string> was;
+  std::istringstream in(readWhole(txt));
+  for (std::string line; std::getline(in, line);)
+    if (const auto eq = line.find('='); eq != std::string::npos) was[line.substr(0, eq)] = line.substr(eq + 1);
+  const std::string bytes = readWhole(spec.source);
+  const auto now = sourceRecord(spec, bytes);
+  auto stop = [&](const std::string& what) {
+    throw InputError(inputMessage(spec.source, "--resume", what + "; the results in " + out +
+                                                               " are of that study: restore it, or start the changed study in another --out"));
+  };
+  if (was["fnv1a64"] != now.at("fnv1a64")) {
+    const std::string diff = fs::exists(copy) ? ": " + firstDifference(readWhole(copy), bytes) : "";
+    stop("the study file has changed since the study in " + out + " was started (against its copy " + copy.string() + diff + ")");
+  }
+  if (was["root"] != now.at("root")) stop("the study's data root was " + was["root"] + " and is now " + now.at("root"));
+}
+
+namespace {
+
 void removeStaleTemporaries(const std::vector<StudyTask>& tasks) {
   std::error_code ec;
   for (const auto& t : tasks) {
@@ -83,10 +167,20 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
     if (static_cast<int>(i % static_cast<size_t>(options.shards)) == options.shard) tasks.push_back(all[i]);
   if (!options.resume) {
     if (options.shards == 1 && fs::exists(fs::path(options.out) / "scores.csv"))
-      throw InputError(inputMessage(options.out, "", "a folder without study results (pass --resume to continue it)"));
+      throw InputError(inputMessage(options.out, "", "holds the results of a study already (its scores.csv); choose another --out, "
+                                                     "or pass --resume to continue that study"));
     for (const auto& t : tasks)
-      if (fs::exists(t.folder)) throw InputError(inputMessage(t.folder, "", "no result folder yet (pass --resume to continue the study)"));
+      if (fs::exists(t.folder))
+        throw InputError(inputMessage(options.out, "", "holds results of a study already (" + t.folder +
+                                                       "); pass --resume to continue that study, or choose another --out"));
+  } else {
+    requireSameStudy(spec, options.out);
   }
+  io::requireWritableFolder(options.out, options.out);
+  // One writer per folder (the shards of one study share it), then the study's own record of
+  // what it runs: its study file's copy and fingerprint (what --resume compares).
+  const io::FolderLock lock(options.out, options.shards > 1, fmt::format("shard-{}-of-{}", options.shard, options.shards));
+  recordStudySource(spec, options.out);
   removeStaleTemporaries(tasks);
   std::vector<size_t> todo;
   StudySummary sum;
@@ -94,7 +188,6 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
     if (options.resume && fs::exists(fs::path(tasks[i].folder) / "run.txt")) ++sum.skipped;
     else todo.push_back(i);
   }
-  for (const auto& t : tasks) fs::create_directories(fs::path(t.folder).parent_path());
 
   // Subjects with a calibrated variant still to run: calibrated first (or read back on --resume),
   // once per subject and kind: the 1-DoF calibration (EMG-assisted variants) in <subject>/calibration,

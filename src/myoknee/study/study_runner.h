@@ -55,12 +55,24 @@ struct StudySummary {
   bool tablesWritten = false;  ///< false: other shards' runs are not committed yet
 };
 
-/// Runs the study. A subject with a calibrated variant is calibrated first, once, into
+/// Runs the study. It takes the output folder's lock (io/folder_lock.h: a second study into the
+/// folder of a running one is refused; the shards of one study share it), records the study file
+/// (recordStudySource; on `resume` it must be unchanged, requireSameStudy), and creates a run's
+/// folders only when its results are committed. A subject with a calibrated variant is calibrated first, once, into
 /// <out>/<subject>/calibration/ (study/subject_calibration.h; read back with `resume`); if that
 /// fails, its calibrated runs are recorded as failed with the reason. Without `resume` the output must not hold results yet (InputError). Stale
 /// temporary folders of a killed run are removed. Ends by writing the study tables when every run
 /// of the study is committed (with shards: the shard that finishes last writes them; or `--merge`).
 StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options);
+
+/// Writes <out>/study.xml (a copy of the study file) and <out>/study.txt (the study file's path,
+/// its data root and fingerprint): what the study runs, for --resume and the report.
+void recordStudySource(const StudySpec& spec, const std::string& out);
+
+/// Throws InputError, saying what changed (the first differing line of the study file against its
+/// copy, or the data root), when the study in `out` was started from another study file than
+/// `spec`'s (as recorded by recordStudySource); a folder without a record passes.
+void requireSameStudy(const StudySpec& spec, const std::string& out);
 
 /// <out>/scores.csv (every committed run's rows, in task order) and <out>/runs.csv
 /// (subject,trial,variant,status,frames,unconverged,message), atomically. Throws InputError when a
