@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 namespace fs = std::filesystem;
 using myoknee::io::readScoreTable;
@@ -71,6 +73,43 @@ TEST(Statistics, PairedTTestEqualsTheClosedFormOfTwoDegreesOfFreedom) {
   two << y.col(0), y.col(2);
   EXPECT_NEAR(myoknee::study::calcRmAnova(two).F, 3.5 * 3.5, 1e-12);
   EXPECT_NEAR(myoknee::study::calcRmAnova(two).p, p, 1e-14);
+}
+
+// The statistics do not depend on the scale of the scores, also where squares overflow or
+// underflow a double (issue 29: values near 1e160 gave t = −0 and p = 1 for a p of about 0.5).
+TEST(Statistics, ScaleOfTheScoresChangesNoStatistic) {
+  Eigen::MatrixXd y(5, 3);
+  y << 1.0, 1.3, 0.7,  //
+      1.2, 1.1, 1.3,   //
+      0.9, 1.4, 0.6,   //
+      1.1, 1.0, 1.3,   //
+      1.0, 1.2, 0.95;
+  const auto a = myoknee::study::calcRmAnova(y);
+  const auto t = myoknee::study::calcPairedTest(y.col(0), y.col(2), 3);
+  const auto m = myoknee::study::calcSummary(y.col(1));
+  std::printf("unscaled: F = %.6g, p = %.6g; t = %.6g, p = %.6g\n", a.F, a.p, t.t, t.p);
+  EXPECT_NEAR(t.p, 0.5301776477578163, 1e-13);  // scipy.stats.ttest_rel; a p near 0.5, the case that overflowed
+  for (double scale : {1e160, -1e160, 1e300, 1e-160, 1e-300, 3.7e-310}) {
+    const auto as = myoknee::study::calcRmAnova(scale * y);
+    const auto ts = myoknee::study::calcPairedTest(scale * y.col(0), scale * y.col(2), 3);
+    const auto ms = myoknee::study::calcSummary(scale * y.col(1));
+    const double tol = std::abs(scale) < 1e-300 ? 1e-10 : 1e-13;  // subnormal inputs carry fewer digits
+    EXPECT_NEAR(as.F, a.F, tol * a.F) << scale;
+    EXPECT_NEAR(as.p, a.p, tol) << scale;
+    EXPECT_NEAR(as.partialEta2, a.partialEta2, tol) << scale;
+    EXPECT_NEAR(as.generalizedEta2, a.generalizedEta2, tol) << scale;
+    EXPECT_NEAR(std::abs(ts.t), std::abs(t.t), tol * std::abs(t.t)) << scale;
+    EXPECT_NEAR(ts.p, t.p, tol) << scale;
+    EXPECT_NEAR(ts.meanDifference / scale, t.meanDifference, tol) << scale;
+    EXPECT_NEAR(ts.sdDifference / std::abs(scale), t.sdDifference, tol) << scale;
+    EXPECT_NEAR(ms.mean / scale, m.mean, tol) << scale;
+    EXPECT_NEAR(ms.sd / std::abs(scale), m.sd, tol) << scale;
+  }
+  // Values a few ulps from the largest double: a − b itself would overflow.
+  const double big = 0.45 * std::numeric_limits<double>::max();  // the inputs fit, a − b (up to 1.1 of the largest double) would not
+  const auto tb = myoknee::study::calcPairedTest(big * y.col(0), -big * y.col(2), 1);
+  EXPECT_TRUE(std::isfinite(tb.t));
+  EXPECT_GT(tb.t, 10);
 }
 
 TEST(Statistics, CompleteCasesOnlyAndTheDroppedTrialsAreListed) {

@@ -28,6 +28,20 @@ std::string num(double v) {
   return fmt::format("{}", v);
 }
 
+/// A power of two near the largest finite magnitude of `y` (1 when there is none): the statistics are computed
+/// on y / scale, so that no sum of squares overflows (values near 1e160 squared are past 1e308, and
+/// gave t = −0, p = 1) or underflows; F, t, p and η² do not depend on the scale.
+double scaleOf(const Eigen::Ref<const Eigen::MatrixXd>& y) {
+  double m = 0;
+  for (Eigen::Index j = 0; j < y.cols(); ++j)
+    for (Eigen::Index i = 0; i < y.rows(); ++i)
+      if (std::isfinite(y(i, j))) m = std::max(m, std::abs(y(i, j)));
+  if (!(m > 0)) return 1.0;
+  int e = 0;
+  (void)std::frexp(m, &e);
+  return std::ldexp(1.0, e - 1);  // a power of two (finite: at most 2^1023): the scaled values, below 2 in magnitude, are exact
+}
+
 }  // namespace
 
 RmAnova calcRmAnova(const Eigen::Ref<const Eigen::MatrixXd>& y) {
@@ -40,19 +54,25 @@ RmAnova calcRmAnova(const Eigen::Ref<const Eigen::MatrixXd>& y) {
     a.ssConditions = a.ssSubjects = a.ssError = a.F = a.p = a.partialEta2 = a.generalizedEta2 = kNaN;
     return a;
   }
-  const double grand = y.mean();
-  a.ssConditions = a.n * (y.colwise().mean().array() - grand).square().sum();
-  a.ssSubjects = a.k * (y.rowwise().mean().array() - grand).square().sum();
-  // The residual y_ij − ȳ_i. − ȳ_.j + ȳ, summed directly (not as a difference of sums).
-  Eigen::MatrixXd r = y.colwise() - y.rowwise().mean();
-  r.rowwise() -= y.colwise().mean();
-  a.ssError = (r.array() + grand).square().sum();
-  a.F = (a.ssConditions / a.df1) / (a.ssError / a.df2);
+  // On the scaled values z = y / scale; the sums of squares are scale² times theirs.
+  const double scale = scaleOf(y);
+  const Eigen::MatrixXd z = y / scale;
+  const double grand = z.mean();
+  const double ssConditions = a.n * (z.colwise().mean().array() - grand).square().sum();
+  const double ssSubjects = a.k * (z.rowwise().mean().array() - grand).square().sum();
+  // The residual z_ij − z̄_i. − z̄_.j + z̄, summed directly (not as a difference of sums).
+  Eigen::MatrixXd r = z.colwise() - z.rowwise().mean();
+  r.rowwise() -= z.colwise().mean();
+  const double ssError = (r.array() + grand).square().sum();
+  a.ssConditions = ssConditions * scale * scale;
+  a.ssSubjects = ssSubjects * scale * scale;
+  a.ssError = ssError * scale * scale;
+  a.F = (ssConditions / a.df1) / (ssError / a.df2);
   if (std::isnan(a.F)) a.p = kNaN;
   else if (std::isinf(a.F)) a.p = 0;
   else a.p = boost::math::cdf(boost::math::complement(boost::math::fisher_f(a.df1, a.df2), a.F));
-  a.partialEta2 = a.ssConditions / (a.ssConditions + a.ssError);
-  a.generalizedEta2 = a.ssConditions / (a.ssConditions + a.ssSubjects + a.ssError);
+  a.partialEta2 = ssConditions / (ssConditions + ssError);
+  a.generalizedEta2 = ssConditions / (ssConditions + ssSubjects + ssError);
   return a;
 }
 
@@ -60,38 +80,46 @@ PairedTest calcPairedTest(const Eigen::Ref<const Eigen::VectorXd>& a, const Eige
                           double confidence) {
   PairedTest t;
   t.n = static_cast<int>(a.size());
-  const Eigen::VectorXd d = a - b;
-  t.meanDifference = t.n > 0 ? d.mean() : kNaN;
+  // The differences of the scaled values (a − b itself may overflow), their mean and SD scaled back.
+  const double scale = std::max(scaleOf(a), scaleOf(b));
+  const Eigen::VectorXd d = a / scale - b / scale;
+  const double mean = t.n > 0 ? d.mean() : kNaN;
+  t.meanDifference = mean * scale;
   t.df = t.n - 1;
   if (t.n < 2) {
     t.sdDifference = t.t = t.p = t.pBonferroni = t.ciLow = t.ciHigh = kNaN;
     return t;
   }
-  t.sdDifference = std::sqrt((d.array() - t.meanDifference).square().sum() / t.df);
-  const double se = t.sdDifference / std::sqrt(static_cast<double>(t.n));
-  t.t = t.meanDifference / se;
+  const double sd = std::sqrt((d.array() - mean).square().sum() / t.df);
+  t.sdDifference = sd * scale;
+  const double se = sd / std::sqrt(static_cast<double>(t.n));
+  t.t = mean / se;
   if (std::isnan(t.t)) t.p = kNaN;
   else if (std::isinf(t.t)) t.p = 0;
   else t.p = 2 * boost::math::cdf(boost::math::complement(boost::math::students_t(t.df), std::abs(t.t)));
   t.pBonferroni = std::isnan(t.p) ? kNaN : std::min(1.0, comparisons * t.p);
   const double h = tQuantile(t.df, confidence) * se;
-  t.ciLow = t.meanDifference - h;
-  t.ciHigh = t.meanDifference + h;
+  t.ciLow = (mean - h) * scale;
+  t.ciHigh = (mean + h) * scale;
   return t;
 }
 
 VariantSummary calcSummary(const Eigen::Ref<const Eigen::VectorXd>& x, double confidence) {
   VariantSummary s;
   s.n = static_cast<int>(x.size());
-  s.mean = s.n > 0 ? x.mean() : kNaN;
+  const double scale = scaleOf(x);
+  const Eigen::VectorXd z = x / scale;
+  const double mean = s.n > 0 ? z.mean() : kNaN;
+  s.mean = mean * scale;
   if (s.n < 2) {
     s.sd = s.ciLow = s.ciHigh = kNaN;
     return s;
   }
-  s.sd = std::sqrt((x.array() - s.mean).square().sum() / (s.n - 1));
-  const double h = tQuantile(s.n - 1, confidence) * s.sd / std::sqrt(static_cast<double>(s.n));
-  s.ciLow = s.mean - h;
-  s.ciHigh = s.mean + h;
+  const double sd = std::sqrt((z.array() - mean).square().sum() / (s.n - 1));
+  s.sd = sd * scale;
+  const double h = tQuantile(s.n - 1, confidence) * sd / std::sqrt(static_cast<double>(s.n));
+  s.ciLow = (mean - h) * scale;
+  s.ciHigh = (mean + h) * scale;
   return s;
 }
 
