@@ -739,6 +739,25 @@ const std::vector<Case>& cases() {
          return CaseRun{{"jcf", "--model", D(kGc5), "--coordinates", D(kPsQ), "--forces", f, "--out", (d / "jcf").string()},
                         {"myoknee jcf: error: " + f + ": time 0 s, column 'hip_flexion_r': 1.7e+308: expected a muscle or actuator force"}};
        }},
+      {"score_table_header_with_a_hidden_byte",
+       [](const fs::path& d) {
+         const auto t = put(d, "scores.csv", "subject,trial,variant,quantity,item,window,metric,\xC2\xA0value\np,t,v,moment,knee,whole,rmse,1\n");
+         return CaseRun{{"stats", t, "--out", (d / "stats.csv").string()},
+                        {"myoknee stats: error: " + t + ": line 1: expected the header 'subject,trial,variant,quantity,item,window,metric,value', found "
+                         "'subject,trial,variant,quantity,item,window,metric,\\xc2\\xa0value'"}};
+       }},
+      {"emg_map_header_misspelt_after_a_byte_order_mark",
+       [](const fs::path& d) {
+         const auto m = put(d, "map.csv", "\xEF\xBB\xBF" "emg_chanel,muscle\nsemimem,semimem_r\n");
+         return CaseRun{{"emg", "--emg", D(kDmEmg), "--map", m, "--envelope", "--out", (d / "e.sto").string()},
+                        {"myoknee emg: error: " + m + ": line 1: expected the header 'emg_channel,muscle' or 'emg_channel,muscle,weight', found 'emg_chanel,muscle'"}};
+       }},
+      {"coordinates_file_empty",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", "");
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + q + ": the file is empty (expected a .sto/.mot header ending with 'endheader')"}};
+       }},
       // ---- .sto / .mot (io/table) through every subcommand that reads coordinates
       {"id_coordinates_zero_rows",
        [](const fs::path& d) {

@@ -50,6 +50,19 @@ TEST(EmgMap, ToleratesSpacesCommentsAndCrLf) {
   EXPECT_EQ(map.channels(), std::vector<std::string>{"gmax"});
 }
 
+// A CSV saved by Excel starts with a UTF-8 byte-order mark: accepted (issue 29: "expected the
+// header 'emg_channel,muscle'" where the shown header looked identical); a header that differs
+// shows its invisible bytes.
+TEST(EmgMap, AByteOrderMarkIsAcceptedAndAWrongHeaderIsShownAsItIs) {
+  const auto dir = tempDir("emg-map-bom");
+  const auto map = readEmgMap(writeFile(dir, "bom.csv", "\xEF\xBB\xBF" "emg_channel,muscle\ngmax,glmax1_r\n"));
+  ASSERT_EQ(map.entries.size(), 1u);
+  EXPECT_EQ(map.entries[0].line, 2);
+  const std::string e = errorOf(writeFile(dir, "nbsp.csv", "emg_channel,\xC2\xA0muscle\ngmax,glmax1_r\n"));
+  EXPECT_NE(e.find("line 1: expected the header 'emg_channel,muscle' or 'emg_channel,muscle,weight', found 'emg_channel,\\xc2\\xa0muscle'"),
+            std::string::npos) << e;
+}
+
 TEST(EmgMap, BadFilesNameTheLine) {
   const auto dir = tempDir("emg-map-bad");
   EXPECT_NE(errorOf(writeFile(dir, "h.csv", "channel,muscle\na,b\n")).find("h.csv: line 1"), std::string::npos);

@@ -299,6 +299,17 @@ TEST(ReadStoBadInput, AHeaderCountThatLiesIsNamedNotAllocated) {
   expectInputError([&] { readSto((dir / "rows.sto").string()); }, {"rows.sto", "line 5", "nRows=99999999999", "2 data rows"});
   writeText(dir / "max.sto", "nRows=9223372036854775807\nendheader\ntime\ta\n0\t1\n");
   expectInputError([&] { readSto((dir / "max.sto").string()); }, {"max.sto", "nRows=9223372036854775807", "1 data rows"});
+  writeText(dir / "empty.sto", "");
+  expectInputError([&] { readSto((dir / "empty.sto").string()); }, {"empty.sto: the file is empty"});
+}
+
+// A UTF-8 byte-order mark (a file saved by Excel or Notepad) is accepted: the name line stays the name.
+TEST(ReadSto, AByteOrderMarkIsAccepted) {
+  const auto path = tempDir("sto-bom") / "bom.sto";
+  writeText(path, "\xEF\xBB\xBF" + header + "0\t1\t2\n");
+  const Table t = readSto(path.string());
+  EXPECT_EQ(t.name, "bad");
+  EXPECT_EQ(t.rows(), 1);
 }
 
 TEST(ReadStoBadInput, RequireColumnNamesFileAndLabel) {

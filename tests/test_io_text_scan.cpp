@@ -72,6 +72,20 @@ TEST(TextScan, ParseIntegerTakesASignAndWholeTokensOnly) {
   EXPECT_FALSE(parseInteger("4/5", n));
   EXPECT_FALSE(parseInteger("1.0", n));
 }
+
+// A UTF-8 byte-order mark (Excel's CSV, Notepad's text) is not part of the first line.
+TEST(TextScan, AByteOrderMarkIsNotPartOfTheFirstLine) {
+  LineReader lines("\xEF\xBB\xBFtime\tq\r\n0\t1\n");
+  std::string_view line;
+  ASSERT_TRUE(lines.next(line));
+  EXPECT_EQ(line, "time\tq");
+  EXPECT_EQ(lines.lineNumber(), 1);
+  LineReader inside("a\n\xEF\xBB\xBF" "b\n");  // only at the start of the text
+  ASSERT_TRUE(inside.next(line));
+  ASSERT_TRUE(inside.next(line));
+  EXPECT_EQ(line, "\xEF\xBB\xBF" "b");
+}
+
 // Header counts are hints: the capacity is what the text can hold, whatever the count says.
 TEST(TextScan, CapacityHintIsBoundedByTheBytes) {
   EXPECT_EQ(capacityHint(100, 1 << 20, 10), 100u);

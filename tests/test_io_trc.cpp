@@ -180,6 +180,12 @@ TEST(ReadTrcBadInput, ANumFramesThatLiesIsNamedNotAllocated) {
   expectInputError([&] { readTrc(path.string()); }, {path.string(), "NumFrames=99999999999", "1 data rows"});
 }
 
+TEST(ReadTrc, AByteOrderMarkIsAccepted) {
+  const auto path = tempDir("trc-bom") / "bom.trc";
+  writeText(path, "\xEF\xBB\xBF" + smallHeader("mm", 1) + "1\t0\t1\t2\t3\t4\t5\t6\n");
+  EXPECT_EQ(readTrc(path.string()).time.size(), 1u);
+}
+
 TEST(ReadTrcBadInput, BrokenHeader) {
   const auto dir = tempDir("trc-header");
   expectInputError([&] { readTrc((dir / "absent.trc").string()); }, {"absent.trc", "cannot open"});

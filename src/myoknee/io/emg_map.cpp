@@ -60,7 +60,8 @@ EmgMap readEmgMap(const std::string& path) {
     if (!header) {
       weighted = fields.size() == 3 && fields[2] == "weight";
       if (fields.size() < 2 || fields.size() > 3 || fields[0] != "emg_channel" || fields[1] != "muscle" || (fields.size() == 3 && !weighted))
-        throw InputError(inputMessage(path, where, "expected the header 'emg_channel,muscle' or 'emg_channel,muscle,weight'"));
+        throw InputError(inputMessage(path, where, "expected the header 'emg_channel,muscle' or 'emg_channel,muscle,weight', found '" +
+                                                       text::printable(text::trim(line)) + "'"));
       header = true;
       continue;
     }

@@ -53,7 +53,8 @@ ScoreTable readScoreTable(const std::string& path) {
     const std::string where = text::lineRef(reader.lineNumber());
     if (text::isBlank(line)) continue;
     if (!header) {
-      if (text::trim(line) != kHeader) throw InputError(inputMessage(path, where, std::string("expected the header '") + kHeader + "'"));
+      if (text::trim(line) != kHeader)
+        throw InputError(inputMessage(path, where, std::string("expected the header '") + kHeader + "', found '" + text::printable(text::trim(line)) + "'"));
       header = true;
       continue;
     }

@@ -78,6 +78,7 @@ HeaderCounts readHeader(text::LineReader& lines, const std::string& path, Table&
       table.header[std::string(key)] = std::string(value);
     }
   }
+  if (lines.lineNumber() == 0) throw InputError(inputMessage(path, "", "the file is empty (expected a .sto/.mot header ending with 'endheader')"));
   throw InputError(inputMessage(path, lineRef(lines.lineNumber()),
                                 "end of file before the 'endheader' line that ends the header"));
 }

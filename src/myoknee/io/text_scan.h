@@ -11,10 +11,14 @@ namespace myoknee::io::text {
 /// be opened or read.
 std::string readFile(const std::string& path);
 
-/// Walks the lines of a text (LF or CRLF line ends), numbering them from 1.
+/// Walks the lines of a text (LF or CRLF line ends), numbering them from 1. A UTF-8 byte-order
+/// mark at the start (what Excel and Notepad write before a CSV or text file) is skipped: it is
+/// not part of the first line, whose text would otherwise differ from what the user sees.
 class LineReader {
  public:
-  explicit LineReader(std::string_view text) : text_(text) {}
+  explicit LineReader(std::string_view text) : text_(text) {
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
+  }
   /// Sets `line` to the next line without its line end; returns false at the end of the text.
   bool next(std::string_view& line);
   /// Number (1-based) of the line last returned by next(), 0 before the first.
