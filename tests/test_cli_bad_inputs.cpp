@@ -520,7 +520,7 @@ const std::vector<Case>& cases() {
       {"comak_step_1e_minus_9",
        [](const fs::path& d) {
          return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--step", "1e-9", "--out", (d / "comak").string()},
-                        {"myoknee comak: error: --step (or time_step) 1e-09: ", "frames from 0 to ", "more than the 2000000 a run takes"}};
+                        {"myoknee comak: error: --step 1e-09: ", "frames from 0 to ", "more than the 2000000 a run takes"}};
        }},
       {"comak_step_negative",
        [](const fs::path& d) {
@@ -531,7 +531,7 @@ const std::vector<Case>& cases() {
        [](const fs::path& d) {
          const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<time_step>0.01</time_step>", "<time_step>1e-9</time_step>"));
          return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--external-loads", D("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml"), "--reserves", D(kDmReserves), "--out", (d / "comak").string()},
-                        {"myoknee comak: error: --step (or time_step) 1e-09: ", "more than the 2000000 a run takes"}};
+                        {"myoknee comak: error: time_step in " + x + " 1e-09: ", "more than the 2000000 a run takes"}};
        }},
       {"comak_window_before_the_data",
        [](const fs::path& d) {
