@@ -72,6 +72,62 @@ inline std::string opensimStorageProblem(const std::string& path) {
   return "";
 }
 
+/// "" when OpenSim's Storage would read `path` whole and as written, else the first problem with
+/// its line number. Storage's version=1 layout: a name line, then key=value lines among which
+/// version=1, nRows, nColumns and inDegrees (yes/no), then endheader; a label line of nColumns
+/// tab-separated labels (none empty, the first time); then nRows rows of nColumns tab-separated
+/// numbers, each a token strtod reads whole and finite: OpenSim 4.5.1's Storage keeps one row and
+/// zeros from the first NaN on (measured in issue 29), so "nan", "NaN" and "inf" fail here.
+inline std::string storageV1Problem(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return "cannot open";
+  std::string line;
+  int number = 0;
+  if (!std::getline(in, line) || line.empty() || line.find('=') != std::string::npos) return "line 1: no name line";
+  ++number;
+  long nColumns = -1, nRows = -1;
+  bool version = false, inDegrees = false, endheader = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "endheader") {
+      endheader = true;
+      break;
+    }
+    if (line == "version=1") version = true;
+    if (line.rfind("nColumns=", 0) == 0) nColumns = std::atol(line.c_str() + 9);
+    if (line.rfind("nRows=", 0) == 0) nRows = std::atol(line.c_str() + 6);
+    if (line == "inDegrees=yes" || line == "inDegrees=no") inDegrees = true;
+  }
+  if (!endheader) return "no endheader";
+  if (!version) return "no version=1 line";
+  if (nColumns < 1 || nRows < 0) return "no nRows/nColumns";
+  if (!inDegrees) return "no inDegrees=yes|no";
+  if (!std::getline(in, line)) return "no label line";
+  ++number;
+  const auto labels = detail::splitOn(line, "\t", true);
+  if (static_cast<long>(labels.size()) != nColumns)
+    return "line " + std::to_string(number) + ": " + std::to_string(labels.size()) + " tab-separated labels, nColumns=" + std::to_string(nColumns);
+  for (const auto& l : labels)
+    if (l.empty() || l.find_first_of(" \r") != std::string::npos) return "line " + std::to_string(number) + ": label '" + l + "'";
+  long rows = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const auto fields = detail::splitOn(line, "\t", true);
+    if (static_cast<long>(fields.size()) != nColumns)
+      return "line " + std::to_string(number) + ": " + std::to_string(fields.size()) + " fields, nColumns=" + std::to_string(nColumns);
+    for (const auto& f : fields) {
+      char* end = nullptr;
+      const double v = std::strtod(f.c_str(), &end);
+      if (f.empty() || end != f.c_str() + f.size() || !std::isfinite(v))
+        return "line " + std::to_string(number) + ": field '" + f + "' is not a finite number";
+    }
+    ++rows;
+  }
+  if (rows != nRows) return std::to_string(rows) + " rows, nRows=" + std::to_string(nRows);
+  return "";
+}
+
 /// "" when OpenSim's TRCFileAdapter would read the .trc at `path`, else the first problem.
 inline std::string opensimTrcProblem(const std::string& path) {
   std::ifstream in(path);

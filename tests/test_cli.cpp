@@ -442,8 +442,15 @@ TEST(Cli, C3dExportFilesAreReadByOpenSimsReaders) {
   const std::string trc = (dir / "out" / "PS_ngait_og_ss1.trc").string();
   EXPECT_EQ(myoknee::test::opensimTrcProblem(trc), "");
   EXPECT_NE(readText(trc).find("\tNaN"), std::string::npos) << "the trial has marker gaps";
-  for (const char* f : {"PS_ngait_og_ss1_grf.mot", "PS_ngait_og_ss1_analog.sto"})
+  for (const char* f : {"PS_ngait_og_ss1_grf.mot", "PS_ngait_og_ss1_analog.sto"}) {
     EXPECT_EQ(myoknee::test::opensimStorageProblem((dir / "out" / f).string()), "") << f;
+    EXPECT_EQ(myoknee::test::storageV1Problem((dir / "out" / f).string()), "") << f;  // and Storage: no NaN
+  }
+  // A NaN COP would stop Storage (ExternalLoads reads the .mot with it): refused.
+  const RunResult nanCop = runCli(dir, {"c3d-export", c3d, "--out", (dir / "nan").string(), "--cop-unloaded", "nan"});
+  EXPECT_EQ(nanCop.exitCode, 2) << nanCop.output;
+  EXPECT_NE(nanCop.output.find("--cop-unloaded nan: OpenSim's Storage"), std::string::npos) << nanCop.output;
+  EXPECT_FALSE(fs::exists(dir / "nan"));
   const auto analog = myoknee::io::readSto((dir / "out" / "PS_ngait_og_ss1_analog.sto").string());
   EXPECT_GE(analog.column("load_cell"), 0);
   EXPECT_NE(readText(dir / "out" / "PS_ngait_og_ss1_analog.sto").find("'load cell' as load_cell"), std::string::npos);

@@ -1247,6 +1247,13 @@ TEST_P(BadInput, ExitsWithTheMessageAndWritesNothing) {
   EXPECT_EQ(r.exitCode, run.exitCode) << r.output;
   for (const auto& piece : run.pieces) EXPECT_NE(r.output.find(piece), std::string::npos) << "'" << piece << "' not in:\n" << r.output;
   EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  // Never a temporary of the tool's own (issue 29 item 6), unless the user typed such a name.
+  const auto mentions = [](const std::vector<std::string>& v) {
+    return std::any_of(v.begin(), v.end(), [](const std::string& a) { return a.find("tmp-") != std::string::npos; });
+  };
+  const bool typed = mentions(run.args) || mentions(run.pieces);
+  if (!typed) EXPECT_EQ(r.output.find(".myoknee-tmp-"), std::string::npos) << r.output;
+  if (!typed) EXPECT_EQ(r.output.find(".tmp-"), std::string::npos) << r.output;
   for (char ch : r.output) ASSERT_TRUE(ch == '\n' || ch == '\t' || static_cast<unsigned char>(ch) >= 0x20) << "control byte in:\n" << r.output;
   EXPECT_EQ(listing(dir), before) << "the run left files behind";
 }
@@ -1261,8 +1268,9 @@ TEST(BadInputCatalogue, HasAtLeastOneHundredTwentyNineCases) { EXPECT_GE(cases()
 namespace {
 
 // A frame with every marker missing is a warning, not a marker error of 0: its marker errors are
-// NaN, it counts as not converged (exit 1), and the log names its time.
-TEST(BadInputIk, AFrameWithoutMarkersIsNamedAndItsErrorsAreNaN) {
+// written 0 with markers_present 0 (Storage reads no NaN), it counts as not converged (exit 1), and
+// the log names its time.
+TEST(BadInputIk, AFrameWithoutMarkersIsNamedAndFlaggedWithoutMarkers) {
   MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
   const fs::path dir = tempDir("bad_input_ik_frame_without_markers");
   auto ls = lines(readText(D(kPsTrc)));
@@ -1277,7 +1285,9 @@ TEST(BadInputIk, AFrameWithoutMarkersIsNamedAndItsErrorsAreNaN) {
   EXPECT_EQ(r.exitCode, 1) << r.output;
   EXPECT_NE(r.output.find("t = 0.0080 s: no tracked marker present in " + t), std::string::npos) << r.output;
   const std::string errors = readText(dir / "ik_ik_marker_errors.sto");
-  EXPECT_NE(errors.find("\n0.008\tNaN\tNaN\tNaN\n"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("\n0.008\t0\t0\t0\t0\n"), std::string::npos) << errors;
+  EXPECT_EQ(errors.find("NaN", errors.find("endheader")), std::string::npos) << errors;
+  EXPECT_NE(errors.find("\n0.017\t"), std::string::npos) << errors;
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -140,6 +141,13 @@ TEST(CliCoupleKnee, BadInputsExitTwoAndWriteNothing) {
   const RunResult w = runCli(dir, {"couple-knee", "--model", model, "--functions", good, "--out", out, "--overwrite"});
   EXPECT_EQ(w.exitCode, 0) << w.output;
   EXPECT_NE(readText(out), "mine");
+  // Written into another folder than DM.osim's, it finds every display mesh DM.osim finds (the mesh
+  // files are written relative to where the model is, issue 29 item 5).
+  const auto missing = [](const myoknee::model::ModelSpec& m) {
+    return std::count_if(m.warnings.begin(), m.warnings.end(), [](const std::string& x) { return x.find("not found") != std::string::npos; });
+  };
+  EXPECT_EQ(missing(myoknee::io::readOsim(out)), missing(myoknee::io::readOsim(model)));
+  EXPECT_EQ(readText(out).find("<mesh_file>pelvis.vtp</mesh_file>"), std::string::npos) << "a bare name would not resolve from " << dir;
   fs::remove(out);
 }
 

@@ -174,16 +174,22 @@ TEST(WriteSto, RoundTripIsBitExact) {
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp-" + std::to_string(::getpid())));
 }
 
-TEST(WriteSto, NaNRoundTripsWithAllowNaN) {
+// A NaN is never written (OpenSim's Storage keeps one row and zeros from the first NaN): the
+// writer refuses it, names the row and column, and writes nothing. readSto's allowNaN still
+// admits NaN in the files others write (EMG gaps).
+TEST(WriteSto, RefusesNaNAndWritesNothing) {
   Table t;
   t.labels = {"x"};
   t.time = {0.0, 0.01};
   t.data.resize(2, 1);
   t.data << 1.5, std::numeric_limits<double>::quiet_NaN();
-  const auto path = (tempDir("sto-nan") / "gap.sto").string();
-  writeSto(t, path);
-  expectInputError([&] { readSto(path); }, {path, "line 10", "NaN", "allowNaN"});
-  const Table back = readSto(path, true);
+  const auto dir = tempDir("sto-nan");
+  const auto path = (dir / "gap.sto").string();
+  expectInputError([&] { writeSto(t, path); }, {path, "NaN", "row 2", "'x'", "Storage"});
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  writeText(dir / "given.sto", "given\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\tx\n0\t1.5\n0.01\tNaN\n");
+  expectInputError([&] { readSto((dir / "given.sto").string()); }, {"given.sto", "line 9", "NaN", "allowNaN"});
+  const Table back = readSto((dir / "given.sto").string(), true);
   EXPECT_EQ(back.data(0, 0), 1.5);
   EXPECT_TRUE(std::isnan(back.data(1, 0)));
 }

@@ -35,8 +35,10 @@ int runC3dExport(const C3dExportArgs& a) {
   opt.negate = a.negate;
   if (a.unloaded == "centre") opt.unloaded = io::CopWhenUnloaded::Centre;
   else if (a.unloaded == "zero") opt.unloaded = io::CopWhenUnloaded::Zero;
-  else if (a.unloaded == "nan") opt.unloaded = io::CopWhenUnloaded::NaN;
-  else throw InputError(fmt::format("--cop-unloaded '{}': expected centre, zero or nan", a.unloaded));
+  else if (a.unloaded == "nan")
+    throw InputError("--cop-unloaded nan: OpenSim's Storage (ExternalLoads, the GUI) reads no NaN (it keeps one row and zeros from the "
+                     "first); use zero (force, COP and free moment 0 below --fz-threshold) or centre");
+  else throw InputError(fmt::format("--cop-unloaded '{}': expected zero or centre", a.unloaded));
 
   const std::string stem = fs::path(a.input).stem().string();
   const fs::path dir(a.out);
@@ -58,7 +60,7 @@ int runC3dExport(const C3dExportArgs& a) {
   io::Table forces = io::c3dGrfTable(f, plates, R);
   forces.name = stem + "_grf";
   forces.comments.push_back(fmt::format("myoknee c3d-export {}: rotation {}, |Fz| threshold {} N (below it: {})", a.input, a.rotate,
-                                        a.fzThreshold, a.unloaded == "zero" ? "all zeros" : a.unloaded == "centre" ? "COP at the plate centre" : "COP NaN"));
+                                        a.fzThreshold, a.unloaded == "zero" ? "all zeros" : "COP at the plate centre"));
   io::Table channels = io::c3dAnalogTable(f, a.emgChannels);
   channels.name = stem + (a.emgChannels.empty() ? "_analog" : "_emg");
 
@@ -116,7 +118,7 @@ Command addC3dExport(CLI::App& app) {
                   "Lab → output axes: none, yup (x,z,-y) or three signed lab axes, e.g. --rotate=-x,z,y (the ps trc/grf frame)");
   cmd->add_option("--emg-channels", args->emgChannels, "Analog channels to export (by label) to <stem>_emg.sto; default: all to <stem>_analog.sto");
   cmd->add_option("--fz-threshold", args->fzThreshold, "Vertical force (N) below which the COP is not computed");
-  cmd->add_option("--cop-unloaded", args->unloaded, "Below the threshold: zero (force, COP and free moment; default), centre (COP at the plate centre, as ps/grf) or nan (COP)")->capture_default_str();
+  cmd->add_option("--cop-unloaded", args->unloaded, "Below the threshold: zero (force, COP and free moment; default) or centre (COP at the plate centre, as ps/grf)")->capture_default_str();
   cmd->add_option("--left-foot-body", args->leftFoot, "Left foot body of the ExternalLoads (default calcn_l)");
   cmd->add_option("--right-foot-body", args->rightFoot, "Right foot body of the ExternalLoads (default calcn_r)");
   cmd->add_option("--plate-feet", args->plateFeet, "Plate → foot, overriding the COP/foot-marker assignment: N=left, N=right or N=none");

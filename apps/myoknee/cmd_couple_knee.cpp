@@ -63,8 +63,12 @@ int runCoupleKnee(const CoupleKneeArgs& a) {
   if (a.reserves.empty() != a.reservesOut.empty())
     throw InputError(a.reserves.empty() ? "--reserves-out: writes the reserves of --reserves, which was not given"
                                         : "--reserves: needs --reserves-out (the file to write them to)");
-  if (std::filesystem::weakly_canonical(a.out) == std::filesystem::weakly_canonical(a.model))
-    throw InputError(inputMessage(a.out, "--out", "a file other than --model"));
+  const auto same = [](const std::string& x, const std::string& y) {
+    return !x.empty() && !y.empty() && std::filesystem::weakly_canonical(x) == std::filesystem::weakly_canonical(y);
+  };
+  if (same(a.out, a.model)) throw InputError(inputMessage(a.out, "--out", "a file other than --model"));
+  for (const auto& [input, flag] : {std::pair{&a.model, "--model"}, {&a.functions, "--functions"}, {&a.reserves, "--reserves"}, {&a.out, "--out"}})
+    if (same(a.reservesOut, *input)) throw InputError(inputMessage(a.reservesOut, "--reserves-out", std::string("a file other than ") + flag));
   io::OutputSet outputs(a.overwrite);
   outputs.add(a.out);
   if (!a.reservesOut.empty()) outputs.add(a.reservesOut);

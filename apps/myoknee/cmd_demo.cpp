@@ -273,7 +273,7 @@ int runDemo(const DemoArgs& a) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("\nmyoknee demo — {} frames in {:.2f} s, outputs in {}\n", id.rows(), secs, dir.string());
   fmt::print("  inverse kinematics: {} frames, {} not converged; marker RMS mean {:.2f} mm, max {:.2f} mm\n", ik.status.size(),
-             unconverged, 1e3 * ik.markerErrors.data.col(1).mean(), 1e3 * ik.markerErrors.data.col(2).maxCoeff());
+             unconverged, 1e3 * mechanics::meanMarkerRms(ik.markerErrors), 1e3 * ik.markerErrors.data.col(2).maxCoeff());
   fmt::print("  coordinates vs the truth: worst angle {:.2f} deg, worst translation {:.2f} mm\n", worstAngle * kRadToDeg,
              1e3 * worstTranslation);
   fmt::print("  knee moment from IK vs from the true kinematics: max difference {:.2f} N·m\n",

@@ -15,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <filesystem>
 #include <sstream>
 
 namespace myoknee::cli {
@@ -61,7 +62,12 @@ void footRows(const std::string& foot, const std::string& body, const mechanics:
 }
 
 int runEvents(const EventsArgs& a) {
-  if (!a.out.empty()) checkOutputPath(a.out, a.overwrite);
+  if (!a.out.empty()) {
+    for (const auto& [input, flag] : {std::pair{&a.externalLoads, "--external-loads"}, {&a.grf, "--grf"}})
+      if (!input->empty() && std::filesystem::weakly_canonical(a.out) == std::filesystem::weakly_canonical(*input))
+        throw InputError(inputMessage(a.out, "--out", std::string("a file other than ") + flag));
+    checkOutputPath(a.out, a.overwrite);
+  }
   if (a.foot != "left" && a.foot != "right" && a.foot != "both") throw InputError(fmt::format("--foot '{}': expected left, right or both", a.foot));
   if (!(a.start < a.end)) throw InputError(fmt::format("--start/--end {} … {}: expected start < end", a.start, a.end));
   const io::ExternalLoads loads = io::readExternalLoads(a.externalLoads, a.grf.empty() ? std::nullopt : std::optional<std::string>(a.grf));

@@ -142,7 +142,7 @@ int runIk(const IkOptions& o) {
                   st.converged ? "converged" : "NOT converged", st.iterations, st.cost, 1e3 * res.markerErrors.data(r, 1));
     if (!st.converged) badTimes.push_back(res.coordinates.time[r]);
     if (st.noMarkers)
-      spdlog::warn("t = {:.4f} s: no tracked marker present in {}; the previous frame's coordinates are written, marker errors NaN",
+      spdlog::warn("t = {:.4f} s: no tracked marker present in {}; the previous frame's coordinates are written, marker errors 0 with markers_present 0",
                    res.coordinates.time[r], markerFile);
   }
   io::writeSto(res.coordinates, outputs.stage(out));
@@ -150,7 +150,7 @@ int runIk(const IkOptions& o) {
   outputs.commit();
 
   spdlog::info("{} frames: marker RMS mean {:.2f} mm, max {:.2f} mm; largest marker error {:.2f} mm", n,
-               1e3 * res.markerErrors.data.col(1).mean(), 1e3 * res.markerErrors.data.col(1).maxCoeff(),
+               1e3 * mechanics::meanMarkerRms(res.markerErrors), 1e3 * res.markerErrors.data.col(1).maxCoeff(),
                1e3 * res.markerErrors.data.col(2).maxCoeff());
   if (!badTimes.empty()) {
     std::string list;

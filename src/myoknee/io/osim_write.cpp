@@ -12,6 +12,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <sstream>
 #include <string_view>
 
 namespace myoknee::io {
@@ -23,6 +26,46 @@ pugi::xml_node loadOsimDocument(const std::string& inputOsim, pugi::xml_document
   const pugi::xml_node root = doc.child("OpenSimDocument");
   if (!root) throw InputError(inputMessage(inputOsim, "", "an <OpenSimDocument> root element"));
   return root;
+}
+
+/// The mesh files the model names (Mesh and Smith2018ContactMesh <mesh_file>, <mesh_back_file>;
+/// OpenSim 3's <geometry_file> and <geometry_files>) rewritten so that they resolve from the folder
+/// the model is written to, as OpenSim looks them up (beside the model, then in its Geometry
+/// folder; detail::findMesh): a file found from the input model's folder that the same text does
+/// not find from the output's folder is written as its path relative to the output's folder. A mesh
+/// not found from the input is left as written (the reader warns of it, as it did for the input).
+/// `outputPath` may be the staged name (io/output_set.h): the folder is the final file's.
+void relocateMeshFiles(const std::string& inputOsim, pugi::xml_node root, const std::string& outputPath) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path from = fs::absolute(fs::path(inputOsim), ec).parent_path().lexically_normal();
+  const fs::path to = fs::absolute(fs::path(finalName(outputPath)), ec).parent_path().lexically_normal();
+  if (from == to) return;
+  const auto relocated = [&](const std::string& file) {
+    const std::string found = detail::findMesh(from, file);
+    if (found.empty() || detail::findMesh(to, file) == found) return file;
+    const fs::path absolute = fs::absolute(fs::path(found), ec).lexically_normal();
+    const fs::path relative = absolute.lexically_relative(to);
+    return relative.empty() ? absolute.generic_string() : relative.generic_string();
+  };
+  const std::function<void(pugi::xml_node)> visit = [&](pugi::xml_node n) {
+    for (pugi::xml_node c : n.children()) {
+      if (c.type() != pugi::node_element) continue;
+      const std::string_view name = c.name();
+      if (name == "mesh_file" || name == "mesh_back_file" || name == "geometry_file") {
+        const std::string file(text::trim(c.text().as_string()));
+        if (!file.empty()) c.text().set(relocated(file).c_str());
+      } else if (name == "geometry_files") {
+        std::string words, w;
+        std::istringstream in(c.text().as_string());
+        while (in >> w) words += (words.empty() ? "" : " ") + relocated(w);
+        c.text().set(words.c_str());
+      } else {
+        visit(c);
+      }
+    }
+  };
+  visit(root);
 }
 
 std::string number(double v) {
@@ -239,6 +282,7 @@ void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<O
                                                      {"tendon_slack_length", m.tendonSlackLength}};
     for (const auto& [element, v] : values) setChild(inputOsim, node, element, number(v), "muscle " + m.name);
   }
+  relocateMeshFiles(inputOsim, root, outputPath);
   detail::saveXml(doc, root, outputPath, "\t", note);
 }
 
@@ -356,6 +400,7 @@ void writeScaledOsim(const std::string& inputOsim, const model::ModelSpec& scale
     writePath(n, l.path, what);
     setChild(inputOsim, n, "slack_length", number(l.slackLength), what);
   }
+  relocateMeshFiles(inputOsim, root, outputPath);
   detail::saveXml(doc, root, outputPath, "\t", note);
 }
 
@@ -429,6 +474,7 @@ void writeCoupledKneeOsim(const std::string& inputOsim, const OsimKneeCoupling& 
     if (!m) throw InputError(inputMessage(inputOsim, "ForceSet", "a muscle named '" + x.muscle + "'"));
     extendPath(inputOsim, m, x);
   }
+  relocateMeshFiles(inputOsim, root, outputPath);
   detail::saveXml(doc, root, outputPath, "\t", note);
 }
 

@@ -272,6 +272,12 @@ void writeSto(const Table& table, const std::string& path) {
         throw InputError(inputMessage(finalName(path), "", "infinite value in row " + std::to_string(r + 1) + ", column " +
                                                     inQuotes(table.labels[static_cast<std::size_t>(c)]) +
                                                     " (a result beyond the range of a double: are the inputs' magnitudes right?)"));
+      // OpenSim's Storage (the GUI, ExternalLoads, most scripts) keeps one row and zeros from the
+      // first NaN on: every writer writes what an undefined quantity is (0 with a flag column).
+      if (std::isnan(v))
+        throw InputError(inputMessage(finalName(path), "", "undefined (NaN) value in row " + std::to_string(r + 1) + ", column " +
+                                                    inQuotes(table.labels[static_cast<std::size_t>(c)]) +
+                                                    " (OpenSim's Storage reads no NaN; are the inputs complete?)"));
       out += '\t';
       text::appendNumber(out, v);
     }

@@ -43,11 +43,11 @@ Table makeTable(const std::string& name, const std::vector<std::string>& labels,
 /// `header`; a first line without '=' is the name, else the name is the file stem.
 Table readSto(const std::string& path, bool allowNaN = false);
 
-/// Writes a version=1 .sto with full precision (shortest round-trip), atomically (a temporary
-/// file renamed into place), so a failed write leaves no partial file. Writes header entries
-/// and comments after inDegrees; NaN as "NaN". Throws InputError (nothing written) if the data
-/// size disagrees with time/labels, a label is empty or holds a tab, time is not finite and
-/// increasing, or a value is infinite.
+/// Writes a version=1 .sto with full precision (shortest round-trip), atomically (a temporary file
+/// renamed into place), so a failed write leaves no partial file. Writes header entries and comments
+/// after inDegrees. Throws InputError (nothing written) if the data size disagrees with time/labels, a
+/// label is empty or holds a tab, time is not finite and increasing, or a value is infinite or NaN
+/// (OpenSim's Storage reads no NaN; an undefined quantity is written as 0 with a flag column).
 void writeSto(const Table& table, const std::string& path);
 
 }  // namespace myoknee::io

@@ -113,10 +113,20 @@ bool markerPresent(const io::MarkerTable& markers, Eigen::Index frame, int colum
 /// Throws InputError when the range lies outside the data.
 std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end);
 
+/// The marker error table's header line on frames without markers.
+inline constexpr const char* kNoMarkersNote =
+    "markers_present: the tracked markers of the frame; where it is 0 the errors are undefined and written 0 (no NaN is written)";
+
+/// The mean marker RMS error [m] over the rows of `errors` (a markerErrors table) that hold a
+/// tracked marker; 0 when none does.
+double meanMarkerRms(const io::Table& errors);
+
 /// The result of a trial.
 struct IKResult {
   io::Table coordinates;   ///< OpenSim .mot: labels = coordinate names in model order, rotational in degrees, inDegrees=yes
-  io::Table markerErrors;  ///< total_squared_error, marker_error_RMS, marker_error_max (m², m, m)
+  /// total_squared_error, marker_error_RMS, marker_error_max (m², m, m), markers_present (the
+  /// tracked markers the frame holds; 0: the errors are undefined and written 0, kNoMarkersNote).
+  io::Table markerErrors;
   std::vector<FrameStatus> status;
 };
 

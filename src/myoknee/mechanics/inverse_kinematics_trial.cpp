@@ -37,9 +37,17 @@ namespace {
 io::Table makeErrorTable() {
   io::Table e;
   e.name = "Model Marker Errors from IK";
-  e.labels = {"total_squared_error", "marker_error_RMS", "marker_error_max"};
+  e.labels = {"total_squared_error", "marker_error_RMS", "marker_error_max", "markers_present"};
   e.inDegrees = false;
+  e.comments.push_back(kNoMarkersNote);
   return e;
+}
+
+/// How many of the problem's tracked markers `frame` holds.
+int markersPresent(const io::MarkerTable& markers, Eigen::Index frame, const IKProblem& problem) {
+  int n = 0;
+  for (const auto& m : problem.markers) n += markerPresent(markers, frame, m.column) ? 1 : 0;
+  return n;
 }
 
 }  // namespace
@@ -57,7 +65,7 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
   for (const auto& c : model.coordinates()) res.coordinates.labels.push_back(c.name);
   res.coordinates.data.resize(n, nc);
   res.markerErrors = makeErrorTable();
-  res.markerErrors.data.resize(n, 3);
+  res.markerErrors.data.resize(n, 4);
   res.status.resize(static_cast<size_t>(n));
 
   // OpenSim 4's rule: a Coupled coordinate (GC5's knee_angle_r_beta) is written unconverted.
@@ -75,22 +83,30 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
     res.markerErrors.time.push_back(markers.time[f]);
     for (int i = 0; i < nc; ++i)
       res.coordinates.data(row, i) = data.q[i] / (inDegrees[static_cast<size_t>(i)] ? kDegToRad : 1.0);
-    res.markerErrors.data.row(row) << e.totalSquared, e.rms, e.max;
-    bool any = false;
-    for (const auto& m : problem.markers) any = any || markerPresent(markers, f, m.column);
-    if (!any) {  // nothing measured: not a marker error of 0
+    const int present = markersPresent(markers, f, problem);
+    res.markerErrors.data.row(row) << e.totalSquared, e.rms, e.max, present;
+    if (present == 0) {  // nothing measured: errors undefined, written 0 with markers_present 0 (kNoMarkersNote)
       res.status[row].noMarkers = true;
       res.status[row].converged = false;
-      res.markerErrors.data.row(row).setConstant(std::numeric_limits<double>::quiet_NaN());
+      res.markerErrors.data.row(row).head<3>().setZero();
     }
   }
   return res;
 }
 
+double meanMarkerRms(const io::Table& errors) {
+  const Eigen::Index rms = errors.column("marker_error_RMS"), present = errors.column("markers_present");
+  double sum = 0;
+  int n = 0;
+  for (Eigen::Index r = 0; rms >= 0 && r < errors.rows(); ++r)
+    if (present < 0 || errors.data(r, present) > 0) sum += errors.data(r, rms), ++n;
+  return n > 0 ? sum / n : 0.0;
+}
+
 io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
                                const io::Table& coordinates) {
   io::Table e = makeErrorTable();
-  e.data.resize(coordinates.rows(), 3);
+  e.data.resize(coordinates.rows(), 4);
   Data data(model);
   const Eigen::MatrixXd Q = coordinatesFromTable(model, coordinates);
   const auto& t = markers.time;
@@ -106,7 +122,9 @@ io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& marker
     calcMarkerPositions(model, data);
     const MarkerErrors m = calcMarkerErrors(model, data, problem, markers, f);
     e.time.push_back(time);
-    e.data.row(r) << m.totalSquared, m.rms, m.max;
+    const int present = markersPresent(markers, f, problem);
+    e.data.row(r) << m.totalSquared, m.rms, m.max, present;
+    if (present == 0) e.data.row(r).head<3>().setZero();
   }
   return e;
 }

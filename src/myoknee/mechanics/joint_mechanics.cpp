@@ -25,10 +25,12 @@ void summaryColumns(const std::string& base, const std::string& suffix, const ti
     if (labels) labels->push_back(base + name + suffix);
     row.push_back(v);
   };
+  // A centre without pressure (or proximity) is undefined (NaN in the summary); the table holds
+  // 0 there, as kUndefinedCentres says, since OpenSim's Storage reads no NaN.
   auto vec = [&](const char* name, const Eigen::Vector3d& v) {
     for (int k = 0; k < 3; ++k) {
       if (labels) labels->push_back(base + name + suffix + "_" + "xyz"[k]);
-      row.push_back(v[k]);
+      row.push_back(std::isfinite(v[k]) ? v[k] : 0.0);
     }
   };
   scalar("contact_area", s.contactArea);
@@ -121,7 +123,8 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
     if (hook) hook(static_cast<int>(f), data);
   }
   out.contact.comments = {"units: N, N·m, m, m², Pa; in each casting mesh frame, moments about its origin; regions "
-                          "0..5 = −x, +x, −y, +y, −z (medial, right knee), +z (lateral); centres NaN without contact"};
+                          "0..5 = −x, +x, −y, +y, −z (medial, right knee), +z (lateral)",
+                          kUndefinedCentres};
   out.framePoses.comments = {"units: m (tx, ty, tz: the child frame's origin in the parent frame, expressed in it), degrees (rx, ry, rz: "
                              "body-fixed x-y-z angles of the child's axes in the parent's, OpenSim's orientation convention)"};
   for (const FramePoseRequest& p : settings.framePoses)

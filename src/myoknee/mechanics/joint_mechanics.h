@@ -29,10 +29,18 @@ struct JointMechanicsSettings {
 /// Resolves CHILD:PARENT frame names in `frames` (`context` names the asker in errors).
 FramePoseRequest parseFramePose(const model::FrameTable& frames, const std::string& childColonParent, const std::string& context);
 
+/// The contact table's header line on its undefined values: a centre of pressure (proximity) of
+/// a region where no triangle has pressure (proximity) > 0 has no value; the table writes 0, and
+/// that region's max_pressure (max_proximity) of 0 flags it.
+inline constexpr const char* kUndefinedCentres =
+    "center_of_pressure and center_of_proximity are 0 where undefined: where max_pressure (max_proximity) of the same region is 0 "
+    "(no contact: contact_area 0, contact force 0); no NaN is written";
+
 struct JointMechanicsTables {
   /// `<force>.<casting mesh>.num_contacting_triangles`, `.total.<metric>`, `.regional.<metric>_<0..5>`
   /// (metrics contact_area, mean/max_proximity, center_of_proximity_x|y|z, mean/max_pressure,
-  /// center_of_pressure_x|y|z, contact_force_x|y|z, contact_moment_x|y|z).
+  /// center_of_pressure_x|y|z, contact_force_x|y|z, contact_moment_x|y|z). Centres that are
+  /// undefined (no pressure or proximity in the region) are 0 (kUndefinedCentres, in its comments).
   io::Table contact;
   /// `<ligament>.force_total`, `.force_spring`, `.force_damping`, `.length`, `.lengthening_speed`, `.strain`.
   io::Table ligaments;

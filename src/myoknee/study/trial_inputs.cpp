@@ -74,10 +74,9 @@ io::Table trialCoordinates(const TrialSpec& trial, const TrialFiles& files, cons
   mechanics::IKResult ik = mechanics::runInverseKinematics(model, markers, problem, markers.time.front(), markers.time.back());
   int bad = 0;
   for (const auto& st : ik.status) bad += st.converged ? 0 : 1;
-  const Eigen::Index rms = ik.markerErrors.column("marker_error_RMS");
   warnings.push_back(fmt::format("{}: inverse kinematics of {} frames ({} markers tracked{}), {} not converged, marker RMS error mean {:.1f} mm",
                                  trial.c3d, ik.status.size(), problem.markers.size(), tasks ? ", tasks " + trial.ikTasks : ", weight 1",
-                                 bad, rms >= 0 ? 1000 * ik.markerErrors.data.col(rms).mean() : std::nan("")));
+                                 bad, 1000 * mechanics::meanMarkerRms(ik.markerErrors)));
   ik.coordinates.comments.push_back("inverse kinematics by myoknee of the markers of " + trial.c3d);
   return ik.coordinates;
 }
