@@ -3,6 +3,7 @@
 #include "commands.h"
 #include "joint_mechanics_outputs.h"
 
+#include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/io/degrees_rule.h"
 #include "myoknee/io/comak_settings.h"
@@ -24,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -44,11 +46,13 @@ struct ComakArgs {
   bool noSettle = false, noLineSearch = false, passive = false, overwrite = false;
 };
 
+constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
+
 /// The files, window and output names of the run (a settings file's, the flags over them), and the
 /// variant the flags describe over the settings file's solver settings (study/variant_solvers.h).
 struct Resolved {
   std::string model, coordinates, externalLoads, reserves, out, prefix;
-  double start = -1, end = -1;
+  double start = kNotGiven, end = kNotGiven;  // any time (a trial may start before 0)
   study::VariantSpec variant;
   std::optional<solve::ComakToolRun> tool;
 };
@@ -71,8 +75,8 @@ Resolved resolve(const ComakArgs& a) {
     r.reserves = r.tool->reserves;
     r.out = s->resultsDirectoryPath;
     r.prefix = s->resultsPrefix;
-    r.start = s->startTime;
-    r.end = s->stopTime;
+    if (s->startTime >= 0) r.start = s->startTime;  // JAM's -1: the coordinates' own
+    if (s->stopTime >= 0) r.end = s->stopTime;
     v.comakSettings = a.settings;
     v.comakTool = s;
     v.emgWeight = r.tool->solver.emgWeight;
@@ -237,9 +241,11 @@ int runComak(const ComakArgs& a) {
   const auto loads = readExternalLoadSet(*model, r.externalLoads, a.grf);
   std::optional<io::Table> emg;
   if (!a.emg.empty()) emg = readMuscleExcitations(a.emg, a.map, *model);
-  const double start = r.start >= 0 ? r.start : q.time.front(), end = r.end >= 0 ? r.end : q.time.back();
+  const double start = std::isnan(r.start) ? q.time.front() : r.start, end = std::isnan(r.end) ? q.time.back() : r.end;
   if (start > end) throw InputError(fmt::format("start time {} is after the end time {}", start, end));
   const study::ComakRunSettings settings = study::comakRunSettings(r.variant, r.tool ? &*r.tool : nullptr, start, end, nullptr);
+  const size_t frames = settings.trial.times.empty() ? q.time.size() : settings.trial.times.size();
+  requireRunMemory(static_cast<double>(frames), runBytesPerFrame(*model), "comak");
   spdlog::info("COMAK{} on {} over {:.3f}–{:.3f} s; muscle force {}{}", emg ? " (EMG-assisted)" : "", model->name(), start, end,
                settings.solver.muscleForce == solve::ComakMuscleForce::RigidTendon ? "rigid-tendon fL·fV·cos α" : "a·Fmax",
                dynamics ? fmt::format("; activation dynamics C1 {}, C2 {}, shape factor {}", settings.solver.activationDynamics.c1,

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -56,11 +57,26 @@ CLI::Validator positiveNumber();
 CLI::Validator nonNegativeNumber();
 CLI::Validator finiteNumber();
 
+/// "<path>: <operation>: <reason>" for a file system error (a folder that cannot be created or
+/// written, a full disk), its temporary paths named by their final ones: main() prints it, exit 2.
+std::string filesystemMessage(const std::filesystem::filesystem_error& e);
+
 /// The --lowpass default of id, so, jcf and emg-assisted [Hz]: OpenSim's filter of the
 /// coordinates at 6 Hz, as gait analyses (and the ps data's load kinematics) use.
 inline constexpr double kDefaultLowpass = 6.0;
 /// "low-pass 6 Hz" or "no low-pass" (a negative cut-off), for every output header and log.
 std::string lowpassText(double cutoff);
+
+/// The file name prefix of a command's outputs: --prefix (`flag`, checked by main() as a file name
+/// part), else the model's name read from `modelFile`, which must be one (io/path_names.h; a
+/// model named "../x" stops the run, naming the model file, before anything is written).
+std::string outputPrefix(const std::string& flag, const std::string& modelName, const std::string& modelFile);
+
+/// What a solver run keeps per frame, for requireRunMemory (bounds.h): the values a frame's outputs
+/// hold (each coordinate's value, speed, acceleration and force; each muscle's excitation,
+/// activation, force, length and speed; each ligament's force and length; each contact's forces,
+/// moments and centres), 8 bytes each, three times over (solver result, output table, text).
+double runBytesPerFrame(const model::Model& model);
 
 /// Refuses to overwrite an existing output unless `overwrite` (the --overwrite flag) is set:
 /// nothing the user had is replaced without being asked. Throws InputError.

@@ -15,6 +15,19 @@ namespace {
 /// A number in a message: 6 significant digits (printf's %g).
 std::string number(double v) { return fmt::format("{:.6g}", v); }
 
+/// Throws InputError naming `file` unless its first time is at or before the first frame, within
+/// one of its sample intervals: a file on another time base (EMG 100 s after the lmt) had its first
+/// sample paired with every frame, without a word. (Its end is checked frame by frame where the
+/// rows are paired; the first EMG value is held over the electromechanical delay, as CEINMS does.)
+void requireStartsByFirstFrame(const io::Table& t, const std::vector<double>& frames, const std::string& file, const char* what) {
+  if (t.time.empty() || frames.empty()) return;
+  const double dt = t.time.size() > 1 ? (t.time.back() - t.time.front()) / static_cast<double>(t.time.size() - 1) : 0.0;
+  if (t.time.front() > frames.front() + dt + 1e-4)
+    throw InputError(inputMessage(file, "", what + std::string(" covers ") + number(t.time.front()) + " … " + number(t.time.back()) +
+                                                " s and the lmt frames " + number(frames.front()) + " … " + number(frames.back()) +
+                                                " s: it starts after the first frame (are the files' time bases the same?)"));
+}
+
 /// Per DoF, frames × muscles: the moment arms of the MTUs the subject lists on the DoF (0 elsewhere).
 void momentArms(const io::CeinmsSubject& subject, const std::vector<std::string>& muscles, const std::vector<std::string>& dofs,
                 const io::CeinmsTrialTables& in, OpenLoopTrial& t) {
@@ -40,6 +53,7 @@ void momentArms(const io::CeinmsSubject& subject, const std::vector<std::string>
 void externalMoments(const std::vector<std::string>& dofs, const io::CeinmsTrialTables& in, OpenLoopTrial& t) {
   const io::Table& id = in.externalTorques;
   const std::string& file = in.files.externalTorquesFile;
+  requireStartsByFirstFrame(id, t.frameTime, file, "the external torques file");
   const Eigen::Index nf = static_cast<Eigen::Index>(t.frameTime.size());
   t.idMoment.resize(nf, static_cast<Eigen::Index>(dofs.size()));
   for (std::size_t k = 0; k < dofs.size(); ++k) {
@@ -95,6 +109,7 @@ void excitations(const io::CeinmsExcitationMap& map, const std::vector<std::stri
 /// Pairs each frame with its EMG sample (one global electromechanical delay, as CEINMS).
 void frameSamples(double delay, const io::CeinmsTrialTables& in, OpenLoopTrial& t) {
   const io::Table& emg = in.excitations;
+  requireStartsByFirstFrame(emg, t.frameTime, in.files.excitationsFile, "the EMG");
   const std::size_t nf = t.frameTime.size();
   t.frameSample.resize(nf);
   std::size_t s = 0;

@@ -156,7 +156,11 @@ ReportInputs readReportInputs(const StudyFiles& files, const ReportSettings& set
     for (size_t c = 0; c < est.labels.size(); ++c) {
       const std::string& item = est.labels[c];
       const int rc = ref.column(item);
-      if (rc < 0) continue;
+      if (rc < 0) {  // said, not dropped without a word
+        report.notes.push_back(sf.run.name() + ": " + sf.quantity + " item '" + item + "' has no column in its reference " + sf.reference +
+                               "; left out of the figures");
+        continue;
+      }
       if (est.rows() < 2 || ref.rows() < 2)
         throw InputError(inputMessage(est.rows() < 2 ? sf.estimate : sf.reference, "", "at least two rows to draw a series"));
       const study::AlignedSeries al =
@@ -423,6 +427,7 @@ std::string settingsSection(const StudyFiles& files, const ReportSettings& setti
 
 Report buildReport(const StudyFiles& files, const ReportSettings& settings) {
   Report report;
+  report.notes = files.notes;  // the study folder's files left out (study_folder.h)
   const ReportInputs in = readReportInputs(files, settings, report);
   std::string body = glanceSection(files, settings, in);
   body += seriesSection(settings, in, report);

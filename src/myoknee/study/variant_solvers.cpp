@@ -1,5 +1,6 @@
 #include "myoknee/study/variant_solvers.h"
 
+#include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/mechanics/trial.h"
 
@@ -88,8 +89,14 @@ ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::Comak
   ts.startTime = start;
   ts.endTime = end;
   const double step = given("step") ? variant.comakStep : std::max(tool->timeStep, 0.0);
-  if (step > 0)
-    for (double t = start; t <= end + 1e-9; t += step) ts.times.push_back(std::min(t, end));
+  if (step > 0) {
+    // Bounded before any frame is allocated (bounds.h), naming where the step was written.
+    const auto where = variant.settings.find("step");
+    const std::string what = !given("step")                                           ? "time_step in " + variant.comakSettings
+                             : where == variant.settings.end() || where->second == "flag" ? std::string("--step")
+                                                                                          : "variant " + variant.name + ": step";
+    ts.times = boundedStepTimes(start, end, step, what);
+  }
   ts.inverseDynamics = ts.musclePaths = false;
   ts.electromechanicalDelay = variant.electromechanicalDelay;
 
