@@ -1,4 +1,5 @@
 // Physics tests of compile() and the kinematics/dynamics stages on small models written here.
+#include "myoknee/demo/demo_knee.h"
 #include "myoknee/demo/demo_model.h"
 #include "myoknee/error.h"
 #include "myoknee/mechanics/inverse_dynamics.h"
@@ -68,6 +69,20 @@ TEST(Compile, DemoModelHasItsBodiesCoordinatesAndMarkers) {
   EXPECT_NEAR(m->totalMass(), 11.8 + 9.3 + 3.7 + 1.25, 1e-12);
   ASSERT_TRUE(m->findCoordinate("knee_angle_r"));
   EXPECT_EQ(m->coordinate(*m->findCoordinate("knee_angle_r")).joint, "knee_r");
+}
+
+TEST(Compile, TypedIdsIndexTheMusclesActuatorsAndContacts) {
+  // MuscleId, ActuatorId and ContactId (model/ids.h) name the same elements as the vectors.
+  const auto m = model::compile(demo::makeDemoKneeLegSpec());
+  ASSERT_GT(m->numMuscles(), 0);
+  ASSERT_GT(m->numActuators(), 0);
+  ASSERT_GT(m->numContacts(), 0);
+  EXPECT_EQ(m->numMuscles(), static_cast<int>(m->muscles().size()));
+  EXPECT_EQ(m->numActuators(), static_cast<int>(m->actuators().size()));
+  EXPECT_EQ(m->numContacts(), static_cast<int>(m->contacts().size()));
+  for (int j = 0; j < m->numMuscles(); ++j) EXPECT_EQ(&m->muscle(model::MuscleId{j}), &m->muscles()[static_cast<size_t>(j)]);
+  for (int k = 0; k < m->numActuators(); ++k) EXPECT_EQ(&m->actuator(model::ActuatorId{k}), &m->actuators()[static_cast<size_t>(k)]);
+  for (int k = 0; k < m->numContacts(); ++k) EXPECT_EQ(&m->contact(model::ContactId{k}), &m->contacts()[static_cast<size_t>(k)]);
 }
 
 TEST(Compile, UnknownFrameIsAnInputError) {

@@ -13,5 +13,8 @@ struct Id {
 using BodyId = Id<struct BodyTag>;          ///< 0 is ground
 using CoordinateId = Id<struct CoordinateTag>;
 using MarkerId = Id<struct MarkerTag>;
+using MuscleId = Id<struct MuscleTag>;      ///< into Model::muscles()
+using ActuatorId = Id<struct ActuatorTag>;  ///< into Model::actuators() (the CoordinateActuators)
+using ContactId = Id<struct ContactTag>;    ///< into Model::contacts() (the articular contact pairs)
 
 }  // namespace myoknee::model

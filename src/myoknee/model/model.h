@@ -139,6 +139,9 @@ class Model {
   int numCoordinates() const { return static_cast<int>(coordinates_.size()); }
   int numBodies() const { return static_cast<int>(bodies_.size()); }
   int numMarkers() const { return static_cast<int>(markers_.size()); }
+  int numMuscles() const { return static_cast<int>(muscles_.size()); }
+  int numActuators() const { return static_cast<int>(actuators_.size()); }
+  int numContacts() const { return static_cast<int>(contacts_.size()); }
 
   const std::vector<Coordinate>& coordinates() const { return coordinates_; }
   const Coordinate& coordinate(CoordinateId id) const { return coordinates_[id.value]; }
@@ -150,12 +153,15 @@ class Model {
   const std::vector<Spring>& springs() const { return springs_; }
   /// The force-applying CoordinateActuators (those with appliesForce = false are left out).
   const std::vector<CoordinateActuator>& actuators() const { return actuators_; }
+  const CoordinateActuator& actuator(ActuatorId id) const { return actuators_[id.value]; }
   const std::vector<Ligament>& ligaments() const { return ligaments_; }
   const std::vector<Muscle>& muscles() const { return muscles_; }
+  const Muscle& muscle(MuscleId id) const { return muscles_[id.value]; }
   const std::vector<WrapObject>& wrapObjects() const { return wrapObjects_; }
   /// Contact meshes and pairs (empty when compiled without contact).
   const std::vector<ContactMeshOnBody>& contactMeshes() const { return contactMeshes_; }
   const std::vector<Contact>& contacts() const { return contacts_; }
+  const Contact& contact(ContactId id) const { return contacts_[id.value]; }
   const SimTK::Vec3& gravity() const { return gravity_; }
   double totalMass() const;
   /// Findings of compile() that do not stop it (e.g. non-physical inertia used as given).
