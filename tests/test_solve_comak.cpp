@@ -188,7 +188,7 @@ TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
                                  "gasmed_r", "gaslat_r", "soleus_r", "tibant_r"}) {
     Eigen::Index j = -1;
     for (size_t m = 0; m < r.muscles.size(); ++m)
-      if (d.model->muscles()[static_cast<size_t>(r.muscles[m])].name == name) j = static_cast<Eigen::Index>(m);
+      if (d.model->muscle(r.muscles[m]).name == name) j = static_cast<Eigen::Index>(m);
     ASSERT_GE(j, 0) << name;
     const Eigen::VectorXd ours = r.activation.col(j), theirs = refAct.data.col(refAct.requireColumn("/forceset/" + name));
     std::printf("  %-10s activation R² %.3f (peak ours %.2f, theirs %.2f)\n", name.c_str(), r2(ours, theirs), ours.maxCoeff(),
@@ -197,16 +197,16 @@ TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
   }
   model::Data data(*d.model);
   double maxV = 0;
-  for (int j : r.muscles) maxV = std::max(maxV, d.model->muscles()[static_cast<size_t>(j)].parameters.maxIsometricForce *
-                                                    d.model->muscles()[static_cast<size_t>(j)].parameters.optimalFibreLength);
+  for (model::MuscleId j : r.muscles)
+    maxV = std::max(maxV, d.model->muscle(j).parameters.maxIsometricForce * d.model->muscle(j).parameters.optimalFibreLength);
   int lower = 0;
   for (size_t f = 0; f < r.time.size(); ++f) {
     const Eigen::Index fi = static_cast<Eigen::Index>(f);
     double objective[2] = {0, 0};  // ours, theirs
     for (size_t j = 0; j < r.muscles.size() + r.reserves.size(); ++j) {
       const bool isMuscle = j < r.muscles.size();
-      const model::Muscle* mu = isMuscle ? &d.model->muscles()[static_cast<size_t>(r.muscles[j])] : nullptr;
-      const std::string name = isMuscle ? mu->name : d.model->actuators()[static_cast<size_t>(r.reserves[j - r.muscles.size()])].name;
+      const model::Muscle* mu = isMuscle ? &d.model->muscle(r.muscles[j]) : nullptr;
+      const std::string name = isMuscle ? mu->name : d.model->actuator(r.reserves[j - r.muscles.size()]).name;
       const double w = isMuscle ? mu->parameters.maxIsometricForce * mu->parameters.optimalFibreLength / maxV : 1000.0;
       const double a = r.activation(fi, static_cast<Eigen::Index>(j)), b = refAct.data(fi, refAct.requireColumn("/forceset/" + name));
       objective[0] += w * a * a;
@@ -253,7 +253,7 @@ TEST(Comak, EmgAssistedOnDmBouncyFollowsTheEmgAndMovesThePeaks) {
   double meanRmsePlain = 0, meanRmseEmg = 0, meanRPlain = 0, meanREmg = 0;
   int n = 0;
   for (size_t m = 0; m < r.muscles.size(); ++m) {
-    const int mj = r.muscles[m];
+    const int mj = r.muscles[m].value;  // the trial's EMG columns are the model's muscles
     if (!d.trial.hasEmg[static_cast<size_t>(mj)]) continue;
     const Eigen::VectorXd e = d.trial.emg.col(mj), a = r.activation.col(static_cast<Eigen::Index>(m)),
                           a0 = plain.activation.col(static_cast<Eigen::Index>(m));
@@ -370,7 +370,7 @@ TEST(Comak, ActivationDynamicsOnDmBouncyConvergesAndActivationsLagExcitations) {
                                  "gasmed_r", "gaslat_r", "soleus_r", "tibant_r"}) {
     Eigen::Index j = -1;
     for (size_t m = 0; m < r.muscles.size(); ++m)
-      if (d.model->muscles()[static_cast<size_t>(r.muscles[m])].name == name) j = static_cast<Eigen::Index>(m);
+      if (d.model->muscle(r.muscles[m]).name == name) j = static_cast<Eigen::Index>(m);
     ASSERT_GE(j, 0) << name;
     const Eigen::VectorXd u = r.excitation.col(j), a = r.activation.col(j);
     const Eigen::Index nf = u.size();
@@ -465,7 +465,7 @@ TEST(Comak, EmgAssistedWithActivationDynamicsTracksTheEmgWithTheExcitations) {
   double rmseU = 0, rmseA = 0, rmseWithout = 0, rU = 0, rA = 0, rWithout = 0;
   int n = 0;
   for (size_t m = 0; m < r.muscles.size(); ++m) {
-    const int mj = r.muscles[m];
+    const int mj = r.muscles[m].value;  // the trial's EMG columns are the model's muscles
     if (!d.trial.hasEmg[static_cast<size_t>(mj)]) continue;
     const Eigen::Index j = static_cast<Eigen::Index>(m);
     const Eigen::VectorXd e = d.trial.emg.col(mj), u = r.excitation.col(j), a = r.activation.col(j), w = without.activation.col(j);

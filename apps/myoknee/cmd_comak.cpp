@@ -13,6 +13,7 @@
 #include "myoknee/mechanics/pressure_maps.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/solve/comak_tables.h"
 #include "myoknee/solve/comak_tool_settings.h"
 #include "myoknee/units.h"
 
@@ -162,7 +163,7 @@ void requireComponents(const io::ComponentSelection& sel, const std::vector<std:
 /// The muscles' excitations (activation dynamics on): the unknowns, before the filter and shape.
 io::Table excitationTable(const model::Model& model, const solve::ComakResult& r) {
   std::vector<std::string> labels;
-  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name);
+  for (model::MuscleId j : r.muscles) labels.push_back("/forceset/" + model.muscle(j).name);
   io::Table t = makeTable("COMAK Muscle Excitations", labels, r.time);
   t.data = r.excitation;
   t.comments = {"excitations u; the activations file holds a = shape(alpha*u - beta1*n(t-1) - beta2*n(t-2)) "
@@ -177,7 +178,7 @@ io::Table statesTable(const model::Model& model, const solve::ComakResult& r) {
     labels.push_back("/jointset/" + c.joint + "/" + c.name + "/value");
     labels.push_back("/jointset/" + c.joint + "/" + c.name + "/speed");
   }
-  for (int j : r.muscles) labels.push_back("/forceset/" + model.muscles()[static_cast<size_t>(j)].name + "/activation");
+  for (model::MuscleId j : r.muscles) labels.push_back("/forceset/" + model.muscle(j).name + "/activation");
   io::Table t = makeTable("COMAK Model States", labels, r.time);
   const int nc = model.numCoordinates();
   for (int c = 0; c < nc; ++c) {

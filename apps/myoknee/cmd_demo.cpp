@@ -19,6 +19,7 @@
 #include "myoknee/io/output_set.h"
 #include "myoknee/solve/static_optimization.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/solve/comak_tables.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/study/neural_scores.h"
 #include "myoknee/units.h"

@@ -56,8 +56,10 @@
 #include "myoknee/mechanics/knee_equilibrium.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/function.h"
+#include "myoknee/model/ids.h"
 #include "myoknee/solve/qp.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -161,8 +163,8 @@ struct ComakFrameReport {
 
 struct ComakResult {
   std::vector<model::CoordinateId> primary, secondary, rows;  ///< rows: primary then secondary
-  std::vector<int> muscles;    ///< optimised muscles (model indices)
-  std::vector<int> reserves;   ///< optimised CoordinateActuators (model indices)
+  std::vector<model::MuscleId> muscles;     ///< optimised muscles
+  std::vector<model::ActuatorId> reserves;  ///< optimised CoordinateActuators
   std::vector<double> time;
   Eigen::MatrixXd q, qdot;     ///< frames × model coordinates: the trial's, secondary replaced by the solution
   Eigen::MatrixXd activation;  ///< frames × (muscles, reserves): a, then c
@@ -189,16 +191,6 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
 /// that `model` has (names; empty for a model without a 12-DoF knee).
 std::vector<std::string> comakDefaultSecondary(const model::Model& model);
 
-/// COMAK's _convergence.sto, with the errors split by kind: per frame converged, iterations, the
-/// largest ü error (all rows, primary, secondary), the residuals, the last step, status and attempts.
-io::Table comakConvergenceTable(const ComakResult& result);
-
-/// The optimised actuators' activations (muscles' a, then reserve controls) or forces [N, N·m] as
-/// COMAK's _activation.sto / _force.sto name them (/forceset/<name>).
-io::Table comakActuatorTable(const model::Model& model, const ComakResult& result, bool forces);
-
-/// The solution's coordinates as COMAK's _values.sto: every model coordinate by its bare name,
-/// rotational ones in degrees under OpenSim 4's rule (inDegrees=yes, io/degrees_rule.h), at the solved frames.
-io::Table comakValuesTable(const model::Model& model, const ComakResult& result);
+// The output tables (_convergence, _activation, _force, _values): solve/comak_tables.h.
 
 }  // namespace myoknee::solve

@@ -19,6 +19,7 @@
 #include "myoknee/model/model.h"
 #include "myoknee/signal/emg.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/solve/comak_tables.h"
 #include "myoknee/solve/comak_tool_settings.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/solve/static_optimization.h"
@@ -463,8 +464,8 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     }
     codes = "0 converged, 1 iteration limit, 2 QP failed, 3 line search failed";
     std::vector<std::string> names;
-    for (int j : r.muscles) names.push_back(model->muscles()[static_cast<size_t>(j)].name);
-    for (int k : r.reserves) names.push_back(model->actuators()[static_cast<size_t>(k)].name);
+    for (model::MuscleId j : r.muscles) names.push_back(model->muscle(j).name);
+    for (model::ActuatorId k : r.reserves) names.push_back(model->actuator(k).name);
     io::Table act = makeTable("COMAK activations", names, r.time), force = makeTable("COMAK forces", names, r.time);
     act.data = r.activation;
     force.data = r.force;
