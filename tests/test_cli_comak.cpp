@@ -5,6 +5,7 @@
 #include "vtp_reader.h"
 
 #include "myoknee/io/table.h"
+#include "myoknee/solve/solve_status.h"
 
 #include <gtest/gtest.h>
 
@@ -217,7 +218,8 @@ TEST(CliComak, AFrameThatCannotConvergeIsReportedAndTheExitCodeSaysSo) {
   EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
   const myoknee::io::Table conv = myoknee::io::readSto((out / "comak_convergence.sto").string());
   EXPECT_EQ(conv.data.col(conv.requireColumn("converged")).maxCoeff(), 0);
-  EXPECT_EQ(conv.data.col(conv.requireColumn("status")).minCoeff(), 2);
+  // 3: QP failed, the code every solver writes for it (solve/solve_status.h).
+  EXPECT_EQ(conv.data.col(conv.requireColumn("status")).minCoeff(), static_cast<int>(myoknee::solve::SolveStatus::QPFailed));
 }
 
 TEST(CliComak, BadInputsStopBeforeAnythingIsWritten) {

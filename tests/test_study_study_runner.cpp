@@ -7,7 +7,9 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/study_file.h"
+#include "myoknee/io/table.h"
 #include "myoknee/study/study_runner.h"
+#include "myoknee/study/trial_inputs.h"
 #include "myoknee/study/trial_run.h"
 #include "myoknee/version.h"
 
@@ -22,6 +24,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <thread>
 
 namespace myoknee {
@@ -133,6 +137,48 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   bad(rotateAlone, {"s.xml", "rotate is a setting of a c3d trial"});
 }
 
+// muscle_model: one setting for the three solvers' muscle (the seed's: rigid tendon, no passive
+// force, activation dynamics unless written), and what does not go with it.
+TEST(StudyFile, MuscleModelSeedSetsEachSolversMuscle) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss1_etibia.sto");
+  const fs::path dir = test::tempDir("study-file-muscle-model");
+  const std::string root = test::sharedDataDir().string();
+  auto read = [&](const std::string& variants) {
+    std::string text = psStudy(psTrial("ss1", 618, "", true), "so_1dof", root);
+    text.replace(text.find("  <Subject"), 0, variants);
+    test::writeText(dir / "s.xml", text);
+    return io::readStudyFile((dir / "s.xml").string());
+  };
+  const study::StudySpec s = read(
+      "  <Variant name=\"so_seed\" solver=\"static_optimization\" muscle_model=\"seed\"/>\n"
+      "  <Variant name=\"emg_seed\" solver=\"emg_assisted\" muscle_model=\"seed\"/>\n"
+      "  <Variant name=\"emg_seed_static\" solver=\"emg_assisted\" muscle_model=\"seed\" activation_dynamics=\"false\"/>\n"
+      "  <Variant name=\"comak_seed\" solver=\"comak\" muscle_model=\"seed\"/>\n"
+      "  <Variant name=\"comak_seed_static\" solver=\"comak\" muscle_model=\"seed\" activation_dynamics=\"false\"/>\n");
+  EXPECT_EQ(s.variant("so_1dof").muscleModel, "default");
+  EXPECT_EQ(s.variant("so_1dof").convention, "opensim33");
+  EXPECT_TRUE(s.variant("emg_assisted_1dof").activationDynamics);  // CEINMS's, as before
+  EXPECT_EQ(s.variant("so_seed").convention, "tendon");
+  EXPECT_FALSE(s.variant("so_seed").activationDynamics);
+  EXPECT_EQ(s.variant("emg_seed").muscleModel, "seed");
+  EXPECT_TRUE(s.variant("emg_seed").activationDynamics);
+  EXPECT_FALSE(s.variant("emg_seed_static").activationDynamics);
+  EXPECT_EQ(s.variant("comak_seed").muscleForce, "rigid_tendon");
+  EXPECT_FALSE(s.variant("comak_seed").passiveMuscleForce);
+  EXPECT_TRUE(s.variant("comak_seed").activationDynamics);
+  EXPECT_FALSE(s.variant("comak_seed_static").activationDynamics);
+  auto bad = [&](const std::string& variant, const std::vector<std::string>& pieces) {
+    test::expectInputError([&] { read(variant); }, pieces);
+  };
+  bad("  <Variant name=\"x\" solver=\"emg_assisted\" muscle_model=\"hill\"/>\n", {"s.xml", "muscle_model=\"hill\": expected default or seed"});
+  bad("  <Variant name=\"x\" solver=\"static_optimization\" muscle_model=\"seed\" convention=\"opensim33\"/>\n",
+      {"s.xml", "convention=\"opensim33\" does not go with muscle_model=\"seed\""});
+  bad("  <Variant name=\"x\" solver=\"comak\" muscle_model=\"seed\" muscle_force=\"rigid_tendon\"/>\n",
+      {"s.xml", "muscle_force and passive_muscle_force do not go with it"});
+  bad("  <Variant name=\"x\" solver=\"static_optimization\" muscle_model=\"seed\" activation_dynamics=\"true\"/>\n",
+      {"s.xml", "static optimisation has none"});
+}
+
 // comak_settings: the COMAKTool settings file is read with the study (a bad one is bad input in the
 // study file); the file's is_emg_assisted and use_activation_dynamics are the defaults of emg_weight
 // and activation_dynamics; it goes with solver="comak" only, not with calibrated, and its
@@ -204,33 +250,126 @@ TEST(StudyFile, ComakSettingsAreReadWithTheStudy) {
       {"bad.xml", "comak_settings=\"./replace.xml\": " + (dir / "replace.xml").string(), "replace_force_set", "not supported"});
 }
 
-// The study's SO 1-DoF contact force equals `myoknee so` + `jcf` against eTibia (validation.md:
-// 0.309 / 0.485 BW total RMSE, JointReaction.PsOwnStaticOptimizationKneeWithin5PercentAndContactVsETibia).
+/// `myoknee score`'s whole-window rows of `csv`: estimate column → (RMSE, R²).
+std::map<std::string, std::pair<double, double>> wholeScores(const std::string& csv) {
+  std::map<std::string, std::pair<double, double>> out;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // estimate,reference,window,samples,rmse,r2,pearson_r2,...
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    if (f.size() >= 6 && f[2] == "all") out[f[0]] = {std::stod(f[4]), std::stod(f[5])};
+  }
+  return out;
+}
+
+// The study's SO 1-DoF contact force equals what the commands give that docs/validation.md tells
+// users to run, computed here: `myoknee so`, then `myoknee jcf` on its forces (the knee contact
+// forces, frame by frame), then `myoknee score` against eTibia (the RMSE, over the body weight, and R²).
 TEST(Study, PsSoContactForceEqualsSoPlusJcf) {
   MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
   const fs::path dir = test::tempDir("study-ps-so");
   test::writeText(dir / "s.xml", psStudy(psTrial("ss1", 618, "", true) + psTrial("ss3", 513, "", true), "so_1dof", test::sharedDataDir().string()));
   const study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
-  const double expected[2][3] = {{0.309, 0.301, 0.341}, {0.485, 0.410, 0.275}};  // total, medial, lateral (validation.md)
+  const std::string ps = dataPath("ps");
   for (int t = 0; t < 2; ++t) {
     const auto r = study::runTrialVariant(s.subjects[0], s.subjects[0].trials[t], s.variants[0]);
     EXPECT_EQ(r.status, "ok");
     EXPECT_EQ(r.unconverged, 0);
     const std::string name = s.subjects[0].trials[t].name;
+
+    // The commands, on the trial's files.
+    const std::string ik = ps + "/ik/PS_ngait_og_" + name + "_kinematics.mot", ext = ps + "/grf/PS_ngait_og_" + name + "_External_Forces.xml";
+    const auto so = test::runCli(dir, {"so", "--model", ps + "/models/GC5.osim", "--coordinates", ik, "--external-loads", ext, "--out",
+                                       (dir / name).string()});
+    ASSERT_EQ(so.exitCode, 0) << so.output;
+    const auto jcf = test::runCli(dir, {"jcf", "--model", ps + "/models/GC5.osim", "--coordinates", ik, "--forces",
+                                        (dir / (name + "_StaticOptimization_force.sto")).string(), "--external-loads", ext,
+                                        "--body-weight", "735.75", "--out", (dir / (name + "-jcf")).string()});
+    ASSERT_EQ(jcf.exitCode, 0) << jcf.output;
+    const io::Table cli = io::readSto((dir / (name + "-jcf") / "knee_contact_forces.sto").string());
+    const io::Table* study = nullptr;
+    for (const auto& [file, table] : r.tables)
+      if (file == "knee_contact_forces.sto") study = &table;
+    ASSERT_NE(study, nullptr);
+    ASSERT_EQ(study->rows(), cli.rows());
+    double worstTime = 0, worstForce = 0, peak = 0;
+    for (const char* c : {"walker_knee_l_F_total", "walker_knee_l_F_medial", "walker_knee_l_F_lateral"})
+      for (Eigen::Index f = 0; f < cli.rows(); ++f) {
+        worstTime = std::max(worstTime, std::abs(study->time[static_cast<size_t>(f)] - cli.time[static_cast<size_t>(f)]));
+        worstForce = std::max(worstForce, std::abs(study->data(f, study->requireColumn(c)) - cli.data(f, cli.requireColumn(c))));
+        peak = std::max(peak, std::abs(cli.data(f, cli.requireColumn(c))));
+      }
+    std::printf("%s: study vs so + jcf knee contact forces, %ld frames: largest difference %.3g N (peak %.0f N), times %.3g s\n",
+                name.c_str(), static_cast<long>(cli.rows()), worstForce, peak, worstTime);
+    MYOKNEE_FIGURE(name + "_largest_force_difference_N", worstForce);
+    EXPECT_LT(worstTime, 1e-9);
+    EXPECT_LE(worstForce, 1e-12 * peak);  // 0 achieved: the .sto keeps every digit
+
+    const std::string csv = (dir / (name + "_scores.csv")).string();
+    const auto sc = test::runCli(dir, {"score", "--estimate", (dir / (name + "-jcf") / "knee_contact_forces.sto").string(), "--reference",
+                                       ps + "/etibia/PS_ngait_og_" + name + "_etibia.sto", "--columns",
+                                       "walker_knee_l_F_total:F_total,walker_knee_l_F_medial:F_medial,walker_knee_l_F_lateral:F_lateral",
+                                       "--align", "percent", "--peak-windows", "0-50,50-100", "--out", csv});
+    ASSERT_EQ(sc.exitCode, 0) << sc.output;
+    const auto cliScores = wholeScores(test::readText(csv));
     const char* items[3] = {"total", "medial", "lateral"};
     for (int k = 0; k < 3; ++k) {
       const double bw = score(r.scores, "contact_force", items[k], "whole", "rmse_bw");
-      std::printf("%s SO 1-DoF %s contact RMSE %.4f BW (so + jcf: %.3f), R² %.4f; first peak error %.1f N, second %.1f N\n",
-                  name.c_str(), items[k], bw, expected[t][k], score(r.scores, "contact_force", items[k], "whole", "r2"),
-                  score(r.scores, "contact_force", items[k], "first_peak", "peak_error"),
+      const double r2 = score(r.scores, "contact_force", items[k], "whole", "r2");
+      const std::string column = std::string("walker_knee_l_F_") + items[k];
+      ASSERT_EQ(cliScores.count(column), 1u) << column << "\n" << test::readText(csv);
+      const double cliBw = cliScores.at(column).first / 735.75, cliR2 = cliScores.at(column).second;  // RMSE in N, per body weight
+      std::printf("%s SO 1-DoF %s contact RMSE %.4f BW (so + jcf + score: %.4f), R² %.4f (%.4f); first peak error %.1f N, second %.1f N\n",
+                  name.c_str(), items[k], bw, cliBw, r2, cliR2, score(r.scores, "contact_force", items[k], "first_peak", "peak_error"),
                   score(r.scores, "contact_force", items[k], "second_peak", "peak_error"));
       MYOKNEE_FIGURE(name + "_" + items[k] + "_rmse_bw", bw);
-      EXPECT_NEAR(bw, expected[t][k], 0.0015) << name << " " << items[k];  // the figure's rounding + the percent resampling of |F|
+      EXPECT_NEAR(bw, cliBw, 1e-5) << name << " " << items[k];  // the CSV's digits
+      EXPECT_NEAR(r2, cliR2, 1e-5) << name << " " << items[k];
     }
     MYOKNEE_FIGURE(name + "_knee_angle_l_moment_rmse", score(r.scores, "moment", "knee_angle_l", "whole", "rmse"));
     MYOKNEE_FIGURE(name + "_vasmed_l_excitation_r2", score(r.scores, "excitation", "vasmed_l", "whole", "r2"));
     // The muscles meet the knee moment but for the reserves. share.
     EXPECT_LT(score(r.scores, "moment", "knee_angle_l", "whole", "rmse"), 0.1);  // 0.049 / 0.036 N·m
+  }
+}
+
+// The seed's muscle model (muscle_model="seed": rigid tendon, Millard FLV, no passive fibre force,
+// activation dynamics) in the uncalibrated EMG-assisted 1-DoF variant of examples/study.xml, against
+// eTibia (validation.md, "Why uncalibrated EMG-assisted overestimates the knee force"). The seed's
+// muscle does not bring the force down: EMG tracking with uncalibrated strengths does the harm.
+TEST(Study, PsSeedMuscleModelEmgAssistedAgainstEtibia) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
+  const fs::path dir = test::tempDir("study-ps-seed");
+  std::string text = psStudy(psTrial("ss1", 618, "", true) + psTrial("ss3", 513, "", true), "emg_assisted_1dof", test::sharedDataDir().string(),
+                             "muscle_model=\"seed\"");
+  test::writeText(dir / "s.xml", text);
+  const study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
+  const study::VariantSpec& v = s.variant("emg_assisted_1dof");
+  ASSERT_EQ(v.muscleModel, "seed");
+  ASSERT_TRUE(v.activationDynamics);
+  // total, medial, lateral RMSE [BW] (CEINMS's muscle, the study's variant: 2.861, 1.259, 1.694 / 2.764, 1.209, 1.606).
+  const double expected[2][3] = {{3.010, 1.520, 1.581}, {2.764, 1.303, 1.523}};
+  for (int t = 0; t < 2; ++t) {
+    const auto r = study::runTrialVariant(s.subjects[0], s.subjects[0].trials[t], v);
+    EXPECT_EQ(r.status, "ok") << r.message;
+    EXPECT_EQ(r.unconverged, 0);
+    const std::string name = s.subjects[0].trials[t].name;
+    const char* items[3] = {"total", "medial", "lateral"};
+    for (int k = 0; k < 3; ++k) {
+      const double bw = score(r.scores, "contact_force", items[k], "whole", "rmse_bw");
+      std::printf("%s EMG-assisted 1-DoF, seed muscle: %s contact RMSE %.4f BW, peak estimate %.0f N (in vivo %.0f)\n", name.c_str(), items[k], bw,
+                  score(r.scores, "contact_force", items[k], "first_peak", "peak_estimate"),
+                  score(r.scores, "contact_force", items[k], "first_peak", "peak_reference"));
+      MYOKNEE_FIGURE(name + "_" + items[k] + "_rmse_bw", bw);
+      EXPECT_NEAR(bw, expected[t][k], 0.003) << name << " " << items[k];
+    }
+    // The rigid tendon without passive force meets the moments closely (CEINMS's muscle: knee 4.4 / 4.0 N·m).
+    const double knee = score(r.scores, "moment", "knee_angle_l", "whole", "rmse");
+    MYOKNEE_FIGURE(name + "_knee_angle_l_moment_rmse", knee);
+    EXPECT_LT(knee, 0.3);  // 0.20 / 0.18 N·m
   }
 }
 
@@ -371,13 +510,14 @@ TEST(Study, WindowFromTheC3dGaitEvents) {
   study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
   const study::SubjectSpec& ps = s.subjects.at(0);
   const io::Table q = io::readSto(ps.trials[0].coordinates);
-  const auto [start, end] = study::trialWindow(ps, ps.trials[0], q);
+  const study::TrialFiles files = study::readTrialFiles(ps, ps.trials[0], false);
+  const auto [start, end] = study::trialWindow(ps, ps.trials[0], files, q);
   std::printf("ss1 stance %.4f–%.4f s, coordinates %.4f–%.4f s\n", start, end, q.time.front(), q.time.back());
   EXPECT_NEAR(start, 0.0, 1e-3);
   EXPECT_NEAR(end, 5.8583 - 617.0 / 120, 1e-3);
   study::TrialSpec cycle = ps.trials[0];
   cycle.window = "cycle";
-  const auto [c0, c1] = study::trialWindow(ps, cycle, q);
+  const auto [c0, c1] = study::trialWindow(ps, cycle, study::readTrialFiles(ps, cycle, false), q);
   EXPECT_NEAR(c0, 0.0, 1e-3);
   EXPECT_NEAR(c1, std::min(6.2333 - 617.0 / 120, q.time.back()), 1e-3);
   const auto r = study::runTrialVariant(ps, ps.trials[0], s.variants[0]);
@@ -449,7 +589,7 @@ TEST(Study, ComakWithActivationDynamicsScoresTheExcitations) {
   onSo.replace(onSo.find("solver=\"static_optimization\""), 28, "solver=\"static_optimization\" activation_dynamics=\"true\"");
   test::writeText(dir / "so.xml", onSo);
   test::expectInputError([&] { io::readStudyFile((dir / "so.xml").string(), test::sharedDataDir().string()); },
-                         {"so.xml", "passive_muscle_force are settings of solver=\"comak\""});
+                         {"so.xml", "activation_dynamics is a setting of solver=\"emg_assisted\" or \"comak\""});
   std::string loneC1 = text;
   loneC1.replace(loneC1.find("activation_dynamics=\"true\" "), 27, "");
   test::writeText(dir / "c1.xml", loneC1);

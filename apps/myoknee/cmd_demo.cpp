@@ -90,7 +90,7 @@ io::Table kneeContact(const model::Model& model, const io::Table& coordinates, c
 struct DemoComak {
   std::shared_ptr<const model::Model> model;
   solve::ComakResult result;
-  io::Table values, activation, force, convergence;  ///< COMAK's tables (solve/comak.h)
+  io::Table values, activation, force, convergence;  ///< COMAK's tables (solve/comak_tables.h)
   io::Table contact, ligaments;                      ///< the joint mechanics at the solution
   io::Table tibiofemoral, patellofemoral;            ///< total/medial/lateral, total [N]
   int retried = 0;                                   ///< frames solved after a retry

@@ -84,7 +84,8 @@ struct Reader {
 study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "max_iterations", "step", "activation_dynamics", "c1", "c2", "shape_factor",
-             "calibrated", "muscle_force", "passive_muscle_force", "comak_settings"});
+             "calibrated", "muscle_force", "passive_muscle_force", "comak_settings", "warm_start", "mode", "alpha", "beta", "gamma",
+             "contact_energy_weight", "reserve_weight", "udot_tolerance", "settle", "line_search", "muscle_model"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -98,11 +99,49 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == study::Solver::Comak);
   v.convention = e.attribute("convention") ? e.attribute("convention").as_string() : v.convention;
   if (v.convention != "opensim33" && v.convention != "tendon") fail(r.f, e, "convention: expected opensim33 or tendon");
+  if (e.attribute("muscle_model")) v.muscleModel = e.attribute("muscle_model").as_string();
+  if (v.muscleModel != "default" && v.muscleModel != "seed")
+    fail(r.f, e, fmt::format("muscle_model=\"{}\": expected default or seed", v.muscleModel));
+  const bool seed = v.muscleModel == "seed";
+  if (seed && v.solver == study::Solver::StaticOptimization) {
+    if (e.attribute("convention") && v.convention != "tendon")
+      fail(r.f, e, "convention=\"opensim33\" does not go with muscle_model=\"seed\" (its force is the tendon's, a·Fmax·fL·fV·cos α)");
+    v.convention = "tendon";
+  }
   v.coordinates = Reader::words(e, "coordinates");
   v.secondaryCoordinates = Reader::words(e, "secondary_coordinates");
   v.secondaryDriver = e.attribute("secondary_driver").as_string();
-  if (v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
+  if (v.solver != study::Solver::Comak && v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
     fail(r.f, e, "secondary_coordinates and secondary_driver go together");
+  if (v.solver == study::Solver::Comak && e.attribute("secondary_driver"))
+    fail(r.f, e, "secondary_driver is a setting of solver=\"emg_assisted\" (COMAK solves its secondary_coordinates)");
+  // Solver settings of one solver each (study/variant_solvers.h maps them).
+  const std::pair<const char*, study::Solver> only[] = {
+      {"warm_start", study::Solver::StaticOptimization}, {"mode", study::Solver::EmgAssisted},
+      {"alpha", study::Solver::EmgAssisted},             {"beta", study::Solver::EmgAssisted},
+      {"gamma", study::Solver::EmgAssisted},             {"contact_energy_weight", study::Solver::Comak},
+      {"reserve_weight", study::Solver::Comak},          {"udot_tolerance", study::Solver::Comak},
+      {"settle", study::Solver::Comak},                  {"line_search", study::Solver::Comak}};
+  for (const auto& [name, solver] : only)
+    if (e.attribute(name) && v.solver != solver) fail(r.f, e, fmt::format("{} is a setting of solver=\"{}\"", name, study::toString(solver)));
+  v.warmStart = r.flag(e, "warm_start", v.warmStart);
+  v.mode = e.attribute("mode") ? e.attribute("mode").as_string() : v.mode;
+  if (v.mode != "assisted" && v.mode != "hybrid") fail(r.f, e, fmt::format("mode=\"{}\": expected assisted or hybrid", v.mode));
+  if (v.mode == "hybrid" && e.attribute("gamma"))
+    fail(r.f, e, "gamma weighs the EMG tracking of mode=\"assisted\"; hybrid mode fixes the EMG muscles and has no such term");
+  v.alpha = r.number(e, "alpha", v.alpha);
+  v.beta = r.number(e, "beta", v.beta);
+  v.gamma = r.number(e, "gamma", v.gamma);
+  if (v.alpha < 0 || v.beta < 0 || v.gamma < 0) fail(r.f, e, "alpha, beta, gamma: expected weights ≥ 0");
+  for (const auto& [name, field] : {std::pair{"contact_energy_weight", &v.contactEnergyWeight}, {"reserve_weight", &v.reserveWeight},
+                                    {"udot_tolerance", &v.udotTolerance}})
+    if (e.attribute(name)) {
+      *field = r.number(e, name, 0);
+      if (**field < 0 || (**field == 0 && std::string(name) == "udot_tolerance"))
+        fail(r.f, e, fmt::format("{}: expected a {}", name, std::string(name) == "udot_tolerance" ? "tolerance > 0" : "weight ≥ 0"));
+    }
+  if (e.attribute("settle")) v.settle = r.flag(e, "settle", true);
+  if (e.attribute("line_search")) v.lineSearch = r.flag(e, "line_search", true);
   // A COMAKTool settings file: read (and mapped) now, so that a bad one stops the study before it runs.
   if (e.attribute("comak_settings")) {
     if (v.solver != study::Solver::Comak) fail(r.f, e, "comak_settings is a setting of solver=\"comak\"");
@@ -120,24 +159,29 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   if (v.emgWeight < 0) fail(r.f, e, "emg_weight: expected a weight ≥ 0");
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
   if (e.attribute("max_iterations")) {
-    if (v.solver != study::Solver::EmgAssisted) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\"");
+    if (v.solver == study::Solver::StaticOptimization) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\" or \"comak\"");
     const double n = r.number(e, "max_iterations", 0);
     if (!(n >= 1 && n <= 1e6 && std::floor(n) == n)) fail(r.f, e, "max_iterations: expected a whole number from 1 to 1000000");
     v.maxIterations = static_cast<int>(n);
   }
   v.comakStep = r.number(e, "step", 0);
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
-  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") || e.attribute("activation_dynamics") ||
+  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") ||
                                            e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
-    fail(r.f, e, "emg_weight, step, activation_dynamics, muscle_force and passive_muscle_force are settings of solver=\"comak\"");
+    fail(r.f, e, "emg_weight, step, muscle_force and passive_muscle_force are settings of solver=\"comak\"");
+  if (v.solver == study::Solver::StaticOptimization && e.attribute("activation_dynamics"))
+    fail(r.f, e, "activation_dynamics is a setting of solver=\"emg_assisted\" or \"comak\" (static optimisation has none)");
+  if (seed && (e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
+    fail(r.f, e, "muscle_model=\"seed\" sets the muscle force (rigid tendon, no passive force): muscle_force and passive_muscle_force do not go with it");
   if (e.attribute("muscle_force")) v.muscleForce = e.attribute("muscle_force").as_string();
+  if (seed && v.solver == study::Solver::Comak) v.muscleForce = "rigid_tendon";
   if (v.muscleForce != "max_isometric" && v.muscleForce != "rigid_tendon")
     fail(r.f, e, fmt::format("muscle_force=\"{}\": expected max_isometric or rigid_tendon", v.muscleForce));
   v.passiveMuscleForce = r.flag(e, "passive_muscle_force", false);
   const bool rigidTendon = e.attribute("muscle_force") ? v.muscleForce == "rigid_tendon" : v.comakTool && v.comakTool->useMusclePhysiology;
   if (v.passiveMuscleForce && !rigidTendon)
     fail(r.f, e, "passive_muscle_force needs muscle_force=\"rigid_tendon\" (or use_muscle_physiology in comak_settings)");
-  v.activationDynamics = r.flag(e, "activation_dynamics", toolDynamics);
+  v.activationDynamics = r.flag(e, "activation_dynamics", study::defaultActivationDynamics(v.solver, v.muscleModel, toolDynamics));
   if (!v.activationDynamics && (e.attribute("c1") || e.attribute("c2") || e.attribute("shape_factor")))
     fail(r.f, e, "c1, c2 and shape_factor are settings of activation_dynamics=\"true\"");
   v.c1 = r.number(e, "c1", v.c1);
@@ -152,9 +196,28 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   return v;
 }
 
+/// window_index | window_at, and (plates) window_threshold, window_min_duration: each only with a window.
+void readWindowChoice(Reader& r, pugi::xml_node e, bool c3dEvents, study::TrialSpec& t) {
+  for (const char* a : {"window_index", "window_at", "window_threshold", "window_min_duration"})
+    if (e.attribute(a) && t.window.empty()) fail(r.f, e, fmt::format("{} goes with window=\"stance\" or \"cycle\"", a));
+  if (e.attribute("window_index") && e.attribute("window_at")) fail(r.f, e, "window_index and window_at exclude each other");
+  const double index = r.number(e, "window_index", 1);
+  if (!(index >= 1 && index <= 1e6 && std::floor(index) == index))
+    fail(r.f, e, fmt::format("window_index=\"{}\": expected a whole number ≥ 1 (the first window within the coordinates is 1)",
+                             e.attribute("window_index").as_string()));
+  t.windowIndex = static_cast<int>(index);
+  t.windowAt = r.number(e, "window_at", t.windowAt);
+  for (const char* a : {"window_threshold", "window_min_duration"})
+    if (e.attribute(a) && c3dEvents) fail(r.f, e, fmt::format("{} is a setting of a window from the force plates (the .c3d gives its events)", a));
+  t.windowThreshold = r.number(e, "window_threshold", t.windowThreshold);
+  t.windowMinDuration = r.number(e, "window_min_duration", t.windowMinDuration);
+  if (!(t.windowMinDuration >= 0))
+    fail(r.f, e, fmt::format("window_min_duration=\"{}\": expected a duration ≥ 0 s", e.attribute("window_min_duration").as_string()));
+}
+
 study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
-  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window", "c3d", "rotate",
-             "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
+  r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window", "window_index", "window_at",
+             "window_threshold", "window_min_duration", "c3d", "rotate", "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
   study::TrialSpec t;
   t.name = r.required(e, "name");
   t.c3d = r.file(e, "c3d", false);
@@ -175,12 +238,12 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
         fail(r.f, e, x.what());
       }
     }
-    if (e.attribute("left_foot_body")) t.leftFootBody = e.attribute("left_foot_body").as_string();
-    if (e.attribute("right_foot_body")) t.rightFootBody = e.attribute("right_foot_body").as_string();
   } else {
-    for (const char* a : {"rotate", "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"})
+    for (const char* a : {"rotate", "ik_tasks", "plate_feet"})
       if (e.attribute(a)) fail(r.f, e, fmt::format("{} is a setting of a c3d trial", a));
   }
+  if (e.attribute("left_foot_body")) t.leftFootBody = r.required(e, "left_foot_body");
+  if (e.attribute("right_foot_body")) t.rightFootBody = r.required(e, "right_foot_body");
   t.coordinates = r.file(e, "coordinates", t.c3d.empty());
   t.externalLoads = r.file(e, "external_loads", false);
   t.grf = r.file(e, "grf", false);
@@ -198,9 +261,11 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
   if (t.start >= t.end) fail(r.f, e, "start must be before end");
   t.window = e.attribute("window").as_string();
   if (!t.window.empty() && t.window != "stance" && t.window != "cycle")
-    fail(r.f, e, fmt::format("window=\"{}\": expected stance or cycle (from the .c3d's gait events)", t.window));
-  if (!t.window.empty() && !c3d) fail(r.f, e, "window takes the gait events of a .c3d (c3d, or a .c3d emg)");
+    fail(r.f, e, fmt::format("window=\"{}\": expected stance or cycle (from the .c3d's gait events or the force plates)", t.window));
+  if (!t.window.empty() && !c3d && t.externalLoads.empty())
+    fail(r.f, e, "window takes the gait events of a .c3d (c3d, or a .c3d emg) or the force plates of external_loads");
   if (!t.window.empty() && (e.attribute("start") || e.attribute("end"))) fail(r.f, e, "window and start/end exclude each other");
+  readWindowChoice(r, e, c3d, t);
   for (auto c : e.children()) {
     if (c.type() != pugi::node_element) continue;
     if (std::string(c.name()) != "ContactReference") fail(r.f, c, fmt::format("unknown element <{}> (expected <ContactReference>)", c.name()));

@@ -10,16 +10,6 @@
 
 namespace myoknee::solve {
 
-const char* toString(ComakStatus s) {
-  switch (s) {
-    case ComakStatus::Converged: return "converged";
-    case ComakStatus::IterationLimit: return "iteration limit";
-    case ComakStatus::QPFailed: return "QP failed";
-    case ComakStatus::LineSearchFailed: return "line search failed";
-  }
-  return "?";
-}
-
 int ComakResult::unconverged() const {
   return static_cast<int>(std::count_if(frames.begin(), frames.end(), [](const ComakFrameReport& f) { return !f.converged(); }));
 }

@@ -309,28 +309,28 @@ ComakFrameReport ComakFrameSolver::solve(model::Data& data, const mechanics::Tri
   z_.tail(ns).setZero();
   energy_ = energyTrial_ = rho_ = 0;
   evaluate(data, z_, r_, R_, energy_, rep);
-  rep.status = ComakStatus::IterationLimit;
+  rep.status = SolveStatus::IterationLimit;
   for (int it = 0; it < s_.maxIterations; ++it) {
     rep.iterations = it + 1;
     if (!solveStepQP(data, rep)) {
-      rep.status = ComakStatus::QPFailed;
+      rep.status = SolveStatus::QPFailed;
       break;
     }
     if (!lineSearch(data, rep)) {
       // Back to the iterate (its evaluation is needed by the next Jacobian).
       evaluate(data, z_, r_, R_, energy_, rep);
-      rep.status = ComakStatus::LineSearchFailed;
+      rep.status = SolveStatus::LineSearchFailed;
       break;
     }
     rep.lastStep = zTrial_.tail(ns).cwiseAbs().maxCoeff();
     acceptTrialPoint();
     calcUdotError(data, R_, rep);
     if (std::max(rep.maxPrimaryUdotError, rep.maxSecondaryUdotError) < s_.udotTolerance && rep.lastStep < s_.stepTolerance) {
-      rep.status = ComakStatus::Converged;
+      rep.status = SolveStatus::Converged;
       break;
     }
   }
-  if (rep.status != ComakStatus::Converged) calcUdotError(data, R_, rep);
+  if (rep.status != SolveStatus::Converged) calcUdotError(data, R_, rep);
   rep.objective = cost(z_) + s_.contactEnergyWeight * energy_;
   x = xBase_;
   act = z_.head(off);

@@ -4,6 +4,7 @@
 #include "myoknee/units.h"
 
 #include <algorithm>
+#include <string>
 
 namespace myoknee::solve {
 
@@ -19,7 +20,7 @@ io::Table comakConvergenceTable(const ComakResult& r) {
         p.maxResidualForce, p.maxResidualMoment, p.lastStep, static_cast<double>(p.status), p.attempts;
   }
   t.comments = {"udot errors in rad/s^2 (rotations) or m/s^2 (translations): M_ff^-1 times the generalized-force residual; "
-                "residuals in N and N m; status 0 converged, 1 iteration limit, 2 QP failed, 3 line search failed; "
+                "residuals in N and N m; status " + std::string(solveStatusCodes()) + "; "
                 "attempts: 1 + the retries with another proximal weight (iterations count them all)"};
   return t;
 }

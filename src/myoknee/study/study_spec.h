@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,19 +36,37 @@ struct VariantSpec {
   bool volumeWeighted = false;                  ///< SO: Σ(Fmax·l0/mean)a² (COMAK: its own V̂, default on)
   std::string convention = "opensim33";         ///< SO muscle force per activation: opensim33 | tendon
   std::vector<std::string> coordinates;         ///< EMG-assisted tracked / COMAK primary coordinates (empty: the solver's default)
-  std::vector<std::string> secondaryCoordinates;  ///< EMG-assisted: prescribed, folded onto secondaryDriver
+  /// EMG-assisted: prescribed, folded onto secondaryDriver. COMAK: the coordinates it solves, each
+  /// "name" or "name:max_change" (empty: the solver's default, the knee's 11).
+  std::vector<std::string> secondaryCoordinates;
   std::string secondaryDriver;
   double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
   double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
-  int maxIterations = 0;                        ///< EMG-assisted: SQP iterations per frame (0: the solver's default, 100)
+  int maxIterations = 0;                        ///< EMG-assisted / COMAK: SQP iterations per frame (0: the solver's default)
+  bool warmStart = true;                        ///< SO: start each frame's QP from the previous frame's active bounds
+  std::string mode = "assisted";                ///< EMG-assisted: assisted | hybrid (solve/emg_assisted.h)
+  double alpha = 1, beta = 5, gamma = 10;       ///< EMG-assisted weights: torque error, Σe², EMG tracking (CEINMS's)
+  /// COMAK: set when written (over a COMAKTool settings file's value; unset: the file's, else the
+  /// solver's default, solve/comak.h).
+  std::optional<double> contactEnergyWeight, reserveWeight, udotTolerance;
+  std::optional<bool> settle, lineSearch;
   double comakStep = 0;                         ///< COMAK: time between frames [s] (0: every coordinate row)
   /// On the subject's calibrated muscles (study/subject_calibration.h: calibrated once per subject
   /// on its calibration trials, before its runs). EMG-assisted: the 1-DoF calibration; COMAK: the
   /// calibration iterated with the 12-DoF knee's secondary kinematics (F0·s, l0, lts, and with
   /// activation dynamics each muscle's c1, c2, A).
   bool calibrated = false;
-  bool activationDynamics = false;              ///< COMAK: excitations → activations by CEINMS's filter and shape
-  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;  ///< COMAK activation dynamics (CEINMS's defaults)
+  /// The muscle model (muscle_model): "default", each solver's own (SO: `convention`; EMG-assisted:
+  /// CEINMS's equilibrium-elastic tendon with passive fibre force and damping; COMAK: `muscle_force`),
+  /// or "seed", the seed's for all three (its §2.2.1): rigid tendon, Millard's force–length–velocity,
+  /// no passive fibre force — SO: convention "tendon"; EMG-assisted: EmgAssistedMuscleForce::
+  /// RigidTendon; COMAK: muscle_force "rigid_tendon" without passive force — with activation
+  /// dynamics on unless activation_dynamics is written (SO has none).
+  std::string muscleModel = "default";
+  /// EMG-assisted and COMAK: excitations → activations by CEINMS's filter and shape (false: a = e).
+  /// The reader resolves it (defaultActivationDynamics when not written).
+  bool activationDynamics = false;
+  double c1 = -0.5, c2 = -0.5, shapeFactor = -1;  ///< activation dynamics (CEINMS's defaults)
   /// COMAK muscle force per activation: "max_isometric" (a·F0, OpenSim JAM) or "rigid_tendon"
   /// (a·F0·fL·fV·cos α, the seed's; passiveMuscleForce adds F0·fPE·cos α).
   std::string muscleForce = "max_isometric";
@@ -66,6 +85,14 @@ struct VariantSpec {
   bool written(const std::string& attribute) const { return settings.count(attribute) > 0; }
   bool usesEmg() const { return solver == Solver::EmgAssisted || (solver == Solver::Comak && emgWeight > 0); }
 };
+
+/// Whether a variant runs with activation dynamics when activation_dynamics is not written: on for
+/// EMG-assisted (CEINMS's) and for muscle_model="seed" (the seed's model has them), else
+/// `otherwise` (COMAK: off, or its settings file's use_activation_dynamics; SO: none).
+inline bool defaultActivationDynamics(Solver solver, const std::string& muscleModel, bool otherwise) {
+  if (solver == Solver::StaticOptimization) return false;
+  return solver == Solver::EmgAssisted || muscleModel == "seed" || otherwise;
+}
 
 /// The in vivo knee contact force of a trial (e.g. eTibia) and how it is aligned to the estimate.
 struct ContactReferenceSpec {
@@ -92,9 +119,15 @@ struct TrialSpec {
   std::string emg;
   /// .c3d EMG only: the c3d frame at t = 0 of the coordinates (e.g. the trc's OrigDataStartFrame).
   int c3dFrameAtZero = -1;
-  /// The window from the .c3d's gait events (the emg .c3d; side of the subject's knee_joint):
-  /// "stance" (foot strike to foot off) or "cycle" (foot strike to the next); "" = start/end.
+  /// The window of the side of the subject's knee_joint: "stance" (foot strike to foot off) or
+  /// "cycle" (foot strike to the next); "" = start/end. From the .c3d's gait events (c3d or a .c3d
+  /// emg), else from the force plates of external_loads (mechanics/gait_events.h: the plates
+  /// applied to leftFootBody/rightFootBody, windowThreshold, windowMinDuration).
   std::string window;
+  int windowIndex = 1;  ///< the windowIndex-th such window within the coordinates (from 1)
+  double windowAt = std::numeric_limits<double>::quiet_NaN();  ///< or (finite) the one containing this time [s]
+  double windowThreshold = 15;      ///< [N] plates: vertical force of a loaded foot
+  double windowMinDuration = 0.02;  ///< [s] plates: how long a crossing must persist
   double start = -std::numeric_limits<double>::infinity();  ///< window (default: the coordinates' range)
   double end = std::numeric_limits<double>::infinity();
   bool hasContactReference = false;
