@@ -3,6 +3,7 @@
 #include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/solve/comak_tables.h"
 
 #include <fmt/format.h>
 
@@ -178,8 +179,8 @@ SolverRun runComakVariant(const SolverInputs& in, const VariantSpec& variant) {
   out.warnings.insert(out.warnings.end(), r->warnings.begin(), r->warnings.end());
   for (const auto& f : r->frames) out.frames.push_back({f.time, f.status, f.iterations});
   std::vector<std::string> names;
-  for (int j : r->muscles) names.push_back(in.model->muscles()[static_cast<size_t>(j)].name);
-  for (int k : r->reserves) names.push_back(in.model->actuators()[static_cast<size_t>(k)].name);
+  for (model::MuscleId j : r->muscles) names.push_back(in.model->muscle(j).name);
+  for (model::ActuatorId k : r->reserves) names.push_back(in.model->actuator(k).name);
   io::Table act = makeTable("COMAK activations", names, r->time), force = makeTable("COMAK forces", names, r->time);
   act.data = r->activation;
   force.data = r->force;
