@@ -32,10 +32,20 @@ constexpr double kMaxPlausibleCoupled = 1000.0;
 Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table) {
   Eigen::MatrixXd q(table.rows(), model.numCoordinates());
   const io::DegreesRule rule = io::degreesRule(table);
+  // A coupler's dependent coordinate missing from the file (e.g. a 1-DoF knee's coupled patella
+  // flexion, in coordinates of the 12-DoF model) follows from its independent one.
+  std::vector<const model::Coupler*> fill;
   for (int i = 0; i < model.numCoordinates(); ++i) {
     const auto& c = model.coordinates()[i];
     const int col = findCoordinateColumn(table, c);
     if (col < 0) {
+      const model::Coupler* coupler = nullptr;
+      for (const auto& k : model.couplers())
+        if (k.dependent.value == i) coupler = &k;
+      if (coupler) {
+        fill.push_back(coupler);
+        continue;
+      }
       if (!c.locked)
         throw InputError(inputMessage(table.source, "column labels",
             fmt::format("no column for coordinate '{}' of model '{}'", c.name, model.name())));
@@ -69,6 +79,8 @@ Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table)
           fmt::format("{:.6g} m is not a plausible translation (beyond ±{} m)", v, kMaxPlausibleTranslation)));
     }
   }
+  for (const model::Coupler* k : fill)
+    for (Eigen::Index r = 0; r < q.rows(); ++r) q(r, k->dependent.value) = k->scale * k->function->calc(q(r, k->independent.value));
   return q;
 }
 

@@ -15,7 +15,9 @@ using model::Model;
 /// converted from degrees when the file says inDegrees=yes, by the file's degrees rule
 /// (io/degrees_rule.h: OpenSim 4 converts Rotational coordinates only, not Coupled ones; an
 /// OpenSim 3.x file converted those declared rotational). A model coordinate missing from the file is an
-/// InputError unless it is locked (then its default value is used). Rows: table rows; columns:
+/// InputError unless it is locked (then its default value is used) or the dependent coordinate of a
+/// coupler (then scale·f(independent), as the coupler makes it: a 1-DoF knee's coupled coordinate,
+/// e.g. `couple-knee`'s knee_flex_r_beta, from coordinates of the 12-DoF model). Rows: table rows; columns:
 /// model coordinate order. Plausibility errors (column, time): Rotational beyond ±720°, Translational beyond ±100 m.
 Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table);
 
