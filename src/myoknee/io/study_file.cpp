@@ -311,7 +311,8 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     if (n != "Subject") fail(r.f, e, fmt::format("unknown element <{}> (expected <Variant> or <Subject>)", n));
     r.only(e, {"name", "model", "reserves", "emg_map", "body_weight", "knee_joint", "moment_coordinates", "variants",
                "calibration_trials", "calibration_dofs", "calibration_evaluations", "calibration_contact_weights",
-               "calibration_iterations", "calibration_tolerance", "calibration_proximal_weight", "tibiofemoral_contact"});
+               "calibration_iterations", "calibration_tolerance", "calibration_proximal_weight", "calibration_contact_model",
+               "tibiofemoral_contact"});
     study::SubjectSpec sub;
     sub.name = r.required(e, "name");
     if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
@@ -358,9 +359,10 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
       if (c.type() != pugi::node_element) continue;
       const std::string cn = c.name();
       if (cn == "Model") {
-        r.only(c, {"name", "file"});
+        r.only(c, {"name", "file", "reserves"});
         const std::string mn = r.required(c, "name");
         if (!sub.models.emplace(mn, r.file(c, "file", true)).second) fail(r.f, c, "a second model of this name");
+        if (c.attribute("reserves")) sub.modelReserves[mn] = r.file(c, "reserves", true);
       } else if (cn == "Trial") {
         sub.trials.push_back(readTrial(r, c));
         if (!trialNames.insert(sub.trials.back().name).second) fail(r.f, c, "a second trial of this name");
@@ -369,6 +371,9 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
         fail(r.f, c, fmt::format("unknown element <{}> (expected <Model> or <Trial>)", cn));
       }
     }
+    sub.calibrationContactModel = e.attribute("calibration_contact_model").as_string();
+    if (!sub.calibrationContactModel.empty() && !sub.models.count(sub.calibrationContactModel))
+      fail(r.f, e, "calibration_contact_model: expected the name of one of the subject's <Model>s (got '" + sub.calibrationContactModel + "')");
     for (const auto& v : sub.variants) {
       if (!variantNames.count(v)) fail(r.f, e, fmt::format("variants: no <Variant name=\"{}\">", v));
       const auto& spec = out.variant(v);

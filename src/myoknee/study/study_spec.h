@@ -138,6 +138,9 @@ struct SubjectSpec {
   std::string name;
   std::string model;                          ///< the default model (.osim)
   std::map<std::string, std::string> models;  ///< other models by name (e.g. calibrated)
+  /// A model's own reserves (e.g. a 1-DoF knee's, without the removed coordinates'), in place of
+  /// `reserves` for the variants on it; by model name.
+  std::map<std::string, std::string> modelReserves;
   std::string reserves;                       ///< optional ForceSet .xml of reserve actuators
   std::string emgMap;                         ///< EMG channel → muscle map (.csv)
   double bodyWeight = 0;                      ///< [N]
@@ -160,6 +163,10 @@ struct SubjectSpec {
   /// one coordinate across its whole range costs that fraction of the objective (0: no term). On
   /// dm-bouncy 0.1 converges in 6 iterations, 0.01 and 0 do not in 3 (docs/validation.md).
   double calibrationProximalWeight = 0.1;
+  /// COMAK (12-DoF) calibration: the <Model> whose knee joint reaction gives the contact terms of
+  /// Eq. 1 (e.g. the 1-DoF knee of couple-knee, whose quadriceps reach the tibia along the patellar
+  /// tendon), at the loop's kinematics; empty: the calibrated model's own knee reaction.
+  std::string calibrationContactModel;
   std::vector<TrialSpec> trials;
 };
 

@@ -75,4 +75,14 @@ io::Table trialExcitations(const TrialSpec& trial, const TrialFiles& files, cons
 std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpec& trial, const TrialFiles& files,
                                       const io::Table& coordinates);
 
+/// A gait-event window (trial.window set) of a trial with EMG, cut to the frames its EMG covers:
+/// [max(start, t_first), min(end, t_last + delay)] (mechanics::prepareTrial holds the first sample
+/// for the delay before it), so every variant of the trial, with EMG or scored against it, runs
+/// and is scored on the same frames (e.g. DM's overground EMG starts at the 120 Hz frame of the
+/// right heel strike, up to a frame after the plate's 15 N crossing). A note goes to `warnings`
+/// when it cuts. start/end given on the trial are left as they are (prepareTrial then names EMG
+/// that does not cover them).
+std::pair<double, double> emgCoveredWindow(const TrialSpec& trial, std::pair<double, double> window, const io::Table& excitations,
+                                           double delay, std::vector<std::string>& warnings);
+
 }  // namespace myoknee::study

@@ -227,7 +227,11 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     tool = solve::mapComakToolSettings(*variant.comakTool);
     for (const auto& w : comakSettingsWarnings(*variant.comakTool, variant, subject)) out.warnings.push_back(w);
   }
-  const std::string reserves = !subject.reserves.empty() ? subject.reserves : tool ? tool->reserves : std::string();
+  const auto own = variant.model.empty() ? subject.modelReserves.end() : subject.modelReserves.find(variant.model);
+  const std::string reserves = own != subject.modelReserves.end() ? own->second
+                               : !subject.reserves.empty()         ? subject.reserves
+                               : tool                              ? tool->reserves
+                                                                   : std::string();
   if (!reserves.empty()) io::readActuatorForceSet(reserves, spec);
   if (variant.calibrated && !calibrated)
     throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibration (myoknee study calibrates it)");
@@ -246,7 +250,9 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   const std::unique_ptr<mechanics::ExternalLoadSet> loads = trialLoads(trial, files, *model, out.warnings);
   std::optional<io::Table> excitations;
   if (hasEmg) excitations = trialExcitations(trial, files, *model, out.warnings);
-  const auto [start, end] = trialWindow(subject, trial, files, q);
+  const auto [start, end] = excitations ? emgCoveredWindow(trial, trialWindow(subject, trial, files, q), *excitations,
+                                                          variant.electromechanicalDelay, out.warnings)
+                                         : trialWindow(subject, trial, files, q);
   SolverInputs in;
   in.model = model.get();
   in.coordinates = &q;
