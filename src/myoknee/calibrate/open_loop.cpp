@@ -1,6 +1,7 @@
 #include "myoknee/calibrate/open_loop.h"
 
 #include "myoknee/muscle/activation.h"
+#include "myoknee/muscle/rigid_tendon.h"
 
 #include <algorithm>
 #include <cmath>
@@ -68,9 +69,21 @@ double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtu
   double* v = ws.velocity.data();
   ceinmsFibreVelocities(trial.frameTime.data(), lm, nf, trial.onlineVelocity, ws, v);
   if (out.fibreVelocity) std::copy(v, v + nf, out.fibreVelocity);
+  double penalty = 0;
+  if (!trial.seedCurves.empty()) {
+    // The seed's rigid-tendon muscle at unit strength; v is reused for the MTU speed.
+    const muscle::MillardCurves& curves = trial.seedCurves[static_cast<std::size_t>(j)];
+    const muscle::RigidTendonMuscle m{static_cast<const model::MuscleParameters&>(p.mtu)};
+    ceinmsFibreVelocities(trial.frameTime.data(), &trial.lmt(0, j), nf, trial.onlineVelocity, ws, v);
+    for (long k = 0; k < nf; ++k) {
+      const muscle::SeedMuscleForce f = muscle::seedMuscleForce(curves, m, a[k], trial.lmt(k, j), v[k]);
+      out.unitForce[k] = f.force;
+      penalty += fibreLengthPenalty(f.state.normFibreLength);
+    }
+    return penalty;
+  }
   muscle::CeinmsMtuParameters unit = p.mtu;
   unit.strengthCoefficient = 1;
-  double penalty = 0;
   for (long k = 0; k < nf; ++k) {
     const double vm = v[k];
     out.unitForce[k] = muscle::ceinmsFibreForce(curves, unit, a[k], lm[k], vm).force;

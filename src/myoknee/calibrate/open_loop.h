@@ -13,6 +13,7 @@
 #pragma once
 
 #include "myoknee/muscle/ceinms_muscle.h"
+#include "myoknee/muscle/millard_curves.h"
 
 #include <Eigen/Core>
 
@@ -42,6 +43,12 @@ struct OpenLoopTrial {
   /// CEINMS's online fibre velocity (the derivative at the newest point of the FMM spline through
   /// the last 15 fibre lengths, causal) instead of the offline one (the whole trial's spline).
   bool onlineVelocity = false;
+  /// Per muscle (calibration order), or empty: the seed's muscle in place of CEINMS's stiff-tendon
+  /// fibre force (muscle/rigid_tendon.h, seedMuscleForce: F = a·Fmax·fL·fV·cos α with these
+  /// Millard curves of the model's muscle, the MTU speed the derivative of CEINMS's offline spline
+  /// through the lmt trace; no passive force, no damping), so a calibration for a
+  /// `muscle_model="seed"` variant fits the muscle that variant runs.
+  std::vector<muscle::MillardCurves> seedCurves;
 
   long frames() const { return static_cast<long>(frameTime.size()); }
   long samples() const { return static_cast<long>(excitation.rows()); }
@@ -68,6 +75,8 @@ struct OpenLoopMtuOutput {
 };
 
 /// Simulates MTU `muscle` of `trial` with parameters `p`; returns its penalty summed over frames.
+/// With trial.seedCurves the force is the seed's muscle's (no passive force; p.mtu's damping and
+/// percentageChange unused), with CEINMS's fibre-length penalty on its rigid-tendon fibre.
 /// Throws InputError when C1, C2 are outside (−1, 1) (the filter would be unstable).
 double simulateOpenLoopMtu(const muscle::CeinmsCurves& curves, const OpenLoopMtuParameters& p, const OpenLoopTrial& trial,
                            long muscle, OpenLoopWorkspace& ws, const OpenLoopMtuOutput& out);

@@ -8,6 +8,7 @@
 #include "myoknee/mechanics/knee_compartments.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/model.h"
+#include "myoknee/muscle/millard_curves.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/study/trial_inputs.h"
@@ -21,6 +22,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <tuple>
 
 namespace myoknee::study {
@@ -34,6 +36,39 @@ const TrialSpec& calibrationTrial(const SubjectSpec& subject, const std::string&
   for (const auto& t : subject.trials)
     if (t.name == name) return t;
   throw InputError("subject " + subject.name + ": calibration_trials names '" + name + "', which is not one of its trials");
+}
+
+/// The contact map of the knee joint of `contactModel` (calibration_contact_model) at the trial's
+/// kinematics `q` (its columns by coordinate name; a coupled coordinate follows its coupler), as a
+/// map of the calibrated model's muscles (by name; a muscle the contact model lacks has gain 0).
+mechanics::KneeCompartmentMap contactMapOn(const model::Model& contactModel, const model::Model& model, const io::Table& q,
+                                           const TrialSpec& spec, const TrialFiles& files, mechanics::TrialSettings ts,
+                                           const SubjectSpec& subject, Eigen::Index frames, std::vector<std::string>& warnings) {
+  const std::unique_ptr<mechanics::ExternalLoadSet> loads = trialLoads(spec, files, contactModel, warnings);
+  ts.musclePaths = false;
+  const mechanics::Trial tr = mechanics::prepareTrial(contactModel, q, loads.get(), nullptr, ts);
+  const mechanics::KneeCompartmentMap m = mechanics::calcKneeCompartmentMap(contactModel, tr, subject.kneeJoint, {});
+  if (m.medialGain.rows() != frames)
+    throw std::logic_error(fmt::format("calibration_contact_model: {} frames on the contact model against {}", m.medialGain.rows(), frames));
+  mechanics::KneeCompartmentMap out;
+  out.medialOffset = m.medialOffset;
+  out.lateralOffset = m.lateralOffset;
+  const Eigen::Index nf = m.medialGain.rows(), nm = static_cast<Eigen::Index>(model.muscles().size());
+  out.medialGain = Eigen::MatrixXd::Zero(nf, nm);
+  out.lateralGain = Eigen::MatrixXd::Zero(nf, nm);
+  for (Eigen::Index j = 0; j < nm; ++j) {
+    bool found = false;
+    for (size_t c = 0; c < contactModel.muscles().size(); ++c)
+      if (contactModel.muscles()[c].name == model.muscles()[static_cast<size_t>(j)].name) {
+        out.medialGain.col(j) = m.medialGain.col(static_cast<Eigen::Index>(c));
+        out.lateralGain.col(j) = m.lateralGain.col(static_cast<Eigen::Index>(c));
+        found = true;
+      }
+    if (!found)
+      warnings.push_back(fmt::format("{}: calibration_contact_model {} has no muscle {} (no share in the contact terms)", spec.name,
+                                     subject.calibrationContactModel, model.muscles()[static_cast<size_t>(j)].name));
+  }
+  return out;
 }
 
 }  // namespace
@@ -62,6 +97,10 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
     ms.secondaryDriver = variant.secondaryDriver;
   }
 
+  std::shared_ptr<const model::Model> contactModel;
+  if (knee12 && !subject.calibrationContactModel.empty())
+    contactModel = model::compile(io::readOsim(subject.models.at(subject.calibrationContactModel)), model::CompileOptions::withoutContact());
+
   // The calibration trials: the trial stage, the hybrid solution's excitations of the muscles
   // without EMG, and the knee's contact map. (Deques: the calibration trials point into them.)
   std::deque<std::unique_ptr<mechanics::ExternalLoadSet>> loads;
@@ -85,7 +124,7 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
     const io::Table ex = trialExcitations(*spec, files[i], *model, warnings);
     mechanics::TrialSettings ts;
     ts.lowpassCutoff = variant.lowpass;
-    std::tie(ts.startTime, ts.endTime) = trialWindow(subject, *spec, files[i], q);
+    std::tie(ts.startTime, ts.endTime) = emgCoveredWindow(*spec, trialWindow(subject, *spec, files[i], q), ex, variant.electromechanicalDelay, warnings);
     ts.electromechanicalDelay = variant.electromechanicalDelay;
     prepared.push_back(mechanics::prepareTrial(*model, q, loads.back().get(), &ex, ts));
     const mechanics::Trial& tr = prepared.back();
@@ -96,6 +135,7 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
     hs.coordinates = variant.coordinates.empty() || knee12 ? ms.dofs : variant.coordinates;
     hs.secondaryCoordinates = ms.secondaryCoordinates;
     hs.secondaryDriver = ms.secondaryDriver;
+    if (variant.muscleModel == "seed") hs.muscleForce = solve::EmgAssistedMuscleForce::RigidTendon;
     const solve::EmgAssistedResult hybrid = solve::solveEmgAssisted(*model, tr, hs);
     if (const int n = hybrid.unconverged(); n > 0)
       warnings.push_back(fmt::format("{}: the hybrid solution that synthesises the muscles without EMG left {} of {} frames unconverged",
@@ -110,12 +150,23 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
         if (model->muscles()[static_cast<size_t>(j)].name == hybrid.muscles[c])
           ct.synthesised.col(j) = hybrid.excitation.data.col(static_cast<Eigen::Index>(c));
     }
-    maps.push_back(mechanics::calcKneeCompartmentMap(*model, tr, subject.kneeJoint, {}));
+    maps.push_back(knee12 && contactModel ? contactMapOn(*contactModel, *model, q, *spec, files[i], ts, subject, tr.frames(), warnings)
+                                          : mechanics::calcKneeCompartmentMap(*model, tr, subject.kneeJoint, {}));
     ct.contact = &maps.back();
     trials.push_back(std::move(ct));
   }
 
-  return calibrate::makeModelCalibrationProblem(*model, trials, ms, warnings);
+  calibrate::CalibrationProblem problem = calibrate::makeModelCalibrationProblem(*model, trials, ms, warnings);
+  // A seed-muscle variant is calibrated on the muscle it runs (rigid tendon, the model's Millard
+  // curves, no passive force), not on CEINMS's.
+  if (variant.muscleModel == "seed") {
+    std::vector<muscle::MillardCurves> curves;
+    for (const calibrate::CalibratedMtu& m : problem.start)
+      for (const auto& mu : model->muscles())
+        if (mu.name == m.name) curves.push_back(muscle::buildMillardCurves(mu.curveParameters, mu.name));
+    for (calibrate::OpenLoopTrial& t : problem.trials) t.seedCurves = curves;
+  }
+  return problem;
 }
 
 namespace {
@@ -131,6 +182,7 @@ void runCalibration(SubjectCalibration& out, const SubjectSpec& subject, const V
   if (settings.maxEvaluations > 0) sa.maxNoEval = settings.maxEvaluations;
   else if (subject.calibrationEvaluations > 0) sa.maxNoEval = subject.calibrationEvaluations;
   if (from) sa.T = temperature;
+  out.modelFile = modelFile;
   out.result = calibrate::calibrate(out.problem, sa, settings.progress, from);
 
   // The calibrated subject (CEINMS) and model values (OpenSim).
@@ -341,7 +393,7 @@ void writeSubjectCalibration(const SubjectCalibration& c, const SubjectSpec& sub
   io::writeFolderAtomically(folder, [&](const fs::path& tmp) {
     io::writeCeinmsSubject(c.calibrated, "myoknee calibration of subject " + subject.name + " (calibration_report.txt)",
                            (tmp / "calibrated_subject.xml").string());
-    io::writeOsimWithMuscleValues(subject.model, c.osim,
+    io::writeOsimWithMuscleValues(c.modelFile.empty() ? subject.model : c.modelFile, c.osim,
                                   "calibrated by myoknee (calibration_report.txt): max_isometric_force = F0 x strength, "
                                   "optimal_fiber_length, tendon_slack_length",
                                   (tmp / "calibrated.osim").string());

@@ -9,6 +9,10 @@
 //        start, as the seed does with CEINMS: hybrid mode, then CEINMS's calibration, always open-loop)
 //     ─► the knee's medial/lateral force as a linear map of the muscle forces
 //   all trials ─► CalibrationProblem (the seed's objective, Eq. 1) ─► simulated annealing
+//   a variant with muscle_model="seed" is calibrated on the seed's muscle (the open-loop force
+//     a·Fmax·fL·fV·cos α with the model's Millard curves, no passive force: calibrate/open_loop.h,
+//     OpenLoopTrial::seedCurves; the hybrid synthesis with the same rigid-tendon force), the muscle
+//     its runs use, instead of CEINMS's stiff-tendon muscle
 //   result ─► the calibrated muscles as a CEINMS subject (what EMG-assisted runs take) and as an
 //        .osim (F0·s, l0, lts; for OpenSim), and a report (objective, parameters, RMSE, peaks).
 //
@@ -66,6 +70,7 @@ struct SubjectCalibrationSettings {
 
 struct SubjectCalibration {
   std::string subject, variant;  ///< the subject, and the calibrated variant whose settings were used
+  std::string modelFile;         ///< the model calibrated (the variant's: the subject's or one of its <Model>s)
   calibrate::CalibrationProblem problem;
   calibrate::CalibrationResult result;
   io::CeinmsSubject calibrated;                 ///< every calibrated muscle (curves, mtus, dofs)
@@ -90,8 +95,8 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
 /// InputError for bad input.
 SubjectCalibration calibrateSubject(const SubjectSpec& subject, const VariantSpec& variant, const SubjectCalibrationSettings& settings);
 
-/// Writes <folder>/calibrated_subject.xml (CEINMS), calibrated.osim (the subject's model with the
-/// calibrated values) and calibration_report.txt, as a unit (a temporary sibling folder renamed
+/// Writes <folder>/calibrated_subject.xml (CEINMS), calibrated.osim (the calibrated model, c.modelFile,
+/// with the calibrated values) and calibration_report.txt, as a unit (a temporary sibling folder renamed
 /// into place; an existing folder is replaced).
 void writeSubjectCalibration(const SubjectCalibration& c, const SubjectSpec& subject, const std::string& folder);
 
