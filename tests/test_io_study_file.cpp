@@ -118,5 +118,54 @@ TEST(StudyFile, WindowFromTheForcePlates) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// A plate window of a trial with EMG is cut to the frames the EMG covers (DM's og1 EMG starts
+// 2.7 ms after the plate's strike); a <Model>'s own reserves and calibration_contact_model are read,
+// and a calibration_contact_model that names no <Model> is an error naming the attribute.
+TEST(StudyFile, EmgCoveredWindowModelReservesAndCalibrationContactModel) {
+  MYOKNEE_REQUIRE_DATA("dm/trials/DM_ngait_og1_new.trc");
+  const fs::path dir = test::tempDir("study-file-emg-window");
+  test::writeText(dir / "q.sto", "q\nversion=1\nnRows=2\nnColumns=2\ninDegrees=yes\nendheader\ntime\tknee_flex_r\n0\t0\n1\t0\n");
+  const std::string models = "    <Model name=\"one\" file=\"dm/DM.osim\" reserves=\"dm/DM_reserve_actuators.xml\"/>\n";
+  std::string text = dmStudy(models + dmTrial("og1", "og1", "window=\"stance\""));
+  text.replace(text.find("knee_joint=\"knee_r\""), 19, "knee_joint=\"knee_r\" calibration_contact_model=\"one\"");
+  test::writeText(dir / "s.xml", text);
+  const study::StudySpec s = io::readStudyFile((dir / "s.xml").string());
+  const study::SubjectSpec& dm = s.subjects.at(0);
+  EXPECT_EQ(dm.calibrationContactModel, "one");
+  ASSERT_EQ(dm.modelReserves.count("one"), 1u);
+  EXPECT_EQ(fs::path(dm.modelReserves.at("one")).filename(), "DM_reserve_actuators.xml");
+  const io::Table og1 = coordinatesOver("dm/trials/DM_ngait_og1_new.trc");
+  const auto window = study::trialWindow(dm, dm.trials.at(0), study::readTrialFiles(dm, dm.trials.at(0), false), og1);
+  io::Table emg;
+  emg.time = {2.408333, 2.5, 3.0};
+  emg.labels = {"vasmed_r"};
+  emg.data = Eigen::MatrixXd::Zero(3, 1);
+  std::vector<std::string> warnings;
+  const auto cut = study::emgCoveredWindow(dm.trials.at(0), window, emg, 0.015, warnings);
+  EXPECT_DOUBLE_EQ(cut.first, 2.408333);  // the EMG's first sample (the delay holds it, prepareTrial)
+  EXPECT_DOUBLE_EQ(cut.second, 3.015);    // its last sample + the delay (the stance ends at 3.129 s)
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("cut to 2.4083–3.0150 s"), std::string::npos) << warnings[0];
+  emg.time = {2.3, 2.5, 3.5};
+  warnings.clear();
+  EXPECT_EQ(study::emgCoveredWindow(dm.trials.at(0), window, emg, 0.015, warnings), window);  // covered: as it is
+  EXPECT_TRUE(warnings.empty());
+  study::TrialSpec given = dm.trials.at(0);
+  given.window.clear();
+  emg.time = {2.408333, 2.5, 3.0};
+  EXPECT_EQ(study::emgCoveredWindow(given, {2.4, 3.1}, emg, 0.015, warnings), std::make_pair(2.4, 3.1));  // start/end as given
+
+  text.replace(text.find("calibration_contact_model=\"one\""), 31, "calibration_contact_model=\"two\"");
+  test::writeText(dir / "bad.xml", text);
+  try {
+    io::readStudyFile((dir / "bad.xml").string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration_contact_model: expected the name of one of the subject's <Model>s (got 'two')"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace myoknee
