@@ -141,19 +141,19 @@ TEST(StudyFile, EmgCoveredWindowModelReservesAndCalibrationContactModel) {
   emg.labels = {"vasmed_r"};
   emg.data = Eigen::MatrixXd::Zero(3, 1);
   std::vector<std::string> warnings;
-  const auto cut = study::emgCoveredWindow(dm.trials.at(0), window, emg, 0.015, warnings);
-  EXPECT_DOUBLE_EQ(cut.first, 2.408333);  // the EMG's first sample (the delay holds it, prepareTrial)
+  const auto cut = study::emgCoveredWindow(dm.trials.at(0), window, emg, 0.015, 1.0 / 120, warnings);
+  EXPECT_DOUBLE_EQ(cut.first, 2.408333 + 1.0 / 120);  // a frame after the EMG's first sample (the delay holds it, prepareTrial)
   EXPECT_DOUBLE_EQ(cut.second, 3.015);    // its last sample + the delay (the stance ends at 3.129 s)
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("cut to 2.4083–3.0150 s"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("cut to 2.4167–3.0150 s"), std::string::npos) << warnings[0];
   emg.time = {2.3, 2.5, 3.5};
   warnings.clear();
-  EXPECT_EQ(study::emgCoveredWindow(dm.trials.at(0), window, emg, 0.015, warnings), window);  // covered: as it is
+  EXPECT_EQ(study::emgCoveredWindow(dm.trials.at(0), window, emg, 0.015, 1.0 / 120, warnings), window);  // covered: as it is
   EXPECT_TRUE(warnings.empty());
   study::TrialSpec given = dm.trials.at(0);
   given.window.clear();
   emg.time = {2.408333, 2.5, 3.0};
-  EXPECT_EQ(study::emgCoveredWindow(given, {2.4, 3.1}, emg, 0.015, warnings), std::make_pair(2.4, 3.1));  // start/end as given
+  EXPECT_EQ(study::emgCoveredWindow(given, {2.4, 3.1}, emg, 0.015, 1.0 / 120, warnings), std::make_pair(2.4, 3.1));  // start/end as given
 
   text.replace(text.find("calibration_contact_model=\"one\""), 31, "calibration_contact_model=\"two\"");
   test::writeText(dir / "bad.xml", text);

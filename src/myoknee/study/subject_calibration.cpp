@@ -124,7 +124,8 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
     const io::Table ex = trialExcitations(*spec, files[i], *model, warnings);
     mechanics::TrialSettings ts;
     ts.lowpassCutoff = variant.lowpass;
-    std::tie(ts.startTime, ts.endTime) = emgCoveredWindow(*spec, trialWindow(subject, *spec, files[i], q), ex, variant.electromechanicalDelay, warnings);
+    std::tie(ts.startTime, ts.endTime) = emgCoveredWindow(*spec, trialWindow(subject, *spec, files[i], q), ex, variant.electromechanicalDelay,
+                                                          kinematics && kinematics->count(name) ? 0.0 : frameStep(q), warnings);
     ts.electromechanicalDelay = variant.electromechanicalDelay;
     prepared.push_back(mechanics::prepareTrial(*model, q, loads.back().get(), &ex, ts));
     const mechanics::Trial& tr = prepared.back();

@@ -161,16 +161,21 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
 }
 
 std::pair<double, double> emgCoveredWindow(const TrialSpec& trial, std::pair<double, double> window, const io::Table& excitations,
-                                           double delay, std::vector<std::string>& warnings) {
+                                           double delay, double step, std::vector<std::string>& warnings) {
   if (trial.window.empty() || excitations.time.empty()) return window;
-  const double first = excitations.time.front(), last = excitations.time.back() + delay;
+  const double first = excitations.time.front() + step, last = excitations.time.back() + delay;
   const std::pair<double, double> cut{std::max(window.first, first), std::min(window.second, last)};
   if (cut != window)
     warnings.push_back(fmt::format("trial {}: the {} window {:.4f}–{:.4f} s cut to {:.4f}–{:.4f} s, the frames the EMG covers ({:.4f}–{:.4f} s; "
                                    "electromechanical delay {:.3f} s)",
-                                   trial.name, trial.window, window.first, window.second, cut.first, cut.second, excitations.time.front(),
+                                   trial.name, trial.window, window.first, window.second, cut.first, cut.second, first,
                                    excitations.time.back(), delay));
   return cut;
+}
+
+double frameStep(const io::Table& coordinates) {
+  const size_t n = coordinates.time.size();
+  return n < 2 ? 0.0 : (coordinates.time.back() - coordinates.time.front()) / static_cast<double>(n - 1);
 }
 
 }  // namespace myoknee::study

@@ -76,13 +76,18 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
                                       const io::Table& coordinates);
 
 /// A gait-event window (trial.window set) of a trial with EMG, cut to the frames its EMG covers:
-/// [max(start, t_first), min(end, t_last + delay)] (mechanics::prepareTrial holds the first sample
-/// for the delay before it), so every variant of the trial, with EMG or scored against it, runs
+/// [max(start, t_first + frameStep), min(end, t_last + delay)] (mechanics::prepareTrial holds the
+/// first sample for the delay before it; `frameStep`, the coordinates' sampling interval, because a
+/// solver's first frame is the row at or before the start, as OpenSim's tools take it; 0 for frames
+/// at explicit times from the start, as COMAK's `step`), so every variant of the trial, with EMG or scored against it, runs
 /// and is scored on the same frames (e.g. DM's overground EMG starts at the 120 Hz frame of the
 /// right heel strike, up to a frame after the plate's 15 N crossing). A note goes to `warnings`
 /// when it cuts. start/end given on the trial are left as they are (prepareTrial then names EMG
 /// that does not cover them).
 std::pair<double, double> emgCoveredWindow(const TrialSpec& trial, std::pair<double, double> window, const io::Table& excitations,
-                                           double delay, std::vector<std::string>& warnings);
+                                           double delay, double frameStep, std::vector<std::string>& warnings);
+
+/// The mean sampling interval of a coordinates table [s] (0 with fewer than two rows).
+double frameStep(const io::Table& coordinates);
 
 }  // namespace myoknee::study

@@ -251,7 +251,8 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   std::optional<io::Table> excitations;
   if (hasEmg) excitations = trialExcitations(trial, files, *model, out.warnings);
   const auto [start, end] = excitations ? emgCoveredWindow(trial, trialWindow(subject, trial, files, q), *excitations,
-                                                          variant.electromechanicalDelay, out.warnings)
+                                                          variant.electromechanicalDelay,
+                                                          comak && variant.comakStep > 0 ? 0.0 : frameStep(q), out.warnings)
                                          : trialWindow(subject, trial, files, q);
   SolverInputs in;
   in.model = model.get();
