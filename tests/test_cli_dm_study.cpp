@@ -58,6 +58,37 @@ void printCalibration(const study::SubjectCalibration& c) {
   for (const auto& w : c.warnings) std::printf("  warning: %s\n", w.c_str());
 }
 
+// F_total RMSE [BW] and unconverged frames per trial/variant (what the test prints; docs/validation.md,
+// "The DM study").
+const std::map<std::string, double> kExpectedRmse = {
+    {"og1/emg_assisted_comak_12dof_calibrated", 0.413},
+    {"og1/emg_assisted_comak_12dof", 0.794},
+    {"og1/so_comak_12dof", 0.537},
+    {"og1/emg_assisted_1dof_calibrated", 0.503},
+    {"og1/emg_assisted_1dof", 1.152},
+    {"og1/so_1dof", 0.655},
+    {"og3/emg_assisted_comak_12dof_calibrated", 0.418},
+    {"og3/emg_assisted_comak_12dof", 0.340},
+    {"og3/so_comak_12dof", 0.523},
+    {"og3/emg_assisted_1dof_calibrated", 0.689},
+    {"og3/emg_assisted_1dof", 0.563},
+    {"og3/so_1dof", 0.858},
+};
+const std::map<std::string, int> kExpectedUnconverged = {
+    {"og1/emg_assisted_comak_12dof_calibrated", 3},
+    {"og1/emg_assisted_comak_12dof", 0},
+    {"og1/so_comak_12dof", 0},
+    {"og1/emg_assisted_1dof_calibrated", 0},
+    {"og1/emg_assisted_1dof", 0},
+    {"og1/so_1dof", 0},
+    {"og3/emg_assisted_comak_12dof_calibrated", 1},
+    {"og3/emg_assisted_comak_12dof", 0},
+    {"og3/so_comak_12dof", 0},
+    {"og3/emg_assisted_1dof_calibrated", 0},
+    {"og3/emg_assisted_1dof", 0},
+    {"og3/so_1dof", 0},
+};
+
 TEST(CliDmStudy, FiveModelsCalibratedOnOg1Og3AgainstInVivo) {
   MYOKNEE_REQUIRE_DATA("dm/DM.osim");
   MYOKNEE_REQUIRE_DATA("dm/etibia/DM_ngait_og3_etibia.sto");
@@ -66,7 +97,7 @@ TEST(CliDmStudy, FiveModelsCalibratedOnOg1Og3AgainstInVivo) {
   const fs::path in = dir / "inputs";
   const std::string dm = test::dataPath("dm/DM.osim"), functions = (in / "pf" / "dm_secondary_coordinate_functions.xml").string();
 
-  // The inputs, as scripts/dm_study makes them.
+  // The inputs, as scripts/dm_study makes them (every trial's IK: the study file names them all).
   fs::create_directories(in);
   test::RunResult r = test::runCli(dir, {"passive-flexion", "--model", dm, "--out", (in / "pf").string(), "--start", "0", "--end", "90",
                                          "--step", "10", "--prefix", "dm"});
@@ -75,7 +106,8 @@ TEST(CliDmStudy, FiveModelsCalibratedOnOg1Og3AgainstInVivo) {
                          "pf_l_tx", "pf_l_ty", "--reserves", test::dataPath("dm/DM_reserve_actuators.xml"), "--reserves-out",
                          (in / "DM_1dof_reserves.xml").string()});
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  for (const auto& [trial, range] : std::map<std::string, std::pair<const char*, const char*>>{{"og1", {"2.30", "3.23"}}, {"og3", {"2.37", "3.40"}}}) {
+  for (const auto& [trial, range] : std::map<std::string, std::pair<const char*, const char*>>{
+           {"og1", {"2.30", "3.23"}}, {"og3", {"2.37", "3.40"}}, {"og4", {"2.98", "3.96"}}, {"og5", {"2.08", "3.09"}}, {"og6", {"2.87", "3.86"}}}) {
     r = test::runCli(dir, {"ik", "--model", dm, "--markers", test::dataPath("dm/trials/DM_ngait_" + trial + "_new.trc"), "--zero-is-gap",
                            "--secondary-functions", functions, "--secondary-coupled-coordinate", "/jointset/knee_r/knee_flex_r", "--start",
                            range.first, "--end", range.second, "--out", (in / (trial + "_ik.mot")).string()});
@@ -104,6 +136,16 @@ TEST(CliDmStudy, FiveModelsCalibratedOnOg1Og3AgainstInVivo) {
   MYOKNEE_FIGURE("calibration_12dof_objective_before", c12.iterations.front().objectiveStart);
   MYOKNEE_FIGURE("calibration_12dof_objective_after", c12.result.after.objective);
   MYOKNEE_FIGURE("calibration_12dof_at_bounds", static_cast<double>(c12.result.atBounds.size()));
+  EXPECT_EQ(c1.problem.parameters.size(), 237u);
+  EXPECT_NEAR(c1.result.before.objective, 565.51, 0.05);
+  EXPECT_NEAR(c1.result.after.objective, 83.53, 0.05);
+  ASSERT_EQ(c12.iterations.size(), 6u);  // the loop meets 5 % at its sixth: values 1.2 %, forces 2.9 % (tibpost_r)
+  EXPECT_TRUE(c12.converged);
+  EXPECT_NEAR(c12.iterations.front().objectiveStart, 403.08, 0.05);
+  EXPECT_NEAR(c12.iterations.front().objectiveEnd, 81.53, 0.05);
+  EXPECT_NEAR(c12.result.after.objective, 80.564, 0.01);
+  EXPECT_NEAR(c12.iterations.back().parameterChange, 0.0122, 0.001);
+  EXPECT_NEAR(c12.iterations.back().forceChange, 0.0286, 0.002);
 
   // The six variants on both trials against F_total.
   std::map<std::string, double> rmse;
@@ -119,6 +161,10 @@ TEST(CliDmStudy, FiveModelsCalibratedOnOg1Og3AgainstInVivo) {
                   test::score(run.scores, "contact_force", "total", "first_peak", "rmse_bw"),
                   test::score(run.scores, "contact_force", "total", "second_peak", "rmse_bw"));
       rmse[t.name + "/" + name] = e;
+      const auto expected = kExpectedRmse.find(t.name + "/" + name);
+      ASSERT_NE(expected, kExpectedRmse.end());
+      EXPECT_NEAR(e, expected->second, 0.005) << t.name << " " << name;
+      EXPECT_EQ(run.unconverged, kExpectedUnconverged.at(t.name + "/" + name)) << t.name << " " << name << ": " << unconvergedFrames(run);
       MYOKNEE_FIGURE(t.name + "_" + name + "_rmse_bw", e);
       MYOKNEE_FIGURE(t.name + "_" + name + "_unconverged", run.unconverged);
     }
