@@ -99,11 +99,11 @@ TEST(CliCalibrate, CeinmsSetupOnAReducedBudgetWritesASubjectThatLoadsBack) {
   const fs::path dir = test::tempDir("cli-calibrate-ceinms");
   const std::string ref = test::dataPath("ceinms/reference-calibration/");
   const std::string subjectFile = (dir / "calibratedSubject.xml").string();
-  const long budget = 2 * 15 * 5 * 147;  // two stages of NS·NT·147 evaluations (and the one at the start)
+  const long budget = 2 * 15 * 5 * 147;  // two stages of NS·NT·147 evaluations (the one at the start included)
   const auto r = test::runCli(dir, {"calibrate", "--setup", ref + "ceinmsCalibrationSetup.xml", "--out", subjectFile,
                                     "--max-evaluations", std::to_string(budget)});
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_NE(r.output.find("stage 2: 22051 evaluations"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stage 2: 22050 evaluations"), std::string::npos) << r.output;
   const std::string report = test::readText(subjectFile + ".report.txt");
   double before = 0, after = 0, seconds = 0;
   long evaluations = 0;
@@ -117,7 +117,7 @@ TEST(CliCalibrate, CeinmsSetupOnAReducedBudgetWritesASubjectThatLoadsBack) {
               evaluations, stages, ended, seconds);
   MYOKNEE_FIGURE("objective_after", after);
   EXPECT_NEAR(before, 2319.82, 0.005);  // the uncalibrated objective (Calibration.UncalibratedObjectiveMatchesCeinms)
-  EXPECT_EQ(evaluations, budget + 1);  // the SA's count includes the evaluation at the start
+  EXPECT_EQ(evaluations, budget);  // exact: the evaluation at the start counts against the budget (issue 29 item 2)
   EXPECT_EQ(std::string(ended), "evaluation budget spent");
   EXPECT_NEAR(after, 371.565, 0.01);  // achieved 371.5648 (CEINMS's fopt after its first stage: 428.665)
 
