@@ -184,6 +184,13 @@ TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
   // Activations of the main muscles against the reference's, and the objective of each solution
   // (Σ V̂a² + 1000 Σc² + U, in the same terms) frame by frame.
   const io::Table refAct = io::readSto(test::dataPath("dm-bouncy/reference-comak/comak/walking_activations.sto"));
+  // Asserted near what is achieved (the seed authors' activations are an independent reference:
+  // the same problem solved by OpenSim JAM's COMAK): the vasti, biceps femoris short head,
+  // semimembranosus and tibialis anterior follow theirs; recfem, bflh, gasmed and soleus share the
+  // load differently (R² < 0: other muscles carry it, validation.md).
+  const std::map<std::string, double> achievedR2{{"vasmed_r", 0.917}, {"vaslat_r", 0.734}, {"vasint_r", 0.833}, {"recfem_r", -6.127},
+                                                 {"bflh_r", -0.754},  {"bfsh_r", 0.647},   {"semimem_r", 0.739}, {"semiten_r", 0.523},
+                                                 {"gasmed_r", -1.577}, {"gaslat_r", 0.306}, {"soleus_r", -0.095}, {"tibant_r", 0.998}};
   for (const std::string name : {"vasmed_r", "vaslat_r", "vasint_r", "recfem_r", "bflh_r", "bfsh_r", "semimem_r", "semiten_r",
                                  "gasmed_r", "gaslat_r", "soleus_r", "tibant_r"}) {
     Eigen::Index j = -1;
@@ -194,6 +201,8 @@ TEST(Comak, DmBouncyAgainstTheSeedAuthorsImplementation) {
     std::printf("  %-10s activation R² %.3f (peak ours %.2f, theirs %.2f)\n", name.c_str(), r2(ours, theirs), ours.maxCoeff(),
                 theirs.maxCoeff());
     MYOKNEE_FIGURE(name + "_activation_r2", r2(ours, theirs));
+    const double a = achievedR2.at(name);
+    EXPECT_NEAR(r2(ours, theirs), a, 0.01 * std::max(1.0, std::abs(a))) << name;
   }
   model::Data data(*d.model);
   double maxV = 0;
