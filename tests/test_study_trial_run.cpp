@@ -8,10 +8,12 @@
 //  - the EMG: its activations track the EMG more closely than plain COMAK's (comak_12dof, the same
 //    subject and trial) do;
 //  - the bounds: activations in [0.01, 1], reserve controls within ±1000 and their own ranges.
+#include "cli_runner.h"
 #include "figures.h"
 #include "score_rows.h"
 #include "shared_data.h"
 
+#include "myoknee/error.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/io/table.h"
@@ -32,6 +34,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 namespace myoknee {
 namespace {
@@ -266,6 +269,49 @@ TEST(StudyComak, EmgAssistedComakOnDmBouncyMeetsTheEquationsOfMotionTracksTheEmg
   EXPECT_EQ(outside, 0);
   EXPECT_NEAR(highest, 0.655, 0.01);
   EXPECT_LT(worstReserve, 1e-4);  // 8.4e-6: the muscles and passive structures carry the moments
+}
+
+// A committed result folder read back (for --resume and --merge): what writeTrialResult wrote, and
+// InputError naming run.txt and its line for a summary no run writes (before: std::stoi's
+// std::invalid_argument escaped for frames=abc).
+TEST(StudyTrialResult, ReadsWhatWasWrittenAndRejectsABadRunSummary) {
+  const std::filesystem::path dir = test::tempDir("trial-result");
+  study::TrialRunResult r;
+  r.status = "unconverged";
+  r.frames = 12;
+  r.unconverged = 3;
+  r.message = "3 frames not converged";
+  r.scores.push_back(io::ScoreRow{"ps", "ss1", "so_1dof", "contact_force", "total", "whole", "rmse_bw", 0.25});
+  study::writeTrialResult(r, (dir / "run").string());
+  const study::TrialRunResult back = study::readTrialResult((dir / "run").string());
+  EXPECT_EQ(back.status, "unconverged");
+  EXPECT_EQ(back.frames, 12);
+  EXPECT_EQ(back.unconverged, 3);
+  EXPECT_EQ(back.message, r.message);
+  ASSERT_EQ(back.scores.size(), 1u);
+  EXPECT_EQ(back.scores[0].value, 0.25);
+  EXPECT_FALSE(back.version.empty());
+  const std::string scores = test::readText(dir / "run" / "scores.csv");
+  for (const auto& [text, says] : std::vector<std::pair<std::string, std::string>>{
+           {"status=ok\nframes=abc\n", "line 2"},
+           {"status=ok\nframes=4\nunconverged=99999999999\n", "line 3"},
+           {"status=ok\nframes=-1\n", "line 2"},
+           {"status=done\nframes=4\n", "line 1"},
+           {"frames=4\nunconverged=0\n", "a status= line"},
+           {"status=unconverged\nframes=2\nunconverged=3\n", "at most frames=2"}}) {
+    const std::filesystem::path bad = dir / "bad";
+    std::filesystem::create_directories(bad);
+    test::writeText(bad / "run.txt", text);
+    test::writeText(bad / "scores.csv", scores);
+    try {
+      (void)study::readTrialResult(bad.string());
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("run.txt"), std::string::npos) << what;
+      EXPECT_NE(what.find(says), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace

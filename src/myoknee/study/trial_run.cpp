@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -351,18 +352,42 @@ void writeTrialResult(const TrialRunResult& result, const std::string& folder) {
 TrialRunResult readTrialResult(const std::string& folder) {
   TrialRunResult r;
   const fs::path p(folder);
-  std::ifstream in(p / "run.txt");
-  if (!in) throw InputError(inputMessage((p / "run.txt").string(), "", "the run summary of a committed result folder"));
+  const std::string file = (p / "run.txt").string();
+  std::ifstream in(file);
+  if (!in) throw InputError(inputMessage(file, "", "the run summary of a committed result folder"));
+  // frames= and unconverged=: counts (a whole number 0 … 2^31 − 1, nothing else on the line).
+  const auto count = [&](const std::string& v, int line, const std::string& key) {
+    int n = -1;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+    if (ec != std::errc() || end != v.data() + v.size() || n < 0)
+      throw InputError(inputMessage(file, fmt::format("line {}", line), key + "= with a whole number of frames >= 0, not '" + v + "'"));
+    return n;
+  };
+  bool hasStatus = false;
+  int number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++number;
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
     const std::string k = line.substr(0, eq), v = line.substr(eq + 1);
-    if (k == "status") r.status = v;
-    else if (k == "frames") r.frames = std::stoi(v);
-    else if (k == "unconverged") r.unconverged = std::stoi(v);
-    else if (k == "message") r.message = v;
-    else if (k == "myoknee_version") r.version = v;
+    if (k == "status") {
+      if (v != "ok" && v != "unconverged" && v != "failed")
+        throw InputError(inputMessage(file, fmt::format("line {}", number), "status=ok, unconverged or failed, not '" + v + "'"));
+      r.status = v;
+      hasStatus = true;
+    } else if (k == "frames") {
+      r.frames = count(v, number, k);
+    } else if (k == "unconverged") {
+      r.unconverged = count(v, number, k);
+    } else if (k == "message") {
+      r.message = v;
+    } else if (k == "myoknee_version") {
+      r.version = v;
+    }
   }
+  if (!hasStatus) throw InputError(inputMessage(file, "", "a status= line (the run summary of a committed result folder)"));
+  if (r.unconverged > r.frames)
+    throw InputError(inputMessage(file, "", fmt::format("at most frames={} unconverged frames, not {}", r.frames, r.unconverged)));
   r.scores = io::readScoreTable((p / "scores.csv").string()).rows;
   return r;
 }

@@ -72,6 +72,9 @@ TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSp
 void writeTrialResult(const TrialRunResult& result, const std::string& folder);
 
 /// Reads back run.txt and scores.csv of a committed result folder (for --resume and --merge).
+/// Throws InputError naming run.txt (and the line) for a missing file, no status= line, a status
+/// other than ok, unconverged or failed, frames= or unconverged= not a whole number >= 0, or more
+/// unconverged frames than frames; and as io::readScoreTable for scores.csv.
 TrialRunResult readTrialResult(const std::string& folder);
 
 }  // namespace myoknee::study
