@@ -174,16 +174,22 @@ TEST(WriteSto, RoundTripIsBitExact) {
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp-" + std::to_string(::getpid())));
 }
 
-TEST(WriteSto, NaNRoundTripsWithAllowNaN) {
+// A NaN is never written (OpenSim's Storage keeps one row and zeros from the first NaN): the
+// writer refuses it, names the row and column, and writes nothing. readSto's allowNaN still
+// admits NaN in the files others write (EMG gaps).
+TEST(WriteSto, RefusesNaNAndWritesNothing) {
   Table t;
   t.labels = {"x"};
   t.time = {0.0, 0.01};
   t.data.resize(2, 1);
   t.data << 1.5, std::numeric_limits<double>::quiet_NaN();
-  const auto path = (tempDir("sto-nan") / "gap.sto").string();
-  writeSto(t, path);
-  expectInputError([&] { readSto(path); }, {path, "line 10", "NaN", "allowNaN"});
-  const Table back = readSto(path, true);
+  const auto dir = tempDir("sto-nan");
+  const auto path = (dir / "gap.sto").string();
+  expectInputError([&] { writeSto(t, path); }, {path, "NaN", "row 2", "'x'", "Storage"});
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  writeText(dir / "given.sto", "given\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\tx\n0\t1.5\n0.01\tNaN\n");
+  expectInputError([&] { readSto((dir / "given.sto").string()); }, {"given.sto", "line 9", "NaN", "allowNaN"});
+  const Table back = readSto((dir / "given.sto").string(), true);
   EXPECT_EQ(back.data(0, 0), 1.5);
   EXPECT_TRUE(std::isnan(back.data(1, 0)));
 }
@@ -289,6 +295,27 @@ TEST(ReadStoBadInput, CountsDisagreeWithHeader) {
   expectInputError([&] { readSto((dir / "deg.sto").string()); }, {"deg.sto", "line 2", "inDegrees"});
   writeText(dir / "nolabels.sto", "x\nendheader\n\n");
   expectInputError([&] { readSto((dir / "nolabels.sto").string()); }, {"nolabels.sto", "column labels"});
+}
+
+// A header count is a hint, never an allocation size (issue 29: nRows=99999999999 asked for 1.6 TB,
+// std::bad_alloc, exit 3): the count's lie is named, and an empty file is called one.
+TEST(ReadStoBadInput, AHeaderCountThatLiesIsNamedNotAllocated) {
+  const auto dir = tempDir("sto-lying-count");
+  writeText(dir / "rows.sto", "nRows=99999999999\nendheader\ntime\ta\tb\n0\t1\t2\n0.1\t1\t2\n");
+  expectInputError([&] { readSto((dir / "rows.sto").string()); }, {"rows.sto", "line 5", "nRows=99999999999", "2 data rows"});
+  writeText(dir / "max.sto", "nRows=9223372036854775807\nendheader\ntime\ta\n0\t1\n");
+  expectInputError([&] { readSto((dir / "max.sto").string()); }, {"max.sto", "nRows=9223372036854775807", "1 data rows"});
+  writeText(dir / "empty.sto", "");
+  expectInputError([&] { readSto((dir / "empty.sto").string()); }, {"empty.sto: the file is empty"});
+}
+
+// A UTF-8 byte-order mark (a file saved by Excel or Notepad) is accepted: the name line stays the name.
+TEST(ReadSto, AByteOrderMarkIsAccepted) {
+  const auto path = tempDir("sto-bom") / "bom.sto";
+  writeText(path, "\xEF\xBB\xBF" + header + "0\t1\t2\n");
+  const Table t = readSto(path.string());
+  EXPECT_EQ(t.name, "bad");
+  EXPECT_EQ(t.rows(), 1);
 }
 
 TEST(ReadStoBadInput, RequireColumnNamesFileAndLabel) {

@@ -5,6 +5,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/c3d_export.h"
 #include "myoknee/io/ceinms.h"
+#include "myoknee/io/folder_lock.h"
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/study_runner.h"
 #include "myoknee/study/trial_run.h"
@@ -55,6 +56,7 @@ int runStudyCommand(const StudyArgs& a) {
   const auto tasks = study::studyTasks(spec, a.out);
   if (a.merge) {
     if (a.resume || !a.shard.empty()) throw InputError("--merge writes the tables of a finished study; it takes neither --resume nor --shard");
+    const io::FolderLock lock(a.out);
     study::writeStudyTables(spec, a.out);
     int bad = 0;
     for (const auto& t : tasks) bad += study::readTrialResult(t.folder).status != "ok";
@@ -189,11 +191,11 @@ int runRunCommand(const RunArgs& a) {
   v.activationDynamics = study::defaultActivationDynamics(v.solver, v.muscleModel, false);
   if (v.usesEmg() && (a.emg.empty() && a.c3d.empty())) throw InputError(fmt::format("--solver {} with EMG needs --emg (or --c3d) and --emg-map", a.solver));
   if (v.usesEmg() && a.map.empty()) throw InputError(fmt::format("--solver {} with EMG needs --emg-map", a.solver));
-  std::vector<io::CeinmsMtuSpec> calibrated;
+  io::CeinmsSubject calibrated;
   if (!a.calibratedSubject.empty()) {
     if (v.solver != study::Solver::EmgAssisted) throw InputError("--calibrated-subject applies to --solver emg-assisted");
     v.calibrated = true;
-    calibrated = io::readCeinmsSubject(a.calibratedSubject).mtus;
+    calibrated = io::readCeinmsSubject(a.calibratedSubject);
   }
   const auto t0 = std::chrono::steady_clock::now();
   const study::TrialRunResult r = study::runTrialVariant(sub, t, v, v.calibrated ? &calibrated : nullptr);

@@ -73,7 +73,7 @@ void applyCoordinates(const CalibrationProblem& problem, const Eigen::VectorXd& 
 }
 
 namespace {
-bool sameSimulation(const OpenLoopMtuParameters& a, const OpenLoopMtuParameters& b) {
+bool sameSimulation(const muscle::OpenLoopMtuParameters& a, const muscle::OpenLoopMtuParameters& b) {
   return a.c1 == b.c1 && a.c2 == b.c2 && a.shapeFactor == b.shapeFactor &&
          a.mtu.optimalFibreLength == b.mtu.optimalFibreLength && a.mtu.tendonSlackLength == b.mtu.tendonSlackLength &&
          a.mtu.pennationAngleAtOptimal == b.mtu.pennationAngleAtOptimal &&
@@ -93,7 +93,7 @@ CalibrationObjective::CalibrationObjective(const CalibrationProblem& problem, bo
   cached_.resize(nm);
   valid_.assign(nm, 0);
   for (std::size_t t = 0; t < problem.trials.size(); ++t) {
-    const OpenLoopTrial& tr = problem.trials[t];
+    const muscle::OpenLoopTrial& tr = problem.trials[t];
     const long nf = tr.frames();
     if (nf < 2) throw InputError(inputMessage(tr.name, "", "a calibration trial needs at least 2 frames"));
     unitForce_.emplace_back(Eigen::MatrixXd::Zero(nf, static_cast<Eigen::Index>(nm)));
@@ -157,11 +157,11 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
   // Per trial, independently: re-simulate the changed MTUs, then the moments' squared errors and
   // the contact peaks.
   auto trialWork = [&](std::size_t t) {
-    const OpenLoopTrial& tr = problem_.trials[t];
+    const muscle::OpenLoopTrial& tr = problem_.trials[t];
     for (int j : changed_) {
-      OpenLoopMtuOutput out;
+      muscle::OpenLoopMtuOutput out;
       out.unitForce = unitForce_[t].col(j).data();
-      penalty_[t][j] = simulateOpenLoopMtu(problem_.curves, mtus[static_cast<std::size_t>(j)].p, tr, j, ws_[t], out);
+      penalty_[t][j] = muscle::simulateOpenLoopMtu(problem_.curves, mtus[static_cast<std::size_t>(j)].p, tr, j, ws_[t], out);
     }
     for (Eigen::Index k = 0; k < nd; ++k) {
       auto tau = moments_[t].col(k);
@@ -240,6 +240,17 @@ double CalibrationObjective::compute(const std::vector<CalibratedMtu>& mtus, Cal
   return f;
 }
 
+namespace {
+/// A calibration whose objective is not finite has nothing to compare: it stops (InputError) rather
+/// than report "objective inf → inf" and write a subject.
+void requireFiniteObjective(const CalibrationTerms& t, const char* where) {
+  if (!std::isfinite(t.objective))
+    throw InputError(fmt::format("calibration: the objective {} is not finite ({}: torque term {}, penalty term {}, contact term {}); a muscle "
+                                 "parameter outside its physical range, or trial data the muscles cannot follow",
+                                 where, t.objective, t.torqueTerm, t.penaltyTerm, t.contactTerm));
+}
+}  // namespace
+
 CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAnnealingSettings& settings,
                             const CalibrationProgress& progress, const Eigen::VectorXd* from) {
   const auto n = static_cast<Eigen::Index>(problem.parameters.size());
@@ -250,6 +261,7 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
   CalibrationObjective objective(problem, true);
   CalibrationResult r;
   r.before = objective.evaluate(problem.start);  // the model's values: no proximal term
+  requireFiniteObjective(r.before, "at the subject's starting parameters");
   const auto t0 = std::chrono::steady_clock::now();
   if (from && from->size() != n) throw std::invalid_argument("calibrate: starting coordinates of another problem");
   const Eigen::VectorXd x0 = from ? from->cwiseMax(lower).cwiseMin(upper) : startCoordinates(problem);
@@ -263,6 +275,7 @@ CalibrationResult calibrate(const CalibrationProblem& problem, const SimulatedAn
   r.after = objective.evaluate(r.calibrated);
   r.after.proximalTerm = proximalTerm(problem, r.sa.x);
   r.after.objective += r.after.proximalTerm;
+  requireFiniteObjective(r.after, "at the calibrated parameters");
   for (Eigen::Index i = 0; i < n; ++i) {
     const double tol = 1e-3 * (upper[i] - lower[i]);  // within 0.1 % of the range
     if (r.sa.x[i] <= lower[i] + tol || r.sa.x[i] >= upper[i] - tol) r.atBounds.push_back(problem.parameters[static_cast<std::size_t>(i)].label);

@@ -5,7 +5,7 @@
 #include "myoknee/error.h"
 #include "myoknee/io/comak_settings.h"
 #include "myoknee/io/osim_xml.h"
-#include "myoknee/solve/comak_tool_settings.h"
+#include "myoknee/io/path_names.h"
 
 #include <fmt/format.h>
 
@@ -24,6 +24,8 @@ namespace {
 
 using detail::fail;
 using detail::XmlFile;
+
+constexpr const char* kSameFolder = "a second name that differs from an earlier one only in case (the two would share a result folder on macOS and Windows)";
 
 struct Reader {
   XmlFile f;
@@ -81,29 +83,31 @@ struct Reader {
   }
 };
 
-study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
+VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "max_iterations", "step", "activation_dynamics", "c1", "c2", "shape_factor",
              "calibrated", "muscle_force", "passive_muscle_force", "comak_settings", "warm_start", "mode", "alpha", "beta", "gamma",
              "contact_energy_weight", "reserve_weight", "udot_tolerance", "settle", "line_search", "muscle_model"});
-  study::VariantSpec v;
+  VariantSpec v;
   v.name = r.required(e, "name");
+  if (const auto m = pathNameMessage(v.name, "variant name"); !m.empty()) fail(r.f, e, m);
   const std::string solver = r.required(e, "solver");
-  if (solver == "static_optimization") v.solver = study::Solver::StaticOptimization;
-  else if (solver == "emg_assisted") v.solver = study::Solver::EmgAssisted;
-  else if (solver == "comak") v.solver = study::Solver::Comak;
+  if (solver == "static_optimization") v.solver = Solver::StaticOptimization;
+  else if (solver == "emg_assisted") v.solver = Solver::EmgAssisted;
+  else if (solver == "comak") v.solver = Solver::Comak;
   else fail(r.f, e, fmt::format("solver=\"{}\": expected static_optimization, emg_assisted or comak", solver));
   for (auto a : e.attributes()) v.settings[a.name()] = a.as_string();
   v.model = e.attribute("model").as_string();
   v.lowpass = r.number(e, "lowpass", v.lowpass);
-  v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == study::Solver::Comak);
+  if (v.lowpass == 0) fail(r.f, e, "lowpass=\"0\": expected a cut-off > 0 Hz, or a negative one for none");
+  v.volumeWeighted = r.flag(e, "volume_weighted", v.solver == Solver::Comak);
   v.convention = e.attribute("convention") ? e.attribute("convention").as_string() : v.convention;
   if (v.convention != "opensim33" && v.convention != "tendon") fail(r.f, e, "convention: expected opensim33 or tendon");
   if (e.attribute("muscle_model")) v.muscleModel = e.attribute("muscle_model").as_string();
   if (v.muscleModel != "default" && v.muscleModel != "seed")
     fail(r.f, e, fmt::format("muscle_model=\"{}\": expected default or seed", v.muscleModel));
   const bool seed = v.muscleModel == "seed";
-  if (seed && v.solver == study::Solver::StaticOptimization) {
+  if (seed && v.solver == Solver::StaticOptimization) {
     if (e.attribute("convention") && v.convention != "tendon")
       fail(r.f, e, "convention=\"opensim33\" does not go with muscle_model=\"seed\" (its force is the tendon's, a·Fmax·fL·fV·cos α)");
     v.convention = "tendon";
@@ -111,19 +115,19 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.coordinates = Reader::words(e, "coordinates");
   v.secondaryCoordinates = Reader::words(e, "secondary_coordinates");
   v.secondaryDriver = e.attribute("secondary_driver").as_string();
-  if (v.solver != study::Solver::Comak && v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
+  if (v.solver != Solver::Comak && v.secondaryCoordinates.empty() != v.secondaryDriver.empty())
     fail(r.f, e, "secondary_coordinates and secondary_driver go together");
-  if (v.solver == study::Solver::Comak && e.attribute("secondary_driver"))
+  if (v.solver == Solver::Comak && e.attribute("secondary_driver"))
     fail(r.f, e, "secondary_driver is a setting of solver=\"emg_assisted\" (COMAK solves its secondary_coordinates)");
   // Solver settings of one solver each (study/variant_solvers.h maps them).
-  const std::pair<const char*, study::Solver> only[] = {
-      {"warm_start", study::Solver::StaticOptimization}, {"mode", study::Solver::EmgAssisted},
-      {"alpha", study::Solver::EmgAssisted},             {"beta", study::Solver::EmgAssisted},
-      {"gamma", study::Solver::EmgAssisted},             {"contact_energy_weight", study::Solver::Comak},
-      {"reserve_weight", study::Solver::Comak},          {"udot_tolerance", study::Solver::Comak},
-      {"settle", study::Solver::Comak},                  {"line_search", study::Solver::Comak}};
+  const std::pair<const char*, Solver> only[] = {
+      {"warm_start", Solver::StaticOptimization}, {"mode", Solver::EmgAssisted},
+      {"alpha", Solver::EmgAssisted},             {"beta", Solver::EmgAssisted},
+      {"gamma", Solver::EmgAssisted},             {"contact_energy_weight", Solver::Comak},
+      {"reserve_weight", Solver::Comak},          {"udot_tolerance", Solver::Comak},
+      {"settle", Solver::Comak},                  {"line_search", Solver::Comak}};
   for (const auto& [name, solver] : only)
-    if (e.attribute(name) && v.solver != solver) fail(r.f, e, fmt::format("{} is a setting of solver=\"{}\"", name, study::toString(solver)));
+    if (e.attribute(name) && v.solver != solver) fail(r.f, e, fmt::format("{} is a setting of solver=\"{}\"", name, toString(solver)));
   v.warmStart = r.flag(e, "warm_start", v.warmStart);
   v.mode = e.attribute("mode") ? e.attribute("mode").as_string() : v.mode;
   if (v.mode != "assisted" && v.mode != "hybrid") fail(r.f, e, fmt::format("mode=\"{}\": expected assisted or hybrid", v.mode));
@@ -142,14 +146,13 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
     }
   if (e.attribute("settle")) v.settle = r.flag(e, "settle", true);
   if (e.attribute("line_search")) v.lineSearch = r.flag(e, "line_search", true);
-  // A COMAKTool settings file: read (and mapped) now, so that a bad one stops the study before it runs.
+  // A COMAKTool settings file: read now, so that a bad one stops the study before it runs (what
+  // the solver makes of it is checked by checkStudySettings, also before any run).
   if (e.attribute("comak_settings")) {
-    if (v.solver != study::Solver::Comak) fail(r.f, e, "comak_settings is a setting of solver=\"comak\"");
+    if (v.solver != Solver::Comak) fail(r.f, e, "comak_settings is a setting of solver=\"comak\"");
     v.comakSettings = r.file(e, "comak_settings", true);
     try {
-      auto tool = std::make_shared<ComakToolSettings>(readComakSettings(v.comakSettings));
-      (void)solve::mapComakToolSettings(*tool);
-      v.comakTool = std::move(tool);
+      v.comakTool = std::make_shared<ComakToolSettings>(readComakSettings(v.comakSettings));
     } catch (const InputError& x) {
       fail(r.f, e, fmt::format("comak_settings=\"{}\": {}", e.attribute("comak_settings").as_string(), x.what()));
     }
@@ -159,29 +162,29 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   if (v.emgWeight < 0) fail(r.f, e, "emg_weight: expected a weight ≥ 0");
   v.electromechanicalDelay = r.number(e, "electromechanical_delay", v.electromechanicalDelay);
   if (e.attribute("max_iterations")) {
-    if (v.solver == study::Solver::StaticOptimization) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\" or \"comak\"");
+    if (v.solver == Solver::StaticOptimization) fail(r.f, e, "max_iterations is a setting of solver=\"emg_assisted\" or \"comak\"");
     const double n = r.number(e, "max_iterations", 0);
     if (!(n >= 1 && n <= 1e6 && std::floor(n) == n)) fail(r.f, e, "max_iterations: expected a whole number from 1 to 1000000");
     v.maxIterations = static_cast<int>(n);
   }
   v.comakStep = r.number(e, "step", 0);
   if (v.comakStep < 0) fail(r.f, e, "step: expected a time step ≥ 0 s");
-  if (v.solver != study::Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") ||
+  if (v.solver != Solver::Comak && (e.attribute("emg_weight") || e.attribute("step") ||
                                            e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
     fail(r.f, e, "emg_weight, step, muscle_force and passive_muscle_force are settings of solver=\"comak\"");
-  if (v.solver == study::Solver::StaticOptimization && e.attribute("activation_dynamics"))
+  if (v.solver == Solver::StaticOptimization && e.attribute("activation_dynamics"))
     fail(r.f, e, "activation_dynamics is a setting of solver=\"emg_assisted\" or \"comak\" (static optimisation has none)");
   if (seed && (e.attribute("muscle_force") || e.attribute("passive_muscle_force")))
     fail(r.f, e, "muscle_model=\"seed\" sets the muscle force (rigid tendon, no passive force): muscle_force and passive_muscle_force do not go with it");
   if (e.attribute("muscle_force")) v.muscleForce = e.attribute("muscle_force").as_string();
-  if (seed && v.solver == study::Solver::Comak) v.muscleForce = "rigid_tendon";
+  if (seed && v.solver == Solver::Comak) v.muscleForce = "rigid_tendon";
   if (v.muscleForce != "max_isometric" && v.muscleForce != "rigid_tendon")
     fail(r.f, e, fmt::format("muscle_force=\"{}\": expected max_isometric or rigid_tendon", v.muscleForce));
   v.passiveMuscleForce = r.flag(e, "passive_muscle_force", false);
   const bool rigidTendon = e.attribute("muscle_force") ? v.muscleForce == "rigid_tendon" : v.comakTool && v.comakTool->useMusclePhysiology;
   if (v.passiveMuscleForce && !rigidTendon)
     fail(r.f, e, "passive_muscle_force needs muscle_force=\"rigid_tendon\" (or use_muscle_physiology in comak_settings)");
-  v.activationDynamics = r.flag(e, "activation_dynamics", study::defaultActivationDynamics(v.solver, v.muscleModel, toolDynamics));
+  v.activationDynamics = r.flag(e, "activation_dynamics", defaultActivationDynamics(v.solver, v.muscleModel, toolDynamics));
   if (!v.activationDynamics && (e.attribute("c1") || e.attribute("c2") || e.attribute("shape_factor")))
     fail(r.f, e, "c1, c2 and shape_factor are settings of activation_dynamics=\"true\"");
   v.c1 = r.number(e, "c1", v.c1);
@@ -189,7 +192,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   v.shapeFactor = r.number(e, "shape_factor", v.shapeFactor);
   if (!(v.c1 > -1 && v.c1 < 1) || !(v.c2 > -1 && v.c2 < 1)) fail(r.f, e, "c1, c2: expected -1 < c1, c2 < 1");
   v.calibrated = r.flag(e, "calibrated", false);
-  if (v.calibrated && v.solver == study::Solver::StaticOptimization)
+  if (v.calibrated && v.solver == Solver::StaticOptimization)
     fail(r.f, e, "calibrated is a setting of solver=\"emg_assisted\" or \"comak\"");
   if (v.calibrated && v.comakTool)
     fail(r.f, e, "comak_settings does not go with calibrated=\"true\" (the calibration loop takes its coordinates from the variant's attributes)");
@@ -197,7 +200,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
 }
 
 /// window_index | window_at, and (plates) window_threshold, window_min_duration: each only with a window.
-void readWindowChoice(Reader& r, pugi::xml_node e, bool c3dEvents, study::TrialSpec& t) {
+void readWindowChoice(Reader& r, pugi::xml_node e, bool c3dEvents, TrialSpec& t) {
   for (const char* a : {"window_index", "window_at", "window_threshold", "window_min_duration"})
     if (e.attribute(a) && t.window.empty()) fail(r.f, e, fmt::format("{} goes with window=\"stance\" or \"cycle\"", a));
   if (e.attribute("window_index") && e.attribute("window_at")) fail(r.f, e, "window_index and window_at exclude each other");
@@ -215,11 +218,12 @@ void readWindowChoice(Reader& r, pugi::xml_node e, bool c3dEvents, study::TrialS
     fail(r.f, e, fmt::format("window_min_duration=\"{}\": expected a duration ≥ 0 s", e.attribute("window_min_duration").as_string()));
 }
 
-study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
+TrialSpec readTrial(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero", "start", "end", "window", "window_index", "window_at",
              "window_threshold", "window_min_duration", "c3d", "rotate", "ik_tasks", "plate_feet", "left_foot_body", "right_foot_body"});
-  study::TrialSpec t;
+  TrialSpec t;
   t.name = r.required(e, "name");
+  if (const auto m = pathNameMessage(t.name, "trial name"); !m.empty()) fail(r.f, e, m);
   t.c3d = r.file(e, "c3d", false);
   if (!t.c3d.empty()) {
     for (const char* a : {"coordinates", "external_loads", "grf", "emg", "c3d_frame_at_zero"})
@@ -285,7 +289,7 @@ study::TrialSpec readTrial(Reader& r, pugi::xml_node e) {
 
 }  // namespace
 
-study::StudySpec readStudyFile(const std::string& path, const std::string& rootOverride) {
+StudySpec readStudyFile(const std::string& path, const std::string& rootOverride) {
   Reader r;
   detail::loadXml(path, r.f);
   const pugi::xml_node s = r.f.doc.child("Study");
@@ -295,14 +299,15 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
   r.root = rootOverride.empty() ? r.folder / s.attribute("root").as_string() : fs::absolute(rootOverride);
   r.root = r.root.lexically_normal();
   if (!fs::is_directory(r.root)) fail(r.f, s, fmt::format("root folder {} does not exist", r.root.string()));
-  study::StudySpec out;
+  StudySpec out;
   out.name = s.attribute("name").as_string();
   out.source = path;
   out.root = r.root.string();
-  std::set<std::string> variantNames, subjectNames;
+  std::set<std::string> variantNames, subjectNames, variantFolders, subjectFolders;
   for (auto v : s.children("Variant")) {
     out.variants.push_back(readVariant(r, v));
     if (!variantNames.insert(out.variants.back().name).second) fail(r.f, v, "a second variant of this name");
+    if (!variantFolders.insert(folderKey(out.variants.back().name)).second) fail(r.f, v, kSameFolder);
   }
   for (auto e : s.children()) {
     if (e.type() != pugi::node_element) continue;
@@ -312,9 +317,11 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     r.only(e, {"name", "model", "reserves", "emg_map", "body_weight", "knee_joint", "moment_coordinates", "variants",
                "calibration_trials", "calibration_dofs", "calibration_evaluations", "calibration_contact_weights",
                "calibration_iterations", "calibration_tolerance", "calibration_proximal_weight", "tibiofemoral_contact"});
-    study::SubjectSpec sub;
+    SubjectSpec sub;
     sub.name = r.required(e, "name");
+    if (const auto m = pathNameMessage(sub.name, "subject name"); !m.empty()) fail(r.f, e, m);
     if (!subjectNames.insert(sub.name).second) fail(r.f, e, "a second subject of this name");
+    if (!subjectFolders.insert(folderKey(sub.name)).second) fail(r.f, e, kSameFolder);
     sub.model = r.file(e, "model", true);
     sub.reserves = r.file(e, "reserves", false);
     sub.emgMap = r.file(e, "emg_map", false);
@@ -353,7 +360,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
     }
     if (sub.variants.empty())
       for (const auto& v : out.variants) sub.variants.push_back(v.name);
-    std::set<std::string> trialNames;
+    std::set<std::string> trialNames, trialFolders;
     for (auto c : e.children()) {
       if (c.type() != pugi::node_element) continue;
       const std::string cn = c.name();
@@ -364,6 +371,7 @@ study::StudySpec readStudyFile(const std::string& path, const std::string& rootO
       } else if (cn == "Trial") {
         sub.trials.push_back(readTrial(r, c));
         if (!trialNames.insert(sub.trials.back().name).second) fail(r.f, c, "a second trial of this name");
+        if (!trialFolders.insert(folderKey(sub.trials.back().name)).second) fail(r.f, c, kSameFolder);
         if (sub.trials.back().emg.empty() == false && sub.emgMap.empty()) fail(r.f, c, "EMG needs the subject's emg_map");
       } else {
         fail(r.f, c, fmt::format("unknown element <{}> (expected <Model> or <Trial>)", cn));

@@ -213,7 +213,7 @@ void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, mo
 }
 
 TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
-                               const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                               const io::CeinmsSubject* calibrated) {
   TrialRunResult out;
   out.subject = subject.name;
   out.trial = trial.name;
@@ -232,7 +232,7 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
   if (!reserves.empty()) io::readActuatorForceSet(reserves, spec);
   if (variant.calibrated && !calibrated)
     throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibration (myoknee study calibrates it)");
-  if (comak && variant.calibrated) applyCalibratedMuscles(*calibrated, spec);
+  if (comak && variant.calibrated) applyCalibratedMuscles(calibrated->mtus, spec);
   if (comak && subject.tibiofemoralContact.empty())
     throw InputError("subject " + subject.name + ": a COMAK variant needs tibiofemoral_contact (the contact force(s) of the knee)");
   const bool hasEmg = trialHasEmg(subject, trial);
@@ -324,7 +324,7 @@ TrialRunResult failedTrialRun(const SubjectSpec& subject, const TrialSpec& trial
 }
 
 TrialRunResult runTrialVariantCatching(const SubjectSpec& subject, const TrialSpec& trial, const VariantSpec& variant,
-                                       const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                                       const io::CeinmsSubject* calibrated) {
   try {
     return runTrialVariant(subject, trial, variant, calibrated);
   } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 #include "myoknee/study/variant_solvers.h"
 
+#include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/mechanics/trial.h"
 
@@ -56,7 +57,7 @@ solve::StaticOptimizationSettings staticOptimizationSettings(const VariantSpec& 
 }
 
 solve::EmgAssistedSettings emgAssistedSettings(const VariantSpec& variant, double start, double end,
-                                               const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                                               const io::CeinmsSubject* calibrated) {
   solve::EmgAssistedSettings s;
   s.mode = variant.mode == "hybrid" ? solve::EmgAssistedMode::Hybrid : solve::EmgAssistedMode::Assisted;
   s.weights = {variant.alpha, variant.beta, variant.gamma};
@@ -73,13 +74,13 @@ solve::EmgAssistedSettings emgAssistedSettings(const VariantSpec& variant, doubl
   s.c1 = variant.c1, s.c2 = variant.c2, s.shapeFactor = variant.shapeFactor;
   if (variant.calibrated) {
     if (!calibrated) throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibrated muscles");
-    s.subjectMtus = *calibrated;
+    s.calibratedSubject = *calibrated;
   }
   return s;
 }
 
 ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::ComakToolRun* tool, double start, double end,
-                                  const std::vector<io::CeinmsMtuSpec>* calibrated) {
+                                  const io::CeinmsSubject* calibrated) {
   // The settings file's values, then the variant's attributes as written over them.
   const auto given = [&](const char* attribute) { return !tool || variant.written(attribute); };
   ComakRunSettings out;
@@ -88,8 +89,14 @@ ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::Comak
   ts.startTime = start;
   ts.endTime = end;
   const double step = given("step") ? variant.comakStep : std::max(tool->timeStep, 0.0);
-  if (step > 0)
-    for (double t = start; t <= end + 1e-9; t += step) ts.times.push_back(std::min(t, end));
+  if (step > 0) {
+    // Bounded before any frame is allocated (bounds.h), naming where the step was written.
+    const auto where = variant.settings.find("step");
+    const std::string what = !given("step")                                           ? "time_step in " + variant.comakSettings
+                             : where == variant.settings.end() || where->second == "flag" ? std::string("--step")
+                                                                                          : "variant " + variant.name + ": step";
+    ts.times = boundedStepTimes(start, end, step, what);
+  }
   ts.inverseDynamics = ts.musclePaths = false;
   ts.electromechanicalDelay = variant.electromechanicalDelay;
 
@@ -108,7 +115,7 @@ ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::Comak
   if (given("shape_factor")) s.activationDynamics.shapeFactor = variant.shapeFactor;
   if (variant.calibrated && variant.activationDynamics) {
     if (!calibrated) throw InputError("variant " + variant.name + ": a calibrated variant needs the subject's calibrated muscles");
-    for (const io::CeinmsMtuSpec& m : *calibrated) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
+    for (const io::CeinmsMtuSpec& m : calibrated->mtus) s.activationDynamics.muscles.push_back({m.name, m.c1, m.c2, m.shapeFactor});
   }
   if (given("muscle_force"))
     s.muscleForce = variant.muscleForce == "rigid_tendon" ? solve::ComakMuscleForce::RigidTendon : solve::ComakMuscleForce::MaxIsometric;
