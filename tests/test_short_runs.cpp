@@ -412,7 +412,7 @@ TEST(ShortRun, CalibrationsOfPsAndTheDmBouncyLoopAndTheirCalibratedRuns) {
   EXPECT_EQ(readText(dir / "a" / "calibrated_subject.xml"), readText(dir / "b" / "calibrated_subject.xml"));
   EXPECT_EQ(readText(dir / "a" / "calibrated.osim"), readText(dir / "b" / "calibrated.osim"));
   study::StudySpec spec = io::readStudyFile((dir / "study.xml").string(), test::sharedDataDir().string());
-  const std::vector<io::CeinmsMtuSpec> ps = study::readSubjectCalibration((dir / "a").string());
+  const io::CeinmsSubject ps = study::readSubjectCalibration((dir / "a").string());
   const study::TrialRunResult cal = study::runTrialVariant(spec.subjects.at(0), spec.subjects.at(0).trials.at(0),
                                                            spec.variant("emg_assisted_1dof_calibrated"), &ps);
   EXPECT_NE(cal.status, "failed") << cal.message;
@@ -431,7 +431,7 @@ TEST(ShortRun, CalibrationsOfPsAndTheDmBouncyLoopAndTheirCalibratedRuns) {
   for (const auto& it : c.iterations) EXPECT_EQ(it.comakFrames, 6);
   EXPECT_TRUE(std::isfinite(c.result.after.objective));
   study::writeSubjectCalibration(c, dm, (dir / "dm").string());
-  const std::vector<io::CeinmsMtuSpec> mtus = study::readSubjectCalibration((dir / "dm").string());
+  const io::CeinmsSubject mtus = study::readSubjectCalibration((dir / "dm").string());
   const study::TrialRunResult run = study::runTrialVariant(dm, dm.trials.at(0), variant, &mtus);
   EXPECT_NE(run.status, "failed") << run.message;
   EXPECT_EQ(run.frames, 6);
