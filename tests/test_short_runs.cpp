@@ -17,6 +17,7 @@
 #include "myoknee/model/model.h"
 #include "myoknee/muscle/path_surrogate.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/solve/comak_tables.h"
 #include "myoknee/solve/qp.h"
 #include "myoknee/solve/ipopt_qp.h"
 #include "myoknee/study/neural_scores.h"
