@@ -46,6 +46,8 @@ void sweepAndCompare(const std::string& modelPath, const char* label, double fit
   // Newton only: without the settle fallback every step must converge.
   o.equilibrium.settleFallback = false;
   const auto r = mechanics::runPassiveFlexion(*model, data, o);
+  // The side and flexion coordinate from the model: its right knee.
+  EXPECT_EQ(model->coordinate(r.flexion).name, "knee_flex_r");
 
   const int rot = column(*model, r, "knee_rot_r"), tx = column(*model, r, "knee_tx_r");
   const int pflex = column(*model, r, "pf_flex_r"), ptilt = column(*model, r, "pf_tilt_r");
@@ -136,7 +138,7 @@ void sweepAndCompare(const std::string& modelPath, const char* label, double fit
     mechanics::EquilibriumWorkspace ws(*model, midOptions);
     mechanics::EquilibriumLoads loads;
     loads.defaultActivation = o.activation;
-    const int flexId = model->requireCoordinate(o.flexionCoordinate, "test").value;
+    const int flexId = r.flexion.value;  // the coordinate the sweep chose (knee_flex_r)
     double maxRot = 0, maxTrans = 0, maxRotBeyond = 0, maxTransBeyond = 0;
     for (size_t i = 0; i + 1 < r.steps.size(); ++i) {
       const double mid = 0.5 * (r.steps[i].flexion + r.steps[i + 1].flexion);

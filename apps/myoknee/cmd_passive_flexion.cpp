@@ -9,6 +9,7 @@
 #include "myoknee/io/osim.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/table.h"
+#include "myoknee/mechanics/knee_graft.h"
 #include "myoknee/mechanics/passive_flexion.h"
 #include "myoknee/units.h"
 
@@ -24,7 +25,7 @@ namespace myoknee::cli {
 namespace {
 
 struct PassiveFlexionArgs {
-  std::string model, out, prefix;
+  std::string model, out, prefix, side;
   double start = 0, end = 90, step = 5, activation = 0.01;
   int maxIterations = 40;
   bool overwrite = false, noPassive = false, noSettle = false, timing = false;
@@ -40,6 +41,8 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
     throw InputError(inputMessage("--activation", "value", fmt::format("an activation in [0, 1] (got {})", a.activation)));
 
   mechanics::PassiveFlexionOptions o;
+  o.side = a.side.empty() ? mechanics::kneeSide(*model) : mechanics::normaliseSide(a.side);
+  o.equilibrium.secondary = mechanics::kneeSecondaryCoordinates(*model, o.side);
   o.start = a.start;
   o.end = a.end;
   o.step = a.step;
@@ -69,8 +72,8 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
                    e.maxForceResidual, e.maxMomentResidual, s.seconds);
       });
 
-  const std::string note = fmt::format("myoknee passive-flexion: model {}, {}..{} step {} deg, activation {}{}", a.model, a.start,
-                                       a.end, a.step, a.activation, a.noPassive ? " (no passive muscle force)" : "");
+  const std::string note = fmt::format("myoknee passive-flexion: model {}, knee_flex_{} {}..{} step {} deg, activation {}{}", a.model, o.side,
+                                       a.start, a.end, a.step, a.activation, a.noPassive ? " (no passive muscle force)" : "");
   io::Table kin = mechanics::secondaryKinematicsTable(*model, result, o);
   io::Table lig = mechanics::ligamentForceTable(*model, result);
   io::Table con = mechanics::contactForceTable(*model, result);
@@ -112,8 +115,9 @@ Command addPassiveFlexion(CLI::App& app) {
                              "Sweep knee flexion with the secondary knee coordinates in equilibrium; kinematics, "
                              "ligament and contact forces (.sto), secondary coordinates as splines of flexion (.xml)");
   auto* cmd = c.app;
-  cmd->add_option("--model", args->model, "OpenSim model (.osim) with a 12-DoF knee (knee_r, pf_r)")
+  cmd->add_option("--model", args->model, "OpenSim model (.osim) with a 12-DoF knee (knee_r, pf_r or knee_l, pf_l)")
       ->required()->check(CLI::ExistingFile);
+  cmd->add_option("--side", args->side, "The knee to sweep: left or right; default: the model's 12-DoF knee (right when it has both)");
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--prefix", args->prefix, "File name prefix; default: the model name");
   cmd->add_option("--start", args->start, "First knee flexion [deg]")->capture_default_str();

@@ -43,6 +43,7 @@ Command addPassiveFlexion(CLI::App& app);
 Command addComak(CLI::App& app);
 Command addCalibrate(CLI::App& app);
 Command addScale(CLI::App& app);
+Command addGraftKnee(CLI::App& app);
 Command addStudy(CLI::App& app);
 Command addRun(CLI::App& app);
 Command addStats(CLI::App& app);

@@ -165,7 +165,8 @@ int main(int argc, char** argv) {
                                 addEmg(app), addC3dExport(app), addMuscles(app), addStaticOptimization(app),
                                 addJointContactForce(app), addScore(app), addEmgAssisted(app), addContact(app),
                                 addPassiveFlexion(app),      addComak(app),       addStats(app),
-                                addReport(app),              addStudy(app),       addRun(app),      addCalibrate(app), addScale(app)};
+                                addReport(app),              addStudy(app),       addRun(app),      addCalibrate(app), addScale(app),
+                                addGraftKnee(app)};
   // Command-line errors are bad input like any other: "myoknee <sub>: error: …" and exit 2
   // (CLI11's own exit codes 104–109 are not used); --help and --version exit 0 as CLI11 prints them.
   try {

@@ -47,6 +47,14 @@ void writeOsimWithMuscleValues(const std::string& inputOsim, const std::vector<O
 void writeScaledOsim(const std::string& inputOsim, const model::ModelSpec& scaled, const std::string& note,
                      const std::string& outputPath);
 
+/// Writes `inputOsim` as an OpenSim 4 document (Version 40000), atomically: an OpenSim 3.x model's
+/// joints moved out of its bodies into a JointSet with PhysicalOffsetFrames, ground as <Ground>,
+/// inertia as one <inertia>, display geometry as <attached_geometry>, Function properties, body and
+/// coordinate references as OpenSim 4 writes them, isDisabled as isEnforced/appliesForce; every
+/// value as it was (osim_convert.cpp lists the rules). A 4.x file is written unchanged. `note` is
+/// a comment at the top.
+void writeOsimAsOpenSim4(const std::string& inputOsim, const std::string& note, const std::string& outputPath);
+
 /// Writes the <MarkerSet> of the .osim `osimPath` as a MarkerSet document (OpenSim's
 /// output_marker_file of the ScaleTool), atomically. Throws InputError when it has none.
 void writeOsimMarkerSet(const std::string& osimPath, const std::string& outputPath);

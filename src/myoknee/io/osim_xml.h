@@ -38,6 +38,11 @@ void loadXml(const std::string& path, XmlFile& out);
 /// the file cannot be written.
 void saveXml(pugi::xml_document& doc, pugi::xml_node root, const std::string& path, const char* indent, const std::string& note = "");
 
+/// Rewrites an OpenSim 3.x model document (its <OpenSimDocument> root) in OpenSim 4's layout,
+/// Version 40000 (osim_convert.cpp says element by element what changes); a 4.x document is left
+/// as it is. Throws InputError naming `file` for a joint without a parent body.
+void convertToOpenSim4(const std::string& file, pugi::xml_node root);
+
 /// XPath-like location of an element, with [@name='...'] on named elements, e.g.
 /// /OpenSimDocument/Model/JointSet/objects/CustomJoint[@name='knee_r'].
 std::string xmlPath(pugi::xml_node node);

@@ -27,8 +27,12 @@ bool PassiveFlexionResult::allConverged() const {
   return true;
 }
 
-PassiveFlexionResult runPassiveFlexion(const Model& model, Data& data, const PassiveFlexionOptions& o,
+PassiveFlexionResult runPassiveFlexion(const Model& model, Data& data, const PassiveFlexionOptions& options,
                                        const std::function<void(int, int, const PassiveFlexionStep&)>& progress) {
+  PassiveFlexionOptions o = options;
+  if (o.side.empty()) o.side = kneeSide(model);
+  if (o.flexionCoordinate.empty()) o.flexionCoordinate = "knee_flex_" + o.side;
+  if (o.equilibrium.secondary.empty()) o.equilibrium.secondary = kneeSecondaryCoordinates(model, o.side);
   const model::CoordinateId flex = model.requireCoordinate(o.flexionCoordinate, "passive flexion");
   if (!(o.step > 0) || !std::isfinite(o.start) || !std::isfinite(o.end) || o.end < o.start)
     throw InputError(inputMessage("passive flexion", "start/end/step",
@@ -39,6 +43,7 @@ PassiveFlexionResult runPassiveFlexion(const Model& model, Data& data, const Pas
 
   EquilibriumWorkspace ws(model, o.equilibrium);
   PassiveFlexionResult r;
+  r.flexion = flex;
   r.secondary = ws.residual.secondary;
   const Eigen::Index ns = static_cast<Eigen::Index>(r.secondary.size());
   const Eigen::Index nl = static_cast<Eigen::Index>(model.ligaments().size());
@@ -80,8 +85,8 @@ io::Table secondaryKinematicsTable(const Model& model, const PassiveFlexionResul
   t.name = "Passive flexion secondary kinematics (myoknee passive-flexion)";
   t.inDegrees = true;
   t.time = stepTimes(r);
-  const model::CoordinateId flex = model.requireCoordinate(o.flexionCoordinate, "passive flexion");
-  t.labels.push_back(o.flexionCoordinate);
+  const model::CoordinateId flex = r.flexion;
+  t.labels.push_back(model.coordinate(flex).name);
   for (const auto& c : r.secondary) t.labels.push_back(model.coordinate(c).name);
   const Eigen::Index n = static_cast<Eigen::Index>(r.steps.size());
   t.data.resize(n, static_cast<Eigen::Index>(t.labels.size()));

@@ -16,7 +16,11 @@
 namespace myoknee::mechanics {
 
 struct PassiveFlexionOptions {
-  std::string flexionCoordinate = "knee_flex_r";
+  /// The knee: "r" or "l" ("" = the model's, mechanics::kneeSide). It names the flexion coordinate
+  /// (knee_flex_<side>) and, when equilibrium.secondary is empty, the secondary coordinates
+  /// (kneeSecondaryCoordinates).
+  std::string side;
+  std::string flexionCoordinate;  ///< "" = knee_flex_<side>
   double start = 0, end = 90, step = 5;  ///< [deg] (flexion of a Rotational coordinate)
   double activation = 0.01;              ///< every muscle; 0 with passiveMuscleForce = passive only
   bool passiveMuscleForce = true;
@@ -31,13 +35,14 @@ struct PassiveFlexionStep {
 };
 
 struct PassiveFlexionResult {
+  model::CoordinateId flexion;  ///< the swept coordinate
   std::vector<model::CoordinateId> secondary;
   std::vector<PassiveFlexionStep> steps;
   Eigen::MatrixXd secondaryValues;  ///< steps × secondary, SI (rad, m)
   Eigen::MatrixXd ligamentForces;   ///< steps × ligaments [N], quasi-static
   /// steps × (pairs · 12): per pair the casting resultant force (x, y, z) and moment (x, y, z) in
-  /// the casting mesh frame, then the force of regions 4 and 5 (−z medial, +z lateral on a right
-  /// knee) — see contactForceTable for the labels.
+  /// the casting mesh frame, then the force of regions 4 and 5 (−z, +z of the casting mesh frame)
+  /// — see contactForceTable for the labels.
   Eigen::MatrixXd contactForces;
   bool allConverged() const;
 };
