@@ -1,12 +1,15 @@
 // Synthetic contact meshes for the contact tests: a flat grid and a spherical cap, both
-// mirror-symmetric about z = 0, with normals chosen by the caller.
+// mirror-symmetric about z = 0, with normals chosen by the caller; a two-dish insert and its pair
+// of spherical condyles, mirror-symmetric about the insert's middle.
 #pragma once
 
 #include "myoknee/io/mesh.h"
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 namespace myoknee::test {
 
@@ -54,6 +57,32 @@ inline model::TriangleMesh planeMesh(double half, int cells) {
 /// normals outward (−y near the bottom). Vertices lie on the sphere.
 inline model::TriangleMesh sphereCapMesh(double R, double half, int cells) {
   return heightField(half, cells, [R](double x, double z) { return R - std::sqrt(R * R - x * x - z * z); }, -1.0);
+}
+
+/// A tibial insert of two spherical dishes y = (x² + (z − z_i)²)/(2ρ) (ρ = `dishRadius`) around
+/// z_i = middle ± `dish`, on [−0.04, 0.04] m in x and middle + [−0.04, 0.04] m in z, normals +y:
+/// mirror-symmetric about z = middle, its dwell points at (0, 0, middle ± dish).
+inline model::TriangleMesh twoDishInsert(double middle, double dish, double dishRadius) {
+  model::TriangleMesh m = heightField(0.04, 160, [=](double x, double z) {
+    const double d = std::min(std::abs(z - dish), std::abs(z + dish));
+    return (x * x + d * d) / (2 * dishRadius);
+  }, +1.0);
+  for (auto& v : m.vertices) v.z() += middle;
+  return m;
+}
+
+/// Spherical condyles of radius R (caps of half-width 12 mm, normals outward) with their lowest
+/// points at (0, −depth, z) for each z in `centres`.
+inline model::TriangleMesh condyles(double R, double depth, std::initializer_list<double> centres) {
+  const model::TriangleMesh cap = sphereCapMesh(R, 0.012, 48);
+  model::TriangleMesh m;
+  for (double z : centres) {
+    const int base = static_cast<int>(m.vertices.size());
+    for (const auto& v : cap.vertices) m.vertices.push_back(v + Eigen::Vector3d(0, -depth, z));
+    for (const auto& t : cap.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  m.source = "synthetic";
+  return m;
 }
 
 }  // namespace myoknee::test

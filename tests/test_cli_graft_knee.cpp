@@ -7,7 +7,10 @@
 #include "shared_data.h"
 
 #include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
+#include "myoknee/mechanics/joint_mechanics.h"
 #include "myoknee/mechanics/passive_flexion.h"
+#include "myoknee/model/insert_compartments.h"
 #include "myoknee/model/data.h"
 #include "myoknee/model/frame_resolver.h"
 #include "myoknee/model/model.h"
@@ -203,6 +206,49 @@ TEST(CliGraftKnee, Gc5TwelveDofFromPsImplantInspectsAndFlexesPassively) {
                           {30, -1.93, 0.56, 25.47, 1.22, 2.17, 9.85, -8.92, 391.6, 125.7, 341.6},
                           {60, -2.39, 0.59, 35.45, 13.74, 7.22, 9.75, -9.06, 784.4, 848.6, 806.4},
                           {90, -3.41, -1.10, 54.34, 20.91, 11.54, 5.30, -9.61, 1398.9, 2167.2, 1446.7}};
+  // The tibiofemoral force split by the insert's compartments (model/insert_compartments.h) at the
+  // passive equilibria: the medial dwell of PS's left insert lies on the tibia's +z side.
+  const auto withContact = model::compile(g);
+  int insert = -1;
+  for (size_t k = 0; k < withContact->contactMeshes().size(); ++k)
+    if (withContact->contactMeshes()[k].mesh.name == "tibia_implant") insert = static_cast<int>(k);
+  ASSERT_GE(insert, 0);
+  const model::InsertCompartments split = model::tibialInsertCompartments(*withContact, insert);
+  ASSERT_TRUE(split.found);
+  const SimTK::Transform& X_BM = withContact->contactMeshes()[static_cast<size_t>(insert)].X_BM;
+  const SimTK::Vec3 medialDwell = X_BM * SimTK::Vec3(split.medialDwell[0], split.medialDwell[1], split.medialDwell[2]);
+  const SimTK::Vec3 lateralDwell = X_BM * SimTK::Vec3(split.lateralDwell[0], split.lateralDwell[1], split.lateralDwell[2]);
+  EXPECT_GT(medialDwell[2], 0.01);
+  EXPECT_LT(lateralDwell[2], -0.01);
+  MYOKNEE_FIGURE("dwell_separation_mm", 1e3 * (medialDwell - lateralDwell).norm());
+  Eigen::MatrixXd q(static_cast<Eigen::Index>(p.steps.size()), withContact->numCoordinates());
+  for (Eigen::Index i = 0; i < q.rows(); ++i) {
+    for (int c = 0; c < withContact->numCoordinates(); ++c) q(i, c) = withContact->coordinate(model::CoordinateId{c}).defaultValue;
+    q(i, p.flexion.value) = p.steps[static_cast<size_t>(i)].flexion;
+    for (size_t j = 0; j < p.secondary.size(); ++j) q(i, p.secondary[j].value) = p.secondaryValues(i, static_cast<Eigen::Index>(j));
+  }
+  std::vector<double> times(static_cast<size_t>(q.rows()));
+  for (size_t i = 0; i < times.size(); ++i) times[i] = static_cast<double>(i);
+  const auto jm = mechanics::calcJointMechanics(*withContact, times, q, Eigen::MatrixXd::Zero(q.rows(), q.cols()));
+  const io::Table tf = mechanics::tibiofemoralContact(jm.contact, {"knee_contact"}, "knee_l");
+  // Medial and lateral [N] at 0, 30, 60, 90° (asserted within 1 %), and how far the mesh frame's
+  // z half-spaces (regions 5 and 4, medial and lateral of the old rule for a left knee) are off.
+  const double expectedSplit[4][2] = {{300.9, 547.5}, {266.1, 126.2}, {447.5, 339.0}, {703.8, 699.2}};
+  double worstRegionOff = 0;
+  for (int deg : {0, 30, 60, 90}) {
+    const Eigen::Index i = deg / 5;
+    const double m = MYOKNEE_FIGURE(fmt::format("medial_at_{}", deg), tf.data(i, 1));
+    const double l = MYOKNEE_FIGURE(fmt::format("lateral_at_{}", deg), tf.data(i, 2));
+    EXPECT_NEAR(m, expectedSplit[deg / 30][0], 0.01 * expectedSplit[deg / 30][0]);
+    EXPECT_NEAR(l, expectedSplit[deg / 30][1], 0.01 * expectedSplit[deg / 30][1]);
+    EXPECT_NEAR(tf.data(i, 0), p.contactForces.block(i, 0, 1, 3).norm(), 1e-6 * tf.data(i, 0));
+    EXPECT_GE(m + l, tf.data(i, 0) * (1 - 1e-12));  // |F_m| + |F_l| ≥ |F_m + F_l|
+    const double r5 = p.contactForces.block(i, 9, 1, 3).norm(), r4 = p.contactForces.block(i, 6, 1, 3).norm();
+    std::printf("%d deg: medial %.1f lateral %.1f N; regions 5/4 %.1f %.1f N\n", deg, m, l, r5, r4);
+    worstRegionOff = std::max({worstRegionOff, std::abs(r5 - m), std::abs(r4 - l)});
+  }
+  // PS's insert is DM's part, its mesh frame centred on it: the two rules agree there.
+  EXPECT_LT(MYOKNEE_FIGURE("worst_region_difference_n", worstRegionOff), 0.05);
   for (const Row& e : expected) {
     const Eigen::Index i = e.deg / 5;
     const auto deg = [&](const char* c) { return MYOKNEE_FIGURE(fmt::format("{}_at_{}_deg", c, e.deg), p.secondaryValues(i, column(c)) * kRadToDeg); };

@@ -5,11 +5,14 @@
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/tissue/blankevoort_ligament.h"
+#include "myoknee/model/insert_compartments.h"
+#include "myoknee/tissue/contact_compartments.h"
 #include "myoknee/tissue/contact_stage.h"
 #include "myoknee/units.h"
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <string>
@@ -42,17 +45,25 @@ void summaryColumns(const std::string& base, const std::string& suffix, const ti
   vec("contact_moment", s.moment);
 }
 
-/// One row of contact columns for every pair: total, then regions 0..5.
-void contactRow(const model::Model& model, const model::Data& data, std::vector<std::string>* labels, std::vector<double>& row) {
+/// One row of contact columns for every pair: total, regions 0..5, and for a pair casting from a
+/// tibial insert its medial and lateral compartments (`compartments`: per pair, of its casting mesh).
+void contactRow(const model::Model& model, const model::Data& data, const std::vector<model::InsertCompartments>& compartments,
+                std::vector<std::string>* labels, std::vector<double>& row) {
+  std::array<model::ContactSummary, 2> split;
   for (size_t k = 0; k < model.contacts().size(); ++k) {
     const model::Contact& c = model.contacts()[k];
-    const std::string base = c.parameters.name + "." + model.contactMeshes()[static_cast<size_t>(c.castingMesh)].mesh.name;
+    const model::ContactMesh& casting = model.contactMeshes()[static_cast<size_t>(c.castingMesh)].mesh;
+    const std::string base = c.parameters.name + "." + casting.name;
     const tissue::ContactPairState& s = data.contacts[k];
     if (labels) labels->push_back(base + ".num_contacting_triangles");
     row.push_back(s.total.numContacting);
     summaryColumns(base + ".total.", "", s.total, labels, row);
     for (int r = 0; r < model::kNumContactRegions; ++r)
       summaryColumns(base + ".regional.", "_" + std::to_string(r), s.regional[static_cast<size_t>(r)], labels, row);
+    if (!compartments[k].found) continue;
+    tissue::calcCompartmentSummaries(casting, compartments[k], s, split);
+    summaryColumns(base + ".medial.", "", split[0], labels, row);
+    summaryColumns(base + ".lateral.", "", split[1], labels, row);
   }
 }
 
@@ -90,13 +101,16 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
   out.framePoses.data.resize(nf, static_cast<Eigen::Index>(out.framePoses.labels.size()));
   model::Data data(model);
   std::vector<double> row;
+  // The compartments of each pair's casting mesh when it is a tibial insert (model/insert_compartments.h).
+  std::vector<model::InsertCompartments> compartments;
+  for (const auto& c : model.contacts()) compartments.push_back(model::tibialInsertCompartments(model, c.castingMesh));
   for (Eigen::Index f = 0; f < nf; ++f) {
     data.q = q.row(f).transpose();
     data.qdot = settings.ligamentDamping ? Eigen::VectorXd(qdot.row(f).transpose()) : Eigen::VectorXd::Zero(q.cols());
     calcVelocityKinematics(model, data);
     tissue::calcContacts(model, data);
     row.clear();
-    contactRow(model, data, f == 0 ? &out.contact.labels : nullptr, row);
+    contactRow(model, data, compartments, f == 0 ? &out.contact.labels : nullptr, row);
     if (f == 0) out.contact.data.resize(nf, static_cast<Eigen::Index>(out.contact.labels.size()));
     for (size_t c = 0; c < row.size(); ++c) out.contact.data(f, static_cast<Eigen::Index>(c)) = row[c];
     for (const auto& s : data.contacts) out.maxContactForce = std::max(out.maxContactForce, s.total.force.norm());
@@ -121,7 +135,8 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
     if (hook) hook(static_cast<int>(f), data);
   }
   out.contact.comments = {"units: N, N·m, m, m², Pa; in each casting mesh frame, moments about its origin; regions "
-                          "0..5 = −x, +x, −y, +y, −z (medial, right knee), +z (lateral); centres NaN without contact"};
+                          "0..5 = −x, +x, −y, +y, −z, +z of the casting mesh frame; medial, lateral: a tibial insert's compartments "
+                          "(split between its dwell points); centres NaN without contact"};
   out.framePoses.comments = {"units: m (tx, ty, tz: the child frame's origin in the parent frame, expressed in it), degrees (rx, ry, rz: "
                              "body-fixed x-y-z angles of the child's axes in the parent's, OpenSim's orientation convention)"};
   for (const FramePoseRequest& p : settings.framePoses)
@@ -148,11 +163,15 @@ io::Table tibiofemoralContact(const io::Table& contact, const std::vector<std::s
   io::Table c = io::makeTable("knee contact force (articular contact)", {"total", "medial", "lateral"}, contact.time);
   if (pairs.size() == 1) {
     const std::string p = prefixOf(pairs[0]);
+    // The insert's own compartments when the table has them, else the mesh frame's z half-spaces.
+    const bool split = contact.column(p + ".medial.contact_force_x") >= 0;
     const bool left = kneeJoint.size() > 2 && kneeJoint.compare(kneeJoint.size() - 2, 2, "_l") == 0;
+    const std::string medial = split ? ".medial.contact_force_" : left ? ".regional.contact_force_5_" : ".regional.contact_force_4_";
+    const std::string lateral = split ? ".lateral.contact_force_" : left ? ".regional.contact_force_4_" : ".regional.contact_force_5_";
     for (Eigen::Index f = 0; f < contact.rows(); ++f) {
       c.data(f, 0) = norm(p + ".total.contact_force_", f);
-      c.data(f, 1) = norm(p + (left ? ".regional.contact_force_5_" : ".regional.contact_force_4_"), f);
-      c.data(f, 2) = norm(p + (left ? ".regional.contact_force_4_" : ".regional.contact_force_5_"), f);
+      c.data(f, 1) = norm(p + medial, f);
+      c.data(f, 2) = norm(p + lateral, f);
     }
   } else {
     const std::string m = prefixOf(pairs.at(0)), l = prefixOf(pairs.at(1));

@@ -31,8 +31,10 @@ FramePoseRequest parseFramePose(const model::FrameTable& frames, const std::stri
 
 struct JointMechanicsTables {
   /// `<force>.<casting mesh>.num_contacting_triangles`, `.total.<metric>`, `.regional.<metric>_<0..5>`
-  /// (metrics contact_area, mean/max_proximity, center_of_proximity_x|y|z, mean/max_pressure,
-  /// center_of_pressure_x|y|z, contact_force_x|y|z, contact_moment_x|y|z).
+  /// and, for a casting mesh on a tibia, `.medial.<metric>` and `.lateral.<metric>` (the insert's
+  /// compartments, model/insert_compartments.h) (metrics contact_area, mean/max_proximity,
+  /// center_of_proximity_x|y|z, mean/max_pressure, center_of_pressure_x|y|z, contact_force_x|y|z,
+  /// contact_moment_x|y|z).
   io::Table contact;
   /// `<ligament>.force_total`, `.force_spring`, `.force_damping`, `.length`, `.lengthening_speed`, `.strain`.
   io::Table ligaments;
@@ -52,6 +54,7 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
 
 /// The tibiofemoral contact force (total, medial, lateral [N], one row per frame) from `contact`
 /// (JointMechanicsTables::contact). `pairs`: one contact force (total |F|; medial and lateral the
+/// casting insert's compartments, model/insert_compartments.h, when the table has them, else the
 /// casting mesh's regions 4 and 5 of a right knee, 5 and 4 of a left one, told by `kneeJoint`'s
 /// _l) or two (medial, lateral; total = |F_medial| + |F_lateral|, as they are reported in their own
 /// mesh frames). Throws InputError for a pair without columns in `contact`.
