@@ -268,3 +268,52 @@ TEST(CliGraftKnee, Gc5TwelveDofFromPsImplantInspectsAndFlexesPassively) {
     EXPECT_NEAR(lig, e.ligaments, 0.01 * e.ligaments);
   }
 }
+
+// Issue 26 item 3: the left knee through passive flexion, COMAK IK and COMAK with the side taken
+// from the model (no --side, no --secondary-coupled-coordinate, COMAK's secondary coordinates by
+// default): GC5_12dof on PS ss1's early stance, every frame converging.
+TEST(CliGraftKnee, Gc5TwelveDofLeftKneeThroughComakIkAndComak) {
+  MYOKNEE_REQUIRE_DATA("dm/DM.osim");
+  MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
+  MYOKNEE_REQUIRE_DATA("ps/implant/stl/Femoral_Component.stl");
+  MYOKNEE_REQUIRE_DATA("ps/trc/PS_ngait_og_ss1.trc");
+  const fs::path dir = tempDir("cli-graft-gc5-comak");
+  const std::string osim = (dir / "GC5_12dof.osim").string();
+  ASSERT_EQ(runCliVector(dir, gc5GraftArgs(osim)).exitCode, 0);
+  const RunResult pf = runCli(dir, {"passive-flexion", "--model", osim, "--out", (dir / "pf").string(), "--prefix", "GC5_12dof", "--end", "90",
+                                    "--step", "10"});
+  ASSERT_EQ(pf.exitCode, 0) << pf.output;
+  const std::string functions = (dir / "pf" / "GC5_12dof_secondary_coordinate_functions.xml").string();
+  const std::string ik = (dir / "ik" / "ss1_ik.mot").string();
+  fs::create_directories(dir / "ik");
+  const RunResult ikRun = runCli(dir, {"ik", "--model", osim, "--markers", dataPath("ps/trc/PS_ngait_og_ss1.trc"), "--secondary-functions",
+                                       functions, "--start", "0.05", "--end", "0.20", "--out", ik});
+  std::printf("%s\n", ikRun.output.c_str());
+  ASSERT_EQ(ikRun.exitCode, 0) << ikRun.output;
+  EXPECT_NE(ikRun.output.find("coupled to knee_flex_l"), std::string::npos) << ikRun.output;
+  const RunResult comak = runCli(
+      dir, {"comak", "--model", osim, "--coordinates", ik, "--external-loads", dataPath("ps/grf/PS_ngait_og_ss1_External_Forces.xml"), "--grf",
+            dataPath("ps/grf/PS_ngait_og_ss1_kinetics.mot"), "--primary", "hip_flexion_l", "hip_adduction_l", "hip_rotation_l", "knee_flex_l",
+            "ankle_angle_l", "--start", "0.10", "--end", "0.14", "--step", "0.01", "--out", (dir / "comak").string()});
+  std::printf("%s\n", comak.output.c_str());
+  ASSERT_EQ(comak.exitCode, 0) << comak.output;
+  const io::Table conv = io::readSto((dir / "comak" / "comak_convergence.sto").string());
+  const io::Table values = io::readSto((dir / "comak" / "comak_values.sto").string());
+  const io::Table contact = io::readSto((dir / "comak" / "comak_contact.sto").string(), true);  // centres NaN without contact
+  ASSERT_EQ(conv.rows(), 5);
+  EXPECT_EQ(MYOKNEE_FIGURE("comak_converged", conv.data.col(conv.requireColumn("converged")).sum()), 5);
+  EXPECT_NEAR(MYOKNEE_FIGURE("comak_mean_iterations", conv.data.col(conv.requireColumn("iterations")).mean()), 3.8, 0.3);
+  // The left knee's 11 secondary coordinates were solved (they moved off the passive-flexion path's values).
+  for (const char* c : {"knee_add_l", "knee_tx_l", "pf_flex_l", "pf_tz_l"}) EXPECT_GE(values.column(c), 0) << c;
+  EXPECT_LT(values.column("knee_add_r"), 0);
+  const io::Table tf = mechanics::tibiofemoralContact(contact, {"knee_contact"}, "knee_l");
+  for (Eigen::Index f = 0; f < tf.rows(); ++f) {
+    EXPECT_GT(tf.data(f, 1), 0);
+    EXPECT_GT(tf.data(f, 2), 0);
+  }
+  const double bw = 75.0 * 9.80665;
+  // Over 0.10–0.14 s (10–14 % of ss1's window; in vivo about 2.0 BW total, 1.1 medial, 1.0 lateral there).
+  EXPECT_NEAR(MYOKNEE_FIGURE("tf_total_peak_bw", tf.data.col(0).maxCoeff() / bw), 2.513, 0.02);
+  EXPECT_NEAR(MYOKNEE_FIGURE("tf_medial_peak_bw", tf.data.col(1).maxCoeff() / bw), 1.710, 0.02);
+  EXPECT_NEAR(MYOKNEE_FIGURE("tf_lateral_peak_bw", tf.data.col(2).maxCoeff() / bw), 0.806, 0.02);
+}

@@ -159,10 +159,18 @@ TEST(CliIk, SecondaryFunctionFlagsAndBadSetupsStopBeforeWriting) {
   const fs::path out = dir / "ik.mot";
   const std::string model = dataPath(kW + "model/lenhart2015.osim"), trc = dataPath(kW + "motion/overground_17.trc");
   const std::string fns = dataPath(kRef + "secondary_coordinate_constraint_functions.xml");
-  // Functions without the coordinate they follow.
-  RunResult r = runCli(dir, {"ik", "--model", model, "--markers", trc, "--secondary-functions", fns, "--out", out.string()});
-  EXPECT_EQ(r.exitCode, 2) << r.output;
-  EXPECT_NE(r.output.find("--secondary-coupled-coordinate"), std::string::npos) << r.output;
+  // Functions without the coordinate they follow: the model's 12-DoF knee's flexion (model/knee_side.h),
+  // knee_flex_r on lenhart2015; a model without a 12-DoF knee has none to give.
+  RunResult r = runCli(dir, {"ik", "--model", model, "--markers", trc, "--secondary-functions", fns, "--end", "0.02", "--out",
+                             (dir / "default.mot").string()});
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("11 secondary coordinates coupled to knee_flex_r"), std::string::npos) << r.output;
+  if (fs::exists(dataPath("ps/models/GC5.osim"))) {
+    r = runCli(dir, {"ik", "--model", dataPath("ps/models/GC5.osim"), "--markers", trc, "--secondary-functions", fns, "--out", out.string()});
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find("--secondary-coupled-coordinate"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("no 12-DoF knee"), std::string::npos) << r.output;
+  }
   // An independent coordinate the model does not have.
   r = runCli(dir, {"ik", "--model", model, "--markers", trc, "--secondary-functions", fns, "--secondary-coupled-coordinate", "knee_flex_x",
                    "--out", out.string()});

@@ -137,6 +137,27 @@ TEST(StudyFile, ReadsTheExampleAndNamesBadInput) {
   bad(rotateAlone, {"s.xml", "rotate is a setting of a c3d trial"});
 }
 
+// side: the knee whose names a COMAK variant's defaults take (issue 26 item 3; model/knee_side.h).
+TEST(StudyFile, SideOfAComakVariant) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss1_etibia.sto");
+  const fs::path dir = test::tempDir("study-file-side");
+  const std::string root = test::sharedDataDir().string();
+  const std::string base = psStudy(psTrial("ss1", 618, "", true), "so_1dof", root);
+  const auto withVariant = [&](const std::string& variant) {
+    std::string s = base;
+    s.insert(s.find("  <Subject"), "  " + variant + "\n");
+    test::writeText(dir / "s.xml", s);
+    return (dir / "s.xml").string();
+  };
+  const study::StudySpec s = io::readStudyFile(withVariant("<Variant name=\"comak_left\" solver=\"comak\" side=\"left\"/>"));
+  EXPECT_EQ(s.variant("comak_left").side, "left");
+  EXPECT_EQ(s.variant("so_1dof").side, "");
+  test::expectInputError([&] { io::readStudyFile(withVariant("<Variant name=\"c\" solver=\"comak\" side=\"up\"/>")); },
+                         {"s.xml", "side: expected left or right"});
+  test::expectInputError([&] { io::readStudyFile(withVariant("<Variant name=\"c\" solver=\"static_optimization\" side=\"left\"/>")); },
+                         {"s.xml", "side is a setting of solver=\"comak\""});
+}
+
 // muscle_model: one setting for the three solvers' muscle (the seed's: rigid tendon, no passive
 // force, activation dynamics unless written), and what does not go with it.
 TEST(StudyFile, MuscleModelSeedSetsEachSolversMuscle) {

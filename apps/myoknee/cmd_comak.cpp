@@ -35,6 +35,7 @@ struct ComakArgs {
   std::string settings, model, coordinates, externalLoads, grf, reserves, out, prefix;
   std::string emg, map, muscleForce, vtpFrame, jointMechanicsSettings;
   std::vector<std::string> primary, secondary, framePoses;
+  std::string side;
   std::optional<double> start, end, step, lowpass, contactEnergyWeight, reserveWeight, udotTolerance, emgWeight;
   std::optional<double> c1, c2, shapeFactor;
   bool activationDynamics = false;
@@ -94,6 +95,7 @@ Resolved resolve(const ComakArgs& a) {
   const auto written = [&](const char* attribute) { v.settings[attribute] = "flag"; };
   if (a.step) v.comakStep = *a.step, written("step");
   if (a.lowpass) v.lowpass = *a.lowpass, written("lowpass");
+  if (!a.side.empty()) v.side = a.side;
   if (!a.primary.empty()) v.coordinates = a.primary, written("coordinates");
   if (!a.secondary.empty()) v.secondaryCoordinates = a.secondary, written("secondary_coordinates");
   if (!a.muscleForce.empty()) {
@@ -323,8 +325,9 @@ Command addComak(CLI::App& app) {
   cmd->add_option("--end", a->end, "Last time (s)");
   cmd->add_option("--step", a->step, "Time step between frames (s); default: the rows of the coordinates (or time_step)");
   cmd->add_option("--lowpass", a->lowpass, "Low-pass cut-off of the coordinates (Hz; default 6, or lowpass_filter_frequency; negative: none)");
-  cmd->add_option("--primary", a->primary, "Primary coordinates (default hip_flex_r hip_add_r hip_rot_r knee_flex_r ankle_flex_r)");
-  cmd->add_option("--secondary", a->secondary, "Secondary coordinates as name or name:max_change (default: the 11 of knee_r and pf_r)");
+  cmd->add_option("--side", a->side, "The knee (left or right) whose names the defaults take; default: the model's 12-DoF knee");
+  cmd->add_option("--primary", a->primary, "Primary coordinates (default hip_flex_<s> hip_add_<s> hip_rot_<s> knee_flex_<s> ankle_flex_<s>)");
+  cmd->add_option("--secondary", a->secondary, "Secondary coordinates as name or name:max_change (default: the 11 of knee_<s> and pf_<s>)");
   cmd->add_option("--muscle-force", a->muscleForce, "max-isometric (a·Fmax, JAM) or rigid-tendon (a·Fmax·fL·fV·cos α; use_muscle_physiology)");
   cmd->add_flag("--passive", a->passive, "rigid-tendon: add the fibres' passive force");
   cmd->add_option("--contact-energy-weight", a->contactEnergyWeight, "γ, weight of the articular contact energy (default 0)");

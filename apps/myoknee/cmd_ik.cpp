@@ -10,6 +10,7 @@
 #include "myoknee/io/table.h"
 #include "myoknee/io/trc.h"
 #include "myoknee/mechanics/inverse_kinematics.h"
+#include "myoknee/model/knee_side.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -72,9 +73,6 @@ int runIk(const IkOptions& o) {
   }
   if (!functionFile.empty()) {
     requireFile(functionFile, "secondary coordinate functions");
-    if (coupled.empty())
-      throw InputError(inputMessage(functionFile, "", "the coordinate the secondary coordinates follow: give --secondary-coupled-coordinate "
-                                                      "(e.g. knee_flex_r)"));
   } else if (!o.secondaryCoupled.empty()) {
     throw InputError(inputMessage("--secondary-coupled-coordinate", "", "--secondary-functions FILE (the functions of that coordinate)"));
   }
@@ -99,6 +97,14 @@ int runIk(const IkOptions& o) {
   if (!o.markerSet.empty()) {
     requireFile(o.markerSet, "marker set");
     io::readMarkerSet(o.markerSet, spec);
+  }
+  // The coordinate the functions follow: given, else the model's 12-DoF knee's flexion (model/knee_side.h).
+  if (!functionFile.empty() && coupled.empty()) {
+    const auto side = model::findTwelveDofKneeSide(spec);
+    if (!side)
+      throw InputError(inputMessage(functionFile, "", "the coordinate the secondary coordinates follow: give --secondary-coupled-coordinate "
+                                                      "(e.g. knee_flex_r; model " + spec.name + " has no 12-DoF knee to take it from)"));
+    coupled = model::onSide("knee_flex", *side);
   }
   const size_t couplersBefore = spec.couplers.size();
   if (!functionFile.empty()) io::addSecondaryCouplers(functionFile, coupled, spec, secondary);
@@ -179,7 +185,8 @@ Command addInverseKinematics(CLI::App& app) {
                     "FunctionSet .xml of secondary coordinates as functions of --secondary-coupled-coordinate (passive-flexion's "
                     "or COMAK's secondary_coordinate_constraint_functions.xml; names as coordinate paths or names): COMAK IK");
   c.app->add_option("--secondary-coupled-coordinate", o->secondaryCoupled,
-                    "the independent coordinate of those functions (e.g. knee_flex_r or /jointset/knee_r/knee_flex_r)");
+                    "the independent coordinate of those functions (e.g. knee_flex_r or /jointset/knee_r/knee_flex_r; default: knee_flex of the "
+                    "model's 12-DoF knee)");
   c.app->add_option("--tasks", o->tasks, "IKTaskSet .xml (overrides the setup's tasks); default: all markers, weight 1");
   c.app->add_option("--start", o->start, "start time, s (default: setup or first frame)");
   c.app->add_option("--end", o->end, "end time, s (default: setup or last frame)");

@@ -5,6 +5,7 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/model/knee_side.h"
 #include "myoknee/io/function_set.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/output_set.h"
@@ -41,8 +42,8 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
     throw InputError(inputMessage("--activation", "value", fmt::format("an activation in [0, 1] (got {})", a.activation)));
 
   mechanics::PassiveFlexionOptions o;
-  o.side = a.side.empty() ? mechanics::kneeSide(*model) : mechanics::normaliseSide(a.side);
-  o.equilibrium.secondary = mechanics::kneeSecondaryCoordinates(*model, o.side);
+  o.side = model::resolveKneeSide(*model, a.side);
+  o.equilibrium.secondary = mechanics::kneeSecondaryCoordinates(*model, *o.side);
   o.start = a.start;
   o.end = a.end;
   o.step = a.step;
@@ -72,7 +73,7 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
                    e.maxForceResidual, e.maxMomentResidual, s.seconds);
       });
 
-  const std::string note = fmt::format("myoknee passive-flexion: model {}, knee_flex_{} {}..{} step {} deg, activation {}{}", a.model, o.side,
+  const std::string note = fmt::format("myoknee passive-flexion: model {}, knee_flex_{} {}..{} step {} deg, activation {}{}", a.model, model::sideSuffix(*o.side),
                                        a.start, a.end, a.step, a.activation, a.noPassive ? " (no passive muscle force)" : "");
   io::Table kin = mechanics::secondaryKinematicsTable(*model, result, o);
   io::Table lig = mechanics::ligamentForceTable(*model, result);
@@ -117,7 +118,7 @@ Command addPassiveFlexion(CLI::App& app) {
   auto* cmd = c.app;
   cmd->add_option("--model", args->model, "OpenSim model (.osim) with a 12-DoF knee (knee_r, pf_r or knee_l, pf_l)")
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--side", args->side, "The knee to sweep: left or right; default: the model's 12-DoF knee (right when it has both)");
+  cmd->add_option("--side", args->side, "The knee to sweep: left or right; default: the model's 12-DoF knee (required when it has two)");
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--prefix", args->prefix, "File name prefix; default: the model name");
   cmd->add_option("--start", args->start, "First knee flexion [deg]")->capture_default_str();

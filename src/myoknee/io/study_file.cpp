@@ -85,7 +85,7 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
   r.only(e, {"name", "solver", "model", "lowpass", "volume_weighted", "convention", "coordinates", "secondary_coordinates",
              "secondary_driver", "emg_weight", "electromechanical_delay", "max_iterations", "step", "activation_dynamics", "c1", "c2", "shape_factor",
              "calibrated", "muscle_force", "passive_muscle_force", "comak_settings", "warm_start", "mode", "alpha", "beta", "gamma",
-             "contact_energy_weight", "reserve_weight", "udot_tolerance", "settle", "line_search", "muscle_model"});
+             "contact_energy_weight", "reserve_weight", "udot_tolerance", "settle", "line_search", "muscle_model", "side"});
   study::VariantSpec v;
   v.name = r.required(e, "name");
   const std::string solver = r.required(e, "solver");
@@ -121,7 +121,8 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
       {"alpha", study::Solver::EmgAssisted},             {"beta", study::Solver::EmgAssisted},
       {"gamma", study::Solver::EmgAssisted},             {"contact_energy_weight", study::Solver::Comak},
       {"reserve_weight", study::Solver::Comak},          {"udot_tolerance", study::Solver::Comak},
-      {"settle", study::Solver::Comak},                  {"line_search", study::Solver::Comak}};
+      {"settle", study::Solver::Comak},                  {"line_search", study::Solver::Comak},
+      {"side", study::Solver::Comak}};
   for (const auto& [name, solver] : only)
     if (e.attribute(name) && v.solver != solver) fail(r.f, e, fmt::format("{} is a setting of solver=\"{}\"", name, study::toString(solver)));
   v.warmStart = r.flag(e, "warm_start", v.warmStart);
@@ -141,6 +142,10 @@ study::VariantSpec readVariant(Reader& r, pugi::xml_node e) {
         fail(r.f, e, fmt::format("{}: expected a {}", name, std::string(name) == "udot_tolerance" ? "tolerance > 0" : "weight ≥ 0"));
     }
   if (e.attribute("settle")) v.settle = r.flag(e, "settle", true);
+  if (e.attribute("side")) {
+    v.side = e.attribute("side").value();
+    if (v.side != "left" && v.side != "right" && v.side != "l" && v.side != "r") fail(r.f, e, "side: expected left or right");
+  }
   if (e.attribute("line_search")) v.lineSearch = r.flag(e, "line_search", true);
   // A COMAKTool settings file: read (and mapped) now, so that a bad one stops the study before it runs.
   if (e.attribute("comak_settings")) {

@@ -141,37 +141,28 @@ void calcRelativeJacobian(const Model& model, Data& data, int k, ResidualWorkspa
 
 namespace {
 
-std::vector<model::CoordinateId> secondaryOf(const Model& model, const std::string& side) {
+std::vector<model::CoordinateId> secondaryOf(const Model& model, model::KneeSide side) {
   std::vector<model::CoordinateId> out;
   for (int i = 0; i < model.numCoordinates(); ++i) {
     const model::Coordinate& c = model.coordinates()[i];
-    if ((c.joint == "knee_" + side || c.joint == "pf_" + side) && c.name != "knee_flex_" + side && !c.locked)
-      out.push_back(model::CoordinateId{i});
+    if (model::isKneeSecondaryCoordinate(c, side) && !c.locked) out.push_back(model::CoordinateId{i});
   }
   return out;
 }
 
 }  // namespace
 
-std::vector<model::CoordinateId> kneeSecondaryCoordinates(const Model& model, const std::string& side) {
+std::vector<model::CoordinateId> kneeSecondaryCoordinates(const Model& model, model::KneeSide side) {
   std::vector<model::CoordinateId> out = secondaryOf(model, side);
   if (out.empty())
     throw InputError(inputMessage(model.spec().file, "JointSet",
-                                  fmt::format("unlocked coordinates of joints knee_{0} or pf_{0} (model '{1}' has none)", side,
-                                              model.name())));
+                                  fmt::format("unlocked coordinates of joints knee_{0} or pf_{0} (model '{1}' has none)",
+                                              model::sideSuffix(side), model.name())));
   return out;
 }
 
-std::string kneeSide(const Model& model) {
-  for (const char* side : {"r", "l"})
-    if (!secondaryOf(model, side).empty()) return side;
-  throw InputError(inputMessage(model.spec().file, "JointSet",
-                                fmt::format("a 12-DoF knee: unlocked coordinates of joints knee_r and pf_r, or knee_l and pf_l (model '{}' "
-                                            "has none)", model.name())));
-}
-
 std::vector<model::CoordinateId> defaultKneeSecondaryCoordinates(const Model& model) {
-  return kneeSecondaryCoordinates(model, kneeSide(model));
+  return kneeSecondaryCoordinates(model, model::twelveDofKneeSide(model));
 }
 
 std::vector<model::CoordinateId> coordinatesByName(const Model& model, const std::vector<std::string>& names,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "myoknee/mechanics/inverse_dynamics.h"
+#include "myoknee/model/knee_side.h"
 #include "myoknee/muscle/rigid_tendon.h"
 #include "myoknee/tissue/articular_contact.h"
 
@@ -19,13 +20,9 @@ namespace myoknee::mechanics {
 /// The secondary knee coordinates of OpenSim JAM's models: every unlocked coordinate of the
 /// joints knee_<side> and pf_<side> except knee_flex_<side>, in model order (11 on lenhart2015, DM
 /// and a grafted left knee). Throws InputError naming the model when there is none.
-std::vector<model::CoordinateId> kneeSecondaryCoordinates(const Model& model, const std::string& side);
+std::vector<model::CoordinateId> kneeSecondaryCoordinates(const Model& model, model::KneeSide side);
 
-/// The side of the model's 12-DoF knee: "r" when joints knee_r/pf_r have unlocked secondary
-/// coordinates, else "l" when knee_l/pf_l have (a grafted left knee); throws InputError otherwise.
-std::string kneeSide(const Model& model);
-
-/// kneeSecondaryCoordinates(model, kneeSide(model)).
+/// kneeSecondaryCoordinates(model, model::twelveDofKneeSide(model)).
 std::vector<model::CoordinateId> defaultKneeSecondaryCoordinates(const Model& model);
 
 /// The coordinates named in `names` (InputError naming `context` for an unknown one).

@@ -25,17 +25,10 @@ KneeContactForces calcKneeCompartmentForces(const SimTK::Vec3& force_T, const Si
   return out;
 }
 
-namespace {
-bool endsWith(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-}  // namespace
-
 KneeCompartmentGeometry kneeGeometryOf(const Model& model, const ReactionJoint& joint, const KneeCompartmentGeometry& base) {
   const std::string& child = model.body(joint.child).name;
   KneeCompartmentGeometry g = base;
-  if (endsWith(child, "_l")) g.side = KneeSide::Left;
-  else if (endsWith(child, "_r")) g.side = KneeSide::Right;
+  if (const auto side = model::sideOfName(child)) g.side = *side;
   else throw InputError(fmt::format("joint '{}': cannot tell the side of its child body '{}' (expected a name ending _l or _r)",
                                     joint.name, child));
   return g;

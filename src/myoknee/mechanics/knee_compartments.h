@@ -19,6 +19,7 @@
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_reaction.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/model/knee_side.h"
 
 #include <Eigen/Core>
 
@@ -26,7 +27,7 @@
 
 namespace myoknee::mechanics {
 
-enum class KneeSide { Left, Right };
+using model::KneeSide;  // model/knee_side.h
 
 struct KneeCompartmentGeometry {
   /// Distances of the medial and lateral contact points from the knee centre along the tibia's

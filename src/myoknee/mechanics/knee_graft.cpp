@@ -1,6 +1,8 @@
 // The knee graft (knee_graft.h): finding the knees, removing the target's, and the stages in order.
 #include "myoknee/mechanics/knee_graft.h"
 
+#include "myoknee/model/knee_side.h"
+
 #include "myoknee/error.h"
 #include "myoknee/mechanics/knee_graft_detail.h"
 #include "myoknee/model/joint_pose.h"
@@ -17,13 +19,7 @@ namespace myoknee::mechanics {
 
 using model::ModelSpec;
 
-std::string normaliseSide(const std::string& side) {
-  std::string s;
-  for (char c : side) s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (s == "l" || s == "left") return "l";
-  if (s == "r" || s == "right") return "r";
-  throw InputError(inputMessage("--side", side, "left or right (l or r)"));
-}
+std::string normaliseSide(const std::string& side) { return model::sideSuffix(model::parseKneeSide(side)); }
 
 std::string sideName(const std::string& name, const std::string& from, const std::string& to) {
   if (from == to) return name;

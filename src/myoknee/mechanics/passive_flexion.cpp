@@ -30,9 +30,9 @@ bool PassiveFlexionResult::allConverged() const {
 PassiveFlexionResult runPassiveFlexion(const Model& model, Data& data, const PassiveFlexionOptions& options,
                                        const std::function<void(int, int, const PassiveFlexionStep&)>& progress) {
   PassiveFlexionOptions o = options;
-  if (o.side.empty()) o.side = kneeSide(model);
-  if (o.flexionCoordinate.empty()) o.flexionCoordinate = "knee_flex_" + o.side;
-  if (o.equilibrium.secondary.empty()) o.equilibrium.secondary = kneeSecondaryCoordinates(model, o.side);
+  if (!o.side) o.side = model::twelveDofKneeSide(model);
+  if (o.flexionCoordinate.empty()) o.flexionCoordinate = model::onSide("knee_flex", *o.side);
+  if (o.equilibrium.secondary.empty()) o.equilibrium.secondary = kneeSecondaryCoordinates(model, *o.side);
   const model::CoordinateId flex = model.requireCoordinate(o.flexionCoordinate, "passive flexion");
   if (!(o.step > 0) || !std::isfinite(o.start) || !std::isfinite(o.end) || o.end < o.start)
     throw InputError(inputMessage("passive flexion", "start/end/step",

@@ -10,16 +10,17 @@
 #include "myoknee/mechanics/knee_equilibrium.h"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace myoknee::mechanics {
 
 struct PassiveFlexionOptions {
-  /// The knee: "r" or "l" ("" = the model's, mechanics::kneeSide). It names the flexion coordinate
-  /// (knee_flex_<side>) and, when equilibrium.secondary is empty, the secondary coordinates
-  /// (kneeSecondaryCoordinates).
-  std::string side;
+  /// The knee (none: the model's 12-DoF knee, model::twelveDofKneeSide). It names the flexion
+  /// coordinate (knee_flex_<side>) and, when equilibrium.secondary is empty, the secondary
+  /// coordinates (kneeSecondaryCoordinates).
+  std::optional<model::KneeSide> side;
   std::string flexionCoordinate;  ///< "" = knee_flex_<side>
   double start = 0, end = 90, step = 5;  ///< [deg] (flexion of a Rotational coordinate)
   double activation = 0.01;              ///< every muscle; 0 with passiveMuscleForce = passive only

@@ -1,10 +1,12 @@
 // The compartments of a tibial insert by its dwell points (insert_compartments.h).
 #include "myoknee/model/insert_compartments.h"
 
+#include "myoknee/model/knee_side.h"
 #include "myoknee/model/model.h"
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 namespace myoknee::model {
 
@@ -63,9 +65,9 @@ InsertCompartments splitInsertCompartments(const std::vector<Eigen::Vector3d>& c
 InsertCompartments tibialInsertCompartments(const Model& model, int contactMesh) {
   const ContactMeshOnBody& m = model.contactMeshes()[static_cast<size_t>(contactMesh)];
   const std::string& body = model.body(m.body).name;
-  const bool right = body.size() > 2 && body.compare(body.size() - 2, 2, "_r") == 0;
-  const bool left = body.size() > 2 && body.compare(body.size() - 2, 2, "_l") == 0;
-  if (body.rfind("tibia", 0) != 0 || !(right || left)) return {};
+  const std::optional<KneeSide> side = sideOfName(body);
+  if (body.rfind("tibia", 0) != 0 || !side) return {};
+  const bool right = *side == KneeSide::Right;
   // Up: the articular surface's area-weighted mean normal (the insert's own axis; the tibia's y can
   // be degrees off it, which moves the lowest point of a shallow dish far), turned to the tibia's
   // proximal side. Medial: the tibia's medial side.

@@ -45,10 +45,19 @@ struct Problem {
   int variables() const { return nm() + nr() + ns(); }
 };
 
+/// COMAK's default secondary coordinates (names without their side) and max_change.
 const ComakSecondaryCoordinate kDefaultSecondary[] = {
-    {"knee_add_r", 0.01}, {"knee_rot_r", 0.01}, {"knee_tx_r", 0.05},  {"knee_ty_r", 0.05},
-    {"knee_tz_r", 0.05},  {"pf_flex_r", 0.01},  {"pf_rot_r", 0.01},   {"pf_tilt_r", 0.01},
-    {"pf_tx_r", 0.005},   {"pf_ty_r", 0.005},   {"pf_tz_r", 0.005}};
+    {"knee_add", 0.01}, {"knee_rot", 0.01}, {"knee_tx", 0.05},  {"knee_ty", 0.05},
+    {"knee_tz", 0.05},  {"pf_flex", 0.01},  {"pf_rot", 0.01},   {"pf_tilt", 0.01},
+    {"pf_tx", 0.005},   {"pf_ty", 0.005},   {"pf_tz", 0.005}};
+
+/// The defaults on `side` that `model` has.
+std::vector<ComakSecondaryCoordinate> defaultSecondaryOn(const model::Model& model, model::KneeSide side) {
+  std::vector<ComakSecondaryCoordinate> out;
+  for (const auto& d : kDefaultSecondary)
+    if (model.findCoordinate(model::onSide(d.name, side))) out.push_back({model::onSide(d.name, side), d.maxChange});
+  return out;
+}
 
 /// The classes of the coordinates, checked (each at most once; primary and secondary free).
 void classifyCoordinates(const model::Model& model, const ComakSettings& s, Problem& p) {
@@ -64,18 +73,19 @@ void classifyCoordinates(const model::Model& model, const ComakSettings& s, Prob
                                     "a free coordinate of model " + model.name() + " (it is locked or coupler-dependent)"));
     return c;
   };
-  const std::vector<std::string> primary =
-      s.primary.empty() ? std::vector<std::string>{"hip_flex_r", "hip_add_r", "hip_rot_r", "knee_flex_r", "ankle_flex_r"} : s.primary;
+  // The defaults' side: the settings', else the model's 12-DoF knee (only looked up when needed).
+  const auto side = [&] { return s.side ? *s.side : model::twelveDofKneeSide(model); };
+  const std::vector<std::string> primary = s.primary.empty() ? model::comakDefaultPrimary(side()) : s.primary;
   for (const auto& n : primary) p.primary.push_back(take(n, "primary"));
   std::vector<ComakSecondaryCoordinate> secondary = s.secondary;
   if (secondary.empty()) {
-    for (const auto& d : kDefaultSecondary)
-      if (model.findCoordinate(d.name)) secondary.push_back(d);
+    const model::KneeSide k = side();
+    secondary = defaultSecondaryOn(model, k);
     if (secondary.empty())
       throw InputError(inputMessage(model.spec().file, "JointSet",
-                                    fmt::format("secondary knee coordinates (knee_add_r, …, pf_tz_r of joints knee_r and pf_r): "
-                                                "model '{}' has none, so COMAK has nothing to solve for; list them in the settings",
-                                                model.name())));
+                                    fmt::format("secondary knee coordinates (knee_add_{0}, …, pf_tz_{0} of joints knee_{0} and pf_{0}): "
+                                                "model '{1}' has none, so COMAK has nothing to solve for; list them in the settings",
+                                                model::sideSuffix(k), model.name())));
   }
   p.maxChange.resize(static_cast<Eigen::Index>(secondary.size()));
   p.lowerQ.resize(p.maxChange.size());
@@ -669,10 +679,11 @@ ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial,
   return out;
 }
 
-std::vector<std::string> comakDefaultSecondary(const model::Model& model) {
+std::vector<std::string> comakDefaultSecondary(const model::Model& model, std::optional<model::KneeSide> side) {
+  if (!side) side = model::findTwelveDofKneeSide(model);
   std::vector<std::string> out;
-  for (const auto& d : kDefaultSecondary)
-    if (model.findCoordinate(d.name)) out.push_back(d.name);
+  if (!side) return out;
+  for (const auto& d : defaultSecondaryOn(model, *side)) out.push_back(d.name);
   return out;
 }
 

@@ -56,10 +56,12 @@
 #include "myoknee/mechanics/knee_equilibrium.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/function.h"
+#include "myoknee/model/knee_side.h"
 #include "myoknee/solve/qp.h"
 #include "myoknee/solve/solve_status.h"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,8 +99,10 @@ struct ComakActivationDynamics {
 };
 
 struct ComakSettings {
-  std::vector<std::string> primary;                  ///< names; empty: hip_flex/add/rot_r, knee_flex_r, ankle_flex_r
-  std::vector<ComakSecondaryCoordinate> secondary;   ///< empty: the knee_r / pf_r coordinates but knee_flex_r, COMAK's max_change
+  /// The knee whose names the defaults take (none: the model's 12-DoF knee, model/knee_side.h).
+  std::optional<model::KneeSide> side;
+  std::vector<std::string> primary;                  ///< names; empty: hip_flex/add/rot, knee_flex, ankle_flex of `side`
+  std::vector<ComakSecondaryCoordinate> secondary;   ///< empty: the knee_<s> / pf_<s> coordinates but knee_flex_<s>, COMAK's max_change
   ComakMuscleForce muscleForce = ComakMuscleForce::MaxIsometric;
   bool passiveMuscleForce = false;                   ///< RigidTendon only: add Fmax·fPE·cos α
   std::vector<ComakMuscleParameters> muscleParameters;
@@ -179,9 +183,10 @@ using ComakProgress = std::function<void(const ComakFrameReport&, int frame, int
 ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial, const ComakSettings& settings,
                        const ComakProgress& progress = {});
 
-/// The coordinates COMAK solves for when none are given: those of knee_r and pf_r but knee_flex_r
-/// that `model` has (names; empty for a model without a 12-DoF knee).
-std::vector<std::string> comakDefaultSecondary(const model::Model& model);
+/// The coordinates COMAK solves for when none are given: those of knee_<s> and pf_<s> but
+/// knee_flex_<s> that `model` has, on `side` (none: the model's 12-DoF knee; names; empty for a
+/// model without a 12-DoF knee).
+std::vector<std::string> comakDefaultSecondary(const model::Model& model, std::optional<model::KneeSide> side = std::nullopt);
 
 /// COMAK's _convergence.sto, with the errors split by kind: per frame converged, iterations, the
 /// largest ü error (all rows, primary, secondary), the residuals, the last step, status and attempts.

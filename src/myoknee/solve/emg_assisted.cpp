@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/io/opensim_labels.h"
+#include "myoknee/model/knee_side.h"
 #include "myoknee/muscle/ceinms_conversion.h"
 #include "myoknee/muscle/millard_curves.h"
 #include "myoknee/muscle/rigid_tendon.h"
@@ -23,7 +24,7 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 bool isKneeSecondary(const model::Coordinate& c) {
-  return (c.joint == "knee_r" || c.joint == "pf_r") && c.name != "knee_flex_r";
+  return model::isKneeSecondaryCoordinate(c, model::KneeSide::Right) || model::isKneeSecondaryCoordinate(c, model::KneeSide::Left);
 }
 
 /// Whether a force-applying muscle (with EMG, if `withEmg`) has |r| > threshold about free
@@ -78,8 +79,8 @@ std::vector<model::CoordinateId> trackedCoordinates(const model::Model& model, c
   if (!secondary.empty())
     warnings.push_back(fmt::format(
         "not tracked, secondary knee coordinates (ligaments and contact carry their generalized forces, which this solver "
-        "does not model; fold them onto knee_flex_r with --secondary-coordinates/--secondary-driver, or use comak): {}",
-        joined(secondary)));
+        "does not model; fold them onto {} with --secondary-coordinates/--secondary-driver, or use comak): {}",
+        model::onSide("knee_flex", model::findTwelveDofKneeSide(model).value_or(model::KneeSide::Right)), joined(secondary)));
   if (tracked.empty())
     throw InputError(inputMessage(model.spec().file, "", "a free coordinate that a muscle spans, to track (model " + model.name() + " has none)"));
   return tracked;

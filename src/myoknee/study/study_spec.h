@@ -40,6 +40,8 @@ struct VariantSpec {
   /// "name" or "name:max_change" (empty: the solver's default, the knee's 11).
   std::vector<std::string> secondaryCoordinates;
   std::string secondaryDriver;
+  /// COMAK: the knee whose names the defaults take ("left"/"right"; "": the model's 12-DoF knee).
+  std::string side;
   double emgWeight = 0;                         ///< COMAK β (> 0: EMG-assisted COMAK)
   double electromechanicalDelay = 0.015;        ///< [s] applied to the EMG (CEINMS's emDelay)
   int maxIterations = 0;                        ///< EMG-assisted / COMAK: SQP iterations per frame (0: the solver's default)

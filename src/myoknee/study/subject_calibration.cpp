@@ -7,6 +7,7 @@
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/knee_compartments.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/model/knee_side.h"
 #include "myoknee/model/model.h"
 #include "myoknee/solve/comak.h"
 #include "myoknee/solve/emg_assisted.h"
@@ -49,14 +50,14 @@ calibrate::CalibrationProblem makeSubjectCalibrationProblem(const SubjectSpec& s
   calibrate::ModelCalibrationSettings ms;
   const bool knee12 = variant.solver == Solver::Comak;
   ms.dofs = subject.calibrationDofs.empty() ? subject.momentCoordinates : subject.calibrationDofs;
-  if (ms.dofs.empty() && knee12)
-    ms.dofs = variant.coordinates.empty() ? std::vector<std::string>{"hip_flex_r", "hip_add_r", "hip_rot_r", "knee_flex_r", "ankle_flex_r"}
-                                          : variant.coordinates;
+  // The 12-DoF knee's side: the variant's, else the model's (model/knee_side.h).
+  const auto side = [&] { return model::resolveKneeSide(*model, variant.side); };
+  if (ms.dofs.empty() && knee12) ms.dofs = variant.coordinates.empty() ? model::comakDefaultPrimary(side()) : variant.coordinates;
   ms.medialWeight = subject.calibrationMedialWeight;
   ms.lateralWeight = subject.calibrationLateralWeight;
   if (knee12) {
-    ms.secondaryCoordinates = variant.secondaryCoordinates.empty() ? solve::comakDefaultSecondary(*model) : variant.secondaryCoordinates;
-    ms.secondaryDriver = variant.secondaryDriver.empty() ? "knee_flex_r" : variant.secondaryDriver;
+    ms.secondaryCoordinates = variant.secondaryCoordinates.empty() ? solve::comakDefaultSecondary(*model, side()) : variant.secondaryCoordinates;
+    ms.secondaryDriver = variant.secondaryDriver.empty() ? model::onSide("knee_flex", side()) : variant.secondaryDriver;
   } else {
     ms.secondaryCoordinates = variant.secondaryCoordinates;
     ms.secondaryDriver = variant.secondaryDriver;

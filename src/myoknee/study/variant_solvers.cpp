@@ -2,6 +2,7 @@
 
 #include "myoknee/error.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/model/knee_side.h"
 
 #include <fmt/format.h>
 
@@ -95,6 +96,7 @@ ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::Comak
 
   solve::ComakSettings& s = out.solver;
   s = tool ? tool->solver : solve::ComakSettings{};
+  if (!variant.side.empty()) s.side = model::parseKneeSide(variant.side, "variant " + variant.name + " side");
   if (given("coordinates")) s.primary = variant.coordinates;
   if (variant.written("secondary_coordinates")) {
     s.secondary.clear();
