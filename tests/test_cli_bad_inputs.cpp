@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <regex>
@@ -225,8 +226,538 @@ std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::
   return a;
 }
 
+
+/// A study of dm-bouncy's bouncy1 (0–0.03 s) with one SO variant, under the given names; `more`
+/// is added inside <Subject> after the trial (another trial).
+std::string soStudy(const std::string& subject, const std::string& trial, const std::string& variant, const std::string& more = "") {
+  return "<Study name=\"s\" root=\"" + dataPath("") + "\">\n"
+         "  <Variant name=\"" + variant + "\" solver=\"static_optimization\"/>\n"
+         "  <Subject name=\"" + subject + "\" model=\"" + kDm + "\" reserves=\"" + kDmReserves + "\" body_weight=\"686.5\" knee_joint=\"knee_r\">\n"
+         "    <Trial name=\"" + trial + "\" coordinates=\"" + kDmQ + "\" start=\"0\" end=\"0.03\"/>\n" + more +
+         "  </Subject>\n</Study>\n";
+}
+
+/// A study run whose --out is two folders below the case's folder, so that a name escaping it
+/// ("../../x" and the like) would land inside the case folder, where the catalogue sees it.
+CaseRun studyRun(const fs::path& d, const std::string& study, std::vector<std::string> pieces) {
+  fs::create_directories(d / "work" / "here");
+  const auto s = put(d, "study.xml", study);
+  return CaseRun{{"study", s, "--out", (d / "work" / "here" / "out").string()}, cat({"myoknee study: error: " + s + ": "}, pieces)};
+}
+
+/// The dm-bouncy model copied under `dir` with its <Model name> replaced by `name` (its meshes
+/// linked beside it).
+std::string dmModelNamed(const fs::path& dir, const std::string& name) {
+  const std::string m = dmModelWithMesh(dir, "Femoral_Component.stl", "Femoral_Component.stl", readText(D("dm-bouncy/model/Geometry/Femoral_Component.stl")));
+  writeText(m, replaceFirst(readText(m), "<Model name=\"P1_lenhart2015\">", "<Model name=\"" + name + "\">"));
+  return m;
+}
+
+
+/// The ASCII STL `rel` with every vertex coordinate multiplied by `factor` (a mesh in millimetres).
+std::string stlScaled(const std::string& rel, double factor) {
+  std::string out;
+  for (const auto& l : lines(readText(D(rel)))) {
+    const auto at = l.find("vertex");
+    if (at == std::string::npos) {
+      out += l + "\n";
+      continue;
+    }
+    double x = 0, y = 0, z = 0;
+    std::sscanf(l.c_str() + at + 6, "%lf %lf %lf", &x, &y, &z);
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "vertex %.9g %.9g %.9g", factor * x, factor * y, factor * z);
+    out += l.substr(0, at) + buf + "\n";
+  }
+  return out;
+}
+
+/// A CEINMS table (datacolumns … endheader, time first) with every time shifted by `shift` s.
+std::string ceinmsShifted(const std::string& rel, double shift) {
+  std::string out;
+  bool data = false;
+  for (const auto& l : lines(readText(D(rel)))) {
+    if (!data || l.rfind("time", 0) == 0) {
+      out += l + "\n";
+      data = data || l.rfind("endheader", 0) == 0;
+      continue;
+    }
+    const auto tab = l.find('\t');
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.9g", std::stod(l.substr(0, tab)) + shift);
+    out += buf + l.substr(tab) + "\n";
+  }
+  return out;
+}
+
+/// A CEINMS execution setup in `d` for the reference Running1 trial (open-loop), its inputData
+/// naming `emg` and `torques` (the reference files when empty), writing into d/out.
+std::string ceinmsSetup(const fs::path& d, const std::string& emg, const std::string& torques) {
+  const std::string ref = D(kCeinms), data = ref + "data/_Running1_/";
+  std::string moments;
+  for (const char* dof : {"R_hip_aa", "R_hip_fe", "R_knee_fe", "R_ankle_fe"})
+    moments += std::string("<momentArmsFile dofName=\"") + dof + "\">" + data + dof + "Ma.sto</momentArmsFile>";
+  put(d, "inputData.xml", "<?xml version=\"1.0\"?>\n<inputData>\n  <muscleTendonLengthFile>" + data + "lmt.sto</muscleTendonLengthFile>\n  <momentArmsFiles>" +
+                          moments + "</momentArmsFiles>\n  <excitationsFile>" + (emg.empty() ? data + "emg.sto" : emg) +
+                          "</excitationsFile>\n  <externalTorquesFile>" + (torques.empty() ? data + "externalTorques.sto" : torques) +
+                          "</externalTorquesFile>\n</inputData>\n");
+  return put(d, "setup.xml", "<?xml version=\"1.0\"?>\n<ceinms>\n  <subjectFile>" + ref + "uncalibratedSubject.xml</subjectFile>\n  <inputDataFile>" +
+                                 (d / "inputData.xml").string() + "</inputDataFile>\n  <executionFile>" + ref +
+                                 "execution_OLoffline.xml</executionFile>\n  <excitationGeneratorFile>" + ref +
+                                 "excitationGenerator.xml</excitationGeneratorFile>\n  <outputDirectory>" + (d / "out").string() +
+                                 "</outputDirectory>\n</ceinms>\n");
+}
+
+/// The reference uncalibrated CEINMS subject with the first `from` replaced by `to`.
+std::string ceinmsSubjectWith(const fs::path& d, const std::string& from, const std::string& to) {
+  return put(d, "subject.xml", replaceFirst(readText(D(kCeinms + "uncalibratedSubject.xml")), from, to));
+}
+
 const std::vector<Case>& cases() {
   static const std::vector<Case> all = {
+      // ---- names that become file or folder names (io/path_names.h): each would otherwise write
+      // outside --out (two folders below the case folder; the listing check sees the case folder)
+      {"study_variant_name_escapes",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "../../../../x"),
+                         {"Variant[@name='../../../../x'] (line 2)", "variant name '../../../../x' cannot be a file or folder name", "path separator"});
+       }},
+      {"study_subject_name_absolute",
+       [](const fs::path& d) {
+         const std::string target = (d / "abs").string();
+         return studyRun(d, soStudy(target, "bouncy1", "so"), {"(line 3)", "subject name '" + target + "' cannot be a file or folder name"});
+       }},
+      {"study_trial_name_dot_dot",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "..", "so"), {"Trial[@name='..'] (line 4)", "trial name '..' cannot be a file or folder name", "'.' or '..'"});
+       }},
+      {"study_trial_name_tab",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "a&#9;b", "so"), {"Trial[@name='a\\x09b'] (line 4)", "trial name 'a\\x09b' cannot be a file or folder name", "control character"});
+       }},
+      {"study_variant_name_backslash",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "..\\..\\x"), {"(line 2)", "variant name", "path separator"});
+       }},
+      {"study_variant_name_temporary",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "so.tmp-1"), {"(line 2)", "variant name 'so.tmp-1' cannot be a file or folder name", "'.tmp-'"});
+       }},
+      {"study_subject_name_hidden",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy(".myoknee-tmp-1", "bouncy1", "so"), {"(line 3)", "subject name '.myoknee-tmp-1'", "starts with '.'"});
+       }},
+      {"study_trial_name_drive",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "C:x", "so"), {"(line 4)", "trial name 'C:x'", "holds ':'"});
+       }},
+      {"study_trial_names_differ_in_case",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "bouncy1", "so", "    <Trial name=\"Bouncy1\" coordinates=\"" + kDmQ + "\" start=\"0\" end=\"0.03\"/>\n"),
+                         {"Trial[@name='Bouncy1'] (line 5)", "differs from an earlier one only in case", "share a result folder"});
+       }},
+      {"study_trial_named_as_calibration_folder",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("dm", "Calibration", "so"), {"trial name 'Calibration' of subject dm is the name of the subject's calibration folder"});
+       }},
+      {"study_subject_named_as_scores_table",
+       [](const fs::path& d) {
+         return studyRun(d, soStudy("scores.csv", "bouncy1", "so"), {"subject name 'scores.csv' is the name of a file the study writes"});
+       }},
+      {"study_comak_settings_results_prefix_escapes",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<results_prefix>walking<", "<results_prefix>../../x<"));
+         return studyRun(d, comakSettingsStudy(x), {"(line 2)", x + ": /OpenSimDocument/COMAKTool/results_prefix (line 13)",
+                                                    "<results_prefix> '../../x' cannot be a file or folder name"});
+       }},
+      {"comak_settings_results_prefix_escapes",
+       [](const fs::path& d) {
+         fs::create_directories(d / "work" / "here");
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<results_prefix>walking<", "<results_prefix>../../x<"));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--out", (d / "work" / "here").string()},
+                        {"myoknee comak: error: " + x + ": /OpenSimDocument/COMAKTool/results_prefix (line 13)", "'../../x' cannot be a file or folder name"}};
+       }},
+      {"comak_prefix_escapes",
+       [](const fs::path& d) {
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--prefix", "../../x", "--out", (d / "work" / "here").string()},
+                        {"myoknee comak: error: --prefix: '../../x' cannot be a file or folder name: it holds a path separator"}};
+       }},
+      {"contact_prefix_absolute",
+       [](const fs::path& d) {
+         const std::string target = (d / "abs").string();
+         return CaseRun{{"contact", "--model", D(kDm), "--coordinates", D(kDmQ), "--prefix", target, "--out", (d / "c").string()},
+                        {"myoknee contact: error: --prefix: '" + target + "' cannot be a file or folder name"}};
+       }},
+      {"muscles_prefix_dot_dot",
+       [](const fs::path& d) {
+         return CaseRun{{"muscles", "--model", D(kGc5), "--coordinates", D(kPsQ), "--prefix", "..", "--out", (d / "m").string()},
+                        {"myoknee muscles: error: --prefix: '..' cannot be a file or folder name"}};
+       }},
+      {"passive_flexion_prefix_line_end",
+       [](const fs::path& d) {
+         return CaseRun{{"passive-flexion", "--model", D(kDm), "--prefix", "a\nb", "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: --prefix: 'a\\x0ab' cannot be a file or folder name", "control character"}};
+       }},
+      {"contact_model_name_escapes",
+       [](const fs::path& d) {
+         const auto m = dmModelNamed(d, "../../x");
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"contact", "--model", m, "--coordinates", D(kDmQ), "--out", (d / "work" / "here").string()},
+                        {"myoknee contact: error: " + m + ": Model: model name (the default --prefix; pass --prefix to choose another) '../../x' cannot be"}};
+       }},
+      {"passive_flexion_model_name_escapes",
+       [](const fs::path& d) {
+         const auto m = dmModelNamed(d, "../../x");
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"passive-flexion", "--model", m, "--out", (d / "work" / "here").string()},
+                        {"myoknee passive-flexion: error: " + m + ": Model: model name", "'../../x' cannot be a file or folder name"}};
+       }},
+      {"muscles_model_name_escapes",
+       [](const fs::path& d) {
+         const auto m = put(d, "m.osim", replaceFirst(readText(D(kGc5)), "<Model name=\"Rajagopal_no_arms-scaled_x0.6_kneeFiso\">",
+                                                      "<Model name=\"../../x\">"));
+         fs::create_directories(d / "work" / "here");
+         return CaseRun{{"muscles", "--model", m, "--coordinates", D(kPsQ), "--out", (d / "work" / "here").string()},
+                        {"myoknee muscles: error: " + m + ": Model: model name", "'../../x' cannot be a file or folder name"}};
+       }},
+      {"muscles_coordinate_name_with_a_drive_colon",
+       [](const fs::path& d) {
+         // knee_angle_l renamed knee:angle_l everywhere (model and coordinates): its MomentArm file's name would hold ':'.
+         const auto m = put(d, "m.osim", std::regex_replace(readText(D(kGc5)), std::regex("knee_angle_l"), "knee:angle_l"));
+         const auto q = put(d, "q.mot", std::regex_replace(readText(D(kPsQ)), std::regex("knee_angle_l"), "knee:angle_l"));
+         return CaseRun{{"muscles", "--model", m, "--coordinates", q, "--out", (d / "m").string()},
+                        {"myoknee muscles: error: " + m + ": coordinate name (in the MomentArm file's name) 'knee:angle_l' cannot be a file or folder name",
+                         "holds ':'"}};
+       }},
+      {"ik_setup_results_prefix_escapes",
+       [](const fs::path& d) {
+         std::string t = readText(D("jam-walking/reference/inputs/comak_inverse_kinematics_settings.xml"));
+         const auto x = put(d, "setup.xml", replaceFirst(t, "<results_prefix>walking<", "<results_prefix>../../x<"));
+         return CaseRun{{"ik", "--setup", x, "--model", D(kJamModel), "--markers", D(kJamTrc)},
+                        {"myoknee ik: error: " + x + ": ", "results_prefix (line 9)", "'../../x' cannot be a file or folder name"}};
+       }},
+      // ---- header counts are hints, never allocation sizes (before: std::bad_alloc, exit 3)
+      {"comak_coordinates_nrows_lies",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", std::regex_replace(readText(D(kDmQ)), std::regex("nRows=[0-9]+"), "nRows=99999999999"));
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", q, "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + q + ": line ", "the header says nRows=99999999999 but the file has"}};
+       }},
+      {"id_coordinates_nrows_at_the_largest_count",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", std::regex_replace(readText(D(kPsQ)), std::regex("nRows=[0-9]+"), "nRows=9223372036854775807"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + q + ": line ", "nRows=9223372036854775807 but the file has 132 data rows"}};
+       }},
+      {"ik_trc_num_frames_lies",
+       [](const fs::path& d) {
+         auto ls = lines(readText(D(kPsTrc)));
+         ls[2] = setField(ls[2], 2, "99999999999");
+         const auto t = put(d, "m.trc", join(ls, ls.size()));
+         return CaseRun{{"ik", "--model", D(kGc5), "--markers", t, "--out", (d / "ik.mot").string()},
+                        {"myoknee ik: error: " + t + ": line ", "the header says NumFrames=99999999999 but the file has 132 data rows"}};
+       }},
+      {"scale_marker_file_num_frames_lies",
+       [](const fs::path& d) {
+         auto ls = lines(readText(D("ps/models/Static_for_scaling.trc")));
+         ls[2] = setField(ls[2], 2, "99999999999");
+         const auto t = put(d, "static.trc", join(ls, ls.size()));
+         return CaseRun{{"scale", "--setup", D("ps/models/SetupScaling.xml"), "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--markers", t,
+                         "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + t + ": line ", "NumFrames=99999999999"}};
+       }},
+      // ---- plausibility of what parses (before: a SimTK exception, exit 3)
+      {"scale_mass_1e300",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", replaceFirst(readText(D("ps/models/SetupScaling.xml")), "<mass>75</mass>", "<mass>1e300</mass>"));
+         return CaseRun{{"scale", "--setup", x, "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + x + ": ", "mass (line 5)", "mass 1e+300 kg: expected a subject's mass, at most 1000 kg"}};
+       }},
+      {"scale_setup_factor_1e300",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", replaceFirst(readText(D("ps/models/SetupScaling.xml")), "<scales> 1.03 1.03 1.03</scales>",
+                                                           "<scales> 1e300 1.03 1.03</scales>"));
+         return CaseRun{{"scale", "--setup", x, "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + x + ": ", "scales (line 207)", "scale factor 1e+300: expected factors from 0.1 to 10"}};
+       }},
+      {"scale_marker_file_in_metres_declared_mm",
+       [](const fs::path& d) {
+         // The static trial's coordinates divided by 1000 (metres) under Units mm: every measured factor about 0.001.
+         auto ls = lines(readText(D("ps/models/Static_for_scaling.trc")));
+         for (size_t i = 5; i < ls.size(); ++i) {
+           std::string row, cur;
+           size_t field = 0;
+           for (char c : ls[i] + "\t") {
+             if (c != '\t') {
+               cur += c;
+               continue;
+             }
+             if (field >= 2 && !cur.empty()) cur = std::to_string(std::stod(cur) / 1000);
+             row += (field ? "\t" : "") + cur;
+             cur.clear();
+             ++field;
+           }
+           ls[i] = row;
+         }
+         const auto t = put(d, "static.trc", join(ls, ls.size()));
+         return CaseRun{{"scale", "--setup", D("ps/models/SetupScaling.xml"), "--model", D("ps/models/Rajagopal2015_no_arms.osim"), "--markers", t,
+                         "--out", (d / "scaled.osim").string()},
+                        {"myoknee scale: error: " + t + ": ", "Measurement", "(experimental / model marker distance): expected 0.1 to 10; are the marker file's Units right?"}};
+       }},
+      // ---- steps, windows and frame counts bounded before anything is allocated
+      {"passive_flexion_step_1e_minus_9",
+       [](const fs::path& d) {
+         return CaseRun{{"passive-flexion", "--model", D(kDm), "--step", "1e-9", "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: --step 1e-09: 9e+10 frames from 0 to 90, more than the 2000000 a run takes",
+                         "a step of at least 4.5e-05"}};
+       }},
+      {"passive_flexion_step_zero",
+       [](const fs::path& d) {
+         return CaseRun{{"passive-flexion", "--model", D(kDm), "--step", "0", "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: --step 0: expected a finite step > 0"}};
+       }},
+      {"comak_step_1e_minus_9",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--step", "1e-9", "--out", (d / "comak").string()},
+                        {"myoknee comak: error: --step 1e-09: ", "frames from 0 to ", "more than the 2000000 a run takes"}};
+       }},
+      {"comak_step_negative",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--step", "-0.01", "--out", (d / "comak").string()},
+                        {"myoknee comak: error: --step: expected a number >= 0, got '-0.01'"}};
+       }},
+      {"comak_settings_time_step_1e_minus_9",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<time_step>0.01</time_step>", "<time_step>1e-9</time_step>"));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--external-loads", D("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml"), "--reserves", D(kDmReserves), "--out", (d / "comak").string()},
+                        {"myoknee comak: error: time_step in " + x + " 1e-09: ", "more than the 2000000 a run takes"}};
+       }},
+      {"comak_window_before_the_data",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--start", "-9.9", "--end", "-9.88", "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + D(kDmQ) + ": time range -9.9–-9.88 s holds no sample of the coordinates"}};
+       }},
+      {"comak_window_after_the_data_with_a_step",
+       [](const fs::path& d) {
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--start", "50", "--end", "50.1", "--step", "0.01", "--out",
+                         (d / "comak").string()},
+                        {"myoknee comak: error: " + D(kDmQ) + ": times within the coordinates' 0–0.8 s; 50–", "s were asked"}};
+       }},
+      {"so_window_outside_the_data",
+       [](const fs::path& d) {
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", D(kPsQ), "--start", "-9.9", "--end", "-9.88", "--out", (d / "so").string()},
+                        {"myoknee so: error: ", "-9.9", "holds no sample of the coordinates"}};
+       }},
+      {"coordinates_resampled_at_a_picosecond_step",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", stoWithValue(kPsQ, "time", 1, "0.000000000001"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + q + ": resampling at the smallest time step of the coordinates", "1e-12: ", "more than the 2000000 a run takes"}};
+       }},
+      // ---- filter cut-offs: finite, > 0, below the Nyquist frequency of the data (120 Hz here)
+      {"so_lowpass_nan",
+       [](const fs::path& d) {
+         return CaseRun{{"so", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "nan", "--out", (d / "so").string()},
+                        {"myoknee so: error: --lowpass: expected a cut-off in Hz > 0, or a negative number for no low-pass, got 'nan'"}};
+       }},
+      {"jcf_lowpass_inf",
+       [](const fs::path& d) {
+         return CaseRun{{"jcf", "--model", D(kGc5), "--coordinates", D(kPsQ), "--forces", D(kPsQ), "--lowpass", "inf", "--out", (d / "jcf").string()},
+                        {"myoknee jcf: error: --lowpass: expected a cut-off in Hz > 0", "got 'inf'"}};
+       }},
+      {"id_lowpass_zero",
+       [](const fs::path& d) {
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "0", "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: --lowpass: expected a cut-off in Hz > 0, or a negative number for no low-pass, got '0'"}};
+       }},
+      {"id_lowpass_at_nyquist",
+       [](const fs::path& d) {
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "60", "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + D(kPsQ) + ": low-pass cut-off 60 Hz is at or above the Nyquist frequency 60 Hz",
+                         "expected a cut-off below 60 Hz"}};
+       }},
+      {"muscles_lowpass_above_nyquist",
+       [](const fs::path& d) {
+         return CaseRun{{"muscles", "--model", D(kGc5), "--coordinates", D(kPsQ), "--lowpass", "1000", "--out", (d / "m").string()},
+                        {"myoknee muscles: error: " + D(kPsQ) + ": low-pass cut-off 1000 Hz is at or above the Nyquist frequency"}};
+       }},
+      {"comak_settings_lowpass_above_nyquist",
+       [](const fs::path& d) {
+         const auto x = put(d, "settings.xml", replaceFirst(readText(D(kDmComakSettings)), "<lowpass_filter_frequency>6<",
+                                                              "<lowpass_filter_frequency>500<"));
+         return CaseRun{{"comak", "--settings", x, "--model", D(kDm), "--coordinates", D(kDmQ), "--external-loads", D("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml"), "--reserves", D(kDmReserves), "--out", (d / "comak").string()},
+                        {"myoknee comak: error: " + D(kDmQ) + ": low-pass cut-off 500 Hz is at or above the Nyquist frequency"}};
+       }},
+      {"study_variant_lowpass_zero",
+       [](const fs::path& d) {
+         std::string study = soStudy("dm", "bouncy1", "so");
+         study = replaceFirst(study, "solver=\"static_optimization\"", "solver=\"static_optimization\" lowpass=\"0\"");
+         return studyRun(d, study, {"Variant[@name='so'] (line 2)", "lowpass=\"0\": expected a cut-off > 0 Hz"});
+       }},
+      // ---- mesh units (before: a contact mesh in mm contacted nothing, 0 N without a word)
+      {"contact_mesh_in_millimetres",
+       [](const fs::path& d) {
+         const auto m = dmModelWithMesh(d, "Tibial_Insert_Med.stl", "Tibial_Insert_Med.stl", stlScaled("dm-bouncy/model/Geometry/Tibial_Insert_Med.stl", 1000));
+         return CaseRun{{"contact", "--model", m, "--coordinates", D(kDmQ), "--out", (d / "c").string()},
+                        {"myoknee contact: error: " + m + ": ", "contact mesh 'tibia_cartilage_Med'", "m across, not a joint's (at most 1 m): is it in millimetres?"}};
+       }},
+      {"passive_flexion_mesh_in_millimetres",
+       [](const fs::path& d) {
+         const auto m = dmModelWithMesh(d, "Tibial_Insert_Lat.stl", "Tibial_Insert_Lat.stl", stlScaled("dm-bouncy/model/Geometry/Tibial_Insert_Lat.stl", 1000));
+         return CaseRun{{"passive-flexion", "--model", m, "--out", (d / "pf").string()},
+                        {"myoknee passive-flexion: error: " + m + ": ", "contact mesh 'tibia_cartilage_Lat'", "is it in millimetres?"}};
+       }},
+      // ---- time bases that do not overlap (before: CEINMS's execution ran with EMG 100 s off)
+      {"emg_assisted_setup_emg_100_s_late",
+       [](const fs::path& d) {
+         const auto e = put(d, "emg.sto", ceinmsShifted(kCeinms + "data/_Running1_/emg.sto", 100));
+         return CaseRun{{"emg-assisted", "--setup", ceinmsSetup(d, e, "")},
+                        {"myoknee emg-assisted: error: " + e + ": the EMG covers 103.034 … ", "s and the lmt frames 3.164 … ",
+                         "it starts after the first frame (are the files' time bases the same?)"}};
+       }},
+      {"emg_assisted_setup_emg_100_s_early",
+       [](const fs::path& d) {
+         const auto e = put(d, "emg.sto", ceinmsShifted(kCeinms + "data/_Running1_/emg.sto", -100));
+         return CaseRun{{"emg-assisted", "--setup", ceinmsSetup(d, e, "")}, {"myoknee emg-assisted: error: " + e + ": the EMG ends before the lmt frame"}};
+       }},
+      {"emg_assisted_setup_torques_100_s_late",
+       [](const fs::path& d) {
+         const auto t = put(d, "torques.sto", ceinmsShifted(kCeinms + "data/_Running1_/externalTorques.sto", 100));
+         return CaseRun{{"emg-assisted", "--setup", ceinmsSetup(d, "", t)},
+                        {"myoknee emg-assisted: error: " + t + ": the external torques file covers 103.164", "it starts after the first frame"}};
+       }},
+      // ---- calibration: parameters in their physical ranges, bounded XML
+      {"calibrate_subject_negative_tendon_slack_length",
+       [](const fs::path& d) {
+         const auto s = ceinmsSubjectWith(d, "<tendonSlackLength>0.02</tendonSlackLength>", "<tendonSlackLength>-0.02</tendonSlackLength>");
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": mtu addbrev_r: <tendonSlackLength>: -0.02: expected a length > 0 m"}};
+       }},
+      {"calibrate_subject_c1_outside_the_stable_filter",
+       [](const fs::path& d) {
+         const auto s = ceinmsSubjectWith(d, "<c1>0.768956</c1>", "<c1>1.2</c1>");
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": mtu addbrev_r: <c1>: 1.2: expected -1 < c1 < 1"}};
+       }},
+      {"calibrate_subject_pennation_90_degrees",
+       [](const fs::path& d) {
+         const auto s = ceinmsSubjectWith(d, "<pennationAngle unit=\"deg\">6</pennationAngle>", "<pennationAngle unit=\"deg\">90</pennationAngle>");
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": mtu addlong_r: <pennationAngle>: 90: expected an angle from 0 to below 90 degrees"}};
+       }},
+      {"calibrate_range_allows_a_negative_tendon_slack_length",
+       [](const fs::path& d) {
+         std::string c = readText(D(kCeinms + "calibration.xml"));
+         const auto at = c.find("<name>tendonSlackLength</name>");
+         EXPECT_NE(at, std::string::npos);
+         const auto r0 = c.find("<range>", at), r1 = c.find("</range>", at);
+         c.replace(r0, r1 + 8 - r0, "<range>-0.5 1.15</range>");
+         const auto cal = put(d, "calibration.xml", c);
+         std::string setup = calibrationSetup(D(kCeinms + "uncalibratedSubject.xml"), (d / "calibrated.xml").string());
+         setup = replaceFirst(setup, D(kCeinms + "calibration.xml"), cal);
+         const auto x = put(d, "setup.xml", setup);
+         return CaseRun{{"calibrate", "--setup", x},
+                        {"myoknee calibrate: error: " + cal + ": ", "<range>", "-0.5 … 1.15: expected a lower bound > 0 (the tendonSlackLength of a muscle is positive)"}};
+       }},
+      {"calibrate_subject_nested_10000_deep",
+       [](const fs::path& d) {
+         std::string open, close;
+         for (int i = 0; i < 10000; ++i) open += "<x>", close += "</x>";
+         const auto s = ceinmsSubjectWith(d, "</mtuDefault>", "</mtuDefault>" + open + close);
+         const auto x = put(d, "setup.xml", calibrationSetup(s, (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x}, {"myoknee calibrate: error: " + s + ": line 27: elements nested more than 100 deep"}};
+       }},
+      {"calibrate_max_evaluations_negative",
+       [](const fs::path& d) {
+         const auto x = put(d, "setup.xml", calibrationSetup(D(kCeinms + "uncalibratedSubject.xml"), (d / "calibrated.xml").string()));
+         return CaseRun{{"calibrate", "--setup", x, "--max-evaluations", "-300"},
+                        {"myoknee calibrate: error: --max-evaluations: expected a number > 0, got '-300'"}};
+       }},
+      {"inspect_osim_nested_500_deep",
+       [](const fs::path& d) {
+         std::string open, close;
+         for (int i = 0; i < 500; ++i) open += "<x>", close += "</x>";
+         const auto m = put(d, "m.osim", replaceFirst(readText(D(kGc5)), "</OpenSimDocument>", open + close + "</OpenSimDocument>"));
+         return CaseRun{{"inspect", m}, {"myoknee inspect: error: " + m + ": line ", "elements nested more than 100 deep"}};
+       }},
+      {"id_external_loads_nested_500_deep",
+       [](const fs::path& d) {
+         std::string open, close;
+         for (int i = 0; i < 500; ++i) open += "<x>", close += "</x>";
+         const auto x = put(d, "loads.xml", replaceFirst(readText(D(kPsLoads)), "</OpenSimDocument>", open + close + "</OpenSimDocument>"));
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", D(kPsQ), "--external-loads", x, "--grf", D(kPsGrf), "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + x + ": line ", "elements nested more than 100 deep"}};
+       }},
+      // ---- outputs that cannot be written: exit 2 with the path and the reason (before: "internal error")
+      {"study_out_under_a_file",
+       [](const fs::path& d) {
+         const auto f = put(d, "a-file", "x");
+         const auto s = put(d, "study.xml", soStudy("dm", "bouncy1", "so"));
+         return CaseRun{{"study", s, "--out", f + "/out"}, {"myoknee study: error: " + f + "/out: " + f + " is not a folder, so the output cannot be written there"}};
+       }},
+      {"comak_out_under_a_file",
+       [](const fs::path& d) {
+         const auto f = put(d, "a-file", "x");
+         return CaseRun{{"comak", "--model", D(kDm), "--coordinates", D(kDmQ), "--out", f + "/out"}, {"myoknee comak: error: ", f, "is not a folder"}};
+       }},
+      {"run_out_under_a_file",
+       [](const fs::path& d) {
+         const auto f = put(d, "a-file", "x");
+         return CaseRun{{"run", "--model", D(kDm), "--coordinates", D(kDmQ), "--body-weight", "686.5", "--knee-joint", "knee_r", "--out", f + "/out"},
+                        {"myoknee run: error: ", f, "is not a folder"}};
+       }},
+      // ---- the unclear messages of issue 29, rewritten
+      {"study_without_variants",
+       [](const fs::path& d) {
+         std::string study = soStudy("dm", "bouncy1", "so");
+         study = replaceFirst(study, "  <Variant name=\"so\" solver=\"static_optimization\"/>\n", "");
+         return studyRun(d, study, {"no <Variant>: a study runs every trial with every variant, so this one runs nothing"});
+       }},
+      {"study_folder_holding_a_run_without_resume",
+       [](const fs::path& d) {
+         const fs::path out = d / "work" / "here" / "out";
+         fs::create_directories(out / "dm" / "bouncy1" / "so");
+         writeText(out / "dm" / "bouncy1" / "so" / "run.txt", "status=ok\n");
+         const auto s = put(d, "study.xml", soStudy("dm", "bouncy1", "so"));
+         return CaseRun{{"study", s, "--out", out.string()},
+                        {"myoknee study: error: " + out.string() + ": holds results of a study already (" + (out / "dm" / "bouncy1" / "so").string() +
+                         "); pass --resume to continue that study, or choose another --out"}};
+       }},
+      {"study_folder_holding_scores_without_resume",
+       [](const fs::path& d) {
+         const fs::path out = d / "out";
+         fs::create_directories(out);
+         writeText(out / "scores.csv", "subject,trial,variant,quantity,item,window,metric,value\n");
+         const auto s = put(d, "study.xml", soStudy("dm", "bouncy1", "so"));
+         return CaseRun{{"study", s, "--out", out.string()},
+                        {"myoknee study: error: " + out.string() + ": holds the results of a study already (its scores.csv); choose another --out"}};
+       }},
+      {"jcf_forces_beyond_any_muscle",
+       [](const fs::path& d) {
+         const auto f = put(d, "forces.sto", stoWithValue(kPsQ, "hip_flexion_r", 0, "1.7e308"));
+         return CaseRun{{"jcf", "--model", D(kGc5), "--coordinates", D(kPsQ), "--forces", f, "--out", (d / "jcf").string()},
+                        {"myoknee jcf: error: " + f + ": time 0 s, column 'hip_flexion_r': 1.7e+308: expected a muscle or actuator force"}};
+       }},
+      {"score_table_header_with_a_hidden_byte",
+       [](const fs::path& d) {
+         const auto t = put(d, "scores.csv", "subject,trial,variant,quantity,item,window,metric,\xC2\xA0value\np,t,v,moment,knee,whole,rmse,1\n");
+         return CaseRun{{"stats", t, "--out", (d / "stats.csv").string()},
+                        {"myoknee stats: error: " + t + ": line 1: expected the header 'subject,trial,variant,quantity,item,window,metric,value', found "
+                         "'subject,trial,variant,quantity,item,window,metric,\\xc2\\xa0value'"}};
+       }},
+      {"emg_map_header_misspelt_after_a_byte_order_mark",
+       [](const fs::path& d) {
+         const auto m = put(d, "map.csv", "\xEF\xBB\xBF" "emg_chanel,muscle\nsemimem,semimem_r\n");
+         return CaseRun{{"emg", "--emg", D(kDmEmg), "--map", m, "--envelope", "--out", (d / "e.sto").string()},
+                        {"myoknee emg: error: " + m + ": line 1: expected the header 'emg_channel,muscle' or 'emg_channel,muscle,weight', found 'emg_chanel,muscle'"}};
+       }},
+      {"coordinates_file_empty",
+       [](const fs::path& d) {
+         const auto q = put(d, "q.mot", "");
+         return CaseRun{{"id", "--model", D(kGc5), "--coordinates", q, "--out", (d / "id.sto").string()},
+                        {"myoknee id: error: " + q + ": the file is empty (expected a .sto/.mot header ending with 'endheader')"}};
+       }},
       // ---- .sto / .mot (io/table) through every subcommand that reads coordinates
       {"id_coordinates_zero_rows",
        [](const fs::path& d) {
@@ -716,6 +1247,13 @@ TEST_P(BadInput, ExitsWithTheMessageAndWritesNothing) {
   EXPECT_EQ(r.exitCode, run.exitCode) << r.output;
   for (const auto& piece : run.pieces) EXPECT_NE(r.output.find(piece), std::string::npos) << "'" << piece << "' not in:\n" << r.output;
   EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  // Never a temporary of the tool's own (issue 29 item 6), unless the user typed such a name.
+  const auto mentions = [](const std::vector<std::string>& v) {
+    return std::any_of(v.begin(), v.end(), [](const std::string& a) { return a.find("tmp-") != std::string::npos; });
+  };
+  const bool typed = mentions(run.args) || mentions(run.pieces);
+  if (!typed) EXPECT_EQ(r.output.find(".myoknee-tmp-"), std::string::npos) << r.output;
+  if (!typed) EXPECT_EQ(r.output.find(".tmp-"), std::string::npos) << r.output;
   for (char ch : r.output) ASSERT_TRUE(ch == '\n' || ch == '\t' || static_cast<unsigned char>(ch) >= 0x20) << "control byte in:\n" << r.output;
   EXPECT_EQ(listing(dir), before) << "the run left files behind";
 }
@@ -723,15 +1261,16 @@ TEST_P(BadInput, ExitsWithTheMessageAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInput, ::testing::Range<size_t>(0, cases().size()),
                          [](const ::testing::TestParamInfo<size_t>& info) { return std::string(cases()[info.param].name); });
 
-TEST(BadInputCatalogue, HasAtLeastFortyCases) { EXPECT_GE(cases().size(), 40u); }
+TEST(BadInputCatalogue, HasAtLeastOneHundredTwentyNineCases) { EXPECT_GE(cases().size(), 129u); }  // 69 before issue 29, and 60 more
 
 }  // namespace
 
 namespace {
 
 // A frame with every marker missing is a warning, not a marker error of 0: its marker errors are
-// NaN, it counts as not converged (exit 1), and the log names its time.
-TEST(BadInputIk, AFrameWithoutMarkersIsNamedAndItsErrorsAreNaN) {
+// written 0 with markers_present 0 (Storage reads no NaN), it counts as not converged (exit 1), and
+// the log names its time.
+TEST(BadInputIk, AFrameWithoutMarkersIsNamedAndFlaggedWithoutMarkers) {
   MYOKNEE_REQUIRE_DATA("ps/models/GC5.osim");
   const fs::path dir = tempDir("bad_input_ik_frame_without_markers");
   auto ls = lines(readText(D(kPsTrc)));
@@ -746,7 +1285,9 @@ TEST(BadInputIk, AFrameWithoutMarkersIsNamedAndItsErrorsAreNaN) {
   EXPECT_EQ(r.exitCode, 1) << r.output;
   EXPECT_NE(r.output.find("t = 0.0080 s: no tracked marker present in " + t), std::string::npos) << r.output;
   const std::string errors = readText(dir / "ik_ik_marker_errors.sto");
-  EXPECT_NE(errors.find("\n0.008\tNaN\tNaN\tNaN\n"), std::string::npos) << errors;
+  EXPECT_NE(errors.find("\n0.008\t0\t0\t0\t0\n"), std::string::npos) << errors;
+  EXPECT_EQ(errors.find("NaN", errors.find("endheader")), std::string::npos) << errors;
+  EXPECT_NE(errors.find("\n0.017\t"), std::string::npos) << errors;
 }
 
 }  // namespace

@@ -40,6 +40,7 @@ int runStudyCalibration(const CalibrateArgs& a) {
   if (std::filesystem::exists(a.out) && !a.overwrite) throw InputError(inputMessage(a.out, "", "output exists; pass --overwrite to replace it"));
   checkOutputPath(std::filesystem::absolute(a.out).string(), true);
   const study::StudySpec spec = io::readStudyFile(a.study, a.root);
+  study::checkStudySettings(spec);
   const study::SubjectSpec* subject = nullptr;
   for (const auto& s : spec.subjects)
     if (s.name == a.subject) subject = &s;
@@ -104,7 +105,10 @@ int runCalibrate(const CalibrateArgs& a) {
   const auto problem = calibrate::makeCeinmsCalibrationProblem(subject, map, settings.steps.front(), settings.trialFiles, warnings);
   for (const auto& w : warnings) spdlog::warn("{}", w);
   auto sa = calibrate::ceinmsAnnealingSettings(settings, a.seed);
-  if (a.maxEvaluations > 0) sa.maxNoEval = a.maxEvaluations;
+  if (a.maxEvaluations > 0) {  // the user's budget: exact (the XML's maxNoEval keeps CEINMS's rule)
+    sa.maxNoEval = a.maxEvaluations;
+    sa.budget = calibrate::SimulatedAnnealingSettings::Budget::exact;
+  }
   const auto r = calibrate::calibrate(problem, sa, [](int stage, long evaluations, double f) {
     fmt::print(stderr, "stage {}: {} evaluations, objective {:.6g}\n", stage, evaluations, f);
   });
@@ -136,7 +140,8 @@ Command addCalibrate(CLI::App& app) {
   cmd->add_option("--root", args->root, "--study: folder its relative data paths are resolved against");
   cmd->add_option("--out", args->out, "--setup: calibrated subject XML (default: the setup's outputSubjectFile); --study: the folder to write");
   cmd->add_option("--report", args->report, "calibration report (default: <out>.report.txt)");
-  cmd->add_option("--max-evaluations", args->maxEvaluations, "evaluation budget (default: the calibration XML's maxNoEval)");
+  cmd->add_option("--max-evaluations", args->maxEvaluations, "evaluation budget, never exceeded (default: the calibration XML's maxNoEval)")
+      ->check(positiveNumber());
   cmd->add_option("--seed", args->seed, "random seed of the simulated annealing (default 1)");
   cmd->add_flag("--overwrite", args->overwrite, "replace existing output files");
   c.run = [args] { return runCalibrate(*args); };

@@ -19,6 +19,7 @@
 #include "myoknee/io/output_set.h"
 #include "myoknee/solve/static_optimization.h"
 #include "myoknee/solve/comak.h"
+#include "myoknee/solve/comak_tables.h"
 #include "myoknee/solve/emg_assisted.h"
 #include "myoknee/study/neural_scores.h"
 #include "myoknee/units.h"
@@ -89,7 +90,7 @@ io::Table kneeContact(const model::Model& model, const io::Table& coordinates, c
 struct DemoComak {
   std::shared_ptr<const model::Model> model;
   solve::ComakResult result;
-  io::Table values, activation, force, convergence;  ///< COMAK's tables (solve/comak.h)
+  io::Table values, activation, force, convergence;  ///< COMAK's tables (solve/comak_tables.h)
   io::Table contact, ligaments;                      ///< the joint mechanics at the solution
   io::Table tibiofemoral, patellofemoral;            ///< total/medial/lateral, total [N]
   int retried = 0;                                   ///< frames solved after a retry
@@ -273,7 +274,7 @@ int runDemo(const DemoArgs& a) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print("\nmyoknee demo — {} frames in {:.2f} s, outputs in {}\n", id.rows(), secs, dir.string());
   fmt::print("  inverse kinematics: {} frames, {} not converged; marker RMS mean {:.2f} mm, max {:.2f} mm\n", ik.status.size(),
-             unconverged, 1e3 * ik.markerErrors.data.col(1).mean(), 1e3 * ik.markerErrors.data.col(2).maxCoeff());
+             unconverged, 1e3 * mechanics::meanMarkerRms(ik.markerErrors), 1e3 * ik.markerErrors.data.col(2).maxCoeff());
   fmt::print("  coordinates vs the truth: worst angle {:.2f} deg, worst translation {:.2f} mm\n", worstAngle * kRadToDeg,
              1e3 * worstTranslation);
   fmt::print("  knee moment from IK vs from the true kinematics: max difference {:.2f} N·m\n",

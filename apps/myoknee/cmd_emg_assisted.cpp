@@ -155,10 +155,10 @@ int runEmgAssisted(const EmgAssistedArgs& a) {
   v.activationDynamics = !a.noActivationDynamics;
   v.lowpass = a.lowpass;
   v.electromechanicalDelay = a.delay;
-  std::vector<io::CeinmsMtuSpec> calibrated;
+  io::CeinmsSubject calibrated;
   if (!a.calibratedSubject.empty()) {
     v.calibrated = true;
-    calibrated = io::readCeinmsSubject(a.calibratedSubject).mtus;
+    calibrated = io::readCeinmsSubject(a.calibratedSubject);
   }
   study::SolverInputs in;
   in.model = model.get();

@@ -5,6 +5,7 @@
 #include "commands.h"
 
 #include "myoknee/error.h"
+#include "myoknee/bounds.h"
 #include "myoknee/model/knee_side.h"
 #include "myoknee/io/function_set.h"
 #include "myoknee/io/osim.h"
@@ -41,6 +42,7 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
   if (!(a.activation >= 0 && a.activation <= 1))
     throw InputError(inputMessage("--activation", "value", fmt::format("an activation in [0, 1] (got {})", a.activation)));
 
+  (void)boundedStepCount(a.start, a.end, a.step, "--step");  // --start … --end by --step: a sweep of bounded size
   mechanics::PassiveFlexionOptions o;
   o.side = model::resolveKneeSide(*model, a.side);
   o.equilibrium.secondary = mechanics::kneeSecondaryCoordinates(*model, *o.side);
@@ -53,7 +55,7 @@ int runPassiveFlexion(const PassiveFlexionArgs& a) {
   o.equilibrium.settleFallback = !a.noSettle;
 
   // Every output path, checked before anything is computed.
-  const std::string prefix = a.prefix.empty() ? model->name() : a.prefix;
+  const std::string prefix = outputPrefix(a.prefix, model->name(), a.model);
   const std::filesystem::path dir(a.out);
   const std::string kinFile = (dir / (prefix + "_passive_flexion_kinematics.sto")).string();
   const std::string ligFile = (dir / (prefix + "_passive_flexion_ligaments.sto")).string();

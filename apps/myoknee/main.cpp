@@ -4,7 +4,9 @@
 #include "myoknee/error.h"
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
+#include "myoknee/io/atomic_file.h"
 #include "myoknee/io/output_set.h"
+#include "myoknee/io/path_names.h"
 #include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/model/model.h"
@@ -73,9 +75,33 @@ CLI::Validator finiteNumber() {
   return numberCheck("a finite number", [](double v) { return std::isfinite(v); });
 }
 
+namespace {
+/// --lowpass of every subcommand: a cut-off in Hz, or a negative number for none (0 Hz would
+/// filter the whole signal away; NaN would reach the spline fit).
+CLI::Validator lowpassCutoff() {
+  return numberCheck("a cut-off in Hz > 0, or a negative number for no low-pass", [](double v) { return std::isfinite(v) && v != 0; });
+}
+/// --prefix of every subcommand: one file name part (io/path_names.h), never a path.
+CLI::Validator fileNamePart() {
+  return CLI::Validator([](std::string& text) { return io::pathNameMessage(text, ""); }, "NAME");
+}
+}  // namespace
+
 std::string lowpassText(double cutoff) {
   return cutoff >= 0 ? fmt::format("low-pass {:g} Hz{}", cutoff, cutoff == kDefaultLowpass ? " (the default)" : "")
                      : std::string("no low-pass");
+}
+
+double runBytesPerFrame(const model::Model& model) {
+  const double values = 4.0 * model.numCoordinates() + 5.0 * static_cast<double>(model.muscles().size()) +
+                        2.0 * static_cast<double>(model.ligaments().size()) + 40.0 * static_cast<double>(model.contacts().size());
+  return 3 * 8 * values;
+}
+
+std::string outputPrefix(const std::string& flag, const std::string& modelName, const std::string& modelFile) {
+  if (!flag.empty()) return flag;
+  io::requirePathName(modelName, "model name (the default --prefix; pass --prefix to choose another)", modelFile, "Model");
+  return modelName;
 }
 
 void checkOutputPath(const std::string& path, bool overwrite) {
@@ -121,6 +147,15 @@ io::Table readMuscleExcitations(const std::string& emgFile, const std::string& m
   return out;
 }
 
+std::string filesystemMessage(const std::filesystem::filesystem_error& e) {
+  // what() reads "filesystem error: cannot create directories: Not a directory [path]": the operation.
+  std::string op = e.what();
+  if (op.rfind("filesystem error: ", 0) == 0) op = op.substr(18);
+  if (const auto at = op.find(" ["); at != std::string::npos) op = op.substr(0, at);
+  const std::string path = e.path1().empty() ? std::string() : e.path1().string();
+  return inputMessage(io::finalName(path), "", op);
+}
+
 }  // namespace myoknee::cli
 
 int main(int argc, char** argv) {
@@ -137,6 +172,12 @@ int main(int argc, char** argv) {
                                 addPassiveFlexion(app),      addCoupleKnee(app),  addComak(app),       addStats(app),
                                 addReport(app),              addStudy(app),       addRun(app),      addCalibrate(app), addScale(app),
                                 addEvents(app),               addGraftKnee(app)};
+  // Options that mean the same in every subcommand are checked by one rule each.
+  for (const auto& c : commands) {
+    if (CLI::Option* o = c.app->get_option_no_throw("--prefix")) o->check(fileNamePart());
+    if (CLI::Option* o = c.app->get_option_no_throw("--lowpass")) o->check(lowpassCutoff());
+    if (CLI::Option* o = c.app->get_option_no_throw("--step")) o->check(nonNegativeNumber());
+  }
   // Command-line errors are bad input like any other: "myoknee <sub>: error: …" and exit 2
   // (CLI11's own exit codes 104–109 are not used); --help and --version exit 0 as CLI11 prints them.
   try {
@@ -166,6 +207,11 @@ int main(int argc, char** argv) {
       return c.run();
     } catch (const myoknee::InputError& e) {
       std::cerr << "myoknee " << c.app->get_name() << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // A folder that cannot be created or written (permissions, a file where a folder should be,
+      // a full disk) is the user's to fix, like bad input: the path and the reason, exit 2.
+      std::cerr << "myoknee " << c.app->get_name() << ": error: " << filesystemMessage(e) << "\n";
       return 2;
     } catch (const std::exception& e) {
       std::cerr << "myoknee " << c.app->get_name() << ": internal error: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 #include "myoknee/version.h"
 #include "myoknee/io/atomic_file.h"
 #include "myoknee/io/osim_xml.h"
+#include "myoknee/io/tool_settings_xml.h"
 
 #include <fmt/format.h>
 
@@ -72,6 +73,10 @@ ManualScale readManualScale(const XmlFile& f, pugi::xml_node s) {
   const std::vector<double> v = scales ? detail::numbers(f, scales) : std::vector<double>{};
   if (v.size() != 3 || !(v[0] > 0 && v[1] > 0 && v[2] > 0) || !std::isfinite(v[0] + v[1] + v[2]))
     detail::fail(f, scales ? scales : s, "expected <scales> with three positive numbers");
+  for (double x : v)
+    if (!(x >= kMinScaleFactor && x <= kMaxScaleFactor))
+      detail::fail(f, scales, fmt::format("scale factor {:g}: expected factors from {:g} to {:g} (a tenth to ten times the generic body)", x,
+                                          kMinScaleFactor, kMaxScaleFactor));
   out.factors = model::Vec3(v[0], v[1], v[2]);
   out.apply = detail::childBool(f, s, "apply", true);
   return out;
@@ -80,18 +85,15 @@ ManualScale readManualScale(const XmlFile& f, pugi::xml_node s) {
 }  // namespace
 
 ScaleSettings readScaleSettings(const std::string& path) {
-  XmlFile f;
-  detail::loadXml(path, f);
-  const pugi::xml_node root = f.doc.document_element();
-  const pugi::xml_node tool = std::string(root.name()) == "ScaleTool" ? root : root.child("ScaleTool");
-  if (!tool) throw InputError(inputMessage(path, detail::xmlPath(root), "expected a <ScaleTool> element"));
   ScaleSettings s;
   s.file = path;
+  detail::ToolSettingsXml opened(path, {"ScaleTool"}, "a <ScaleTool> element", s.notes);
+  const XmlFile& f = opened.xml;
+  const pugi::xml_node tool = opened.tool;
   s.name = detail::nameOf(tool);
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   const auto file = [&](pugi::xml_node c, std::string& name, std::string& resolved) {
     name = detail::fileText(c);
-    resolved = detail::resolvePath(dir, name);
+    resolved = opened.resolve(name);
   };
   const auto unknown = [&](pugi::xml_node c, const char* owner) {
     detail::fail(f, c, fmt::format("an element of {} that myoknee knows, found <{}>", owner, c.name()));
@@ -102,8 +104,10 @@ ScaleSettings readScaleSettings(const std::string& path) {
     const std::string n = c.name();
     if (n == "mass") {
       s.mass = detail::oneNumber(f, c);
+      if (!std::isfinite(s.mass) || s.mass > kMaxSubjectMass)
+        detail::fail(f, c, fmt::format("mass {:g} kg: expected a subject's mass, at most {:g} kg (≤ 0: none)", s.mass, kMaxSubjectMass));
     } else if (n == "height" || n == "age" || n == "notes") {
-      s.notes.push_back(fmt::format("{}: informational (OpenSim does not use it for scaling); not applied", detail::where(f, c)));
+      opened.note(c, "informational (OpenSim does not use it for scaling); not applied");
     } else if (n == "GenericModelMaker") {
       for (pugi::xml_node g : c.children()) {
         if (g.type() != pugi::node_element) continue;

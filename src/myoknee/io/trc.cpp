@@ -138,8 +138,9 @@ MarkerTable readTrc(const std::string& path) {
   const std::size_t nCoordinates = 3 * table.markers.size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> xyz;
-  xyz.reserve(static_cast<std::size_t>(numFrames) * nCoordinates);
-  table.time.reserve(static_cast<std::size_t>(numFrames));
+  const std::size_t framesHint = text::capacityHint(numFrames, content.size(), 2 * (nCoordinates + 2));  // a full row's fields and tabs
+  xyz.reserve(framesHint * nCoordinates);
+  table.time.reserve(framesHint);
   while (lines.next(line)) {
     if (text::isBlank(line)) continue;
     const int number = lines.lineNumber();
@@ -209,11 +210,11 @@ namespace myoknee::io {
 
 void writeTrc(const MarkerTable& m, const std::string& path, const std::string& units) {
   const double scale = units == "mm" ? 1000.0 : units == "m" ? 1.0 : 0.0;
-  if (scale == 0.0) throw InputError(inputMessage(path, "", "TRC units must be mm or m, not '" + units + "'"));
+  if (scale == 0.0) throw InputError(inputMessage(finalName(path), "", "TRC units must be mm or m, not '" + units + "'"));
   const Eigen::Index n = static_cast<Eigen::Index>(m.time.size());
   const int nm = static_cast<int>(m.markers.size());
   if (m.xyz.rows() != n || m.xyz.cols() != 3 * nm)
-    throw InputError(inputMessage(path, "", "marker table sizes disagree (time, markers, xyz)"));
+    throw InputError(inputMessage(finalName(path), "", "marker table sizes disagree (time, markers, xyz)"));
   const double rate = m.dataRate > 0 ? m.dataRate : (n > 1 ? (n - 1) / (m.time.back() - m.time.front()) : 0.0);
 
   std::string out;

@@ -74,10 +74,9 @@ io::Table trialCoordinates(const TrialSpec& trial, const TrialFiles& files, cons
   mechanics::IKResult ik = mechanics::runInverseKinematics(model, markers, problem, markers.time.front(), markers.time.back());
   int bad = 0;
   for (const auto& st : ik.status) bad += st.converged ? 0 : 1;
-  const Eigen::Index rms = ik.markerErrors.column("marker_error_RMS");
   warnings.push_back(fmt::format("{}: inverse kinematics of {} frames ({} markers tracked{}), {} not converged, marker RMS error mean {:.1f} mm",
                                  trial.c3d, ik.status.size(), problem.markers.size(), tasks ? ", tasks " + trial.ikTasks : ", weight 1",
-                                 bad, rms >= 0 ? 1000 * ik.markerErrors.data.col(rms).mean() : std::nan("")));
+                                 bad, 1000 * mechanics::meanMarkerRms(ik.markerErrors)));
   ik.coordinates.comments.push_back("inverse kinematics by myoknee of the markers of " + trial.c3d);
   return ik.coordinates;
 }
@@ -158,6 +157,24 @@ std::pair<double, double> trialWindow(const SubjectSpec& subject, const TrialSpe
                                              fmt::format("{}: EVENT: {} Foot Strike/{}", file, side,
                                                          kind == mechanics::GaitWindowKind::Stance ? "Foot Off" : "Foot Strike"));
   return {w.start, w.end};
+}
+
+std::pair<double, double> emgCoveredWindow(const TrialSpec& trial, std::pair<double, double> window, const io::Table& excitations,
+                                           double delay, double step, std::vector<std::string>& warnings) {
+  if (trial.window.empty() || excitations.time.empty()) return window;
+  const double first = excitations.time.front() + step, last = excitations.time.back() + delay;
+  const std::pair<double, double> cut{std::max(window.first, first), std::min(window.second, last)};
+  if (cut != window)
+    warnings.push_back(fmt::format("trial {}: the {} window {:.4f}–{:.4f} s cut to {:.4f}–{:.4f} s, the frames the EMG covers ({:.4f}–{:.4f} s; "
+                                   "electromechanical delay {:.3f} s)",
+                                   trial.name, trial.window, window.first, window.second, cut.first, cut.second, first,
+                                   excitations.time.back(), delay));
+  return cut;
+}
+
+double frameStep(const io::Table& coordinates) {
+  const size_t n = coordinates.time.size();
+  return n < 2 ? 0.0 : (coordinates.time.back() - coordinates.time.front()) / static_cast<double>(n - 1);
 }
 
 }  // namespace myoknee::study

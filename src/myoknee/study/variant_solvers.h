@@ -39,8 +39,9 @@ struct SolverInputs {
   /// uses EMG (VariantSpec::usesEmg).
   const io::Table* excitations = nullptr;
   double start = 0, end = 0;  ///< the analysed window [s]
-  /// The subject's calibrated muscles, for a calibrated variant (VariantSpec::calibrated).
-  const std::vector<io::CeinmsMtuSpec>* calibrated = nullptr;
+  /// The subject's calibration (a CEINMS subject: its MTUs and defaults), for a calibrated variant
+  /// (VariantSpec::calibrated).
+  const io::CeinmsSubject* calibrated = nullptr;
   /// A COMAK variant's COMAKTool settings, as mapped (VariantSpec::comakTool); null: none.
   const solve::ComakToolRun* comakTool = nullptr;
   /// COMAK: called after each frame (progress on long runs); may be empty.
@@ -85,7 +86,7 @@ solve::StaticOptimizationSettings staticOptimizationSettings(const VariantSpec& 
 /// prescribed secondary coordinates, low-pass, electromechanical delay, SQP iterations, and the
 /// calibrated muscles of a calibrated variant. Throws InputError for a calibrated variant without them.
 solve::EmgAssistedSettings emgAssistedSettings(const VariantSpec& variant, double start, double end,
-                                               const std::vector<io::CeinmsMtuSpec>* calibrated);
+                                               const io::CeinmsSubject* calibrated);
 
 /// A COMAK run's frames and solver settings.
 struct ComakRunSettings {
@@ -98,7 +99,7 @@ struct ComakRunSettings {
 /// frames every `step` seconds (else every coordinate row); the calibrated muscles' activation
 /// dynamics for a calibrated variant with activation dynamics.
 ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::ComakToolRun* tool, double start, double end,
-                                  const std::vector<io::CeinmsMtuSpec>* calibrated);
+                                  const io::CeinmsSubject* calibrated);
 
 /// The adapters: the solver of each kind on `in` with `variant`'s settings. Throw InputError for
 /// bad input (e.g. an EMG variant without EMG, coordinates the model lacks); numerical trouble is
