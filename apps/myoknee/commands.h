@@ -45,6 +45,7 @@ Command addCoupleKnee(CLI::App& app);
 Command addComak(CLI::App& app);
 Command addCalibrate(CLI::App& app);
 Command addScale(CLI::App& app);
+Command addGraftKnee(CLI::App& app);
 Command addStudy(CLI::App& app);
 Command addRun(CLI::App& app);
 Command addStats(CLI::App& app);

@@ -139,18 +139,30 @@ void calcRelativeJacobian(const Model& model, Data& data, int k, ResidualWorkspa
 
 }  // namespace
 
-std::vector<model::CoordinateId> defaultKneeSecondaryCoordinates(const Model& model) {
+namespace {
+
+std::vector<model::CoordinateId> secondaryOf(const Model& model, model::KneeSide side) {
   std::vector<model::CoordinateId> out;
   for (int i = 0; i < model.numCoordinates(); ++i) {
     const model::Coordinate& c = model.coordinates()[i];
-    if ((c.joint == "knee_r" || c.joint == "pf_r") && c.name != "knee_flex_r" && !c.locked)
-      out.push_back(model::CoordinateId{i});
+    if (model::isKneeSecondaryCoordinate(c, side) && !c.locked) out.push_back(model::CoordinateId{i});
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<model::CoordinateId> kneeSecondaryCoordinates(const Model& model, model::KneeSide side) {
+  std::vector<model::CoordinateId> out = secondaryOf(model, side);
   if (out.empty())
     throw InputError(inputMessage(model.spec().file, "JointSet",
-                                  fmt::format("unlocked coordinates of joints knee_r or pf_r (model '{}' has none)",
-                                              model.name())));
+                                  fmt::format("unlocked coordinates of joints knee_{0} or pf_{0} (model '{1}' has none)",
+                                              model::sideSuffix(side), model.name())));
   return out;
+}
+
+std::vector<model::CoordinateId> defaultKneeSecondaryCoordinates(const Model& model) {
+  return kneeSecondaryCoordinates(model, model::twelveDofKneeSide(model));
 }
 
 std::vector<model::CoordinateId> coordinatesByName(const Model& model, const std::vector<std::string>& names,

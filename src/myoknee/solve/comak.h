@@ -57,11 +57,13 @@
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/function.h"
 #include "myoknee/model/ids.h"
+#include "myoknee/model/knee_side.h"
 #include "myoknee/solve/qp.h"
 #include "myoknee/solve/solve_status.h"
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,8 +101,10 @@ struct ComakActivationDynamics {
 };
 
 struct ComakSettings {
-  std::vector<std::string> primary;                  ///< names; empty: hip_flex/add/rot_r, knee_flex_r, ankle_flex_r
-  std::vector<ComakSecondaryCoordinate> secondary;   ///< empty: the knee_r / pf_r coordinates but knee_flex_r, COMAK's max_change
+  /// The knee whose names the defaults take (none: the model's 12-DoF knee, model/knee_side.h).
+  std::optional<model::KneeSide> side;
+  std::vector<std::string> primary;                  ///< names; empty: hip_flex/add/rot, knee_flex, ankle_flex of `side`
+  std::vector<ComakSecondaryCoordinate> secondary;   ///< empty: the knee_<s> / pf_<s> coordinates but knee_flex_<s>, COMAK's max_change
   ComakMuscleForce muscleForce = ComakMuscleForce::MaxIsometric;
   bool passiveMuscleForce = false;                   ///< RigidTendon only: add Fmax·fPE·cos α
   std::vector<ComakMuscleParameters> muscleParameters;
@@ -180,9 +184,10 @@ using ComakProgress = std::function<void(const ComakFrameReport&, int frame, int
 ComakResult solveComak(const model::Model& model, const mechanics::Trial& trial, const ComakSettings& settings,
                        const ComakProgress& progress = {});
 
-/// The coordinates COMAK solves for when none are given: those of knee_r and pf_r but knee_flex_r
-/// that `model` has (names; empty for a model without a 12-DoF knee).
-std::vector<std::string> comakDefaultSecondary(const model::Model& model);
+/// The coordinates COMAK solves for when none are given: those of knee_<s> and pf_<s> but
+/// knee_flex_<s> that `model` has, on `side` (none: the model's 12-DoF knee; names; empty for a
+/// model without a 12-DoF knee).
+std::vector<std::string> comakDefaultSecondary(const model::Model& model, std::optional<model::KneeSide> side = std::nullopt);
 
 // The output tables (_convergence, _activation, _force, _values): solve/comak_tables.h.
 

@@ -3,6 +3,7 @@
 #include "myoknee/bounds.h"
 #include "myoknee/error.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/model/knee_side.h"
 #include "myoknee/solve/comak_tables.h"
 
 #include <fmt/format.h>
@@ -103,6 +104,7 @@ ComakRunSettings comakRunSettings(const VariantSpec& variant, const solve::Comak
 
   solve::ComakSettings& s = out.solver;
   s = tool ? tool->solver : solve::ComakSettings{};
+  if (!variant.side.empty()) s.side = model::parseKneeSide(variant.side, "variant " + variant.name + " side");
   if (given("coordinates")) s.primary = variant.coordinates;
   if (variant.written("secondary_coordinates")) {
     s.secondary.clear();
