@@ -90,12 +90,12 @@ include(CMakePackageConfigHelpers)
 install(TARGETS myoknee myoknee_cli EXPORT myokneeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# Four headers are the library's own plumbing (the XML readers' pugixml and fmt helpers) and are
-# not installed; every other header compiles on its own with Simbody and Eigen (examples/consumer
+# Five headers are the library's own plumbing (the XML readers' pugixml and fmt helpers, the frame
+# resolver, the knee graft's internal state) and are not installed; every other header compiles on its own with Simbody and Eigen (examples/consumer
 # includes them all).
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/src/myoknee DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h"
         PATTERN "osim_xml.h" EXCLUDE PATTERN "tool_settings_xml.h" EXCLUDE PATTERN "osim_reader.h" EXCLUDE
-        PATTERN "frame_resolver.h" EXCLUDE)
+        PATTERN "frame_resolver.h" EXCLUDE PATTERN "knee_graft_detail.h" EXCLUDE)
 install(EXPORT myokneeTargets NAMESPACE myoknee:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/myoknee)
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/myokneeConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/myokneeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/myoknee)
