@@ -120,7 +120,13 @@ if(MYOKNEE_BUILD_TESTS)
   # The figures the tests record (tests/figures.h) are checked against docs/validation.md after
   # every test has run: ValidationFiguresReset clears them first, ValidationFiguresMatchTheDocs
   # compares them last (ctest fixtures order the three, also under -j).
-  gtest_discover_tests(myoknee_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
+  # The two whole-study tests (the DM study with both calibrations, about 4 min on an idle 2-core
+  # machine; the DM bouncy calibration loop, about 1.5 min) get a longer limit than the others: a CI
+  # run on a loaded machine took the DM study past 900 s.
+  set(MYOKNEE_LONG_TESTS "CliDmStudy.*:SubjectCalibration.DmBouncyLoop*")
+  gtest_discover_tests(myoknee_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${MYOKNEE_LONG_TESTS}" PROPERTIES TIMEOUT 900
+                       FIXTURES_REQUIRED validation_figures_reset FIXTURES_SETUP validation_figures)
+  gtest_discover_tests(myoknee_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${MYOKNEE_LONG_TESTS}" PROPERTIES TIMEOUT 2400
                        FIXTURES_REQUIRED validation_figures_reset FIXTURES_SETUP validation_figures)
   add_test(NAME ValidationFiguresReset COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/figures)
   set_tests_properties(ValidationFiguresReset PROPERTIES FIXTURES_SETUP validation_figures_reset)
