@@ -14,7 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <sstream>
 #include <map>
 #include <regex>
 
@@ -55,7 +57,7 @@ struct StudyShape {
 };
 
 /// Writes the study folder and returns what the report must hold.
-StudyShape writeStudy(const fs::path& dir) {
+StudyShape writeStudy(const fs::path& dir, const std::vector<std::string>& kVariants = ::kVariants) {
   StudyShape shape;
   myoknee::io::ScoreTable scores;
   for (size_t v = 0; v < kVariants.size(); ++v)
@@ -168,10 +170,11 @@ std::string chromium() {
 
 /// Runs headless Chromium on `page` with `mode` (--screenshot=… or --dump-dom); stdout into
 /// `out`, the log (stderr) returned.
-std::string runChromium(const std::string& exe, const fs::path& work, const std::string& mode, const fs::path& page, const fs::path& out) {
+std::string runChromium(const std::string& exe, const fs::path& work, const std::string& mode, const fs::path& page, const fs::path& out,
+                        int width = 1400) {
   const fs::path log = work / "chromium-log.txt";
   const std::string cmd = quoted(exe) + " --headless --disable-gpu --no-sandbox --hide-scrollbars --user-data-dir=" +
-                          quoted((work / "chromium-profile").string()) + " --enable-logging=stderr --v=0 --window-size=1400,3000 " +
+                          quoted((work / "chromium-profile").string()) + " --enable-logging=stderr --v=0 --window-size=" + std::to_string(width) + ",3000 " +
                           mode + " " + quoted("file://" + fs::absolute(page).string()) + " > " + quoted(out.string()) + " 2> " +
                           quoted(log.string());
   const int status = std::system(cmd.c_str());
@@ -313,4 +316,169 @@ TEST(Report, EmbedsOnlyTheStudysFilesAndFollowsNoLinkOut) {
   EXPECT_EQ(bad.exitCode, 2) << bad.output;
   EXPECT_NE(bad.output.find("a symbolic link out of it"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir / "bad.html"));
+}
+
+namespace {
+
+/// What headless Chromium measured of a rendered report (the script below, run at the end of the
+/// page): per figure its box; per text of it the four corners of its glyph box on the screen
+/// (getBBox through getScreenCTM, so rotated text is measured as drawn); per grid its box, its
+/// figures and how many share the first row.
+constexpr const char* kMeasureScript = R"(<script>
+(() => {
+  const out = [];
+  const f = v => v.toFixed(2);
+  document.querySelectorAll('svg').forEach((svg, i) => {
+    const r = svg.getBoundingClientRect();
+    out.push(['S', i, f(r.left), f(r.top), f(r.right), f(r.bottom)].join(' '));
+    svg.querySelectorAll('text').forEach(t => {
+      const b = t.getBBox(), m = t.getScreenCTM();
+      const pts = [[b.x, b.y], [b.x + b.width, b.y], [b.x + b.width, b.y + b.height], [b.x, b.y + b.height]]
+        .map(([x, y]) => new DOMPoint(x, y).matrixTransform(m)).map(p => f(p.x) + ',' + f(p.y));
+      out.push(['T', i, pts.join(' '), encodeURIComponent(t.textContent)].join(' '));
+    });
+  });
+  document.querySelectorAll('.grid').forEach((g, i) => {
+    const r = g.getBoundingClientRect(), kids = [...g.children].map(c => c.getBoundingClientRect());
+    const firstRow = kids.filter(k => Math.abs(k.top - kids[0].top) < 1).length;
+    out.push(['G', i, g.className.replace(/ /g, '.'), f(r.left), f(r.right), kids.length, firstRow,
+              f(Math.max(...kids.map(k => k.right)))].join(' '));
+  });
+  const pre = document.createElement('pre');
+  pre.id = 'myoknee-layout';
+  pre.textContent = '\n' + out.join('\n') + '\n';
+  document.body.appendChild(pre);
+})();
+</script>)";
+
+struct Quad {
+  std::array<Eigen::Vector2d, 4> p;
+  std::string text;
+};
+
+/// Whether two convex quadrilaterals overlap by more than `slack` px (separating axis test on
+/// the edges' normals).
+bool overlap(const Quad& a, const Quad& b, double slack) {
+  for (const Quad* q : {&a, &b})
+    for (int e = 0; e < 4; ++e) {
+      const Eigen::Vector2d d = q->p[static_cast<size_t>((e + 1) % 4)] - q->p[static_cast<size_t>(e)];
+      if (d.norm() < 1e-9) continue;
+      const Eigen::Vector2d n = Eigen::Vector2d(-d.y(), d.x()).normalized();
+      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+      for (const auto& v : a.p) amin = std::min(amin, n.dot(v)), amax = std::max(amax, n.dot(v));
+      for (const auto& v : b.p) bmin = std::min(bmin, n.dot(v)), bmax = std::max(bmax, n.dot(v));
+      if (amax - slack <= bmin || bmax - slack <= amin) return false;
+    }
+  return true;
+}
+
+std::string urlDecode(const std::string& s) {
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i)
+    if (s[i] == '%' && i + 2 < s.size()) out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16)), i += 2;
+    else out += s[i];
+  return out;
+}
+
+struct Layout {
+  std::vector<std::array<double, 4>> figures;  // left, top, right, bottom
+  std::vector<std::vector<Quad>> texts;        // per figure
+  struct Grid {
+    std::string cls;
+    double left = 0, right = 0, maxRight = 0;
+    int children = 0, firstRow = 0;
+  };
+  std::vector<Grid> grids;
+};
+
+Layout parseLayout(const std::string& dom) {
+  Layout l;
+  const size_t at = dom.find("<pre id=\"myoknee-layout\">");
+  EXPECT_NE(at, std::string::npos) << "the measuring script did not run";
+  if (at == std::string::npos) return l;
+  std::istringstream in(dom.substr(at, dom.find("</pre>", at) - at));
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ls(line);
+    std::string kind;
+    ls >> kind;
+    if (kind == "S") {
+      int i;
+      std::array<double, 4> r;
+      ls >> i >> r[0] >> r[1] >> r[2] >> r[3];
+      l.figures.push_back(r);
+      l.texts.emplace_back();
+    } else if (kind == "T") {
+      int i;
+      Quad q;
+      ls >> i;
+      for (auto& p : q.p) {
+        std::string xy;
+        ls >> xy;
+        p = {std::stod(xy.substr(0, xy.find(','))), std::stod(xy.substr(xy.find(',') + 1))};
+      }
+      std::string t;
+      ls >> t;
+      q.text = urlDecode(t);
+      l.texts.at(static_cast<size_t>(i)).push_back(q);
+    } else if (kind == "G") {
+      int i;
+      Layout::Grid g;
+      ls >> i >> g.cls >> g.left >> g.right >> g.children >> g.firstRow >> g.maxRight;
+      l.grids.push_back(g);
+    }
+  }
+  return l;
+}
+
+}  // namespace
+
+// The report's layout as a browser draws it, at a wide and a narrow window, with variant names
+// long enough to need wrapping (legends) or a key (bar charts): every text of every figure stays
+// inside its figure and overlaps no other text of it (tick labels, axis labels, legend entries,
+// rotated bar names, the ANOVA caption, brackets' stars), and the figures fill the page's width
+// in a grid (two line plots a row at 1400 px, four bar charts; one and two at 800 px).
+TEST(Report, TextFitsAndOverlapsNothingInHeadlessChromiumAtTwoWidths) {
+  const fs::path dir = tempDir("report-layout");
+  const fs::path study = dir / "study-out";
+  writeStudy(study, {"emg_assisted_1dof", "so_1dof", "calibrated_emg_assisted_comak_12dof_with_activation_dynamics"});
+  const fs::path html = dir / "report.html";
+  const auto r = runCli(dir, {"report", study.string(), "--out", html.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::string page = readText(html);
+  const std::string exe = chromium();
+  if (exe.empty()) MYOKNEE_SKIP_OR_FAIL_UNDER_CI("chromium not found (apt-get install chromium, or set MYOKNEE_CHROMIUM)");
+  page.insert(page.rfind("</body>"), kMeasureScript);
+  writeText(dir / "measured.html", page);
+  for (const int width : {1400, 800}) {
+    SCOPED_TRACE("window width " + std::to_string(width));
+    const fs::path dom = dir / ("dom-" + std::to_string(width) + ".html");
+    const std::string log = runChromium(exe, dir, "--dump-dom", dir / "measured.html", dom, width);
+    const Layout l = parseLayout(readText(dom));
+    ASSERT_EQ(l.figures.size(), static_cast<size_t>(count(page, "<svg")));
+    int texts = 0, pairs = 0;
+    for (size_t f = 0; f < l.figures.size(); ++f) {
+      const auto& box = l.figures[f];
+      const auto& ts = l.texts[f];
+      texts += static_cast<int>(ts.size());
+      for (const Quad& q : ts)
+        for (const auto& p : q.p)
+          EXPECT_TRUE(p.x() >= box[0] - 0.5 && p.x() <= box[2] + 0.5 && p.y() >= box[1] - 0.5 && p.y() <= box[3] + 0.5)
+              << "figure " << f << ": '" << q.text << "' leaves it at (" << p.x() << ", " << p.y() << ")";
+      for (size_t a = 0; a < ts.size(); ++a)
+        for (size_t b = a + 1; b < ts.size(); ++b, ++pairs)
+          EXPECT_FALSE(overlap(ts[a], ts[b], 0.5)) << "figure " << f << ": '" << ts[a].text << "' overlaps '" << ts[b].text << "'";
+    }
+    EXPECT_GT(texts, 40 * static_cast<int>(l.figures.size()) / 10);  // every figure measured, with its texts
+    // The grids: figures side by side across the page's width.
+    ASSERT_FALSE(l.grids.empty());
+    for (const auto& g : l.grids) {
+      const bool bars = g.cls.find("bars") != std::string::npos;
+      if (g.children < 4) continue;
+      EXPECT_GE(g.firstRow, bars ? (width >= 1400 ? 4 : 2) : (width >= 1400 ? 2 : 1)) << g.cls;
+      EXPECT_GE(g.maxRight, g.right - 2) << g.cls << ": the row does not reach the grid's right edge";
+    }
+    MYOKNEE_FIGURE("texts_measured_" + std::to_string(width), texts);
+    MYOKNEE_FIGURE("text_pairs_checked_" + std::to_string(width), pairs);
+    EXPECT_TRUE(consoleLines(log).empty()) << consoleLines(log).front();
+  }
 }

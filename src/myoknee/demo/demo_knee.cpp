@@ -3,11 +3,15 @@
 
 #include "myoknee/demo/demo_model.h"
 #include "myoknee/demo/demo_spec_parts.h"
+#include "myoknee/mechanics/knee_equilibrium.h"
+#include "myoknee/model/data.h"
+#include "myoknee/muscle/path_trial.h"
 #include "myoknee/units.h"
 
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <stdexcept>
 
 namespace myoknee::demo {
 
@@ -90,6 +94,44 @@ model::LigamentSpec ligament(const std::string& name, double stiffness, const ch
     l.path.points.push_back(s);
   }
   return l;
+}
+
+}  // namespace
+
+namespace {
+
+/// The quadriceps' tendon slack lengths on their path over the patella, set as addDemoMuscles sets
+/// every muscle's on the 1-DoF leg: each fibre at its optimal length (L = l_s + l0·cos α0) in the
+/// trial's middle posture (hip 10° flexion, knee 32°, ankle 2° plantarflexion), with the tibia and
+/// the patella where the knee's quasi-static equilibrium puts them there (every muscle pulling
+/// 20 N, the patella held in its groove). Without it the rerouted quadriceps would keep the 1-DoF
+/// leg's slack lengths, fitted to another path, and a muscle force with a force–length curve (the
+/// seed's) would find them far from their optimal length.
+void fitQuadricepsTendonSlack(model::ModelSpec& s) {
+  const auto model = model::compile(s);
+  model::Data data(*model);
+  data.q.setZero();
+  data.qdot.setZero();
+  data.qddot.setZero();
+  const std::pair<const char*, double> posture[] = {
+      {"pelvis_ty", 0.93}, {"hip_flexion_r", 10 * kDegToRad}, {"knee_angle_r", 32 * kDegToRad}, {"ankle_angle_r", -2 * kDegToRad}};
+  for (const auto& [name, value] : posture) data.q[model->findCoordinate(name)->value] = value;
+  mechanics::EquilibriumOptions options;
+  for (const auto& n : demoKneeSecondary()) options.secondary.push_back(*model->findCoordinate(n));
+  mechanics::EquilibriumLoads loads;
+  loads.tension = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(model->muscles().size()), 20.0);
+  loads.passiveMuscleForce = false;
+  mechanics::EquilibriumWorkspace ws(*model, options);
+  const mechanics::EquilibriumReport r = mechanics::solveKneeEquilibrium(*model, data, loads, options, ws);
+  if (!r.converged()) throw std::logic_error(std::string("demo knee: no equilibrium in the middle posture: ") + mechanics::toString(r.status));
+  const Eigen::MatrixXd q = data.q.transpose();
+  const muscle::MusclePathTrial paths = muscle::calcMusclePathTrial(*model, data, q, Eigen::MatrixXd(), false);
+  for (size_t j = 0; j < s.muscles.size(); ++j) {
+    model::MuscleSpec& m = s.muscles[j];
+    if (m.name != "recfem_r" && m.name != "vaslat_r" && m.name != "vasmed_r") continue;
+    model::MuscleParameters& p = m.parameters;
+    p.tendonSlackLength = paths.length(0, static_cast<Eigen::Index>(j)) - p.optimalFibreLength * std::cos(p.pennationAngleAtOptimal);
+  }
 }
 
 }  // namespace
@@ -226,6 +268,7 @@ model::ModelSpec makeDemoKneeLegSpec() {
       a.optimalForce = 1;
       s.actuators.push_back(a);
     }
+  fitQuadricepsTendonSlack(s);
   return s;
 }
 

@@ -100,7 +100,9 @@ body{font-family:system-ui,-apple-system,'Segoe UI','DejaVu Sans',sans-serif;col
 main{max-width:1360px;margin:0 auto;padding:24px 28px 48px}
 h1{font-size:28px;margin:8px 0 4px}h2{font-size:21px;margin:36px 0 8px;border-bottom:2px solid #d7dbe0;padding-bottom:4px}
 h3{font-size:16px;margin:18px 0 6px}p.lead{color:#444;margin:0 0 12px}
-.grid{display:flex;flex-wrap:wrap;gap:14px}.grid svg{background:#fff;border:1px solid #dde1e6;border-radius:6px}
+.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,540px),1fr));gap:14px;align-items:start}
+.grid.bars{grid-template-columns:repeat(auto-fill,minmax(min(100%,270px),1fr))}
+.grid svg{display:block;width:100%;height:auto;background:#fff;border:1px solid #dde1e6;border-radius:6px;box-sizing:border-box}
 table{border-collapse:collapse;background:#fff;font-size:13px;margin:8px 0}
 th,td{border:1px solid #dde1e6;padding:4px 8px;text-align:right;white-space:nowrap}td.w{white-space:normal;text-align:left;font-size:12px}th{background:#eef1f4}td.l,th.l{text-align:left}
 .facts{display:flex;gap:22px;flex-wrap:wrap;margin:12px 0}.facts div{background:#fff;border:1px solid #dde1e6;border-radius:6px;padding:8px 14px}
@@ -142,17 +144,25 @@ ReportInputs readReportInputs(const StudyFiles& files, const ReportSettings& set
   for (const SeriesFiles& sf : files.series) {
     const io::Table est = io::readSto(sf.estimate);
     for (const auto& c : est.comments) addUnique(in.runComments[sf.run.name()], c);
-    if (sf.reference.empty()) {
-      report.notes.push_back(sf.run.name() + ": " + sf.quantity + " has no reference file; left out of the figures");
-      continue;
-    }
-    const io::Table ref = io::readSto(sf.reference);
     QuantityCurves& qc = in.curves[sf.quantity];
     if (qc.units.empty()) {
       const auto u = est.header.find("units");
       qc.units = u != est.header.end() ? u->second : quantityInfo(sf.quantity).defaultUnits;
     }
     const std::string trial = sf.run.subject + "/" + sf.run.trial;
+    if (sf.reference.empty()) {  // drawn alone, and said so in the figure
+      report.notes.push_back(sf.run.name() + ": " + sf.quantity + " has no reference file; its estimate is drawn without one");
+      if (est.rows() < 2) throw InputError(inputMessage(sf.estimate, "", "at least two rows to draw a series"));
+      for (size_t c = 0; c < est.labels.size(); ++c) {
+        const auto col = est.data.col(static_cast<Eigen::Index>(c));
+        const study::AlignedSeries al = study::alignInPercent(est.time, col, est.time, col, settings.percentPoints);
+        addUnique(qc.items, est.labels[c]);
+        qc.estimate[est.labels[c]][sf.run.variant].push_back(al.estimate);
+        qc.reference[est.labels[c]];  // the item, with no reference trial
+      }
+      continue;
+    }
+    const io::Table ref = io::readSto(sf.reference);
     for (size_t c = 0; c < est.labels.size(); ++c) {
       const std::string& item = est.labels[c];
       const int rc = ref.column(item);
@@ -178,7 +188,7 @@ std::string glanceSection(const StudyFiles& files, const ReportSettings& setting
   size_t dropped = 0;
   for (const auto& s : in.stats) dropped += s.excluded.size();
   std::string body = fmt::format("<h1>{}</h1>\n<p class=\"lead\">Study folder <code>{}</code>; scores <code>{}</code>.</p>\n",
-                                 h(settings.title), h(files.folder), h(files.scores));
+                                 h(settings.title), h(files.folder), h(std::filesystem::path(files.scores).filename().string()));
   body += "<div class=\"facts\">";
   body += fmt::format("<div><b>{}</b>subjects</div><div><b>{}</b>trials</div><div><b>{}</b>variants</div><div><b>{}</b>runs with "
                       "convergence</div><div><b>{}</b>scores tested</div><div><b>{}</b>trial cells dropped (missing/NaN)</div>",
@@ -198,9 +208,16 @@ std::string seriesSection(const ReportSettings& settings, const ReportInputs& in
     const auto it = in.curves.find(q.name);
     if (it == in.curves.end()) continue;
     const QuantityCurves& qc = it->second;
-    body += fmt::format("<h2>{}</h2>\n<p>Mean ± SD over trials, per variant; the {} mean ± SD in black. Each series resampled onto {} "
-                        "points over its own window.</p>\n<div class=\"grid\">\n",
-                        h(q.title), h(q.reference), settings.percentPoints);
+    bool anyReference = false;
+    for (const auto& [item, trials] : qc.reference) anyReference = anyReference || !trials.empty();
+    if (anyReference)
+      body += fmt::format("<h2>{}</h2>\n<p>Mean ± SD over trials, per variant; the {} mean ± SD in black. Each series resampled onto {} "
+                          "points over its own window.</p>\n<div class=\"grid\">\n",
+                          h(q.title), h(q.reference), settings.percentPoints);
+    else
+      body += fmt::format("<h2>{}</h2>\n<p>Mean ± SD over trials, per variant (no {} in this study). Each series resampled onto {} "
+                          "points over its own window.</p>\n<div class=\"grid\">\n",
+                          h(q.title.substr(0, q.title.find(" against "))), h(q.reference), settings.percentPoints);
     std::vector<double> x(static_cast<size_t>(settings.percentPoints));
     for (int i = 0; i < settings.percentPoints; ++i) x[static_cast<size_t>(i)] = 100.0 * i / (settings.percentPoints - 1);
     for (const std::string& item : qc.items) {
@@ -213,17 +230,19 @@ std::string seriesSection(const ReportSettings& settings, const ReportInputs& in
       std::vector<Eigen::VectorXd> refs;
       for (const auto& [trial, curve] : qc.reference.at(item)) refs.push_back(curve);
       Eigen::VectorXd m, sd;
-      meanSd(refs, m, sd);
-      PlotSeries rs;
-      rs.label = fmt::format("{} (n = {})", q.reference, refs.size());
-      rs.colour = "#000000";
-      rs.x = x;
-      rs.y = toStd(m);
-      rs.lower = toStd(m - sd);
-      rs.upper = toStd(m + sd);
-      rs.strokeWidth = 2.4;
-      rs.dashed = true;
-      plot.series.push_back(rs);
+      if (refs.empty()) plot.notes.push_back("no " + q.reference + " for this item");
+      else {
+        meanSd(refs, m, sd);
+        PlotSeries rs;
+        rs.label = fmt::format("{} (n = {})", q.reference, refs.size());
+        rs.colour = "#000000";
+        rs.x = x;
+        rs.y = toStd(m);
+        if (refs.size() > 1) rs.lower = toStd(m - sd), rs.upper = toStd(m + sd);
+        rs.strokeWidth = 2.4;
+        rs.dashed = true;
+        plot.series.push_back(rs);
+      }
       for (const std::string& v : in.variants) {
         const auto e = qc.estimate.at(item).find(v);
         if (e == qc.estimate.at(item).end()) continue;
@@ -233,8 +252,7 @@ std::string seriesSection(const ReportSettings& settings, const ReportInputs& in
         ps.colour = in.colourOf(v);
         ps.x = x;
         ps.y = toStd(m);
-        ps.lower = toStd(m - sd);
-        ps.upper = toStd(m + sd);
+        if (e->second.size() > 1) ps.lower = toStd(m - sd), ps.upper = toStd(m + sd);  // one trial: no band
         plot.series.push_back(ps);
       }
       report.curves += static_cast<int>(plot.series.size());
@@ -260,7 +278,8 @@ std::string scoreBarChart(const study::ScoreStatistics& s, const std::string& yL
       chart.brackets.push_back({static_cast<int>(ia), static_cast<int>(ib), stars(t.pBonferroni)});
     }
   const auto& a = s.anova;
-  chart.caption = fmt::format("RM-ANOVA F({:g}, {:g}) = {}, p = {}\npartial η² = {}, n = {} trials", a.df1, a.df2, fmtNum(a.F), fmtP(a.p),
+  if (a.n < 2) chart.caption = fmt::format("n = {} trial: no ANOVA, no CI", a.n);
+  else chart.caption = fmt::format("RM-ANOVA F({:g}, {:g}) = {}, p = {}\npartial η² = {}, n = {} trials", a.df1, a.df2, fmtNum(a.F), fmtP(a.p),
                               fmtNum(a.partialEta2, 2), a.n);
   chart.width = 315;
   chart.height = 330;
@@ -280,7 +299,7 @@ std::string scoresSection(const ReportSettings& settings, const ReportInputs& in
     if (items.empty()) continue;
     const auto c = in.curves.find(q.name);
     const std::string units = c != in.curves.end() ? c->second.units : q.defaultUnits;
-    bars += fmt::format("<h3>{}</h3>\n<div class=\"grid\">\n", h(q.title));
+    bars += fmt::format("<h3>{}</h3>\n<div class=\"grid bars\">\n", h(q.title));
     for (const std::string& item : items)
       for (const std::string& w : io::scoreWindows()) {
         const auto bw = byKey.find({q.name, item, w, "rmse_bw"});
