@@ -94,14 +94,14 @@ double textWidth(const std::string& s, double font, bool bold = false) {
   return em * font * (bold ? 1.08 : 1.0);
 }
 
-/// `s` broken into lines no wider than `width` (textWidth), at spaces, after '_', '/', '-', '·'
+/// `s` broken into lines no wider than `width` (textWidth), at spaces, after '_', '/', '·'
 /// and ',' where possible, else inside a word.
 std::vector<std::string> wrapText(const std::string& s, double width, double font, bool bold = false) {
   std::vector<std::string> tokens;  // each ends at a break opportunity
   std::string cur;
   for (size_t i = 0; i < s.size(); ++i) {
     cur += s[i];
-    const bool breakAfter = s[i] == ' ' || s[i] == '_' || s[i] == '/' || s[i] == '-' || s[i] == ',' ||
+    const bool breakAfter = s[i] == ' ' || s[i] == '_' || s[i] == '/' || s[i] == ',' ||
                             (i >= 1 && s.compare(i - 1, 2, "\xC2\xB7") == 0);
     if (breakAfter) tokens.push_back(cur), cur.clear();
   }
