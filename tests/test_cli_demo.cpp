@@ -99,7 +99,7 @@ TEST(Cli, DemoRunsThePipelineAndRefusesToOverwrite) {
   EXPECT_EQ(m[1].str(), m[2].str());
   EXPECT_EQ(std::stoi(m[2].str()), 101);
   MYOKNEE_FIGURE("so_frames_optimal", std::stod(m[1].str()));
-  const auto soConvergence = myoknee::io::readSto((out / "study/demo/walk/so/convergence.sto").string());
+  const auto soConvergence = myoknee::io::readSto((out / "study/demo/walk/so_1dof/convergence.sto").string());
   ASSERT_EQ(soConvergence.rows(), 101);
   MYOKNEE_FIGURE("so_changes_per_frame", soConvergence.data.col(soConvergence.requireColumn("iterations")).mean());
   const auto force = myoknee::io::readSto((out / "demo_so_force.sto").string());

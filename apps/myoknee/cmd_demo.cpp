@@ -14,6 +14,7 @@
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/output_set.h"
 #include "myoknee/io/score_table.h"
+#include "myoknee/io/study_spec.h"
 #include "myoknee/io/table.h"
 #include "myoknee/io/trc.h"
 #include "myoknee/mechanics/external_loads.h"
@@ -32,6 +33,7 @@
 #include "myoknee/solve/static_optimization.h"
 #include "myoknee/study/neural_scores.h"
 #include "myoknee/study/score.h"
+#include "myoknee/study/variant_solvers.h"
 #include "myoknee/units.h"
 #include "myoknee/version.h"
 
@@ -62,7 +64,19 @@ constexpr double kInVivoLow = 2.2, kInVivoHigh = 2.6;
 constexpr const char* kStudy = "study";
 constexpr const char* kSubject = "demo";
 constexpr const char* kTrial = "walk";
-const std::vector<std::string> kVariants{"so", "emg_assisted", "comak_12dof"};
+const std::vector<std::string> kVariants{"so_1dof", "emg_assisted_1dof", "comak_12dof"};
+
+/// A study variant with the seed's muscle model (muscle_model="seed", io/study_spec.h), resolved
+/// as the study file's reader resolves it; the demo takes its solvers' muscle settings from it
+/// through study/variant_solvers.h, the study's own mapping.
+io::VariantSpec seedVariant(io::Solver solver) {
+  io::VariantSpec v;
+  v.solver = solver;
+  v.muscleModel = "seed";
+  v.activationDynamics = io::defaultActivationDynamics(solver, v.muscleModel, false);
+  v.settings["muscle_model"] = "seed";
+  return v;
+}
 
 /// The demo's files, one output set under --out: nothing is written unless every one is.
 struct DemoFiles {
@@ -94,7 +108,7 @@ void declareDemoFiles(DemoFiles& files, bool overwrite) {
     const fs::path run = study / kSubject / kTrial / v;
     files.set.folder(run.string());
     std::vector<std::string> names{"contact_force_estimate.sto", "convergence.sto"};
-    if (v != "comak_12dof")
+    if (v != "comak_12dof")  // the neural solutions' moments and muscle activity
       for (const char* n : {"moment_estimate.sto", "moment_reference.sto", "excitation_estimate.sto", "excitation_reference.sto"})
         names.push_back(n);
     for (const auto& n : names) files.set.add((run / n).string());
@@ -215,8 +229,7 @@ struct DemoSo {
 };
 
 DemoSo runDemoStaticOptimisation(const DemoInputs& in, const DemoIk& ik, const DemoDynamics& dyn, DemoFiles& files) {
-  solve::StaticOptimizationSettings s;
-  s.convention = solve::MuscleForceConvention::TendonForce;
+  const solve::StaticOptimizationSettings s = study::staticOptimizationSettings(seedVariant(io::Solver::StaticOptimization), 0, 0);
   DemoSo d;
   d.result = solve::solveStaticOptimization(*in.model, dyn.prepared, s);
   io::writeSto(d.result.activation, files("demo_so_activation.sto"));
@@ -237,9 +250,9 @@ struct DemoEmgAssisted {
 };
 
 DemoEmgAssisted runDemoEmgAssisted(const DemoInputs& in, const DemoIk& ik, DemoDynamics& dyn, DemoFiles& files) {
-  solve::EmgAssistedSettings s;
-  s.coordinates = {"hip_flexion_r", "knee_angle_r", "ankle_angle_r"};
-  s.muscleForce = solve::EmgAssistedMuscleForce::RigidTendon;
+  io::VariantSpec v = seedVariant(io::Solver::EmgAssisted);
+  v.coordinates = {"hip_flexion_r", "knee_angle_r", "ankle_angle_r"};
+  const solve::EmgAssistedSettings s = study::emgAssistedSettings(v, 0, 0, nullptr);
   mechanics::setTrialEmg(*in.model, in.emgMuscles, s.trial.electromechanicalDelay, dyn.prepared);
   DemoEmgAssisted d;
   d.result = solve::solveEmgAssisted(*in.model, dyn.prepared, s);
@@ -264,11 +277,14 @@ struct DemoComak {
   double seconds = 0;
 };
 
+/// The demo knee's COMAK settings (demo::demoKneeComakSettings) with the muscle of a seed variant
+/// as the study maps it (study::comakRunSettings): rigid tendon, no passive force, activation dynamics.
 solve::ComakSettings seedComakSettings(const model::Model& m) {
   solve::ComakSettings s = demo::demoKneeComakSettings(m);
-  s.muscleForce = solve::ComakMuscleForce::RigidTendon;
-  s.passiveMuscleForce = false;
-  s.activationDynamics.enabled = true;  // the seed's model has them (io/study_spec.h: defaultActivationDynamics)
+  const solve::ComakSettings seed = study::comakRunSettings(seedVariant(io::Solver::Comak), nullptr, 0, 0, nullptr).solver;
+  s.muscleForce = seed.muscleForce;
+  s.passiveMuscleForce = seed.passiveMuscleForce;
+  s.activationDynamics = seed.activationDynamics;
   return s;
 }
 

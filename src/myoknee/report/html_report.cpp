@@ -222,7 +222,7 @@ std::string seriesSection(const ReportSettings& settings, const ReportInputs& in
     for (int i = 0; i < settings.percentPoints; ++i) x[static_cast<size_t>(i)] = 100.0 * i / (settings.percentPoints - 1);
     for (const std::string& item : qc.items) {
       LinePlot plot;
-      plot.title = item;
+      plot.title = q.axis + " · " + item;
       plot.xLabel = "Percent of window (%)";
       plot.yLabel = q.axis + " (" + qc.units + ")";
       plot.width = 660;

@@ -204,6 +204,42 @@ std::string flowLegend(std::vector<LegendEntry> entries, double x0, double x1, d
   return s;
 }
 
+/// The bars' names: rotated 30° under each bar when every name fits (inside the figure on the
+/// left, clear of its neighbour, at most 70 px deep), else numbers under the bars and a key of
+/// the names below them (wrapped). `below` gets the first free line under them.
+std::string barNames(const BarChart& chart, const std::vector<double>& centre, double slot, double bottom, double& below) {
+  const size_t n = chart.bars.size();
+  constexpr double font = 12, angle = 30 * M_PI / 180;
+  double longest = 0;
+  bool rotated = slot * std::sin(angle) >= font + 3;
+  for (size_t i = 0; i < n; ++i) {
+    const double w = textWidth(chart.bars[i].label, font);
+    longest = std::max(longest, w);
+    rotated = rotated && centre[i] + 4 - w * std::cos(angle) - font * std::sin(angle) >= 4;
+  }
+  rotated = rotated && longest * std::sin(angle) <= 70;
+  std::string labels;
+  below = bottom + 8;
+  if (rotated) {
+    for (size_t i = 0; i < n; ++i)
+      labels += fmt::format("<text x=\"{0}\" y=\"{1}\" transform=\"rotate(-30 {0} {1})\" text-anchor=\"end\" font-size=\"12\" fill=\"#222\">{2}</text>\n",
+                            px(centre[i] + 4), px(bottom + 18), escapeXml(chart.bars[i].label));
+    below = bottom + 18 + longest * std::sin(angle) + font * std::cos(angle) + 8;
+  } else if (n > 0) {
+    std::vector<LegendEntry> key;
+    for (size_t i = 0; i < n; ++i) {
+      labels += text(centre[i], bottom + 17, std::to_string(i + 1), "text-anchor=\"middle\" font-size=\"12\" fill=\"#222\"");
+      key.push_back({fmt::format("<rect x=\"{{x}}\" y=\"{{y5}}\" width=\"10\" height=\"10\" fill=\"{}\" fill-opacity=\"0.85\"/>\n",
+                                 chart.bars[i].colour),
+                     {fmt::format("{} {}", i + 1, chart.bars[i].label)}, 0});
+    }
+    double keyHeight = 0;
+    labels += flowLegend(key, 12, chart.width - 12, bottom + 40, keyHeight);
+    below = bottom + 40 + keyHeight - 6;
+  }
+  return labels;
+}
+
 }  // namespace
 
 std::string paletteColour(int index) {
@@ -332,36 +368,8 @@ std::string renderBarChart(const BarChart& chart) {
   const double slot = (right - left) / static_cast<double>(std::max<size_t>(1, n)), barWidth = slot * 0.62;
   std::vector<double> centre(n);
   for (size_t i = 0; i < n; ++i) centre[i] = left + slot * (static_cast<double>(i) + 0.5);
-  // The bars' names: rotated 30° under each bar when every name fits (inside the figure on the
-  // left, clear of its neighbour); else numbers under the bars and a key of the names below.
-  constexpr double font = 12, angle = 30 * M_PI / 180;
-  double longest = 0;
-  bool rotated = slot * std::sin(angle) >= font + 3;
-  for (size_t i = 0; i < n; ++i) {
-    const double w = textWidth(chart.bars[i].label, font);
-    longest = std::max(longest, w);
-    rotated = rotated && centre[i] + 4 - w * std::cos(angle) - font * std::sin(angle) >= 4;
-  }
-  rotated = rotated && longest * std::sin(angle) <= 70;
-  std::string labels;
-  double below = bottom + 8;  // the first free line under the bars' names
-  if (rotated) {
-    for (size_t i = 0; i < n; ++i)
-      labels += fmt::format("<text x=\"{0}\" y=\"{1}\" transform=\"rotate(-30 {0} {1})\" text-anchor=\"end\" font-size=\"12\" fill=\"#222\">{2}</text>\n",
-                            px(centre[i] + 4), px(bottom + 18), escapeXml(chart.bars[i].label));
-    below = bottom + 18 + longest * std::sin(angle) + font * std::cos(angle) + 8;
-  } else if (n > 0) {
-    std::vector<LegendEntry> key;
-    for (size_t i = 0; i < n; ++i) {
-      labels += text(centre[i], bottom + 17, std::to_string(i + 1), "text-anchor=\"middle\" font-size=\"12\" fill=\"#222\"");
-      key.push_back({fmt::format("<rect x=\"{{x}}\" y=\"{{y5}}\" width=\"10\" height=\"10\" fill=\"{}\" fill-opacity=\"0.85\"/>\n",
-                                 chart.bars[i].colour),
-                     {fmt::format("{} {}", i + 1, chart.bars[i].label)}, 0});
-    }
-    double keyHeight = 0;
-    labels += flowLegend(key, 12, width - 12, bottom + 40, keyHeight);
-    below = bottom + 40 + keyHeight - 6;
-  }
+  double below = 0;  // the first free line under the bars' names
+  const std::string labels = barNames(chart, centre, slot, bottom, below);
   std::vector<std::string> caption;
   for (size_t at = 0; at < chart.caption.size();) {
     const size_t nl = std::min(chart.caption.find('\n', at), chart.caption.size());

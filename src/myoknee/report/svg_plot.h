@@ -1,7 +1,13 @@
 // Figures for the HTML report as inline SVG text, written by the project (no plotting library,
 // no script): line plots with ±SD bands and markers, and bar charts with confidence-interval
 // whiskers and significance brackets. Axis labels, ticks, a legend and a title on every figure;
-// sizes in CSS pixels, fonts 12–15 px.
+// sizes in CSS pixels, fonts 12–15 px. Nothing is cut or drawn over: the legend flows under the
+// plot in rows, a name wider than the figure wrapped (titles and captions too); the plot's left
+// margin fits its widest tick label; a bar chart's names are rotated under the bars when they fit,
+// else the bars are numbered and keyed under the chart, its caption below them. The figure's
+// height grows with what it holds (`height` sizes the plot part); text widths are estimated from
+// DejaVu Sans's advances, rounded up (Report.TextFitsAndOverlapsNothingInHeadlessChromiumAtTwoWidths
+// measures them as drawn).
 //
 // Every line is one <polyline> whose `points` hold exactly the series' finite (x, y) samples, in
 // order, and carry data-label="<series label>", so a reader (or a test) can count the data. A
@@ -31,7 +37,7 @@ struct LinePlot {
   std::string title, xLabel, yLabel;
   std::vector<PlotSeries> series;
   std::vector<std::string> notes;  ///< extra legend lines (text only)
-  double width = 660, height = 340;
+  double width = 660, height = 340;  ///< height: title, plot and x axis; the legend adds to it
   bool xFromZero = false, yFromZero = false;  ///< include 0 in the axis range
 };
 
@@ -50,7 +56,7 @@ struct BarChart {
   std::string title, yLabel, caption;  ///< caption: lines ('\n') under the chart (e.g. the ANOVA)
   std::vector<Bar> bars;
   std::vector<Bracket> brackets;
-  double width = 330, height = 320;
+  double width = 330, height = 320;  ///< height: title, plot; the bar names, key and caption add to it
 };
 
 /// The SVG element of a figure.
