@@ -51,6 +51,7 @@ Command addRun(CLI::App& app);
 Command addStats(CLI::App& app);
 Command addReport(CLI::App& app);
 Command addEvents(CLI::App& app);
+Command addCycleKinematics(CLI::App& app);
 
 /// CLI11 checks of a number option with plain messages (CLI11's own ranges print the limits of a
 /// double): "expected a number > 0" / "expected a number ≥ 0" / "expected a finite number".

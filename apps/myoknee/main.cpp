@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
                                 addJointContactForce(app), addScore(app), addEmgAssisted(app), addContact(app),
                                 addPassiveFlexion(app),      addCoupleKnee(app),  addComak(app),       addStats(app),
                                 addReport(app),              addStudy(app),       addRun(app),      addCalibrate(app), addScale(app),
-                                addEvents(app),               addGraftKnee(app)};
+                                addEvents(app),               addGraftKnee(app), addCycleKinematics(app)};
   // Options that mean the same in every subcommand are checked by one rule each.
   for (const auto& c : commands) {
     if (CLI::Option* o = c.app->get_option_no_throw("--prefix")) o->check(fileNamePart());
