@@ -264,6 +264,57 @@ std::string seriesSection(const ReportSettings& settings, const ReportInputs& in
   return body;
 }
 
+/// The implant kinematics over gait cycles of every run that wrote cycle_kinematics.sto: the six
+/// components against percent of the cycle, mean ± SD over the cycles, and the measured curve
+/// (`<c>_reference`, e.g. fluoroscopy) dashed in black when the file holds it.
+std::string cycleKinematicsSection(const StudyFiles& files, Report& report) {
+  if (files.cycleKinematics.empty()) return "";
+  std::string body = "<h2>Implant kinematics over gait cycles</h2>\n<p>The pose of the femoral component's frame in the tibial "
+                     "insert's (body-fixed x-y-z; translations in mm, rotations in degrees), each cycle of the knee's foot normalised to "
+                     "0–100 %; mean ± SD over the cycles, and the measured curve in black where given.</p>\n";
+  static const std::pair<const char*, const char*> kComponents[] = {{"tx", "mm"}, {"ty", "mm"}, {"tz", "mm"},
+                                                                    {"rx", "deg"}, {"ry", "deg"}, {"rz", "deg"}};
+  for (const CycleKinematicsFile& f : files.cycleKinematics) {
+    const io::Table t = io::readSto(f.path);
+    const auto cycles = t.header.find("cycles");
+    body += fmt::format("<h3>{} ({} cycles)</h3>\n<div class=\"grid\">\n", h(f.run.name()), h(cycles == t.header.end() ? "?" : cycles->second));
+    for (const auto& [c, unit] : kComponents) {
+      LinePlot plot;
+      plot.title = std::string(c) + " · " + f.run.name();
+      plot.xLabel = "Percent of gait cycle (%)";
+      plot.yLabel = fmt::format("{} ({})", c, unit);
+      plot.width = 440;
+      plot.height = 300;
+      const Eigen::VectorXd m = t.data.col(t.requireColumn(std::string(c) + "_mean")), sd = t.data.col(t.requireColumn(std::string(c) + "_sd"));
+      PlotSeries ps;
+      ps.label = "estimate, mean ± SD";
+      ps.colour = "#1f77b4";
+      ps.x = t.time;
+      ps.y = toStd(m);
+      ps.lower = toStd(m - sd), ps.upper = toStd(m + sd);
+      plot.series.push_back(ps);
+      const int r = t.column(std::string(c) + "_reference");
+      if (r >= 0) {
+        PlotSeries rs;
+        rs.label = "measured";
+        rs.colour = "#000000";
+        rs.x = t.time;
+        rs.y = toStd(t.data.col(r));
+        rs.dashed = true;
+        rs.strokeWidth = 2.4;
+        plot.series.push_back(rs);
+      } else {
+        plot.notes.push_back("no measured curve given");
+      }
+      report.curves += static_cast<int>(plot.series.size());
+      body += renderLinePlot(plot);
+      ++report.figures;
+    }
+    body += "</div>\n";
+  }
+  return body;
+}
+
 /// One bar chart of a score: mean and 95 % CI per variant, brackets for the significant pairs.
 std::string scoreBarChart(const study::ScoreStatistics& s, const std::string& yLabel, const ReportSettings& settings,
                           const ReportInputs& in, Report& report) {
@@ -450,6 +501,7 @@ Report buildReport(const StudyFiles& files, const ReportSettings& settings) {
   const ReportInputs in = readReportInputs(files, settings, report);
   std::string body = glanceSection(files, settings, in);
   body += seriesSection(settings, in, report);
+  body += cycleKinematicsSection(files, report);
   body += scoresSection(settings, in, report);
   body += convergenceSection(files, in, report);
   body += statisticsSection(settings, in);

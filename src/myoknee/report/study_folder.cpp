@@ -62,7 +62,7 @@ StudyFiles findStudyFiles(const std::string& folder) {
       for (const fs::path& variant : entries(root, trial, true, f.notes)) {
         const RunId run{subject.filename().string(), trial.filename().string(), variant.filename().string()};
         const auto read = [](const std::string& n) {
-          if (n == "convergence.sto") return true;
+          if (n == "convergence.sto" || n == "cycle_kinematics.sto") return true;
           for (const std::string& q : io::scoreQuantities())
             if (n == q + "_estimate.sto" || n == q + "_reference.sto") return true;
           return false;
@@ -74,6 +74,7 @@ StudyFiles findStudyFiles(const std::string& folder) {
           if (has(est)) f.series.push_back({run, q, (variant / est).string(), has(ref) ? (variant / ref).string() : ""});
         }
         if (has("convergence.sto")) f.convergence.push_back({run, (variant / "convergence.sto").string()});
+        if (has("cycle_kinematics.sto")) f.cycleKinematics.push_back({run, (variant / "cycle_kinematics.sto").string()});
       }
   return f;
 }

@@ -6,6 +6,8 @@
 //                                         column per item (muscle, coordinate, total|medial|lateral)
 //   STUDY_OUT/<subject>/<trial>/<variant>/convergence.sto  per frame: status (0 converged, else
 //                                         the solver's failure code), iterations
+//   STUDY_OUT/<subject>/<trial>/<variant>/cycle_kinematics.sto  a COMAK run's implant kinematics
+//                                         over its gait cycles (study/cycle_kinematics.h), when written
 //   STUDY_OUT/study.xml                    the copy of the study file the study wrote (its
 //                                         settings), shown as it is
 //
@@ -36,11 +38,18 @@ struct ConvergenceFile {
   std::string path;
 };
 
+/// A run's cycle_kinematics.sto.
+struct CycleKinematicsFile {
+  RunId run;
+  std::string path;
+};
+
 struct StudyFiles {
   std::string folder;
   std::string scores;  ///< path of scores.csv
   std::vector<SeriesFiles> series;
   std::vector<ConvergenceFile> convergence;
+  std::vector<CycleKinematicsFile> cycleKinematics;
   std::vector<std::string> settings;  ///< the study's settings (its study.xml)
   std::vector<std::string> notes;     ///< links out of the folder that were not followed
 };

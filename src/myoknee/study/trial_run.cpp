@@ -10,6 +10,9 @@
 #include "myoknee/model/model.h"
 #include "myoknee/muscle/activation.h"
 #include "myoknee/solve/comak_tool_settings.h"
+#include "myoknee/mechanics/gait_events.h"
+#include "myoknee/model/frame_table.h"
+#include "myoknee/study/cycle_kinematics.h"
 #include "myoknee/study/score.h"
 #include "myoknee/study/trial_inputs.h"
 #include "myoknee/study/variant_solvers.h"
@@ -198,6 +201,48 @@ std::vector<std::string> comakSettingsWarnings(const io::ComakToolSettings& s, c
   return out;
 }
 
+
+/// The implant kinematics over the run's gait cycles (study/cycle_kinematics.h): when the model has
+/// /bodyset/femur_<s>/femur_implant and /bodyset/tibia_<s>/tibia_implant (s: the knee's side) and
+/// the trial's plates give whole cycles of that side's foot within the solved frames, the pose of
+/// femur_implant in tibia_implant over them; cycles holding an unconverged frame are left out (named
+/// in the warnings and the header). Else nothing.
+std::optional<io::Table> implantCycleKinematics(const model::Model& model, const SubjectSpec& subject, const TrialSpec& trial,
+                                                const TrialFiles& files, const solve::ComakResult& r, const std::vector<SolverFrame>& frames,
+                                                std::vector<std::string>& warnings) {
+  if (!files.externalLoads || r.time.size() < 2) return std::nullopt;
+  const bool left = subject.kneeJoint.size() > 2 && subject.kneeJoint.compare(subject.kneeJoint.size() - 2, 2, "_l") == 0;
+  const char s = left ? 'l' : 'r';
+  const model::FrameTable table(model);
+  const auto femur = table.find(fmt::format("/bodyset/femur_{}/femur_implant", s)), tibia = table.find(fmt::format("/bodyset/tibia_{}/tibia_implant", s));
+  if (!femur || !tibia) return std::nullopt;
+  const std::string body = left ? trial.leftFootBody : trial.rightFootBody;
+  std::vector<mechanics::GaitWindow> cycles;
+  try {
+    const auto events = mechanics::footEventsFromLoads(*files.externalLoads, body, {trial.windowThreshold, trial.windowMinDuration}, trial.name);
+    cycles = cyclesWithin(mechanics::gaitWindows(events.strikes(), events.offs(), mechanics::GaitWindowKind::Cycle), r.time.front(), r.time.back());
+  } catch (const InputError&) {
+    return std::nullopt;  // the foot has no plates: no cycles
+  }
+  std::string leftOut;
+  for (size_t i = cycles.size(); i-- > 0;) {
+    int bad = 0;
+    for (const auto& f : frames)
+      if (f.time >= cycles[i].start - 1e-9 && f.time <= cycles[i].end + 1e-9 && f.status != solve::SolveStatus::Converged) ++bad;
+    if (bad == 0) continue;
+    leftOut = fmt::format("{:.4f}-{:.4f} s ({} unconverged){}{}", cycles[i].start, cycles[i].end, bad, leftOut.empty() ? "" : ", ", leftOut);
+    cycles.erase(cycles.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+  if (!leftOut.empty()) warnings.push_back("cycle_kinematics.sto: cycles left out of the mean for unconverged frames: " + leftOut);
+  if (cycles.empty()) return std::nullopt;
+  model::Data data(model);
+  io::Table t = cycleKinematicsTable(normaliseCycles(r.time, calcPoseSeries(model, data, r.q, *femur, *tibia), cycles, trial.name));
+  t.header["child_frame"] = femur->name;
+  t.header["parent_frame"] = tibia->name;
+  if (!leftOut.empty()) t.header["left_out"] = leftOut;
+  return t;
+}
+
 }  // namespace
 
 void applyCalibratedMuscles(const std::vector<io::CeinmsMtuSpec>& calibrated, model::ModelSpec& spec) {
@@ -275,6 +320,8 @@ TrialRunResult runTrialVariant(const SubjectSpec& subject, const TrialSpec& tria
     const mechanics::JointMechanicsTables jm = mechanics::calcJointMechanics(*model, run.comak->time, run.comak->q, run.comak->qdot);
     out.tables.emplace_back("joint_mechanics_contact.sto", jm.contact);
     contact = mechanics::tibiofemoralContact(jm.contact, subject.tibiofemoralContact, subject.kneeJoint);
+    if (auto k = implantCycleKinematics(*model, subject, trial, files, *run.comak, run.frames, out.warnings))
+      out.tables.emplace_back("cycle_kinematics.sto", std::move(*k));
   } else {
     contact = contactFromReaction(*model, subject, q, loads.get(), run.muscleForces, variant.lowpass, out);
   }
