@@ -5,6 +5,7 @@
 #include "myoknee/io/score_table.h"
 #include "myoknee/io/table.h"
 #include "myoknee/report/svg_plot.h"
+#include "myoknee/study/cycle_kinematics.h"
 #include "myoknee/study/score.h"
 #include "myoknee/study/statistics.h"
 
@@ -262,6 +263,37 @@ TEST(Report, SyntheticStudyHoldsEveryFigureAndLoadsInHeadlessChromium) {
   const std::string controlLog = runChromium(exe, dir, "--dump-dom", dir / "control.html", dir / "control-dom.html");
   ASSERT_EQ(consoleLines(controlLog).size(), 1u) << controlLog;
   EXPECT_NE(consoleLines(controlLog)[0].find("myoknee-control"), std::string::npos);
+}
+
+TEST(Report, ImplantKinematicsPanelPerRunWithTheMeasuredCurveWhenGiven) {
+  const fs::path dir = tempDir("report-cycle-kinematics");
+  const fs::path study = dir / "study-out";
+  const StudyShape shape = writeStudy(study);
+  // Two runs' cycle_kinematics.sto: two synthetic cycles; the second run's with a measured curve.
+  std::vector<double> time;
+  for (int i = 0; i <= 200; ++i) time.push_back(0.01 * i);
+  Eigen::MatrixXd v(201, 6);
+  for (int i = 0; i <= 200; ++i)
+    for (int c = 0; c < 6; ++c) v(i, c) = 0.001 * (c + 1) * std::sin(0.05 * i + c) + (i > 100 ? 0.0005 : 0.0);
+  myoknee::io::Table t = myoknee::study::cycleKinematicsTable(myoknee::study::normaliseCycles(time, v, {{0.0, 1.0}, {1.0, 2.0}}, "synthetic"));
+  const auto& [subject, trial] = kTrials[0];
+  myoknee::io::writeSto(t, (study / subject / trial / kVariants[0] / "cycle_kinematics.sto").string());
+  for (const auto& c : myoknee::study::cycleKinematicsComponents()) {
+    t.labels.push_back(c + "_reference");
+    t.data.conservativeResize(Eigen::NoChange, t.data.cols() + 1);
+    t.data.col(t.data.cols() - 1) = t.data.col(t.requireColumn(c + "_mean")).array() + 1.0;
+  }
+  myoknee::io::writeSto(t, (study / subject / trial / kVariants[1] / "cycle_kinematics.sto").string());
+  const fs::path html = dir / "report.html";
+  const auto r = runCli(dir, {"report", study.string(), "--out", html.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string page = readText(html);
+  EXPECT_EQ(count(page, "Implant kinematics over gait cycles"), 1);
+  EXPECT_EQ(count(page, "<svg"), shape.svg + 12);                          // six components per run
+  EXPECT_EQ(count(page, "<polygon data-band="), shape.curves + 12);        // mean ± SD band on every estimate
+  EXPECT_EQ(count(page, "no measured curve given"), 6);                    // the first run's
+  EXPECT_EQ(count(page, "(2 cycles)"), 2);
+  EXPECT_EQ(static_cast<int>(polylinePoints(page).size()), shape.curves + static_cast<int>(shape.convergenceFrames.size()) + 18);
 }
 
 TEST(Report, BadStudyFoldersExitWithTwoAndWriteNothing) {
