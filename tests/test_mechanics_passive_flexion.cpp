@@ -5,6 +5,7 @@
 #include "myoknee/mechanics/passive_flexion.h"
 
 #include "myoknee/io/osim.h"
+#include "myoknee/io/table.h"
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/model/function.h"
 #include "myoknee/units.h"

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-namespace myoknee::io {
+namespace myoknee {
 struct Table;
 }
 namespace myoknee::model {
@@ -85,7 +85,7 @@ void checkOutputPath(const std::string& path, bool overwrite);
 
 /// The rows of `t` with start ≤ time ≤ end (--start/--end, named by `what` in the message);
 /// throws InputError when fewer than two remain.
-io::Table rowsBetween(const io::Table& t, double start, double end, const std::string& what = "--start/--end");
+Table rowsBetween(const Table& t, double start, double end, const std::string& what = "--start/--end");
 
 /// The --external-loads file (with the optional --grf data file replacing its datafile) bound to
 /// the model, its reader's warnings logged; null when `xml` is empty. Throws InputError.
@@ -97,6 +97,6 @@ std::unique_ptr<mechanics::ExternalLoadSet> readExternalLoadSet(const model::Mod
 namespace myoknee::cli {
 
 /// io::readMuscleExcitations for the model's muscles, its warnings logged.
-io::Table readMuscleExcitations(const std::string& emg, const std::string& map, const model::Model& model);
+Table readMuscleExcitations(const std::string& emg, const std::string& map, const model::Model& model);
 
 }  // namespace myoknee::cli

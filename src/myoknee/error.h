@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace myoknee {
 
@@ -22,6 +23,19 @@ inline std::string inputMessage(const std::string& file, const std::string& wher
   if (!file.empty()) m += file + ": ";
   if (!where.empty()) m += where + ": ";
   return m + what;
+}
+
+/// `s` in single quotes for a message, shortened to 40 characters (then "...").
+inline std::string inQuotes(std::string_view s) {
+  constexpr std::size_t maxLength = 40;
+  const bool shorten = s.size() > maxLength;
+  std::string out;
+  out.reserve(maxLength + 5);
+  out.push_back('\'');
+  out.append(shorten ? s.substr(0, maxLength) : s);
+  if (shorten) out.append("...");
+  out.push_back('\'');
+  return out;
 }
 
 }  // namespace myoknee

@@ -1,36 +1,16 @@
-// Time series tables and the OpenSim Storage file formats (.sto / .mot).
+// The OpenSim Storage file formats (.sto / .mot): readSto and writeSto of a Table (myoknee/table.h).
 #pragma once
 
-#include <Eigen/Core>
+#include "myoknee/table.h"
 
-#include <map>
 #include <string>
-#include <vector>
 
 namespace myoknee::io {
 
-/// A time series: one row per time, one column per label. Values are as stored in the file
-/// (inDegrees tells whether rotational columns are in degrees); the caller converts units.
-struct Table {
-  std::string name;                         ///< version=1 name line (or the file stem)
-  std::string timeLabel = "time";           ///< label of the first (time) column, as written
-  std::vector<std::string> labels;          ///< column labels, "time" excluded
-  std::vector<double> time;                 ///< strictly increasing
-  Eigen::MatrixXd data;                     ///< time.size() × labels.size()
-  bool inDegrees = false;
-  std::map<std::string, std::string> header;  ///< other key=value header lines, in file order by key
-  std::vector<std::string> comments;        ///< free header lines that are not key=value
-  std::string source;                       ///< file the table was read from, for messages
-
-  /// Index of a column, or -1.
-  int column(const std::string& label) const;
-  /// Index of a column; throws InputError naming the file and the missing label.
-  int requireColumn(const std::string& label) const;
-  Eigen::Index rows() const { return static_cast<Eigen::Index>(time.size()); }
-};
-
-/// A table of zeros named `name`: one row per time, one column per label.
-Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time);
+// The type lives below the readers (myoknee/table.h, issue 24 item 5); these names keep io::Table
+// and io::makeTable, as readers, writers, study/ and the tool spell them, meaning the same type.
+using myoknee::Table;
+using myoknee::makeTable;
 
 /// Reads an OpenSim .sto/.mot file: the version=1 header (name line first) or version=3
 /// (starts with key=value lines, no name line), ending with `endheader`, then a label row and

@@ -106,18 +106,6 @@ std::string printable(std::string_view s) {
   return out;
 }
 
-std::string inQuotes(std::string_view s) {
-  constexpr std::size_t maxLength = 40;
-  const bool shorten = s.size() > maxLength;
-  std::string out;
-  out.reserve(maxLength + 5);
-  out.push_back('\'');
-  out.append(shorten ? s.substr(0, maxLength) : s);
-  if (shorten) out.append("...");
-  out.push_back('\'');
-  return out;
-}
-
 void appendNumber(std::string& out, double v) {
   if (std::isnan(v)) {
     out += "NaN";

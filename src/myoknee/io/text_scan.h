@@ -2,6 +2,8 @@
 // Internal to io/: numbers are parsed with std::from_chars (no streams, no locale).
 #pragma once
 
+#include "myoknee/error.h"
+
 #include <string>
 #include <string_view>
 
@@ -73,8 +75,8 @@ int lineAtOffset(std::string_view content, std::ptrdiff_t offset);
 /// `s` with every byte outside printable ASCII written as \xNN (garbage in a message stays readable).
 std::string printable(std::string_view s);
 
-/// `s` in single quotes for a message, shortened to 40 characters.
-std::string inQuotes(std::string_view s);
+/// `s` in single quotes for a message, shortened to 40 characters (error.h).
+using myoknee::inQuotes;
 
 /// Appends the shortest decimal that reads back to exactly `v` (NaN written as OpenSim does).
 void appendNumber(std::string& out, double v);

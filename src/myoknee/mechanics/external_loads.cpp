@@ -20,7 +20,7 @@ double ExternalLoadSet::Channel::calc(double time) const {
 }
 
 ExternalLoadSet::ExternalLoadSet(const Model& model, const io::ExternalLoads& loads) : file_(loads.file) {
-  const io::Table& d = loads.data;
+  const Table& d = loads.data;
   if (d.time.empty()) throw InputError(inputMessage(loads.dataFile, "", "external loads data file has no rows"));
   t0_ = d.time.front();
   t1_ = d.time.back();

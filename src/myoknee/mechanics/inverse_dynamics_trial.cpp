@@ -2,7 +2,7 @@
 
 namespace myoknee::mechanics {
 
-io::Table runInverseDynamicsTrial(const Model& model, const io::Table& coordinates, const ExternalLoadSet* loads,
+Table runInverseDynamicsTrial(const Model& model, const Table& coordinates, const ExternalLoadSet* loads,
                                   const TrialSettings& settings) {
   TrialSettings s = settings;
   s.inverseDynamics = true;

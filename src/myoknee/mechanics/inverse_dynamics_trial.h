@@ -2,15 +2,15 @@
 // (mechanics/trial.h) without muscle paths, written with OpenSim's column names.
 #pragma once
 
-#include "myoknee/io/table.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/table.h"
 
 namespace myoknee::mechanics {
 
 /// Runs inverse dynamics at the rows OpenSim's tool solves in [startTime, endTime]
 /// (signal::outputTimesLikeOpenSim: with filtering, its resampled rows) and returns
 /// inverseDynamicsTable(). Throws InputError as prepareTrial does.
-io::Table runInverseDynamicsTrial(const Model& model, const io::Table& coordinates, const ExternalLoadSet* loads,
+Table runInverseDynamicsTrial(const Model& model, const Table& coordinates, const ExternalLoadSet* loads,
                                   const TrialSettings& settings);
 
 }  // namespace myoknee::mechanics

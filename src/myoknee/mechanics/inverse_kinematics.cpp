@@ -22,7 +22,7 @@ namespace {
 bool isRotational(const model::Coordinate& c) { return c.motionType == model::MotionType::Rotational; }
 
 /// Linear interpolation of column `col` of `t` at `time` (clamped at the ends; no allocation).
-double interpolate(const io::Table& t, int col, double time) {
+double interpolate(const Table& t, int col, double time) {
   const auto& ts = t.time;
   if (time <= ts.front()) return t.data(0, col);
   if (time >= ts.back()) return t.data(t.rows() - 1, col);
@@ -93,7 +93,7 @@ bool markerPresent(const io::MarkerTable& markers, Eigen::Index frame, int colum
 }
 
 IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, const io::IKTaskSet* tasks,
-                        const io::Table* coordinateFile) {
+                        const Table* coordinateFile) {
   IKProblem p;
   if (tasks) {
     for (const auto& t : tasks->markers) {

@@ -9,9 +9,9 @@
 #pragma once
 
 #include "myoknee/io/ik_settings.h"
-#include "myoknee/io/table.h"
 #include "myoknee/io/trc.h"
 #include "myoknee/model/data.h"
+#include "myoknee/table.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -45,7 +45,7 @@ struct IKProblem {
   std::vector<IKMarkerTarget> markers;          ///< markers with weight > 0 (tracked)
   std::vector<IKMarkerTarget> reportedMarkers;  ///< markers in the error report (tracked, as OpenSim reports them)
   std::vector<IKCoordinateTarget> coordinates;
-  io::Table coordinateReference;  ///< coordinates for from_file tasks, SI (empty when none)
+  Table coordinateReference;  ///< coordinates for from_file tasks, SI (empty when none)
   double tolerance = 1e-10;       ///< convergence: largest step component (rad or m) and relative cost change
   int maxIterations = 200;
 };
@@ -58,7 +58,7 @@ struct IKProblem {
 /// OpenSim .mot; required then). Throws InputError when no marker is shared by the model and
 /// the table, a task names a coordinate that does not exist, or a from_file column is missing.
 IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, const io::IKTaskSet* tasks,
-                        const io::Table* coordinateFile = nullptr);
+                        const Table* coordinateFile = nullptr);
 
 /// How one frame's solve ended (DESIGN habit 7: never hidden).
 struct FrameStatus {
@@ -119,14 +119,14 @@ inline constexpr const char* kNoMarkersNote =
 
 /// The mean marker RMS error [m] over the rows of `errors` (a markerErrors table) that hold a
 /// tracked marker; 0 when none does.
-double meanMarkerRms(const io::Table& errors);
+double meanMarkerRms(const Table& errors);
 
 /// The result of a trial.
 struct IKResult {
-  io::Table coordinates;   ///< OpenSim .mot: labels = coordinate names in model order, rotational in degrees, inDegrees=yes
+  Table coordinates;   ///< OpenSim .mot: labels = coordinate names in model order, rotational in degrees, inDegrees=yes
   /// total_squared_error, marker_error_RMS, marker_error_max (m², m, m), markers_present (the
   /// tracked markers the frame holds; 0: the errors are undefined and written 0, kNoMarkersNote).
-  io::Table markerErrors;
+  Table markerErrors;
   std::vector<FrameStatus> status;
 };
 
@@ -136,7 +136,7 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
 
 /// The marker error table at GIVEN coordinates (an OpenSim .mot), at the marker frames closest
 /// to the table's times. Throws InputError when a time has no marker frame within half a sample.
-io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
-                               const io::Table& coordinates);
+Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+                               const Table& coordinates);
 
 }  // namespace myoknee::mechanics

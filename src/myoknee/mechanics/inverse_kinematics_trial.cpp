@@ -34,8 +34,8 @@ std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers,
 
 namespace {
 
-io::Table makeErrorTable() {
-  io::Table e;
+Table makeErrorTable() {
+  Table e;
   e.name = "Model Marker Errors from IK";
   e.labels = {"total_squared_error", "marker_error_RMS", "marker_error_max", "markers_present"};
   e.inDegrees = false;
@@ -94,7 +94,7 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
   return res;
 }
 
-double meanMarkerRms(const io::Table& errors) {
+double meanMarkerRms(const Table& errors) {
   const Eigen::Index rms = errors.column("marker_error_RMS"), present = errors.column("markers_present");
   double sum = 0;
   int n = 0;
@@ -103,9 +103,9 @@ double meanMarkerRms(const io::Table& errors) {
   return n > 0 ? sum / n : 0.0;
 }
 
-io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
-                               const io::Table& coordinates) {
-  io::Table e = makeErrorTable();
+Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+                               const Table& coordinates) {
+  Table e = makeErrorTable();
   e.data.resize(coordinates.rows(), 4);
   Data data(model);
   const Eigen::MatrixXd Q = coordinatesFromTable(model, coordinates);

@@ -3,9 +3,9 @@
 #include "myoknee/error.h"
 #include "myoknee/mechanics/frame_pose.h"
 #include "myoknee/mechanics/kinematics.h"
+#include "myoknee/model/insert_compartments.h"
 #include "myoknee/muscle/path.h"
 #include "myoknee/tissue/blankevoort_ligament.h"
-#include "myoknee/model/insert_compartments.h"
 #include "myoknee/tissue/contact_compartments.h"
 #include "myoknee/tissue/contact_stage.h"
 #include "myoknee/units.h"
@@ -147,7 +147,7 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
   return out;
 }
 
-io::Table tibiofemoralContact(const io::Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint) {
+Table tibiofemoralContact(const Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint) {
   auto prefixOf = [&](const std::string& pair) {
     for (const auto& l : contact.labels) {
       const auto p = l.find(".total.contact_force_x");
@@ -163,7 +163,7 @@ io::Table tibiofemoralContact(const io::Table& contact, const std::vector<std::s
     }
     return std::sqrt(s);
   };
-  io::Table c = io::makeTable("knee contact force (articular contact)", {"total", "medial", "lateral"}, contact.time);
+  Table c = makeTable("knee contact force (articular contact)", {"total", "medial", "lateral"}, contact.time);
   if (pairs.size() == 1) {
     const std::string p = prefixOf(pairs[0]);
     // The insert's own compartments when the table has them, else the mesh frame's z half-spaces.

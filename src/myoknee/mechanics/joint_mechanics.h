@@ -5,9 +5,9 @@
 // chosen frames relative to others (translations and body-fixed x-y-z angles).
 #pragma once
 
-#include "myoknee/io/table.h"
 #include "myoknee/model/data.h"
 #include "myoknee/model/frame_table.h"
+#include "myoknee/table.h"
 
 #include <Eigen/Core>
 
@@ -43,12 +43,12 @@ struct JointMechanicsTables {
   /// center_of_proximity_x|y|z, mean/max_pressure, center_of_pressure_x|y|z, contact_force_x|y|z,
   /// contact_moment_x|y|z). Centres that are undefined (no pressure or proximity in the region or
   /// compartment) are 0 (kUndefinedCentres, in its comments).
-  io::Table contact;
+  Table contact;
   /// `<ligament>.force_total`, `.force_spring`, `.force_damping`, `.length`, `.lengthening_speed`, `.strain`.
-  io::Table ligaments;
+  Table ligaments;
   /// Per request `<child>_in_<parent>.tx|ty|tz` [m] (C's origin in P, expressed in P) and `.rx|ry|rz`
   /// [degrees] (body-fixed x-y-z angles of R_PC), names the frames' last path elements; inDegrees.
-  io::Table framePoses;
+  Table framePoses;
   double maxContactForce = 0;  ///< largest |total force| of any pair [N]
 };
 
@@ -66,6 +66,6 @@ JointMechanicsTables calcJointMechanics(const model::Model& model, const std::ve
 /// casting mesh's regions 4 and 5 of a right knee, 5 and 4 of a left one, told by `kneeJoint`'s
 /// _l) or two (medial, lateral; total = |F_medial| + |F_lateral|, as they are reported in their own
 /// mesh frames). Throws InputError for a pair without columns in `contact`.
-io::Table tibiofemoralContact(const io::Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint);
+Table tibiofemoralContact(const Table& contact, const std::vector<std::string>& pairs, const std::string& kneeJoint);
 
 }  // namespace myoknee::mechanics

@@ -161,8 +161,8 @@ void calcJointReactions(const Model& model, Data& data, const std::vector<BodyLo
   }
 }
 
-JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Table& coordinates,
-                                               const ExternalLoadSet* loads, const io::Table& forces,
+JointReactionTrialResult runJointReactionTrial(const Model& model, const Table& coordinates,
+                                               const ExternalLoadSet* loads, const Table& forces,
                                                const JointReactionTrialSettings& settings) {
   JointReactionTrialResult r;
   r.joints = findReactionJoints(model, settings.joints, model.spec().file);

@@ -28,10 +28,10 @@
 // residual, not the reactions.
 #pragma once
 
-#include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/mechanics/inverse_dynamics.h"
 #include "myoknee/mechanics/trial.h"
+#include "myoknee/table.h"
 
 #include <string>
 #include <vector>
@@ -98,7 +98,7 @@ struct JointReactionTrialSettings {
 };
 
 struct JointReactionTrialResult {
-  io::Table loads;                       ///< "Joint Reaction Loads", OpenSim's column names
+  Table loads;                       ///< "Joint Reaction Loads", OpenSim's column names
   std::vector<ReactionJoint> joints;
   std::vector<double> maxResidual;       ///< per frame, N·m or N
   std::vector<int> maxResidualCoordinate;  ///< per frame, the model coordinate of maxResidual (−1: none)
@@ -111,8 +111,8 @@ struct JointReactionTrialResult {
 /// coordinates filtered and splined as OpenSim's tools do. Column names
 /// <joint>_on_<child>_in_<frame>_{fx,fy,fz,mx,my,mz,px,py,pz}. Throws InputError when a force-
 /// applying muscle has no column (unless settings.missingMusclesAreZero) or the force times lie outside the coordinates or external loads.
-JointReactionTrialResult runJointReactionTrial(const Model& model, const io::Table& coordinates,
-                                               const ExternalLoadSet* loads, const io::Table& forces,
+JointReactionTrialResult runJointReactionTrial(const Model& model, const Table& coordinates,
+                                               const ExternalLoadSet* loads, const Table& forces,
                                                const JointReactionTrialSettings& settings);
 
 /// "child", "parent", "ground" → ReactionFrame; throws InputError otherwise.

@@ -14,7 +14,7 @@ namespace myoknee::mechanics {
 namespace {
 
 /// The column of `table` holding coordinate `name`, or -1.
-int findCoordinateColumn(const io::Table& table, const model::Coordinate& c) {
+int findCoordinateColumn(const Table& table, const model::Coordinate& c) {
   int col = table.column(c.name);
   if (col < 0) col = table.column("/jointset/" + c.joint + "/" + c.name + "/value");
   return col;
@@ -29,7 +29,7 @@ constexpr double kMaxPlausibleTranslation = 100.0;
 constexpr double kMaxPlausibleCoupled = 1000.0;
 }  // namespace
 
-Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table) {
+Eigen::MatrixXd coordinatesFromTable(const Model& model, const Table& table) {
   Eigen::MatrixXd q(table.rows(), model.numCoordinates());
   const io::DegreesRule rule = io::degreesRule(table);
   // A coupler's dependent coordinate missing from the file (e.g. a 1-DoF knee's coupled patella

@@ -1,9 +1,9 @@
 // Kinematics stages: coordinates into the state, body poses, marker positions and Jacobians.
 #pragma once
 
-#include "myoknee/io/table.h"
 #include "myoknee/model/data.h"
 #include "myoknee/model/realize.h"
+#include "myoknee/table.h"
 
 namespace myoknee::mechanics {
 
@@ -19,7 +19,7 @@ using model::Model;
 /// coupler (then scale·f(independent), as the coupler makes it: a 1-DoF knee's coupled coordinate,
 /// e.g. `couple-knee`'s knee_flex_r_beta, from coordinates of the 12-DoF model). Rows: table rows; columns:
 /// model coordinate order. Plausibility errors (column, time): Rotational beyond ±720°, Translational beyond ±100 m.
-Eigen::MatrixXd coordinatesFromTable(const Model& model, const io::Table& table);
+Eigen::MatrixXd coordinatesFromTable(const Model& model, const Table& table);
 
 using model::applyCouplers;
 using model::calcPositionKinematics;

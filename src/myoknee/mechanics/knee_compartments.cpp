@@ -79,9 +79,9 @@ KneeCompartmentMap calcKneeCompartmentMap(const Model& model, const Trial& trial
   return map;
 }
 
-io::Table kneeContactTable(const Model& model, const JointReactionTrialResult& r, const KneeCompartmentGeometry& base,
+Table kneeContactTable(const Model& model, const JointReactionTrialResult& r, const KneeCompartmentGeometry& base,
                            double bodyWeight) {
-  io::Table t;
+  Table t;
   t.name = "Knee Contact Forces";
   t.time = r.loads.time;
   std::vector<std::pair<size_t, KneeCompartmentGeometry>> knees;

@@ -16,10 +16,10 @@
 // through the condyles' geometry and the ligaments). Total = |f|, the magnitude that eTibia reports.
 #pragma once
 
-#include "myoknee/io/table.h"
 #include "myoknee/mechanics/joint_reaction.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/knee_side.h"
+#include "myoknee/table.h"
 
 #include <Eigen/Core>
 
@@ -52,7 +52,7 @@ KneeContactForces calcKneeCompartmentForces(const SimTK::Vec3& force_T, const Si
 /// per joint <joint>_F_{total,compressive,medial,lateral} in N, then the same with _BW (divided by
 /// `bodyWeight` [N]); the side of each knee from its child body's name (_l or _r; `base` gives the
 /// distances). Throws InputError for a child body whose side cannot be told.
-io::Table kneeContactTable(const Model& model, const JointReactionTrialResult& reactions, const KneeCompartmentGeometry& base,
+Table kneeContactTable(const Model& model, const JointReactionTrialResult& reactions, const KneeCompartmentGeometry& base,
                            double bodyWeight);
 
 /// The knee's geometry for `joint`: `base` with the side from the child body's name (_l or _r).

@@ -82,8 +82,8 @@ PassiveFlexionResult runPassiveFlexion(const Model& model, Data& data, const Pas
   return r;
 }
 
-io::Table secondaryKinematicsTable(const Model& model, const PassiveFlexionResult& r, const PassiveFlexionOptions& o) {
-  io::Table t;
+Table secondaryKinematicsTable(const Model& model, const PassiveFlexionResult& r, const PassiveFlexionOptions& o) {
+  Table t;
   t.name = "Passive flexion secondary kinematics (myoknee passive-flexion)";
   t.inDegrees = true;
   t.time = stepTimes(r);
@@ -104,8 +104,8 @@ io::Table secondaryKinematicsTable(const Model& model, const PassiveFlexionResul
   return t;
 }
 
-io::Table ligamentForceTable(const Model& model, const PassiveFlexionResult& r) {
-  io::Table t;
+Table ligamentForceTable(const Model& model, const PassiveFlexionResult& r) {
+  Table t;
   t.name = "Passive flexion ligament forces (myoknee passive-flexion)";
   t.time = stepTimes(r);
   for (const auto& l : model.ligaments()) t.labels.push_back(l.name + ".force_total");
@@ -114,8 +114,8 @@ io::Table ligamentForceTable(const Model& model, const PassiveFlexionResult& r) 
   return t;
 }
 
-io::Table contactForceTable(const Model& model, const PassiveFlexionResult& r) {
-  io::Table t;
+Table contactForceTable(const Model& model, const PassiveFlexionResult& r) {
+  Table t;
   t.name = "Passive flexion contact forces (myoknee passive-flexion)";
   t.time = stepTimes(r);
   for (const auto& c : model.contacts()) {
@@ -132,8 +132,8 @@ io::Table contactForceTable(const Model& model, const PassiveFlexionResult& r) {
   return t;
 }
 
-io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r, bool withSeconds) {
-  io::Table t;
+Table passiveFlexionStatusTable(const PassiveFlexionResult& r, bool withSeconds) {
+  Table t;
   t.name = "Passive flexion status (myoknee passive-flexion)";
   t.time = stepTimes(r);
   t.labels = {"flexion_deg",      "converged",          "status",           "newton_iterations", "settle_steps",

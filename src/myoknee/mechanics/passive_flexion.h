@@ -6,8 +6,8 @@
 #pragma once
 
 #include "myoknee/io/function_set.h"
-#include "myoknee/io/table.h"
 #include "myoknee/mechanics/knee_equilibrium.h"
+#include "myoknee/table.h"
 
 #include <functional>
 #include <optional>
@@ -56,15 +56,15 @@ PassiveFlexionResult runPassiveFlexion(const Model& model, Data& data, const Pas
 
 /// time = step index; knee flexion and the secondary coordinates (OpenSim names; rotations in
 /// degrees, inDegrees=yes).
-io::Table secondaryKinematicsTable(const Model& model, const PassiveFlexionResult& r, const PassiveFlexionOptions& o);
+Table secondaryKinematicsTable(const Model& model, const PassiveFlexionResult& r, const PassiveFlexionOptions& o);
 /// time = step index; <ligament>.force_total [N].
-io::Table ligamentForceTable(const Model& model, const PassiveFlexionResult& r);
+Table ligamentForceTable(const Model& model, const PassiveFlexionResult& r);
 /// time = step index; <force>.<casting mesh>.total.contact_force_x … regional.contact_force_{x,y,z}_{4,5}.
-io::Table contactForceTable(const Model& model, const PassiveFlexionResult& r);
+Table contactForceTable(const Model& model, const PassiveFlexionResult& r);
 /// time = step index; flexion [deg], converged (1/0), status code, Newton iterations, settle
 /// steps, residual evaluations, scaled residual norm, max |force| and |moment| residual, and with
 /// `withSeconds` the wall time of each solve (left out by default: two runs give the same bytes).
-io::Table passiveFlexionStatusTable(const PassiveFlexionResult& r, bool withSeconds = false);
+Table passiveFlexionStatusTable(const PassiveFlexionResult& r, bool withSeconds = false);
 
 /// Per secondary coordinate a SimmSpline of the converged steps, x = flexion [rad], y = the
 /// coordinate [rad or m], named by the coordinate's path /jointset/<joint>/<coordinate> (as COMAK

@@ -16,7 +16,7 @@
 
 namespace myoknee::mechanics {
 
-void requireSplineRows(const io::Table& coordinates) {
+void requireSplineRows(const Table& coordinates) {
   if (coordinates.time.size() < kMinSplineRows)
     throw InputError(inputMessage(coordinates.source, "",
         fmt::format("{} data row{}; the quintic GCV splines of the coordinates (OpenSim's) need at least {}",
@@ -26,7 +26,7 @@ void requireSplineRows(const io::Table& coordinates) {
 namespace {
 
 /// The frames: the explicit times (checked against the coordinates), else OpenSim's rows.
-std::vector<double> frameTimes(const io::Table& coordinates, const TrialSettings& s) {
+std::vector<double> frameTimes(const Table& coordinates, const TrialSettings& s) {
   requireSplineRows(coordinates);
   const double t0 = coordinates.time.front(), t1 = coordinates.time.back();
   if (!s.times.empty()) {
@@ -47,7 +47,7 @@ std::vector<double> frameTimes(const io::Table& coordinates, const TrialSettings
 
 /// OpenSim's resampled rows may lie a round-off outside the data, where the loads' splines
 /// extrapolate: half a coordinate sample is accepted, more is an error.
-void checkLoadsCover(const io::Table& coordinates, const ExternalLoadSet& loads, const std::vector<double>& at) {
+void checkLoadsCover(const Table& coordinates, const ExternalLoadSet& loads, const std::vector<double>& at) {
   const double slack = coordinates.time.size() > 1 ? 0.5 * (coordinates.time[1] - coordinates.time[0]) : 1e-9;
   if (at.front() < loads.startTime() - slack || at.back() > loads.endTime() + slack)
     throw InputError(inputMessage(loads.file(), "",
@@ -99,7 +99,7 @@ void foldOntoFreeCoordinates(const model::Model& model, Trial& t) {
 
 }  // namespace
 
-void setTrialEmg(const model::Model& model, const io::Table& ex, double delay, Trial& t) {
+void setTrialEmg(const model::Model& model, const Table& ex, double delay, Trial& t) {
   std::unordered_map<std::string, int> muscleIndex;
   for (size_t j = 0; j < model.muscles().size(); ++j) muscleIndex[model.muscles()[j].name] = static_cast<int>(j);
   const Eigen::Index nm = static_cast<Eigen::Index>(model.muscles().size());
@@ -185,8 +185,8 @@ Eigen::MatrixXd foldedMomentArm(const Trial& trial, const SecondaryFold& fold) {
   return r;
 }
 
-Trial prepareTrial(const model::Model& model, const io::Table& coordinates, const ExternalLoadSet* loads,
-                   const io::Table* excitations, const TrialSettings& settings) {
+Trial prepareTrial(const model::Model& model, const Table& coordinates, const ExternalLoadSet* loads,
+                   const Table* excitations, const TrialSettings& settings) {
   Trial t;
   t.loads = loads;
   // Coordinates by name, once; then the frames and OpenSim's kinematics at them.
@@ -209,8 +209,8 @@ Trial prepareTrial(const model::Model& model, const io::Table& coordinates, cons
   return t;
 }
 
-io::Table inverseDynamicsTable(const model::Model& model, const Trial& trial) {
-  io::Table out;
+Table inverseDynamicsTable(const model::Model& model, const Trial& trial) {
+  Table out;
   out.name = "Inverse Dynamics Generalized Forces";
   out.inDegrees = false;
   for (const auto& c : model.coordinates()) out.labels.push_back(io::generalizedForceLabel(c.name, c.motionType));

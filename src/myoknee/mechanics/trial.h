@@ -14,10 +14,10 @@
 // Everything is indexed by CoordinateId and muscle index (model order).
 #pragma once
 
-#include "myoknee/io/table.h"
 #include "myoknee/mechanics/external_loads.h"
 #include "myoknee/mechanics/inverse_dynamics.h"
 #include "myoknee/muscle/path_trial.h"
+#include "myoknee/table.h"
 
 #include <Eigen/Core>
 
@@ -79,18 +79,18 @@ struct Trial {
 /// loads, an EMG column that names no model muscle, a NaN or value outside [0, 1] + 1e-9, or EMG not
 /// covering the frames shifted by the delay (before its first sample, by at most the delay, the
 /// first value is held, with a warning).
-Trial prepareTrial(const model::Model& model, const io::Table& coordinates, const ExternalLoadSet* loads,
-                   const io::Table* excitations, const TrialSettings& settings);
+Trial prepareTrial(const model::Model& model, const Table& coordinates, const ExternalLoadSet* loads,
+                   const Table* excitations, const TrialSettings& settings);
 
 /// Fewest coordinate rows a trial takes: OpenSim's quintic GCV spline needs 6 points.
 constexpr size_t kMinSplineRows = 6;
 /// Throws InputError naming the coordinates file when it has fewer than kMinSplineRows rows
 /// (prepareTrial calls it; so does any other user of the coordinate splines).
-void requireSplineRows(const io::Table& coordinates);
+void requireSplineRows(const Table& coordinates);
 
 /// Sets the trial's EMG (hasEmg, emg, electromechanicalDelay) from an excitation table, with the
 /// checks and warnings of prepareTrial: for callers whose EMG is made after the trial (the demo).
-void setTrialEmg(const model::Model& model, const io::Table& excitations, double electromechanicalDelay, Trial& trial);
+void setTrialEmg(const model::Model& model, const Table& excitations, double electromechanicalDelay, Trial& trial);
 
 /// Prescribed secondary coordinates that move with a driver coordinate (e.g. the 11 secondary
 /// knee coordinates of a 12-DoF knee with knee_flex_r), for the solvers that track the driver's
@@ -121,6 +121,6 @@ Eigen::MatrixXd foldedMomentArm(const Trial& trial, const SecondaryFold& fold);
 /// The rows of `trial.generalizedForce` as OpenSim's InverseDynamicsTool writes them: version=1
 /// table "Inverse Dynamics Generalized Forces", one column per coordinate named by
 /// io::generalizedForceLabel.
-io::Table inverseDynamicsTable(const model::Model& model, const Trial& trial);
+Table inverseDynamicsTable(const model::Model& model, const Trial& trial);
 
 }  // namespace myoknee::mechanics

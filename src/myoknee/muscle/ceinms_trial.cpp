@@ -19,7 +19,7 @@ std::string number(double v) { return fmt::format("{:.6g}", v); }
 /// one of its sample intervals: a file on another time base (EMG 100 s after the lmt) had its first
 /// sample paired with every frame, without a word. (Its end is checked frame by frame where the
 /// rows are paired; the first EMG value is held over the electromechanical delay, as CEINMS does.)
-void requireStartsByFirstFrame(const io::Table& t, const std::vector<double>& frames, const std::string& file, const char* what) {
+void requireStartsByFirstFrame(const Table& t, const std::vector<double>& frames, const std::string& file, const char* what) {
   if (t.time.empty() || frames.empty()) return;
   const double dt = t.time.size() > 1 ? (t.time.back() - t.time.front()) / static_cast<double>(t.time.size() - 1) : 0.0;
   if (t.time.front() > frames.front() + dt + 1e-4)
@@ -31,11 +31,11 @@ void requireStartsByFirstFrame(const io::Table& t, const std::vector<double>& fr
 /// Per DoF, frames × muscles: the moment arms of the MTUs the subject lists on the DoF (0 elsewhere).
 void momentArms(const io::CeinmsSubject& subject, const std::vector<std::string>& muscles, const std::vector<std::string>& dofs,
                 const io::CeinmsTrialTables& in, OpenLoopTrial& t) {
-  const io::Table& lmt = in.lmt;
+  const Table& lmt = in.lmt;
   const Eigen::Index nf = lmt.rows(), nm = static_cast<Eigen::Index>(muscles.size());
   for (std::size_t k = 0; k < dofs.size(); ++k) {
     const std::string& file = in.momentArmFiles[k];
-    const io::Table& ma = in.momentArms[k];
+    const Table& ma = in.momentArms[k];
     if (ma.rows() != nf) throw InputError(inputMessage(file, "", "has " + std::to_string(ma.rows()) + " rows, the lmt file " + std::to_string(nf)));
     for (Eigen::Index r = 0; r < nf; ++r)
       if (std::abs(ma.time[static_cast<std::size_t>(r)] - lmt.time[static_cast<std::size_t>(r)]) > 1e-6)
@@ -51,7 +51,7 @@ void momentArms(const io::CeinmsSubject& subject, const std::vector<std::string>
 
 /// External (inverse-dynamics) moments at the frames: the first row with time ≥ the frame's.
 void externalMoments(const std::vector<std::string>& dofs, const io::CeinmsTrialTables& in, OpenLoopTrial& t) {
-  const io::Table& id = in.externalTorques;
+  const Table& id = in.externalTorques;
   const std::string& file = in.files.externalTorquesFile;
   requireStartsByFirstFrame(id, t.frameTime, file, "the external torques file");
   const Eigen::Index nf = static_cast<Eigen::Index>(t.frameTime.size());
@@ -73,7 +73,7 @@ void externalMoments(const std::vector<std::string>& dofs, const io::CeinmsTrial
 /// Excitations: the generator's linear map of the EMG channels (by name), per EMG sample.
 void excitations(const io::CeinmsExcitationMap& map, const std::vector<std::string>& muscles, const std::string& name,
                  const io::CeinmsTrialTables& in, OpenLoopTrial& t, std::vector<std::string>& warnings) {
-  const io::Table& emg = in.excitations;
+  const Table& emg = in.excitations;
   std::vector<int> channel(map.inputs.size());
   for (std::size_t i = 0; i < map.inputs.size(); ++i) {
     channel[i] = emg.requireColumn(map.inputs[i]);
@@ -108,7 +108,7 @@ void excitations(const io::CeinmsExcitationMap& map, const std::vector<std::stri
 
 /// Pairs each frame with its EMG sample (one global electromechanical delay, as CEINMS).
 void frameSamples(double delay, const io::CeinmsTrialTables& in, OpenLoopTrial& t) {
-  const io::Table& emg = in.excitations;
+  const Table& emg = in.excitations;
   requireStartsByFirstFrame(emg, t.frameTime, in.files.excitationsFile, "the EMG");
   const std::size_t nf = t.frameTime.size();
   t.frameSample.resize(nf);
@@ -130,7 +130,7 @@ OpenLoopTrial makeCeinmsOpenLoopTrial(const io::CeinmsSubject& subject, const io
                                       std::vector<std::string>& warnings) {
   if (tables.momentArms.size() != dofs.size() || tables.momentArmFiles.size() != dofs.size())
     throw std::logic_error("makeCeinmsOpenLoopTrial: the tables were read for other DoFs");
-  const io::Table& lmt = tables.lmt;
+  const Table& lmt = tables.lmt;
   OpenLoopTrial t;
   t.name = name;
   t.frameTime = lmt.time;

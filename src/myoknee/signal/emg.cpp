@@ -30,7 +30,7 @@ void EmgFilterBank::envelope(const double* x, int n, double* out, std::vector<do
   low_.apply(out, n, out, work);
 }
 
-double uniformSamplingRate(const io::Table& t) {
+double uniformSamplingRate(const Table& t) {
   const Eigen::Index n = t.rows();
   if (n < 2) throw InputError(inputMessage(t.source, "", "fewer than 2 samples: no sampling rate"));
   const double dt = (t.time.back() - t.time.front()) / static_cast<double>(n - 1);
@@ -43,7 +43,7 @@ double uniformSamplingRate(const io::Table& t) {
   return 1.0 / dt;
 }
 
-Eigen::MatrixXd calcEnvelopes(const io::Table& emg, const std::vector<std::string>& channels, const EmgSettings& s) {
+Eigen::MatrixXd calcEnvelopes(const Table& emg, const std::vector<std::string>& channels, const EmgSettings& s) {
   const Eigen::Index n = emg.rows();
   Eigen::MatrixXd out(n, static_cast<Eigen::Index>(channels.size()));
   // Columns first: every channel present and free of NaN before any filtering.
@@ -114,7 +114,7 @@ std::string rangeWarning(const std::string& source, const std::string& channel, 
 
 }  // namespace
 
-EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Table>& mvc, const io::EmgMap& map,
+EmgExcitations calcExcitations(const Table& trial, const std::vector<Table>& mvc, const io::EmgMap& map,
                                const std::vector<std::string>& modelMuscles, const std::vector<double>* times,
                                const EmgSettings& s) {
   EmgExcitations r;
@@ -145,7 +145,7 @@ EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Tab
     }
   };
   if (s.trialInMaximum || mvc.empty()) raise(env, trial.source);
-  for (const io::Table& m : mvc) raise(calcEnvelopes(m, r.channels, s), m.source);
+  for (const Table& m : mvc) raise(calcEnvelopes(m, r.channels, s), m.source);
   for (Eigen::Index c = 0; c < nc; ++c)
     if (!(r.maxima[static_cast<size_t>(c)] > 0.0))
       throw InputError(inputMessage(trial.source, "channel '" + r.channels[static_cast<size_t>(c)] + "'",
@@ -154,7 +154,7 @@ EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Tab
   for (Eigen::Index c = 0; c < nc; ++c) norm.col(c) /= r.maxima[static_cast<size_t>(c)];
 
   // Step 6: the output time base.
-  io::Table& out = r.excitations;
+  Table& out = r.excitations;
   if (times) {
     norm = resampleLinear(trial.time, norm, *times, trial.source);
     out.time = *times;
@@ -170,7 +170,7 @@ EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Tab
   r.smallest = norm.size() ? norm.minCoeff() : 0.0;
 
   // Step 7: one column per mapped muscle (the weighted sum of its channels).
-  io::Table perChannel;
+  Table perChannel;
   perChannel.time = out.time;
   perChannel.labels = r.channels;
   perChannel.data = std::move(norm);

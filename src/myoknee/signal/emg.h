@@ -21,8 +21,8 @@
 #pragma once
 
 #include "myoknee/io/emg_map.h"
-#include "myoknee/io/table.h"
 #include "myoknee/signal/filtfilt.h"
+#include "myoknee/table.h"
 
 #include <Eigen/Core>
 
@@ -62,12 +62,12 @@ class EmgFilterBank {
 
 /// The sampling rate of a uniformly sampled table (Hz). Throws InputError naming the file and
 /// the first row whose time is off the uniform grid by more than 0.1 % of a step.
-double uniformSamplingRate(const io::Table& table);
+double uniformSamplingRate(const Table& table);
 
 /// Envelopes of `channels` of `emg` (rows: samples; columns: channels in the given order); a
 /// copy of the columns when settings.raw is false. Throws InputError naming the file and the
 /// channel when a channel is missing, and the file, channel and time of a NaN sample.
-Eigen::MatrixXd calcEnvelopes(const io::Table& emg, const std::vector<std::string>& channels, const EmgSettings& settings);
+Eigen::MatrixXd calcEnvelopes(const Table& emg, const std::vector<std::string>& channels, const EmgSettings& settings);
 
 /// Linear interpolation of each column (sampled at the increasing `time`) at the increasing
 /// times `at`. Throws InputError naming `source` when a time of `at` lies outside
@@ -77,7 +77,7 @@ Eigen::MatrixXd resampleLinear(const std::vector<double>& time, const Eigen::Mat
 
 /// What calcExcitations produced, with what the user should see.
 struct EmgExcitations {
-  io::Table excitations;                 ///< time + one column per mapped muscle (map order)
+  Table excitations;                 ///< time + one column per mapped muscle (map order)
   std::vector<std::string> channels;     ///< the mapped channels, in map order
   std::vector<double> maxima;            ///< their normalisation maxima (units of the input)
   std::vector<std::string> maximumFrom;  ///< file in which each maximum occurred
@@ -91,7 +91,7 @@ struct EmgExcitations {
 /// is an InputError naming the map file and line. `times`: the output times, or null for the
 /// EMG's own. Errors (no output): a mapped channel missing from a recording, NaN samples,
 /// non-uniform sampling of raw EMG, requested times outside the trial, a zero maximum.
-EmgExcitations calcExcitations(const io::Table& trial, const std::vector<io::Table>& mvc, const io::EmgMap& map,
+EmgExcitations calcExcitations(const Table& trial, const std::vector<Table>& mvc, const io::EmgMap& map,
                                const std::vector<std::string>& modelMuscles, const std::vector<double>* times,
                                const EmgSettings& settings);
 

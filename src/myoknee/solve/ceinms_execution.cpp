@@ -12,7 +12,6 @@
 namespace myoknee::solve {
 namespace {
 
-using io::makeTable;
 
 int indexOf(const std::vector<std::string>& names, const std::string& name) {
   const auto it = std::find(names.begin(), names.end(), name);

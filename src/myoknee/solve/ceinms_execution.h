@@ -34,7 +34,7 @@ struct CeinmsExecutionResult {
   /// one); torque and inverseDynamics: DoFs as columns; frames: hybrid's per-frame reports
   /// (openLoop: none).
   EmgAssistedResult run;
-  io::Table normFibreLength, normFibreVelocity, pennation;  ///< l̃ = lm/l0, ṽ, φ [rad], as CEINMS writes them
+  Table normFibreLength, normFibreVelocity, pennation;  ///< l̃ = lm/l0, ṽ, φ [rad], as CEINMS writes them
   bool hybrid = false;
 };
 

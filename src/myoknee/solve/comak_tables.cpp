@@ -8,8 +8,8 @@
 
 namespace myoknee::solve {
 
-io::Table comakConvergenceTable(const ComakResult& r) {
-  io::Table t = io::makeTable("COMAK Convergence",
+Table comakConvergenceTable(const ComakResult& r) {
+  Table t = makeTable("COMAK Convergence",
                           {"converged", "iterations", "max_udot_error", "max_primary_udot_error", "max_secondary_udot_error",
                            "max_residual_force", "max_residual_moment", "last_step", "status", "attempts"},
                           r.time);
@@ -25,19 +25,19 @@ io::Table comakConvergenceTable(const ComakResult& r) {
   return t;
 }
 
-io::Table comakActuatorTable(const model::Model& model, const ComakResult& r, bool forces) {
+Table comakActuatorTable(const model::Model& model, const ComakResult& r, bool forces) {
   std::vector<std::string> labels;
   for (model::MuscleId j : r.muscles) labels.push_back("/forceset/" + model.muscle(j).name);
   for (model::ActuatorId k : r.reserves) labels.push_back("/forceset/" + model.actuator(k).name);
-  io::Table t = io::makeTable(forces ? "COMAK Actuator Forces" : "COMAK Actuator Activations", labels, r.time);
+  Table t = makeTable(forces ? "COMAK Actuator Forces" : "COMAK Actuator Activations", labels, r.time);
   t.data = forces ? r.force : r.activation;
   return t;
 }
 
-io::Table comakValuesTable(const model::Model& model, const ComakResult& r) {
+Table comakValuesTable(const model::Model& model, const ComakResult& r) {
   std::vector<std::string> labels;
   for (const auto& c : model.coordinates()) labels.push_back(c.name);
-  io::Table t = io::makeTable("COMAK Model Values", labels, r.time);
+  Table t = makeTable("COMAK Model Values", labels, r.time);
   t.inDegrees = true;
   io::markOpenSim4DegreesRule(t);
   for (int c = 0; c < model.numCoordinates(); ++c) {

@@ -16,7 +16,6 @@ namespace myoknee::solve {
 
 namespace {
 
-using io::makeTable;
 
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
@@ -340,8 +339,8 @@ void solveEmgAssistedFrames(const muscle::CeinmsCurves& curves, const std::vecto
   }
 }
 
-EmgAssistedResult runEmgAssistedTrial(const model::Model& model, const io::Table& coordinates,
-                                      const mechanics::ExternalLoadSet* loads, const io::Table& excitations,
+EmgAssistedResult runEmgAssistedTrial(const model::Model& model, const Table& coordinates,
+                                      const mechanics::ExternalLoadSet* loads, const Table& excitations,
                                       const EmgAssistedSettings& settings, const EmgAssistedObserver& observer) {
   mechanics::TrialSettings ts = settings.trial;
   ts.inverseDynamics = ts.musclePaths = true;

@@ -20,10 +20,10 @@
 #pragma once
 
 #include "myoknee/io/ceinms.h"
-#include "myoknee/io/table.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/model.h"
 #include "myoknee/solve/emg_assisted_frame.h"
+#include "myoknee/table.h"
 
 #include <functional>
 #include <string>
@@ -72,9 +72,9 @@ struct EmgAssistedResult {
   std::vector<std::string> coordinates;  ///< tracked, in model order
   std::vector<std::string> muscles;      ///< solved muscles, model order
   std::vector<char> hasEmg;              ///< per solved muscle
-  io::Table excitation, activation, force, fibreLength, fibreVelocity;  ///< columns: muscles
-  io::Table emgTarget;                   ///< ẽ(t − d) of the muscles with EMG
-  io::Table torque, inverseDynamics;     ///< model and ID moments on the tracked coordinates
+  Table excitation, activation, force, fibreLength, fibreVelocity;  ///< columns: muscles
+  Table emgTarget;                   ///< ẽ(t − d) of the muscles with EMG
+  Table torque, inverseDynamics;     ///< model and ID moments on the tracked coordinates
   std::vector<EmgAssistedFrameRecord> frames;
   std::vector<std::string> warnings;     ///< e.g. mapped muscles that span no tracked coordinate
   std::vector<double> secondaryFitRms;   ///< per secondary coordinate: RMS of its cubic fit (SI)
@@ -127,8 +127,8 @@ EmgAssistedResult solveEmgAssisted(const model::Model& model, const mechanics::T
 /// prepareTrial(coordinates, loads, &excitations, settings.trial), then solveEmgAssisted.
 /// `excitations`: time + one column per muscle with EMG (normalised, 0..1, e.g.
 /// signal::calcExcitations). Throws InputError as prepareTrial and solveEmgAssisted do.
-EmgAssistedResult runEmgAssistedTrial(const model::Model& model, const io::Table& coordinates,
-                                      const mechanics::ExternalLoadSet* loads, const io::Table& excitations,
+EmgAssistedResult runEmgAssistedTrial(const model::Model& model, const Table& coordinates,
+                                      const mechanics::ExternalLoadSet* loads, const Table& excitations,
                                       const EmgAssistedSettings& settings, const EmgAssistedObserver& observer = {});
 
 /// The muscle parameters of a solved set, for callers that evaluate frames themselves.

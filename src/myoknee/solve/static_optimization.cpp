@@ -120,8 +120,8 @@ void setFrameConstraints(const mechanics::Trial& trial, int f, const MuscleForce
   }
 }
 
-io::Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
-  io::Table t;
+Table makeTable(const std::string& name, const std::vector<std::string>& labels, const std::vector<double>& time) {
+  Table t;
   t.name = name;
   t.labels = labels;
   t.time = time;
@@ -195,7 +195,7 @@ StaticOptimizationResult solveStaticOptimization(const model::Model& model, cons
   return out;
 }
 
-StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, const io::Table& coordinates,
+StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, const Table& coordinates,
                                                     const mechanics::ExternalLoadSet* loads,
                                                     const StaticOptimizationSettings& settings) {
   mechanics::TrialSettings ts = settings.trial;

@@ -21,10 +21,10 @@
 // average muscle costs what it costs unweighted and the reserves' relative weight is unchanged.
 #pragma once
 
-#include "myoknee/io/table.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/model/model.h"
 #include "myoknee/solve/qp.h"
+#include "myoknee/table.h"
 
 #include <string>
 #include <vector>
@@ -64,11 +64,11 @@ struct StaticOptimizationFrame {
 };
 
 struct StaticOptimizationResult {
-  io::Table activation;  ///< "Static Optimization": muscle activations then actuator controls
-  io::Table force;       ///< muscle forces a·F [N] then actuator forces c·o
+  Table activation;  ///< "Static Optimization": muscle activations then actuator controls
+  Table force;       ///< muscle forces a·F [N] then actuator forces c·o
   /// Per constrained coordinate (labels as inverse dynamics, e.g. knee_angle_r_moment): the
   /// target τ the muscles and actuators meet, and the muscles' share Σ_j r_ij F_j a_j of it.
-  io::Table momentTarget, muscleMoment;
+  Table momentTarget, muscleMoment;
   std::vector<model::CoordinateId> coordinates;  ///< the constrained (free) coordinates
   std::vector<StaticOptimizationFrame> frames;
   std::vector<double> muscleWeight;  ///< w_j of the objective, per muscle
@@ -81,7 +81,7 @@ StaticOptimizationResult solveStaticOptimization(const model::Model& model, cons
 
 /// prepareTrial(coordinates, loads, settings.trial), then solveStaticOptimization. Throws InputError
 /// as prepareTrial does.
-StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, const io::Table& coordinates,
+StaticOptimizationResult runStaticOptimizationTrial(const model::Model& model, const Table& coordinates,
                                                     const mechanics::ExternalLoadSet* loads,
                                                     const StaticOptimizationSettings& settings);
 
