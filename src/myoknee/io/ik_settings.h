@@ -3,6 +3,7 @@
 // through coupler functions written to a FunctionSet file.
 #pragma once
 
+#include "myoknee/ik_tasks.h"
 #include "myoknee/model/spec.h"
 
 #include <array>
@@ -13,29 +14,11 @@
 
 namespace myoknee::io {
 
-/// IKMarkerTask: a marker to track with a weight.
-struct IKMarkerTask {
-  std::string name;
-  bool apply = true;
-  double weight = 1.0;
-};
-
-/// IKCoordinateTask: a coordinate to hold near a value with a weight. `value` is as written
-/// (degrees for rotational coordinates, as OpenSim writes manual_value).
-struct IKCoordinateTask {
-  enum class ValueType { DefaultValue, ManualValue, FromFile };
-  std::string name;
-  bool apply = true;
-  double weight = 1.0;
-  ValueType valueType = ValueType::DefaultValue;
-  double value = 0.0;
-  std::string source, where;  ///< the file and the element (with its line) it was read from, for messages
-};
-
-struct IKTaskSet {
-  std::vector<IKMarkerTask> markers;
-  std::vector<IKCoordinateTask> coordinates;
-};
+// The task types live below the readers (myoknee/ik_tasks.h, issue 24 item 5); these names keep
+// io::IKTaskSet and its tasks, as the readers, study/, the tool and the tests spell them.
+using myoknee::IKCoordinateTask;
+using myoknee::IKMarkerTask;
+using myoknee::IKTaskSet;
 
 /// An InverseKinematicsTool (or COMAKInverseKinematicsTool) setup. File names are kept as
 /// written (`*File`, "" when absent or "Unassigned") and resolved relative to the folder of

@@ -53,12 +53,6 @@ double metresPer(std::string_view units) {
 
 }  // namespace
 
-int MarkerTable::marker(const std::string& name) const {
-  for (std::size_t k = 0; k < markers.size(); ++k)
-    if (markers[k] == name) return static_cast<int>(k);
-  return -1;
-}
-
 namespace {
 // Largest plausible |marker coordinate| in metres (a capture volume is metres across).
 constexpr double kMaxMarkerDistance = 100.0;

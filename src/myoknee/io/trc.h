@@ -1,28 +1,17 @@
-// TRC marker files (tab-separated; positions in the units the header names, mm or m).
+// TRC marker files (tab-separated; positions in the units the header names, mm or m): readTrc and
+// writeTrc of a MarkerTable (myoknee/marker_table.h).
 #pragma once
 
-#include <Eigen/Core>
+#include "myoknee/marker_table.h"
 
 #include <string>
 #include <vector>
 
 namespace myoknee::io {
 
-/// Marker trajectories. Positions are converted to metres on reading; missing samples are NaN.
-struct MarkerTable {
-  std::vector<std::string> markers;
-  std::vector<double> time;
-  Eigen::MatrixXd xyz;    ///< frames × (3 · markers), metres, NaN where missing
-  double dataRate = 0;    ///< Hz, from the header
-  std::string units;      ///< units as written in the file (mm, m, cm)
-  std::string source;
-  int origDataStartFrame = 1;  ///< capture frame of the first row (header OrigDataStartFrame; 1 when absent)
-
-  int marker(const std::string& name) const;  ///< index or -1
-  Eigen::Vector3d position(Eigen::Index frame, int marker) const {
-    return xyz.block<1, 3>(frame, 3 * marker).transpose();
-  }
-};
+// The type lives below the readers (myoknee/marker_table.h, issue 24 item 5); io::MarkerTable, as
+// the readers, study/, the tool and the tests spell it, names the same type.
+using myoknee::MarkerTable;
 
 /// Per marker, the number of samples at exactly (0, 0, 0): how some exporters (the Grand Challenge
 /// trials among them) write gaps. Empty when there are none.

@@ -43,7 +43,7 @@ void setCoordinates(const Model& model, Data& data, const IKWorkspace& ws, const
 
 /// Weighted residual at the realized state: markers (zero rows where absent), then coordinate tasks.
 void calcResidual(const Model& model, const Data& data, const IKProblem& problem, const IKWorkspace& ws,
-                  const io::MarkerTable& markers, Eigen::Index frame, Eigen::VectorXd& r) {
+                  const MarkerTable& markers, Eigen::Index frame, Eigen::VectorXd& r) {
   for (size_t i = 0; i < problem.markers.size(); ++i) {
     const auto& t = problem.markers[i];
     const Eigen::Index row = 3 * static_cast<Eigen::Index>(i);
@@ -87,12 +87,12 @@ void calcResidualJacobian(const Model& model, Data& data, const IKProblem& probl
 
 }  // namespace
 
-bool markerPresent(const io::MarkerTable& markers, Eigen::Index frame, int column) {
+bool markerPresent(const MarkerTable& markers, Eigen::Index frame, int column) {
   const auto p = markers.xyz.block<1, 3>(frame, 3 * column);
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, const io::IKTaskSet* tasks,
+IKProblem makeIKProblem(const Model& model, const MarkerTable& markers, const IKTaskSet* tasks,
                         const Table* coordinateFile) {
   IKProblem p;
   if (tasks) {
@@ -118,7 +118,7 @@ IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, cons
 
   if (tasks) {
     bool fromFile = false;
-    for (const auto& t : tasks->coordinates) fromFile |= t.apply && t.weight > 0 && t.valueType == io::IKCoordinateTask::ValueType::FromFile;
+    for (const auto& t : tasks->coordinates) fromFile |= t.apply && t.weight > 0 && t.valueType == IKCoordinateTask::ValueType::FromFile;
     if (fromFile) {
       if (!coordinateFile) throw InputError(inputMessage(markers.source, "", "a from_file coordinate task needs a coordinate file"));
       p.coordinateReference = *coordinateFile;
@@ -138,9 +138,9 @@ IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, cons
                                                                      t.name, model.name())));
       const model::CoordinateId id = *model.findCoordinate(t.name);
       IKCoordinateTarget c{id, t.weight, model.coordinate(id).defaultValue, -1};
-      if (t.valueType == io::IKCoordinateTask::ValueType::ManualValue)
+      if (t.valueType == IKCoordinateTask::ValueType::ManualValue)
         c.value = isRotational(model.coordinate(id)) ? t.value * kDegToRad : t.value;
-      else if (t.valueType == io::IKCoordinateTask::ValueType::FromFile)
+      else if (t.valueType == IKCoordinateTask::ValueType::FromFile)
         c.column = p.coordinateReference.requireColumn(t.name);
       p.coordinates.push_back(c);
     }
@@ -198,7 +198,7 @@ IKWorkspace::IKWorkspace(const Model& model, const IKProblem& problem) {
 }
 
 FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& problem, IKWorkspace& ws,
-                         const io::MarkerTable& markers, Eigen::Index frame) {
+                         const MarkerTable& markers, Eigen::Index frame) {
   FrameStatus st;
   const Eigen::Index nf = static_cast<Eigen::Index>(ws.free.size());
   for (int i = 0; i < model.numCoordinates(); ++i) {
@@ -311,7 +311,7 @@ FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& proble
 }
 
 MarkerErrors calcMarkerErrors(const Model& model, const Data& data, const IKProblem& problem,
-                              const io::MarkerTable& markers, Eigen::Index frame) {
+                              const MarkerTable& markers, Eigen::Index frame) {
   MarkerErrors e;
   double maxSq = 0;
   for (const auto& t : problem.reportedMarkers) {
@@ -328,7 +328,7 @@ MarkerErrors calcMarkerErrors(const Model& model, const Data& data, const IKProb
   return e;
 }
 
-double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const io::MarkerTable& markers, Eigen::Index frame) {
+double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const MarkerTable& markers, Eigen::Index frame) {
   calcPositionKinematics(model, data);
   calcMarkerPositions(model, data);
   double cost = 0;

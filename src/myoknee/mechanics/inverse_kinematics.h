@@ -8,8 +8,8 @@
 // previous frame.
 #pragma once
 
-#include "myoknee/io/ik_settings.h"
-#include "myoknee/io/trc.h"
+#include "myoknee/ik_tasks.h"
+#include "myoknee/marker_table.h"
 #include "myoknee/model/data.h"
 #include "myoknee/table.h"
 
@@ -57,7 +57,7 @@ struct IKProblem {
 /// given (degrees for rotational coordinates), from_file a column of `coordinateFile` (an
 /// OpenSim .mot; required then). Throws InputError when no marker is shared by the model and
 /// the table, a task names a coordinate that does not exist, or a from_file column is missing.
-IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, const io::IKTaskSet* tasks,
+IKProblem makeIKProblem(const Model& model, const MarkerTable& markers, const IKTaskSet* tasks,
                         const Table* coordinateFile = nullptr);
 
 /// How one frame's solve ended (DESIGN habit 7: never hidden).
@@ -95,23 +95,23 @@ struct IKWorkspace {
 /// coordinates are set to their default first. On return data.q holds the solution and the
 /// state is realized at it. Writes data.q, data.state, data.markers_G, data.markerJacobian.
 FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& problem, IKWorkspace& ws,
-                         const io::MarkerTable& markers, Eigen::Index frame);
+                         const MarkerTable& markers, Eigen::Index frame);
 
 /// Marker errors at the realized state (data.markers_G must be current) for row `frame`.
 MarkerErrors calcMarkerErrors(const Model& model, const Data& data, const IKProblem& problem,
-                              const io::MarkerTable& markers, Eigen::Index frame);
+                              const MarkerTable& markers, Eigen::Index frame);
 
 /// The weighted IK cost Σ w_i |x_i − m_i|² + Σ w_j (q_j − q_j*)² at data.q as given (couplers
 /// are not applied: this scores given coordinates). Realizes the state. Writes data.state,
 /// data.markers_G.
-double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const io::MarkerTable& markers, Eigen::Index frame);
+double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const MarkerTable& markers, Eigen::Index frame);
 
 /// True when marker `column` of `frame` has finite x, y, z (OpenSim writes a missing marker as NaN).
-bool markerPresent(const io::MarkerTable& markers, Eigen::Index frame, int column);
+bool markerPresent(const MarkerTable& markers, Eigen::Index frame, int column);
 
 /// Frames [first, last] of `markers` whose times are closest to start and end (OpenSim's rule).
 /// Throws InputError when the range lies outside the data.
-std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end);
+std::pair<Eigen::Index, Eigen::Index> frameRange(const MarkerTable& markers, double start, double end);
 
 /// The marker error table's header line on frames without markers.
 inline constexpr const char* kNoMarkersNote =
@@ -131,12 +131,12 @@ struct IKResult {
 };
 
 /// Runs IK over the frames of `markers` closest to [start, end].
-IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+IKResult runInverseKinematics(const Model& model, const MarkerTable& markers, const IKProblem& problem,
                               double start, double end);
 
 /// The marker error table at GIVEN coordinates (an OpenSim .mot), at the marker frames closest
 /// to the table's times. Throws InputError when a time has no marker frame within half a sample.
-Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+Table calcMarkerErrorTable(const Model& model, const MarkerTable& markers, const IKProblem& problem,
                                const Table& coordinates);
 
 }  // namespace myoknee::mechanics

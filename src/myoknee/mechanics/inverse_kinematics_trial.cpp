@@ -15,7 +15,7 @@
 
 namespace myoknee::mechanics {
 
-std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end) {
+std::pair<Eigen::Index, Eigen::Index> frameRange(const MarkerTable& markers, double start, double end) {
   const auto& t = markers.time;
   if (t.empty()) throw InputError(inputMessage(markers.source, "", "the marker file has no frames"));
   const double half = t.size() > 1 ? 0.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
@@ -44,7 +44,7 @@ Table makeErrorTable() {
 }
 
 /// How many of the problem's tracked markers `frame` holds.
-int markersPresent(const io::MarkerTable& markers, Eigen::Index frame, const IKProblem& problem) {
+int markersPresent(const MarkerTable& markers, Eigen::Index frame, const IKProblem& problem) {
   int n = 0;
   for (const auto& m : problem.markers) n += markerPresent(markers, frame, m.column) ? 1 : 0;
   return n;
@@ -52,7 +52,7 @@ int markersPresent(const io::MarkerTable& markers, Eigen::Index frame, const IKP
 
 }  // namespace
 
-IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+IKResult runInverseKinematics(const Model& model, const MarkerTable& markers, const IKProblem& problem,
                               double start, double end) {
   const auto [first, last] = frameRange(markers, start, end);
   const Eigen::Index n = last - first + 1;
@@ -103,7 +103,7 @@ double meanMarkerRms(const Table& errors) {
   return n > 0 ? sum / n : 0.0;
 }
 
-Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+Table calcMarkerErrorTable(const Model& model, const MarkerTable& markers, const IKProblem& problem,
                                const Table& coordinates) {
   Table e = makeErrorTable();
   e.data.resize(coordinates.rows(), 4);

@@ -26,7 +26,7 @@ void realizeDefaultPose(const model::Model& model, model::Data& data) {
 }
 
 /// Mean distance between two marker columns over rows [first, last], frames where both are present.
-double meanDistance(const io::MarkerTable& t, int a, int b, Eigen::Index first, Eigen::Index last, int& frames) {
+double meanDistance(const MarkerTable& t, int a, int b, Eigen::Index first, Eigen::Index last, int& frames) {
   double sum = 0;
   frames = 0;
   for (Eigen::Index r = first; r <= last; ++r) {
@@ -136,7 +136,7 @@ std::vector<SimTK::Vec3> calcDefaultMarkerPositions(const model::Model& model) {
   return data.markers_G;
 }
 
-BodyScales calcBodyScales(const model::Model& model, const io::ScaleSettings& settings, const io::MarkerTable* markers) {
+BodyScales calcBodyScales(const model::Model& model, const io::ScaleSettings& settings, const MarkerTable* markers) {
   const model::ModelSpec& spec = model.spec();
   BodyScales out;
   out.factors.assign(spec.bodies.size(), Vec3::Ones());
@@ -275,9 +275,9 @@ void scaleMuscleLengths(const model::Model& generic, const model::Model& scaled,
     scaledSpec.ligaments[i].slackLength *= ratio(generic.ligaments()[i].path, scaled.ligaments()[i].path);
 }
 
-io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start, double end, double maxMovement) {
+MarkerTable averageMarkerFrames(const MarkerTable& markers, double start, double end, double maxMovement) {
   const auto [first, last] = frameRange(markers, start, end);
-  io::MarkerTable out;
+  MarkerTable out;
   out.markers = markers.markers;
   out.dataRate = markers.dataRate;
   out.units = markers.units;
@@ -306,7 +306,7 @@ io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start
   return out;
 }
 
-MarkerPlacement placeMarkers(const model::Model& scaled, const io::MarkerTable& staticPose, const io::IKTaskSet& tasks,
+MarkerPlacement placeMarkers(const model::Model& scaled, const MarkerTable& staticPose, const IKTaskSet& tasks,
                              model::ModelSpec& scaledSpec) {
   const IKProblem problem = makeIKProblem(scaled, staticPose, &tasks);
   IKWorkspace ws(scaled, problem);
@@ -321,7 +321,7 @@ MarkerPlacement placeMarkers(const model::Model& scaled, const io::MarkerTable& 
   return out;
 }
 
-void placeMarkersAtPose(const model::Model& scaled, const io::MarkerTable& staticPose, const Eigen::VectorXd& q,
+void placeMarkersAtPose(const model::Model& scaled, const MarkerTable& staticPose, const Eigen::VectorXd& q,
                         model::ModelSpec& scaledSpec, MarkerPlacement& out) {
   model::Data data(scaled);
   data.q = q;
@@ -349,8 +349,8 @@ void placeMarkersAtPose(const model::Model& scaled, const io::MarkerTable& stati
   scaledSpec.markers = std::move(kept);
 }
 
-ScaleResult runScaleTool(const model::ModelSpec& generic, const io::ScaleSettings& settings, const io::MarkerTable* scalerMarkers,
-                         const io::MarkerTable* placerMarkers) {
+ScaleResult runScaleTool(const model::ModelSpec& generic, const io::ScaleSettings& settings, const MarkerTable* scalerMarkers,
+                         const MarkerTable* placerMarkers) {
   const model::CompileOptions options = model::CompileOptions::withoutContact();
   const auto genericModel = model::compile(generic, options);
   ScaleResult r;
@@ -361,7 +361,7 @@ ScaleResult runScaleTool(const model::ModelSpec& generic, const io::ScaleSetting
   if (scaling) scaleMuscleLengths(*genericModel, *scaledModel, r.scaled);
   if (settings.placerApply) {
     if (!placerMarkers) throw InputError(inputMessage(settings.file, "MarkerPlacer", "a marker file for marker placement"));
-    const io::MarkerTable pose =
+    const MarkerTable pose =
         averageMarkerFrames(*placerMarkers, settings.placerTimeRange[0], settings.placerTimeRange[1], settings.maxMarkerMovement);
     r.placement = placeMarkers(*scaledModel, pose, settings.tasks, r.scaled);
   }

@@ -16,7 +16,7 @@
 #pragma once
 
 #include "myoknee/io/scale_settings.h"
-#include "myoknee/io/trc.h"
+#include "myoknee/marker_table.h"
 #include "myoknee/mechanics/inverse_kinematics.h"
 #include "myoknee/model/spec.h"
 
@@ -46,7 +46,7 @@ std::vector<SimTK::Vec3> calcDefaultMarkerPositions(const model::Model& model);
 /// scaling order has measurements. Throws InputError (naming the setup element) for a body or
 /// marker that the model or the marker file does not have, a pair with no frame where both
 /// markers are present, or a zero model distance.
-BodyScales calcBodyScales(const model::Model& model, const io::ScaleSettings& settings, const io::MarkerTable* markers);
+BodyScales calcBodyScales(const model::Model& model, const io::ScaleSettings& settings, const MarkerTable* markers);
 
 /// The spec scaled by `scales` (steps 2 of the header, without the muscle lengths, which need
 /// compiled models: see scaleMuscleLengths). `subjectMass` ≤ 0 leaves the masses as the
@@ -64,7 +64,7 @@ void scaleMuscleLengths(const model::Model& generic, const model::Model& scaled,
 /// the frames where it is present; NaN when it never is), as OpenSim's MarkerData::averageFrames.
 /// With `maxMovement` > 0 (m), a marker whose positions over those frames span a box with a longer
 /// diagonal is an InputError naming it and the file (OpenSim's max_marker_movement).
-io::MarkerTable averageMarkerFrames(const io::MarkerTable& markers, double start, double end, double maxMovement = -1);
+MarkerTable averageMarkerFrames(const MarkerTable& markers, double start, double end, double maxMovement = -1);
 
 /// The static pose and the placed markers.
 struct MarkerPlacement {
@@ -78,13 +78,13 @@ struct MarkerPlacement {
 /// Marker placement on the compiled scaled model: solves the IK of `staticPose` (one frame) with
 /// `tasks`, then writes the placed marker locations into `scaledSpec.markers` (in each marker's
 /// own frame) and removes the markers the frame does not have.
-MarkerPlacement placeMarkers(const model::Model& scaled, const io::MarkerTable& staticPose, const io::IKTaskSet& tasks,
+MarkerPlacement placeMarkers(const model::Model& scaled, const MarkerTable& staticPose, const IKTaskSet& tasks,
                              model::ModelSpec& scaledSpec);
 
 /// The placement step alone, at the given pose `q` (model coordinate order, SI): writes the placed
 /// locations into `scaledSpec.markers`, removes the markers `staticPose` does not have, and fills
 /// `moved` and `removed` of `out`.
-void placeMarkersAtPose(const model::Model& scaled, const io::MarkerTable& staticPose, const Eigen::VectorXd& q,
+void placeMarkersAtPose(const model::Model& scaled, const MarkerTable& staticPose, const Eigen::VectorXd& q,
                         model::ModelSpec& scaledSpec, MarkerPlacement& out);
 
 /// The whole ScaleTool run.
@@ -98,7 +98,7 @@ struct ScaleResult {
 /// ScaleTool: scale factors, the scaled spec with its muscle lengths, then (when the MarkerPlacer
 /// applies) marker placement on the static pose, the frames of `placerMarkers` averaged over the
 /// MarkerPlacer's time range. `scalerMarkers` is needed for measurements, `placerMarkers` for placement.
-ScaleResult runScaleTool(const model::ModelSpec& generic, const io::ScaleSettings& settings, const io::MarkerTable* scalerMarkers,
-                         const io::MarkerTable* placerMarkers);
+ScaleResult runScaleTool(const model::ModelSpec& generic, const io::ScaleSettings& settings, const MarkerTable* scalerMarkers,
+                         const MarkerTable* placerMarkers);
 
 }  // namespace myoknee::mechanics
