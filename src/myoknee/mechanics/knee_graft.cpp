@@ -115,6 +115,18 @@ TwelveDofKnee findTwelveDofKnee(const ModelSpec& spec, const std::string& side) 
 
 namespace {
 
+// Moves the items of `items` for which `removed` holds out of it, their names appended to
+// `removedNames` (in the items' order); the others stay, in their order.
+template <class T, class Removed>
+void removeWhere(std::vector<T>& items, std::vector<std::string>& removedNames, Removed removed) {
+  std::vector<T> kept;
+  for (auto& item : items) {
+    if (removed(static_cast<const T&>(item))) removedNames.push_back(item.name);
+    else kept.push_back(std::move(item));
+  }
+  items = std::move(kept);
+}
+
 // Everything of the target's knee that the template's replaces (knee_graft.h): its joints and
 // their coordinates, couplers on those, the patella body and what hangs on it, the knee's own
 // ligaments, springs and contacts.
@@ -131,65 +143,42 @@ void removeTargetKnee(detail::GraftContext& ctx, ModelSpec& model) {
   out.removedJoints.assign(joints.begin(), joints.end());
   out.removedCoordinates.assign(coords.begin(), coords.end());
   // Couplers on the removed coordinates.
-  std::vector<model::CouplerConstraintSpec> couplers;
-  for (const auto& c : model.couplers) {
+  removeWhere(model.couplers, out.removedCouplers, [&](const model::CouplerConstraintSpec& c) {
     bool touches = coords.count(c.dependentCoordinate) > 0;
     for (const auto& i : c.independentCoordinates) touches = touches || coords.count(i) > 0;
-    if (touches) out.removedCouplers.push_back(c.name);
-    else couplers.push_back(c);
-  }
-  model.couplers = couplers;
+    return touches;
+  });
   // Ligaments with a point on the tibia or patella, springs on removed coordinates, contacts with a
   // mesh on the knee's bodies (and those meshes).
-  std::vector<model::LigamentSpec> ligaments;
-  for (const auto& l : model.ligaments) {
+  removeWhere(model.ligaments, out.removedLigaments, [&](const model::LigamentSpec& l) {
     bool knee = false;
     for (const auto& p : l.path.points) knee = knee || kneeBodies.count(bodyOfFrame(frames, p.frame, "ligament " + l.name)) > 0;
-    if (knee) out.removedLigaments.push_back(l.name);
-    else ligaments.push_back(l);
-  }
-  model.ligaments = ligaments;
-  std::vector<model::SpringGeneralizedForceSpec> springs;
-  for (const auto& s : model.springs) {
-    if (coords.count(s.coordinate)) out.removedSprings.push_back(s.name);
-    else springs.push_back(s);
-  }
-  model.springs = springs;
+    return knee;
+  });
+  removeWhere(model.springs, out.removedSprings,
+              [&](const model::SpringGeneralizedForceSpec& s) { return coords.count(s.coordinate) > 0; });
   std::set<std::string> meshes;
   for (const auto& m : model.contactMeshes) {
     const std::string body = bodyOfFrame(frames, m.frame, "contact mesh " + m.name);
     if (body == ctx.femur || kneeBodies.count(body)) meshes.insert(m.name);
   }
-  std::vector<model::ContactForceSpec> contacts;
-  for (const auto& c : model.contacts) {
-    if (meshes.count(c.targetMesh) || meshes.count(c.castingMesh)) out.removedContacts.push_back(c.name);
-    else contacts.push_back(c);
-  }
-  model.contacts = contacts;
-  std::vector<model::ContactMeshSpec> keptMeshes;
-  for (const auto& m : model.contactMeshes) {
-    if (meshes.count(m.name)) out.removedContactMeshes.push_back(m.name);
-    else keptMeshes.push_back(m);
-  }
-  model.contactMeshes = keptMeshes;
+  removeWhere(model.contacts, out.removedContacts, [&](const model::ContactForceSpec& c) {
+    return meshes.count(c.targetMesh) > 0 || meshes.count(c.castingMesh) > 0;
+  });
+  removeWhere(model.contactMeshes, out.removedContactMeshes,
+              [&](const model::ContactMeshSpec& m) { return meshes.count(m.name) > 0; });
   // The removed joints' frames and the patella's frames, markers and wrap objects.
-  std::vector<model::FrameSpec> frameList;
-  for (const auto& f : model.frames) {
+  removeWhere(model.frames, out.removedFrames, [&](const model::FrameSpec& f) {
     const std::string body = bodyOfFrame(frames, f.name, "frame " + f.name);
     bool gone = !ctx.targetPatella.empty() && body == ctx.targetPatella;
     for (const auto& j : joints) gone = gone || f.name.rfind("/jointset/" + j + "/", 0) == 0;
-    if (gone) out.removedFrames.push_back(f.name);
-    else frameList.push_back(f);
-  }
-  model.frames = frameList;
+    return gone;
+  });
   for (const auto& m : model.markers)
     if (!ctx.targetPatella.empty() && bodyOfFrame(frames, m.frame, "marker " + m.name) == ctx.targetPatella) out.movedMarkers.push_back(m.name);
-  std::vector<model::WrapObjectSpec> wraps;
-  for (const auto& w : model.wrapObjects) {
-    if (!ctx.targetPatella.empty() && bodyOfFrame(frames, w.frame, "wrap object " + w.name) == ctx.targetPatella) out.removedWrapObjects.push_back(w.name);
-    else wraps.push_back(w);
-  }
-  model.wrapObjects = wraps;
+  removeWhere(model.wrapObjects, out.removedWrapObjects, [&](const model::WrapObjectSpec& w) {
+    return !ctx.targetPatella.empty() && bodyOfFrame(frames, w.frame, "wrap object " + w.name) == ctx.targetPatella;
+  });
 }
 
 // The target's femur, tibia, knee joint and patella (and its joint) for the side asked.
