@@ -165,11 +165,10 @@ TEST(StudyComak, EmgAssistedComakOnDmBouncyMeetsTheEquationsOfMotionTracksTheEmg
   Eigen::MatrixXd M(R.size(), R.size());
   double worst = 0;
   int checked = 0, above = 0;
-  const int statusColumn = conv.requireColumn("status");
-  // Frame 0 is left out: its secondary speeds are taken from the settle before it, which the run
-  // does not write. Every later frame's speed is its difference from the frame before.
-  for (Eigen::Index f = 1; f < kin.rows(); ++f) {
-    if (conv.data(f, statusColumn) != 0) continue;  // counted as unconverged by the run, not hidden
+  // Frame f (≥ 1) as the run solved it: the run's coordinates, the trial's speeds and
+  // accelerations but the secondary speeds from the difference with the frame before (their
+  // accelerations 0), the positions' kinematics and the external loads at the frame.
+  const auto setFrame = [&](Eigen::Index f) {
     const double dt = motion.time[static_cast<size_t>(f)] - motion.time[static_cast<size_t>(f - 1)];
     data.q = q.row(f).transpose();
     data.qdot = motion.qdot.row(f).transpose();
@@ -181,6 +180,14 @@ TEST(StudyComak, EmgAssistedComakOnDmBouncyMeetsTheEquationsOfMotionTracksTheEmg
     el.external.clear();
     mechanics::calcPositionKinematics(*model, data);
     if (loads) loads->calcLoads(*model, data, motion.time[static_cast<size_t>(f)], el.external);
+  };
+
+  const int statusColumn = conv.requireColumn("status");
+  // Frame 0 is left out: its secondary speeds are taken from the settle before it, which the run
+  // does not write. Every later frame's speed is its difference from the frame before.
+  for (Eigen::Index f = 1; f < kin.rows(); ++f) {
+    if (conv.data(f, statusColumn) != 0) continue;  // counted as unconverged by the run, not hidden
+    setFrame(f);
     for (size_t m = 0; m < model->muscles().size(); ++m) {
       const int c = act.column(model->muscles()[m].name);
       el.tension[static_cast<Eigen::Index>(m)] = c < 0 ? 0.0 : act.data(f, c) * model->muscles()[m].parameters.maxIsometricForce;
@@ -209,17 +216,7 @@ TEST(StudyComak, EmgAssistedComakOnDmBouncyMeetsTheEquationsOfMotionTracksTheEmg
   // The check sees a missing force: without the muscles' tensions the middle frame is far from balanced.
   {
     const Eigen::Index f = kin.rows() / 2;
-    const double dt = motion.time[static_cast<size_t>(f)] - motion.time[static_cast<size_t>(f - 1)];
-    data.q = q.row(f).transpose();
-    data.qdot = motion.qdot.row(f).transpose();
-    data.qddot = motion.qddot.row(f).transpose();
-    for (model::CoordinateId c : secondary) {
-      data.qdot[c.value] = (q(f, c.value) - q(f - 1, c.value)) / dt;
-      data.qddot[c.value] = 0;
-    }
-    el.external.clear();
-    mechanics::calcPositionKinematics(*model, data);
-    if (loads) loads->calcLoads(*model, data, motion.time[static_cast<size_t>(f)], el.external);
+    setFrame(f);
     el.tension.setZero();
     mechanics::calcEquilibriumResidual(*model, data, el, options, ws, R);
     model::calcMassMatrixBlock(model->matter(), data.state, rowU, data.tree, M);
