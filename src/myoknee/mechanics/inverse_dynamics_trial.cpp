@@ -3,7 +3,7 @@
 namespace myoknee::mechanics {
 
 Table runInverseDynamicsTrial(const Model& model, const Table& coordinates, const ExternalLoadSet* loads,
-                                  const TrialSettings& settings) {
+                              const TrialSettings& settings) {
   TrialSettings s = settings;
   s.inverseDynamics = true;
   s.musclePaths = false;

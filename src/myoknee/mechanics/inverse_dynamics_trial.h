@@ -11,6 +11,6 @@ namespace myoknee::mechanics {
 /// (signal::outputTimesLikeOpenSim: with filtering, its resampled rows) and returns
 /// inverseDynamicsTable(). Throws InputError as prepareTrial does.
 Table runInverseDynamicsTrial(const Model& model, const Table& coordinates, const ExternalLoadSet* loads,
-                                  const TrialSettings& settings);
+                              const TrialSettings& settings);
 
 }  // namespace myoknee::mechanics

@@ -137,6 +137,6 @@ IKResult runInverseKinematics(const Model& model, const MarkerTable& markers, co
 /// The marker error table at GIVEN coordinates (an OpenSim .mot), at the marker frames closest
 /// to the table's times. Throws InputError when a time has no marker frame within half a sample.
 Table calcMarkerErrorTable(const Model& model, const MarkerTable& markers, const IKProblem& problem,
-                               const Table& coordinates);
+                           const Table& coordinates);
 
 }  // namespace myoknee::mechanics

@@ -104,7 +104,7 @@ double meanMarkerRms(const Table& errors) {
 }
 
 Table calcMarkerErrorTable(const Model& model, const MarkerTable& markers, const IKProblem& problem,
-                               const Table& coordinates) {
+                           const Table& coordinates) {
   Table e = makeErrorTable();
   e.data.resize(coordinates.rows(), 4);
   Data data(model);

@@ -80,7 +80,7 @@ KneeCompartmentMap calcKneeCompartmentMap(const Model& model, const Trial& trial
 }
 
 Table kneeContactTable(const Model& model, const JointReactionTrialResult& r, const KneeCompartmentGeometry& base,
-                           double bodyWeight) {
+                       double bodyWeight) {
   Table t;
   t.name = "Knee Contact Forces";
   t.time = r.loads.time;

@@ -53,7 +53,7 @@ KneeContactForces calcKneeCompartmentForces(const SimTK::Vec3& force_T, const Si
 /// `bodyWeight` [N]); the side of each knee from its child body's name (_l or _r; `base` gives the
 /// distances). Throws InputError for a child body whose side cannot be told.
 Table kneeContactTable(const Model& model, const JointReactionTrialResult& reactions, const KneeCompartmentGeometry& base,
-                           double bodyWeight);
+                       double bodyWeight);
 
 /// The knee's geometry for `joint`: `base` with the side from the child body's name (_l or _r).
 /// Throws InputError for a child body whose side cannot be told.

@@ -10,9 +10,9 @@ namespace myoknee::solve {
 
 Table comakConvergenceTable(const ComakResult& r) {
   Table t = makeTable("COMAK Convergence",
-                          {"converged", "iterations", "max_udot_error", "max_primary_udot_error", "max_secondary_udot_error",
-                           "max_residual_force", "max_residual_moment", "last_step", "status", "attempts"},
-                          r.time);
+                      {"converged", "iterations", "max_udot_error", "max_primary_udot_error", "max_secondary_udot_error",
+                       "max_residual_force", "max_residual_moment", "last_step", "status", "attempts"},
+                      r.time);
   for (size_t f = 0; f < r.frames.size(); ++f) {
     const ComakFrameReport& p = r.frames[f];
     t.data.row(static_cast<Eigen::Index>(f)) << (p.converged() ? 1 : 0), p.iterations,
