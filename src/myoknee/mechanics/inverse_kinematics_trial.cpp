@@ -15,7 +15,7 @@
 
 namespace myoknee::mechanics {
 
-std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end) {
+std::pair<Eigen::Index, Eigen::Index> frameRange(const MarkerTable& markers, double start, double end) {
   const auto& t = markers.time;
   if (t.empty()) throw InputError(inputMessage(markers.source, "", "the marker file has no frames"));
   const double half = t.size() > 1 ? 0.5 * (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 0.0;
@@ -34,8 +34,8 @@ std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers,
 
 namespace {
 
-io::Table makeErrorTable() {
-  io::Table e;
+Table makeErrorTable() {
+  Table e;
   e.name = "Model Marker Errors from IK";
   e.labels = {"total_squared_error", "marker_error_RMS", "marker_error_max", "markers_present"};
   e.inDegrees = false;
@@ -44,7 +44,7 @@ io::Table makeErrorTable() {
 }
 
 /// How many of the problem's tracked markers `frame` holds.
-int markersPresent(const io::MarkerTable& markers, Eigen::Index frame, const IKProblem& problem) {
+int markersPresent(const MarkerTable& markers, Eigen::Index frame, const IKProblem& problem) {
   int n = 0;
   for (const auto& m : problem.markers) n += markerPresent(markers, frame, m.column) ? 1 : 0;
   return n;
@@ -52,7 +52,7 @@ int markersPresent(const io::MarkerTable& markers, Eigen::Index frame, const IKP
 
 }  // namespace
 
-IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+IKResult runInverseKinematics(const Model& model, const MarkerTable& markers, const IKProblem& problem,
                               double start, double end) {
   const auto [first, last] = frameRange(markers, start, end);
   const Eigen::Index n = last - first + 1;
@@ -94,7 +94,7 @@ IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers
   return res;
 }
 
-double meanMarkerRms(const io::Table& errors) {
+double meanMarkerRms(const Table& errors) {
   const Eigen::Index rms = errors.column("marker_error_RMS"), present = errors.column("markers_present");
   double sum = 0;
   int n = 0;
@@ -103,9 +103,9 @@ double meanMarkerRms(const io::Table& errors) {
   return n > 0 ? sum / n : 0.0;
 }
 
-io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
-                               const io::Table& coordinates) {
-  io::Table e = makeErrorTable();
+Table calcMarkerErrorTable(const Model& model, const MarkerTable& markers, const IKProblem& problem,
+                           const Table& coordinates) {
+  Table e = makeErrorTable();
   e.data.resize(coordinates.rows(), 4);
   Data data(model);
   const Eigen::MatrixXd Q = coordinatesFromTable(model, coordinates);
