@@ -181,4 +181,12 @@ if(MYOKNEE_BUILD_BENCH)
     target_link_libraries(${name} PRIVATE myoknee benchmark::benchmark TBB::tbb)
     target_compile_definitions(${name} PRIVATE MYOKNEE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
+  if(MYOKNEE_BUILD_TESTS)
+    # scripts/bench (CI runs it --short after the tests) on one synthetic-data bench: it runs, reads
+    # Google Benchmark's JSON and prints the table (exit 1 on any error, or when no stage ran). No timing is checked.
+    add_test(NAME BenchScriptRunsOneBench
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/bench --build ${CMAKE_CURRENT_BINARY_DIR} --short
+                     --benches-only --filter ^BM_ZeroPhaseBandpassOneChannel)
+    set_tests_properties(BenchScriptRunsOneBench PROPERTIES TIMEOUT 120)
+  endif()
 endif()

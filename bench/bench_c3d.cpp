@@ -3,6 +3,8 @@
 #include "myoknee/io/c3d.h"
 #include "myoknee/io/c3d_force_plates.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -11,7 +13,7 @@
 namespace {
 
 std::string psC3d() {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / "ps" / "c3d" / "PS_ngait_og_ss1.c3d").string();
+  return (myoknee::bench::sharedDataDir() / "ps" / "c3d" / "PS_ngait_og_ss1.c3d").string();
 }
 
 void BM_ReadC3dPsSs1(benchmark::State& state) {

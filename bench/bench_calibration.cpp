@@ -9,6 +9,8 @@
 #include "myoknee/io/study_file.h"
 #include "myoknee/study/subject_calibration.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -22,7 +24,7 @@ namespace {
 using namespace myoknee;
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 const calibrate::CalibrationProblem* psProblem() {

@@ -14,6 +14,8 @@
 
 #include "allocation_counter.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -23,7 +25,7 @@ namespace {
 using namespace myoknee;
 
 std::string data(const std::string& relative) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / relative).lexically_normal().string();
+  return (myoknee::bench::sharedDataDir() / relative).lexically_normal().string();
 }
 
 struct Setup {

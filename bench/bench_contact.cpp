@@ -7,6 +7,8 @@
 #include "myoknee/mechanics/kinematics.h"
 #include "myoknee/tissue/contact_stage.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -16,7 +18,7 @@ namespace {
 using namespace myoknee;
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 struct DM {

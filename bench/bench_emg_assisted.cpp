@@ -17,6 +17,8 @@
 #include "myoknee/signal/emg.h"
 #include "myoknee/solve/emg_assisted.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -28,7 +30,7 @@ namespace {
 using namespace myoknee;
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 struct PsTrial {

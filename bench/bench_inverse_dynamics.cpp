@@ -9,6 +9,8 @@
 
 #include "allocation_counter.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -23,7 +25,7 @@
 namespace {
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 using namespace myoknee;
@@ -93,8 +95,41 @@ void BM_InverseDynamicsTrialJamWalking(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(mechanics::runInverseDynamicsTrial(*model, q, &loads, s));
 }
 
+/// One frame of dm-bouncy on P1_lenhart2015 (the model and trial of bench_comak): kinematics, GRF,
+/// ligaments, inverse dynamics; the reference scripts/bench divides a COMAK frame by.
+void BM_InverseDynamicsFrameP1Lenhart2015DmBouncy(benchmark::State& state) {
+  const std::string osim = data("dm-bouncy/model/P1_lenhart2015.osim");
+  if (!std::filesystem::exists(osim)) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  const auto model = model::compile(io::readOsim(osim), model::CompileOptions::withoutContact());
+  const io::Table q = io::readSto(data("dm-bouncy/trial/DM_bouncy1_1_IK.mot"));
+  const mechanics::ExternalLoadSet loads(*model, io::readExternalLoads(data("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml")));
+  const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, q);
+  model::Data d(*model);
+  std::vector<mechanics::BodyLoad> bodyLoads;
+  const Eigen::Index row = Q.rows() / 2;
+  const double t = q.time[static_cast<size_t>(row)];
+  long allocsInLoop = 0;
+  for (auto _ : state) {
+    const long a0 = allocationCount.load();
+    d.q = Q.row(row).transpose();
+    d.qdot.setConstant(0.1);
+    d.qddot.setConstant(0.2);
+    mechanics::calcPositionKinematics(*model, d);
+    bodyLoads.clear();
+    loads.calcLoads(*model, d, t, bodyLoads);
+    mechanics::calcInverseDynamics(*model, d, bodyLoads, {});
+    benchmark::DoNotOptimize(d.tau.data());
+    allocsInLoop += allocationCount.load() - a0;
+  }
+  state.counters["allocs/frame"] = static_cast<double>(allocsInLoop) / static_cast<double>(state.iterations());
+}
+
 }  // namespace
 
+BENCHMARK(BM_InverseDynamicsFrameP1Lenhart2015DmBouncy)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_InverseDynamicsFrameLenhart2015)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_InverseDynamicsTrialJamWalking)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -3,6 +3,8 @@
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -11,7 +13,7 @@
 namespace {
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 template <class F>

@@ -7,6 +7,8 @@
 #include "myoknee/mechanics/joint_reaction.h"
 #include "myoknee/mechanics/kinematics.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -15,7 +17,7 @@
 namespace {
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 using namespace myoknee;

@@ -8,6 +8,8 @@
 
 #include "allocation_counter.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -37,7 +39,7 @@ DM* loadDM() {
   static bool tried = false;
   if (tried) return dm.model ? &dm : nullptr;
   tried = true;
-  const std::string osim = (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / "dm/DM.osim").string();
+  const std::string osim = (myoknee::bench::sharedDataDir() / "dm/DM.osim").string();
   if (!std::filesystem::exists(osim)) return nullptr;
   dm.model = model::compile(io::readOsim(osim));
   dm.data = std::make_unique<model::Data>(*dm.model);

@@ -7,6 +7,8 @@
 #include "myoknee/muscle/path_surrogate.h"
 #include "myoknee/muscle/path_trial.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -14,7 +16,7 @@
 namespace {
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 struct Lenhart {

@@ -6,6 +6,8 @@
 #include "myoknee/io/trc.h"
 #include "myoknee/mechanics/scale.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -14,7 +16,7 @@
 namespace {
 
 std::string data(const std::string& rel) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string();
+  return (myoknee::bench::sharedDataDir() / rel).string();
 }
 
 void BM_ScaleToolRajagopal2015(benchmark::State& state) {

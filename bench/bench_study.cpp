@@ -7,6 +7,8 @@
 #include "myoknee/study/subject_calibration.h"
 #include "myoknee/study/trial_run.h"
 
+#include "bench_data.h"
+
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -19,7 +21,7 @@ namespace {
 using namespace myoknee;
 namespace fs = std::filesystem;
 
-std::string data(const std::string& rel) { return (fs::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / rel).string(); }
+std::string data(const std::string& rel) { return (myoknee::bench::sharedDataDir() / rel).string(); }
 
 const study::StudySpec* exampleStudy() {
   static std::optional<study::StudySpec> s;
