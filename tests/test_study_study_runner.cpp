@@ -534,6 +534,51 @@ TEST(CliStudy, TwoShardsGiveTheTablesOfOneRun) {
   EXPECT_NE(bad.output.find("--shard '2/2': expected i/n with 0 ≤ i < n"), std::string::npos) << bad.output;
 }
 
+// The calibrations are jobs beside the runs (study_runner.cpp, runTasks): the example study
+// shortened (ps calibrated on ss1 + ss3 at 0.1–0.16 s with 300 evaluations; dm-bouncy's loop with
+// the 12-DoF knee on 0–0.05 s, 2 iterations of 200 evaluations), one uncalibrated and one
+// calibrated variant a subject, run on 1 job and on 2 (both subjects calibrating at once): the
+// same calibrations and the same tables.
+TEST(Study, CalibrationsBesideTheRunsGiveTheResultsOfOneJob) {
+  MYOKNEE_REQUIRE_DATA("ps/etibia/PS_ngait_og_ss3_etibia.sto");
+  MYOKNEE_REQUIRE_DATA("dm-bouncy/trial/DM_bouncy1_1_emg.sto");
+  const fs::path dir = test::tempDir("study-parallel-calibrations");
+  std::string text = test::readText(std::string(MYOKNEE_SOURCE_DIR) + "/examples/study.xml");
+  auto replace = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("\"./ps_emg_map.csv\"", "\"" + std::string(MYOKNEE_SOURCE_DIR) + "/examples/ps_emg_map.csv\"");
+  replace("c3d_frame_at_zero=\"618\"", "c3d_frame_at_zero=\"618\" start=\"0.1\" end=\"0.16\"");
+  replace("c3d_frame_at_zero=\"513\"", "c3d_frame_at_zero=\"513\" start=\"0.1\" end=\"0.16\"");
+  const size_t ss8 = text.find("    <Trial name=\"ss8\"");
+  ASSERT_NE(ss8, std::string::npos);
+  text.erase(ss8, text.find("  </Subject>", ss8) - ss8);
+  replace("variants=\"so_1dof emg_assisted_1dof emg_assisted_1dof_calibrated\"",
+          "variants=\"so_1dof emg_assisted_1dof_calibrated\" calibration_evaluations=\"300\"");
+  replace("variants=\"comak_12dof emg_assisted_comak_12dof emg_assisted_comak_12dof_calibrated\"",
+          "variants=\"comak_12dof emg_assisted_comak_12dof_calibrated\" calibration_evaluations=\"200\" calibration_iterations=\"2\"");
+  replace("start=\"0\" end=\"0.8\"", "start=\"0\" end=\"0.05\"");
+  test::writeText(dir / "study.xml", text);
+  const study::StudySpec spec = io::readStudyFile((dir / "study.xml").string(), test::sharedDataDir().string());
+  for (int jobs : {1, 2}) {
+    study::StudyRunOptions o;
+    o.out = (dir / ("jobs" + std::to_string(jobs))).string();
+    o.jobs = jobs;
+    std::map<std::string, int> stages;
+    o.calibrationProgress = [&](const std::string& subject, int, long, double) { ++stages[subject]; };
+    const study::StudySummary sum = study::runStudy(spec, o);
+    EXPECT_EQ(sum.runs, 6);  // ps: ss1, ss3 × 2 variants; dm: bouncy1 × 2
+    EXPECT_EQ(sum.failed, 0);
+    EXPECT_TRUE(sum.tablesWritten);
+    EXPECT_GT(stages["ps"], 0);
+    EXPECT_GT(stages["dm"], 0);
+  }
+  for (const std::string f : {"scores.csv", "runs.csv", "ps/calibration/calibrated_subject.xml", "ps/calibration/calibrated.osim",
+                              "dm/calibration_12dof/calibrated_subject.xml", "dm/calibration_12dof/calibrated.osim"})
+    EXPECT_EQ(test::readText(dir / "jobs1" / f), test::readText(dir / "jobs2" / f)) << f;
+}
+
 // The window from the .c3d's gait events: ps ss1 (left knee) starts at its Left Foot Strike (the
 // coordinates' first frame, c3d frame 618) and ends at the Left Foot Off (stance) or the next Left
 // Foot Strike (cycle), as the c3d-export summary lists them (5.8583 s and 6.2333 s in c3d time).

@@ -9,10 +9,14 @@
 
 #include <fmt/format.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
+#include <algorithm>
 #include <chrono>
+#include <deque>
+#include <functional>
+#include <optional>
 #include <cstdint>
 #include <sstream>
 #include <fstream>
@@ -156,6 +160,151 @@ void removeStaleTemporaries(const std::vector<StudyTask>& tasks) {
   }
 }
 
+/// The study's calibrations (once per subject and kind: the 1-DoF calibration of its EMG-assisted
+/// variants in <subject>/calibration, the loop with the 12-DoF knee of its COMAK variants in
+/// <subject>/calibration_12dof) and its runs `todo`, as jobs of one tbb::task_group on `jobs`
+/// threads. A run that needs no calibration is ready at once; a calibrated run becomes ready when
+/// its calibration is done (or read back on `resume`). Calibrations start first (the 12-DoF loop,
+/// the longest, before the 1-DoF ones), then the runs in study order; the runs a calibration frees
+/// go before the runs still waiting. Each spawned task takes the front job of one queue, so that
+/// order holds whichever thread steals what. A calibration that fails makes its runs failed with
+/// the reason. Counts the runs into `sum`.
+void runTasks(const StudySpec& spec, const StudyRunOptions& options, const std::vector<StudyTask>& tasks, const std::vector<size_t>& todo,
+              StudySummary& sum) {
+  using CalibrationKey = std::pair<size_t, bool>;  // subject, 12-DoF
+  auto keyOf = [&](const StudyTask& task, const VariantSpec& v) { return CalibrationKey{task.subject, v.solver == Solver::Comak}; };
+  struct Calibration {
+    CalibrationKey key;
+    const VariantSpec* variant = nullptr;
+    std::string folder;
+    std::vector<size_t> runs;  ///< indices into todo
+  };
+  std::mutex m;  // guards the job queue, the calibration maps, sum, progress and the progress callbacks
+  std::map<CalibrationKey, io::CeinmsSubject> calibrated;
+  std::map<CalibrationKey, std::string> calibrationFailed;
+  std::vector<Calibration> calibrations;
+  std::vector<size_t> ready;
+  for (size_t k = 0; k < todo.size(); ++k) {
+    const StudyTask& task = tasks[todo[k]];
+    const VariantSpec& v = spec.variant(task.variant);
+    const CalibrationKey key = keyOf(task, v);
+    if (!v.calibrated || calibrated.count(key) || calibrationFailed.count(key)) {
+      ready.push_back(k);
+      continue;
+    }
+    auto waiting = std::find_if(calibrations.begin(), calibrations.end(), [&](const Calibration& c) { return c.key == key; });
+    if (waiting != calibrations.end()) {
+      waiting->runs.push_back(k);
+      continue;
+    }
+    const SubjectSpec& subject = spec.subjects[task.subject];
+    const std::string name = key.second ? "calibration_12dof" : "calibration";
+    const std::string folder = (fs::path(options.out) / subject.name / name).string();
+    if (options.shards == 1 && fs::is_directory(fs::path(folder).parent_path())) {  // a killed run's temporary (other shards may be writing theirs)
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(fs::path(folder).parent_path()))
+        if (e.path().filename().string().rfind(name + ".tmp-", 0) == 0) fs::remove_all(e.path(), ec);
+    }
+    if (options.resume && fs::exists(fs::path(folder) / "calibrated_subject.xml")) {
+      try {
+        calibrated[key] = readSubjectCalibration(folder);
+      } catch (const std::exception& e) {
+        calibrationFailed[key] = std::string("calibration failed: ") + e.what();
+      }
+      ready.push_back(k);
+      continue;
+    }
+    calibrations.push_back({key, &v, folder, {k}});
+  }
+  std::stable_sort(calibrations.begin(), calibrations.end(), [](const Calibration& a, const Calibration& b) { return a.key.second > b.key.second; });
+
+  const int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyProgress progress;
+  progress.total = static_cast<int>(todo.size());
+  auto runJob = [&](size_t k) {
+    const StudyTask& task = tasks[todo[k]];
+    const SubjectSpec& subject = spec.subjects[task.subject];
+    const auto r0 = std::chrono::steady_clock::now();
+    const VariantSpec& variant = spec.variant(task.variant);
+    const CalibrationKey key = keyOf(task, variant);
+    const io::CeinmsSubject* cal = nullptr;
+    std::string failed;
+    if (variant.calibrated) {
+      std::lock_guard<std::mutex> lock(m);
+      if (calibrationFailed.count(key)) failed = calibrationFailed.at(key);
+      else cal = &calibrated.at(key);  // a map's elements stay where they are as others are added
+    }
+    const TrialRunResult r = variant.calibrated && !cal ? failedTrialRun(subject, subject.trials[task.trial], variant, failed)
+                                                        : runTrialVariantCatching(subject, subject.trials[task.trial], variant, cal);
+    writeTrialResult(r, task.folder);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    std::lock_guard<std::mutex> lock(m);
+    ++progress.done;
+    ++sum.runs;
+    if (r.status == "ok") ++sum.ok;
+    else if (r.status == "unconverged") ++sum.unconverged;
+    else ++sum.failed;
+    progress.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int left = progress.total - progress.done;
+    progress.remaining = progress.elapsed / progress.done * left;
+    progress.last = &r;
+    progress.lastSeconds = secs;
+    if (options.progress) options.progress(progress);
+    progress.last = nullptr;
+  };
+
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::task_group group;
+    std::deque<std::function<void()>> queue;
+    auto spawn = [&](std::function<void()> job, bool front) {
+      {
+        std::lock_guard<std::mutex> lock(m);
+        if (front) queue.push_front(std::move(job));
+        else queue.push_back(std::move(job));
+      }
+      group.run([&] {
+        std::function<void()> next;
+        {
+          std::lock_guard<std::mutex> lock(m);
+          next = std::move(queue.front());
+          queue.pop_front();
+        }
+        next();
+      });
+    };
+    auto calibrationJob = [&](Calibration& c) {
+      const SubjectSpec& subject = spec.subjects[c.key.first];
+      std::optional<io::CeinmsSubject> result;
+      std::string error;
+      try {
+        SubjectCalibrationSettings cs;
+        if (options.calibrationProgress)
+          cs.progress = [&](int stage, long evaluations, double f) {
+            std::lock_guard<std::mutex> lock(m);
+            options.calibrationProgress(subject.name, stage, evaluations, f);
+          };
+        const SubjectCalibration sc = calibrateSubject(subject, *c.variant, cs);
+        writeSubjectCalibration(sc, subject, c.folder);
+        result = sc.calibrated;
+      } catch (const std::exception& e) {
+        error = std::string("calibration failed: ") + e.what();
+      }
+      {
+        std::lock_guard<std::mutex> lock(m);
+        if (result) calibrated[c.key] = std::move(*result);
+        else calibrationFailed[c.key] = error;
+      }
+      for (auto k = c.runs.rbegin(); k != c.runs.rend(); ++k) spawn([&runJob, k = *k] { runJob(k); }, true);
+    };
+    for (Calibration& c : calibrations) spawn([&calibrationJob, &c] { calibrationJob(c); }, false);
+    for (size_t k : ready) spawn([&runJob, k] { runJob(k); }, false);
+    group.wait();
+  });
+}
+
 }  // namespace
 
 StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
@@ -190,82 +339,7 @@ StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options) {
     else todo.push_back(i);
   }
 
-  // Subjects with a calibrated variant still to run: calibrated first (or read back on --resume),
-  // once per subject and kind: the 1-DoF calibration (EMG-assisted variants) in <subject>/calibration,
-  // the loop with the 12-DoF knee (COMAK variants) in <subject>/calibration_12dof.
-  using CalibrationKey = std::pair<size_t, bool>;  // subject, 12-DoF
-  auto keyOf = [&](const StudyTask& task, const VariantSpec& v) { return CalibrationKey{task.subject, v.solver == Solver::Comak}; };
-  std::map<CalibrationKey, io::CeinmsSubject> calibrated;
-  std::map<CalibrationKey, std::string> calibrationFailed;
-  for (size_t i : todo) {
-    const StudyTask& task = tasks[i];
-    const VariantSpec& v = spec.variant(task.variant);
-    const CalibrationKey key = keyOf(task, v);
-    if (!v.calibrated || calibrated.count(key) || calibrationFailed.count(key)) continue;
-    const SubjectSpec& subject = spec.subjects[task.subject];
-    const std::string name = key.second ? "calibration_12dof" : "calibration";
-    const std::string folder = (fs::path(options.out) / subject.name / name).string();
-    if (options.shards == 1 && fs::is_directory(fs::path(folder).parent_path())) {  // a killed run's temporary (other shards may be writing theirs)
-      std::error_code ec;
-      for (const auto& e : fs::directory_iterator(fs::path(folder).parent_path()))
-        if (e.path().filename().string().rfind(name + ".tmp-", 0) == 0) fs::remove_all(e.path(), ec);
-    }
-    try {
-      if (options.resume && fs::exists(fs::path(folder) / "calibrated_subject.xml")) {
-        calibrated[key] = readSubjectCalibration(folder);
-        continue;
-      }
-      SubjectCalibrationSettings cs;
-      if (options.calibrationProgress)
-        cs.progress = [&](int stage, long evaluations, double f) { options.calibrationProgress(subject.name, stage, evaluations, f); };
-      const SubjectCalibration c = calibrateSubject(subject, v, cs);
-      writeSubjectCalibration(c, subject, folder);
-      calibrated[key] = c.calibrated;
-    } catch (const std::exception& e) {
-      calibrationFailed[key] = std::string("calibration failed: ") + e.what();
-    }
-  }
-
-  const int jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::mutex m;
-  const auto t0 = std::chrono::steady_clock::now();
-  StudyProgress progress;
-  progress.total = static_cast<int>(todo.size());
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));
-  tbb::task_arena arena(jobs);
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, todo.size(), 1),
-        [&](const tbb::blocked_range<size_t>& range) {
-          for (size_t k = range.begin(); k != range.end(); ++k) {
-            const StudyTask& task = tasks[todo[k]];
-            const SubjectSpec& subject = spec.subjects[task.subject];
-            const auto r0 = std::chrono::steady_clock::now();
-            const VariantSpec& variant = spec.variant(task.variant);
-            const CalibrationKey key = keyOf(task, variant);
-            const TrialRunResult r =
-                variant.calibrated && calibrationFailed.count(key)
-                    ? failedTrialRun(subject, subject.trials[task.trial], variant, calibrationFailed.at(key))
-                    : runTrialVariantCatching(subject, subject.trials[task.trial], variant, variant.calibrated ? &calibrated.at(key) : nullptr);
-            writeTrialResult(r, task.folder);
-            const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-            std::lock_guard<std::mutex> lock(m);
-            ++progress.done;
-            ++sum.runs;
-            if (r.status == "ok") ++sum.ok;
-            else if (r.status == "unconverged") ++sum.unconverged;
-            else ++sum.failed;
-            progress.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const int left = progress.total - progress.done;
-            progress.remaining = progress.elapsed / progress.done * left;
-            progress.last = &r;
-            progress.lastSeconds = secs;
-            if (options.progress) options.progress(progress);
-            progress.last = nullptr;
-          }
-        },
-        tbb::simple_partitioner());
-  });
+  runTasks(spec, options, tasks, todo, sum);
   bool complete = true;
   for (const auto& t : all) complete = complete && fs::exists(fs::path(t.folder) / "run.txt");
   if (complete) writeStudyTables(spec, options.out);

@@ -59,9 +59,11 @@ struct StudySummary {
 /// It takes the output folder's lock (io/folder_lock.h: a second study into the
 /// folder of a running one is refused; the shards of one study share it), records the study file
 /// (recordStudySource; on `resume` it must be unchanged, requireSameStudy), and creates a run's
-/// folders only when its results are committed. A subject with a calibrated variant is calibrated first, once, into
-/// <out>/<subject>/calibration/ (study/subject_calibration.h; read back with `resume`); if that
-/// fails, its calibrated runs are recorded as failed with the reason. Without `resume` the output must not hold results yet (InputError). Stale
+/// folders only when its results are committed. A subject with a calibrated variant is calibrated once, into
+/// <out>/<subject>/calibration/ or calibration_12dof/ (study/subject_calibration.h; read back with
+/// `resume`), as a job beside the runs that do not need it (calibrations first, the 12-DoF loops
+/// before the 1-DoF ones; its calibrated runs start when it is done); if that fails, its calibrated
+/// runs are recorded as failed with the reason. Without `resume` the output must not hold results yet (InputError). Stale
 /// temporary folders of a killed run are removed. Ends by writing the study tables when every run
 /// of the study is committed (with shards: the shard that finishes last writes them; or `--merge`).
 StudySummary runStudy(const StudySpec& spec, const StudyRunOptions& options);
