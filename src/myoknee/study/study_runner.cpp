@@ -9,11 +9,11 @@
 
 #include <fmt/format.h>
 #include <tbb/global_control.h>
-#include <tbb/task_arena.h>
-#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <exception>
 #include <deque>
 #include <functional>
 #include <optional>
@@ -162,13 +162,13 @@ void removeStaleTemporaries(const std::vector<StudyTask>& tasks) {
 
 /// The study's calibrations (once per subject and kind: the 1-DoF calibration of its EMG-assisted
 /// variants in <subject>/calibration, the loop with the 12-DoF knee of its COMAK variants in
-/// <subject>/calibration_12dof) and its runs `todo`, as jobs of one tbb::task_group on `jobs`
-/// threads. A run that needs no calibration is ready at once; a calibrated run becomes ready when
+/// <subject>/calibration_12dof) and its runs `todo`, as jobs on `jobs` threads taking the front of
+/// one queue. A run that needs no calibration is ready at once; a calibrated run becomes ready when
 /// its calibration is done (or read back on `resume`). Calibrations start first (the 12-DoF loop,
 /// the longest, before the 1-DoF ones), then the runs in study order; the runs a calibration frees
-/// go before the runs still waiting. Each spawned task takes the front job of one queue, so that
-/// order holds whichever thread steals what. A calibration that fails makes its runs failed with
-/// the reason. Counts the runs into `sum`.
+/// go before the runs still waiting. A calibration that fails makes its runs failed with the
+/// reason. Counts the runs into `sum`; rethrows the first exception a run throws (e.g. a write that
+/// fails) once the running jobs are done, and starts no job after it.
 void runTasks(const StudySpec& spec, const StudyRunOptions& options, const std::vector<StudyTask>& tasks, const std::vector<size_t>& todo,
               StudySummary& sum) {
   using CalibrationKey = std::pair<size_t, bool>;  // subject, 12-DoF
@@ -254,55 +254,70 @@ void runTasks(const StudySpec& spec, const StudyRunOptions& options, const std::
     progress.last = nullptr;
   };
 
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));
-  tbb::task_arena arena(jobs);
-  arena.execute([&] {
-    tbb::task_group group;
-    std::deque<std::function<void()>> queue;
-    auto spawn = [&](std::function<void()> job, bool front) {
-      {
-        std::lock_guard<std::mutex> lock(m);
-        if (front) queue.push_front(std::move(job));
-        else queue.push_back(std::move(job));
-      }
-      group.run([&] {
-        std::function<void()> next;
-        {
+  // The jobs: `jobs` threads (this one and jobs − 1 more) take the front of one queue; a thread finding
+  // it empty while a calibration is under way waits for the runs that calibration frees. Plain
+  // threads, not TBB tasks: with a tbb::task_group on an arena of `jobs`, the thread done with one
+  // subject's calibration and its runs stayed idle while the other subject calibrated, the ready
+  // runs waiting (the example study, and the short one of the test, on 2 cores).
+  struct Job {
+    std::function<void()> run;
+    bool calibration = false;
+  };
+  std::deque<Job> queue;
+  int calibrating = 0;
+  std::condition_variable changed;
+  std::exception_ptr error;
+  auto calibrationJob = [&](Calibration& c) {
+    const SubjectSpec& subject = spec.subjects[c.key.first];
+    std::optional<io::CeinmsSubject> result;
+    std::string failure;
+    try {
+      SubjectCalibrationSettings cs;
+      if (options.calibrationProgress)
+        cs.progress = [&](int stage, long evaluations, double f) {
           std::lock_guard<std::mutex> lock(m);
-          next = std::move(queue.front());
-          queue.pop_front();
-        }
-        next();
-      });
-    };
-    auto calibrationJob = [&](Calibration& c) {
-      const SubjectSpec& subject = spec.subjects[c.key.first];
-      std::optional<io::CeinmsSubject> result;
-      std::string error;
+          options.calibrationProgress(subject.name, stage, evaluations, f);
+        };
+      const SubjectCalibration sc = calibrateSubject(subject, *c.variant, cs);
+      writeSubjectCalibration(sc, subject, c.folder);
+      result = sc.calibrated;
+    } catch (const std::exception& e) {
+      failure = std::string("calibration failed: ") + e.what();
+    }
+    std::lock_guard<std::mutex> lock(m);
+    if (result) calibrated[c.key] = std::move(*result);
+    else calibrationFailed[c.key] = failure;
+    for (auto k = c.runs.rbegin(); k != c.runs.rend(); ++k) queue.push_front({[&runJob, k = *k] { runJob(k); }, false});
+  };
+  for (Calibration& c : calibrations) queue.push_back({[&calibrationJob, &c] { calibrationJob(c); }, true});
+  for (size_t k : ready) queue.push_back({[&runJob, k] { runJob(k); }, false});
+  auto worker = [&] {
+    std::unique_lock<std::mutex> lock(m);
+    for (;;) {
+      changed.wait(lock, [&] { return error || !queue.empty() || calibrating == 0; });
+      if (error || queue.empty()) return;
+      Job job = std::move(queue.front());
+      queue.pop_front();
+      calibrating += job.calibration;
+      lock.unlock();
+      std::exception_ptr failed;
       try {
-        SubjectCalibrationSettings cs;
-        if (options.calibrationProgress)
-          cs.progress = [&](int stage, long evaluations, double f) {
-            std::lock_guard<std::mutex> lock(m);
-            options.calibrationProgress(subject.name, stage, evaluations, f);
-          };
-        const SubjectCalibration sc = calibrateSubject(subject, *c.variant, cs);
-        writeSubjectCalibration(sc, subject, c.folder);
-        result = sc.calibrated;
-      } catch (const std::exception& e) {
-        error = std::string("calibration failed: ") + e.what();
+        job.run();
+      } catch (...) {
+        failed = std::current_exception();
       }
-      {
-        std::lock_guard<std::mutex> lock(m);
-        if (result) calibrated[c.key] = std::move(*result);
-        else calibrationFailed[c.key] = error;
-      }
-      for (auto k = c.runs.rbegin(); k != c.runs.rend(); ++k) spawn([&runJob, k = *k] { runJob(k); }, true);
-    };
-    for (Calibration& c : calibrations) spawn([&calibrationJob, &c] { calibrationJob(c); }, false);
-    for (size_t k : ready) spawn([&runJob, k] { runJob(k); }, false);
-    group.wait();
-  });
+      lock.lock();
+      calibrating -= job.calibration;
+      if (failed && !error) error = failed;
+      changed.notify_all();
+    }
+  };
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));  // the calibrations' own parallel_for
+  std::vector<std::thread> threads;
+  for (int i = 1; i < jobs; ++i) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
