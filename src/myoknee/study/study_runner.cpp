@@ -160,6 +160,50 @@ void removeStaleTemporaries(const std::vector<StudyTask>& tasks) {
   }
 }
 
+struct StudyJob {
+  std::function<void()> run;
+  bool calibration = false;  ///< may push the jobs it frees to the front of the queue (holding the mutex)
+};
+
+/// Runs the jobs of `queue` on `threads` threads (this one and threads − 1 more), each taking the
+/// front job; a thread finding the queue empty while a calibration is under way waits for the
+/// jobs it frees. `m` guards the queue (jobs take it to push). Plain threads, not TBB tasks: with a
+/// tbb::task_group on an arena of 2, the thread done with one subject's calibration and its runs
+/// stayed idle while the other subject calibrated, the ready runs waiting (the example study, and
+/// the short one of its test, on 2 cores). Rethrows the first exception of a job once the running
+/// jobs are done; no job starts after it.
+void runJobQueue(std::deque<StudyJob>& queue, std::mutex& m, int threads) {
+  int calibrating = 0;
+  std::condition_variable changed;
+  std::exception_ptr error;
+  auto worker = [&] {
+    std::unique_lock<std::mutex> lock(m);
+    for (;;) {
+      changed.wait(lock, [&] { return error || !queue.empty() || calibrating == 0; });
+      if (error || queue.empty()) return;
+      StudyJob job = std::move(queue.front());
+      queue.pop_front();
+      calibrating += job.calibration;
+      lock.unlock();
+      std::exception_ptr failed;
+      try {
+        job.run();
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      lock.lock();
+      calibrating -= job.calibration;
+      if (failed && !error) error = failed;
+      changed.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
 /// The study's calibrations (once per subject and kind: the 1-DoF calibration of its EMG-assisted
 /// variants in <subject>/calibration, the loop with the 12-DoF knee of its COMAK variants in
 /// <subject>/calibration_12dof) and its runs `todo`, as jobs on `jobs` threads taking the front of
@@ -254,19 +298,7 @@ void runTasks(const StudySpec& spec, const StudyRunOptions& options, const std::
     progress.last = nullptr;
   };
 
-  // The jobs: `jobs` threads (this one and jobs − 1 more) take the front of one queue; a thread finding
-  // it empty while a calibration is under way waits for the runs that calibration frees. Plain
-  // threads, not TBB tasks: with a tbb::task_group on an arena of `jobs`, the thread done with one
-  // subject's calibration and its runs stayed idle while the other subject calibrated, the ready
-  // runs waiting (the example study, and the short one of the test, on 2 cores).
-  struct Job {
-    std::function<void()> run;
-    bool calibration = false;
-  };
-  std::deque<Job> queue;
-  int calibrating = 0;
-  std::condition_variable changed;
-  std::exception_ptr error;
+  std::deque<StudyJob> queue;
   auto calibrationJob = [&](Calibration& c) {
     const SubjectSpec& subject = spec.subjects[c.key.first];
     std::optional<io::CeinmsSubject> result;
@@ -291,33 +323,8 @@ void runTasks(const StudySpec& spec, const StudyRunOptions& options, const std::
   };
   for (Calibration& c : calibrations) queue.push_back({[&calibrationJob, &c] { calibrationJob(c); }, true});
   for (size_t k : ready) queue.push_back({[&runJob, k] { runJob(k); }, false});
-  auto worker = [&] {
-    std::unique_lock<std::mutex> lock(m);
-    for (;;) {
-      changed.wait(lock, [&] { return error || !queue.empty() || calibrating == 0; });
-      if (error || queue.empty()) return;
-      Job job = std::move(queue.front());
-      queue.pop_front();
-      calibrating += job.calibration;
-      lock.unlock();
-      std::exception_ptr failed;
-      try {
-        job.run();
-      } catch (...) {
-        failed = std::current_exception();
-      }
-      lock.lock();
-      calibrating -= job.calibration;
-      if (failed && !error) error = failed;
-      changed.notify_all();
-    }
-  };
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(jobs));  // the calibrations' own parallel_for
-  std::vector<std::thread> threads;
-  for (int i = 1; i < jobs; ++i) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  runJobQueue(queue, m, jobs);
 }
 
 }  // namespace
