@@ -4,15 +4,20 @@
 // stiffness, ligaments, muscles, inverse dynamics) per iteration, heap allocations per frame (the
 // whole run, setup and result tables included, divided by the frames; and the frame loop alone).
 // The seed authors' implementation takes 8.5 s a frame plain and 6.6 s EMG-assisted on this kind
-// of machine. Skipped without ../shared/data.
+// of machine. The reference: one inverse-dynamics frame of the same model and frames (no contact).
+// Skipped without the shared data ($MYOKNEE_DATA, else ../shared/data).
 #include "myoknee/io/emg_map.h"
 #include "myoknee/io/external_loads.h"
 #include "myoknee/io/osim.h"
 #include "myoknee/io/table.h"
+#include "myoknee/mechanics/inverse_dynamics.h"
+#include "myoknee/mechanics/kinematics.h"
 #include "myoknee/mechanics/trial.h"
 #include "myoknee/solve/comak.h"
 
 #include "allocation_counter.h"
+
+#include "bench_data.h"
 
 #include <benchmark/benchmark.h>
 
@@ -23,7 +28,7 @@ namespace {
 using namespace myoknee;
 
 std::string data(const std::string& relative) {
-  return (std::filesystem::path(MYOKNEE_SOURCE_DIR) / ".." / "shared" / "data" / relative).lexically_normal().string();
+  return (myoknee::bench::sharedDataDir() / relative).lexically_normal().string();
 }
 
 struct Setup {
@@ -98,12 +103,47 @@ void run(benchmark::State& state, bool emgAssisted, bool activationDynamics = fa
   state.counters["unconverged"] = static_cast<double>(unconverged);
 }
 
+/// The reference timed in the same run (absolute times move with the machine's load; the ratio of a
+/// COMAK frame to it moves less): one inverse-dynamics frame of the same model and trial (kinematics,
+/// GRF, gravity, springs, ligaments; no contact, no muscles), averaged over the 81 frames.
+void BM_InverseDynamicsFrameDmBouncy(benchmark::State& state) {
+  Setup* s = load();
+  if (!s) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  model::Data d(*s->model);
+  mechanics::InverseDynamicsOptions options;
+  options.contacts = false;
+  std::vector<mechanics::BodyLoad> bodyLoads;
+  bodyLoads.reserve(8);
+  const mechanics::Trial& trial = s->plain;
+  long frames = 0, allocs = 0;
+  for (auto _ : state) {
+    const long a0 = allocationCount.load();
+    for (Eigen::Index f = 0; f < trial.q.rows(); ++f, ++frames) {
+      d.q = trial.q.row(f).transpose();
+      d.qdot = trial.qdot.row(f).transpose();
+      d.qddot = trial.qddot.row(f).transpose();
+      mechanics::calcPositionKinematics(*s->model, d);
+      bodyLoads.clear();
+      s->loads->calcLoads(*s->model, d, trial.time[static_cast<size_t>(f)], bodyLoads);
+      mechanics::calcInverseDynamics(*s->model, d, bodyLoads, options);
+      benchmark::DoNotOptimize(d.tau.data());
+    }
+    allocs += allocationCount.load() - a0;
+  }
+  state.counters["s_per_frame"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["allocs/frame"] = static_cast<double>(allocs) / static_cast<double>(frames);
+}
+
 void BM_ComakDmBouncy(benchmark::State& state) { run(state, false); }
 void BM_ComakDmBouncyEmgAssisted(benchmark::State& state) { run(state, true); }
 void BM_ComakDmBouncyActivationDynamics(benchmark::State& state) { run(state, false, true); }
 
 }  // namespace
 
+BENCHMARK(BM_InverseDynamicsFrameDmBouncy)->Unit(benchmark::kMillisecond)->Iterations(200)->MeasureProcessCPUTime();
 BENCHMARK(BM_ComakDmBouncy)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
 BENCHMARK(BM_ComakDmBouncyEmgAssisted)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
 BENCHMARK(BM_ComakDmBouncyActivationDynamics)->Unit(benchmark::kMillisecond)->Iterations(2)->MeasureProcessCPUTime();
