@@ -59,6 +59,18 @@ TEST(ElasticFoundation, LayersOfOneMaterialEqualTheLumpedLayer) {
   }
 }
 
+TEST(ElasticFoundation, LayeredNonlinearClosedFormAtEqualModuliMatchesItsNewton) {
+  // Equal moduli take the closed form (the lumped layer); moduli a hair apart take the Newton
+  // iteration. The two agree to the Newton's tolerance, including past the strain cap.
+  for (double d : {2e-5, 2e-4, 2e-3, 4e-3, 4.96e-3}) {
+    const FoundationResponse a = layeredNonlinear(K, 0.003, K, 0.002, d);
+    const FoundationResponse b = layeredNonlinear(K, 0.003, K * (1 + 1e-13), 0.002, d);
+    EXPECT_NEAR(a.pressure, b.pressure, 1e-11 * b.pressure) << d;
+    EXPECT_NEAR(a.stiffness, b.stiffness, 1e-11 * b.stiffness) << d;
+    EXPECT_NEAR(a.energyDensity, b.energyDensity, 1e-10 * b.energyDensity) << d;
+  }
+}
+
 TEST(ElasticFoundation, LayeredLinearIsSpringsInSeries) {
   // k = k_c·k_t/(k_c + k_t) with k_x = K_x/h_x.
   const double kc = K / 0.003, kt = 3 * K / 0.002, d = 1e-3;

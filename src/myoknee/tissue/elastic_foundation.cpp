@@ -48,6 +48,11 @@ FoundationResponse layeredLinear(double Kc, double hc, double Kt, double ht, dou
 
 FoundationResponse layeredNonlinear(double Kc, double hc, double Kt, double ht, double d) {
   if (!(d > 0)) return {};
+  // Equal moduli (K_c = K_t = K, as in lenhart2015's and DM's cartilage): h_c(1 − e^(−p/K)) +
+  // h_t(1 − e^(−p/K)) = d has the closed form p = −K·ln(1 − d/(h_c + h_t)), i.e. the lumped layer of
+  // modulus K and thickness h_c + h_t (pressure, stiffness and energy alike, with the same strain
+  // cap), which the Newton below reaches to 1e-14 at the cost of two exp per step.
+  if (Kc == Kt) return lumpedNonlinear(Kc, hc + ht, d);
   const double dMax = kMaxStrain * (hc + ht);
   const double dd = d < dMax ? d : dMax;
   // Newton on g(p) = h_c(1 − e^(−p/K_c)) + h_t(1 − e^(−p/K_t)) − d from p = 0.
