@@ -17,9 +17,12 @@ namespace {
 
 /// Muscle tendon tensions on their paths, into ws.bodyForces / ws.mobilityForces.
 /// With `onlySpanning`, muscles that span no secondary coordinate are skipped (their generalized
-/// force on the secondary coordinates is zero and does not change with them).
+/// force on the secondary coordinates is zero and does not change with them); with `column` ≥ 0
+/// too, those that do not span secondary coordinate `column` (their generalized force on every
+/// row does not change with it).
 void addMuscleForces(const Model& model, Data& data, const EquilibriumLoads& loads, ResidualWorkspace& ws,
-                     bool onlySpanning) {
+                     bool onlySpanning, int column = -1) {
+  const size_t ns = ws.secondary.size();
   const auto& muscles = model.muscles();
   assert(loads.activation.size() == 0 || loads.activation.size() == static_cast<Eigen::Index>(muscles.size()));
   assert(loads.tension.size() == 0 || loads.tension.size() == static_cast<Eigen::Index>(muscles.size()));
@@ -27,6 +30,7 @@ void addMuscleForces(const Model& model, Data& data, const EquilibriumLoads& loa
     const model::Muscle& mu = muscles[j];
     const Eigen::Index jj = static_cast<Eigen::Index>(j);
     if (onlySpanning && !ws.muscleSpansSecondary[j]) continue;
+    if (column >= 0 && !ws.muscleSpansColumn[j * ns + static_cast<size_t>(column)]) continue;
     if (!mu.appliesForce) {
       ws.muscleTension[jj] = 0;
       continue;
@@ -92,13 +96,33 @@ InverseDynamicsOptions inverseDynamicsOptions(const ResidualOptions& options) {
   return ido;
 }
 
-/// The part of the residual that is cheap to difference: contact wrenches frozen in C.
+/// The ligaments that span secondary coordinate `column`, their tensions on their paths (with
+/// damping) into ws.bodyForces / ws.mobilityForces, as inverse dynamics applies them.
+void addLigamentForces(const Model& model, Data& data, ResidualWorkspace& ws, int column) {
+  const size_t ns = ws.secondary.size();
+  for (size_t l = 0; l < model.ligaments().size(); ++l) {
+    if (!ws.ligamentSpansColumn[l * ns + static_cast<size_t>(column)]) continue;
+    const model::Ligament& lig = model.ligaments()[l];
+    muscle::calcPathState(model, data, lig.path, true, data.pathState);
+    const auto f = tissue::calcBlankevoortForce(lig.parameters, data.pathState.length, data.pathState.lengtheningSpeed);
+    muscle::addInPathTension(model, data, lig.path, data.pathState, f.total, ws.bodyForces, ws.mobilityForces);
+  }
+}
+
+/// The part of the residual that is cheap to difference in secondary coordinate `column`:
+/// contact wrenches frozen in C, and of the ligaments and muscles only those whose paths span that
+/// coordinate. The others' generalized forces do not depend on it (a path's length, hence its
+/// tension and its ∂L/∂q, is a function of the coordinates it spans), so they add nothing to the
+/// column; leaving them out saves their paths and the noise of differencing them.
 void calcCheapResidual(const Model& model, Data& data, const EquilibriumLoads& loads, const ResidualOptions& options,
-                       ResidualWorkspace& ws, Eigen::Ref<Eigen::VectorXd> r) {
-  calcInverseDynamics(model, data, loads.external, inverseDynamicsOptions(options));
+                       ResidualWorkspace& ws, int column, Eigen::Ref<Eigen::VectorXd> r) {
+  InverseDynamicsOptions ido = inverseDynamicsOptions(options);
+  ido.ligaments = false;  // added below, those spanning the column
+  calcInverseDynamics(model, data, loads.external, ido);
   ws.bodyForces.setToZero();
   ws.mobilityForces.setToZero();
-  if (options.muscles) addMuscleForces(model, data, loads, ws, true);
+  if (options.ligaments) addLigamentForces(model, data, ws, column);
+  if (options.muscles) addMuscleForces(model, data, loads, ws, true, column);
   if (options.contact) addFrozenContactForces(model, data, ws);
   finishResidual(model, data, ws, r);
 }
@@ -191,6 +215,34 @@ ResidualWorkspace::ResidualWorkspace(const Model& model, std::vector<model::Coor
       for (const model::CoordinateId s : secondary) spans = spans || c.value == s.value;
     muscleSpansSecondary.push_back(spans ? 1 : 0);
   }
+  // Which paths span which secondary coordinate (their spanned coordinates, and those that switch
+  // a conditional point), and the columns with the same paths (one base evaluation each).
+  const auto spanMask = [&](const model::GeometryPath& path, std::vector<char>& mask) {
+    std::vector<model::CoordinateId> spanned = muscle::spannedCoordinates(model, path);
+    for (const auto& pp : path.points)
+      if (pp.conditional()) spanned.push_back(pp.coordinate);
+    for (const model::CoordinateId s : secondary) {
+      bool spans = false;
+      for (const model::CoordinateId c : spanned) spans = spans || c.value == s.value;
+      mask.push_back(spans ? 1 : 0);
+    }
+  };
+  for (const model::Muscle& mu : model.muscles()) spanMask(mu.path, muscleSpansColumn);
+  for (const model::Ligament& lig : model.ligaments()) spanMask(lig.path, ligamentSpansColumn);
+  const auto samePaths = [&](int a, int b) {
+    for (size_t j = 0; j < model.muscles().size(); ++j)
+      if (muscleSpansColumn[j * static_cast<size_t>(ns) + static_cast<size_t>(a)] != muscleSpansColumn[j * static_cast<size_t>(ns) + static_cast<size_t>(b)]) return false;
+    for (size_t l = 0; l < model.ligaments().size(); ++l)
+      if (ligamentSpansColumn[l * static_cast<size_t>(ns) + static_cast<size_t>(a)] != ligamentSpansColumn[l * static_cast<size_t>(ns) + static_cast<size_t>(b)]) return false;
+    return true;
+  };
+  for (int i = 0; i < ns; ++i) {
+    int g = 0;
+    while (g < static_cast<int>(groupColumn.size()) && !samePaths(groupColumn[g], i)) ++g;
+    if (g == static_cast<int>(groupColumn.size())) groupColumn.push_back(i);
+    columnGroup.push_back(g);
+  }
+  r0Group = Eigen::MatrixXd::Zero(nr, static_cast<Eigen::Index>(groupColumn.size()));
   muscleTension = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.muscles().size()));
   bodyForces.resize(nb);
   contactBodyForces.resize(nb);
@@ -246,23 +298,21 @@ void calcEquilibriumJacobian(const Model& model, Data& data, const EquilibriumLo
       ws.contactStiffness.noalias() += ws.relativeJacobian.transpose() * ws.stiffnessTimesJacobian;
     }
 
-  // Forward differences of the cheap part (contact wrenches frozen in their casting frames). On a
-  // square system it equals the full residual r at q; with other rows, muscles that span no
-  // secondary coordinate are left out of it, so its base value is evaluated too.
-  const bool square = ws.rows.size() == ws.secondary.size() &&
-                      std::equal(ws.rows.begin(), ws.rows.end(), ws.secondary.begin());
-  if (square) ws.r0 = r;
-  else calcCheapResidual(model, data, loads, options, ws, ws.r0);
+  // Forward differences of the cheap part (contact wrenches frozen in their casting frames; of the
+  // paths, those spanning the column): its base value once per group of columns with the same
+  // paths (the knee's and the patella's on a 12-DoF knee), then one perturbed value per column.
+  for (size_t g = 0; g < ws.groupColumn.size(); ++g)
+    calcCheapResidual(model, data, loads, options, ws, ws.groupColumn[g], ws.r0Group.col(static_cast<Eigen::Index>(g)));
   const double h = options.fdStep;
   for (size_t i = 0; i < ws.secondary.size(); ++i) {
     const int c = ws.secondary[i].value;
     const double q = data.q[c], qdot = data.qdot[c];
     data.q[c] = q + h;
     data.qdot[c] = qdot + options.speedPerPosition * h;
-    calcCheapResidual(model, data, loads, options, ws, ws.r1);
+    calcCheapResidual(model, data, loads, options, ws, static_cast<int>(i), ws.r1);
     data.q[c] = q;
     data.qdot[c] = qdot;
-    J.col(static_cast<Eigen::Index>(i)) += (ws.r1 - ws.r0) / h;
+    J.col(static_cast<Eigen::Index>(i)) += (ws.r1 - ws.r0Group.col(ws.columnGroup[i])) / h;
   }
   // Leave the state at the unperturbed q.
   calcVelocityKinematics(model, data);

@@ -65,6 +65,13 @@ struct ResidualWorkspace {
   std::vector<muscle::RigidTendonMuscle> muscleParams;
   Eigen::VectorXd muscleTension;              ///< last evaluated tension per muscle [N]
   std::vector<char> muscleSpansSecondary;     ///< per muscle: its path spans a secondary coordinate
+  /// Per muscle j (ligament l) and secondary coordinate i, at j·ns + i: its path spans coordinate i
+  /// (the finite difference of column i evaluates only those paths).
+  std::vector<char> muscleSpansColumn, ligamentSpansColumn;
+  /// Columns whose differences evaluate the same paths form a group: per column its group, per
+  /// group its first column, and per group the base value of the cheap residual (rows × groups).
+  std::vector<int> columnGroup, groupColumn;
+  Eigen::MatrixXd r0Group;
 
   SimTK::Vector_<SimTK::SpatialVec> bodyForces, contactBodyForces;
   SimTK::Vector mobilityForces, generalizedForces;
@@ -102,7 +109,8 @@ void calcEquilibriumResidual(const Model& model, Data& data, const EquilibriumLo
 ///    (tissue/articular_contact.h); J_rel maps secondary speeds to (ω, v) of C relative to T,
 ///    expressed in C (Simbody frame Jacobians of the two bodies at C's origin).
 ///  - r_cheap is the residual with every pair's casting wrench held fixed in C: its forward
-///    difference (step options.fdStep; muscles that span no secondary coordinate skipped) holds
+///    difference (step options.fdStep; in column i only the ligaments and muscles whose paths span
+///    coordinate i, the others' generalized forces being independent of it) holds
 ///    the ligament, muscle, spring, gravity and inertial
 ///    derivatives and the geometric term (∂J_relᵀ/∂q)·W of contact, which is therefore kept.
 ///  - Dropped: the motion of the hit triangles (K holds them fixed) and the change of the rays'
