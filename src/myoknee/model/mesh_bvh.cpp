@@ -100,4 +100,41 @@ bool MeshBvh::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
   return true;
 }
 
+void MeshBvh::intersectMany(int n, const Eigen::Vector3d* origin, const Eigen::Vector3d* direction, double tnear,
+                            double tfar, RayHit* hits, bool* found) const {
+  if (n <= 0) return;
+  if (n > kMaxRays) throw std::logic_error("MeshBvh::intersectMany: more than kMaxRays rays");
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCRayHit rh[kMaxRays];
+  for (int k = 0; k < n; ++k) {
+    RTCRayHit& r = rh[k];
+    r.ray.org_x = static_cast<float>(origin[k][0]);
+    r.ray.org_y = static_cast<float>(origin[k][1]);
+    r.ray.org_z = static_cast<float>(origin[k][2]);
+    r.ray.dir_x = static_cast<float>(direction[k][0]);
+    r.ray.dir_y = static_cast<float>(direction[k][1]);
+    r.ray.dir_z = static_cast<float>(direction[k][2]);
+    r.ray.tnear = static_cast<float>(tnear);
+    r.ray.tfar = static_cast<float>(tfar);
+    r.ray.time = 0;
+    r.ray.mask = 0xFFFFFFFFu;
+    r.ray.id = static_cast<unsigned>(k);
+    r.ray.flags = 0;
+    r.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    r.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    r.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect1M(impl_->scene, &context, rh, static_cast<unsigned>(n), sizeof(RTCRayHit));
+  for (int k = 0; k < n; ++k) {
+    found[k] = rh[k].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    if (!found[k]) continue;
+    hits[k].triangle = static_cast<int>(rh[k].hit.primID);
+    hits[k].distance = rh[k].ray.tfar;
+    hits[k].u = rh[k].hit.u;
+    hits[k].v = rh[k].hit.v;
+  }
+}
+
 }  // namespace myoknee::model

@@ -39,6 +39,14 @@ class MeshBvh {
   bool intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double tnear, double tfar,
                  RayHit& hit) const;
 
+  /// The most rays one intersectMany call takes.
+  static constexpr int kMaxRays = 64;
+  /// intersect() for n ≤ kMaxRays rays origin[k] + t·direction[k], tnear ≤ t ≤ tfar, traced as one
+  /// coherent stream (Embree's packets: the same hits as one at a time, fewer BVH visits). found[k]
+  /// tells whether ray k hit, and then hits[k] holds the hit. No allocation.
+  void intersectMany(int n, const Eigen::Vector3d* origin, const Eigen::Vector3d* direction, double tnear, double tfar,
+                     RayHit* hits, bool* found) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
