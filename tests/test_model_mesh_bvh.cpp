@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <limits>
 
 using namespace myoknee;
@@ -41,4 +42,35 @@ TEST(MeshBvh, FindsTheTriangleUnderEveryPointOfAPlane) {
   RayHit miss;
   EXPECT_FALSE(bvh.intersect({0, 0.003, 0}, {0, 1, 0}, 0, 1, miss));        // pointing away
   EXPECT_FALSE(bvh.intersect({0, 0.003, 0}, {0, -1, 0}, 0, 0.002, miss));   // beyond tfar
+}
+
+TEST(MeshBvh, AStreamOfRaysHitsWhatTheRaysHitOneAtATime) {
+  // intersectMany (one coherent Embree stream) against intersect (one ray at a time) on a sphere
+  // cap: rays from above and below, some missing it, some ending short of it (tfar), in streams of
+  // every length up to kMaxRays.
+  const model::TriangleMesh cap = test::sphereCapMesh(0.02, 0.012, 24);
+  const MeshBvh bvh(cap.vertices, cap.triangles);
+  std::array<Eigen::Vector3d, MeshBvh::kMaxRays> origin, direction;
+  std::array<RayHit, MeshBvh::kMaxRays> hits;
+  std::array<bool, MeshBvh::kMaxRays> found;
+  int hitsSeen = 0, missesSeen = 0;
+  for (int n = 1; n <= MeshBvh::kMaxRays; n += 9) {
+    for (int k = 0; k < n; ++k) {
+      const double s = double(k) / MeshBvh::kMaxRays;
+      origin[k] = Eigen::Vector3d(-0.016 + 0.032 * s, (k % 3 == 0) ? -0.01 : 0.03, 0.011 - 0.02 * s);
+      direction[k] = Eigen::Vector3d(0.05 * s, (k % 3 == 0) ? 1.0 : -1.0, -0.03).normalized();
+    }
+    bvh.intersectMany(n, origin.data(), direction.data(), 0.0, 0.035, hits.data(), found.data());
+    for (int k = 0; k < n; ++k) {
+      RayHit one;
+      const bool f = bvh.intersect(origin[k], direction[k], 0.0, 0.035, one);
+      ASSERT_EQ(found[k], f) << n << " " << k;
+      (f ? hitsSeen : missesSeen) += 1;
+      if (!f) continue;
+      EXPECT_EQ(hits[k].triangle, one.triangle);
+      EXPECT_NEAR(hits[k].distance, one.distance, 1e-7);  // single precision either way
+    }
+  }
+  EXPECT_GT(hitsSeen, 50);
+  EXPECT_GT(missesSeen, 10);
 }
