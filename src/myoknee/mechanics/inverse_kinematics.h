@@ -8,10 +8,10 @@
 // previous frame.
 #pragma once
 
-#include "myoknee/io/ik_settings.h"
-#include "myoknee/io/table.h"
-#include "myoknee/io/trc.h"
+#include "myoknee/ik_tasks.h"
+#include "myoknee/marker_table.h"
 #include "myoknee/model/data.h"
+#include "myoknee/table.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -45,7 +45,7 @@ struct IKProblem {
   std::vector<IKMarkerTarget> markers;          ///< markers with weight > 0 (tracked)
   std::vector<IKMarkerTarget> reportedMarkers;  ///< markers in the error report (tracked, as OpenSim reports them)
   std::vector<IKCoordinateTarget> coordinates;
-  io::Table coordinateReference;  ///< coordinates for from_file tasks, SI (empty when none)
+  Table coordinateReference;  ///< coordinates for from_file tasks, SI (empty when none)
   double tolerance = 1e-10;       ///< convergence: largest step component (rad or m) and relative cost change
   int maxIterations = 200;
 };
@@ -57,8 +57,8 @@ struct IKProblem {
 /// given (degrees for rotational coordinates), from_file a column of `coordinateFile` (an
 /// OpenSim .mot; required then). Throws InputError when no marker is shared by the model and
 /// the table, a task names a coordinate that does not exist, or a from_file column is missing.
-IKProblem makeIKProblem(const Model& model, const io::MarkerTable& markers, const io::IKTaskSet* tasks,
-                        const io::Table* coordinateFile = nullptr);
+IKProblem makeIKProblem(const Model& model, const MarkerTable& markers, const IKTaskSet* tasks,
+                        const Table* coordinateFile = nullptr);
 
 /// How one frame's solve ended (DESIGN habit 7: never hidden).
 struct FrameStatus {
@@ -95,23 +95,23 @@ struct IKWorkspace {
 /// coordinates are set to their default first. On return data.q holds the solution and the
 /// state is realized at it. Writes data.q, data.state, data.markers_G, data.markerJacobian.
 FrameStatus solveIKFrame(const Model& model, Data& data, const IKProblem& problem, IKWorkspace& ws,
-                         const io::MarkerTable& markers, Eigen::Index frame);
+                         const MarkerTable& markers, Eigen::Index frame);
 
 /// Marker errors at the realized state (data.markers_G must be current) for row `frame`.
 MarkerErrors calcMarkerErrors(const Model& model, const Data& data, const IKProblem& problem,
-                              const io::MarkerTable& markers, Eigen::Index frame);
+                              const MarkerTable& markers, Eigen::Index frame);
 
 /// The weighted IK cost Σ w_i |x_i − m_i|² + Σ w_j (q_j − q_j*)² at data.q as given (couplers
 /// are not applied: this scores given coordinates). Realizes the state. Writes data.state,
 /// data.markers_G.
-double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const io::MarkerTable& markers, Eigen::Index frame);
+double calcIKCost(const Model& model, Data& data, const IKProblem& problem, const MarkerTable& markers, Eigen::Index frame);
 
 /// True when marker `column` of `frame` has finite x, y, z (OpenSim writes a missing marker as NaN).
-bool markerPresent(const io::MarkerTable& markers, Eigen::Index frame, int column);
+bool markerPresent(const MarkerTable& markers, Eigen::Index frame, int column);
 
 /// Frames [first, last] of `markers` whose times are closest to start and end (OpenSim's rule).
 /// Throws InputError when the range lies outside the data.
-std::pair<Eigen::Index, Eigen::Index> frameRange(const io::MarkerTable& markers, double start, double end);
+std::pair<Eigen::Index, Eigen::Index> frameRange(const MarkerTable& markers, double start, double end);
 
 /// The marker error table's header line on frames without markers.
 inline constexpr const char* kNoMarkersNote =
@@ -119,24 +119,24 @@ inline constexpr const char* kNoMarkersNote =
 
 /// The mean marker RMS error [m] over the rows of `errors` (a markerErrors table) that hold a
 /// tracked marker; 0 when none does.
-double meanMarkerRms(const io::Table& errors);
+double meanMarkerRms(const Table& errors);
 
 /// The result of a trial.
 struct IKResult {
-  io::Table coordinates;   ///< OpenSim .mot: labels = coordinate names in model order, rotational in degrees, inDegrees=yes
+  Table coordinates;   ///< OpenSim .mot: labels = coordinate names in model order, rotational in degrees, inDegrees=yes
   /// total_squared_error, marker_error_RMS, marker_error_max (m², m, m), markers_present (the
   /// tracked markers the frame holds; 0: the errors are undefined and written 0, kNoMarkersNote).
-  io::Table markerErrors;
+  Table markerErrors;
   std::vector<FrameStatus> status;
 };
 
 /// Runs IK over the frames of `markers` closest to [start, end].
-IKResult runInverseKinematics(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
+IKResult runInverseKinematics(const Model& model, const MarkerTable& markers, const IKProblem& problem,
                               double start, double end);
 
 /// The marker error table at GIVEN coordinates (an OpenSim .mot), at the marker frames closest
 /// to the table's times. Throws InputError when a time has no marker frame within half a sample.
-io::Table calcMarkerErrorTable(const Model& model, const io::MarkerTable& markers, const IKProblem& problem,
-                               const io::Table& coordinates);
+Table calcMarkerErrorTable(const Model& model, const MarkerTable& markers, const IKProblem& problem,
+                           const Table& coordinates);
 
 }  // namespace myoknee::mechanics
