@@ -61,27 +61,27 @@ void printCalibration(const study::SubjectCalibration& c) {
 // F_total RMSE [BW] and unconverged frames per trial/variant (what the test prints; docs/validation.md,
 // "The DM study").
 const std::map<std::string, double> kExpectedRmse = {
-    {"og1/emg_assisted_comak_12dof_calibrated", 0.413},
+    {"og1/emg_assisted_comak_12dof_calibrated", 0.416},
     {"og1/emg_assisted_comak_12dof", 0.794},
     {"og1/so_comak_12dof", 0.537},
-    {"og1/emg_assisted_1dof_calibrated", 0.503},
+    {"og1/emg_assisted_1dof_calibrated", 0.575},
     {"og1/emg_assisted_1dof", 1.152},
     {"og1/so_1dof", 0.655},
-    {"og3/emg_assisted_comak_12dof_calibrated", 0.418},
+    {"og3/emg_assisted_comak_12dof_calibrated", 0.420},
     {"og3/emg_assisted_comak_12dof", 0.340},
     {"og3/so_comak_12dof", 0.523},
-    {"og3/emg_assisted_1dof_calibrated", 0.689},
+    {"og3/emg_assisted_1dof_calibrated", 0.757},
     {"og3/emg_assisted_1dof", 0.563},
     {"og3/so_1dof", 0.858},
 };
 const std::map<std::string, int> kExpectedUnconverged = {
-    {"og1/emg_assisted_comak_12dof_calibrated", 3},
+    {"og1/emg_assisted_comak_12dof_calibrated", 2},
     {"og1/emg_assisted_comak_12dof", 0},
     {"og1/so_comak_12dof", 0},
     {"og1/emg_assisted_1dof_calibrated", 0},
     {"og1/emg_assisted_1dof", 0},
     {"og1/so_1dof", 0},
-    {"og3/emg_assisted_comak_12dof_calibrated", 1},
+    {"og3/emg_assisted_comak_12dof_calibrated", 0},
     {"og3/emg_assisted_comak_12dof", 0},
     {"og3/so_comak_12dof", 0},
     {"og3/emg_assisted_1dof_calibrated", 0},
@@ -138,14 +138,17 @@ TEST(CliDmStudy, FiveModelsCalibratedOnOg1Og3AgainstInVivo) {
   MYOKNEE_FIGURE("calibration_12dof_at_bounds", static_cast<double>(c12.result.atBounds.size()));
   EXPECT_EQ(c1.problem.parameters.size(), 237u);
   EXPECT_NEAR(c1.result.before.objective, 565.51, 0.05);
-  EXPECT_NEAR(c1.result.after.objective, 83.53, 0.05);
-  ASSERT_EQ(c12.iterations.size(), 6u);  // the loop meets 5 % at its sixth: values 1.2 %, forces 2.9 % (tibpost_r)
+  EXPECT_NEAR(c1.result.after.objective, 84.09, 0.05);
+  // The loop meets 5 % at its seventh: values 0.98 %, forces 3.7 % (tibpost_r). Before issue 27's COMAK
+  // speed-up (solutions 1e-9 apart) it met it at its sixth and the 1-DoF annealing ended at 83.53: the
+  // annealing's path is as sensitive to the last bits of its inputs as docs/validation.md says.
+  ASSERT_EQ(c12.iterations.size(), 7u);
   EXPECT_TRUE(c12.converged);
   EXPECT_NEAR(c12.iterations.front().objectiveStart, 403.08, 0.05);
   EXPECT_NEAR(c12.iterations.front().objectiveEnd, 81.53, 0.05);
-  EXPECT_NEAR(c12.result.after.objective, 80.564, 0.01);
-  EXPECT_NEAR(c12.iterations.back().parameterChange, 0.0122, 0.001);
-  EXPECT_NEAR(c12.iterations.back().forceChange, 0.0286, 0.002);
+  EXPECT_NEAR(c12.result.after.objective, 80.560, 0.01);
+  EXPECT_NEAR(c12.iterations.back().parameterChange, 0.0098, 0.001);
+  EXPECT_NEAR(c12.iterations.back().forceChange, 0.0367, 0.002);
 
   // The six variants on both trials against F_total.
   std::map<std::string, double> rmse;

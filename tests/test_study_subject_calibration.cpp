@@ -226,23 +226,25 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
     std::printf("  %s moment RMSE %.2f -> %.2f N m\n", c.problem.dofs[k].c_str(), c.result.before.rmse[0][static_cast<Eigen::Index>(k)],
                 c.result.after.rmse[0][static_cast<Eigen::Index>(k)]);
   // With the proximal term (weight 0.1 of the previous objective) the loop meets the seed's 5 % at
-  // its fifth iteration: values 2.9 %, forces 3.5 %. (With the dense QP in the hybrid synthesis, in
-  // place of the dual solver, it stopped NOT converged at its limit of 8, a force changing by 5.1 %:
-  // the loop's path is as sensitive to the last bits as the annealing inside it.)
-  ASSERT_EQ(c.iterations.size(), 5u);
+  // its sixth iteration: values 2.2 %, forces 3.8 %. (Before issue 27's COMAK speed-up, whose
+  // solutions differ from the old ones by about 1e-9, it met it at its fifth, values 2.9 %, forces
+  // 3.5 %, the first annealing ending at 121.72 against 119.71 now; with the dense QP in the hybrid
+  // synthesis, in place of the dual solver, it stopped NOT converged at its limit of 8, a force
+  // changing by 5.1 %: the loop's path is as sensitive to the last bits as the annealing inside it.)
+  ASSERT_EQ(c.iterations.size(), 6u);
   EXPECT_TRUE(c.converged);
   EXPECT_EQ(c.report.find("NOT converged"), std::string::npos);
   EXPECT_NEAR(c.iterations[0].objectiveStart, 1057.2, 0.5);
-  EXPECT_NEAR(c.iterations[0].objectiveEnd, 121.72, 0.5);
-  EXPECT_NEAR(c.iterations[4].objectiveEnd, 138.48, 0.5);
-  EXPECT_NEAR(c.iterations[1].parameterChange, 0.0729, 0.005);
-  EXPECT_NEAR(c.iterations[4].parameterChange, 0.0295, 0.002);
-  EXPECT_NEAR(c.iterations[4].forceChange, 0.0349, 0.003);
-  const int comakUnconverged[5] = {3, 3, 2, 2, 2};
+  EXPECT_NEAR(c.iterations[0].objectiveEnd, 119.71, 0.5);
+  EXPECT_NEAR(c.iterations[5].objectiveEnd, 127.39, 0.5);
+  EXPECT_NEAR(c.iterations[1].parameterChange, 0.0439, 0.005);
+  EXPECT_NEAR(c.iterations[5].parameterChange, 0.0220, 0.002);
+  EXPECT_NEAR(c.iterations[5].forceChange, 0.0375, 0.003);
+  const int comakUnconverged[6] = {3, 3, 4, 3, 2, 3};
   for (const auto& it : c.iterations)
     EXPECT_EQ(it.comakUnconverged, comakUnconverged[it.iteration - 1]) << "iteration " << it.iteration;
-  EXPECT_NEAR(c.result.after.rmse[0][3], 4.43, 0.05);  // knee_flex_r [N m], from 18.0
-  EXPECT_NEAR(c.result.after.rmse[0][4], 8.27, 0.05);  // ankle_flex_r, from 61.9
+  EXPECT_NEAR(c.result.after.rmse[0][3], 3.56, 0.05);  // knee_flex_r [N m], from 18.0
+  EXPECT_NEAR(c.result.after.rmse[0][4], 7.69, 0.05);  // ankle_flex_r, from 61.9
 
   // The calibrated run beside the uncalibrated EMG-assisted COMAK of the same settings (activation
   // dynamics, rigid tendon) and the study's uncalibrated one (a·F0, no activation dynamics).
@@ -253,10 +255,12 @@ TEST(SubjectCalibration, DmBouncyLoopWithThe12DofKneeThenCalibratedEmgAssistedCo
   const auto calibrated = study::runTrialVariant(dm, trial, cal, &c.calibrated);
   const auto uncalibratedSame = study::runTrialVariant(dm, trial, same);
   const auto uncalibrated = study::runTrialVariant(dm, trial, s.variant("emg_assisted_comak_12dof"));
-  EXPECT_EQ(calibrated.unconverged, 2);  // COMAK's frames (listed in its convergence table)
-  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.105, 0.003);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1499, 5);
-  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 1135, 5);
+  EXPECT_EQ(calibrated.unconverged, 3);  // COMAK's frames (listed in its convergence table)
+  EXPECT_NEAR(meanExcitationScore(calibrated, "rmse"), 0.0876, 0.003);
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "medial"), 1481, 5);
+  // 1135 N before issue 27's COMAK speed-up: another annealing path (1e-9 apart in its inputs) ends at
+  // calibrated muscles that move the lateral peak by 240 N (docs/validation.md says so).
+  EXPECT_NEAR(peakOf(calibrated, "contact_force_solution.sto", "lateral"), 894, 5);
   for (const auto* r : {&calibrated, &uncalibratedSame, &uncalibrated}) {
     const double med = peakOf(*r, "contact_force_solution.sto", "medial"), lat = peakOf(*r, "contact_force_solution.sto", "lateral");
     std::printf("%s: %d of %d frames unconverged; EMG RMSE %.3f, R² %.3f (mean over mapped muscles); peak medial %.0f N, lateral %.0f N\n",
