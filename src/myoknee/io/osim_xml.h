@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-namespace myoknee::io {
-struct IKTaskSet;  // ik_settings.h
+namespace myoknee {
+struct IKTaskSet;  // ik_tasks.h (io::IKTaskSet is a using-alias of it, io/ik_settings.h)
 }
 
 namespace myoknee::io::detail {
