@@ -51,33 +51,40 @@ bool loadJamWalking(benchmark::State& state, JamWalking& j) {
   return true;
 }
 
+/// Times one frame (row `row` of Q at time t, with fixed speeds and accelerations): kinematics, the
+/// ground reactions, inverse dynamics; counts the allocations inside the timed loop.
+void timeOneFrame(benchmark::State& state, const model::Model& model, const Eigen::MatrixXd& Q, const mechanics::ExternalLoadSet& loads,
+                  Eigen::Index row, double t, const mechanics::InverseDynamicsOptions& options) {
+  model::Data d(model);
+  std::vector<mechanics::BodyLoad> bodyLoads;
+  long allocsInLoop = 0;
+  for (auto _ : state) {
+    const long a0 = allocationCount.load();
+    d.q = Q.row(row).transpose();
+    d.qdot.setConstant(0.1);
+    d.qddot.setConstant(0.2);
+    mechanics::calcPositionKinematics(model, d);
+    bodyLoads.clear();
+    loads.calcLoads(model, d, t, bodyLoads);
+    mechanics::calcInverseDynamics(model, d, bodyLoads, options);
+    benchmark::DoNotOptimize(d.tau.data());
+    allocsInLoop += allocationCount.load() - a0;
+  }
+  state.counters["allocs/frame"] = static_cast<double>(allocsInLoop) / static_cast<double>(state.iterations());
+}
+
 /// One frame of lenhart2015 walking: kinematics, GRF, ligaments, inverse dynamics.
 void BM_InverseDynamicsFrameLenhart2015(benchmark::State& state) {
-  long allocsInLoop = 0;
   JamWalking j;
   if (!loadJamWalking(state, j)) return;
   const auto& model = j.model;
   const io::Table& q = j.q;
   const mechanics::ExternalLoadSet& loads = *j.loads;
   const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, q);
-  model::Data d(*model);
   mechanics::InverseDynamicsOptions options;
   options.ligaments = state.range(0) != 0;
-  std::vector<mechanics::BodyLoad> bodyLoads;
   const Eigen::Index row = 30;
-  const double t = q.time[row];
-  for (auto _ : state) {
-    const long a0 = allocationCount.load();
-    d.q = Q.row(row).transpose();
-    d.qdot.setConstant(0.1);
-    d.qddot.setConstant(0.2);
-    mechanics::calcPositionKinematics(*model, d);
-    loads.calcLoads(*model, d, t, bodyLoads);
-    mechanics::calcInverseDynamics(*model, d, bodyLoads, options);
-    benchmark::DoNotOptimize(d.tau.data());
-    allocsInLoop += allocationCount.load() - a0;
-  }
-  state.counters["allocs/frame"] = static_cast<double>(allocsInLoop) / static_cast<double>(state.iterations());
+  timeOneFrame(state, *model, Q, loads, row, q.time[row], options);
   state.SetLabel(options.ligaments ? "with 76 ligaments" : "without ligaments");
 }
 
@@ -107,24 +114,8 @@ void BM_InverseDynamicsFrameP1Lenhart2015DmBouncy(benchmark::State& state) {
   const io::Table q = io::readSto(data("dm-bouncy/trial/DM_bouncy1_1_IK.mot"));
   const mechanics::ExternalLoadSet loads(*model, io::readExternalLoads(data("dm-bouncy/trial/DM_bouncy1_1_grf_Setup.xml")));
   const Eigen::MatrixXd Q = mechanics::coordinatesFromTable(*model, q);
-  model::Data d(*model);
-  std::vector<mechanics::BodyLoad> bodyLoads;
   const Eigen::Index row = Q.rows() / 2;
-  const double t = q.time[static_cast<size_t>(row)];
-  long allocsInLoop = 0;
-  for (auto _ : state) {
-    const long a0 = allocationCount.load();
-    d.q = Q.row(row).transpose();
-    d.qdot.setConstant(0.1);
-    d.qddot.setConstant(0.2);
-    mechanics::calcPositionKinematics(*model, d);
-    bodyLoads.clear();
-    loads.calcLoads(*model, d, t, bodyLoads);
-    mechanics::calcInverseDynamics(*model, d, bodyLoads, {});
-    benchmark::DoNotOptimize(d.tau.data());
-    allocsInLoop += allocationCount.load() - a0;
-  }
-  state.counters["allocs/frame"] = static_cast<double>(allocsInLoop) / static_cast<double>(state.iterations());
+  timeOneFrame(state, *model, Q, loads, row, q.time[static_cast<size_t>(row)], {});
 }
 
 }  // namespace
